@@ -1,0 +1,135 @@
+cmake_minimum_required(VERSION 3.24)
+project(touchaffect VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(TOUCHAFFECT_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan) or thread (TSan)")
+option(TOUCHAFFECT_BUILD_APP "Build the GUI/headless app and views (needs GL, ImGui)" ON)
+option(TOUCHAFFECT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TOUCHAFFECT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(TOUCHAFFECT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+set(TOUCHAFFECT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Eigen's own headers trigger these with GCC 12.
+  list(APPEND TOUCHAFFECT_WARNINGS -Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow)
+endif()
+
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O2)
+endif()
+if(TOUCHAFFECT_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(TOUCHAFFECT_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+
+# core: the engine. Plain C++ and Eigen; no GL, no ImGui, no file formats beyond its own.
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(core STATIC ${CORE_SOURCES})
+target_include_directories(core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(core PUBLIC Eigen3::Eigen Threads::Threads)
+target_compile_options(core PRIVATE ${TOUCHAFFECT_WARNINGS})
+target_compile_definitions(core PUBLIC TOUCHAFFECT_VERSION="${PROJECT_VERSION}")
+
+# io: study files (CSV, HDF5, HAART), exports, PNG.
+file(GLOB IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
+add_library(io STATIC ${IO_SOURCES})
+target_link_libraries(io PUBLIC core PkgConfig::HDF5 ZLIB::ZLIB nlohmann_json::nlohmann_json)
+target_compile_options(io PRIVATE ${TOUCHAFFECT_WARNINGS})
+
+if(TOUCHAFFECT_BUILD_APP)
+  pkg_check_modules(GUI REQUIRED IMPORTED_TARGET imgui glfw3 egl libpng)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+
+  # Shaders are embedded in the binary so the app runs from anywhere.
+  file(GLOB SHADER_FILES CONFIGURE_DEPENDS shaders/*.glsl)
+  set(SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.hpp)
+  add_custom_command(
+    OUTPUT ${SHADER_HEADER}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${SHADER_HEADER} -DSHADERS="${SHADER_FILES}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    DEPENDS ${SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake)
+
+  file(GLOB VIEWS_SOURCES CONFIGURE_DEPENDS views/*.cpp)
+  add_library(views STATIC ${VIEWS_SOURCES} ${SHADER_HEADER})
+  target_include_directories(views PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(views PUBLIC io PkgConfig::GUI OpenGL::OpenGL)
+  target_compile_options(views PRIVATE ${TOUCHAFFECT_WARNINGS})
+
+  # app_lib: everything of the app but main(), so the tests can drive it.
+  file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
+  list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
+  add_library(app_lib STATIC ${APP_SOURCES})
+  target_link_libraries(app_lib PUBLIC views CLI11::CLI11 OpenGL::EGL)
+  target_compile_options(app_lib PRIVATE ${TOUCHAFFECT_WARNINGS})
+
+  add_executable(touchaffect app/main.cpp)
+  # Commands register themselves from static objects: keep every object of app_lib.
+  target_link_libraries(touchaffect PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,app_lib>")
+  target_compile_options(touchaffect PRIVATE ${TOUCHAFFECT_WARNINGS})
+endif()
+
+if(TOUCHAFFECT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
+  foreach(src ${TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    # tests/test_gui_*.cpp and tests/test_app_*.cpp need the app; the rest only core and io.
+    if(name MATCHES "^test_(gui|app)_")
+      if(NOT TOUCHAFFECT_BUILD_APP)
+        continue()
+      endif()
+      set(deps "$<LINK_LIBRARY:WHOLE_ARCHIVE,app_lib>")
+    else()
+      set(deps io)
+    endif()
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ${deps} GTest::gtest GTest::gtest_main)
+    target_compile_options(${name} PRIVATE ${TOUCHAFFECT_WARNINGS})
+    target_compile_definitions(${name} PRIVATE
+      TOUCHAFFECT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      TOUCHAFFECT_BINARY="$<IF:$<TARGET_EXISTS:touchaffect>,$<TARGET_FILE:touchaffect>,>")
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
+if(TOUCHAFFECT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/bench_*.cpp)
+  foreach(src ${BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE io benchmark::benchmark)
+    target_compile_options(${name} PRIVATE ${TOUCHAFFECT_WARNINGS})
+  endforeach()
+endif()
+
+if(TOUCHAFFECT_BUILD_FUZZ)
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
+  foreach(src ${FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${name} PRIVATE io)
+  endforeach()
+endif()

@@ -1,0 +1,59 @@
+#pragma once
+// A Random Forest classifier on the model of ranger (Breiman 2001): bootstrap, mtry candidate
+// features per split, Gini, grown to purity. Probabilities are the fraction of tree votes.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/features.hpp"
+#include "core/progress.hpp"
+
+namespace ta {
+
+struct ForestOptions {
+  int trees = 500;
+  int mtry = 0;          // 0 = floor(sqrt(p))
+  int maxDepth = 0;      // 0 = unlimited
+  int minNodeSize = 1;   // a node with fewer samples becomes a leaf
+  uint64_t seed = 1;     // tree t's seed is derived from (seed, t): results independent of threads
+  int threads = 0;       // 0 = hardware concurrency
+  std::vector<double> classWeights;  // empty = all 1 (weights in the bootstrap draw and in Gini)
+  bool computeOob = false;           // out-of-bag error and permutation importance
+};
+
+class Forest {
+ public:
+  Forest();
+  ~Forest();
+  Forest(Forest&&) noexcept;
+  Forest& operator=(Forest&&) noexcept;
+
+  // labels[i] in [0, classCount). Reports one step per tree to `progress` (if given) and throws
+  // Cancelled when progress->cancelled() between trees.
+  void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
+             const ForestOptions& options, Progress* progress = nullptr);
+
+  // Rows of x -> rows of vote fractions (n x classCount).
+  Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const;
+  std::vector<int> predict(const FeatureMatrix& x) const;  // argmax, ties: lowest class
+
+  int classCount() const;
+  int featureCount() const;
+  int treeCount() const;
+  double oobError() const;                          // NaN unless computeOob
+  std::vector<double> impurityImportance() const;   // mean decrease in Gini, per feature
+  std::vector<double> permutationImportance() const;  // OOB accuracy drop; empty unless computeOob
+
+  // Versioned binary file; load rejects corrupt, truncated or foreign files with InputError.
+  void save(const std::string& path) const;  // atomic
+  static Forest load(const std::string& path);
+  std::string serialize() const;
+  static Forest deserialize(const std::string& bytes, const std::string& source);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ta
