@@ -1,0 +1,141 @@
+#include "io/loss_matrix_csv.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+
+namespace ta::io {
+namespace {
+
+struct Cell {
+  std::string text;
+  int column = 1;  // 1-based character column where the cell starts
+};
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+std::vector<Cell> splitCells(const std::string& line) {
+  std::vector<Cell> cells;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    const std::string raw =
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const size_t lead = raw.find_first_not_of(" \t");
+    cells.push_back({trim(raw), int(start + (lead == std::string::npos ? 0 : lead)) + 1});
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+bool parseNumber(const std::string& s, double& value) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  value = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && errno != ERANGE;
+}
+
+bool isNumber(const std::string& s) {
+  double v;
+  return parseNumber(s, v);
+}
+
+}  // namespace
+
+Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
+                               const MatrixCsvOptions& options) {
+  const int n = options.size;
+  auto at = [&](int line, int column) {
+    return path + ":" + std::to_string(line) + ":" + std::to_string(column);
+  };
+  Eigen::MatrixXd m(n, n);
+  int row = 0;
+  int lineNo = 0;
+  bool first = true;
+  bool labelColumn = false;
+  size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (pos <= text.size()) {
+    size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    std::string line = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++lineNo;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string trimmed = trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    std::vector<Cell> cells = splitCells(line);
+    if (first) {
+      first = false;
+      // A header row has a non-numeric cell after the (possibly blank) corner cell.
+      bool header = false;
+      for (size_t c = 1; c < cells.size(); ++c)
+        header |= !isNumber(cells[c].text);
+      if (cells.size() == 1 && !isNumber(cells[0].text)) header = true;
+      if (header) continue;
+    }
+    if (row == 0) labelColumn = int(cells.size()) == n + 1 && !isNumber(cells[0].text);
+    if (labelColumn) cells.erase(cells.begin());
+    if (row >= n)
+      throw InputError(at(lineNo, 1), "expected " + std::to_string(n) + " rows of " + options.what +
+                                          "s (rows = true e1..e" + std::to_string(n) +
+                                          "), found more");
+    if (int(cells.size()) != n)
+      throw InputError(at(lineNo, 1), "expected " + std::to_string(n) + " comma-separated " +
+                                          options.what + "s, found " +
+                                          std::to_string(cells.size()));
+    for (int c = 0; c < n; ++c) {
+      const Cell& cell = cells[size_t(c)];
+      double v = 0;
+      if (!parseNumber(cell.text, v))
+        throw InputError(at(lineNo, cell.column),
+                         "expected a number (" + options.what + "), found '" + cell.text + "'");
+      if (!std::isfinite(v))
+        throw InputError(at(lineNo, cell.column),
+                         "expected a finite " + options.what + ", found '" + cell.text + "'");
+      if (v < 0)
+        throw InputError(at(lineNo, cell.column),
+                         "expected a non-negative " + options.what + ", found " + cell.text);
+      m(row, c) = v;
+    }
+    ++row;
+  }
+  if (row < n)
+    throw InputError(path, "expected " + std::to_string(n) + " rows of " + options.what +
+                               "s, found " + std::to_string(row));
+  return m;
+}
+
+Eigen::MatrixXd readMatrixCsv(const std::string& path, const MatrixCsvOptions& options) {
+  return parseMatrixCsv(path, readFile(path), options);
+}
+
+Loss readLossMatrixCsv(const std::string& path, const LossCsvOptions& options) {
+  Loss loss;
+  loss.key = options.key.empty() ? "custom" : options.key;
+  loss.name = "user loss (" + path + ")";
+  loss.matrix = readMatrixCsv(path, {options.size, "loss"});
+  if (options.normalise) {
+    if (!(loss.matrix.maxCoeff() > 0))
+      throw InputError(path,
+                       "a loss matrix with every entry 0 cannot be normalised to a maximum "
+                       "of 1");
+    loss.matrix = normaliseToMaxOne(loss.matrix);
+  }
+  return loss;
+}
+
+Eigen::MatrixXd readConfusionCsv(const std::string& path, int size) {
+  return readMatrixCsv(path, {size, "count"});
+}
+
+}  // namespace ta::io

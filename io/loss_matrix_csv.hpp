@@ -1,0 +1,40 @@
+#pragma once
+// Square matrices from CSV: user loss matrices (asymmetric allowed) and external confusion
+// matrices for `touchaffect evaluate`.
+//
+// Format: one row per line, comma-separated numbers; rows = TRUE class e1..eN, columns = DECIDED
+// class. Blank lines and lines starting with '#' are ignored. An optional header row (any
+// non-numeric cell, e.g. ",e1,e2,...") and an optional leading label column (e.g. "e1,...") are
+// recognised and skipped. A UTF-8 byte-order mark and CRLF line ends are accepted.
+#include <Eigen/Core>
+#include <string>
+
+#include "core/losses.hpp"
+
+namespace ta::io {
+
+struct MatrixCsvOptions {
+  int size = 9;                // expected rows and columns
+  std::string what = "value";  // used in messages: "loss", "count"
+};
+
+// Parses `text` (from `path`, used in messages). Every cell must be a finite number >= 0.
+// Throws InputError("path:line:column", ...) naming what was expected.
+Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
+                               const MatrixCsvOptions& options);
+Eigen::MatrixXd readMatrixCsv(const std::string& path, const MatrixCsvOptions& options);
+
+struct LossCsvOptions {
+  int size = 9;
+  bool normalise = true;  // scale so the largest entry is 1 (METHOD.md: every loss has max 1)
+  std::string key;        // the loss's key in reports; empty = "custom"
+};
+// A user loss: loss(i, j) = cost of deciding j when the truth is i. Rejects an all-zero matrix
+// when normalising (it cannot be scaled to max 1).
+Loss readLossMatrixCsv(const std::string& path, const LossCsvOptions& options = {});
+
+// A confusion matrix of counts (rows true, columns decided); non-integer counts are accepted
+// (e.g. a published row-normalised matrix).
+Eigen::MatrixXd readConfusionCsv(const std::string& path, int size = 9);
+
+}  // namespace ta::io
