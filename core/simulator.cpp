@@ -1,0 +1,370 @@
+// The simulated study: participants, their survey, the recording protocol, and the parallel,
+// thread-count-independent generation of every trial.
+#include "core/simulator.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/simulator_model.hpp"
+
+namespace ta {
+namespace {
+
+using namespace ta::sim;
+
+// METHOD.md section 1: recorded instances per emotion e1..e9 over 31 participants.
+constexpr double kPaperEmotionCounts[9] = {223, 308, 337, 210, 275, 353, 237, 233, 298};
+constexpr int kPaperParticipants = 31;
+
+// Survey rating noise (1..5 scale): a person's general tendency to rate high, their liking of a
+// gesture whatever they feel, and the cell's own noise.
+constexpr double kRaterBiasSd = 0.4, kGesturePrefSd = 0.6, kCellSd = 0.7;
+
+// How distinctly each valence is expressed in the touch (the paper: negative emotions hardest).
+double valenceDistinctness(int valence, double negativeKnob) {
+  return valence < 0 ? 0.55 * negativeKnob : valence == 0 ? 0.8 : 1.0;
+}
+
+struct Participant {
+  double forceScale = 1, tempoScale = 1, energyScale = 1, handScale = 1;
+  double expressiveness = 1, irregularity = 1;
+  double raterBias = 0;
+  std::vector<double> gesturePref;                  // survey, per survey gesture
+  std::array<double, kRegionCount> regionPref{};    // where this person likes to touch
+  std::vector<std::array<double, 3>> emotionStyle;  // personal force/tempo/energy per emotion
+  std::vector<std::array<double, 2>> gestureStyle;  // personal force/tempo per survey gesture
+};
+
+Participant makeParticipant(const SimulatorOptions& o, int p, int emotions, int gestures) {
+  Rng rng(deriveSeed(o.seed, kParticipantStream, uint64_t(p)));
+  const double v = o.participantVariability;
+  Participant q;
+  q.forceScale = rng.lognormalFactor(0.35 * v);
+  q.tempoScale = rng.lognormalFactor(0.22 * v);
+  q.energyScale = rng.lognormalFactor(0.25 * v);
+  q.handScale = rng.lognormalFactor(0.10 * v);
+  q.expressiveness = rng.lognormalFactor(0.35 * v);
+  q.irregularity = rng.lognormalFactor(0.3 * v);
+  q.raterBias = rng.normal(0, kRaterBiasSd * v);
+  q.gesturePref.resize(gestures);
+  for (double& x : q.gesturePref)
+    x = rng.normal(0, kGesturePrefSd * v);
+  for (double& x : q.regionPref)
+    x = rng.lognormalFactor(0.6 * v);
+  q.emotionStyle.resize(emotions);
+  for (auto& s : q.emotionStyle)
+    for (double& x : s)
+      x = rng.normal(0, 0.15 * v);
+  q.gestureStyle.resize(gestures);
+  for (auto& s : q.gestureStyle)
+    for (double& x : s)
+      x = rng.normal(0, 0.2 * v);
+  return q;
+}
+
+double normalCdf(double z) {
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
+
+// Survey means mu(e, g) = popularity + choice * (affinities) + offset(e); the offsets are solved
+// so the expected number of gestures rated 4-5 per person matches the paper's per-emotion counts.
+std::vector<std::vector<double>> surveyMeans(const SimulatorOptions& o,
+                                             const std::vector<Emotion>& emotions) {
+  const auto& specs = gestureSpecs();
+  const double v = o.participantVariability;
+  const double sd = std::sqrt(std::pow(kRaterBiasSd * v, 2) + std::pow(kGesturePrefSd * v, 2) +
+                              kCellSd * kCellSd);
+  std::vector<std::vector<double>> mu(emotions.size(), std::vector<double>(specs.size()));
+  for (size_t e = 0; e < emotions.size(); ++e) {
+    const double val = emotions[e].valence, aro = emotions[e].arousal;
+    std::vector<double> base(specs.size());
+    for (size_t g = 0; g < specs.size(); ++g) {
+      const GestureSpec& s = specs[g];
+      const double comfort = (val < 0 && aro <= 0) ? s.comfort : 0.0;
+      base[g] = s.popularity + o.gestureChoiceStrength *
+                                   (val * s.valenceAffinity + aro * s.arousalAffinity + comfort);
+    }
+    const double target = kPaperEmotionCounts[e] / kPaperParticipants;  // per person
+    double lo = -6, hi = 6;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      double expected = 0;
+      for (size_t g = 0; g < specs.size(); ++g)
+        expected += normalCdf((base[g] + mid - 3.5) / sd);
+      (expected < target ? lo : hi) = mid;
+    }
+    for (size_t g = 0; g < specs.size(); ++g)
+      mu[e][g] = base[g] + 0.5 * (lo + hi);
+  }
+  return mu;
+}
+
+struct PlannedTrial {
+  int participant, emotion, surveyGesture, studyGesture, repetition;
+};
+
+void checkOptions(const SimulatorOptions& o) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("simulator: " + what); };
+  if (o.participants < 1 || o.participants > 10000) bad("participants must be in 1..10000");
+  if (!(o.scale >= 0) || o.scale > 100) bad("scale must be in 0..100");
+  if (!(o.sampleRate >= 5) || o.sampleRate > 2000) bad("sampleRate must be in 5..2000 Hz");
+  if (!(o.affectStrength >= 0) || o.affectStrength > 10) bad("affectStrength must be in 0..10");
+  if (!(o.gestureChoiceStrength >= 0) || o.gestureChoiceStrength > 10)
+    bad("gestureChoiceStrength must be in 0..10");
+  if (!(o.sensorSize > 0) || o.sensorSize > 10) bad("sensorSize must be in (0, 10]");
+  if (!(o.noise >= 0) || o.noise > 100) bad("noise must be in 0..100");
+  if (o.deadSensors < 0 || o.weakSensors < 0) bad("dead/weak sensor counts must be >= 0");
+  if (!(o.participantVariability >= 0) || o.participantVariability > 10)
+    bad("participantVariability must be in 0..10");
+  if (!(o.trialVariability >= 0) || o.trialVariability > 10)
+    bad("trialVariability must be in 0..10");
+  if (!(o.negativeDistinctness >= 0) || o.negativeDistinctness > 10)
+    bad("negativeDistinctness must be in 0..10");
+  if (!(o.meanDuration > 0) || !(o.sdDuration >= 0) || !(o.minDuration > 0) ||
+      o.meanDuration > 600 || o.minDuration > o.meanDuration)
+    bad("durations must satisfy 0 < minDuration <= meanDuration <= 600 s, sd >= 0");
+}
+
+std::string pad(int value, int width) {
+  std::string s = std::to_string(value);
+  return std::string(std::max(0, width - int(s.size())), '0') + s;
+}
+
+}  // namespace
+
+std::string describeOptions(const SimulatorOptions& o) {
+  std::ostringstream s;
+  s << "seed=" << o.seed << " participants=" << o.participants << " scale=" << o.scale
+    << " sampleRate=" << o.sampleRate << " affectStrength=" << o.affectStrength
+    << " gestureChoiceStrength=" << o.gestureChoiceStrength << " sensorCount=" << o.sensorCount
+    << " sensorSize=" << o.sensorSize << " noise=" << o.noise << " deadSensors=" << o.deadSensors
+    << " weakSensors=" << o.weakSensors << " participantVariability=" << o.participantVariability
+    << " trialVariability=" << o.trialVariability
+    << " negativeDistinctness=" << o.negativeDistinctness
+    << " accelerometer=" << (o.accelerometer ? "on" : "off") << " meanDuration=" << o.meanDuration
+    << " sdDuration=" << o.sdDuration << " minDuration=" << o.minDuration;
+  return s.str();
+}
+
+SensorLayout simulatedLayout(const SimulatorOptions& options) {
+  checkOptions(options);
+  return makeBody(options).layout;
+}
+
+Study simulateStudy(const SimulatorOptions& o, Progress* progress) {
+  checkOptions(o);
+  const Body body = makeBody(o);
+  const SensorModel sensorModel;
+  const auto& specs = gestureSpecs();
+  const std::vector<std::string>& surveyNames = surveyGestures();
+  for (const std::string& n : surveyNames)
+    gestureSpec(n);  // every surveyed gesture is modelled
+  const int G = int(surveyNames.size());
+
+  Study study;
+  study.name = "simulated (seed " + std::to_string(o.seed) + ")";
+  study.description =
+      "Simulated Haptic Creature study (TouchAffect digital twin of Altun & MacLean 2015, "
+      "docs/simulator.md): " +
+      describeOptions(o);
+  study.layout = body.layout;
+  study.emotions = affectGridEmotions();
+  study.emotionsOnAffectGrid = true;
+  study.nominalSampleRate = o.sampleRate;
+  const int E = int(study.emotions.size());
+  const int width = o.participants > 99 ? (o.participants > 999 ? 4 : 3) : 2;
+  for (int p = 0; p < o.participants; ++p)
+    study.participants.push_back("P" + pad(p + 1, width));
+
+  std::vector<Participant> people;
+  for (int p = 0; p < o.participants; ++p)
+    people.push_back(makeParticipant(o, p, E, G));
+  // Centre the survey tendencies over the sample, so that the study's size does not swing by
+  // hundreds of trials with the seed (one generous rater shifts the whole count otherwise).
+  if (o.participants > 1) {
+    double bias = 0;
+    for (const Participant& q : people)
+      bias += q.raterBias / o.participants;
+    for (Participant& q : people)
+      q.raterBias -= bias;
+    for (int g = 0; g < G; ++g) {
+      double pref = 0;
+      for (const Participant& q : people)
+        pref += q.gesturePref[g] / o.participants;
+      for (Participant& q : people)
+        q.gesturePref[g] -= pref;
+    }
+  }
+
+  // ---- the survey: 30 gestures x 9 emotions rated 1..5 by everyone.
+  // specs are in surveyGestures() order; map by name to be safe.
+  std::vector<int> specOf(G);
+  for (int g = 0; g < G; ++g)
+    specOf[g] = int(&gestureSpec(surveyNames[g]) - specs.data());
+  const auto mu = surveyMeans(o, study.emotions);
+  study.survey.resize(o.participants, E, surveyNames);
+  for (int p = 0; p < o.participants; ++p) {
+    Rng rng(deriveSeed(o.seed, kSurveyStream, uint64_t(p)));
+    for (int e = 0; e < E; ++e)
+      for (int g = 0; g < G; ++g) {
+        const double x = mu[e][specOf[g]] + people[p].raterBias + people[p].gesturePref[g] +
+                         rng.normal(0, kCellSd);
+        study.survey.rating(p, e, g) = uint8_t(std::clamp<long>(std::lround(x), 1, 5));
+      }
+  }
+
+  // ---- drop the 4 least-performed gestures (ties: the later in the survey order goes).
+  std::vector<int> performed(G, 0);
+  for (int p = 0; p < o.participants; ++p)
+    for (int e = 0; e < E; ++e)
+      for (int g = 0; g < G; ++g)
+        performed[g] += study.survey.rating(p, e, g) >= 4;
+  std::vector<int> order(G);
+  for (int g = 0; g < G; ++g)
+    order[g] = g;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return performed[a] != performed[b] ? performed[a] < performed[b] : a > b;
+  });
+  const int dropCount = std::max(0, G - 26);
+  std::vector<bool> kept(G, true);
+  for (int k = 0; k < dropCount; ++k)
+    kept[order[k]] = false;
+  std::vector<int> studyIndex(G, -1);
+  for (int g = 0; g < G; ++g)
+    if (kept[g]) {
+      studyIndex[g] = int(study.gestures.size());
+      study.gestures.push_back(surveyNames[g]);
+    }
+
+  // ---- the protocol: each person feels the emotions in a random order and performs every kept
+  // gesture they rated 4-5, in a random order (scale repeats or thins the recordings).
+  std::vector<PlannedTrial> plan;
+  for (int p = 0; p < o.participants; ++p) {
+    Rng rng(deriveSeed(o.seed, kProtocolStream, uint64_t(p)));
+    std::vector<int> emotionOrder(E);
+    for (int e = 0; e < E; ++e)
+      emotionOrder[e] = e;
+    for (int i = E - 1; i > 0; --i)
+      std::swap(emotionOrder[i], emotionOrder[rng.below(i + 1)]);
+    for (int e : emotionOrder) {
+      std::vector<int> chosen;
+      for (int g = 0; g < G; ++g)
+        if (kept[g] && study.survey.rating(p, e, g) >= 4) chosen.push_back(g);
+      for (int i = int(chosen.size()) - 1; i > 0; --i)
+        std::swap(chosen[i], chosen[rng.below(i + 1)]);
+      for (int g : chosen) {
+        const int reps =
+            int(std::floor(o.scale)) + (rng.chance(o.scale - std::floor(o.scale)) ? 1 : 0);
+        for (int r = 0; r < reps; ++r)
+          plan.push_back({p, e, g, studyIndex[g], r});
+      }
+    }
+  }
+
+  // ---- the trials, in parallel; each from its own stream of (seed, participant, emotion,
+  // gesture, repetition), so the result is independent of the thread count and of the order.
+  study.trials.resize(plan.size());
+  if (progress) progress->addTotal(int64_t(plan.size()));
+  const double logSd = std::sqrt(std::log(1 + std::pow(o.sdDuration / o.meanDuration, 2)));
+  const double logMean = std::log(o.meanDuration) - 0.5 * logSd * logSd;
+  auto makeTrial = [&](size_t i) {
+    const PlannedTrial& pt = plan[i];
+    const Participant& q = people[pt.participant];
+    const Emotion& em = study.emotions[pt.emotion];
+    const GestureSpec& g = specs[specOf[pt.surveyGesture]];
+    Rng rng(deriveSeed(
+        o.seed, kTrialStream, uint64_t(pt.participant),
+        (uint64_t(pt.emotion) * 64 + uint64_t(pt.surveyGesture)) * 4096 + uint64_t(pt.repetition)));
+    Performance perf;
+    perf.gesture = &g;
+    perf.duration = std::max(o.minDuration, std::exp(logMean + logSd * rng.normal()));
+    // Emotion: arousal raises force, tempo and energy; negative valence presses a little harder
+    // and roughens the touch; positive valence smooths and regularises it.
+    const double k = o.affectStrength * q.expressiveness *
+                     valenceDistinctness(em.valence, o.negativeDistinctness);
+    const double a = em.arousal, v = em.valence;
+    const auto& es = q.emotionStyle[pt.emotion];
+    const auto& gs = q.gestureStyle[pt.surveyGesture];
+    const double tv = o.trialVariability;
+    perf.force = g.force * q.forceScale *
+                 std::exp(k * (0.30 * a - 0.08 * v) + o.affectStrength * es[0] + gs[0]) *
+                 rng.lognormalFactor(0.22 * tv);
+    perf.tempo = g.tempo * q.tempoScale *
+                 std::exp(k * 0.22 * a + o.affectStrength * es[1] + gs[1]) *
+                 rng.lognormalFactor(0.12 * tv);
+    perf.energy = q.energyScale * std::exp(k * 0.30 * a + o.affectStrength * es[2]) *
+                  rng.lognormalFactor(0.2 * tv);
+    perf.travel = g.travel * std::exp(k * 0.15 * a) * rng.lognormalFactor(0.15 * tv);
+    perf.jitter =
+        g.irregular * q.irregularity * std::exp(-k * 0.35 * v) * rng.lognormalFactor(0.2 * tv);
+    perf.tremor = 0.05 * std::exp(k * (-0.5 * v + 0.3 * a));
+    perf.handScale = q.handScale;
+    // Where: the gesture's regions weighted by the person's liking.
+    double total = 0;
+    std::array<double, kRegionCount> w{};
+    for (int r = 0; r < kRegionCount; ++r)
+      total += (w[r] = g.regions[r] * q.regionPref[r]);
+    double pick = rng.uniform() * total;
+    int region = 0;
+    for (int r = 0; r < kRegionCount; ++r) {
+      if (w[r] <= 0) continue;
+      region = r;
+      if ((pick -= w[r]) < 0) break;
+    }
+    perf.region = Region(region);
+
+    Trial& t = study.trials[i];
+    t.id = study.participants[pt.participant] + "-" + em.code + "-" + g.name + "-" +
+           std::to_string(pt.repetition + 1);
+    std::replace(t.id.begin(), t.id.end(), ' ', '_');
+    t.participant = pt.participant;
+    t.emotion = pt.emotion;
+    t.gesture = pt.studyGesture;
+    t.sampleRate = o.sampleRate;
+    synthesize(perf, body, sensorModel, o, rng, t);
+  };
+
+  int threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min<int>(threads, int(plan.size())));
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr failure;
+  std::mutex failureMutex;
+  auto worker = [&] {
+    try {
+      for (;;) {
+        if (stop.load(std::memory_order_relaxed)) return;
+        if (progress && progress->cancelled()) throw Cancelled();
+        const size_t i = next.fetch_add(1);
+        if (i >= plan.size()) return;
+        makeTrial(i);
+        if (progress) progress->advance();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failureMutex);
+      if (!failure) failure = std::current_exception();
+      stop = true;
+    }
+  };
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int i = 0; i < threads; ++i)
+      pool.emplace_back(worker);
+    for (auto& th : pool)
+      th.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+  return study;
+}
+
+}  // namespace ta

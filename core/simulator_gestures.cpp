@@ -1,0 +1,477 @@
+// The 30 surveyed gestures and the synthesis of one performance into FSR and accelerometer
+// signals. Similar gestures share a pattern and differ only in degree (CRADLE/HOLD/HUG are all
+// sustained two-handed pressure; RUB/MESSAGE/STROKE a palm moving or kneading at ~1 Hz; PAT/TAP
+// impulses at 1.5-2.5 Hz), so a recogniser confuses them the way the paper's did.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/simulator_model.hpp"
+
+namespace ta::sim {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+}
+
+const std::vector<GestureSpec>& gestureSpecs() {
+  using P = Pattern;
+  using M = Motion;
+  // regions: head, neck, back, flanks, rump, chest.
+  // clang-format off
+  static const std::vector<GestureSpec> specs = {
+    // name          pattern       motion    hands radius force tempo travel duty  mod   irreg  regions                       pop  val   aro  comfort
+    {"CONTACT",     P::Rest,      M::None,   1, 0.050,  3.0, 0.30, 0.000, 0.00, 0.10, 0.30, {1.0, 1.0, 3.0, 2.0, 1.0, 0.5}, 2.55, 0.0, -0.6, 0.6},
+    {"CRADLE",      P::Rest,      M::Cradle, 2, 0.070, 10.0, 0.40, 0.000, 0.00, 0.15, 0.30, {0.0, 0.0, 0.5, 2.0, 0.5, 3.0}, 2.40, 0.4, -0.7, 0.7},
+    {"FINGER IDLY", P::Oscillate, M::None,   1, 0.012,  1.5, 1.20, 0.020, 0.00, 0.40, 0.80, {1.5, 1.0, 3.0, 1.5, 1.0, 0.5}, 2.30, 0.1, -0.5, 0.2},
+    {"GRAB",        P::Ramps,     M::Jerk,   1, 0.040, 18.0, 0.40, 0.000, 0.15, 0.10, 0.50, {0.5, 2.0, 1.0, 2.5, 1.0, 0.5}, 2.00, -0.6, 0.6, 0.0},
+    {"HOLD",        P::Rest,      M::Hold,   2, 0.065,  9.0, 0.30, 0.000, 0.00, 0.15, 0.30, {0.0, 0.0, 0.5, 3.0, 0.5, 2.0}, 2.80, 0.2, -0.4, 0.8},
+    {"HUG",         P::Rest,      M::Hold,   2, 0.080, 14.0, 0.30, 0.000, 0.00, 0.25, 0.30, {0.0, 0.5, 1.5, 3.0, 0.5, 1.5}, 2.90, 0.6, 0.1, 0.9},
+    {"KISS",        P::Impulses,  M::None,   1, 0.025,  3.0, 0.60, 0.010, 0.35, 0.00, 0.50, {4.0, 1.0, 0.3, 0.0, 0.0, 0.0}, 2.00, 0.8, 0.0, 0.0},
+    {"LIFT",        P::Rest,      M::Lift,   2, 0.060, 14.0, 0.20, 0.000, 0.00, 0.10, 0.30, {0.0, 0.0, 0.0, 3.0, 0.3, 2.0}, 2.20, 0.3, 0.4, 0.0},
+    {"MESSAGE",     P::Oscillate, M::None,   1, 0.050, 11.0, 0.90, 0.015, 0.00, 0.55, 0.40, {0.5, 2.5, 3.0, 1.0, 0.5, 0.0}, 2.30, 0.5, -0.5, 0.3},
+    {"NUZZLE",      P::Oscillate, M::None,   1, 0.050,  5.0, 0.60, 0.030, 0.00, 0.30, 0.50, {3.0, 2.0, 0.5, 0.3, 0.0, 0.5}, 2.20, 0.6, -0.3, 0.2},
+    {"PAT",         P::Impulses,  M::None,   1, 0.050,  9.0, 1.60, 0.015, 0.25, 0.00, 0.30, {2.0, 0.5, 3.0, 1.0, 1.0, 0.0}, 3.00, 0.5, 0.2, 0.0},
+    {"PICK",        P::Impulses,  M::None,   1, 0.010,  4.0, 1.00, 0.020, 0.30, 0.00, 0.80, {0.5, 0.5, 2.0, 2.0, 1.0, 0.5}, 1.60, -0.3, 0.2, 0.0},
+    {"POKE",        P::Impulses,  M::None,   1, 0.010,  8.0, 0.90, 0.030, 0.15, 0.00, 0.60, {0.5, 0.5, 1.5, 2.5, 1.5, 0.5}, 1.90, -0.4, 0.5, 0.0},
+    {"PRESS",       P::Ramps,     M::None,   1, 0.050, 14.0, 0.25, 0.000, 0.30, 0.10, 0.30, {0.5, 0.5, 3.0, 1.0, 1.0, 0.0}, 2.00, -0.3, 0.0, 0.2},
+    {"PULL",        P::Ramps,     M::Pull,   1, 0.035, 12.0, 0.35, 0.000, 0.20, 0.10, 0.50, {1.5, 2.0, 0.5, 1.5, 1.0, 0.0}, 1.80, -0.5, 0.4, 0.0},
+    {"PUSH",        P::Ramps,     M::Push,   1, 0.050, 15.0, 0.35, 0.000, 0.20, 0.10, 0.50, {0.5, 0.5, 1.5, 2.0, 2.0, 0.5}, 1.90, -0.7, 0.5, 0.0},
+    {"ROCK",        P::Rest,      M::Rock,   2, 0.060,  7.0, 0.70, 0.000, 0.00, 0.15, 0.30, {0.0, 0.0, 0.5, 3.0, 0.5, 1.0}, 2.20, 0.3, -0.5, 0.4},
+    {"RUB",         P::Oscillate, M::None,   1, 0.050,  8.0, 1.30, 0.040, 0.00, 0.20, 0.40, {1.0, 1.5, 3.0, 1.5, 1.0, 0.5}, 2.70, 0.4, 0.0, 0.2},
+    {"SCRATCH",     P::Oscillate, M::None,   1, 0.015,  5.0, 3.50, 0.012, 0.00, 0.35, 0.50, {2.0, 2.0, 2.0, 1.0, 1.0, 0.5}, 2.30, 0.3, 0.1, 0.0},
+    {"SQUEEZE",     P::Ramps,     M::Hold,   2, 0.060, 18.0, 0.50, 0.000, 0.30, 0.10, 0.40, {0.0, 0.5, 0.5, 3.0, 0.5, 1.0}, 2.30, -0.2, 0.5, 0.3},
+    {"STROKE",      P::Travel,    M::None,   1, 0.050,  7.0, 0.50, 0.220, 0.75, 0.10, 0.30, {1.0, 1.0, 4.0, 1.0, 0.5, 0.0}, 3.30, 0.7, -0.4, 0.4},
+    {"SWING",       P::Rest,      M::Swing,  2, 0.060, 14.0, 0.80, 0.000, 0.00, 0.10, 0.30, {0.0, 0.0, 0.0, 3.0, 0.0, 2.0}, 1.70, 0.6, 0.8, 0.0},
+    {"TAP",         P::Impulses,  M::None,   1, 0.020,  5.0, 2.40, 0.015, 0.20, 0.00, 0.30, {2.0, 0.5, 3.0, 1.0, 1.0, 0.0}, 2.40, 0.0, 0.3, 0.0},
+    {"TICKLE",      P::Oscillate, M::None,   1, 0.012,  2.0, 6.00, 0.020, 0.00, 0.50, 0.80, {0.5, 1.0, 1.0, 2.0, 0.5, 3.0}, 2.00, 0.7, 0.6, 0.0},
+    {"TOSS",        P::Rest,      M::Toss,   2, 0.060, 14.0, 0.50, 0.000, 0.00, 0.10, 0.40, {0.0, 0.0, 0.0, 3.0, 0.0, 2.0}, 1.60, 0.5, 0.9, 0.0},
+    {"TREMBLE",     P::Vibrate,   M::None,   1, 0.050,  5.0, 9.00, 0.000, 0.00, 0.15, 0.50, {1.0, 1.0, 3.0, 2.0, 1.0, 0.5}, 1.80, -0.6, 0.2, 0.3},
+    // Surveyed but rarely chosen, so they are the four dropped (the paper does not name them).
+    {"CONSTRAIN",   P::Rest,      M::Hold,   2, 0.070, 20.0, 0.30, 0.000, 0.00, 0.10, 0.30, {0.0, 0.5, 1.0, 3.0, 0.5, 1.0}, 0.50, -0.5, 0.3, 0.0},
+    {"PINCH",       P::Ramps,     M::None,   1, 0.010,  8.0, 0.80, 0.000, 0.20, 0.10, 0.50, {1.0, 1.0, 1.0, 2.0, 1.0, 0.5}, 0.50, -0.5, 0.4, 0.0},
+    {"SHAKE",       P::Rest,      M::Shake,  2, 0.060, 15.0, 3.00, 0.000, 0.00, 0.10, 0.40, {0.0, 0.0, 0.0, 3.0, 0.0, 2.0}, 0.60, -0.4, 0.8, 0.0},
+    {"SLAP",        P::Impulses,  M::None,   1, 0.060, 25.0, 0.80, 0.020, 0.08, 0.00, 0.50, {1.0, 0.5, 2.0, 2.0, 2.0, 0.0}, 0.50, -0.9, 0.9, 0.0},
+  };
+  // clang-format on
+  return specs;
+}
+
+const GestureSpec& gestureSpec(const std::string& name) {
+  for (const GestureSpec& g : gestureSpecs())
+    if (name == g.name) return g;
+  throw std::invalid_argument("simulator: no gesture model for '" + name + "'");
+}
+
+namespace {
+
+// 4096 standard normal values: table noise is ~10x cheaper than drawing a normal per sample,
+// and 2.2 M x 56 noise values are the bulk of the work.
+const std::array<float, 4096>& noiseTable() {
+  static const std::array<float, 4096> table = [] {
+    std::array<float, 4096> t{};
+    Rng rng(0x5EED0F7AB1Eull);
+    for (float& v : t)
+      v = float(rng.normal());
+    return t;
+  }();
+  return table;
+}
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+// First-order low-pass Gaussian noise (unit variance, time constant tau seconds).
+void lowpassNoise(Rng& rng, double tau, double dt, std::vector<float>& out) {
+  const double a = std::exp(-dt / std::max(tau, dt));
+  const double b = std::sqrt(1 - a * a);
+  double x = rng.normal();
+  for (float& v : out) {
+    x = a * x + b * rng.normal();
+    v = float(x);
+  }
+}
+
+struct Contact {
+  std::vector<float> x, y, f;  // per sample: centre (unfolded, m) and force (N)
+  double radius = 0.05;
+  double nx = 0, ny = 0, nz = 1;  // surface normal at the anchor
+};
+
+// A random point of `region`; `side` +1/-1 picks the left/right patch of split regions.
+SurfacePoint anchorIn(Region region, int side, Rng& rng, double* uOut, double* phiOut) {
+  std::vector<const Patch*> candidates;
+  for (const Patch& p : bodyPatches())
+    if (p.region == region) candidates.push_back(&p);
+  const Patch* patch = candidates[0];
+  if (candidates.size() > 1) {
+    patch = nullptr;
+    for (const Patch* p : candidates)
+      if ((side > 0) == (p->phi0 + p->phi1 > 0)) patch = p;
+    if (!patch) patch = candidates[0];
+  }
+  const double u = rng.uniform(patch->u0, patch->u1);
+  double phi = rng.uniform(patch->phi0, patch->phi1);
+  // Two-handed holds on an unsplit region: one hand on each side of the midline.
+  if (candidates.size() == 1 && side != 0) phi = side * std::max(std::abs(phi), 0.6);
+  *uOut = u;
+  *phiOut = phi;
+  return surfacePoint(u, phi);
+}
+
+}  // namespace
+
+void synthesize(const Performance& perf, const Body& body, const SensorModel& sm,
+                const SimulatorOptions& options, Rng& rng, Trial& trial) {
+  const GestureSpec& g = *perf.gesture;
+  const double fs = options.sampleRate;
+  const double dt = 1.0 / fs;
+  const int64_t T = std::max<int64_t>(2, std::llround(perf.duration * fs));
+  const double duration = double(T) * dt;
+  const int nSensors = int(body.sensors.size());
+
+  // ---- whole-body motion first: a toss takes the hands off the body while it flies.
+  std::vector<float> handsOn(T, 1.0f);
+  std::vector<float> ax(T, 0.0f), ay(T, 0.0f), az(T, 0.0f);
+  double pitch0 = rng.normal(0, 0.03), roll0 = rng.normal(0, 0.03);
+  std::vector<float> tiltDrift(T);
+  lowpassNoise(rng, 1.5, dt, tiltDrift);
+  std::vector<float> sway(T);
+  lowpassNoise(rng, 0.4, dt, sway);
+  const double e = perf.energy;
+  const double omega = 2 * kPi * perf.tempo;
+  const double phase0 = rng.uniform(0, 2 * kPi);
+  switch (g.motion) {
+    case Motion::Hold:
+    case Motion::Cradle:
+    case Motion::Lift:
+    case Motion::Swing:
+    case Motion::Toss:
+    case Motion::Shake:
+      // Off the lap, in the hands: a held orientation. Cradled lies on its side or back.
+      if (g.motion == Motion::Cradle) {
+        roll0 = (rng.chance(0.5) ? 1 : -1) * rng.normal(0.55, 0.3);
+        pitch0 = rng.normal(0.15, 0.2);
+      } else {
+        roll0 = rng.normal(0, 0.25);
+        pitch0 = rng.normal(0.25, 0.25);
+      }
+      break;
+    default:
+      break;
+  }
+  const double rampOn = std::min(0.6, duration / 4);
+  for (int64_t t = 0; t < T; ++t) {
+    const double time = double(t) * dt;
+    double pitch = pitch0, roll = roll0;
+    double lx = 0, ly = 0, lz = 0;  // linear acceleration, g, body frame
+    const bool held = g.motion != Motion::None && g.motion != Motion::Push &&
+                      g.motion != Motion::Pull && g.motion != Motion::Jerk &&
+                      g.motion != Motion::Rock;
+    if (held) {
+      pitch += 0.08 * tiltDrift[t];
+      lx += 0.015 * e * sway[t];
+      lz += 0.015 * e * tiltDrift[t];
+    } else {
+      lz += 0.003 * std::sin(2 * kPi * 0.25 * time + phase0);  // the lap breathing
+    }
+    switch (g.motion) {
+      case Motion::Cradle:
+        roll += 0.10 * e * std::sin(omega * time + phase0);
+        break;
+      case Motion::Rock:
+        roll += 0.16 * e * std::sin(omega * time + phase0);
+        pitch += 0.04 * e * std::sin(2 * omega * time);
+        break;
+      case Motion::Lift: {
+        // Up at the start, down at the end: accelerate then decelerate over ~0.8 s.
+        const double up = std::min(0.8, duration / 3), dn = duration - up - 0.2;
+        if (time < up) lz += 0.35 * e * std::sin(2 * kPi * time / up);
+        if (time > dn && time < dn + up) lz -= 0.35 * e * std::sin(2 * kPi * (time - dn) / up);
+        break;
+      }
+      case Motion::Swing: {
+        const double theta = 0.45 * e * std::sin(omega * time + phase0);
+        const double thetaDot = 0.45 * e * omega * std::cos(omega * time + phase0);
+        pitch += theta * 0.3;
+        lz += 0.4 * thetaDot * thetaDot / 9.81 + (std::cos(theta) - 1);
+        lx += 0.12 * e * std::sin(omega * time + phase0);
+        break;
+      }
+      case Motion::Toss: {
+        // Throw (hands accelerate it up), flight (free fall: the accelerometer reads ~0),
+        // catch (a spike). Hands are off the body during the flight.
+        const double period = 1.0 / perf.tempo;
+        const double c = std::fmod(time + phase0 / omega, period) / period;
+        const double flight = std::min(0.45, 0.25 * e);
+        if (c < 0.2)
+          lz += 1.0 * e * std::sin(kPi * c / 0.2);
+        else if (c < 0.2 + flight) {
+          lz -= 1.0;
+          handsOn[t] = 0.0f;
+        } else if (c < 0.2 + flight + 0.1)
+          lz += 1.6 * e * std::sin(kPi * (c - 0.2 - flight) / 0.1);
+        break;
+      }
+      case Motion::Shake:
+        ly += 0.6 * e * std::sin(omega * time + phase0);
+        break;
+      default:
+        break;
+    }
+    // Gravity in the body frame, tilted by pitch (about y) and roll (about x).
+    const double gx = -std::sin(pitch), gy = std::cos(pitch) * std::sin(roll),
+                 gz = std::cos(pitch) * std::cos(roll);
+    // During free fall gravity is not felt; lz = -1 above cancels gz approximately.
+    ax[t] = float(gx + lx);
+    ay[t] = float(gy + ly);
+    az[t] = float(gz + lz);
+  }
+
+  // ---- contacts: where the hand(s) are and how hard they press, sample by sample.
+  std::vector<Contact> contacts(g.hands);
+  std::vector<float> drift(T), fast(T);
+  const double jitter = perf.jitter;
+  double u0 = 0, phi0 = 0;
+  for (int h = 0; h < g.hands; ++h) {
+    Contact& c = contacts[h];
+    c.x.assign(T, 0.0f);
+    c.y.assign(T, 0.0f);
+    c.f.assign(T, 0.0f);
+    c.radius = g.radius * perf.handScale;
+    const int side = g.hands == 2 ? (h == 0 ? 1 : -1) : 0;
+    SurfacePoint a;
+    if (h == 0) {
+      a = anchorIn(perf.region, side, rng, &u0, &phi0);
+    } else {
+      // The second hand mirrors the first across the midline, a little offset.
+      const double u = std::clamp(u0 + rng.normal(0, 0.05), -0.95, 0.95);
+      a = surfacePoint(u, -phi0 + rng.normal(0, 0.08));
+    }
+    c.nx = a.nx;
+    c.ny = a.ny;
+    c.nz = a.nz;
+    lowpassNoise(rng, 1.5, dt, drift);
+    lowpassNoise(rng, 0.04, dt, fast);
+    const double F = perf.force;
+    const double dirAngle = g.pattern == Pattern::Oscillate && g.travel < 0.02
+                                ? rng.uniform(0, kPi)
+                                : rng.normal(0, 0.3);  // rubs and strokes go mostly along the body
+    const double dx = std::cos(dirAngle), dy = std::sin(dirAngle);
+    const double wander = (g.irregular > 0.6 ? 0.015 : 0.004) * (1 + jitter);
+    const double ph = phase0 + h * 0.5;
+    switch (g.pattern) {
+      case Pattern::Rest:
+      case Pattern::Vibrate: {
+        for (int64_t t = 0; t < T; ++t) {
+          const double time = double(t) * dt;
+          double p = 1 + g.modulation * (0.5 + 0.5 * jitter) * drift[t];
+          if (g.pattern == Pattern::Vibrate)
+            p += g.modulation * 1.5 * std::sin(omega * time + ph + 0.3 * jitter * drift[t]);
+          c.x[t] = float(a.x + 0.006 * drift[t]);
+          c.y[t] = float(a.y + 0.006 * fast[t] * 0.2);
+          c.f[t] = float(F * std::max(0.0, p));
+        }
+        break;
+      }
+      case Pattern::Impulses: {
+        const double period = 1.0 / perf.tempo;
+        double tk = rng.uniform(0, period);
+        while (tk < duration) {
+          const double width = std::max(2.5 * dt, g.duty * period * rng.lognormalFactor(0.2));
+          const double amp = std::max(0.2, 1 + 0.4 * jitter * rng.normal());
+          const double px = a.x + rng.normal(0, 0.008 + g.travel),
+                       py = a.y + rng.normal(0, 0.008 + g.travel);
+          const int64_t t0 = int64_t(std::ceil(tk * fs)),
+                        t1 = std::min<int64_t>(T, int64_t((tk + width) * fs) + 1);
+          for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
+            const double s = (double(t) * dt - tk) / width;
+            if (s < 0 || s > 1) continue;
+            c.f[t] = float(F * amp * 0.5 * (1 - std::cos(2 * kPi * s)));
+            c.x[t] = float(px);
+            c.y[t] = float(py);
+          }
+          tk += period * std::max(0.35, 1 + 0.5 * jitter * rng.normal());
+        }
+        break;
+      }
+      case Pattern::Travel: {
+        // Strokes: glide from the head end towards the tail, lift, come back, repeat.
+        const double period = 1.0 / perf.tempo;
+        double tk = rng.uniform(0, period * 0.5);
+        while (tk < duration) {
+          const double len = perf.travel * rng.lognormalFactor(0.2);
+          const double pass = std::max(4 * dt, g.duty * period * rng.lognormalFactor(0.15));
+          const double amp = std::max(0.2, 1 + 0.3 * jitter * rng.normal());
+          const double sx = a.x + len / 2 + rng.normal(0, 0.01), sy = a.y + rng.normal(0, 0.01);
+          const int64_t t0 = int64_t(std::ceil(tk * fs)),
+                        t1 = std::min<int64_t>(T, int64_t((tk + pass) * fs) + 1);
+          for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
+            const double s = (double(t) * dt - tk) / pass;
+            if (s < 0 || s > 1) continue;
+            const double w = 2 * s - 1;
+            c.f[t] = float(F * amp * (1 - w * w * w * w));
+            c.x[t] = float(sx - len * s * dx);
+            c.y[t] = float(sy - len * s * dy);
+          }
+          tk += period * std::max(0.5, 1 + 0.4 * jitter * rng.normal());
+        }
+        break;
+      }
+      case Pattern::Oscillate: {
+        double phase = ph, wx = 0, wy = 0;
+        const double amp = perf.travel;
+        for (int64_t t = 0; t < T; ++t) {
+          phase += omega * dt * std::max(0.2, 1 + 0.6 * jitter * fast[t]);
+          wx += wander * std::sqrt(dt) * rng.normal() - 0.2 * dt * wx;
+          wy += wander * std::sqrt(dt) * rng.normal() - 0.2 * dt * wy;
+          const double s = std::sin(phase);
+          c.x[t] = float(a.x + wx + amp * s * dx);
+          c.y[t] = float(a.y + wy + amp * s * dy);
+          const double p = 1 + g.modulation * std::sin(phase + kPi / 2) + 0.25 * jitter * drift[t];
+          c.f[t] = float(F * std::max(0.0, p));
+        }
+        break;
+      }
+      case Pattern::Ramps: {
+        // Ramp up over duty*period, hold, release, rest; repeat.
+        const double period = 1.0 / perf.tempo;
+        double tk = rng.uniform(0, period * 0.3);
+        while (tk < duration) {
+          const double P = period * std::max(0.4, 1 + 0.4 * jitter * rng.normal());
+          const double rise = std::max(2 * dt, g.duty * P), hold = 0.55 * P * (1 - g.duty),
+                       fall = 0.8 * rise;
+          const double amp = std::max(0.2, 1 + 0.3 * jitter * rng.normal());
+          const double px = a.x + rng.normal(0, 0.006), py = a.y + rng.normal(0, 0.006);
+          const int64_t t0 = int64_t(std::ceil(tk * fs)),
+                        t1 = std::min<int64_t>(T, int64_t((tk + rise + hold + fall) * fs) + 1);
+          for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
+            const double s = double(t) * dt - tk;
+            double v;
+            if (s < rise)
+              v = smoothstep(s / rise);
+            else if (s < rise + hold)
+              v = 1 + 0.1 * drift[t];
+            else
+              v = 1 - smoothstep((s - rise - hold) / fall);
+            c.f[t] = float(F * amp * std::max(0.0, v));
+            c.x[t] = float(px);
+            c.y[t] = float(py);
+          }
+          tk += P;
+        }
+        break;
+      }
+    }
+    // Hands arrive and leave; roughness (fast fluctuation); hands off during a toss flight.
+    for (int64_t t = 0; t < T; ++t) {
+      const double time = double(t) * dt;
+      double env = 1;
+      if (g.pattern == Pattern::Rest || g.pattern == Pattern::Vibrate ||
+          g.pattern == Pattern::Oscillate)
+        env = smoothstep(time / rampOn) * smoothstep((duration - time) / rampOn);
+      const double rough = 1 + perf.tremor * fast[t];
+      c.f[t] = float(std::max(0.0, c.f[t] * env * rough * handsOn[t]));
+    }
+  }
+
+  // ---- touch shakes the frame: the fast part of each contact force pushes along its normal.
+  if (options.accelerometer) {
+    const double aVib = std::exp(-dt / 0.08), aSlow = std::exp(-dt / 0.5);
+    for (const Contact& c : contacts) {
+      double lpVib = 0, lpSlow = 0;
+      for (int64_t t = 0; t < T; ++t) {
+        const double f = c.f[t];
+        lpVib = aVib * lpVib + (1 - aVib) * f;
+        lpSlow = aSlow * lpSlow + (1 - aSlow) * f;
+        const double v = sm.vibrationGain * (f - lpVib);
+        ax[t] -= float(v * c.nx);
+        ay[t] -= float(v * c.ny);
+        az[t] -= float(v * c.nz);
+        const double slide = 0.02 * (f - lpSlow);  // pushes and pulls slide the body
+        if (g.motion == Motion::Push) ax[t] -= float(slide);
+        if (g.motion == Motion::Pull) {
+          ax[t] += float(1.5 * slide);
+          az[t] += float(0.5 * slide);
+        }
+        if (g.motion == Motion::Jerk) ay[t] += float(0.8 * slide);
+        if (g.pattern == Pattern::Vibrate)
+          ay[t] += float(0.02 * e * std::sin(omega * double(t) * dt + 1.3));
+      }
+    }
+    const auto& table = noiseTable();
+    const double sdA = sm.accelNoise * options.noise;
+    trial.accel.resize(T, 3);
+    float* out = trial.accel.data();
+    for (int64_t t = 0; t < T; ++t) {
+      const uint64_t r = rng.next();
+      const float v[3] = {ax[t], ay[t], az[t]};
+      for (int k = 0; k < 3; ++k) {
+        const double noisy = v[k] + sdA * table[(r >> (12 * k)) & 4095];
+        out[t * 3 + k] =
+            float(std::clamp(std::round(noisy / sm.accelStep) * sm.accelStep, -2.0, 2.0));
+      }
+    }
+  } else {
+    trial.accel.resize(0, 3);
+  }
+
+  // ---- sensor readings: force on each FSR through the fur, the FSR curve, 10-bit ADC.
+  const double pickup = sm.pickupRadius * options.sensorSize;
+  std::vector<float> force(nSensors);
+  std::vector<float> sx(nSensors), sy(nSensors);
+  for (int i = 0; i < nSensors; ++i) {
+    sx[i] = body.sensors[i].x;
+    sy[i] = body.sensors[i].y;
+  }
+  trial.pressure.resize(T, nSensors);
+  float* out = trial.pressure.data();
+  const auto& table = noiseTable();
+  const float noiseSd = float(sm.noiseCounts * options.noise);
+  const float thr = float(sm.threshold), half = float(sm.halfForce);
+  std::vector<float> invR2(contacts.size()), share(contacts.size());
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const double r2 = contacts[k].radius * contacts[k].radius + pickup * pickup;
+    invR2[k] = float(1 / r2);
+    share[k] = float(std::min(1.0, 3 * pickup * pickup / r2));  // pressure x sensor area
+  }
+  for (int64_t t = 0; t < T; ++t) {
+    std::fill(force.begin(), force.end(), 0.0f);
+    for (size_t k = 0; k < contacts.size(); ++k) {
+      const Contact& c = contacts[k];
+      const float f = c.f[t] * share[k];
+      if (f <= 0) continue;
+      const float cx = c.x[t], cy = c.y[t], ir2 = invR2[k];
+      for (int i = 0; i < nSensors; ++i) {
+        const float ddx = sx[i] - cx, ddy = sy[i] - cy;
+        const float w = std::max(0.0f, 1.0f - (ddx * ddx + ddy * ddy) * ir2);
+        force[i] += f * w * w;
+      }
+    }
+    float* row = out + t * nSensors;
+    uint64_t r = 0;
+    int bitsLeft = 0;
+    for (int i = 0; i < nSensors; ++i) {
+      if (bitsLeft < 12) {
+        r = rng.next();
+        bitsLeft = 60;
+      }
+      const float n = table[r & 4095];
+      r >>= 12;
+      bitsLeft -= 12;
+      const Sensor& s = body.sensors[i];
+      if (s.gain <= 0) {
+        row[i] = 0.0f;
+        continue;
+      }
+      const float fe = std::max(0.0f, force[i] - thr);
+      const float reading = s.gain * 1023.0f * fe / (fe + half) + s.offset + noiseSd * n;
+      row[i] = std::clamp(std::round(reading), 0.0f, 1023.0f);
+    }
+  }
+}
+
+}  // namespace ta::sim

@@ -1,0 +1,194 @@
+#pragma once
+// Internals of the simulator shared by its .cpp files: random streams, the body, the sensor
+// model and the gesture synthesiser. Not part of the public API (see core/simulator.hpp).
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/simulator.hpp"
+#include "core/study.hpp"
+
+namespace ta::sim {
+
+// ---------------------------------------------------------------- random numbers
+// SplitMix64 to derive seeds, xoshiro256** for the streams: fast, and identical on every
+// platform (std:: distributions are implementation-defined, so we write our own).
+inline uint64_t splitmix64(uint64_t& state) {
+  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// A seed for stream (a, b, c) of the study seed: distinct purposes use distinct `a` tags.
+inline uint64_t deriveSeed(uint64_t seed, uint64_t a, uint64_t b = 0, uint64_t c = 0) {
+  uint64_t s = seed;
+  uint64_t h = splitmix64(s);
+  s = h ^ (a * 0xD1B54A32D192ED03ull);
+  h = splitmix64(s);
+  s = h ^ (b * 0x8CB92BA72F3D8DD7ull);
+  h = splitmix64(s);
+  s = h ^ (c * 0xABC98388FB8FAC03ull);
+  return splitmix64(s);
+}
+
+class Rng {
+ public:
+  explicit Rng(uint64_t seed) {
+    for (auto& w : s_)
+      w = splitmix64(seed);
+  }
+  uint64_t next() {
+    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+  double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  int below(int n) { return int(uniform() * n); }  // [0, n)
+  bool chance(double p) { return uniform() < p; }
+  // Marsaglia polar method; deterministic everywhere.
+  double normal() {
+    if (haveSpare_) {
+      haveSpare_ = false;
+      return spare_;
+    }
+    double u, v, q;
+    do {
+      u = 2 * uniform() - 1;
+      v = 2 * uniform() - 1;
+      q = u * u + v * v;
+    } while (q >= 1 || q == 0);
+    const double f = std::sqrt(-2 * std::log(q) / q);
+    spare_ = v * f;
+    haveSpare_ = true;
+    return u * f;
+  }
+  double normal(double mean, double sd) { return mean + sd * normal(); }
+  double lognormalFactor(double sd) { return std::exp(sd * normal()); }  // median 1
+
+ private:
+  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::array<uint64_t, 4> s_{};
+  bool haveSpare_ = false;
+  double spare_ = 0;
+};
+
+// Stream tags for deriveSeed.
+enum StreamTag : uint64_t {
+  kParticipantStream = 1,
+  kSurveyStream = 2,
+  kProtocolStream = 3,
+  kTrialStream = 4,
+  kSensorStream = 5,
+};
+
+// ---------------------------------------------------------------- the body
+enum class Region { Head, Neck, Back, Flanks, Rump, Chest };
+constexpr int kRegionCount = 6;
+const char* regionName(Region r);
+
+// Body surface: an ellipsoid of semi-axes kBodyA (length, x: head +), kBodyB (width, y), kBodyC
+// (height, z) resting on the lap (z = 0 at the bottom). A point is addressed by u in [-1, 1] along
+// the body and phi the angle around it (0 = top, +pi/2 = left flank, pi = belly).
+constexpr double kBodyA = 0.20, kBodyB = 0.12, kBodyC = 0.09;
+constexpr double kUnfoldRadius = 0.105;  // m per radian of phi in the 2-D unfolding
+
+struct SurfacePoint {
+  double x = 0, y = 0;  // unfolded 2-D pelt coordinates, metres (x = kBodyA * u, y = phi * R)
+  double z = 0;         // height above the lap, metres
+  double nx = 0, ny = 0, nz = 1;  // outward unit normal (3-D)
+};
+SurfacePoint surfacePoint(double u, double phi);
+
+// A region's patch in (u, phi); regions split across the midline (flanks, chest) are two patches.
+struct Patch {
+  Region region;
+  double u0, u1, phi0, phi1;
+};
+const std::vector<Patch>& bodyPatches();
+
+struct Sensor {
+  float x = 0, y = 0;  // unfolded position
+  Region region = Region::Back;
+  float gain = 1;    // 1 = nominal, 0 = dead, 0.3..0.6 weak
+  float offset = 0;  // resting reading (fur and fabric preload), counts
+  float nx = 0, ny = 0, nz = 1;
+};
+
+struct Body {
+  std::vector<Sensor> sensors;
+  SensorLayout layout;
+};
+Body makeBody(const SimulatorOptions& options);
+
+// ---------------------------------------------------------------- gestures
+enum class Pattern {
+  Rest,       // sustained pressure, slow drift (contact, hold, hug, cradle, lift, ...)
+  Impulses,   // discrete taps at a tempo (pat, tap, poke, kiss, pick)
+  Travel,     // a pressure wave travelling along the body (stroke)
+  Oscillate,  // back-and-forth over a small area with pressure modulation (rub, scratch, ...)
+  Ramps,      // ramp up, hold, release (press, squeeze, grab, push, pull)
+  Vibrate,    // small high-frequency tremor (tremble)
+};
+enum class Motion { None, Hold, Lift, Toss, Swing, Rock, Cradle, Push, Pull, Shake, Jerk };
+
+struct GestureSpec {
+  const char* name;
+  Pattern pattern;
+  Motion motion;
+  int hands;          // 1, or 2 = symmetric contacts on both sides
+  double radius;      // contact radius, m (fingertip ~0.012, palm ~0.05)
+  double force;       // typical peak force per contact, N
+  double tempo;       // Hz of the temporal pattern
+  double travel;      // m of movement (stroke pass length, rub amplitude, ...)
+  double duty;        // fraction of a cycle in contact (impulses, travel) / ramp share (ramps)
+  double modulation;  // relative pressure modulation at the tempo (oscillate, rest)
+  double irregular;   // timing/amplitude irregularity 0..1
+  std::array<double, kRegionCount>
+      regions;  // where on the body (head, neck, back, flanks, rump, chest)
+  // Survey tendencies: rating mean = popularity + valence * valenceAffinity + arousal *
+  // arousalAffinity + comfort (for negative valence, non-high arousal) + emotion offset.
+  double popularity, valenceAffinity, arousalAffinity, comfort;
+};
+const std::vector<GestureSpec>& gestureSpecs();  // in surveyGestures() order
+const GestureSpec& gestureSpec(const std::string& name);
+
+// How one performance is carried out: the gesture, shaped by the person and the emotion.
+struct Performance {
+  const GestureSpec* gesture = nullptr;
+  double duration = 8.8;  // s
+  double force = 1;       // N per contact at peak
+  double tempo = 1;       // Hz
+  double travel = 0;      // m
+  double energy = 1;      // whole-body motion amplitude multiplier
+  double jitter = 0.2;    // timing/amplitude irregularity (valence: negative is jerkier)
+  double tremor = 0.05;   // relative fast force fluctuation (smoothness; negative is rougher)
+  double handScale = 1;   // contact radius multiplier (hand size)
+  Region region = Region::Back;
+  std::array<double, kRegionCount> regionPreference{1, 1, 1, 1, 1, 1};
+};
+
+struct SensorModel {
+  double halfForce = 1.6;        // N on one sensor giving half of full scale (FSR divider curve)
+  double threshold = 0.08;       // N below which an FSR does not conduct
+  double noiseCounts = 1.2;      // ADC and contact noise, counts (times options.noise)
+  double pickupRadius = 0.011;   // m, effective FSR area radius through the fur
+  double accelNoise = 0.004;     // g
+  double accelStep = 1.0 / 256;  // g per count (10-bit, +-2 g)
+  double vibrationGain = 0.012;  // g per N of fast force change
+};
+
+// Writes one trial's pressure (T x sensors) and accel (T x 3, if enabled) signals.
+void synthesize(const Performance& perf, const Body& body, const SensorModel& sensorModel,
+                const SimulatorOptions& options, Rng& rng, Trial& trial);
+
+}  // namespace ta::sim
