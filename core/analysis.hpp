@@ -48,8 +48,8 @@ struct AffectGridResults {
   std::vector<Loss> losses;  // the six grid losses (restricted to the subset), then extraLosses
   std::vector<LossTable> pooled, individual;  // one per loss; individual empty if not computed
   std::vector<NearMiss> nearMissPooled, nearMissIndividual;
-  ConfusionGrid gridPooled, gridIndividual, gridPerfect;  // only for the full 9-emotion grid
-  bool hasGridLayout = false;  // false for subsets: grid panels keep NaN at missing emotions
+  // Subsets keep their emotions at their grid positions; the other cells are NaN.
+  ConfusionGrid gridPooled, gridIndividual, gridPerfect;
   // Argmax and minimum expected loss under each loss, each evaluated under every loss (pooled).
   std::vector<DecisionEvaluation> decisions;
   DecisionEvaluation chosen;  // options.decision
