@@ -1,0 +1,67 @@
+// Engine benchmarks: feature extraction of a default-size study, forest training, CV.
+// Issue 4 targets: features of the full default study <= 0.1 s on 2 threads (BM_ExtractFeatures
+// with threads 2); forest/CV speed is compared against the peers by bench/compare_peers.sh.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/cv.hpp"
+#include "core/features.hpp"
+#include "core/forest.hpp"
+#include "core/random.hpp"
+
+namespace {
+
+// A random study of the default study's size: 2,474 trials, durations ~ N(8.8 s, 4.8 s) clipped
+// to >= 0.5 s, 50 Hz, 56 FSRs plus a 3-axis accelerometer. The feature cost depends only on the
+// shapes, so it stands in for the simulator here (and keeps this benchmark self-contained).
+const ta::Study& defaultSizeStudy() {
+  static const ta::Study study = [] {
+    ta::Study s;
+    for (int c = 0; c < 56; ++c)
+      s.layout.pressure.push_back({"fsr" + std::to_string(c), "", {}});
+    s.layout.hasAccelerometer = true;
+    s.emotions = ta::affectGridEmotions();
+    s.gestures = ta::paperGestures();
+    for (int p = 0; p < 31; ++p)
+      s.participants.push_back("P" + std::to_string(p));
+    ta::Rng rng(7);
+    s.trials.resize(2474);
+    for (size_t i = 0; i < s.trials.size(); ++i) {
+      ta::Trial& t = s.trials[i];
+      t.participant = int(i % 31);
+      t.emotion = int(i % 9);
+      t.gesture = int(i % 26);
+      t.sampleRate = 50;
+      const double seconds = std::max(0.5, 8.8 + 4.8 * rng.normal());
+      const int n = int(seconds * 50);
+      t.pressure.resize(n, 56);
+      t.accel.resize(n, 3);
+      for (int r = 0; r < n; ++r) {
+        for (int c = 0; c < 56; ++c)
+          t.pressure(r, c) = float(rng.below(1024));
+        for (int c = 0; c < 3; ++c)
+          t.accel(r, c) = float(rng.normal());
+      }
+    }
+    return s;
+  }();
+  return study;
+}
+
+void BM_ExtractFeatures(benchmark::State& state) {
+  const ta::Study& study = defaultSizeStudy();
+  ta::FeatureOptions options;
+  options.threads = int(state.range(0));
+  for (auto _ : state) {
+    ta::FeatureMatrix x = ta::extractFeatures(study, options);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["trials"] = double(study.trials.size());
+}
+BENCHMARK(BM_ExtractFeatures)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
