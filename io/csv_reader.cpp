@@ -1,0 +1,208 @@
+#include "io/csv_reader.hpp"
+
+#include <cctype>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+
+namespace ta::io {
+namespace {
+
+bool isBlank(char c) {
+  return c == ' ' || c == '\t';
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (isBlank(s.front()) || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (isBlank(s.back()) || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+std::string quoteCell(std::string_view cell) {
+  constexpr size_t kMax = 40;
+  std::string s(cell.substr(0, kMax));
+  if (cell.size() > kMax) s += "...";
+  return "'" + s + "'";
+}
+
+}  // namespace
+
+bool equalsIgnoreCase(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+CsvReader::CsvReader(std::string path, std::string text)
+    : path_(std::move(path)), text_(std::move(text)) {
+  if (text_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;  // UTF-8 byte-order mark
+}
+
+CsvReader CsvReader::open(const std::string& path) {
+  return CsvReader(path, readFile(path));
+}
+
+std::string CsvReader::where() const {
+  return path_ + ":" + std::to_string(line_);
+}
+
+std::string CsvReader::where(size_t column, std::string_view columnName) const {
+  std::string s = where() + ", column " + std::to_string(column + 1);
+  if (!columnName.empty()) s += " (" + std::string(columnName) + ")";
+  return s;
+}
+
+bool CsvReader::next() {
+  fields_.clear();
+  unescaped_.clear();
+  const size_t n = text_.size();
+  if (pos_ >= n) return false;
+
+  // A blank line: the end of the file if only blank lines follow, else an error (a missing record
+  // in the middle of a trial would silently shift the time axis).
+  {
+    size_t p = pos_;
+    while (p < n && (isBlank(text_[p]) || text_[p] == '\r'))
+      ++p;
+    if (p == n || text_[p] == '\n') {
+      size_t q = p;
+      while (q < n && (isBlank(text_[q]) || text_[q] == '\r' || text_[q] == '\n'))
+        ++q;
+      if (q == n) {
+        pos_ = n;
+        return false;
+      }
+      line_ = nextLine_;
+      throw InputError(where(), "blank line in the middle of the file; expected a record");
+    }
+  }
+
+  line_ = nextLine_;
+  const char* s = text_.data();
+  while (true) {
+    size_t p = pos_;
+    while (p < n && isBlank(s[p]))
+      ++p;
+    bool endOfRecord = false;
+    if (p < n && s[p] == '"') {
+      // Quoted field: runs to the closing quote, "" is a literal quote, newlines allowed.
+      const size_t start = ++p;
+      bool escaped = false;
+      while (true) {
+        if (p >= n) throw InputError(where(), "unterminated quoted field; expected a closing '\"'");
+        if (s[p] == '"') {
+          if (p + 1 < n && s[p + 1] == '"') {
+            escaped = true;
+            p += 2;
+            continue;
+          }
+          break;
+        }
+        if (s[p] == '\n') ++nextLine_;
+        ++p;
+      }
+      std::string_view raw(s + start, p - start);
+      ++p;  // closing quote
+      if (escaped) {
+        std::string& out = unescaped_.emplace_back();
+        out.reserve(raw.size());
+        for (size_t i = 0; i < raw.size(); ++i) {
+          out += raw[i];
+          if (raw[i] == '"') ++i;  // skip the second quote of ""
+        }
+        fields_.emplace_back(out);
+      } else {
+        fields_.emplace_back(raw);
+      }
+      while (p < n && (isBlank(s[p]) || s[p] == '\r'))
+        ++p;
+      if (p < n && s[p] != ',' && s[p] != '\n')
+        throw InputError(where(fields_.size() - 1),
+                         "unexpected text after a closing quote; expected ',' or the end of line");
+    } else {
+      const size_t start = p;
+      while (p < n && s[p] != ',' && s[p] != '\n')
+        ++p;
+      fields_.emplace_back(trim(std::string_view(s + start, p - start)));
+    }
+    if (p >= n) {
+      endOfRecord = true;
+      pos_ = n;
+    } else if (s[p] == '\n') {
+      endOfRecord = true;
+      pos_ = p + 1;
+      ++nextLine_;
+    } else {
+      pos_ = p + 1;  // ','
+    }
+    if (endOfRecord) break;
+  }
+  return true;
+}
+
+CsvHeader::CsvHeader(const CsvReader& reader) {
+  names_.reserve(reader.size());
+  for (std::string_view f : reader.fields())
+    names_.emplace_back(f);
+}
+
+int CsvHeader::find(std::string_view name) const {
+  for (size_t i = 0; i < names_.size(); ++i)
+    if (equalsIgnoreCase(names_[i], name)) return int(i);
+  return -1;
+}
+
+int CsvHeader::require(std::string_view name, const CsvReader& reader) const {
+  const int i = find(name);
+  if (i < 0)
+    throw InputError(reader.path() + ":1", "missing header column '" + std::string(name) + "'");
+  return i;
+}
+
+double parseDouble(std::string_view cell, const std::string& where) {
+  const std::string_view original = cell;
+  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
+  double v = 0;
+  auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (cell.empty() || ptr != cell.data() + cell.size() ||
+      (ec != std::errc() && ec != std::errc::result_out_of_range))
+    throw InputError(where, "expected a number, got " + quoteCell(original));
+  if (ec == std::errc::result_out_of_range || !std::isfinite(v))
+    throw InputError(
+        where, "expected a finite number, got " + quoteCell(original) +
+                   (ec == std::errc() ? " (NaN and Inf are not allowed)" : " (out of range)"));
+  return v;
+}
+
+float parseFloat(std::string_view cell, const std::string& where) {
+  float v = 0;
+  if (tryParseFloat(cell, v)) return v;
+  // Slow path: tell a non-number from NaN/Inf/out of range.
+  const std::string_view original = cell;
+  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
+  auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (cell.empty() || ptr != cell.data() + cell.size() ||
+      (ec != std::errc() && ec != std::errc::result_out_of_range))
+    throw InputError(where, "expected a number, got " + quoteCell(original));
+  throw InputError(where, "expected a finite number, got " + quoteCell(original) +
+                              (ec == std::errc() ? " (NaN and Inf are not allowed)"
+                                                 : " (out of range for float32)"));
+}
+
+int64_t parseInteger(std::string_view cell, const std::string& where) {
+  const std::string_view original = cell;
+  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
+  int64_t v = 0;
+  auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size())
+    throw InputError(where, "expected an integer, got " + quoteCell(original));
+  return v;
+}
+
+}  // namespace ta::io
