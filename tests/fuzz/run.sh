@@ -61,10 +61,10 @@ for t in "${targets[@]}"; do
   rc=$?
   set -e
   after=$(find "$artifacts" -type f | wc -l)
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
+  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
   cov=$(grep -oE '(DONE|INITED|pulse|NEW|REDUCE) +cov: [0-9]+ ft: [0-9]+' "$log" | tail -1 |
-        sed -E 's/.*cov: ([0-9]+) ft: ([0-9]+)/\1\/\2/')
+        sed -E 's/.*cov: ([0-9]+) ft: ([0-9]+)/\1\/\2/' || true)
   now=$(find "$corpus" -type f | wc -l)
   crashes=$((after - before))
   if ((rc != 0 || crashes > 0)); then
