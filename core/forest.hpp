@@ -11,15 +11,19 @@
 
 namespace ta {
 
+class ThreadPool;
+
 struct ForestOptions {
   int trees = 500;
-  int mtry = 0;          // 0 = floor(sqrt(p))
-  int maxDepth = 0;      // 0 = unlimited
-  int minNodeSize = 1;   // a node with fewer samples becomes a leaf
-  uint64_t seed = 1;     // tree t's seed is derived from (seed, t): results independent of threads
-  int threads = 0;       // 0 = hardware concurrency
-  std::vector<double> classWeights;  // empty = all 1 (weights in the bootstrap draw and in Gini)
-  bool computeOob = false;           // out-of-bag error and permutation importance
+  int mtry = 0;         // 0 = floor(sqrt(p))
+  int maxDepth = 0;     // 0 = unlimited
+  int minNodeSize = 1;  // a node with fewer samples becomes a leaf
+  uint64_t seed = 1;    // tree t's seed is derived from (seed, t): results independent of threads
+  int threads = 0;      // 0 = hardware concurrency
+  // Empty = all 1. Like ranger's class.weights: they weight the class counts in the Gini split
+  // criterion and in the leaf's majority vote (the bootstrap stays uniform).
+  std::vector<double> classWeights;
+  bool computeOob = false;  // out-of-bag error and permutation importance
 };
 
 class Forest {
@@ -33,16 +37,22 @@ class Forest {
   // Cancelled when progress->cancelled() between trees.
   void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
              const ForestOptions& options, Progress* progress = nullptr);
+  // The same on an existing pool (options.threads is ignored): cross-validation reuses one.
+  void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
+             const ForestOptions& options, Progress* progress, ThreadPool& pool);
 
   // Rows of x -> rows of vote fractions (n x classCount).
   Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const;
   std::vector<int> predict(const FeatureMatrix& x) const;  // argmax, ties: lowest class
+  // Rows of x -> number of trees voting for each class (n x classCount); parallel over row
+  // blocks when a pool is given (same result for any thread count).
+  Eigen::MatrixXi voteCounts(const FeatureMatrix& x, ThreadPool* pool = nullptr) const;
 
   int classCount() const;
   int featureCount() const;
   int treeCount() const;
-  double oobError() const;                          // NaN unless computeOob
-  std::vector<double> impurityImportance() const;   // mean decrease in Gini, per feature
+  double oobError() const;                            // NaN unless computeOob
+  std::vector<double> impurityImportance() const;     // mean decrease in Gini, per feature
   std::vector<double> permutationImportance() const;  // OOB accuracy drop; empty unless computeOob
 
   // Versioned binary file; load rejects corrupt, truncated or foreign files with InputError.

@@ -1,0 +1,770 @@
+// Random Forest training and prediction. Layout and tricks (see docs/engine.md):
+// - columns binned once per training set into 8-bit codes (core/forest_binning.hpp), column-major,
+//   so one candidate column of a node is a small, cache-resident byte array;
+// - bootstrap as per-row multiplicities (identical to ranger's duplicated rows for Gini, counts,
+//   and leaf votes) so a node holds each distinct row once;
+// - a node is a [start, end) range of one per-tree index array, partitioned in place; nothing is
+//   allocated per node (all scratch lives in a per-thread Workspace);
+// - split search per candidate: counting sort of the node's codes (radix 256) for large nodes,
+//   an insertion/std::sort of packed (code, class, weight) keys for small ones, then one sweep with
+//   O(1) Gini updates through running sums of squared class counts (ranger's criterion
+//   sum_l/n_l + sum_r/n_r);
+// - trees are independent tasks seeded by (seed, tree), written to their own slot: output is
+//   identical for any thread count.
+#include "core/forest.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/forest_binning.hpp"
+#include "core/random.hpp"
+#include "core/thread_pool.hpp"
+
+namespace ta {
+namespace {
+
+constexpr uint16_t kLeaf = 0xFFFF;
+
+struct Node {
+  float threshold = 0;  // x <= threshold goes left
+  uint16_t feature = kLeaf;
+  uint8_t bin = 0;  // the same split on the training codes (OOB prediction)
+  uint8_t reserved = 0;
+  int32_t left = 0;  // right child = left + 1; for a leaf: the class
+};
+static_assert(sizeof(Node) == 12);
+
+struct Tree {
+  std::vector<Node> nodes;
+};
+
+template <typename Fetch>
+int32_t leafClass(const Tree& tree, Fetch value) {
+  const Node* nodes = tree.nodes.data();
+  int32_t i = 0;
+  while (nodes[i].feature != kLeaf)
+    i = nodes[i].left + (value(nodes[i]) ? 0 : 1);
+  return nodes[i].left;
+}
+
+int predictRow(const Tree& tree, const float* row) {
+  return leafClass(tree, [row](const Node& n) { return row[n.feature] <= n.threshold; });
+}
+
+// Scratch of one worker thread, reused for every tree it grows.
+struct Workspace {
+  std::vector<uint32_t> multiplicity;  // bootstrap count per row
+  std::vector<uint32_t> index;         // rows of the current tree, node ranges partitioned in place
+  std::vector<uint64_t> keys;          // (code << 48 | class << 32 | weight) for the sort path
+  std::vector<uint64_t> sortedKeys;
+  std::vector<uint64_t> radixTemp;
+  std::vector<uint32_t> binStart;  // counting sort: 257 entries
+  std::vector<int64_t> classLeftInt, nodeCountInt;
+  std::vector<double> classLeftW, nodeCountW;
+  std::vector<int> featurePerm;
+  std::vector<Node> nodes;
+  struct Pending {
+    uint32_t start, end;
+    int32_t node;
+    int32_t depth;
+  };
+  std::vector<Pending> stack;
+  std::vector<uint32_t> oob;
+  std::vector<uint8_t> permutedCodes;
+};
+
+struct TrainContext {
+  const detail::BinnedData* data;
+  const std::vector<int>* labels;
+  int classes;
+  int mtry;
+  int maxDepth;
+  int minNodeSize;
+  bool weighted;
+  std::vector<double> classWeight;
+};
+
+struct Split {
+  double score = -1;  // sum_l/n_l + sum_r/n_r (larger is better)
+  int feature = -1;
+  int bin = -1;
+};
+
+// Sweep of a node's candidate column sorted by code. `entry(j)` yields (code, class, weight) of
+// the j-th smallest; evaluates every boundary between distinct codes.
+template <bool Weighted>
+struct Sweeper {
+  using W = std::conditional_t<Weighted, double, int64_t>;
+  W* left;         // per class, zeroed by the caller
+  const W* total;  // per class
+  W totalWeight;
+  W sumSqTotal;
+  const double* classWeight;
+
+  W weightOf(uint32_t cls, uint32_t count) const {
+    if constexpr (Weighted)
+      return double(count) * classWeight[cls];
+    else
+      return int64_t(count);
+  }
+};
+
+class TreeGrower {
+ public:
+  TreeGrower(const TrainContext& ctx, Workspace& ws) : ctx_(ctx), ws_(ws) {}
+
+  // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
+  void grow(Rng& rng, Tree& tree, std::vector<double>& importance) {
+    const detail::BinnedData& d = *ctx_.data;
+    ws_.index.clear();
+    for (int64_t i = 0; i < d.rows; ++i)
+      if (ws_.multiplicity[size_t(i)] > 0) ws_.index.push_back(uint32_t(i));
+    ws_.nodes.clear();
+    ws_.nodes.emplace_back();
+    ws_.stack.clear();
+    ws_.stack.push_back({0, uint32_t(ws_.index.size()), 0, 0});
+    ws_.featurePerm.resize(size_t(d.features));
+    std::iota(ws_.featurePerm.begin(), ws_.featurePerm.end(), 0);
+    const int c = ctx_.classes;
+    ws_.classLeftInt.resize(size_t(c));
+    ws_.nodeCountInt.resize(size_t(c));
+    ws_.classLeftW.resize(size_t(c));
+    ws_.nodeCountW.resize(size_t(c));
+    ws_.binStart.resize(257);
+    ws_.keys.resize(ws_.index.size());
+    ws_.sortedKeys.resize(ws_.index.size());
+    ws_.radixTemp.resize(ws_.index.size());
+    while (!ws_.stack.empty()) {
+      const Workspace::Pending job = ws_.stack.back();
+      ws_.stack.pop_back();
+      if (ctx_.weighted)
+        processNode<true>(job, rng, importance);
+      else
+        processNode<false>(job, rng, importance);
+    }
+    tree.nodes.assign(ws_.nodes.begin(), ws_.nodes.end());
+  }
+
+ private:
+  template <bool Weighted>
+  void processNode(const Workspace::Pending& job, Rng& rng, std::vector<double>& importance) {
+    using W = typename Sweeper<Weighted>::W;
+    const std::vector<int>& labels = *ctx_.labels;
+    const uint32_t* idx = ws_.index.data();
+    const int c = ctx_.classes;
+    W* counts = Weighted ? reinterpret_cast<W*>(ws_.nodeCountW.data())
+                         : reinterpret_cast<W*>(ws_.nodeCountInt.data());
+    W* left = Weighted ? reinterpret_cast<W*>(ws_.classLeftW.data())
+                       : reinterpret_cast<W*>(ws_.classLeftInt.data());
+    std::fill(counts, counts + c, W(0));
+    int64_t samples = 0;  // bootstrap draws in the node (ranger's num_samples_node)
+    for (uint32_t j = job.start; j < job.end; ++j) {
+      const uint32_t row = idx[j];
+      const uint32_t m = ws_.multiplicity[row];
+      samples += m;
+      const int cls = labels[row];
+      if constexpr (Weighted)
+        counts[cls] += double(m) * ctx_.classWeight[size_t(cls)];
+      else
+        counts[cls] += m;
+    }
+    int nonEmpty = 0;
+    W total = 0, sumSq = 0;
+    for (int k = 0; k < c; ++k) {
+      nonEmpty += counts[k] > 0;
+      total += counts[k];
+      sumSq += counts[k] * counts[k];
+    }
+    const bool stop = nonEmpty <= 1 || samples <= ctx_.minNodeSize ||
+                      (ctx_.maxDepth > 0 && job.depth >= ctx_.maxDepth);
+    Split best;
+    if (!stop) best = findSplit<Weighted>(job, rng, counts, left, total, sumSq);
+    if (best.feature < 0) {
+      makeLeaf(job.node, counts, rng);
+      return;
+    }
+    // Partition [start, end) in place: bins <= best.bin first.
+    const uint8_t* col = ctx_.data->column(best.feature);
+    uint32_t* ix = ws_.index.data();
+    uint32_t lo = job.start, hi = job.end;
+    while (lo < hi) {
+      if (col[ix[lo]] <= best.bin)
+        ++lo;
+      else
+        std::swap(ix[lo], ix[--hi]);
+    }
+    const detail::BinnedData& d = *ctx_.data;
+    Node& node = ws_.nodes[size_t(job.node)];
+    node.feature = uint16_t(best.feature);
+    node.bin = uint8_t(best.bin);
+    node.threshold = d.splitValue[d.binOffset[size_t(best.feature)] + uint32_t(best.bin)];
+    const int32_t child = int32_t(ws_.nodes.size());
+    node.left = child;
+    importance[size_t(best.feature)] += best.score - double(sumSq) / double(total);
+    ws_.nodes.emplace_back();
+    ws_.nodes.emplace_back();
+    // Right pushed first so the left subtree is grown first (depth-first, deterministic).
+    ws_.stack.push_back({lo, job.end, child + 1, job.depth + 1});
+    ws_.stack.push_back({job.start, lo, child, job.depth + 1});
+  }
+
+  template <typename W>
+  void makeLeaf(int32_t nodeIndex, const W* counts, Rng& rng) {
+    // Majority of the (weighted) bootstrap counts; ties broken at random like ranger.
+    W best = -1;
+    int bestClass = 0, ties = 0;
+    for (int k = 0; k < ctx_.classes; ++k) {
+      if (counts[k] > best) {
+        best = counts[k];
+        bestClass = k;
+        ties = 1;
+      } else if (counts[k] == best && counts[k] > 0) {
+        ++ties;
+        if (rng.below(uint32_t(ties)) == 0) bestClass = k;
+      }
+    }
+    Node& node = ws_.nodes[size_t(nodeIndex)];
+    node.feature = kLeaf;
+    node.left = bestClass;
+  }
+
+  template <bool Weighted, typename W>
+  Split findSplit(const Workspace::Pending& job, Rng& rng, const W* counts, W* left, W total,
+                  W sumSq) {
+    const detail::BinnedData& d = *ctx_.data;
+    const int p = d.features;
+    const int mtry = std::min(ctx_.mtry, p);
+    int* perm = ws_.featurePerm.data();
+    Split best;
+    const uint32_t m = job.end - job.start;
+    const uint32_t* idx = ws_.index.data() + job.start;
+    const std::vector<int>& labels = *ctx_.labels;
+    const uint32_t* mult = ws_.multiplicity.data();
+    uint64_t* keys = ws_.keys.data();
+    uint64_t* sorted = ws_.sortedKeys.data();
+    // Pack class and weight once per node; the code is or-ed in per candidate.
+    for (uint32_t j = 0; j < m; ++j) {
+      const uint32_t row = idx[j];
+      sorted[j] = (uint64_t(uint32_t(labels[row])) << 32) | mult[row];
+    }
+    for (int k = 0; k < mtry; ++k) {
+      // Partial Fisher-Yates: mtry distinct features per node.
+      const int j = k + int(rng.below(uint32_t(p - k)));
+      std::swap(perm[k], perm[j]);
+      const int f = perm[k];
+      const uint8_t* col = d.column(f);
+      const int bins = d.binCount[size_t(f)];
+      if (bins < 2) continue;
+      if (m <= 16) {
+        for (uint32_t q = 0; q < m; ++q)
+          keys[q] = (uint64_t(col[idx[q]]) << 56) | sorted[q];
+        for (uint32_t q = 1; q < m; ++q) {
+          const uint64_t v = keys[q];
+          uint32_t r = q;
+          while (r > 0 && keys[r - 1] > v) {
+            keys[r] = keys[r - 1];
+            --r;
+          }
+          keys[r] = v;
+        }
+      } else if (bins <= 32 || m >= 4 * uint32_t(bins)) {
+        // Counting sort by code (only this column's bins): O(m + bins).
+        uint32_t* start = ws_.binStart.data();
+        std::fill(start, start + bins + 1, 0u);
+        for (uint32_t q = 0; q < m; ++q)
+          ++start[col[idx[q]] + 1];
+        for (int b = 0; b < bins; ++b)
+          start[b + 1] += start[b];
+        for (uint32_t q = 0; q < m; ++q) {
+          const uint8_t code = col[idx[q]];
+          keys[start[code]++] = (uint64_t(code) << 56) | sorted[q];
+        }
+      } else {
+        // Mid-size node, many bins: two stable passes on 4-bit digits, O(m + 16).
+        uint64_t* tmp = ws_.radixTemp.data();
+        uint32_t lo[17] = {0}, hi[17] = {0};
+        for (uint32_t q = 0; q < m; ++q) {
+          const uint8_t code = col[idx[q]];
+          ++lo[(code & 15) + 1];
+          ++hi[(code >> 4) + 1];
+        }
+        for (int b = 0; b < 16; ++b) {
+          lo[b + 1] += lo[b];
+          hi[b + 1] += hi[b];
+        }
+        for (uint32_t q = 0; q < m; ++q) {
+          const uint8_t code = col[idx[q]];
+          tmp[lo[code & 15]++] = (uint64_t(code) << 56) | sorted[q];
+        }
+        for (uint32_t q = 0; q < m; ++q) {
+          const uint64_t key = tmp[q];
+          keys[hi[key >> 60]++] = key;
+        }
+      }
+      const uint64_t* ordered = keys;
+      if ((ordered[0] >> 56) == (ordered[m - 1] >> 56)) continue;  // constant in this node
+      std::fill(left, left + ctx_.classes, W(0));
+      W nLeft = 0, sumLeft = 0, sumRight = sumSq;
+      uint32_t prevCode = uint32_t(ordered[0] >> 56);
+      for (uint32_t q = 0; q < m; ++q) {
+        const uint64_t key = ordered[q];
+        const uint32_t code = uint32_t(key >> 56);
+        if (code != prevCode) {
+          // Boundary between prevCode and code: "bins <= prevCode go left". Compare
+          // sumLeft/nLeft + sumRight/nRight against the best without dividing.
+          const double nR = double(total - nLeft), nL = double(nLeft);
+          const double num = double(sumLeft) * nR + double(sumRight) * nL;
+          if (num > best.score * (nL * nR)) {
+            best.score = num / (nL * nR);
+            best.feature = f;
+            best.bin = int(prevCode);
+          }
+          prevCode = code;
+        }
+        const uint32_t cls = uint32_t(key >> 32) & 0xFFFFFFu;
+        W w;
+        if constexpr (Weighted)
+          w = double(uint32_t(key)) * ctx_.classWeight[cls];
+        else
+          w = int64_t(uint32_t(key));
+        const W l = left[cls];
+        const W r = counts[cls] - l;
+        sumLeft += w * (2 * l + w);
+        sumRight -= w * (2 * r - w);
+        left[cls] = l + w;
+        nLeft += w;
+      }
+      // Both children pure (score == node total) cannot be beaten: skip the other candidates.
+      if (best.score >= double(total)) break;
+    }
+    return best;
+  }
+
+  const TrainContext& ctx_;
+  Workspace& ws_;
+};
+
+constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};
+constexpr uint32_t kFormatVersion = 1;
+
+uint64_t fnv1a(const char* data, size_t size) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (size_t i = 0; i < size; ++i) {
+    h ^= uint8_t(data[i]);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+template <typename T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+class Reader {
+ public:
+  Reader(const std::string& bytes, size_t end, const std::string& source)
+      : bytes_(bytes), end_(end), source_(source) {}
+  template <typename T>
+  T get(const char* what) {
+    need(sizeof(T), what);
+    T v;
+    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  void need(size_t n, const char* what) const {
+    if (end_ - pos_ < n)
+      throw InputError(source_, std::string("truncated forest file: ") + what + " at byte " +
+                                    std::to_string(pos_) + " needs " + std::to_string(n) +
+                                    " bytes, " + std::to_string(end_ - pos_) + " left");
+  }
+  size_t remaining() const { return end_ - pos_; }
+  size_t pos() const { return pos_; }
+  void read(void* dst, size_t n, const char* what) {
+    need(n, what);
+    std::memcpy(dst, bytes_.data() + pos_, n);
+    pos_ += n;
+  }
+
+ private:
+  const std::string& bytes_;
+  size_t end_;
+  size_t pos_ = 0;
+  const std::string& source_;
+};
+
+}  // namespace
+
+struct Forest::Impl {
+  int classes = 0;
+  int features = 0;
+  std::vector<Tree> trees;
+  double oobError = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> impurity;
+  std::vector<double> permutation;
+};
+
+Forest::Forest() : impl_(std::make_unique<Impl>()) {}
+Forest::~Forest() = default;
+Forest::Forest(Forest&&) noexcept = default;
+Forest& Forest::operator=(Forest&&) noexcept = default;
+
+int Forest::classCount() const {
+  return impl_->classes;
+}
+int Forest::featureCount() const {
+  return impl_->features;
+}
+int Forest::treeCount() const {
+  return int(impl_->trees.size());
+}
+double Forest::oobError() const {
+  return impl_->oobError;
+}
+std::vector<double> Forest::impurityImportance() const {
+  return impl_->impurity;
+}
+std::vector<double> Forest::permutationImportance() const {
+  return impl_->permutation;
+}
+
+void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
+                   const ForestOptions& options, Progress* progress) {
+  ThreadPool pool(options.threads);
+  train(x, labels, classCount, options, progress, pool);
+}
+
+void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
+                   const ForestOptions& options, Progress* progress, ThreadPool& pool) {
+  const int64_t n = x.rows();
+  const int p = int(x.cols());
+  if (n == 0) throw std::invalid_argument("Forest::train: no training rows");
+  if (int64_t(labels.size()) != n)
+    throw std::invalid_argument("Forest::train: " + std::to_string(labels.size()) + " labels for " +
+                                std::to_string(n) + " rows");
+  if (classCount < 1 || classCount > 0xFFFFFF)
+    throw std::invalid_argument("Forest::train: class count out of range");
+  if (p < 1 || p >= kLeaf) throw std::invalid_argument("Forest::train: feature count out of range");
+  if (n > int64_t(std::numeric_limits<uint32_t>::max() / 2))
+    throw std::invalid_argument("Forest::train: too many rows");
+  for (int label : labels)
+    if (label < 0 || label >= classCount)
+      throw std::invalid_argument("Forest::train: label " + std::to_string(label) + " outside 0.." +
+                                  std::to_string(classCount - 1));
+  if (options.trees < 1) throw std::invalid_argument("Forest::train: trees must be >= 1");
+  if (!options.classWeights.empty() && int(options.classWeights.size()) != classCount)
+    throw std::invalid_argument("Forest::train: need one class weight per class");
+  for (double w : options.classWeights)
+    if (!(w >= 0) || !std::isfinite(w))
+      throw std::invalid_argument("Forest::train: class weights must be finite and >= 0");
+
+  const detail::BinnedData data = detail::binColumns(x, 256);
+  TrainContext ctx;
+  ctx.data = &data;
+  ctx.labels = &labels;
+  ctx.classes = classCount;
+  ctx.mtry = options.mtry > 0 ? std::min(options.mtry, p)
+                              : std::max(1, int(std::floor(std::sqrt(double(p)))));
+  ctx.maxDepth = options.maxDepth;
+  ctx.minNodeSize = std::max(1, options.minNodeSize);
+  ctx.weighted = !options.classWeights.empty();
+  ctx.classWeight = options.classWeights;
+
+  auto impl = std::make_unique<Impl>();
+  impl->classes = classCount;
+  impl->features = p;
+  const int trees = options.trees;
+  impl->trees.resize(size_t(trees));
+  std::vector<std::vector<double>> treeImportance(static_cast<size_t>(trees));
+  // OOB: per tree, the (row, predicted class) of its out-of-bag rows, and the accuracy drop per
+  // permuted feature; reduced in tree order afterwards.
+  std::vector<std::vector<std::pair<uint32_t, int32_t>>> treeOob(options.computeOob ? trees : 0);
+  std::vector<std::vector<double>> treePermDrop(options.computeOob ? trees : 0);
+
+  std::vector<Workspace> workspaces(size_t(pool.threadCount()));
+  if (progress) progress->addTotal(trees);
+  pool.parallelFor(trees, [&](int64_t t, int worker) {
+    if (progress && progress->cancelled()) throw Cancelled();
+    Workspace& ws = workspaces[size_t(worker)];
+    Rng rng(deriveSeed(options.seed, uint64_t(t)));
+    ws.multiplicity.assign(size_t(n), 0);
+    for (int64_t i = 0; i < n; ++i)
+      ++ws.multiplicity[rng.below(uint32_t(n))];
+    std::vector<double>& importance = treeImportance[size_t(t)];
+    importance.assign(size_t(p), 0.0);
+    Tree& tree = impl->trees[size_t(t)];
+    TreeGrower(ctx, ws).grow(rng, tree, importance);
+    if (options.computeOob) {
+      ws.oob.clear();
+      for (int64_t i = 0; i < n; ++i)
+        if (ws.multiplicity[size_t(i)] == 0) ws.oob.push_back(uint32_t(i));
+      auto& out = treeOob[size_t(t)];
+      out.reserve(ws.oob.size());
+      int64_t correct = 0;
+      for (uint32_t row : ws.oob) {
+        const int32_t cls =
+            leafClass(tree, [&](const Node& nd) { return data.column(nd.feature)[row] <= nd.bin; });
+        out.emplace_back(row, cls);
+        correct += cls == labels[row];
+      }
+      // Permutation importance (ranger's unscaled "permutation"): this tree's OOB accuracy drop
+      // when feature f is shuffled among its OOB rows.
+      auto& drop = treePermDrop[size_t(t)];
+      drop.assign(size_t(p), 0.0);
+      if (!ws.oob.empty()) {
+        ws.permutedCodes.resize(ws.oob.size());
+        for (int f = 0; f < p; ++f) {
+          const uint8_t* col = data.column(f);
+          for (size_t q = 0; q < ws.oob.size(); ++q)
+            ws.permutedCodes[q] = col[ws.oob[q]];
+          rng.shuffle(ws.permutedCodes.begin(), ws.permutedCodes.end());
+          int64_t permutedCorrect = 0;
+          for (size_t q = 0; q < ws.oob.size(); ++q) {
+            const uint32_t row = ws.oob[q];
+            const uint8_t shuffled = ws.permutedCodes[q];
+            const int32_t cls = leafClass(tree, [&](const Node& nd) {
+              const uint8_t code = nd.feature == f ? shuffled : data.column(nd.feature)[row];
+              return code <= nd.bin;
+            });
+            permutedCorrect += cls == labels[row];
+          }
+          drop[size_t(f)] = double(correct - permutedCorrect) / double(ws.oob.size());
+        }
+      }
+    }
+    if (progress) progress->advance();
+  });
+
+  impl->impurity.assign(size_t(p), 0.0);
+  for (const auto& imp : treeImportance)
+    for (int f = 0; f < p; ++f)
+      impl->impurity[size_t(f)] += imp[size_t(f)] / double(trees);
+  if (options.computeOob) {
+    std::vector<int32_t> votes(size_t(n) * size_t(classCount), 0);
+    for (const auto& list : treeOob)
+      for (const auto& [row, cls] : list)
+        ++votes[size_t(row) * classCount + size_t(cls)];
+    int64_t counted = 0, wrong = 0;
+    for (int64_t i = 0; i < n; ++i) {
+      const int32_t* v = votes.data() + size_t(i) * classCount;
+      const int32_t* top = std::max_element(v, v + classCount);
+      if (*top == 0) continue;  // never out of bag
+      ++counted;
+      wrong += int(top - v) != labels[size_t(i)];
+    }
+    impl->oobError =
+        counted > 0 ? double(wrong) / double(counted) : std::numeric_limits<double>::quiet_NaN();
+    impl->permutation.assign(size_t(p), 0.0);
+    for (const auto& drop : treePermDrop)
+      for (int f = 0; f < p; ++f)
+        impl->permutation[size_t(f)] += drop[size_t(f)] / double(trees);
+  }
+  impl_ = std::move(impl);
+}
+
+Eigen::MatrixXi Forest::voteCounts(const FeatureMatrix& x, ThreadPool* pool) const {
+  const Impl& m = *impl_;
+  if (m.trees.empty()) throw std::logic_error("Forest: not trained");
+  if (x.cols() != m.features)
+    throw std::invalid_argument("Forest: " + std::to_string(x.cols()) + " features given, " +
+                                std::to_string(m.features) + " expected");
+  const int64_t n = x.rows();
+  Eigen::MatrixXi votes = Eigen::MatrixXi::Zero(n, m.classes);
+  if (n == 0) return votes;
+  // Blocks of rows: each block walks every tree (the trees' top nodes stay cached across the
+  // rows of a block) and writes only its own rows.
+  const int64_t block = 64;
+  const int64_t blocks = (n + block - 1) / block;
+  auto work = [&](int64_t b, int) {
+    const int64_t end = std::min(n, (b + 1) * block);
+    for (const Tree& tree : m.trees)
+      for (int64_t i = b * block; i < end; ++i)
+        ++votes(i, predictRow(tree, x.row(i).data()));
+  };
+  if (pool) {
+    pool->parallelFor(blocks, work);
+  } else {
+    for (int64_t b = 0; b < blocks; ++b)
+      work(b, 0);
+  }
+  return votes;
+}
+
+Eigen::MatrixXf Forest::predictProbabilities(const FeatureMatrix& x) const {
+  return voteCounts(x).cast<float>() / float(std::max<size_t>(1, impl_->trees.size()));
+}
+
+std::vector<int> Forest::predict(const FeatureMatrix& x) const {
+  const Eigen::MatrixXi votes = voteCounts(x);
+  std::vector<int> out(size_t(votes.rows()));
+  for (int64_t i = 0; i < votes.rows(); ++i) {
+    int best = 0;
+    for (int k = 1; k < votes.cols(); ++k)
+      if (votes(i, k) > votes(i, best)) best = k;
+    out[size_t(i)] = best;
+  }
+  return out;
+}
+
+std::string Forest::serialize() const {
+  const Impl& m = *impl_;
+  std::string out;
+  out.append(kMagic, sizeof(kMagic));
+  put(out, kFormatVersion);
+  put(out, uint32_t(m.classes));
+  put(out, uint32_t(m.features));
+  put(out, uint32_t(m.trees.size()));
+  put(out, m.oobError);
+  put(out, uint32_t(m.permutation.empty() ? 0 : 1));
+  for (double v : m.impurity)
+    put(out, v);
+  if (m.impurity.size() != size_t(m.features))
+    for (size_t i = m.impurity.size(); i < size_t(m.features); ++i)
+      put(out, 0.0);
+  for (double v : m.permutation)
+    put(out, v);
+  for (const Tree& tree : m.trees) {
+    put(out, uint32_t(tree.nodes.size()));
+    for (const Node& node : tree.nodes) {
+      put(out, node.threshold);
+      put(out, node.feature);
+      put(out, node.bin);
+      put(out, node.reserved);
+      put(out, node.left);
+    }
+  }
+  put(out, fnv1a(out.data(), out.size()));
+  return out;
+}
+
+Forest Forest::deserialize(const std::string& bytes, const std::string& source) {
+  if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
+    throw InputError(source, "not a TouchAffect forest file (magic 'TAFOREST' missing)");
+  if (bytes.size() < sizeof(kMagic) + 4 + 8)
+    throw InputError(source, "truncated forest file (" + std::to_string(bytes.size()) + " bytes)");
+  uint32_t version;
+  std::memcpy(&version, bytes.data() + sizeof(kMagic), 4);
+  if (version > kFormatVersion)
+    throw InputError(source, "forest file format version " + std::to_string(version) +
+                                 " is newer than this build supports (" +
+                                 std::to_string(kFormatVersion) + ")");
+  if (version == 0) throw InputError(source, "forest file format version 0 is invalid");
+  const size_t body = bytes.size() - 8;
+  uint64_t stored;
+  std::memcpy(&stored, bytes.data() + body, 8);
+  if (stored != fnv1a(bytes.data(), body))
+    throw InputError(source, "forest file is corrupt or truncated (checksum mismatch)");
+
+  Reader r(bytes, body, source);
+  r.need(sizeof(kMagic) + 4, "header");
+  char magic[8];
+  r.read(magic, 8, "magic");
+  r.get<uint32_t>("version");
+  const uint32_t classes = r.get<uint32_t>("class count");
+  const uint32_t features = r.get<uint32_t>("feature count");
+  const uint32_t trees = r.get<uint32_t>("tree count");
+  const double oob = r.get<double>("OOB error");
+  const uint32_t hasPerm = r.get<uint32_t>("flags");
+  if (classes < 1 || classes > 0xFFFFFF)
+    throw InputError(source, "class count " + std::to_string(classes) + " out of range");
+  if (features < 1 || features >= kLeaf)
+    throw InputError(source, "feature count " + std::to_string(features) + " out of range");
+  if (trees < 1) throw InputError(source, "forest has no trees");
+  if (hasPerm > 1) throw InputError(source, "unknown flags " + std::to_string(hasPerm));
+  // Sizes are checked against the bytes present before anything is allocated.
+  const size_t importanceBytes = size_t(features) * 8 * (hasPerm ? 2 : 1);
+  r.need(importanceBytes, "feature importances");
+  if (r.remaining() - importanceBytes < size_t(trees) * (4 + sizeof(Node)))
+    throw InputError(source, std::to_string(trees) + " trees cannot fit in the " +
+                                 std::to_string(r.remaining()) + " bytes left");
+  Forest forest;
+  Impl& m = *forest.impl_;
+  m.classes = int(classes);
+  m.features = int(features);
+  m.oobError = oob;
+  m.impurity.resize(features);
+  for (double& v : m.impurity)
+    v = r.get<double>("impurity importance");
+  if (hasPerm) {
+    m.permutation.resize(features);
+    for (double& v : m.permutation)
+      v = r.get<double>("permutation importance");
+  }
+  m.trees.resize(trees);
+  for (uint32_t t = 0; t < trees; ++t) {
+    const uint32_t count = r.get<uint32_t>("node count");
+    if (count < 1 || size_t(count) > r.remaining() / 12)
+      throw InputError(source, "tree " + std::to_string(t) + ": node count " +
+                                   std::to_string(count) + " does not fit the file");
+    std::vector<Node>& nodes = m.trees[t].nodes;
+    nodes.resize(count);
+    for (uint32_t i = 0; i < count; ++i) {
+      Node& nd = nodes[i];
+      nd.threshold = r.get<float>("threshold");
+      nd.feature = r.get<uint16_t>("feature");
+      nd.bin = r.get<uint8_t>("bin");
+      nd.reserved = r.get<uint8_t>("reserved");
+      nd.left = r.get<int32_t>("child");
+      const std::string where = "tree " + std::to_string(t) + ", node " + std::to_string(i);
+      if (nd.feature == kLeaf) {
+        if (nd.left < 0 || uint32_t(nd.left) >= classes)
+          throw InputError(source,
+                           where + ": leaf class " + std::to_string(nd.left) + " out of range");
+      } else {
+        if (nd.feature >= features)
+          throw InputError(source,
+                           where + ": feature " + std::to_string(nd.feature) + " out of range");
+        // Children come after their parent, so a valid file cannot loop.
+        if (nd.left <= int32_t(i) || int64_t(nd.left) + 1 >= int64_t(count))
+          throw InputError(source,
+                           where + ": child index " + std::to_string(nd.left) + " out of range");
+        if (!std::isfinite(nd.threshold))
+          throw InputError(source, where + ": threshold is not finite");
+      }
+    }
+  }
+  if (r.remaining() != 0)
+    throw InputError(source, std::to_string(r.remaining()) + " unexpected bytes after the trees");
+  return forest;
+}
+
+void Forest::save(const std::string& path) const {
+  const std::string bytes = serialize();
+  // core has no io dependency: write beside the target, then rename over it (atomic on POSIX).
+  const std::string temp = path + ".tmp" + std::to_string(uint64_t(this) & 0xFFFFFF);
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + temp);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(temp, ec);
+      throw std::runtime_error("cannot write " + temp);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    throw std::runtime_error("cannot rename " + temp + " to " + path);
+  }
+}
+
+Forest Forest::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the forest file");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path, "cannot read the forest file");
+  return deserialize(bytes, path);
+}
+
+}  // namespace ta
