@@ -227,16 +227,23 @@ TrialCsv readTrialCsv(const std::string& path, double tolerance) {
         path + ":" + std::to_string(lines[0]),
         "a single sample: at least 2 are needed to derive the sample rate from 'time'");
 
+  // Each step is compared with the median step, so the message points at the irregular one.
   const double meanStep = (time.back() - time.front()) / double(samples - 1);
   if (!(meanStep > 0) || !std::isfinite(meanStep))
     throw InputError(path, "non-positive sample rate derived from the time column");
+  std::vector<double> steps(samples - 1);
+  for (size_t i = 1; i < samples; ++i)
+    steps[i - 1] = time[i] - time[i - 1];
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double medianStep = sorted[sorted.size() / 2];
   for (size_t i = 1; i < samples; ++i) {
-    const double step = time[i] - time[i - 1];
-    if (std::abs(step - meanStep) > tolerance * meanStep)
+    const double step = steps[i - 1];
+    if (std::abs(step - medianStep) > tolerance * medianStep)
       throw InputError(path + ":" + std::to_string(lines[i]) + ", column " +
                            std::to_string(timeCol + 1) + " (time)",
                        "inconsistent sample rate: time step " + formatNumber(step) +
-                           " s differs from the mean step " + formatNumber(meanStep) +
+                           " s differs from the typical step " + formatNumber(medianStep) +
                            " s by more than " + formatNumber(tolerance * 100) +
                            "%; expected uniform sampling");
   }

@@ -446,6 +446,7 @@ struct Reader {
       checkAllocation(name, n, size);
       Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(memType, size);
+      H5Tset_cset(memType, H5Tget_cset(fileType));
       H5Tset_strpad(memType, H5T_STR_NULLPAD);
       std::vector<char> buf(n * size);
       if (H5Dread(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
@@ -483,6 +484,7 @@ struct Reader {
     if (H5Tis_variable_str(type) > 0) {
       Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(memType, H5T_VARIABLE);
+      H5Tset_cset(memType, H5Tget_cset(type));
       char* p = nullptr;
       if (H5Aread(a, memType, &p) < 0)
         fail(obj, std::string("cannot read attribute '") + name + "'");
@@ -495,6 +497,7 @@ struct Reader {
     std::vector<char> buf(size + 1, 0);
     Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(memType, size);
+    H5Tset_cset(memType, H5Tget_cset(type));
     if (H5Aread(a, memType, buf.data()) < 0)
       fail(obj, std::string("cannot read attribute '") + name + "'");
     std::string s(buf.data(), strnlen(buf.data(), size));
