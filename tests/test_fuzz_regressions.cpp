@@ -38,10 +38,12 @@ std::string slurp(const fs::path& path) {
 }
 
 // Runs one input; a failure names the file so it can be replayed under the fuzzer binary.
-void replay(const Target& target, const fs::path& file) {
+// Returns true when the input was accepted (parsed without InputError).
+bool replay(const Target& target, const fs::path& file) {
   const std::string data = slurp(file);
   try {
     target.fn(data);
+    return true;
   } catch (const ta::InputError&) {
     // Expected for malformed inputs.
   } catch (const std::exception& e) {
@@ -49,6 +51,7 @@ void replay(const Target& target, const fs::path& file) {
   } catch (...) {
     ADD_FAILURE() << target.name << " on " << file << ": unknown exception";
   }
+  return false;
 }
 
 class FuzzReplay : public ::testing::TestWithParam<Target> {};
@@ -77,7 +80,8 @@ INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay, ::testing::ValuesIn(allTargets()),
 
 // Maintenance: regenerates tests/fuzz/corpus/* from the library's own writers.
 TEST(FuzzSeeds, DISABLED_WriteSeedCorpora) {
-  writeSeedCorpora(kFuzzDir / "corpus");
+  writeSeedCorpora(kFuzzDir / "corpus",
+                   fs::path(TOUCHAFFECT_SOURCE_DIR) / "tests" / "data" / "example");
   for (const Target& t : allTargets())
     EXPECT_FALSE(filesIn(kFuzzDir / "corpus" / t.name).empty()) << t.name;
 }

@@ -9,6 +9,10 @@
 #include <vector>
 
 #include "core/stream_protocol.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv_import.hpp"
+#include "io/study_h5.hpp"
+#include "tests/fuzz/target_csv.hpp"
 
 namespace ta::fuzz {
 
@@ -68,8 +72,130 @@ inline void writeStreamSeeds(const std::filesystem::path& corpus) {
   }
 }
 
-inline void writeSeedCorpora(const std::filesystem::path& corpus) {
+inline std::string joinSections(const std::vector<std::string>& sections) {
+  std::string out;
+  for (size_t i = 0; i < sections.size(); ++i) {
+    if (i) out += "%%\n";
+    out += sections[i];
+    if (out.empty() || out.back() != '\n') out += '\n';
+  }
+  return out;
+}
+
+// From the example study (tests/data/example): its files, and manifests rewritten to name the
+// a.csv..d.csv files of the manifest target.
+inline void writeCsvSeeds(const std::filesystem::path& corpus,
+                          const std::filesystem::path& example) {
+  namespace fs = std::filesystem;
+  const std::string manifest = io::readFile((example / "manifest.csv").string());
+  const std::string survey = io::readFile((example / "survey.csv").string());
+  const std::string layout = io::readFile((example / "layout.csv").string());
+  std::vector<std::string> trials;
+  for (const char* t : {"P01-01", "P01-02", "P02-01", "P02-02"})
+    trials.push_back(io::readFile((example / "trials" / (std::string(t) + ".csv")).string()));
+
+  writeSeed(corpus / "csv_reader", "manifest", manifest);
+  writeSeed(corpus / "csv_reader", "trial", trials[0]);
+  writeSeed(corpus / "csv_reader", "quoted_crlf_bom",
+            "\xEF\xBB\xBF"
+            "a,\"b \"\"q\"\"\",c\r\n1,\"x\r\ny\",3.5e2\r\n-0,+1, 7 \r\n\r\n");
+  for (size_t i = 0; i < trials.size(); ++i)
+    writeSeed(corpus / "trial_csv", "example_" + std::to_string(i), trials[i]);
+  writeSeed(corpus / "trial_csv", "fixture", kFixtureTrial);
+  writeSeed(corpus / "trial_csv", "no_accel", "time,a,b\n0,1,2\n0.5,3,4\n1.0,5,6\n");
+
+  std::string m = "trial_id,participant,emotion,gesture,file,session\n";
+  const char* names[] = {"a.csv", "b.csv", "c.csv", "d.csv"};
+  const char* rows[] = {"P01-01,P01,relaxed,\"STROKE\",", "P01-02,P01,e1,\"SQUEEZE\",",
+                        "P02-01,P02,pleased,PAT,", "P02-02,P02,sleepy,hold,"};
+  for (int i = 0; i < 4; ++i)
+    m += std::string(rows[i]) + names[i] + ",1\n";
+  std::vector<std::string> sections = {m, trials[0], trials[1], trials[2], trials[3]};
+  writeSeed(corpus / "manifest", "four_trials", joinSections(sections));
+  sections.push_back(survey);
+  writeSeed(corpus / "manifest", "four_trials_survey", joinSections(sections));
+  sections.push_back(layout);
+  writeSeed(corpus / "manifest", "four_trials_survey_layout", joinSections(sections));
+
+  writeSeed(corpus / "survey", "example", survey);
+  writeSeed(corpus / "survey", "small",
+            "participant,emotion,gesture,rating\nP01,e1,STROKE,5\nP01,relaxed,pat,1\n"
+            "P02,distressed,SLAP,3\n");
+  writeSeed(corpus / "layout", "fixture",
+            "channel,region,x,y,z\nhead,head,0,0.12,0.05\nback,back,0,0,0.08\n"
+            "left,flank,-0.05,0,0.04\nright,flank,0.05,0,0.04\n");
+  writeSeed(corpus / "layout", "no_z",
+            "channel,region,x,y\nright,a,1,2\nleft,b,3,4\nback,c,5,6\nhead,d,7,8\n");
+
+  // HDF5: the example study and the fixture, plain and compressed.
+  const fs::path tmp = scratchDir() / "seeds";
+  fs::create_directories(tmp);
+  io::ImportOptions options;
+  options.surveyPath = (example / "survey.csv").string();
+  options.layoutPath = (example / "layout.csv").string();
+  const Study exampleStudy = io::importManifest((example / "manifest.csv").string(), options);
+  const Study fixture =
+      io::importManifest((writeFixture("seed_fixture") / "manifest.csv").string(), {});
+  int n = 0;
+  for (const Study* st : {&exampleStudy, &fixture}) {
+    for (int level : {0, 1}) {
+      const std::string path = (tmp / "seed.h5").string();
+      io::saveStudy(*st, path, io::SaveOptions{level});
+      writeSeed(corpus / "study_h5", "study_" + std::to_string(n++), io::readFile(path));
+    }
+  }
+}
+
+inline std::string haartRecording(int frames, int seed) {
+  std::string text;
+  for (int f = 0; f < frames; ++f)
+    for (int r = 0; r < 10; ++r) {
+      for (int c = 0; c < 10; ++c) {
+        if (c) text += ',';
+        text += std::to_string(1023 - (r * 7 + c * 3 + f * 13 + seed) % 400);
+      }
+      text += '\n';
+    }
+  return text;
+}
+
+inline void writeHaartSeeds(const std::filesystem::path& corpus) {
+  writeSeed(corpus / "haart_frames", "two_frames", std::string(1, '\0') + haartRecording(2, 0));
+  writeSeed(corpus / "haart_frames", "five_frames_max3",
+            std::string(1, '\3') + haartRecording(5, 1));
+  const std::string manifest =
+      "file,participant,substrate,cover,gesture,challenge_split,n_frames\n"
+      "r0.csv.gz,P1,none,none,pat,test,3\n"
+      "r1.csv.gz,P3,foam,fur,stroke,train,3\n"
+      "r2.csv.gz,P10,curve,short,notouch,train,2\n";
+  writeSeed(
+      corpus / "haart_folder", "three_recordings",
+      joinSections({manifest, haartRecording(3, 0), haartRecording(3, 5), haartRecording(2, 9)}));
+}
+
+inline void writeLossMatrixSeeds(const std::filesystem::path& corpus) {
+  std::string counts, loss = ",e1,e2,e3,e4,e5,e6,e7,e8,e9\n";
+  for (int i = 0; i < 9; ++i) {
+    loss += "e" + std::to_string(i + 1);
+    for (int j = 0; j < 9; ++j) {
+      counts += (j ? "," : "") + std::to_string(i == j ? 20 + i : (i + 2 * j) % 5);
+      loss += "," + std::to_string(std::abs(i - j) * 0.125);
+    }
+    counts += "\r\n";
+    loss += "\n";
+  }
+  writeSeed(corpus / "loss_matrix", "confusion_9", std::string(1, char(8)) + counts);
+  writeSeed(corpus / "loss_matrix", "loss_9_labelled", std::string(1, char(0x88)) + loss);
+  writeSeed(corpus / "loss_matrix", "loss_3_comment",
+            std::string(1, char(0x82)) + "# asymmetric\n0,1,2\n0.5,0,1\n3,2,0\n");
+}
+
+inline void writeSeedCorpora(const std::filesystem::path& corpus,
+                             const std::filesystem::path& example) {
   writeStreamSeeds(corpus);
+  writeCsvSeeds(corpus, example);
+  writeHaartSeeds(corpus);
+  writeLossMatrixSeeds(corpus);
 }
 
 }  // namespace ta::fuzz

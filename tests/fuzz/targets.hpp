@@ -3,6 +3,8 @@
 #include <vector>
 
 #include "tests/fuzz/common.hpp"
+#include "tests/fuzz/target_csv.hpp"
+#include "tests/fuzz/target_files.hpp"
 #include "tests/fuzz/target_stream.hpp"
 
 namespace ta::fuzz {
@@ -14,6 +16,15 @@ struct Target {
 
 inline std::vector<Target> allTargets() {
   return {
+      {"csv_reader", fuzzCsvReader},
+      {"trial_csv", fuzzTrialCsv},
+      {"manifest", fuzzManifest},
+      {"survey", fuzzSurvey},
+      {"layout", fuzzLayout},
+      {"study_h5", fuzzStudyH5},
+      {"haart_frames", fuzzHaartFrames},
+      {"haart_folder", fuzzHaartFolder},
+      {"loss_matrix", fuzzLossMatrix},
       {"stream_binary", fuzzStreamBinary},
       {"stream_text", fuzzStreamText},
   };
