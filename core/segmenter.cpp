@@ -41,14 +41,18 @@ double Segmenter::measure(const float* pressure, int pressureCount, const float*
   return std::max(pa, aa);
 }
 
-void Segmenter::adaptBaseline(const float* pressure, int pressureCount, const float* accel,
-                              int accelCount, double dt) {
+void Segmenter::adaptBaseline(const float* pressure, int pressureCount, double dt) {
   const double tau = options_.baselineSeconds;
   const float k = tau > 0 ? float(1.0 - std::exp(-std::max(dt, 0.0) / tau)) : 1.0f;
   for (int c = 0; c < pressureCount; ++c) {
     float& b = pressureBaseline_[size_t(c)];
     b += k * (pressure[c] - b);
   }
+}
+
+void Segmenter::adaptAccel(const float* accel, int accelCount, double dt) {
+  const double tau = options_.accelBaselineSeconds;
+  const float k = tau > 0 ? float(1.0 - std::exp(-std::max(dt, 0.0) / tau)) : 1.0f;
   for (int i = 0; i < std::min(accelCount, 3); ++i)
     accelBaseline_[i] += k * (accel[i] - accelBaseline_[i]);
 }
@@ -59,6 +63,7 @@ SegmenterEvent Segmenter::push(const float* pressure, int pressureCount, const f
   const double dt = index == 0 ? 0.0 : timeSeconds - lastTime_;
   lastTime_ = timeSeconds;
   activity_ = measure(pressure, pressureCount, accel, accelCount);
+  adaptAccel(accel, accelCount, dt);
   const bool on = activity_ >= options_.onLevel;
   const bool awake = activity_ >= options_.offLevel;
   SegmenterEvent event;
@@ -69,14 +74,14 @@ SegmenterEvent Segmenter::push(const float* pressure, int pressureCount, const f
         start_ = index;
         startTime_ = timeSeconds;
       } else {
-        adaptBaseline(pressure, pressureCount, accel, accelCount, dt);
+        adaptBaseline(pressure, pressureCount, dt);
       }
       break;
     case State::Pending:
       if (!awake) {
         state_ = State::Idle;  // a blip: not a touch
         start_ = -1;
-        adaptBaseline(pressure, pressureCount, accel, accelCount, dt);
+        adaptBaseline(pressure, pressureCount, dt);
       }
       break;
     case State::Touch:

@@ -3,9 +3,11 @@
 // Activity of a frame = max(pressure activity / pressureThreshold, accel activity /
 // accelThreshold):
 //  - pressure activity: the largest channel reading above that channel's idle baseline;
-//  - accel activity: |a - gravity baseline| in g.
-// Both baselines adapt only while idle (and the pressure baseline follows any reading below it at
-// once), so sensor offsets and the robot's rest pose do not count as touch.
+//  - accel activity: |a - a low-passed| in g, i.e. motion; a robot left resting in a new pose
+//  (after
+//    LIFT, or a stream starting tilted) is quiet again after about accelBaselineSeconds.
+// The pressure baseline adapts only while idle (and follows any reading below it at once), so
+// sensor offsets and drift do not count as touch.
 // A touch starts when activity stays >= onLevel for onsetSeconds (the touch then dates back to the
 // first frame of that run) and ends once activity has stayed < offLevel for offsetSeconds (the
 // touch ends at the last frame that was >= offLevel), so the pauses inside PAT or TAP do not split
@@ -16,13 +18,14 @@
 namespace ta {
 
 struct SegmenterOptions {
-  double pressureThreshold = 40;  // readings above baseline that count as activity 1
-  double accelThreshold = 0.08;   // g away from the rest pose that counts as activity 1
-  double onLevel = 1.0;           // activity to start a touch
-  double offLevel = 0.5;          // activity below which the touch is quiet (hysteresis)
-  double onsetSeconds = 0.04;     // activity must last this long to be a touch (debounce)
-  double offsetSeconds = 0.6;     // quiet this long ends the touch
-  double baselineSeconds = 2.0;   // idle baseline time constant
+  double pressureThreshold = 30;      // readings above baseline that count as activity 1
+  double accelThreshold = 0.08;       // g away from the rest pose that counts as activity 1
+  double onLevel = 1.0;               // activity to start a touch
+  double offLevel = 0.5;              // activity below which the touch is quiet (hysteresis)
+  double onsetSeconds = 0.04;         // activity must last this long to be a touch (debounce)
+  double offsetSeconds = 1.5;         // quiet this long ends the touch (pauses in PAT, STROKE)
+  double baselineSeconds = 2.0;       // idle pressure baseline time constant
+  double accelBaselineSeconds = 0.5;  // accelerometer low-pass time constant (always adapting)
 };
 
 struct SegmenterEvent {
@@ -51,8 +54,8 @@ class Segmenter {
  private:
   enum class State { Idle, Pending, Touch };
   double measure(const float* pressure, int pressureCount, const float* accel, int accelCount);
-  void adaptBaseline(const float* pressure, int pressureCount, const float* accel, int accelCount,
-                     double dt);
+  void adaptBaseline(const float* pressure, int pressureCount, double dt);
+  void adaptAccel(const float* accel, int accelCount, double dt);
 
   SegmenterOptions options_;
   State state_ = State::Idle;

@@ -21,7 +21,13 @@ struct Driver {
   std::mt19937 rng{7};
   float noise = 0;
 
-  explicit Driver(SegmenterOptions o = {}) : seg(o) {}
+  explicit Driver(SegmenterOptions o = testOptions()) : seg(o) {}
+  static SegmenterOptions testOptions() {
+    SegmenterOptions o;
+    o.pressureThreshold = 40;
+    o.offsetSeconds = 0.6;  // 30 frames
+    return o;
+  }
   void frames(int count, float level, float shake = 0, float offset = 0) {
     std::normal_distribution<float> g(0, 1);
     for (int i = 0; i < count; ++i, ++n) {
@@ -49,7 +55,7 @@ TEST(Segmenter, FindsOnsetAndOffsetOfOneTouch) {
 }
 
 TEST(Segmenter, OnsetWaitsForTheDebounceTime) {
-  SegmenterOptions o;
+  SegmenterOptions o = Driver::testOptions();
   o.onsetSeconds = 0.1;  // 5 frames
   Driver d(o);
   d.frames(10, 0);
@@ -117,6 +123,16 @@ TEST(Segmenter, NoiseBelowThresholdIsIgnored) {
   d.noise = 5;  // |N(0,5)|: rarely above 20, never 40 for long
   d.frames(2000, 0);
   EXPECT_TRUE(d.events.empty());
+}
+
+TEST(Segmenter, ARestingPoseChangeEndsAsMotionDecays) {
+  Driver d;
+  d.frames(50, 0);
+  d.a[0] = 0.5f;  // lifted and set down tilted: a step in the accelerometer
+  d.frames(150, 0);
+  ASSERT_EQ(d.events.size(), 2u);
+  EXPECT_EQ(d.events[0].startFrame, 50);
+  EXPECT_LT(d.events[1].endFrame, 50 + 75);  // motion fades with the 0.5 s low-pass
 }
 
 TEST(Segmenter, StreamStartingMidTouchStillSeesTheTouch) {

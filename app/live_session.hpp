@@ -1,0 +1,105 @@
+#pragma once
+// The receive -> recognise loop shared by `touchaffect live` (on the main thread) and the GUI's
+// Live mode (LiveSession runs it on a worker thread and publishes immutable snapshots).
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/live_recognizer.hpp"
+#include "io/stream_transport.hpp"
+
+namespace ta::app {
+
+struct LiveLoopOptions {
+  double durationSeconds = 0;  // stop after this long; 0 = no limit
+  double idleExitSeconds = 0;  // stop when nothing arrived for this long after the first frame
+  bool stopAtEndOfStream = true;
+  int pollMs = 20;
+};
+
+// Latency of each probability update: frame arrival (bytes read) -> probabilities updated.
+struct LatencyStats {
+  std::vector<float> microseconds;
+  double percentile(double p) const;  // p in [0, 100]; NaN when empty
+};
+
+struct LiveLoopResult {
+  StreamStats stream;
+  uint64_t framesProcessed = 0;
+  uint64_t updates = 0;
+  int touches = 0;
+  uint64_t mismatchedFrames = 0;
+  double seconds = 0;  // wall clock from the first frame to the end
+  bool endOfStream = false;
+  LatencyStats latency;
+};
+
+// Called after every frame; `updated` when the probabilities were recomputed (estimate().final
+// marks a touch's end), with that update's latency (arrival -> updated), else latency < 0.
+using LiveUpdateCallback =
+    std::function<void(const LiveRecognizer&, bool updated, double latencyMicroseconds)>;
+
+// Runs until `stop` is set, the stream ends (EndOfStream frame / stdin EOF) or a limit is hit.
+LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recognizer,
+                           const LiveLoopOptions& options, const LiveUpdateCallback& onUpdate,
+                           const std::atomic<bool>& stop);
+
+// What the GUI's Live view draws; replaced as a whole (never mutated once published).
+struct LiveSnapshot {
+  std::shared_ptr<const LiveModel> model;
+  LiveEstimate estimate;
+  std::vector<float> pressure, accel;              // the last frame
+  std::vector<std::vector<float>> emotionHistory;  // recent direct emotion probabilities
+  StreamStats stream;
+  double latencyP50 = 0, latencyP99 = 0;  // microseconds, over the session
+  std::string source;                     // the listening address
+  std::string status;                     // "listening", "stopped", an error message
+  // Per finished touch: decided emotion and its probability.
+  struct Decision {
+    int touch = 0;
+    int emotion = -1, gesture = -1;
+    float probability = 0;
+    double seconds = 0;
+  };
+  std::vector<Decision> decisions;  // the most recent last
+};
+
+// A live session on a worker thread (the GUI's Live mode).
+class LiveSession {
+ public:
+  LiveSession(std::shared_ptr<const LiveModel> model, const std::string& address,
+              LiveOptions options = {});
+  ~LiveSession();  // stops and joins
+  LiveSession(const LiveSession&) = delete;
+  LiveSession& operator=(const LiveSession&) = delete;
+
+  std::shared_ptr<const LiveSnapshot> snapshot() const;
+  void stop();
+  uint16_t port() const { return port_; }
+  // Called (from the worker) whenever a new snapshot is published, e.g. glfwPostEmptyEvent.
+  void setOnPublish(std::function<void()> f);
+
+ private:
+  void publish(const LiveRecognizer& r, bool updated, const std::string& status);
+
+  std::shared_ptr<const LiveModel> model_;
+  std::unique_ptr<io::FrameReceiver> receiver_;
+  LiveOptions options_;
+  std::string address_;
+  uint16_t port_ = 0;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  std::shared_ptr<const LiveSnapshot> snapshot_;
+  std::function<void()> onPublish_;
+  std::vector<std::vector<float>> history_;
+  std::vector<LiveSnapshot::Decision> decisions_;
+  std::vector<float> latencies_;
+  std::chrono::steady_clock::time_point lastPublish_{};
+  std::thread worker_;
+};
+
+}  // namespace ta::app

@@ -1,0 +1,311 @@
+#include "core/live_recognizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/cv.hpp"
+#include "core/error.hpp"
+#include "core/fusion.hpp"
+
+namespace ta {
+
+namespace {
+
+// Features are computed per update on one short trial: threading would only add overhead.
+FeatureOptions singleThreaded(FeatureOptions f) {
+  f.threads = 1;
+  return f;
+}
+
+template <typename Vec>
+int argmax(const Vec& v) {
+  int best = -1;
+  for (int i = 0; i < int(v.size()); ++i)
+    if (best < 0 || v[size_t(i)] > v[size_t(best)]) best = i;
+  return best;
+}
+
+}  // namespace
+
+LiveModel trainLiveModel(const Study& study, const LiveTrainOptions& options, Progress* progress) {
+  if (study.emotions.empty()) throw InputError(study.name, "the study has no emotion labels");
+  LiveModel model;
+  model.layout = study.layout;
+  model.emotions = study.emotions;
+  model.emotionsOnAffectGrid = study.emotionsOnAffectGrid;
+  model.features = options.features;
+  model.sampleRate = study.nominalSampleRate > 0 ? study.nominalSampleRate
+                     : study.trials.empty()      ? 0
+                                                 : study.trials.front().sampleRate;
+  if (!(model.sampleRate > 0)) throw InputError(study.name, "a sample rate > 0");
+  const FeatureMatrix x = extractFeatures(study, options.features);
+
+  auto trainOn = [&](bool gesture, Forest& forest) {
+    std::vector<int> rows, labels;
+    for (int i = 0; i < int(study.trials.size()); ++i) {
+      const int label = gesture ? study.trials[size_t(i)].gesture : study.trials[size_t(i)].emotion;
+      if (label < 0) continue;
+      rows.push_back(i);
+      labels.push_back(label);
+    }
+    if (rows.empty())
+      throw InputError(study.name, gesture ? "trials with gesture labels" : "trials with emotions");
+    FeatureMatrix sub(Eigen::Index(rows.size()), x.cols());
+    for (size_t r = 0; r < rows.size(); ++r)
+      sub.row(Eigen::Index(r)) = x.row(rows[r]);
+    const int classes = gesture ? int(study.gestures.size()) : int(study.emotions.size());
+    forest.train(sub, labels, classes, options.forest, progress);
+  };
+  trainOn(false, model.emotion);
+  if (options.gesture && !study.gestures.empty()) {
+    model.gestures = study.gestures;
+    Forest g;
+    trainOn(true, g);
+    model.gesture = std::move(g);
+    if (!study.survey.empty()) {
+      try {
+        model.emotionGivenGesture = surveyPriors(study).emotionGivenGesture;
+      } catch (const InputError&) {
+        model.emotionGivenGesture.resize(0, 0);  // a survey that does not fit: no fusion
+      }
+    }
+  }
+  model.description = "trained on " + study.name + " (" + std::to_string(study.trials.size()) +
+                      " trials, " + std::to_string(options.forest.trees) + " trees, seed " +
+                      std::to_string(options.forest.seed) + ")";
+  return model;
+}
+
+LiveRecognizer::LiveRecognizer(std::shared_ptr<const LiveModel> model, LiveOptions options)
+    : model_(std::move(model)), options_(options), segmenter_(options.segmenter) {
+  if (!model_) throw std::invalid_argument("LiveRecognizer: no model");
+  const double rate = model_->sampleRate;
+  const int64_t maxTouch =
+      options_.maxTouchFrames > 0 ? options_.maxTouchFrames : int64_t(std::ceil(120 * rate));
+  // Room for the quiet tail the segmenter waits through before it reports the offset.
+  capacity_ = maxTouch + int64_t(std::ceil(options_.segmenter.offsetSeconds * rate)) + 16;
+  const int np = model_->layout.channelCount();
+  pressureRing_.setZero(capacity_, np);
+  accelRing_.setZero(capacity_, 3);
+  scratch_.layout = model_->layout;
+  scratch_.emotions = model_->emotions;
+  scratch_.gestures = model_->gestures;
+  scratch_.trials.resize(1);
+  scratch_.trials[0].sampleRate = rate;
+  scratch_.nominalSampleRate = rate;
+  options_.updateEvery = std::max(1, options_.updateEvery);
+}
+
+void LiveRecognizer::appendFrame(const Frame& frame) {
+  const int64_t row = segmenter_.frames() % capacity_;
+  const int np = int(frame.pressure.size());
+  for (int c = 0; c < np; ++c)
+    pressureRing_(row, c) = frame.pressure[size_t(c)];
+  for (int i = 0; i < 3; ++i)
+    accelRing_(row, i) = i < int(frame.accel.size()) ? frame.accel[size_t(i)] : 0.0f;
+  lastPressure_ = frame.pressure;
+  lastAccel_ = frame.accel;
+}
+
+void LiveRecognizer::recompute(int64_t firstFrame, int64_t endFrame) {
+  const double rate = model_->sampleRate;
+  if (options_.windowSeconds > 0)
+    firstFrame =
+        std::max(firstFrame, endFrame - int64_t(std::llround(options_.windowSeconds * rate)));
+  // Only the last capacity_ frames are still in the ring.
+  firstFrame = std::max(firstFrame, segmenter_.frames() - capacity_);
+  const int64_t n = endFrame - firstFrame;
+  if (n <= 0) return;
+  Trial& t = scratch_.trials[0];
+  const int np = model_->layout.channelCount();
+  t.pressure.resize(n, np);
+  t.accel.resize(model_->layout.hasAccelerometer ? n : 0, 3);
+  for (int64_t i = 0; i < n; ++i) {
+    const int64_t row = (firstFrame + i) % capacity_;
+    t.pressure.row(i) = pressureRing_.row(row);
+    if (model_->layout.hasAccelerometer) t.accel.row(i) = accelRing_.row(row);
+  }
+  const FeatureMatrix x = extractFeatures(scratch_, singleThreaded(model_->features));
+
+  LiveEstimate& e = estimate_;
+  const Eigen::MatrixXf pe = model_->emotion.predictProbabilities(x);
+  e.emotionProbabilities.assign(pe.data(), pe.data() + pe.size());
+  e.fusedProbabilities = e.emotionProbabilities;
+  e.gestureProbabilities.clear();
+  e.gesture = -1;
+  if (model_->hasGesture()) {
+    const Eigen::MatrixXf pg = model_->gesture->predictProbabilities(x);
+    e.gestureProbabilities.assign(pg.data(), pg.data() + pg.size());
+    e.gesture = argmax(e.gestureProbabilities);
+    if (options_.alpha < 1 && model_->canFuse()) {
+      const Eigen::MatrixXf fromG = affectFromGestures(pg, model_->emotionGivenGesture);
+      const float a = float(std::clamp(options_.alpha, 0.0, 1.0));
+      for (int i = 0; i < int(e.fusedProbabilities.size()); ++i)
+        e.fusedProbabilities[size_t(i)] = a * pe(0, i) + (1 - a) * fromG(0, i);
+    }
+  }
+  e.emotion = argmax(e.fusedProbabilities);
+  e.valid = true;
+}
+
+bool LiveRecognizer::push(const Frame& frame) {
+  if (frame.type != FrameType::Samples) return false;
+  const int np = model_->layout.channelCount();
+  const size_t na = model_->layout.hasAccelerometer ? 3 : 0;
+  if (int(frame.pressure.size()) != np || frame.accel.size() != na) {
+    ++mismatched_;
+    return false;
+  }
+  appendFrame(frame);
+  const int64_t index = segmenter_.frames();
+  const SegmenterEvent ev = segmenter_.push(frame.pressure.data(), np, frame.accel.data(), int(na),
+                                            double(frame.timestampUs) * 1e-6);
+  LiveEstimate& e = estimate_;
+  const double rate = model_->sampleRate;
+  e.frames = uint64_t(segmenter_.frames());
+  e.activity = segmenter_.activity();
+  e.final = false;
+  if (ev.kind == SegmenterEvent::Onset) {
+    ++e.touchNumber;
+    e.valid = false;
+    e.emotion = e.gesture = -1;
+    e.emotionProbabilities.clear();
+    e.fusedProbabilities.clear();
+    e.gestureProbabilities.clear();
+    sinceUpdate_ = 0;
+  }
+  if (ev.kind == SegmenterEvent::Offset) {
+    e.touching = false;
+    e.final = true;
+    e.touchFrames = ev.endFrame - ev.startFrame + 1;
+    e.touchSeconds = double(e.touchFrames) / rate;
+    if (e.touchSeconds >= options_.minTouchSeconds) recompute(ev.startFrame, ev.endFrame + 1);
+    return true;
+  }
+  e.touching = segmenter_.touching();
+  if (!e.touching) return false;
+  const int64_t start = segmenter_.touchStart();
+  e.touchFrames = index - start + 1;
+  e.touchSeconds = double(e.touchFrames) / rate;
+  if (e.touchSeconds < options_.minTouchSeconds) return false;
+  if (++sinceUpdate_ < options_.updateEvery && e.valid) return false;
+  sinceUpdate_ = 0;
+  recompute(start, index + 1);
+  return true;
+}
+
+Trial trialPrefix(const Trial& trial, int64_t samples) {
+  samples = std::clamp<int64_t>(samples, 1, std::max<int64_t>(1, trial.samples()));
+  Trial t;
+  t.id = trial.id;
+  t.participant = trial.participant;
+  t.emotion = trial.emotion;
+  t.gesture = trial.gesture;
+  t.sampleRate = trial.sampleRate;
+  t.conditions = trial.conditions;
+  t.pressure = trial.pressure.topRows(std::min<int64_t>(samples, trial.pressure.rows()));
+  t.accel = trial.accel.topRows(std::min<int64_t>(samples, trial.accel.rows()));
+  return t;
+}
+
+EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecognitionOptions& options,
+                                        Progress* progress) {
+  if (study.emotions.empty()) throw InputError(study.name, "the study has no emotion labels");
+  const int n = int(study.trials.size());
+  const bool gestures = options.gesture && !study.gestures.empty();
+  EarlyRecognitionResult r;
+  r.fractions = options.fractions;
+  r.samples = n;
+  r.emotionChance = 1.0 / double(study.emotions.size());
+  r.gestureChance = gestures ? 1.0 / double(study.gestures.size()) : 0;
+  const int nf = int(options.fractions.size());
+
+  // Features of every prefix, built in chunks of trials so only a slice of the study is copied.
+  std::vector<FeatureMatrix> prefixFeatures(static_cast<size_t>(nf));
+  r.meanSecondsSeen.assign(size_t(nf), 0);
+  const int chunk = 256;
+  for (int f = 0; f < nf; ++f) {
+    const double frac = std::clamp(options.fractions[size_t(f)], 0.0, 1.0);
+    FeatureMatrix& xf = prefixFeatures[size_t(f)];
+    if (frac >= 1.0) {
+      xf = extractFeatures(study, options.features);
+      for (const Trial& t : study.trials)
+        r.meanSecondsSeen[size_t(f)] += t.duration();
+    } else {
+      Study part;
+      part.layout = study.layout;
+      part.emotions = study.emotions;
+      part.gestures = study.gestures;
+      part.nominalSampleRate = study.nominalSampleRate;
+      for (int s = 0; s < n; s += chunk) {
+        part.trials.clear();
+        for (int i = s; i < std::min(n, s + chunk); ++i) {
+          const Trial& t = study.trials[size_t(i)];
+          part.trials.push_back(trialPrefix(t, int64_t(std::ceil(frac * double(t.samples())))));
+          r.meanSecondsSeen[size_t(f)] += part.trials.back().duration();
+        }
+        const FeatureMatrix x = extractFeatures(part, options.features);
+        if (xf.size() == 0) xf.resize(n, x.cols());
+        xf.middleRows(s, x.rows()) = x;
+      }
+    }
+    r.meanSecondsSeen[size_t(f)] /= std::max(1, n);
+  }
+  const FeatureMatrix* full = nullptr;
+  for (int f = 0; f < nf; ++f)
+    if (options.fractions[size_t(f)] >= 1.0) full = &prefixFeatures[size_t(f)];
+  FeatureMatrix fullOwned;
+  if (!full) {
+    fullOwned = extractFeatures(study, options.features);
+    full = &fullOwned;
+  }
+
+  std::vector<int> emotion(static_cast<size_t>(n), -1), gesture(static_cast<size_t>(n), -1);
+  for (int i = 0; i < n; ++i) {
+    emotion[size_t(i)] = study.trials[size_t(i)].emotion;
+    gesture[size_t(i)] = study.trials[size_t(i)].gesture;
+  }
+  const std::vector<int> folds = stratifiedFolds(emotion, options.folds, options.seed);
+  if (progress)
+    progress->addTotal(int64_t(options.folds) * options.forest.trees * (gestures ? 2 : 1));
+  std::vector<int64_t> correctE(size_t(nf), 0), correctG(size_t(nf), 0);
+  int64_t testedE = 0, testedG = 0;
+  for (int k = 0; k < options.folds; ++k) {
+    for (bool isGesture : {false, true}) {
+      if (isGesture && !gestures) continue;
+      const std::vector<int>& labels = isGesture ? gesture : emotion;
+      std::vector<int> trainRows, trainLabels, testRows;
+      for (int i = 0; i < n; ++i) {
+        if (labels[size_t(i)] < 0) continue;
+        (folds[size_t(i)] == k ? testRows : trainRows).push_back(i);
+        if (folds[size_t(i)] != k) trainLabels.push_back(labels[size_t(i)]);
+      }
+      if (testRows.empty() || trainRows.empty()) continue;
+      FeatureMatrix xt(Eigen::Index(trainRows.size()), full->cols());
+      for (size_t r2 = 0; r2 < trainRows.size(); ++r2)
+        xt.row(Eigen::Index(r2)) = full->row(trainRows[r2]);
+      Forest forest;
+      const int classes = isGesture ? int(study.gestures.size()) : int(study.emotions.size());
+      forest.train(xt, trainLabels, classes, options.forest, progress);
+      (isGesture ? testedG : testedE) += int64_t(testRows.size());
+      for (int f = 0; f < nf; ++f) {
+        FeatureMatrix xs(Eigen::Index(testRows.size()), full->cols());
+        for (size_t r2 = 0; r2 < testRows.size(); ++r2)
+          xs.row(Eigen::Index(r2)) = prefixFeatures[size_t(f)].row(testRows[r2]);
+        const std::vector<int> decided = forest.predict(xs);
+        for (size_t r2 = 0; r2 < testRows.size(); ++r2)
+          if (decided[r2] == labels[size_t(testRows[r2])])
+            ++(isGesture ? correctG : correctE)[size_t(f)];
+      }
+    }
+  }
+  for (int f = 0; f < nf; ++f) {
+    r.emotionAccuracy.push_back(testedE ? double(correctE[size_t(f)]) / double(testedE) : 0);
+    if (gestures)
+      r.gestureAccuracy.push_back(testedG ? double(correctG[size_t(f)]) / double(testedG) : 0);
+  }
+  return r;
+}
+
+}  // namespace ta

@@ -1,0 +1,194 @@
+#include "io/live_model.hpp"
+
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+
+namespace ta::io {
+
+namespace {
+
+constexpr char kMagic[8] = {'T', 'A', 'L', 'I', 'V', 'E', '1', '\n'};
+
+void putU64(std::string& s, uint64_t v) {
+  for (int i = 0; i < 8; ++i)
+    s.push_back(char(uint8_t(v >> (8 * i))));
+}
+
+uint64_t getU64(const std::string& s, size_t at) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i)
+    v |= uint64_t(uint8_t(s[at + size_t(i)])) << (8 * i);
+  return v;
+}
+
+uint32_t crcOf(const std::string& s, size_t n) {
+  return crc32({reinterpret_cast<const uint8_t*>(s.data()), n});
+}
+
+const char* featureSetName(FeatureSet s) {
+  switch (s) {
+    case FeatureSet::Paper:
+      return "paper";
+    case FeatureSet::Grid:
+      return "grid";
+    case FeatureSet::PaperAndGrid:
+      return "paper+grid";
+  }
+  return "paper";
+}
+
+}  // namespace
+
+std::string serializeLiveModel(const LiveModel& m) {
+  using nlohmann::json;
+  json h;
+  h["format"] = "touchaffect live model";
+  h["version"] = 1;
+  h["description"] = m.description;
+  h["sample_rate"] = m.sampleRate;
+  json channels = json::array();
+  for (const PressureChannel& c : m.layout.pressure)
+    channels.push_back({{"name", c.name},
+                        {"region", c.region},
+                        {"position", {c.position.x(), c.position.y(), c.position.z()}}});
+  h["layout"] = {{"pressure", channels},
+                 {"accelerometer", m.layout.hasAccelerometer},
+                 {"grid_rows", m.layout.gridRows},
+                 {"grid_cols", m.layout.gridCols},
+                 {"pressure_full_scale", m.layout.pressureFullScale}};
+  json emotions = json::array();
+  for (const Emotion& e : m.emotions)
+    emotions.push_back(
+        {{"name", e.name}, {"code", e.code}, {"valence", e.valence}, {"arousal", e.arousal}});
+  h["emotions"] = emotions;
+  h["emotions_on_affect_grid"] = m.emotionsOnAffectGrid;
+  h["gestures"] = m.gestures;
+  h["features"] = {
+      {"set", featureSetName(m.features.set)},
+      {"top_channels", m.features.topChannels},
+      {"variance_divisor", m.features.varianceDivisor == VarianceDivisor::Population ? "T" : "T-1"},
+      {"exclude_dc_bin", m.features.excludeDcBin},
+      {"location_features", m.features.locationFeatures}};
+  json priors = json::array();
+  for (Eigen::Index g = 0; g < m.emotionGivenGesture.rows(); ++g) {
+    std::vector<double> row(size_t(m.emotionGivenGesture.cols()));
+    for (Eigen::Index e = 0; e < m.emotionGivenGesture.cols(); ++e)
+      row[size_t(e)] = m.emotionGivenGesture(g, e);
+    priors.push_back(row);
+  }
+  h["emotion_given_gesture"] = priors;
+
+  const std::string header = h.dump();
+  const std::string emotion = m.emotion.serialize();
+  const std::string gesture = m.gesture ? m.gesture->serialize() : std::string();
+  std::string out(kMagic, sizeof kMagic);
+  putU64(out, header.size());
+  out += header;
+  putU64(out, emotion.size());
+  out += emotion;
+  putU64(out, gesture.size());
+  out += gesture;
+  const uint32_t crc = crcOf(out, out.size());
+  for (int i = 0; i < 4; ++i)
+    out.push_back(char(uint8_t(crc >> (8 * i))));
+  return out;
+}
+
+LiveModel deserializeLiveModel(const std::string& bytes, const std::string& source) {
+  if (bytes.size() < sizeof kMagic + 8 * 3 + 4 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    throw InputError(source, "a TouchAffect live model (from `touchaffect train`)");
+  const size_t body = bytes.size() - 4;
+  uint32_t stored = 0;
+  for (int i = 0; i < 4; ++i)
+    stored |= uint32_t(uint8_t(bytes[body + size_t(i)])) << (8 * i);
+  if (stored != crcOf(bytes, body))
+    throw InputError(source, "an intact model file (checksum mismatch: truncated or corrupt)");
+  size_t at = sizeof kMagic;
+  auto section = [&](const char* name) {
+    if (at + 8 > body) throw InputError(source, std::string("the ") + name + " section");
+    const uint64_t n = getU64(bytes, at);
+    at += 8;
+    if (n > body - at) throw InputError(source, std::string("the ") + name + " section (cut off)");
+    std::string s = bytes.substr(at, size_t(n));
+    at += size_t(n);
+    return s;
+  };
+  const std::string header = section("header");
+  const std::string emotion = section("emotion forest");
+  const std::string gesture = section("gesture forest");
+  LiveModel m;
+  try {
+    const nlohmann::json h = nlohmann::json::parse(header);
+    if (h.at("version").get<int>() != 1) throw InputError(source + ": header.version", "version 1");
+    m.description = h.value("description", "");
+    m.sampleRate = h.at("sample_rate").get<double>();
+    if (!(m.sampleRate > 0)) throw InputError(source + ": header.sample_rate", "a rate > 0 Hz");
+    const auto& l = h.at("layout");
+    for (const auto& c : l.at("pressure")) {
+      PressureChannel pc;
+      pc.name = c.at("name").get<std::string>();
+      pc.region = c.at("region").get<std::string>();
+      const auto p = c.at("position").get<std::vector<float>>();
+      if (p.size() != 3) throw InputError(source + ": header.layout", "3-D channel positions");
+      pc.position = {p[0], p[1], p[2]};
+      m.layout.pressure.push_back(pc);
+    }
+    m.layout.hasAccelerometer = l.at("accelerometer").get<bool>();
+    m.layout.gridRows = l.at("grid_rows").get<int>();
+    m.layout.gridCols = l.at("grid_cols").get<int>();
+    m.layout.pressureFullScale = l.at("pressure_full_scale").get<float>();
+    for (const auto& e : h.at("emotions"))
+      m.emotions.push_back({e.at("name").get<std::string>(), e.at("code").get<std::string>(),
+                            e.at("valence").get<int>(), e.at("arousal").get<int>()});
+    m.emotionsOnAffectGrid = h.at("emotions_on_affect_grid").get<bool>();
+    m.gestures = h.at("gestures").get<std::vector<std::string>>();
+    const auto& f = h.at("features");
+    const std::string set = f.at("set").get<std::string>();
+    m.features.set = set == "grid"         ? FeatureSet::Grid
+                     : set == "paper+grid" ? FeatureSet::PaperAndGrid
+                                           : FeatureSet::Paper;
+    m.features.topChannels = f.at("top_channels").get<int>();
+    m.features.varianceDivisor = f.at("variance_divisor").get<std::string>() == "T"
+                                     ? VarianceDivisor::Population
+                                     : VarianceDivisor::SampleMinusOne;
+    m.features.excludeDcBin = f.at("exclude_dc_bin").get<bool>();
+    m.features.locationFeatures = f.at("location_features").get<bool>();
+    const auto& pr = h.at("emotion_given_gesture");
+    if (!pr.empty()) {
+      m.emotionGivenGesture.resize(Eigen::Index(pr.size()), Eigen::Index(m.emotions.size()));
+      for (size_t g = 0; g < pr.size(); ++g) {
+        const auto row = pr[g].get<std::vector<double>>();
+        if (row.size() != m.emotions.size())
+          throw InputError(source + ": header.emotion_given_gesture", "one value per emotion");
+        for (size_t e = 0; e < row.size(); ++e)
+          m.emotionGivenGesture(Eigen::Index(g), Eigen::Index(e)) = row[e];
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": header", std::string("a valid model header (") + e.what() + ")");
+  }
+  m.emotion = Forest::deserialize(emotion, source + ": emotion forest");
+  if (m.emotion.classCount() != int(m.emotions.size()))
+    throw InputError(source, "an emotion forest with one class per emotion");
+  if (!gesture.empty()) {
+    m.gesture = Forest::deserialize(gesture, source + ": gesture forest");
+    if (m.gesture->classCount() != int(m.gestures.size()))
+      throw InputError(source, "a gesture forest with one class per gesture");
+    if (m.gesture->featureCount() != m.emotion.featureCount())
+      throw InputError(source, "emotion and gesture forests on the same features");
+  }
+  return m;
+}
+
+void saveLiveModel(const LiveModel& model, const std::string& path) {
+  writeFileAtomically(path, serializeLiveModel(model));
+}
+
+LiveModel loadLiveModel(const std::string& path) {
+  return deserializeLiveModel(readFile(path), path);
+}
+
+}  // namespace ta::io
