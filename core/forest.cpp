@@ -439,6 +439,7 @@ std::vector<double> Forest::permutationImportance() const {
 void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
                    const ForestOptions& options, Progress* progress) {
   ThreadPool pool(options.threads);
+  if (progress) progress->addTotal(options.trees);
   train(x, labels, classCount, options, progress, pool);
 }
 
@@ -490,7 +491,6 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
   std::vector<std::vector<double>> treePermDrop(options.computeOob ? trees : 0);
 
   std::vector<Workspace> workspaces(size_t(pool.threadCount()));
-  if (progress) progress->addTotal(trees);
   pool.parallelFor(trees, [&](int64_t t, int worker) {
     if (progress && progress->cancelled()) throw Cancelled();
     Workspace& ws = workspaces[size_t(worker)];

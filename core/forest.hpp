@@ -38,6 +38,8 @@ class Forest {
   void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
              const ForestOptions& options, Progress* progress = nullptr);
   // The same on an existing pool (options.threads is ignored): cross-validation reuses one.
+  // Advances `progress` per tree but leaves progress->total to the caller (who knows the
+  // whole job, e.g. folds x trees).
   void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
              const ForestOptions& options, Progress* progress, ThreadPool& pool);
 

@@ -1,0 +1,269 @@
+#include "core/cv.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "core/random.hpp"
+#include "core/thread_pool.hpp"
+
+namespace ta {
+
+std::vector<int> stratifiedFolds(const std::vector<int>& strata, int folds, uint64_t seed) {
+  if (folds < 1) throw std::invalid_argument("stratifiedFolds: folds must be >= 1");
+  // As make_synth.py: each stratum's rows shuffled, dealt round-robin, the dealing position
+  // carrying over from stratum to stratum (strata in increasing order), so every fold gets
+  // floor/ceil of each stratum and fold sizes differ by at most 1.
+  std::map<int, std::vector<int>> byStratum;
+  for (size_t i = 0; i < strata.size(); ++i)
+    byStratum[strata[i]].push_back(int(i));
+  Rng rng(seed);
+  std::vector<int> fold(strata.size(), 0);
+  int position = 0;
+  for (auto& [stratum, rows] : byStratum) {
+    rng.shuffle(rows.begin(), rows.end());
+    for (size_t j = 0; j < rows.size(); ++j)
+      fold[size_t(rows[j])] = int((position + j) % folds);
+    position = int((position + rows.size()) % folds);
+  }
+  return fold;
+}
+
+std::vector<int> stratifiedFoldsWithinGroups(const std::vector<int>& strata,
+                                             const std::vector<int>& groups, int folds,
+                                             uint64_t seed) {
+  if (strata.size() != groups.size())
+    throw std::invalid_argument("stratifiedFoldsWithinGroups: strata and groups differ in size");
+  std::map<int, std::vector<int>> byGroup;
+  for (size_t i = 0; i < groups.size(); ++i)
+    byGroup[groups[i]].push_back(int(i));
+  std::vector<int> fold(strata.size(), 0);
+  for (const auto& [group, rows] : byGroup) {
+    std::vector<int> sub;
+    sub.reserve(rows.size());
+    for (int r : rows)
+      sub.push_back(strata[size_t(r)]);
+    // Each group's folds depend only on (seed, group), not on the other groups.
+    const std::vector<int> f = stratifiedFolds(sub, folds, deriveSeed(seed, uint64_t(group)));
+    for (size_t j = 0; j < rows.size(); ++j)
+      fold[size_t(rows[j])] = f[j];
+  }
+  return fold;
+}
+
+namespace {
+
+struct Split {
+  std::vector<int> train, test;
+  int fold = 0;
+};
+
+Eigen::MatrixXd rowNormalise(const Eigen::MatrixXd& m) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(m.rows(), m.cols());
+  for (int r = 0; r < m.rows(); ++r) {
+    const double s = m.row(r).sum();
+    if (s > 0) out.row(r) = m.row(r) / s;
+  }
+  return out;
+}
+
+}  // namespace
+
+CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
+                       const std::vector<std::string>& classes,
+                       const std::vector<int>& participants, const CvOptions& options,
+                       Progress* progress) {
+  const auto started = std::chrono::steady_clock::now();
+  const int64_t n = x.rows();
+  const int c = int(classes.size());
+  if (int64_t(labels.size()) != n || int64_t(participants.size()) != n)
+    throw std::invalid_argument("crossValidate: labels/participants do not match the rows");
+  if (c < 1) throw std::invalid_argument("crossValidate: no classes");
+  for (int l : labels)
+    if (l < 0 || l >= c) throw std::invalid_argument("crossValidate: label out of range");
+  if (!options.foldOverride.empty() && int64_t(options.foldOverride.size()) != n)
+    throw std::invalid_argument("crossValidate: foldOverride has the wrong size");
+  if (options.folds < 2 && options.foldOverride.empty() &&
+      (options.mode == CvMode::Pooled || options.mode == CvMode::Individual))
+    throw std::invalid_argument("crossValidate: need at least 2 folds");
+
+  CvResult result;
+  result.classes = classes;
+  result.truth = labels;
+  result.participant = participants;
+  result.decided.assign(size_t(n), -1);
+  result.fold.assign(size_t(n), -1);
+  result.probabilities = Eigen::MatrixXf::Zero(n, c);
+
+  // The train/test splits of the protocol, in a fixed order.
+  std::vector<Split> splits;
+  std::set<int> people(participants.begin(), participants.end());
+  auto foldsFor = [&](bool withinParticipants) {
+    if (!options.foldOverride.empty()) return options.foldOverride;
+    return withinParticipants
+               ? stratifiedFoldsWithinGroups(labels, participants, options.folds, options.seed)
+               : stratifiedFolds(labels, options.folds, options.seed);
+  };
+  switch (options.mode) {
+    case CvMode::Pooled: {
+      const std::vector<int> fold = foldsFor(false);
+      const int k = *std::max_element(fold.begin(), fold.end()) + 1;
+      for (int f = 0; f < k; ++f) {
+        Split s;
+        s.fold = f;
+        for (int64_t i = 0; i < n; ++i)
+          (fold[size_t(i)] == f ? s.test : s.train).push_back(int(i));
+        if (!s.test.empty() && !s.train.empty()) splits.push_back(std::move(s));
+      }
+      break;
+    }
+    case CvMode::Individual: {
+      const std::vector<int> fold = foldsFor(true);
+      const int k = *std::max_element(fold.begin(), fold.end()) + 1;
+      for (int p : people)
+        for (int f = 0; f < k; ++f) {
+          Split s;
+          s.fold = f;
+          for (int64_t i = 0; i < n; ++i)
+            if (participants[size_t(i)] == p)
+              (fold[size_t(i)] == f ? s.test : s.train).push_back(int(i));
+          if (!s.test.empty() && !s.train.empty()) splits.push_back(std::move(s));
+        }
+      break;
+    }
+    case CvMode::LeaveOneParticipantOut:
+      for (int p : people) {
+        Split s;
+        s.fold = p;
+        for (int64_t i = 0; i < n; ++i)
+          (participants[size_t(i)] == p ? s.test : s.train).push_back(int(i));
+        if (!s.test.empty() && !s.train.empty()) splits.push_back(std::move(s));
+      }
+      break;
+    case CvMode::HeldOutParticipants: {
+      if (options.testParticipants.empty())
+        throw std::invalid_argument("crossValidate: no test participants given");
+      const std::set<int> test(options.testParticipants.begin(), options.testParticipants.end());
+      Split s;
+      for (int64_t i = 0; i < n; ++i)
+        (test.count(participants[size_t(i)]) ? s.test : s.train).push_back(int(i));
+      if (s.test.empty())
+        throw std::invalid_argument("crossValidate: the test participants have no samples");
+      if (s.train.empty()) throw std::invalid_argument("crossValidate: no training samples left");
+      splits.push_back(std::move(s));
+      break;
+    }
+  }
+
+  ThreadPool pool(options.forest.threads);
+  if (progress) progress->addTotal(int64_t(splits.size()) * options.forest.trees);
+  for (size_t si = 0; si < splits.size(); ++si) {
+    const Split& s = splits[si];
+    FeatureMatrix xt(int64_t(s.train.size()), x.cols()), xs(int64_t(s.test.size()), x.cols());
+    std::vector<int> yt(s.train.size());
+    for (size_t i = 0; i < s.train.size(); ++i) {
+      xt.row(int64_t(i)) = x.row(s.train[i]);
+      yt[i] = labels[size_t(s.train[i])];
+    }
+    for (size_t i = 0; i < s.test.size(); ++i)
+      xs.row(int64_t(i)) = x.row(s.test[i]);
+    ForestOptions fo = options.forest;
+    // Each split's forest has its own seed stream, so splits are independent of one another.
+    fo.seed = deriveSeed(options.forest.seed, si);
+    Forest forest;
+    forest.train(xt, yt, c, fo, progress, pool);
+    const Eigen::MatrixXi votes = forest.voteCounts(xs, &pool);
+    const float trees = float(forest.treeCount());
+    for (size_t i = 0; i < s.test.size(); ++i) {
+      const int row = s.test[i];
+      int best = 0;
+      for (int k = 0; k < c; ++k) {
+        result.probabilities(row, k) = float(votes(int64_t(i), k)) / trees;
+        if (votes(int64_t(i), k) > votes(int64_t(i), best)) best = k;
+      }
+      result.decided[size_t(row)] = best;
+      result.fold[size_t(row)] = s.fold;
+    }
+  }
+
+  // Metrics over the tested samples.
+  result.confusion = Eigen::MatrixXd::Zero(c, c);
+  int64_t tested = 0, correct = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    const int d = result.decided[size_t(i)];
+    if (d < 0) continue;
+    result.confusion(labels[size_t(i)], d) += 1;
+    ++tested;
+    correct += d == labels[size_t(i)];
+  }
+  result.pooledAccuracy = tested > 0 ? double(correct) / double(tested) : std::nan("");
+  result.precision.assign(size_t(c), 0.0);
+  result.recall.assign(size_t(c), 0.0);
+  result.f1.assign(size_t(c), 0.0);
+  for (int k = 0; k < c; ++k) {
+    const double tp = result.confusion(k, k);
+    const double predicted = result.confusion.col(k).sum();
+    const double actual = result.confusion.row(k).sum();
+    const double pr = predicted > 0 ? tp / predicted : 0.0;
+    const double rc = actual > 0 ? tp / actual : 0.0;
+    result.precision[size_t(k)] = pr;
+    result.recall[size_t(k)] = rc;
+    result.f1[size_t(k)] = pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0.0;
+  }
+
+  // Per participant (every mode: useful for LOPO and held-out too).
+  const int maxParticipant = people.empty() ? -1 : *people.rbegin();
+  std::vector<Eigen::MatrixXd> perParticipant;
+  if (maxParticipant >= 0) {
+    result.participantAccuracy.assign(size_t(maxParticipant + 1), std::nan(""));
+    perParticipant.assign(size_t(maxParticipant + 1), Eigen::MatrixXd::Zero(c, c));
+    std::vector<int64_t> ok(size_t(maxParticipant + 1), 0), all(size_t(maxParticipant + 1), 0);
+    for (int64_t i = 0; i < n; ++i) {
+      const int p = participants[size_t(i)], d = result.decided[size_t(i)];
+      if (p < 0 || d < 0) continue;
+      perParticipant[size_t(p)](labels[size_t(i)], d) += 1;
+      ++all[size_t(p)];
+      ok[size_t(p)] += d == labels[size_t(i)];
+    }
+    for (int p = 0; p <= maxParticipant; ++p)
+      if (all[size_t(p)] > 0)
+        result.participantAccuracy[size_t(p)] = double(ok[size_t(p)]) / double(all[size_t(p)]);
+  }
+  if (options.mode == CvMode::Individual) {
+    // METHOD.md section 5: average of the row-normalised per-participant matrices, each row
+    // averaged over the participants that have samples of that class.
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(c, c);
+    Eigen::VectorXd rows = Eigen::VectorXd::Zero(c);
+    for (const Eigen::MatrixXd& m : perParticipant) {
+      const Eigen::MatrixXd normalised = rowNormalise(m);
+      for (int r = 0; r < c; ++r)
+        if (m.row(r).sum() > 0) {
+          sum.row(r) += normalised.row(r);
+          rows[r] += 1;
+        }
+    }
+    result.rowNormalised = Eigen::MatrixXd::Zero(c, c);
+    for (int r = 0; r < c; ++r)
+      if (rows[r] > 0) result.rowNormalised.row(r) = sum.row(r) / rows[r];
+    double total = 0;
+    int counted = 0;
+    for (double a : result.participantAccuracy)
+      if (!std::isnan(a)) {
+        total += a;
+        ++counted;
+      }
+    result.accuracy = counted > 0 ? total / counted : std::nan("");
+  } else {
+    result.rowNormalised = rowNormalise(result.confusion);
+    result.accuracy = result.pooledAccuracy;
+  }
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace ta
