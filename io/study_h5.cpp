@@ -165,15 +165,14 @@ struct Writer {
     const hsize_t dims[2] = {rows, cols};
     Id space(H5Screate_simple(2, dims, nullptr), H5Sclose);
     Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-    if (rows > 0 && cols > 0) {
-      // About 1 MiB per chunk: big enough for fast sequential I/O, small for partial reads.
+    // Uncompressed: contiguous, so each trial is one direct read into its matrix (no chunk
+    // cache copy). Compressed: chunks of about 1 MiB.
+    if (compression > 0 && rows > 0 && cols > 0) {
       const hsize_t chunkRows = std::clamp<hsize_t>((1u << 20) / (cols * 4), 1, rows);
       const hsize_t chunk[2] = {chunkRows, cols};
       H5Pset_chunk(dcpl, 2, chunk);
-      if (compression > 0) {
-        H5Pset_shuffle(dcpl);
-        H5Pset_deflate(dcpl, unsigned(std::min(compression, 9)));
-      }
+      H5Pset_shuffle(dcpl);
+      H5Pset_deflate(dcpl, unsigned(std::min(compression, 9)));
     }
     Id dapl(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose);
     H5Pset_chunk_cache(dapl, 12421, 32u << 20, 1.0);
