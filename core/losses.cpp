@@ -239,4 +239,28 @@ ConfusionGrid perfectConfusionGrid(const std::vector<Emotion>& emotions) {
   return confusionGrid(perfect, emotions, "perfect classifier");
 }
 
+ConfusionEvaluation evaluateConfusion(const Eigen::MatrixXd& counts,
+                                      const std::vector<Loss>& losses,
+                                      const std::vector<Emotion>& emotions) {
+  if (counts.rows() != counts.cols() || size_t(counts.rows()) != emotions.size())
+    throw std::invalid_argument("confusion matrix does not match the emotion count");
+  ConfusionEvaluation ev;
+  ev.emotions = emotions;
+  ev.confusion = counts;
+  ev.samples = counts.rowwise().sum();
+  const double total = counts.sum();
+  if (total > 0) ev.accuracy = counts.trace() / total;
+  ev.classAccuracy.assign(emotions.size(), kNaN);
+  for (Eigen::Index i = 0; i < counts.rows(); ++i)
+    if (ev.samples(i) > 0) ev.classAccuracy[size_t(i)] = counts(i, i) / ev.samples(i);
+  const RowDistribution distribution = rowNormalise(counts);
+  ev.tables = lossTables(losses, distribution, ev.samples);
+  bool hasDiscrete = false;
+  for (const LossTable& t : ev.tables)
+    hasDiscrete |= t.key == "LD";
+  if (hasDiscrete) ev.nearMiss = nearMissAnalysis(ev.tables);
+  ev.grid = confusionGrid(distribution, emotions, "confusion");
+  return ev;
+}
+
 }  // namespace ta

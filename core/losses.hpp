@@ -109,6 +109,21 @@ ConfusionGrid confusionGrid(const RowDistribution& distribution,
                             const std::vector<Emotion>& emotions, std::string title);
 ConfusionGrid perfectConfusionGrid(const std::vector<Emotion>& emotions);
 
+// Everything `touchaffect evaluate` reports for an external confusion matrix of counts.
+struct ConfusionEvaluation {
+  std::vector<Emotion> emotions;
+  Eigen::MatrixXd confusion;                                   // counts, rows true
+  Eigen::VectorXd samples;                                     // row sums
+  double accuracy = std::numeric_limits<double>::quiet_NaN();  // trace / total (NaN if empty)
+  std::vector<double> classAccuracy;  // diagonal / row sum, NaN for rows without samples
+  std::vector<LossTable> tables;      // one per loss, in the order given
+  std::vector<NearMiss> nearMiss;     // empty when there is no LD table
+  ConfusionGrid grid;
+};
+ConfusionEvaluation evaluateConfusion(const Eigen::MatrixXd& counts,
+                                      const std::vector<Loss>& losses,
+                                      const std::vector<Emotion>& emotions);
+
 // Grid position of an emotion: row 0 = arousal +1, column 0 = valence -1.
 inline int gridRow(const Emotion& e) {
   return 1 - e.arousal;
