@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "io/csv_import.hpp"
 #include "io/csv_reader.hpp"
+#include "io/haart.hpp"
 #include "io/study_h5.hpp"
 
 namespace ta::io {
@@ -37,6 +38,7 @@ Study openStudy(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(p, ec)) throw InputError(path, "no such file or directory");
   if (fs::is_directory(p, ec)) {
+    if (isHaartFolder(path)) return loadHaart(path);  // manifest.csv with HAART's columns
     if (fs::is_regular_file(p / "manifest.csv", ec))
       return importManifestFolder(p / "manifest.csv");
     throw InputError(path,
@@ -44,7 +46,11 @@ Study openStudy(const std::string& path) {
                      "manifest.csv (see docs/formats.md), a .csv manifest or a .h5 study file");
   }
   if (hasExtension(p, {".h5", ".hdf5", ".he5"}) || looksLikeHdf5(path)) return loadStudy(path);
-  if (hasExtension(p, {".csv"})) return importManifestFolder(p);
+  if (hasExtension(p, {".csv"})) {
+    if (p.filename() == "manifest.csv" && isHaartFolder(p.parent_path().string()))
+      return loadHaart(p.parent_path().string());
+    return importManifestFolder(p);
+  }
   throw InputError(path,
                    "unknown kind of study; expected a .h5 study file, a manifest .csv or a "
                    "folder containing manifest.csv");
