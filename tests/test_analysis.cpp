@@ -133,7 +133,17 @@ TEST(Analysis, FullStudyPartsAreConsistent) {
   // probabilities; on the out-of-fold truth it need not, so only check it is a valid number.
   EXPECT_TRUE(std::isfinite(g.decisions[1].tables[1].classifier.average));
 
-  EXPECT_FALSE(a.topGestureConfusions.empty());
+  // Top confusions: every off-diagonal cell with a count, largest first (up to the limit).
+  const Eigen::MatrixXd& gc = a.gesturePooled->confusion;
+  int offDiagonal = 0;
+  for (Eigen::Index i = 0; i < gc.rows(); ++i)
+    for (Eigen::Index j = 0; j < gc.cols(); ++j)
+      offDiagonal += i != j && gc(i, j) > 0;
+  EXPECT_EQ(int(a.topGestureConfusions.size()), std::min(offDiagonal, 12));
+  for (const ta::GestureConfusion& tc : a.topGestureConfusions) {
+    EXPECT_NE(tc.truth, tc.decided);
+    EXPECT_DOUBLE_EQ(tc.count, gc(tc.truth, tc.decided));
+  }
   for (size_t k = 1; k < a.topGestureConfusions.size(); ++k)
     EXPECT_GE(a.topGestureConfusions[k - 1].count, a.topGestureConfusions[k].count);
 }
