@@ -29,9 +29,14 @@ constexpr int kPaperParticipants = 31;
 constexpr double kRaterBiasSd = 0.4, kGesturePrefSd = 0.6, kCellSd = 0.7;
 
 // How distinctly each valence is expressed in the touch (the paper: negative emotions hardest).
-double valenceDistinctness(int valence, double negativeKnob) {
-  return valence < 0 ? 0.55 * negativeKnob : valence == 0 ? 0.8 : 1.0;
+double valenceDistinctness(int valence, double negativeKnob, const Calibration& c) {
+  return valence < 0 ? c.negativeDistinct * negativeKnob : valence == 0 ? c.neutralDistinct : 1.0;
 }
+
+struct Block {  // one person feeling one emotion: their own way of expressing it
+  double force = 0, tempo = 0, energy = 0, pitch = 0, roll = 0;  // log-factors, radians
+  std::array<double, kRegionCount> region{};                     // region preference factor
+};
 
 struct Participant {
   double forceScale = 1, tempoScale = 1, energyScale = 1, handScale = 1;
@@ -39,34 +44,41 @@ struct Participant {
   double raterBias = 0;
   std::vector<double> gesturePref;                  // survey, per survey gesture
   std::array<double, kRegionCount> regionPref{};    // where this person likes to touch
-  std::vector<std::array<double, 3>> emotionStyle;  // personal force/tempo/energy per emotion
+  std::vector<Block> blocks;                        // per emotion
   std::vector<std::array<double, 2>> gestureStyle;  // personal force/tempo per survey gesture
 };
 
-Participant makeParticipant(const SimulatorOptions& o, int p, int emotions, int gestures) {
+Participant makeParticipant(const SimulatorOptions& o, const Calibration& c, int p, int emotions,
+                            int gestures) {
   Rng rng(deriveSeed(o.seed, kParticipantStream, uint64_t(p)));
   const double v = o.participantVariability;
   Participant q;
-  q.forceScale = rng.lognormalFactor(0.35 * v);
-  q.tempoScale = rng.lognormalFactor(0.22 * v);
-  q.energyScale = rng.lognormalFactor(0.25 * v);
-  q.handScale = rng.lognormalFactor(0.10 * v);
-  q.expressiveness = rng.lognormalFactor(0.35 * v);
-  q.irregularity = rng.lognormalFactor(0.3 * v);
+  q.forceScale = rng.lognormalFactor(c.personForceSd * v);
+  q.tempoScale = rng.lognormalFactor(c.personTempoSd * v);
+  q.energyScale = rng.lognormalFactor(c.personEnergySd * v);
+  q.handScale = rng.lognormalFactor(c.personHandSd * v);
+  q.expressiveness = rng.lognormalFactor(c.expressivenessSd * v);
+  q.irregularity = rng.lognormalFactor(c.irregularitySd * v);
   q.raterBias = rng.normal(0, kRaterBiasSd * v);
   q.gesturePref.resize(gestures);
   for (double& x : q.gesturePref)
     x = rng.normal(0, kGesturePrefSd * v);
   for (double& x : q.regionPref)
-    x = rng.lognormalFactor(0.6 * v);
-  q.emotionStyle.resize(emotions);
-  for (auto& s : q.emotionStyle)
-    for (double& x : s)
-      x = rng.normal(0, 0.15 * v);
+    x = rng.lognormalFactor(c.regionSd * v);
+  q.blocks.resize(emotions);
+  for (Block& b : q.blocks) {
+    b.force = rng.normal(0, c.blockForceSd * v);
+    b.tempo = rng.normal(0, c.blockTempoSd * v);
+    b.energy = rng.normal(0, c.blockEnergySd * v);
+    b.pitch = rng.normal(0, c.blockTiltSd * v);
+    b.roll = rng.normal(0, c.blockTiltSd * v);
+    for (double& x : b.region)
+      x = rng.normal(0, c.blockRegionSd * v);
+  }
   q.gestureStyle.resize(gestures);
   for (auto& s : q.gestureStyle)
     for (double& x : s)
-      x = rng.normal(0, 0.2 * v);
+      x = rng.normal(0, c.gestureStyleSd * v);
   return q;
 }
 
@@ -160,6 +172,10 @@ SensorLayout simulatedLayout(const SimulatorOptions& options) {
 }
 
 Study simulateStudy(const SimulatorOptions& o, Progress* progress) {
+  return sim::simulateStudyWith(o, sim::Calibration{}, progress);
+}
+
+Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Progress* progress) {
   checkOptions(o);
   const Body body = makeBody(o);
   const SensorModel sensorModel;
@@ -186,7 +202,7 @@ Study simulateStudy(const SimulatorOptions& o, Progress* progress) {
 
   std::vector<Participant> people;
   for (int p = 0; p < o.participants; ++p)
-    people.push_back(makeParticipant(o, p, E, G));
+    people.push_back(makeParticipant(o, c, p, E, G));
   // Centre the survey tendencies over the sample, so that the study's size does not swing by
   // hundreds of trials with the seed (one generous rater shifts the whole count otherwise).
   if (o.participants > 1) {
@@ -247,6 +263,7 @@ Study simulateStudy(const SimulatorOptions& o, Progress* progress) {
   // ---- the protocol: each person feels the emotions in a random order and performs every kept
   // gesture they rated 4-5, in a random order (scale repeats or thins the recordings).
   std::vector<PlannedTrial> plan;
+  std::vector<std::vector<int>> chosenFor(size_t(o.participants) * E);  // survey gesture indices
   for (int p = 0; p < o.participants; ++p) {
     Rng rng(deriveSeed(o.seed, kProtocolStream, uint64_t(p)));
     std::vector<int> emotionOrder(E);
@@ -258,6 +275,7 @@ Study simulateStudy(const SimulatorOptions& o, Progress* progress) {
       std::vector<int> chosen;
       for (int g = 0; g < G; ++g)
         if (kept[g] && study.survey.rating(p, e, g) >= 4) chosen.push_back(g);
+      chosenFor[size_t(p) * E + e] = chosen;
       for (int i = int(chosen.size()) - 1; i > 0; --i)
         std::swap(chosen[i], chosen[rng.below(i + 1)]);
       for (int g : chosen) {
@@ -287,39 +305,58 @@ Study simulateStudy(const SimulatorOptions& o, Progress* progress) {
     perf.gesture = &g;
     perf.duration = std::max(o.minDuration, std::exp(logMean + logSd * rng.normal()));
     // Emotion: arousal raises force, tempo and energy; negative valence presses a little harder
-    // and roughens the touch; positive valence smooths and regularises it.
-    const double k = o.affectStrength * q.expressiveness *
-                     valenceDistinctness(em.valence, o.negativeDistinctness);
+    // and roughens the touch; positive valence smooths and regularises it. On top, the person's
+    // own way of expressing this emotion (the block), all scaled by affectStrength.
+    const double as = o.affectStrength;
+    const double k =
+        as * q.expressiveness * valenceDistinctness(em.valence, o.negativeDistinctness, c);
     const double a = em.arousal, v = em.valence;
-    const auto& es = q.emotionStyle[pt.emotion];
+    const Block& b = q.blocks[pt.emotion];
     const auto& gs = q.gestureStyle[pt.surveyGesture];
     const double tv = o.trialVariability;
     perf.force = g.force * q.forceScale *
-                 std::exp(k * (0.30 * a - 0.08 * v) + o.affectStrength * es[0] + gs[0]) *
-                 rng.lognormalFactor(0.22 * tv);
-    perf.tempo = g.tempo * q.tempoScale *
-                 std::exp(k * 0.22 * a + o.affectStrength * es[1] + gs[1]) *
-                 rng.lognormalFactor(0.12 * tv);
-    perf.energy = q.energyScale * std::exp(k * 0.30 * a + o.affectStrength * es[2]) *
+                 std::exp(k * (c.arousalForce * a - c.valenceForce * v) + as * b.force + gs[0]) *
+                 rng.lognormalFactor(c.trialForceSd * tv);
+    perf.tempo = g.tempo * q.tempoScale * std::exp(k * c.arousalTempo * a + as * b.tempo + gs[1]) *
+                 rng.lognormalFactor(c.trialTempoSd * tv);
+    perf.energy = q.energyScale * std::exp(k * c.arousalEnergy * a + as * b.energy) *
+                  rng.lognormalFactor(c.trialEnergySd * tv);
+    perf.travel = g.travel * std::exp(k * c.arousalTravel * a) * rng.lognormalFactor(0.15 * tv);
+    perf.jitter = g.irregular * q.irregularity * std::exp(-k * c.valenceJitter * v) *
                   rng.lognormalFactor(0.2 * tv);
-    perf.travel = g.travel * std::exp(k * 0.15 * a) * rng.lognormalFactor(0.15 * tv);
-    perf.jitter =
-        g.irregular * q.irregularity * std::exp(-k * 0.35 * v) * rng.lognormalFactor(0.2 * tv);
-    perf.tremor = 0.05 * std::exp(k * (-0.5 * v + 0.3 * a));
+    perf.tremor = 0.05 * std::exp(k * (-c.valenceTremor * v + c.arousalTremor * a));
     perf.handScale = q.handScale;
-    // Where: the gesture's regions weighted by the person's liking.
-    double total = 0;
-    std::array<double, kRegionCount> w{};
-    for (int r = 0; r < kRegionCount; ++r)
-      total += (w[r] = g.regions[r] * q.regionPref[r]);
-    double pick = rng.uniform() * total;
-    int region = 0;
-    for (int r = 0; r < kRegionCount; ++r) {
-      if (w[r] <= 0) continue;
-      region = r;
-      if ((pick -= w[r]) < 0) break;
+    perf.pitch = as * b.pitch + rng.normal(0, c.trialTiltSd * tv);
+    perf.roll = as * b.roll + rng.normal(0, c.trialTiltSd * tv);
+    // Where: the gesture's regions weighted by the person's liking (and this block's).
+    auto pickRegion = [&](const GestureSpec& gesture) {
+      double total = 0;
+      std::array<double, kRegionCount> w{};
+      for (int r = 0; r < kRegionCount; ++r)
+        total += (w[r] = gesture.regions[r] * q.regionPref[r] * std::exp(as * b.region[r]));
+      double pick = rng.uniform() * total;
+      int region = 0;
+      for (int r = 0; r < kRegionCount; ++r) {
+        if (w[r] <= 0) continue;
+        region = r;
+        if ((pick -= w[r]) < 0) break;
+      }
+      return Region(region);
+    };
+    perf.region = pickRegion(g);
+    perf.fidget = c.fidgetBase * std::exp(k * c.arousalFidget * a);
+    // An incidental second action, from what this person does when feeling this emotion.
+    if (rng.chance(c.mixChance)) {
+      const auto& pool = chosenFor[size_t(pt.participant) * E + pt.emotion];
+      std::vector<int> others;
+      for (int x : pool)
+        if (x != pt.surveyGesture) others.push_back(x);
+      if (!others.empty()) {
+        perf.secondary = &specs[specOf[others[rng.below(int(others.size()))]]];
+        perf.secondaryScale = rng.uniform(c.mixScaleLo, c.mixScaleHi);
+        perf.secondaryRegion = pickRegion(*perf.secondary);
+      }
     }
-    perf.region = Region(region);
 
     Trial& t = study.trials[i];
     t.id = study.participants[pt.participant] + "-" + em.code + "-" + g.name + "-" +

@@ -84,19 +84,30 @@ double smoothstep(double x) {
   return x * x * (3 - 2 * x);
 }
 
-// First-order low-pass Gaussian noise (unit variance, time constant tau seconds).
+// First-order low-pass Gaussian noise (unit variance, time constant tau seconds); the
+// innovations come from the normal table (five per 64-bit draw).
 void lowpassNoise(Rng& rng, double tau, double dt, std::vector<float>& out) {
+  const auto& table = noiseTable();
   const double a = std::exp(-dt / std::max(tau, dt));
   const double b = std::sqrt(1 - a * a);
   double x = rng.normal();
+  uint64_t r = 0;
+  int left = 0;
   for (float& v : out) {
-    x = a * x + b * rng.normal();
+    if (left == 0) {
+      r = rng.next();
+      left = 5;
+    }
+    x = a * x + b * table[r & 4095];
+    r >>= 12;
+    --left;
     v = float(x);
   }
 }
 
 struct Contact {
   std::vector<float> x, y, f;  // per sample: centre (unfolded, m) and force (N)
+  const GestureSpec* gesture = nullptr;
   double radius = 0.05;
   double nx = 0, ny = 0, nz = 1;  // surface normal at the anchor
 };
@@ -122,122 +133,18 @@ SurfacePoint anchorIn(Region region, int side, Rng& rng, double* uOut, double* p
   return surfacePoint(u, phi);
 }
 
-}  // namespace
-
-void synthesize(const Performance& perf, const Body& body, const SensorModel& sm,
-                const SimulatorOptions& options, Rng& rng, Trial& trial) {
-  const GestureSpec& g = *perf.gesture;
-  const double fs = options.sampleRate;
-  const double dt = 1.0 / fs;
-  const int64_t T = std::max<int64_t>(2, std::llround(perf.duration * fs));
-  const double duration = double(T) * dt;
-  const int nSensors = int(body.sensors.size());
-
-  // ---- whole-body motion first: a toss takes the hands off the body while it flies.
-  std::vector<float> handsOn(T, 1.0f);
-  std::vector<float> ax(T, 0.0f), ay(T, 0.0f), az(T, 0.0f);
-  double pitch0 = rng.normal(0, 0.03), roll0 = rng.normal(0, 0.03);
-  std::vector<float> tiltDrift(T);
-  lowpassNoise(rng, 1.5, dt, tiltDrift);
-  std::vector<float> sway(T);
-  lowpassNoise(rng, 0.4, dt, sway);
-  const double e = perf.energy;
-  const double omega = 2 * kPi * perf.tempo;
-  const double phase0 = rng.uniform(0, 2 * kPi);
-  switch (g.motion) {
-    case Motion::Hold:
-    case Motion::Cradle:
-    case Motion::Lift:
-    case Motion::Swing:
-    case Motion::Toss:
-    case Motion::Shake:
-      // Off the lap, in the hands: a held orientation. Cradled lies on its side or back.
-      if (g.motion == Motion::Cradle) {
-        roll0 = (rng.chance(0.5) ? 1 : -1) * rng.normal(0.55, 0.3);
-        pitch0 = rng.normal(0.15, 0.2);
-      } else {
-        roll0 = rng.normal(0, 0.25);
-        pitch0 = rng.normal(0.25, 0.25);
-      }
-      break;
-    default:
-      break;
-  }
+void addContacts(const GestureSpec& g, double F, double tempo, double travel, Region region,
+                 double phase0, const Performance& perf, double duration, double dt, int64_t T,
+                 const std::vector<float>& handsOn, Rng& rng, std::vector<Contact>& contacts) {
+  const double fs = 1.0 / dt;
+  const double omega = 2 * kPi * tempo;
   const double rampOn = std::min(0.6, duration / 4);
-  for (int64_t t = 0; t < T; ++t) {
-    const double time = double(t) * dt;
-    double pitch = pitch0, roll = roll0;
-    double lx = 0, ly = 0, lz = 0;  // linear acceleration, g, body frame
-    const bool held = g.motion != Motion::None && g.motion != Motion::Push &&
-                      g.motion != Motion::Pull && g.motion != Motion::Jerk &&
-                      g.motion != Motion::Rock;
-    if (held) {
-      pitch += 0.08 * tiltDrift[t];
-      lx += 0.015 * e * sway[t];
-      lz += 0.015 * e * tiltDrift[t];
-    } else {
-      lz += 0.003 * std::sin(2 * kPi * 0.25 * time + phase0);  // the lap breathing
-    }
-    switch (g.motion) {
-      case Motion::Cradle:
-        roll += 0.10 * e * std::sin(omega * time + phase0);
-        break;
-      case Motion::Rock:
-        roll += 0.16 * e * std::sin(omega * time + phase0);
-        pitch += 0.04 * e * std::sin(2 * omega * time);
-        break;
-      case Motion::Lift: {
-        // Up at the start, down at the end: accelerate then decelerate over ~0.8 s.
-        const double up = std::min(0.8, duration / 3), dn = duration - up - 0.2;
-        if (time < up) lz += 0.35 * e * std::sin(2 * kPi * time / up);
-        if (time > dn && time < dn + up) lz -= 0.35 * e * std::sin(2 * kPi * (time - dn) / up);
-        break;
-      }
-      case Motion::Swing: {
-        const double theta = 0.45 * e * std::sin(omega * time + phase0);
-        const double thetaDot = 0.45 * e * omega * std::cos(omega * time + phase0);
-        pitch += theta * 0.3;
-        lz += 0.4 * thetaDot * thetaDot / 9.81 + (std::cos(theta) - 1);
-        lx += 0.12 * e * std::sin(omega * time + phase0);
-        break;
-      }
-      case Motion::Toss: {
-        // Throw (hands accelerate it up), flight (free fall: the accelerometer reads ~0),
-        // catch (a spike). Hands are off the body during the flight.
-        const double period = 1.0 / perf.tempo;
-        const double c = std::fmod(time + phase0 / omega, period) / period;
-        const double flight = std::min(0.45, 0.25 * e);
-        if (c < 0.2)
-          lz += 1.0 * e * std::sin(kPi * c / 0.2);
-        else if (c < 0.2 + flight) {
-          lz -= 1.0;
-          handsOn[t] = 0.0f;
-        } else if (c < 0.2 + flight + 0.1)
-          lz += 1.6 * e * std::sin(kPi * (c - 0.2 - flight) / 0.1);
-        break;
-      }
-      case Motion::Shake:
-        ly += 0.6 * e * std::sin(omega * time + phase0);
-        break;
-      default:
-        break;
-    }
-    // Gravity in the body frame, tilted by pitch (about y) and roll (about x).
-    const double gx = -std::sin(pitch), gy = std::cos(pitch) * std::sin(roll),
-                 gz = std::cos(pitch) * std::cos(roll);
-    // During free fall gravity is not felt; lz = -1 above cancels gz approximately.
-    ax[t] = float(gx + lx);
-    ay[t] = float(gy + ly);
-    az[t] = float(gz + lz);
-  }
-
-  // ---- contacts: where the hand(s) are and how hard they press, sample by sample.
-  std::vector<Contact> contacts(g.hands);
   std::vector<float> drift(T), fast(T);
   const double jitter = perf.jitter;
   double u0 = 0, phi0 = 0;
   for (int h = 0; h < g.hands; ++h) {
-    Contact& c = contacts[h];
+    Contact& c = contacts.emplace_back();
+    c.gesture = &g;
     c.x.assign(T, 0.0f);
     c.y.assign(T, 0.0f);
     c.f.assign(T, 0.0f);
@@ -245,7 +152,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     const int side = g.hands == 2 ? (h == 0 ? 1 : -1) : 0;
     SurfacePoint a;
     if (h == 0) {
-      a = anchorIn(perf.region, side, rng, &u0, &phi0);
+      a = anchorIn(region, side, rng, &u0, &phi0);
     } else {
       // The second hand mirrors the first across the midline, a little offset.
       const double u = std::clamp(u0 + rng.normal(0, 0.05), -0.95, 0.95);
@@ -256,7 +163,6 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     c.nz = a.nz;
     lowpassNoise(rng, 1.5, dt, drift);
     lowpassNoise(rng, 0.04, dt, fast);
-    const double F = perf.force;
     const double dirAngle = g.pattern == Pattern::Oscillate && g.travel < 0.02
                                 ? rng.uniform(0, kPi)
                                 : rng.normal(0, 0.3);  // rubs and strokes go mostly along the body
@@ -278,7 +184,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
         break;
       }
       case Pattern::Impulses: {
-        const double period = 1.0 / perf.tempo;
+        const double period = 1.0 / tempo;
         double tk = rng.uniform(0, period);
         while (tk < duration) {
           const double width = std::max(2.5 * dt, g.duty * period * rng.lognormalFactor(0.2));
@@ -300,10 +206,10 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
       }
       case Pattern::Travel: {
         // Strokes: glide from the head end towards the tail, lift, come back, repeat.
-        const double period = 1.0 / perf.tempo;
+        const double period = 1.0 / tempo;
         double tk = rng.uniform(0, period * 0.5);
         while (tk < duration) {
-          const double len = perf.travel * rng.lognormalFactor(0.2);
+          const double len = travel * rng.lognormalFactor(0.2);
           const double pass = std::max(4 * dt, g.duty * period * rng.lognormalFactor(0.15));
           const double amp = std::max(0.2, 1 + 0.3 * jitter * rng.normal());
           const double sx = a.x + len / 2 + rng.normal(0, 0.01), sy = a.y + rng.normal(0, 0.01);
@@ -323,7 +229,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
       }
       case Pattern::Oscillate: {
         double phase = ph, wx = 0, wy = 0;
-        const double amp = perf.travel;
+        const double amp = travel;
         for (int64_t t = 0; t < T; ++t) {
           phase += omega * dt * std::max(0.2, 1 + 0.6 * jitter * fast[t]);
           wx += wander * std::sqrt(dt) * rng.normal() - 0.2 * dt * wx;
@@ -338,7 +244,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
       }
       case Pattern::Ramps: {
         // Ramp up over duty*period, hold, release, rest; repeat.
-        const double period = 1.0 / perf.tempo;
+        const double period = 1.0 / tempo;
         double tk = rng.uniform(0, period * 0.3);
         while (tk < duration) {
           const double P = period * std::max(0.4, 1 + 0.4 * jitter * rng.normal());
@@ -377,6 +283,141 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
       c.f[t] = float(std::max(0.0, c.f[t] * env * rough * handsOn[t]));
     }
   }
+}
+
+}  // namespace
+
+void synthesize(const Performance& perf, const Body& body, const SensorModel& sm,
+                const SimulatorOptions& options, Rng& rng, Trial& trial) {
+  const GestureSpec& g = *perf.gesture;
+  const double fs = options.sampleRate;
+  const double dt = 1.0 / fs;
+  const int64_t T = std::max<int64_t>(2, std::llround(perf.duration * fs));
+  const double duration = double(T) * dt;
+  const int nSensors = int(body.sensors.size());
+
+  // ---- whole-body motion first: a toss takes the hands off the body while it flies.
+  std::vector<float> handsOn(T, 1.0f);
+  std::vector<float> ax(T, 0.0f), ay(T, 0.0f), az(T, 0.0f);
+  double pitch0 = rng.normal(0, 0.03), roll0 = rng.normal(0, 0.03);
+  std::vector<float> tiltDrift(T);
+  lowpassNoise(rng, 1.5, dt, tiltDrift);
+  std::vector<float> sway(T);
+  lowpassNoise(rng, 0.4, dt, sway);
+  // The whole-body motion comes from the gesture, or from an incidental second action.
+  const bool borrowed =
+      g.motion == Motion::None && perf.secondary && perf.secondary->motion != Motion::None;
+  const GestureSpec& mg = borrowed ? *perf.secondary : g;
+  const double e = perf.energy * (borrowed ? 0.6 * perf.secondaryScale : 1.0);
+  const double motionTempo = perf.tempo * mg.tempo / g.tempo;
+  const double omega = 2 * kPi * motionTempo;
+  const double phase0 = rng.uniform(0, 2 * kPi);
+  std::vector<float> fidget(T);
+  lowpassNoise(rng, 0.25, dt, fidget);
+  switch (mg.motion) {
+    case Motion::Hold:
+    case Motion::Cradle:
+    case Motion::Lift:
+    case Motion::Swing:
+    case Motion::Toss:
+    case Motion::Shake:
+      // Off the lap, in the hands: a held orientation. Cradled lies on its side or back.
+      if (mg.motion == Motion::Cradle) {
+        roll0 = (rng.chance(0.5) ? 1 : -1) * rng.normal(0.3, 0.3);
+        pitch0 = rng.normal(0.15, 0.2);
+      } else {
+        roll0 = rng.normal(0, 0.3);
+        pitch0 = rng.normal(0.25, 0.25);
+      }
+      break;
+    default:
+      break;
+  }
+  pitch0 += perf.pitch;
+  roll0 += perf.roll;
+  for (int64_t t = 0; t < T; ++t) {
+    const double time = double(t) * dt;
+    double pitch = pitch0, roll = roll0;
+    double lx = 0, ly = 0, lz = 0;  // linear acceleration, g, body frame
+    const bool held = g.motion != Motion::None && g.motion != Motion::Push &&
+                      g.motion != Motion::Pull && g.motion != Motion::Jerk &&
+                      g.motion != Motion::Rock;
+    if (held) {
+      pitch += 0.08 * tiltDrift[t];
+      lx += 0.015 * e * sway[t];
+      lz += 0.015 * e * tiltDrift[t];
+    } else {
+      lz += 0.003 * std::sin(2 * kPi * 0.25 * time + phase0);  // the lap breathing
+    }
+    // Handling fidget: agitation moves the robot a little whatever the gesture.
+    lx += perf.fidget * fidget[t];
+    ly += perf.fidget * sway[t];
+    lz += 0.5 * perf.fidget * tiltDrift[t];
+    switch (mg.motion) {
+      case Motion::Cradle:
+        roll += 0.10 * e * std::sin(omega * time + phase0);
+        break;
+      case Motion::Rock:
+        roll += 0.10 * e * std::sin(omega * time + phase0);
+        pitch += 0.04 * e * std::sin(2 * omega * time);
+        break;
+      case Motion::Lift: {
+        // Up at the start, down at the end: accelerate then decelerate over ~0.8 s.
+        const double up = std::min(0.8, duration / 3), dn = duration - up - 0.2;
+        if (time < up) lz += 0.35 * e * std::sin(2 * kPi * time / up);
+        if (time > dn && time < dn + up) lz -= 0.35 * e * std::sin(2 * kPi * (time - dn) / up);
+        break;
+      }
+      case Motion::Swing: {
+        const double theta = 0.45 * e * std::sin(omega * time + phase0);
+        const double thetaDot = 0.45 * e * omega * std::cos(omega * time + phase0);
+        pitch += theta * 0.3;
+        lz += 0.4 * thetaDot * thetaDot / 9.81 + (std::cos(theta) - 1);
+        lx += 0.12 * e * std::sin(omega * time + phase0);
+        break;
+      }
+      case Motion::Toss: {
+        // Throw (hands accelerate it up), flight (free fall: the accelerometer reads ~0),
+        // catch (a spike). Hands are off the body during the flight.
+        const double period = 1.0 / motionTempo;
+        const double c = std::fmod(time + phase0 / omega, period) / period;
+        const double flight = std::min(0.45, 0.25 * e);
+        if (c < 0.2)
+          lz += 1.0 * e * std::sin(kPi * c / 0.2);
+        else if (c < 0.2 + flight) {
+          lz -= 1.0;
+          handsOn[t] = 0.0f;
+        } else if (c < 0.2 + flight + 0.1)
+          lz += 1.6 * e * std::sin(kPi * (c - 0.2 - flight) / 0.1);
+        break;
+      }
+      case Motion::Shake:
+        ly += 0.6 * e * std::sin(omega * time + phase0);
+        break;
+      default:
+        break;
+    }
+    // Gravity in the body frame, tilted by pitch (about y) and roll (about x).
+    const double gx = -std::sin(pitch), gy = std::cos(pitch) * std::sin(roll),
+                 gz = std::cos(pitch) * std::cos(roll);
+    // During free fall gravity is not felt; lz = -1 above cancels gz approximately.
+    ax[t] = float(gx + lx);
+    ay[t] = float(gy + ly);
+    az[t] = float(gz + lz);
+  }
+
+  // ---- contacts: where the hand(s) are and how hard they press, sample by sample.
+  std::vector<Contact> contacts;
+  addContacts(g, perf.force, perf.tempo, perf.travel, perf.region, phase0, perf, duration, dt, T,
+              handsOn, rng, contacts);
+  if (perf.secondary) {
+    // Incidental second action (stroking while holding, a pat between rubs): in proportion.
+    const GestureSpec& g2 = *perf.secondary;
+    const double rel = perf.secondaryScale;
+    addContacts(g2, g2.force * perf.force / g.force * rel, g2.tempo * perf.tempo / g.tempo,
+                g.travel > 0 ? g2.travel * perf.travel / g.travel : g2.travel, perf.secondaryRegion,
+                phase0 + 1.7, perf, duration, dt, T, handsOn, rng, contacts);
+  }
 
   // ---- touch shakes the frame: the fast part of each contact force pushes along its normal.
   if (options.accelerometer) {
@@ -392,14 +433,17 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
         ay[t] -= float(v * c.ny);
         az[t] -= float(v * c.nz);
         const double slide = 0.02 * (f - lpSlow);  // pushes and pulls slide the body
-        if (g.motion == Motion::Push) ax[t] -= float(slide);
-        if (g.motion == Motion::Pull) {
+        const Motion m = c.gesture->motion;
+        if (m == Motion::Push) ax[t] -= float(slide);
+        if (m == Motion::Pull) {
           ax[t] += float(1.5 * slide);
           az[t] += float(0.5 * slide);
         }
-        if (g.motion == Motion::Jerk) ay[t] += float(0.8 * slide);
-        if (g.pattern == Pattern::Vibrate)
-          ay[t] += float(0.02 * e * std::sin(omega * double(t) * dt + 1.3));
+        if (m == Motion::Jerk) ay[t] += float(0.3 * slide);
+        if (c.gesture->pattern == Pattern::Vibrate)
+          ay[t] += float(
+              0.02 * perf.energy *
+              std::sin(2 * kPi * c.gesture->tempo * perf.tempo / g.tempo * double(t) * dt + 1.3));
       }
     }
     const auto& table = noiseTable();
@@ -427,6 +471,8 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     sx[i] = body.sensors[i].x;
     sy[i] = body.sensors[i].y;
   }
+  Eigen::Map<Eigen::ArrayXf> forceA(force.data(), nSensors), sxA(sx.data(), nSensors),
+      syA(sy.data(), nSensors);
   trial.pressure.resize(T, nSensors);
   float* out = trial.pressure.data();
   const auto& table = noiseTable();
@@ -439,17 +485,15 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     share[k] = float(std::min(1.0, 3 * pickup * pickup / r2));  // pressure x sensor area
   }
   for (int64_t t = 0; t < T; ++t) {
-    std::fill(force.begin(), force.end(), 0.0f);
+    forceA.setZero();
     for (size_t k = 0; k < contacts.size(); ++k) {
       const Contact& c = contacts[k];
       const float f = c.f[t] * share[k];
       if (f <= 0) continue;
-      const float cx = c.x[t], cy = c.y[t], ir2 = invR2[k];
-      for (int i = 0; i < nSensors; ++i) {
-        const float ddx = sx[i] - cx, ddy = sy[i] - cy;
-        const float w = std::max(0.0f, 1.0f - (ddx * ddx + ddy * ddy) * ir2);
-        force[i] += f * w * w;
-      }
+      // Compact-support kernel (1 - d^2/R^2)^2: no exp, and Eigen vectorises it.
+      forceA += f * (1.0f - ((sxA - c.x[t]).square() + (syA - c.y[t]).square()) * invR2[k])
+                        .max(0.0f)
+                        .square();
     }
     float* row = out + t * nSensors;
     uint64_t r = 0;
@@ -467,9 +511,11 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
         row[i] = 0.0f;
         continue;
       }
-      const float fe = std::max(0.0f, force[i] - thr);
-      const float reading = s.gain * 1023.0f * fe / (fe + half) + s.offset + noiseSd * n;
-      row[i] = std::clamp(std::round(reading), 0.0f, 1023.0f);
+      float reading = s.offset + noiseSd * n;
+      const float fe = force[i] - thr;
+      if (fe > 0) reading += s.gain * 1023.0f * fe / (fe + half);
+      // Round half up by truncation after the clamp (std::round is a libm call here).
+      row[i] = float(int(std::clamp(reading + 0.5f, 0.0f, 1023.5f)));
     }
   }
 }

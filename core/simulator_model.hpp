@@ -165,16 +165,22 @@ const GestureSpec& gestureSpec(const std::string& name);
 // How one performance is carried out: the gesture, shaped by the person and the emotion.
 struct Performance {
   const GestureSpec* gesture = nullptr;
-  double duration = 8.8;  // s
-  double force = 1;       // N per contact at peak
-  double tempo = 1;       // Hz
-  double travel = 0;      // m
-  double energy = 1;      // whole-body motion amplitude multiplier
-  double jitter = 0.2;    // timing/amplitude irregularity (valence: negative is jerkier)
-  double tremor = 0.05;   // relative fast force fluctuation (smoothness; negative is rougher)
-  double handScale = 1;   // contact radius multiplier (hand size)
+  double duration = 8.8;       // s
+  double force = 1;            // N per contact at peak
+  double tempo = 1;            // Hz
+  double travel = 0;           // m
+  double energy = 1;           // whole-body motion amplitude multiplier
+  double jitter = 0.2;         // timing/amplitude irregularity (valence: negative is jerkier)
+  double tremor = 0.05;        // relative fast force fluctuation (smoothness; negative is rougher)
+  double handScale = 1;        // contact radius multiplier (hand size)
+  double pitch = 0, roll = 0;  // extra tilt of the robot (rad): posture during the block
+  double fidget = 0.005;       // g of handling motion (agitation)
   Region region = Region::Back;
-  std::array<double, kRegionCount> regionPreference{1, 1, 1, 1, 1, 1};
+  // An incidental second action in the same recording (people stroke while they hold, pat
+  // between rubs): its gesture, relative intensity and where.
+  const GestureSpec* secondary = nullptr;
+  double secondaryScale = 0.5;
+  Region secondaryRegion = Region::Back;
 };
 
 struct SensorModel {
@@ -187,7 +193,35 @@ struct SensorModel {
   double vibrationGain = 0.012;  // g per N of fast force change
 };
 
+// The calibrated constants of the person/emotion model (docs/calibration.md). Standard
+// deviations are of log-factors unless they are angles (radians).
+struct Calibration {
+  // Emotion, common to everyone: arousal raises force, tempo and motion energy; negative valence
+  // presses harder and is jerkier; positive valence is smoother and more regular.
+  double arousalForce = 0.7, arousalTempo = 0.45, arousalEnergy = 0.5, arousalTravel = 0.15;
+  double valenceForce = 0.08, valenceJitter = 0.35, valenceTremor = 0.5, arousalTremor = 0.3;
+  double negativeDistinct = 0.55, neutralDistinct = 0.8;  // positive = 1
+  // A person's own way of expressing one emotion (one recording block): force, tempo, energy,
+  // the robot's tilt on the lap or in the arms, and where they touch during the block.
+  double blockForceSd = 0.45, blockTempoSd = 0.40, blockEnergySd = 0.25, blockTiltSd = 0.12,
+         blockRegionSd = 0.8;
+  // Between people.
+  double personForceSd = 0.50, personTempoSd = 0.35, personEnergySd = 0.50, personHandSd = 0.20,
+         expressivenessSd = 0.35, irregularitySd = 0.3, regionSd = 0.6;
+  double gestureStyleSd = 0.85;  // a person's own way of doing each gesture (force, tempo)
+  // Between repetitions.
+  double trialForceSd = 0.40, trialTempoSd = 0.35, trialEnergySd = 0.4, trialTiltSd = 0.02;
+  // Mixing: chance of an incidental second action, drawn from the gestures the person chose
+  // for this emotion; its relative intensity range.
+  double mixChance = 0.7, mixScaleLo = 0.4, mixScaleHi = 1.1;
+  // Handling fidget (g): base, raised by arousal.
+  double fidgetBase = 0.006, arousalFidget = 0.8;
+};
+
 // Writes one trial's pressure (T x sensors) and accel (T x 3, if enabled) signals.
+Study simulateStudyWith(const SimulatorOptions& options, const Calibration& calibration,
+                        Progress* progress);
+
 void synthesize(const Performance& perf, const Body& body, const SensorModel& sensorModel,
                 const SimulatorOptions& options, Rng& rng, Trial& trial);
 
