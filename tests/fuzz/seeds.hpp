@@ -8,9 +8,13 @@
 #include <string_view>
 #include <vector>
 
+#include "core/forest.hpp"
+#include "core/live_recognizer.hpp"
+#include "core/simulator.hpp"
 #include "core/stream_protocol.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_import.hpp"
+#include "io/live_model.hpp"
 #include "io/study_h5.hpp"
 #include "tests/fuzz/target_csv.hpp"
 
@@ -190,12 +194,61 @@ inline void writeLossMatrixSeeds(const std::filesystem::path& corpus) {
             std::string(1, char(0x82)) + "# asymmetric\n0,1,2\n0.5,0,1\n3,2,0\n");
 }
 
+// Small forests (few trees, few features) and a small live model trained on a tiny simulated
+// study. The first byte is the target's flag: 1 = recompute the checksum after mutation.
+inline void writeModelSeeds(const std::filesystem::path& corpus) {
+  FeatureMatrix x(24, 4);
+  std::vector<int> labels(24);
+  for (int i = 0; i < 24; ++i) {
+    labels[size_t(i)] = i % 3;
+    for (int j = 0; j < 4; ++j)
+      x(i, j) = float((i * 7 + j * 5) % 11) + float(labels[size_t(i)]);
+  }
+  struct Case {
+    const char* name;
+    int trees, maxDepth;
+    bool oob;
+  };
+  for (const Case& c : {Case{"three_trees", 3, 0, false}, Case{"two_trees_oob", 2, 0, true},
+                        Case{"stumps", 4, 1, false}}) {
+    ForestOptions o;
+    o.trees = c.trees;
+    o.maxDepth = c.maxDepth;
+    o.computeOob = c.oob;
+    o.threads = 1;
+    Forest f;
+    f.train(x, labels, 3, o);
+    const std::string bytes = f.serialize();
+    writeSeed(corpus / "forest", std::string(c.name) + "_fixsum", "\x01" + bytes);
+    writeSeed(corpus / "forest", c.name, std::string(1, '\0') + bytes);
+  }
+
+  SimulatorOptions sim;
+  sim.participants = 2;
+  sim.scale = 0.1;
+  sim.sensorCount = 8;
+  sim.threads = 1;
+  const Study study = simulateStudy(sim);
+  LiveTrainOptions train;
+  train.forest.trees = 2;
+  train.forest.maxDepth = 3;
+  train.forest.threads = 1;
+  for (bool gesture : {true, false}) {
+    train.gesture = gesture;
+    const std::string bytes = io::serializeLiveModel(trainLiveModel(study, train));
+    const std::string name = gesture ? "emotion_gesture" : "emotion_only";
+    writeSeed(corpus / "live_model", name + "_fixsum", "\x01" + bytes);
+    writeSeed(corpus / "live_model", name, std::string(1, '\0') + bytes);
+  }
+}
+
 inline void writeSeedCorpora(const std::filesystem::path& corpus,
                              const std::filesystem::path& example) {
   writeStreamSeeds(corpus);
   writeCsvSeeds(corpus, example);
   writeHaartSeeds(corpus);
   writeLossMatrixSeeds(corpus);
+  writeModelSeeds(corpus);
 }
 
 }  // namespace ta::fuzz

@@ -5,6 +5,7 @@
 #include "tests/fuzz/common.hpp"
 #include "tests/fuzz/target_csv.hpp"
 #include "tests/fuzz/target_files.hpp"
+#include "tests/fuzz/target_models.hpp"
 #include "tests/fuzz/target_stream.hpp"
 
 namespace ta::fuzz {
@@ -27,6 +28,8 @@ inline std::vector<Target> allTargets() {
       {"loss_matrix", fuzzLossMatrix},
       {"stream_binary", fuzzStreamBinary},
       {"stream_text", fuzzStreamText},
+      {"forest", fuzzForest},
+      {"live_model", fuzzLiveModel},
   };
 }
 

@@ -1,0 +1,4 @@
+// libFuzzer target forest: see tests/fuzz/target_models.hpp.
+#include "tests/fuzz/target_models.hpp"
+
+TA_FUZZ_TARGET(ta::fuzz::fuzzForest)
