@@ -40,7 +40,7 @@ const Fixture& fixture() {
 }
 
 std::vector<int> someTrials(int n) {
-  std::vector<int> t(size_t(n));
+  std::vector<int> t(static_cast<size_t>(n));
   std::iota(t.begin(), t.end(), 0);
   return t;
 }
@@ -218,7 +218,9 @@ TEST(LiveOverLoopback, MalformedBytesOverTcpAreCountedAndSkipped) {
   sender.join();
   const StreamStats s = receiver->stats();
   EXPECT_EQ(got.size(), 2u);  // seq 0 and 3
-  EXPECT_EQ(s.malformed, 2u);
+  // The garbage and the corrupt frame right after it form one run of skipped bytes.
+  EXPECT_EQ(s.malformed, 1u);
+  EXPECT_EQ(s.garbageBytes, 7u + 24 + 4 * 59 + 4);
   EXPECT_EQ(s.missing, 2u);
   EXPECT_EQ(s.outOfOrder, 1u);
   EXPECT_EQ(s.truncated, 1u);
