@@ -265,8 +265,8 @@ std::string renderNearMiss(const std::vector<NearMiss>& pooled,
       "Bar = percent decrease of expected loss vs L_D for RF minus the same for class frequency\n"
       "(points; full half-bar = " +
       fmt("%.0f", range) +
-      "). Positive: the classifier's errors are mostly near misses on the grid; n/a: no errors\n"
-      "or no samples.\n";
+      ").\nPositive: the classifier's errors are mostly near misses on the grid; n/a: no errors or "
+      "no samples.\n";
   const bool hasInd = !individual.empty();
   for (size_t k = 0; k < pooled.size(); ++k) {
     out += fmt("\n%-6s pooled%*s", pooled[k].key.c_str(), 2 * barWidth + 4, "");
