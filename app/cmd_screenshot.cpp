@@ -1,0 +1,44 @@
+// `touchaffect screenshot [STUDY] --out DIR [--size WxH] [--view NAME...]`: headless (EGL)
+// rendering of every view to PNG, plus a dashboard of all views. No display needed.
+#include <iostream>
+
+#include "app/command.hpp"
+#include "app/gui.hpp"
+#include "app/gui_options.hpp"
+
+namespace ta::app {
+namespace {
+
+CommandRegistration reg{
+    {"screenshot", "Render every view to PNG without a display (EGL)",
+     [](CLI::App& sub) {
+       auto gui = std::make_shared<GuiCommandOptions>();
+       auto shots = std::make_shared<ScreenshotOptions>();
+       sub.add_option("study", gui->studyPath, "Study file or folder (default: simulated study)");
+       sub.add_option("--out,-o", shots->outDir, "Output directory for the PNG files")->required();
+       sub.add_option("--view", shots->views,
+                      "Views to render: fsr_map, confusion, losses, fusion, training, dashboard "
+                      "(default: all)");
+       addAnalysisOptions(sub, gui->analysis);
+       addDisplayOptions(sub, *gui);
+       sub.callback([gui, shots] {
+         ScreenshotOptions o = *shots;
+         o.studyPath = gui->studyPath;
+         o.width = gui->width;
+         o.height = gui->height;
+         o.scale = gui->scale > 0 ? gui->scale : 1.0f;
+         o.analysis = gui->analysis;
+         const ScreenshotReport r = renderScreenshots(o);
+         for (const std::string& f : r.files)
+           std::cout << f << "\n";
+         std::fprintf(stderr,
+                      "screenshot: study %.2f s, training+evaluation %.2f s, rendering %.2f s "
+                      "(%zu images), total %.2f s\n",
+                      r.studySeconds, r.trainSeconds, r.renderSeconds, r.files.size(),
+                      r.totalSeconds);
+       });
+     },
+     40}};
+
+}  // namespace
+}  // namespace ta::app

@@ -1,0 +1,420 @@
+#include "app/gui.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/study_source.hpp"
+#include "core/error.hpp"
+#include "io/png.hpp"
+#include "views/chart.hpp"
+#include "views/style.hpp"
+
+namespace ta::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct ViewInfo {
+  const char* name;
+  const char* title;
+};
+const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"},
+                           {"confusion", "Confusion grid"},
+                           {"losses", "Loss charts"},
+                           {"fusion", "Gesture fusion"},
+                           {"training", "Training"}};
+
+const char* titleOf(const std::string& name) {
+  for (const ViewInfo& v : kViews)
+    if (name == v.name) return v.title;
+  return name == "dashboard" ? "Dashboard" : "?";
+}
+
+constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                                    ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
+}
+
+}  // namespace
+
+const std::vector<std::string>& viewNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const ViewInfo& v : kViews)
+      n.push_back(v.name);
+    return n;
+  }();
+  return names;
+}
+
+App::App(Platform& platform, std::shared_ptr<const Study> study, std::string studyError,
+         const AnalysisOptions& initial)
+    : platform_(platform), study_(std::move(study)), studyError_(std::move(studyError)) {
+  ui_.options = initial;
+  views::applyStyle(platform_.scale());
+  try {
+    heatmap_ = std::make_unique<views::HeatmapRenderer>();
+  } catch (const std::exception& e) {
+    heatmapError_ = e.what();  // the map shows the sensors without shading
+    std::cerr << "touchaffect: " << heatmapError_ << "\n";
+  }
+  commands_.setOnPush([this] { platform_.wake(); });
+  if (study_) {
+    trainer_ = std::make_unique<Trainer>(study_, [this] { platform_.wake(); });
+    if (!study_->trials.empty()) {
+      // Start on a trial of a well-recognised class with a clear touch, at its peak.
+      ui_.playback.trial = 0;
+    }
+  }
+  lastFrame_ = Clock::now();
+}
+
+App::~App() {
+  commands_.setOnPush({});
+  trainer_.reset();  // joins the worker before the platform goes away
+}
+
+void App::applyCommands() {
+  for (views::Command& command : commands_.drain()) {
+    std::visit(
+        [&](auto&& c) {
+          using T = std::decay_t<decltype(c)>;
+          if constexpr (std::is_same_v<T, views::RetrainCommand>) {
+            ui_.options = c.options;
+            if (trainer_) trainer_->request(c.options);
+          } else if constexpr (std::is_same_v<T, views::CancelTrainingCommand>) {
+            if (trainer_) trainer_->cancel();
+          } else if constexpr (std::is_same_v<T, views::SetAlphaCommand>) {
+            ui_.alpha = std::clamp(c.alpha, 0.0, 1.0);
+          } else if constexpr (std::is_same_v<T, views::SelectTrialCommand>) {
+            if (study_ && c.trial >= 0 && c.trial < int(study_->trials.size())) {
+              ui_.playback.trial = c.trial;
+              ui_.playback.time = 0;
+            }
+          } else if constexpr (std::is_same_v<T, views::SetTimeCommand>) {
+            ui_.playback.time = std::max(0.0, c.seconds);
+          } else if constexpr (std::is_same_v<T, views::SetPlayingCommand>) {
+            ui_.playback.playing = c.playing;
+          } else if constexpr (std::is_same_v<T, views::SetSpeedCommand>) {
+            ui_.playback.speed = std::clamp(c.speed, 0.05f, 16.0f);
+          } else if constexpr (std::is_same_v<T, views::QuitCommand>) {
+            quit_ = true;
+          }
+        },
+        command);
+  }
+}
+
+void App::setAnalysis(std::shared_ptr<const Analysis> analysis) {
+  injected_ = std::move(analysis);
+}
+
+bool App::frame(const std::string& only) {
+  applyCommands();
+  if (quit_) return false;
+  const double dt = ImGui::GetIO().DeltaTime;
+  if (ui_.playback.playing && study_ && !study_->trials.empty()) {
+    const Trial& t =
+        study_->trials[std::clamp(ui_.playback.trial, 0, int(study_->trials.size()) - 1)];
+    ui_.playback.time += dt * ui_.playback.speed;
+    if (ui_.playback.time > t.duration()) ui_.playback.time = 0;  // loop the trial
+  }
+  views::ViewContext ctx;
+  ctx.study = study_;
+  ctx.studyError = studyError_;
+  ctx.analysis = injected_;
+  if (trainer_) {
+    ctx.training = trainer_->status();
+    if (auto latest = trainer_->latest()) ctx.analysis = latest;
+  }
+  ctx.ui = &ui_;
+  ctx.commands = &commands_;
+  ctx.heatmap = heatmap_.get();
+  ctx.scale = platform_.scale();
+  ctx.screenshot = platform_.headless();
+
+  if (only.empty())
+    drawInteractive(ctx);
+  else if (only == "dashboard")
+    drawDashboard(ctx);
+  else
+    drawSingle(ctx, only);
+  return !quit_;
+}
+
+void App::drawView(const views::ViewContext& ctx, const std::string& name) {
+  if (name == "fsr_map")
+    fsrMap_.draw(ctx);
+  else if (name == "confusion")
+    confusion_.draw(ctx);
+  else if (name == "losses")
+    losses_.draw(ctx);
+  else if (name == "fusion")
+    fusion_.draw(ctx);
+  else if (name == "training")
+    training_.draw(ctx);
+}
+
+void App::drawStatusBar(const views::ViewContext& ctx) {
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  if (ctx.training.running)
+    ImGui::Text("Training %.0f%%  (%lld / %lld trees)", 100 * ctx.training.fraction,
+                static_cast<long long>(ctx.training.treesDone),
+                static_cast<long long>(ctx.training.treesTotal));
+  else if (ctx.analysis)
+    ImGui::Text("%s  -  %d trees, %d-fold CV", ctx.analysis->studyName.c_str(),
+                ctx.analysis->options.forest.trees, ctx.analysis->options.folds);
+  else
+    ImGui::TextUnformatted(ctx.study ? "no results yet" : "no study");
+  ImGui::SameLine(ImGui::GetWindowWidth() - 260 * ctx.scale);
+  ImGui::Text("TouchAffect %s  -  %.0f fps", TOUCHAFFECT_VERSION, ImGui::GetIO().Framerate);
+  ImGui::PopStyleColor();
+}
+
+void App::drawInteractive(const views::ViewContext& ctx) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  ImGui::Begin("TouchAffect", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  const float status = ImGui::GetFrameHeightWithSpacing();
+  const float sidebar = std::min(340 * ctx.scale, display.x * 0.3f);
+  const float h = ImGui::GetContentRegionAvail().y - status;
+  ImGui::BeginChild("sidebar", ImVec2(sidebar, h), true);
+  drawView(ctx, "training");
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("main", ImVec2(0, h), false);
+  if (ImGui::BeginTabBar("views")) {
+    for (int i = 0; i < 4; ++i) {
+      if (ImGui::BeginTabItem(kViews[i].title)) {
+        ImGui::BeginChild(kViews[i].name, ImVec2(0, 0), true);
+        drawView(ctx, kViews[i].name);
+        ImGui::EndChild();
+        ImGui::EndTabItem();
+      }
+    }
+    if (ImGui::BeginTabItem("All views")) {
+      const ImVec2 avail = ImGui::GetContentRegionAvail();
+      const float spacing = ImGui::GetStyle().ItemSpacing.x;
+      const float w = (avail.x - spacing) / 2, hh = (avail.y - spacing) / 2;
+      for (int i = 0; i < 4; ++i) {
+        if (i % 2) ImGui::SameLine();
+        ImGui::BeginChild(kViews[i].name, ImVec2(w, hh), true);
+        drawView(ctx, kViews[i].name);
+        ImGui::EndChild();
+      }
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::EndChild();
+  drawStatusBar(ctx);
+  ImGui::End();
+}
+
+void App::drawDashboard(const views::ViewContext& ctx) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  ImGui::Begin("TouchAffect dashboard", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  const float sidebar = std::min(300 * ctx.scale, display.x * 0.25f);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  ImGui::BeginChild("training", ImVec2(sidebar, avail.y), true);
+  drawView(ctx, "training");
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginGroup();
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const ImVec2 rest = ImGui::GetContentRegionAvail();
+  const float w = (rest.x - spacing) / 2, h = (avail.y - spacing) / 2;
+  for (int i = 0; i < 4; ++i) {
+    if (i % 2) ImGui::SameLine();
+    ImGui::BeginChild(kViews[i].name, ImVec2(w, h), true, ImGuiWindowFlags_MenuBar);
+    if (ImGui::BeginMenuBar()) {
+      ImGui::PushFont(views::fonts().bold);
+      ImGui::TextUnformatted(kViews[i].title);
+      ImGui::PopFont();
+      ImGui::EndMenuBar();
+    }
+    drawView(ctx, kViews[i].name);
+    ImGui::EndChild();
+  }
+  ImGui::EndGroup();
+  ImGui::End();
+}
+
+void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  // (PushFont around Begin would unbalance the draw lists' texture stacks: heading inside.)
+  ImGui::Begin(titleOf(name), nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  ImGui::PushFont(views::fonts().title);
+  ImGui::TextUnformatted(titleOf(name));
+  ImGui::PopFont();
+  ImGui::SameLine();
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  ImGui::TextUnformatted(ctx.study ? ctx.study->name.c_str() : "");
+  ImGui::PopStyleColor();
+  ImGui::Separator();
+  drawView(ctx, name);
+  ImGui::End();
+}
+
+void App::runLoop() {
+  lastFrame_ = Clock::now();
+  frameMs_.clear();
+  trainingFrameMs_.clear();
+  while (true) {
+    // Idle: sleep until an event (input, a command, the trainer) arrives; busy: poll.
+    const bool animating = ui_.playback.playing || (trainer_ && trainer_->busy());
+    if (!platform_.beginFrame(animating ? 0.0 : 0.25)) break;
+    const auto start = Clock::now();
+    const bool training = trainer_ && trainer_->busy();
+    const bool keep = frame();
+    platform_.endFrame();
+    const double ms = 1000 * secondsSince(start);
+    frameMs_.push_back(ms);
+    if (training) trainingFrameMs_.push_back(ms);
+    if (!keep) break;
+  }
+}
+
+App::FrameStats App::frameStats() const {
+  FrameStats s;
+  s.frames = int(frameMs_.size());
+  for (double v : frameMs_)
+    s.meanMs += v, s.maxMs = std::max(s.maxMs, v);
+  if (s.frames) s.meanMs /= s.frames;
+  s.p95Ms = percentile(frameMs_, 0.95);
+  s.framesWhileTraining = int(trainingFrameMs_.size());
+  for (double v : trainingFrameMs_)
+    s.meanMsWhileTraining += v;
+  if (s.framesWhileTraining) s.meanMsWhileTraining /= s.framesWhileTraining;
+  s.p95MsWhileTraining = percentile(trainingFrameMs_, 0.95);
+  return s;
+}
+
+std::vector<io::Image> renderViews(const RenderRequest& request) {
+  PlatformOptions po;
+  po.width = request.width;
+  po.height = request.height;
+  po.scale = request.scale;
+  po.fixedDeltaTime = 1.0f / 60.0f;
+  auto platform = createHeadlessPlatform(po);
+  std::vector<io::Image> images;
+  {
+    App app(*platform, request.study, request.studyError,
+            request.analysis ? request.analysis->options : AnalysisOptions{});
+    app.setAnalysis(request.analysis);
+    app.commands().push(views::SetAlphaCommand{request.alpha});
+    if (request.study && !request.study->trials.empty()) {
+      const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
+      app.commands().push(views::SelectTrialCommand{trial});
+      double time = request.time;
+      if (time < 0) {  // the moment of peak total pressure shows the touch best
+        const Trial& t = request.study->trials[trial];
+        Eigen::Index best = 0;
+        if (t.pressure.rows() > 0) t.pressure.rowwise().sum().maxCoeff(&best);
+        time = t.sampleRate > 0 ? double(best) / t.sampleRate : 0.0;
+      }
+      app.commands().push(views::SetTimeCommand{time});
+    }
+    for (const std::string& name : request.views) {
+      // Two frames: the first one's window focus and sizes differ (ARCHITECTURE.md).
+      for (int f = 0; f < 3; ++f) {
+        platform->beginFrame(0);
+        app.frame(name);
+        platform->endFrame();
+      }
+      images.push_back(platform->capture());
+    }
+  }
+  return images;
+}
+
+ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
+  ScreenshotReport report;
+  const auto t0 = Clock::now();
+  std::vector<std::string> names = options.views;
+  if (names.empty()) {
+    names = viewNames();
+    names.push_back("dashboard");
+  }
+  for (const std::string& n : names)
+    if (n != "dashboard" &&
+        std::find(viewNames().begin(), viewNames().end(), n) == viewNames().end())
+      throw InputError("--view", "unknown view '" + n +
+                                     "'; expected fsr_map, confusion, losses, fusion, training "
+                                     "or dashboard");
+  std::error_code ec;
+  std::filesystem::create_directories(options.outDir, ec);
+  if (!std::filesystem::is_directory(options.outDir))
+    throw std::runtime_error("cannot create the output directory " + options.outDir);
+
+  auto study = std::make_shared<const Study>(openStudyOrDefault(options.studyPath));
+  report.studySeconds = secondsSince(t0);
+
+  const auto t1 = Clock::now();
+  std::shared_ptr<const Analysis> analysis;
+  std::string error;
+  try {
+    Progress progress;
+    if (!options.quiet)
+      std::cerr << "training " << plannedTrees(*study, options.analysis) << " trees...\n";
+    analysis = std::make_shared<const Analysis>(analyzeStudy(*study, options.analysis, &progress));
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Render anyway: the views show the reason, and the caller still gets pictures.
+    error = e.what();
+    std::cerr << "touchaffect: analysis failed: " << error << "\n";
+  }
+  report.trainSeconds = secondsSince(t1);
+
+  const auto t2 = Clock::now();
+  RenderRequest rr;
+  rr.study = study;
+  rr.analysis = analysis;
+  rr.width = options.width;
+  rr.height = options.height;
+  rr.scale = options.scale;
+  rr.views = names;
+  // Show a trial the forest got right, of a clear touch: the first correctly classified one.
+  if (analysis && analysis->affectPooled) {
+    const CvResult& cv = *analysis->affectPooled;
+    for (size_t k = 0; k < cv.truth.size(); ++k)
+      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size()) {
+        rr.trial = analysis->sampleTrial[k];
+        break;
+      }
+  }
+  if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+  std::vector<io::Image> images = renderViews(rr);
+  report.renderSeconds = secondsSince(t2);
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string path = (std::filesystem::path(options.outDir) / (names[i] + ".png")).string();
+    io::writePng(path, images[i]);
+    report.files.push_back(path);
+  }
+  report.totalSeconds = secondsSince(t0);
+  if (!error.empty() && !analysis)
+    std::cerr << "touchaffect: the screenshots show the failure message\n";
+  return report;
+}
+
+}  // namespace ta::app

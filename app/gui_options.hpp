@@ -1,0 +1,25 @@
+#pragma once
+// Command-line options shared by `gui` and `screenshot`.
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "core/analysis.hpp"
+
+namespace ta::app {
+
+struct GuiCommandOptions {
+  std::string studyPath;
+  AnalysisOptions analysis;
+  int width = 1280, height = 800;
+  float scale = 0;
+  bool verbose = false;
+};
+
+// --trees, --mtry, --seed, --folds, --threads, --no-individual.
+void addAnalysisOptions(CLI::App& sub, AnalysisOptions& options);
+// --size WxH, --scale.
+void addDisplayOptions(CLI::App& sub, GuiCommandOptions& options);
+// "1280x800" -> width, height; throws InputError(where = "--size").
+void parseSize(const std::string& text, int& width, int& height);
+
+}  // namespace ta::app

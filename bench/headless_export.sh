@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The whole headless export, timed: simulate the default study, train and evaluate (affect pooled,
+# affect per participant, gestures; 10-fold CV), render every view + the dashboard, write PNGs.
+# Targets (issue 6): whole export <= 5 s on 2 cores, rendering alone <= 0.5 s.
+# Usage: bench/headless_export.sh [BUILD_DIR] [TREES...]   (default trees: 500 100 50)
+# The command prints its own breakdown (study / training+evaluation / rendering / total);
+# /usr/bin/time gives the process wall clock including start-up and PNG writing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+shift || true
+trees=("$@")
+((${#trees[@]})) || trees=(500 100 50)
+bin="$build/touchaffect"
+[[ -x "$bin" ]] || { echo "build $bin first (scripts/build.sh)" >&2; exit 1; }
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+echo "cores: $(nproc); $(date -u +%FT%TZ)"
+for t in "${trees[@]}"; do
+  start=$(date +%s.%N)
+  "$bin" screenshot --out "$out/t$t" --trees "$t" 2>"$out/log" >/dev/null
+  end=$(date +%s.%N)
+  printf 'trees %4d: %s; process wall %.2f s\n' "$t" "$(grep '^screenshot:' "$out/log" | sed 's/^screenshot: //')" \
+    "$(echo "$end - $start" | bc)"
+done

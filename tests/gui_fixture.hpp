@@ -1,0 +1,195 @@
+#pragma once
+// A small, fixed study and a hand-built Analysis for the GUI tests. The analysis is assembled
+// from deterministic synthetic out-of-fold probabilities with the evaluation's own functions, so
+// the golden images depend on the views and the (spec-fixed) loss/fusion math, not on the
+// forest's random numbers.
+#include <cmath>
+#include <cstdint>
+#include <memory>
+
+#include "core/analysis.hpp"
+#include "core/decision.hpp"
+#include "core/fusion.hpp"
+#include "core/losses.hpp"
+#include "core/study.hpp"
+
+namespace ta::testing {
+
+inline uint64_t mix(uint64_t x) {  // splitmix64 finaliser: a cheap deterministic hash
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+inline double unit(uint64_t seed) {
+  return double(mix(seed) >> 11) * 0x1.0p-53;
+}
+
+inline Study fixtureStudy() {
+  Study s;
+  s.name = "fixture (3 participants)";
+  s.description = "tests/gui_fixture.hpp";
+  s.emotions = affectGridEmotions();
+  s.emotionsOnAffectGrid = true;
+  s.gestures = {"PAT", "STROKE", "HUG", "POKE"};
+  s.participants = {"P01", "P02", "P03"};
+  s.nominalSampleRate = 50;
+  // 20 sensors on an oval body, x forward (head), y left; metres.
+  for (int i = 0; i < 20; ++i) {
+    const double a = 2 * M_PI * i / 14;
+    PressureChannel ch;
+    ch.name = "fsr" + std::to_string(i + 1);
+    if (i < 14) {
+      ch.region = i < 7 ? "left flank" : "right flank";
+      ch.position = Eigen::Vector3f(float(0.16 * std::cos(a)), float(0.10 * std::sin(a)), 0.05f);
+    } else {
+      ch.region = "back";
+      ch.position = Eigen::Vector3f(float(-0.10 + 0.04 * (i - 14)), 0.0f, 0.12f);
+    }
+    s.layout.pressure.push_back(ch);
+  }
+  s.layout.hasAccelerometer = true;
+  int id = 0;
+  for (int p = 0; p < 3; ++p)
+    for (int e = 0; e < 9; ++e)
+      for (int r = 0; r < 2; ++r) {
+        Trial t;
+        t.id = "p" + std::to_string(p + 1) + "_e" + std::to_string(e + 1) + "_" + std::to_string(r);
+        t.participant = p;
+        t.emotion = e;
+        t.gesture = (e + r + p) % 4;
+        t.sampleRate = 50;
+        const int n = 100 + 20 * ((e + r) % 4);
+        t.pressure = SignalMatrix::Zero(n, 20);
+        t.accel = SignalMatrix::Zero(n, 3);
+        const int centre = (3 * e + 5 * r + p) % 20;
+        for (int k = 0; k < n; ++k) {
+          const double env = std::sin(M_PI * k / (n - 1));
+          const double tempo = 1.0 + 0.5 * (1 - s.emotions[e].arousal);
+          for (int c = 0; c < 20; ++c) {
+            const int d = std::min(std::abs(c - centre), 20 - std::abs(c - centre));
+            const double w = std::exp(-0.5 * d * d);
+            const double wave = 0.5 + 0.5 * std::sin(2 * M_PI * k / (50.0 / (tempo + t.gesture)));
+            t.pressure(k, c) = float(std::round(900 * env * w * wave));
+          }
+          t.accel(k, 0) = float(0.3 * std::sin(0.2 * k * tempo));
+          t.accel(k, 1) = float(0.2 * std::cos(0.13 * k));
+          t.accel(k, 2) = float(1.0 + 0.1 * env * std::sin(0.5 * k));
+        }
+        s.trials.push_back(std::move(t));
+        ++id;
+      }
+  // Survey: each gesture likely for some emotions (ratings 1..5).
+  s.survey.resize(3, 9, s.gestures);
+  for (int p = 0; p < 3; ++p)
+    for (int e = 0; e < 9; ++e)
+      for (int g = 0; g < 4; ++g)
+        s.survey.rating(p, e, g) = uint8_t(1 + (e * 7 + g * 3 + p) % 5);
+  return s;
+}
+
+// Out-of-fold-like probabilities: mass on the truth and its grid neighbours, plus noise.
+inline Eigen::MatrixXf syntheticProbabilities(const std::vector<int>& truth, int classes,
+                                              uint64_t seed, double strength) {
+  Eigen::MatrixXf p(int(truth.size()), classes);
+  for (int k = 0; k < int(truth.size()); ++k) {
+    double sum = 0;
+    for (int c = 0; c < classes; ++c) {
+      const double v = unit(seed * 1000003 + k * 131 + c) +
+                       (c == truth[k] ? strength * unit(seed + k) * 2 : 0) +
+                       (std::abs(c - truth[k]) == 1 ? 0.4 : 0);
+      p(k, c) = float(v);
+      sum += v;
+    }
+    p.row(k) /= float(sum);
+  }
+  return p;
+}
+
+inline CvResult syntheticCv(const std::vector<int>& truth, const std::vector<int>& participant,
+                            const std::vector<std::string>& classes, uint64_t seed, double strength,
+                            bool individual) {
+  CvResult cv;
+  cv.classes = classes;
+  cv.truth = truth;
+  cv.participant = participant;
+  const int c = int(classes.size());
+  cv.probabilities = syntheticProbabilities(truth, c, seed, strength);
+  cv.decided = decide(cv.probabilities, DecisionRule::Argmax);
+  cv.fold.assign(truth.size(), 0);
+  for (size_t k = 0; k < truth.size(); ++k)
+    cv.fold[k] = int(k % 3);
+  cv.confusion = confusionFromDecisions(truth, cv.decided, c);
+  cv.pooledAccuracy = accuracyOf(truth, cv.decided);
+  cv.accuracy = cv.pooledAccuracy;
+  if (!individual) {
+    cv.rowNormalised = rowNormalise(cv.confusion).p;
+    return cv;
+  }
+  // The average of the participants' row-normalised matrices.
+  const int participants = 1 + *std::max_element(participant.begin(), participant.end());
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(c, c);
+  Eigen::VectorXd rows = Eigen::VectorXd::Zero(c);
+  double acc = 0;
+  for (int p = 0; p < participants; ++p) {
+    std::vector<int> t, d;
+    for (size_t k = 0; k < truth.size(); ++k)
+      if (participant[k] == p) t.push_back(truth[k]), d.push_back(cv.decided[k]);
+    const RowDistribution rd = rowNormalise(confusionFromDecisions(t, d, c));
+    for (int i = 0; i < c; ++i)
+      if (rd.hasSamples[i]) sum.row(i) += rd.p.row(i), rows(i) += 1;
+    acc += accuracyOf(t, d);
+    cv.participantAccuracy.push_back(accuracyOf(t, d));
+  }
+  for (int i = 0; i < c; ++i)
+    if (rows(i) > 0) sum.row(i) /= rows(i);
+  cv.rowNormalised = sum;
+  cv.accuracy = acc / participants;
+  return cv;
+}
+
+// The Analysis the views draw, built as analyzeStudy would assemble it.
+inline Analysis fixtureAnalysis(const Study& s) {
+  Analysis a;
+  a.options.forest.trees = 50;
+  a.options.folds = 3;
+  a.studyName = s.name;
+  a.summary = summarize(s);
+  a.emotions = s.emotions;
+  for (const Emotion& e : s.emotions)
+    a.emotionLabels.push_back(e.code);
+  a.gestureLabels = s.gestures;
+  a.subsetName = "all emotions";
+  std::vector<int> truth, gestures, participants;
+  for (int t = 0; t < int(s.trials.size()); ++t) {
+    a.sampleTrial.push_back(t);
+    truth.push_back(s.trials[t].emotion);
+    gestures.push_back(s.trials[t].gesture);
+    participants.push_back(s.trials[t].participant);
+  }
+  a.affectPooled = syntheticCv(truth, participants, a.emotionLabels, 11, 0.9, false);
+  a.affectIndividual = syntheticCv(truth, participants, a.emotionLabels, 11, 1.4, true);
+  a.gesturePooled = syntheticCv(gestures, participants, s.gestures, 23, 1.2, false);
+  AffectGridResults g;
+  g.losses = gridLosses(s.emotions);
+  const RowDistribution pooled = rowNormalise(a.affectPooled->confusion);
+  const Eigen::VectorXd counts = a.affectPooled->confusion.rowwise().sum();
+  g.pooled = lossTables(g.losses, pooled, counts);
+  g.nearMissPooled = nearMissAnalysis(g.pooled);
+  g.gridPooled = confusionGrid(pooled, a.emotions, "pooled");
+  g.gridPerfect = perfectConfusionGrid(a.emotions);
+  const RowDistribution ind = rowNormalise(a.affectIndividual->rowNormalised);
+  g.individual = lossTables(g.losses, ind, counts);
+  g.nearMissIndividual = nearMissAnalysis(g.individual);
+  g.gridIndividual = confusionGrid(ind, a.emotions, "individual");
+  g.chosen = evaluateDecision(a.affectPooled->probabilities, truth, {}, g.losses);
+  a.grid = std::move(g);
+  a.priors = surveyPriors(s);
+  a.fusion = buildFusionCache(a.affectPooled->probabilities, a.gesturePooled->probabilities, truth,
+                              gestures, *a.priors);
+  a.sweep = sweepAlpha(a.fusion, 0.1);
+  a.timings.total = 1.25;
+  return a;
+}
+
+}  // namespace ta::testing

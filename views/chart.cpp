@@ -1,0 +1,221 @@
+#include "views/chart.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "views/style.hpp"
+
+namespace ta::views {
+namespace {
+
+ImU32 lerpStops(const float (*stops)[3], int n, float t) {
+  if (!std::isfinite(t)) return IM_COL32(200, 200, 200, 255);
+  t = std::clamp(t, 0.0f, 1.0f) * float(n - 1);
+  const int i = std::min(int(t), n - 2);
+  const float f = t - float(i);
+  auto ch = [&](int c) {
+    return int(255.0f * (stops[i][c] + f * (stops[i + 1][c] - stops[i][c])));
+  };
+  return IM_COL32(ch(0), ch(1), ch(2), 255);
+}
+
+}  // namespace
+
+ImU32 colourViridis(float t) {
+  static const float stops[9][3] = {
+      {0.267f, 0.005f, 0.329f}, {0.283f, 0.141f, 0.458f}, {0.254f, 0.265f, 0.530f},
+      {0.207f, 0.372f, 0.553f}, {0.164f, 0.471f, 0.558f}, {0.128f, 0.567f, 0.551f},
+      {0.135f, 0.659f, 0.518f}, {0.478f, 0.821f, 0.318f}, {0.993f, 0.906f, 0.144f}};
+  return lerpStops(stops, 9, t);
+}
+
+ImU32 colourBlues(float t) {
+  static const float stops[6][3] = {{0.99f, 0.99f, 1.00f}, {0.78f, 0.86f, 0.94f},
+                                    {0.42f, 0.68f, 0.84f}, {0.19f, 0.51f, 0.74f},
+                                    {0.03f, 0.32f, 0.61f}, {0.03f, 0.16f, 0.38f}};
+  return lerpStops(stops, 6, t);
+}
+
+ImVec4 toVec4(ImU32 c) {
+  return ImGui::ColorConvertU32ToFloat4(c);
+}
+
+std::vector<double> niceTicks(double lo, double hi, int target) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  const double raw = (hi - lo) / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double norm = raw / mag;
+  const double step = (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * mag;
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step)
+    ticks.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+  return ticks;
+}
+
+std::string formatTick(double value, double step) {
+  char buf[32];
+  const int decimals = step >= 1 ? 0 : std::min(4, int(std::ceil(-std::log10(step) - 1e-9)));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
+void drawTextCentred(ImDrawList* dl, ImVec2 centre, ImU32 colour, const char* text, ImFont* font) {
+  ImFont* f = font ? font : ImGui::GetFont();
+  const float size = f->FontSize;
+  const ImVec2 ts = f->CalcTextSizeA(size, FLT_MAX, 0, text);
+  dl->AddText(f, size, ImVec2(std::floor(centre.x - ts.x / 2), std::floor(centre.y - ts.y / 2)),
+              colour, text);
+}
+
+void drawTextVertical(ImDrawList* dl, ImVec2 centre, ImU32 colour, const char* text) {
+  // Draw horizontally, then rotate the new vertices by 90 degrees about the centre.
+  const int first = dl->VtxBuffer.Size;
+  const ImVec2 ts = ImGui::CalcTextSize(text);
+  dl->AddText(ImVec2(centre.x - ts.x / 2, centre.y - ts.y / 2), colour, text);
+  for (int i = first; i < dl->VtxBuffer.Size; ++i) {
+    ImVec2& p = dl->VtxBuffer[i].pos;
+    const float dx = p.x - centre.x, dy = p.y - centre.y;
+    p = ImVec2(centre.x + dy, centre.y - dx);
+  }
+}
+
+Chart::Chart(ImDrawList* dl, ImVec2 outerMin, ImVec2 outerMax, Axis x, Axis y, float scale,
+             const std::string& title)
+    : dl_(dl), x_(std::move(x)), y_(std::move(y)), scale_(scale), title_(title) {
+  const float line = ImGui::GetTextLineHeight();
+  // Left margin: the widest y tick label plus the rotated axis label.
+  if (y_.ticks.empty()) y_.ticks = niceTicks(y_.min, y_.max, 5);
+  if (x_.ticks.empty()) x_.ticks = niceTicks(x_.min, x_.max, 6);
+  float widest = 0;
+  const double ystep = y_.ticks.size() > 1 ? y_.ticks[1] - y_.ticks[0] : 1;
+  for (double t : y_.ticks)
+    widest = std::max(widest, ImGui::CalcTextSize((formatTick(t, ystep) + y_.unit).c_str()).x);
+  min_ = ImVec2(outerMin.x + widest + 8 * scale + (y_.label.empty() ? 0 : line + 4 * scale),
+                outerMin.y + (title_.empty() ? 0.5f * line : 1.6f * line));
+  max_ = ImVec2(outerMax.x - 10 * scale,
+                outerMax.y - line - 6 * scale - (x_.label.empty() ? 0 : line + 2 * scale));
+  if (max_.x < min_.x + 10) max_.x = min_.x + 10;
+  if (max_.y < min_.y + 10) max_.y = min_.y + 10;
+}
+
+double Chart::xToScreen(double x) const {
+  return min_.x + (x - x_.min) / (x_.max - x_.min) * (max_.x - min_.x);
+}
+double Chart::yToScreen(double y) const {
+  return max_.y - (y - y_.min) / (y_.max - y_.min) * (max_.y - min_.y);
+}
+ImVec2 Chart::toScreen(double x, double y) const {
+  return ImVec2(float(xToScreen(x)), float(yToScreen(y)));
+}
+bool Chart::hovered() const {
+  return ImGui::IsMouseHoveringRect(min_, max_, false);
+}
+
+void Chart::drawAxes(const std::vector<std::string>& xCategories) {
+  const float line = ImGui::GetTextLineHeight();
+  dl_->AddRectFilled(min_, max_, palette::panel);
+  if (!title_.empty())
+    drawTextCentred(dl_, ImVec2((min_.x + max_.x) / 2, min_.y - 0.9f * line), palette::text,
+                    title_.c_str(), fonts().bold);
+  const double ystep = y_.ticks.size() > 1 ? y_.ticks[1] - y_.ticks[0] : 1;
+  for (double t : y_.ticks) {
+    const float sy = std::round(float(yToScreen(t))) + 0.5f;
+    if (y_.grid) dl_->AddLine(ImVec2(min_.x, sy), ImVec2(max_.x, sy), palette::grid, 1);
+    dl_->AddLine(ImVec2(min_.x - 4 * scale_, sy), ImVec2(min_.x, sy), palette::axis, 1);
+    const std::string s = formatTick(t, ystep) + y_.unit;
+    const ImVec2 ts = ImGui::CalcTextSize(s.c_str());
+    dl_->AddText(ImVec2(min_.x - 6 * scale_ - ts.x, sy - ts.y / 2), palette::muted, s.c_str());
+  }
+  if (!xCategories.empty()) {
+    for (size_t i = 0; i < xCategories.size(); ++i) {
+      const float sx = float(xToScreen(double(i)));
+      drawTextCentred(dl_, ImVec2(sx, max_.y + 4 * scale_ + line / 2), palette::text,
+                      xCategories[i].c_str());
+    }
+  } else {
+    const double xstep = x_.ticks.size() > 1 ? x_.ticks[1] - x_.ticks[0] : 1;
+    for (double t : x_.ticks) {
+      const float sx = std::round(float(xToScreen(t))) + 0.5f;
+      if (x_.grid) dl_->AddLine(ImVec2(sx, min_.y), ImVec2(sx, max_.y), palette::grid, 1);
+      dl_->AddLine(ImVec2(sx, max_.y), ImVec2(sx, max_.y + 4 * scale_), palette::axis, 1);
+      drawTextCentred(dl_, ImVec2(sx, max_.y + 5 * scale_ + line / 2), palette::muted,
+                      (formatTick(t, xstep) + x_.unit).c_str());
+    }
+  }
+  dl_->AddLine(ImVec2(min_.x, min_.y), ImVec2(min_.x, max_.y), palette::axis, 1);
+  dl_->AddLine(ImVec2(min_.x, max_.y), ImVec2(max_.x, max_.y), palette::axis, 1);
+  if (y_.min < 0 && y_.max > 0) {  // a zero line for signed quantities
+    const float sy = std::round(float(yToScreen(0))) + 0.5f;
+    dl_->AddLine(ImVec2(min_.x, sy), ImVec2(max_.x, sy), palette::axis, 1);
+  }
+  if (!x_.label.empty())
+    drawTextCentred(dl_, ImVec2((min_.x + max_.x) / 2, max_.y + 7 * scale_ + 1.5f * line),
+                    palette::text, x_.label.c_str());
+  if (!y_.label.empty()) {
+    float widest = 0;
+    for (double t : y_.ticks)
+      widest = std::max(widest, ImGui::CalcTextSize((formatTick(t, ystep) + y_.unit).c_str()).x);
+    drawTextVertical(dl_, ImVec2(min_.x - widest - 8 * scale_ - line / 2, (min_.y + max_.y) / 2),
+                     palette::text, y_.label.c_str());
+  }
+}
+
+void Chart::polyline(const std::vector<double>& xs, const std::vector<double>& ys, ImU32 colour,
+                     float thickness, bool markers) {
+  std::vector<ImVec2> pts;
+  pts.reserve(xs.size());
+  for (size_t i = 0; i < xs.size() && i < ys.size(); ++i)
+    if (std::isfinite(ys[i])) pts.push_back(toScreen(xs[i], ys[i]));
+  if (pts.size() >= 2) dl_->AddPolyline(pts.data(), int(pts.size()), colour, 0, thickness);
+  if (markers)
+    for (const ImVec2& p : pts)
+      dl_->AddCircleFilled(p, 3.0f * scale_, colour, 12);
+}
+
+ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& items, float scale) {
+  const float line = ImGui::GetTextLineHeight();
+  float x = pos.x;
+  for (const LegendItem& item : items) {
+    const float box = line * 0.7f;
+    const float cy = pos.y + line / 2;
+    if (item.line) {
+      dl->AddLine(ImVec2(x, cy), ImVec2(x + 2 * box, cy), item.colour, 2.5f * scale);
+      dl->AddCircleFilled(ImVec2(x + box, cy), 3 * scale, item.colour);
+      x += 2 * box + 5 * scale;
+    } else {
+      dl->AddRectFilled(ImVec2(x, cy - box / 2), ImVec2(x + box, cy + box / 2), item.colour);
+      x += box + 5 * scale;
+    }
+    dl->AddText(ImVec2(x, pos.y), palette::text, item.label.c_str());
+    x += ImGui::CalcTextSize(item.label.c_str()).x + 14 * scale;
+  }
+  return ImVec2(x - pos.x, line);
+}
+
+void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), const char* lo,
+                   const char* hi, const char* label) {
+  const int steps = 32;
+  const float h = (max.y - min.y) / steps;
+  for (int i = 0; i < steps; ++i) {
+    const float t = 1.0f - (i + 0.5f) / steps;
+    dl->AddRectFilled(ImVec2(min.x, min.y + i * h), ImVec2(max.x, min.y + (i + 1) * h + 1), map(t));
+  }
+  dl->AddRect(min, max, palette::axis);
+  const float line = ImGui::GetTextLineHeight();
+  dl->AddText(ImVec2(max.x + 4, min.y - 2), palette::muted, hi);
+  dl->AddText(ImVec2(max.x + 4, max.y - line + 2), palette::muted, lo);
+  if (label)
+    drawTextVertical(dl, ImVec2(max.x + 4 + line, (min.y + max.y) / 2), palette::text, label);
+}
+
+void drawMessage(const char* title, const std::string& body) {
+  ImGui::PushFont(fonts().bold);
+  ImGui::TextUnformatted(title);
+  ImGui::PopFont();
+  ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
+  ImGui::TextWrapped("%s", body.c_str());
+  ImGui::PopStyleColor();
+}
+
+}  // namespace ta::views

@@ -1,0 +1,265 @@
+#include "views/confusion_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "views/chart.hpp"
+#include "views/style.hpp"
+
+namespace ta::views {
+namespace {
+
+ImU32 textOn(float p) {
+  return p > 0.55f ? IM_COL32(255, 255, 255, 255) : palette::text;
+}
+
+// One Fig. 10 panel. `counts` (pooled only) gives counts in the tooltip.
+void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& grid,
+                   const std::vector<Emotion>& emotions, const Eigen::MatrixXd* counts,
+                   const char* title, float scale, bool tooltips) {
+  const float line = ImGui::GetTextLineHeight();
+  drawTextCentred(dl, ImVec2(min.x + side / 2, min.y + line / 2), palette::text, title,
+                  fonts().bold);
+  const float top = min.y + line * 1.4f;
+  const float gap = std::max(3.0f, side * 0.025f);
+  const float block = (side - 2 * gap) / 3;
+  const float cell = block / 3;
+  // Emotion (class index) at a grid position.
+  int at[3][3];
+  for (auto& r : at)
+    std::fill(std::begin(r), std::end(r), -1);
+  for (int i = 0; i < int(emotions.size()); ++i) {
+    const int r = gridRow(emotions[i]), c = gridCol(emotions[i]);
+    if (r >= 0 && r < 3 && c >= 0 && c < 3) at[r][c] = i;
+  }
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  for (int br = 0; br < 3; ++br)
+    for (int bc = 0; bc < 3; ++bc) {
+      const ImVec2 b0(min.x + bc * (block + gap), top + br * (block + gap));
+      const int truth = at[br][bc];
+      for (int cr = 0; cr < 3; ++cr)
+        for (int cc = 0; cc < 3; ++cc) {
+          const double p = grid.cells(3 * br + cr, 3 * bc + cc);
+          const ImVec2 c0(b0.x + cc * cell, b0.y + cr * cell);
+          const ImVec2 c1(c0.x + cell, c0.y + cell);
+          dl->AddRectFilled(
+              c0, c1, std::isfinite(p) ? colourBlues(float(p)) : IM_COL32(235, 235, 235, 255));
+          if (cell > 26 * scale && std::isfinite(p)) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "%.0f", 100 * p);
+            ImGui::PushFont(fonts().small);
+            drawTextCentred(dl, ImVec2((c0.x + c1.x) / 2, (c0.y + c1.y) / 2), textOn(float(p)),
+                            buf);
+            ImGui::PopFont();
+          }
+          if (tooltips && mouse.x >= c0.x && mouse.x < c1.x && mouse.y >= c0.y && mouse.y < c1.y) {
+            dl->AddRect(c0, c1, palette::accent, 0, 0, 2);
+            const int decided = at[cr][cc];
+            ImGui::BeginTooltip();
+            if (truth >= 0 && decided >= 0) {
+              ImGui::Text("true %s (%s)  ->  decided %s (%s)", emotions[truth].name.c_str(),
+                          emotions[truth].code.c_str(), emotions[decided].name.c_str(),
+                          emotions[decided].code.c_str());
+              if (std::isfinite(p))
+                ImGui::Text("P = %.3f", p);
+              else
+                ImGui::TextUnformatted("no samples of the true emotion");
+              if (counts && truth < counts->rows() && decided < counts->cols())
+                ImGui::Text("%.0f of %.0f samples", (*counts)(truth, decided),
+                            counts->row(truth).sum());
+            } else {
+              ImGui::TextUnformatted("no emotion at this grid position");
+            }
+            ImGui::EndTooltip();
+          }
+        }
+      dl->AddRect(b0, ImVec2(b0.x + block, b0.y + block), palette::axis);
+      if (truth >= 0 && block > 60 * scale) {
+        ImGui::PushFont(fonts().small);
+        dl->AddText(ImVec2(b0.x + 2, b0.y + block + 1), palette::muted,
+                    emotions[truth].name.c_str());
+        ImGui::PopFont();
+      }
+    }
+  const float bottom = top + side;
+  ImGui::PushFont(fonts().small);
+  drawTextCentred(dl, ImVec2(min.x + side / 2, bottom + line * 0.9f), palette::muted,
+                  "valence: negative  ->  positive");
+  drawTextVertical(dl, ImVec2(min.x - line * 0.7f, top + side / 2), palette::muted,
+                   "arousal: low  ->  high");
+  ImGui::PopFont();
+}
+
+}  // namespace
+
+void drawConfusionMatrix(const char* id, const Eigen::MatrixXd& probabilities,
+                         const Eigen::MatrixXd& counts, const std::vector<std::string>& labels,
+                         ImVec2 size, float scale, bool tooltips) {
+  const int n = int(probabilities.rows());
+  if (n == 0) return;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::PushFont(n > 12 ? fonts().small : fonts().regular);
+  float labelWidth = 0;
+  for (const auto& l : labels)
+    labelWidth = std::max(labelWidth, ImGui::CalcTextSize(l.c_str()).x);
+  const float line = ImGui::GetTextLineHeight();
+  const float side = std::max(
+      40.0f, std::min(size.x - labelWidth - 3 * line - 60 * scale, size.y - labelWidth - 2 * line));
+  const float cell = side / n;
+  const ImVec2 m0(origin.x + labelWidth + 2 * line, origin.y + line * 0.5f);
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  int hr = -1, hc = -1;
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const double p = probabilities(r, c);
+      const ImVec2 c0(m0.x + c * cell, m0.y + r * cell), c1(c0.x + cell, c0.y + cell);
+      dl->AddRectFilled(c0, c1,
+                        std::isfinite(p) ? colourBlues(float(p)) : IM_COL32(235, 235, 235, 255));
+      if (cell > 30 * scale && std::isfinite(p)) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "%.0f", 100 * p);
+        drawTextCentred(dl, ImVec2((c0.x + c1.x) / 2, (c0.y + c1.y) / 2), textOn(float(p)), buf);
+      }
+      if (tooltips && mouse.x >= c0.x && mouse.x < c1.x && mouse.y >= c0.y && mouse.y < c1.y)
+        hr = r, hc = c;
+    }
+  dl->AddRect(m0, ImVec2(m0.x + side, m0.y + side), palette::axis);
+  for (int i = 0; i < n && i < int(labels.size()); ++i) {
+    const ImVec2 ts = ImGui::CalcTextSize(labels[i].c_str());
+    dl->AddText(ImVec2(m0.x - ts.x - 4, m0.y + (i + 0.5f) * cell - ts.y / 2), palette::text,
+                labels[i].c_str());
+    drawTextVertical(dl, ImVec2(m0.x + (i + 0.5f) * cell, m0.y + side + 4 + ts.x / 2),
+                     palette::text, labels[i].c_str());
+  }
+  drawTextVertical(dl, ImVec2(origin.x + line * 0.5f, m0.y + side / 2), palette::muted, "true");
+  drawTextCentred(dl, ImVec2(m0.x + side / 2, m0.y + side + labelWidth + line * 0.9f),
+                  palette::muted, "decided");
+  drawColourBar(dl, ImVec2(m0.x + side + 12 * scale, m0.y),
+                ImVec2(m0.x + side + 24 * scale, m0.y + std::min(side, 220 * scale)), colourBlues,
+                "0", "1", "P(decided | true)");
+  ImGui::PopFont();  // before the tooltip: a font pushed across windows unbalances draw lists
+  if (hr >= 0) {
+    const ImVec2 c0(m0.x + hc * cell, m0.y + hr * cell);
+    dl->AddRect(c0, ImVec2(c0.x + cell, c0.y + cell), palette::accent, 0, 0, 2);
+    ImGui::BeginTooltip();
+    ImGui::Text("true %s -> decided %s", labels[hr].c_str(), labels[hc].c_str());
+    ImGui::Text("P = %.3f", probabilities(hr, hc));
+    if (counts.rows() == n)
+      ImGui::Text("%.0f of %.0f samples", counts(hr, hc), counts.row(hr).sum());
+    ImGui::EndTooltip();
+  }
+  ImGui::PushID(id);
+  ImGui::Dummy(ImVec2(size.x, side + labelWidth + 2 * line));
+  ImGui::PopID();
+}
+
+void ConfusionView::draw(const ViewContext& ctx) {
+  const Analysis* a = ctx.analysis.get();
+  if (!a) {
+    drawMessage("Confusion grid", ctx.training.running
+                                      ? "Training... the matrices appear when it finishes."
+                                      : "No analysis yet: press Retrain in the training panel.");
+    return;
+  }
+  const bool haveGrid = a->grid.has_value();
+  const bool haveAffect = a->affectPooled.has_value();
+  const bool haveGesture = a->gesturePooled.has_value();
+  int mode = int(mode_);
+  if (!haveGrid && mode == int(Mode::Grid))
+    mode = haveAffect ? int(Mode::FlatAffect) : int(Mode::FlatGesture);
+  ImGui::BeginDisabled(!haveGrid);
+  ImGui::RadioButton("affect grid (Fig. 10)", &mode, int(Mode::Grid));
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!haveAffect);
+  ImGui::RadioButton("emotions, flat", &mode, int(Mode::FlatAffect));
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!haveGesture);
+  ImGui::RadioButton("gestures, flat", &mode, int(Mode::FlatGesture));
+  ImGui::EndDisabled();
+  if (haveGrid || mode != int(Mode::Grid)) mode_ = Mode(mode);
+  if (!haveGrid) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("(%s)", a->gridAbsentReason.empty() ? "no 9-emotion affect grid"
+                                                            : a->gridAbsentReason.c_str());
+  }
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const bool tooltips = !ctx.screenshot && ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows);
+
+  if (mode_ == Mode::Grid && haveGrid) {
+    const AffectGridResults& g = *a->grid;
+    const CvResult& pooled = *a->affectPooled;
+    char t1[96], t2[96];
+    std::snprintf(t1, sizeof t1, "Pooled (accuracy %.1f%%)", 100 * pooled.accuracy);
+    if (a->affectIndividual)
+      std::snprintf(t2, sizeof t2, "Individual average (%.1f%%)",
+                    100 * a->affectIndividual->accuracy);
+    else
+      std::snprintf(t2, sizeof t2, "Individual (not computed)");
+    const float line = ImGui::GetTextLineHeight();
+    const float barSpace = 70 * ctx.scale;
+    const float gap = 2.2f * line;
+    const float side =
+        std::max(60.0f, std::min((avail.x - barSpace - 3 * gap) / 3, avail.y - 4.0f * line));
+    const ImVec2 o = ImGui::GetCursorScreenPos();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    drawGridPanel(dl, ImVec2(o.x + gap, o.y), side, g.gridPooled, a->emotions, &pooled.confusion,
+                  t1, ctx.scale, tooltips);
+    if (a->affectIndividual)
+      drawGridPanel(dl, ImVec2(o.x + 2 * gap + side, o.y), side, g.gridIndividual, a->emotions,
+                    nullptr, t2, ctx.scale, tooltips);
+    else
+      drawTextCentred(dl, ImVec2(o.x + 2 * gap + 1.5f * side, o.y + side / 2), palette::muted,
+                      "individual CV was not run");
+    drawGridPanel(dl, ImVec2(o.x + 3 * gap + 2 * side, o.y), side, g.gridPerfect, a->emotions,
+                  nullptr, "Perfect classifier", ctx.scale, tooltips);
+    const float top = o.y + line * 1.4f;
+    drawColourBar(dl, ImVec2(o.x + 3 * gap + 3 * side + 14 * ctx.scale, top),
+                  ImVec2(o.x + 3 * gap + 3 * side + 26 * ctx.scale, top + side * 0.8f), colourBlues,
+                  "0", "1", "P(decided | true)");
+    ImGui::Dummy(ImVec2(avail.x, side + 3.2f * line));
+    ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
+    ImGui::TextWrapped(
+        "Each block is a true emotion at its place on the affect grid (valence left to right, "
+        "arousal bottom to top); its 9 cells are the decided emotions at their places, shaded by "
+        "the fraction of that emotion's samples (numbers in %%). Dark cells off the block's own "
+        "position near it are near misses.");
+    ImGui::PopStyleColor();
+  } else if (mode_ == Mode::FlatAffect && haveAffect) {
+    const CvResult& cv = *a->affectPooled;
+    std::vector<std::string> labels;
+    for (const Emotion& e : a->emotions)
+      labels.push_back(e.code + " " + e.name);
+    const bool both = a->affectIndividual.has_value();
+    ImGui::BeginGroup();
+    ImGui::Text("Pooled, accuracy %.1f%%", 100 * cv.accuracy);
+    drawConfusionMatrix("pooled", cv.rowNormalised, cv.confusion, labels,
+                        ImVec2(both ? avail.x / 2 : avail.x, avail.y - 2 * ImGui::GetFrameHeight()),
+                        ctx.scale, tooltips);
+    ImGui::EndGroup();
+    if (both) {
+      ImGui::SameLine();
+      ImGui::BeginGroup();
+      ImGui::Text("Individual average, accuracy %.1f%%", 100 * a->affectIndividual->accuracy);
+      drawConfusionMatrix("individual", a->affectIndividual->rowNormalised, {}, labels,
+                          ImVec2(avail.x / 2, avail.y - 2 * ImGui::GetFrameHeight()), ctx.scale,
+                          tooltips);
+      ImGui::EndGroup();
+    }
+  } else if (haveGesture) {
+    const CvResult& cv = *a->gesturePooled;
+    ImGui::Text("Gestures, pooled, accuracy %.1f%% (chance %.1f%%)", 100 * cv.accuracy,
+                100.0 / std::max<size_t>(1, cv.classes.size()));
+    drawConfusionMatrix("gesture", cv.rowNormalised, cv.confusion, cv.classes,
+                        ImVec2(avail.x, avail.y - ImGui::GetFrameHeight()), ctx.scale, tooltips);
+  } else {
+    drawMessage("No confusion matrix", a->affectAbsentReason +
+                                           (a->gestureAbsentReason.empty() ? "" : "; ") +
+                                           a->gestureAbsentReason);
+  }
+}
+
+}  // namespace ta::views

@@ -1,0 +1,27 @@
+#pragma once
+// View 2, the confusion grid (the paper's Fig. 10): 3x3 blocks (true emotion at its affect-grid
+// position) of 3x3 cells (decided emotion), shaded by probability, for the pooled, individual-
+// average and perfect classifiers side by side; flat 9x9 and gesture matrices on request.
+#include <imgui.h>
+
+#include "views/context.hpp"
+
+namespace ta::views {
+
+class ConfusionView {
+ public:
+  enum class Mode { Grid, FlatAffect, FlatGesture };
+  void draw(const ViewContext& ctx);
+  void setMode(Mode mode) { mode_ = mode; }
+
+ private:
+  Mode mode_ = Mode::Grid;
+};
+
+// A flat confusion matrix (rows true), shaded by row-normalised probability, counts on hover.
+// `counts` may be empty (then only probabilities are shown).
+void drawConfusionMatrix(const char* id, const Eigen::MatrixXd& probabilities,
+                         const Eigen::MatrixXd& counts, const std::vector<std::string>& labels,
+                         ImVec2 size, float scale, bool tooltips);
+
+}  // namespace ta::views

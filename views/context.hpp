@@ -1,0 +1,112 @@
+#pragma once
+// What every view reads (an immutable snapshot plus UI state) and the one way it changes
+// anything: pushing a Command. The main loop applies commands between frames, so no view ever
+// mutates shared state while another view is drawing from it.
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/analysis.hpp"
+#include "core/study.hpp"
+
+namespace ta::views {
+
+class HeatmapRenderer;
+
+// Commands a view (or a test, or the CLI) can ask the app to perform.
+struct RetrainCommand {
+  AnalysisOptions options;
+};
+struct CancelTrainingCommand {};
+struct SetAlphaCommand {
+  double alpha = 1;
+};
+struct SelectTrialCommand {
+  int trial = 0;
+};
+struct SetTimeCommand {
+  double seconds = 0;
+};
+struct SetPlayingCommand {
+  bool playing = false;
+};
+struct SetSpeedCommand {
+  float speed = 1;
+};
+struct QuitCommand {};
+using Command =
+    std::variant<RetrainCommand, CancelTrainingCommand, SetAlphaCommand, SelectTrialCommand,
+                 SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand>;
+
+// Thread-safe: a test thread may push while the UI thread drains.
+class CommandQueue {
+ public:
+  void push(Command command) {
+    std::function<void()> wake;
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(command));
+      wake = onPush_;
+    }
+    if (wake) wake();
+  }
+  std::vector<Command> drain() {
+    std::lock_guard lock(mutex_);
+    std::vector<Command> out(std::make_move_iterator(queue_.begin()),
+                             std::make_move_iterator(queue_.end()));
+    queue_.clear();
+    return out;
+  }
+  // Called after every push (the windowed app wakes its event loop here).
+  void setOnPush(std::function<void()> f) {
+    std::lock_guard lock(mutex_);
+    onPush_ = std::move(f);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::deque<Command> queue_;
+  std::function<void()> onPush_;
+};
+
+// The trainer's state as the UI last saw it (copied once per frame).
+struct TrainingStatus {
+  bool running = false;
+  double fraction = 0;  // 0..1
+  int64_t treesDone = 0, treesTotal = 0;
+  double elapsedSeconds = 0;
+  std::string message;  // last outcome: "cancelled", an error, or "" after success
+  bool failed = false;
+  int generation = 0;  // number of analyses published so far
+};
+
+struct PlaybackState {
+  int trial = 0;    // study trial index
+  double time = 0;  // seconds into the trial
+  bool playing = false;
+  float speed = 1;
+};
+
+struct UiState {
+  PlaybackState playback;
+  double alpha = 0.7;       // fusion weight of the direct affect recogniser
+  AnalysisOptions options;  // what the current (or running) analysis was asked for
+};
+
+struct ViewContext {
+  std::shared_ptr<const Study> study;        // null when loading failed
+  std::string studyError;                    // why there is no study
+  std::shared_ptr<const Analysis> analysis;  // null until the first training finishes
+  TrainingStatus training;
+  const UiState* ui = nullptr;
+  CommandQueue* commands = nullptr;
+  HeatmapRenderer* heatmap = nullptr;  // GL resources of the FSR map (UI thread only)
+  float scale = 1;                     // UI scale (fonts, line widths)
+  bool screenshot = false;             // headless capture: no hover tooltips
+};
+
+}  // namespace ta::views

@@ -1,0 +1,495 @@
+#include "views/fsr_map_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+#include "core/features.hpp"
+#include "views/chart.hpp"
+#include "views/heatmap.hpp"
+#include "views/style.hpp"
+
+namespace ta::views {
+namespace {
+
+const char* labelOf(const std::vector<std::string>& names, int i, const char* none = "-") {
+  return i >= 0 && i < int(names.size()) ? names[i].c_str() : none;
+}
+std::string emotionName(const Study& s, int e) {
+  return e >= 0 && e < int(s.emotions.size()) ? s.emotions[e].name : "-";
+}
+
+// A filter combo: -1 = all.
+bool filterCombo(const char* label, int* value, const std::vector<std::string>& items,
+                 float width) {
+  bool changed = false;
+  ImGui::SetNextItemWidth(width);
+  if (ImGui::BeginCombo(label, *value < 0 ? "all" : items[*value].c_str())) {
+    if (ImGui::Selectable("all", *value < 0)) *value = -1, changed = true;
+    for (int i = 0; i < int(items.size()); ++i)
+      if (ImGui::Selectable(items[i].c_str(), *value == i)) *value = i, changed = true;
+    ImGui::EndCombo();
+  }
+  return changed;
+}
+
+}  // namespace
+
+void FsrMapView::refreshCaches(const ViewContext& ctx) {
+  const Study& study = *ctx.study;
+  if (cachedStudy_ != &study) {
+    cachedStudy_ = &study;
+    cachedTrial_ = -1;
+    const int c = study.layout.channelCount();
+    layoutX_.assign(c, 0);
+    layoutY_.assign(c, 0);
+    float minx = 1e30f, maxx = -1e30f, miny = 1e30f, maxy = -1e30f;
+    for (int i = 0; i < c; ++i) {
+      layoutX_[i] = study.layout.pressure[i].position.x();
+      layoutY_[i] = study.layout.pressure[i].position.y();
+      minx = std::min(minx, layoutX_[i]), maxx = std::max(maxx, layoutX_[i]);
+      miny = std::min(miny, layoutY_[i]), maxy = std::max(maxy, layoutY_[i]);
+    }
+    // Positions all on one point (a study without a layout file): lay the channels out on a
+    // near-square grid so the map still shows something truthful about the readings.
+    if (c > 1 && (maxx - minx) < 1e-6f && (maxy - miny) < 1e-6f) {
+      const int cols = int(std::ceil(std::sqrt(double(c))));
+      for (int i = 0; i < c; ++i) {
+        layoutX_[i] = 0.05f * float(i % cols);
+        layoutY_[i] = -0.05f * float(i / cols);
+      }
+    }
+  }
+  if (cachedAnalysis_ != ctx.analysis.get()) {
+    cachedAnalysis_ = ctx.analysis.get();
+    sampleOfTrial_.assign(study.trials.size(), -1);
+    if (ctx.analysis)
+      for (size_t k = 0; k < ctx.analysis->sampleTrial.size(); ++k) {
+        const int t = ctx.analysis->sampleTrial[k];
+        if (t >= 0 && t < int(sampleOfTrial_.size())) sampleOfTrial_[t] = int(k);
+      }
+  }
+  const int trial = ctx.ui->playback.trial;
+  if (trial != cachedTrial_ && trial >= 0 && trial < int(study.trials.size())) {
+    cachedTrial_ = trial;
+    const Trial& t = study.trials[trial];
+    top3_ = t.pressure.rows() > 0 && t.pressure.cols() > 0 ? topVarianceChannels(t, 3)
+                                                           : std::vector<int>{};
+    trialPeak_ = t.pressure.size() > 0 ? t.pressure.maxCoeff() : 0.0f;
+  }
+}
+
+void FsrMapView::draw(const ViewContext& ctx) {
+  if (!ctx.study) {
+    drawMessage("No study loaded", ctx.studyError);
+    return;
+  }
+  const Study& study = *ctx.study;
+  if (study.trials.empty() || study.layout.channelCount() == 0) {
+    drawMessage("Empty study", "The study has no trials or no pressure channels to show.");
+    return;
+  }
+  refreshCaches(ctx);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  // Narrow (the dashboard's quarter): the map and traces only; the browser needs room.
+  if (avail.x >= 680 * ctx.scale) {
+    const float browserWidth = std::clamp(avail.x * 0.36f, 250.0f * ctx.scale, 430.0f * ctx.scale);
+    ImGui::BeginChild("browser", ImVec2(browserWidth, avail.y), true);
+    drawBrowser(ctx, browserWidth);
+    ImGui::EndChild();
+    ImGui::SameLine();
+  }
+  ImGui::BeginChild("map", ImVec2(0, avail.y), true, ImGuiWindowFlags_NoScrollbar);
+  const ImVec2 inner = ImGui::GetContentRegionAvail();
+  drawMap(ctx, ImVec2(inner.x, inner.y * 0.62f));
+  drawTraces(ctx, ImGui::GetContentRegionAvail());
+  ImGui::EndChild();
+}
+
+void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
+  const Study& study = *ctx.study;
+  const Analysis* a = ctx.analysis.get();
+  ImGui::PushFont(fonts().bold);
+  ImGui::TextUnformatted("Trials");
+  ImGui::PopFont();
+  std::vector<std::string> emotionNames;
+  for (const Emotion& e : study.emotions)
+    emotionNames.push_back(e.name);
+  const float comboWidth = ImGui::GetContentRegionAvail().x - 80 * ctx.scale;
+  filterCombo("participant", &participantFilter_, study.participants, comboWidth);
+  if (!emotionNames.empty()) filterCombo("emotion", &emotionFilter_, emotionNames, comboWidth);
+  if (!study.gestures.empty()) filterCombo("gesture", &gestureFilter_, study.gestures, comboWidth);
+  const bool haveAffect = a && a->affectPooled;
+  const bool haveGesture = a && a->gesturePooled;
+  if (a) ImGui::Checkbox("misclassified only", &onlyErrors_);
+
+  std::vector<int> rows;
+  for (int t = 0; t < int(study.trials.size()); ++t) {
+    const Trial& tr = study.trials[t];
+    if (participantFilter_ >= 0 && tr.participant != participantFilter_) continue;
+    if (emotionFilter_ >= 0 && tr.emotion != emotionFilter_) continue;
+    if (gestureFilter_ >= 0 && tr.gesture != gestureFilter_) continue;
+    if (onlyErrors_ && a) {
+      const int k = sampleOfTrial_[t];
+      const bool wrong = k >= 0 && ((haveAffect && a->affectPooled->decided[k] >= 0 &&
+                                     a->affectPooled->decided[k] != a->affectPooled->truth[k]));
+      if (!wrong) continue;
+    }
+    rows.push_back(t);
+  }
+  ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
+  ImGui::Text("%zu of %zu trials%s", rows.size(), study.trials.size(),
+              a ? "; predictions are out-of-fold" : "");
+  ImGui::PopStyleColor();
+
+  const int columns = 3 + (haveAffect ? 1 : 0) + (haveGesture ? 1 : 0);
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
+                                ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
+  if (ImGui::BeginTable("trials", columns, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("who", ImGuiTableColumnFlags_WidthStretch, 0.6f);
+    ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    ImGui::TableSetupColumn("gesture", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    if (haveAffect) ImGui::TableSetupColumn("RF emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    if (haveGesture)
+      ImGui::TableSetupColumn("RF gesture", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    ImGui::TableHeadersRow();
+    ImGuiListClipper clipper;
+    clipper.Begin(int(rows.size()));
+    // Keep the selected trial visible when it changes from elsewhere (prev/next, tests).
+    while (clipper.Step()) {
+      for (int r = clipper.DisplayStart; r < clipper.DisplayEnd; ++r) {
+        const int t = rows[r];
+        const Trial& tr = study.trials[t];
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::PushID(t);
+        const bool selected = t == ctx.ui->playback.trial;
+        if (ImGui::Selectable(labelOf(study.participants, tr.participant), selected,
+                              ImGuiSelectableFlags_SpanAllColumns) &&
+            !selected)
+          ctx.commands->push(SelectTrialCommand{t});
+        ImGui::PopID();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(emotionName(study, tr.emotion).c_str());
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(labelOf(study.gestures, tr.gesture));
+        const int k = sampleOfTrial_[t];
+        auto prediction = [&](const CvResult& cv, const std::vector<std::string>& names) {
+          ImGui::TableNextColumn();
+          if (k < 0 || cv.decided[k] < 0) {
+            ImGui::TextDisabled("not tested");
+            return;
+          }
+          const bool right = cv.decided[k] == cv.truth[k];
+          ImGui::PushStyleColor(ImGuiCol_Text, right ? ImVec4(0.10f, 0.50f, 0.18f, 1)
+                                                     : ImVec4(0.78f, 0.15f, 0.12f, 1));
+          ImGui::TextUnformatted(labelOf(names, cv.decided[k]));
+          ImGui::PopStyleColor();
+        };
+        if (haveAffect) {
+          std::vector<std::string> names;
+          for (const Emotion& e : a->emotions)
+            names.push_back(e.name);
+          prediction(*a->affectPooled, names);
+        }
+        if (haveGesture) prediction(*a->gesturePooled, a->gestureLabels);
+      }
+    }
+    ImGui::EndTable();
+  }
+  (void)width;
+}
+
+void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
+  const Study& study = *ctx.study;
+  const int trialIndex = std::clamp(ctx.ui->playback.trial, 0, int(study.trials.size()) - 1);
+  const Trial& trial = study.trials[trialIndex];
+  const SensorLayout& layout = study.layout;
+  const int channels = layout.channelCount();
+  const int64_t samples = trial.samples();
+  const double time = ctx.ui->playback.time;
+  const int64_t row =
+      samples > 0 ? std::clamp<int64_t>(int64_t(time * trial.sampleRate), 0, samples - 1) : 0;
+
+  // Header: which trial, what the forest said about it.
+  ImGui::PushFont(fonts().title);
+  ImGui::Text("%s", trial.id.c_str());
+  ImGui::PopFont();
+  ImGui::SameLine();
+  ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
+  ImGui::Text("%s  -  %s  -  %s  -  %.1f s at %.0f Hz",
+              labelOf(study.participants, trial.participant),
+              emotionName(study, trial.emotion).c_str(), labelOf(study.gestures, trial.gesture),
+              trial.duration(), trial.sampleRate);
+  ImGui::PopStyleColor();
+  if (const Analysis* a = ctx.analysis.get()) {
+    const int k = sampleOfTrial_.empty() ? -1 : sampleOfTrial_[trialIndex];
+    if (k >= 0 && a->affectPooled && a->affectPooled->decided[k] >= 0) {
+      const CvResult& cv = *a->affectPooled;
+      const int d = cv.decided[k];
+      ImGui::Text("Forest (out-of-fold): %s, p = %.2f", a->emotions[d].name.c_str(),
+                  cv.probabilities(k, d));
+      if (a->gesturePooled && a->gesturePooled->decided[k] >= 0) {
+        const int g = a->gesturePooled->decided[k];
+        ImGui::SameLine();
+        ImGui::Text("  gesture %s, p = %.2f", a->gestureLabels[g].c_str(),
+                    a->gesturePooled->probabilities(k, g));
+      }
+    } else {
+      ImGui::TextDisabled("This trial was not part of the analysis.");
+    }
+  } else {
+    ImGui::TextDisabled("Predictions appear when training finishes.");
+  }
+
+  // Transport: play/pause, scrub, speed, previous/next trial.
+  const PlaybackState& pb = ctx.ui->playback;
+  if (ImGui::Button(pb.playing ? "Pause" : "Play", ImVec2(64 * ctx.scale, 0)))
+    ctx.commands->push(SetPlayingCommand{!pb.playing});
+  ImGui::SameLine();
+  if (ImGui::ArrowButton("prev", ImGuiDir_Left) && trialIndex > 0)
+    ctx.commands->push(SelectTrialCommand{trialIndex - 1});
+  ImGui::SameLine();
+  if (ImGui::ArrowButton("next", ImGuiDir_Right) && trialIndex + 1 < int(study.trials.size()))
+    ctx.commands->push(SelectTrialCommand{trialIndex + 1});
+  ImGui::SameLine();
+  float t = float(time);
+  ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 150 * ctx.scale));
+  if (ImGui::SliderFloat("##time", &t, 0.0f, float(trial.duration()), "%.2f s"))
+    ctx.commands->push(SetTimeCommand{double(t)});
+  ImGui::SameLine();
+  static const float speeds[] = {0.25f, 0.5f, 1.0f, 2.0f, 4.0f};
+  char speedLabel[16];
+  std::snprintf(speedLabel, sizeof speedLabel, "%gx", pb.speed);
+  ImGui::SetNextItemWidth(80 * ctx.scale);
+  if (ImGui::BeginCombo("speed", speedLabel)) {
+    for (float s : speeds) {
+      char l[16];
+      std::snprintf(l, sizeof l, "%gx", s);
+      if (ImGui::Selectable(l, s == pb.speed)) ctx.commands->push(SetSpeedCommand{s});
+    }
+    ImGui::EndCombo();
+  }
+
+  // Map area.
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const float mapHeight = std::max(
+      60.0f, size.y - (origin.y - ImGui::GetWindowPos().y) + ImGui::GetStyle().WindowPadding.y);
+  const ImVec2 area(size.x, std::max(60.0f, mapHeight));
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  float minx = 1e30f, maxx = -1e30f, miny = 1e30f, maxy = -1e30f;
+  for (int i = 0; i < channels; ++i) {
+    minx = std::min(minx, layoutX_[i]), maxx = std::max(maxx, layoutX_[i]);
+    miny = std::min(miny, layoutY_[i]), maxy = std::max(maxy, layoutY_[i]);
+  }
+  const bool grid = layout.isGrid();
+  float spacing = 0.03f;  // typical sensor distance -> Gaussian radius and body margin
+  if (grid && layout.gridCols > 1) {
+    spacing = (maxx - minx) / float(layout.gridCols - 1);
+  } else if (channels > 1) {
+    std::vector<float> nearest(channels, 1e30f);
+    for (int i = 0; i < channels; ++i)
+      for (int j = 0; j < channels; ++j)
+        if (i != j)
+          nearest[i] = std::min(nearest[i],
+                                std::hypot(layoutX_[i] - layoutX_[j], layoutY_[i] - layoutY_[j]));
+    std::nth_element(nearest.begin(), nearest.begin() + channels / 2, nearest.end());
+    spacing = std::max(1e-3f, nearest[channels / 2]);
+  }
+  if (maxx - minx < spacing) minx -= spacing, maxx += spacing;
+  if (maxy - miny < spacing) miny -= spacing, maxy += spacing;
+  const float margin = grid ? spacing * 0.5f : spacing * 1.6f;
+  const float bx0 = minx - margin, bx1 = maxx + margin, by0 = miny - margin, by1 = maxy + margin;
+  const float legendWidth = 70 * ctx.scale;
+  const float availW = std::max(40.0f, area.x - legendWidth), availH = area.y - 6 * ctx.scale;
+  const float pxPerMetre = std::min(availW / (bx1 - bx0), availH / (by1 - by0));
+  const int texW = std::max(8, int((bx1 - bx0) * pxPerMetre));
+  const int texH = std::max(8, int((by1 - by0) * pxPerMetre));
+  const ImVec2 imgMin(std::floor(origin.x + (availW - float(texW)) / 2), origin.y);
+  auto toScreen = [&](float x, float y) {
+    return ImVec2(imgMin.x + (x - bx0) * pxPerMetre, imgMin.y + (by1 - y) * pxPerMetre);
+  };
+
+  const float fullScale = layout.pressureFullScale > 0 ? layout.pressureFullScale : 1.0f;
+  const float peak = std::max(trialPeak_, fullScale * 0.05f);
+  HeatmapRequest req;
+  req.width = texW;
+  req.height = texH;
+  req.xmin = bx0, req.xmax = bx1, req.ymin = by0, req.ymax = by1;
+  req.bodyCentreX = (minx + maxx) / 2, req.bodyCentreY = (miny + maxy) / 2;
+  req.bodyHalfX = (maxx - minx) / 2 + margin * (grid ? 1.0f : 0.8f);
+  req.bodyHalfY = (maxy - miny) / 2 + margin * (grid ? 1.0f : 0.8f);
+  req.bodyExponent = grid ? 40.0f : 2.6f;
+  req.sigma = grid ? spacing * 0.55f : spacing * 0.7f;
+  req.sensors.resize(channels);
+  for (int i = 0; i < channels; ++i) {
+    const float v = samples > 0 ? trial.pressure(row, i) : 0.0f;
+    req.sensors[i] = {layoutX_[i], layoutY_[i], std::clamp(v / peak, 0.0f, 1.0f)};
+  }
+  ImTextureID tex = ctx.heatmap ? ctx.heatmap->render(req) : nullptr;
+  if (tex) {
+    ImGui::SetCursorScreenPos(imgMin);
+    ImGui::Image(tex, ImVec2(float(texW), float(texH)), ImVec2(0, 1), ImVec2(1, 0));
+  } else {
+    ImGui::Dummy(ImVec2(float(texW), float(texH)));
+    dl->AddText(imgMin, palette::muted, "heat-map shader unavailable");
+  }
+
+  // Body outline (the same superellipse as the shader's mask) and, for grids, the cell lines.
+  if (grid) {
+    const float cx = spacing;
+    for (int c = 0; c <= layout.gridCols; ++c) {
+      const float x = minx - cx / 2 + c * cx;
+      dl->AddLine(toScreen(x, by0), toScreen(x, by1), IM_COL32(120, 120, 120, 90));
+    }
+    for (int r = 0; r <= layout.gridRows; ++r) {
+      const float y = miny - cx / 2 + r * cx;
+      dl->AddLine(toScreen(bx0, y), toScreen(bx1, y), IM_COL32(120, 120, 120, 90));
+    }
+    dl->AddRect(toScreen(bx0, by1), toScreen(bx1, by0), palette::axis, 0, 0, 1.5f * ctx.scale);
+  } else {
+    std::vector<ImVec2> outline;
+    for (int k = 0; k < 96; ++k) {
+      const double th = 2 * M_PI * k / 96;
+      const double c = std::cos(th), s = std::sin(th);
+      const double e = 2.0 / req.bodyExponent;
+      const float x =
+          req.bodyCentreX + req.bodyHalfX * float(std::copysign(std::pow(std::abs(c), e), c));
+      const float y =
+          req.bodyCentreY + req.bodyHalfY * float(std::copysign(std::pow(std::abs(s), e), s));
+      outline.push_back(toScreen(x, y));
+    }
+    dl->AddPolyline(outline.data(), int(outline.size()), palette::axis, ImDrawFlags_Closed,
+                    1.6f * ctx.scale);
+  }
+  // Sensors: small dots, the top-3 ringed and numbered; hover shows the reading.
+  const float dot = std::clamp(spacing * pxPerMetre * 0.12f, 1.5f, 4.0f * ctx.scale);
+  int hoveredSensor = -1;
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  for (int i = 0; i < channels; ++i) {
+    const ImVec2 p = toScreen(layoutX_[i], layoutY_[i]);
+    dl->AddCircleFilled(p, dot, IM_COL32(40, 40, 48, 200), 10);
+    if (!ctx.screenshot && std::hypot(mouse.x - p.x, mouse.y - p.y) < std::max(dot * 2.5f, 6.0f))
+      hoveredSensor = i;
+  }
+  for (size_t r = 0; r < top3_.size(); ++r) {
+    const ImVec2 p = toScreen(layoutX_[top3_[r]], layoutY_[top3_[r]]);
+    const float ring = std::max(dot * 3.0f, 7.0f * ctx.scale);
+    dl->AddCircle(p, ring, IM_COL32(20, 90, 200, 255), 24, 2.2f * ctx.scale);
+    char label[24];
+    std::snprintf(label, sizeof label, "%zu", r + 1);
+    dl->AddText(fonts().bold, fonts().bold->FontSize, ImVec2(p.x + ring * 0.75f, p.y - ring * 1.6f),
+                IM_COL32(20, 90, 200, 255), label);
+  }
+  if (hoveredSensor >= 0 && ImGui::IsWindowHovered()) {
+    const PressureChannel& ch = layout.pressure[hoveredSensor];
+    ImGui::BeginTooltip();
+    ImGui::Text("%s (%s)", ch.name.c_str(), ch.region.c_str());
+    ImGui::Text("reading %.0f of %.0f", samples > 0 ? trial.pressure(row, hoveredSensor) : 0.0f,
+                fullScale);
+    ImGui::EndTooltip();
+  }
+  // Colour bar and the top-3 caption.
+  const ImVec2 barMin(imgMin.x + float(texW) + 14 * ctx.scale, origin.y + 10 * ctx.scale);
+  const ImVec2 barMax(barMin.x + 12 * ctx.scale,
+                      origin.y + std::min(float(texH), 200 * ctx.scale) - 4 * ctx.scale);
+  char hi[16];
+  std::snprintf(hi, sizeof hi, "%.0f", peak);
+  ImGui::PushFont(fonts().small);
+  drawColourBar(
+      dl, barMin, barMax,
+      [](float v) -> ImU32 {
+        static const float c[5][3] = {{1.000f, 0.992f, 0.902f},
+                                      {0.996f, 0.851f, 0.463f},
+                                      {0.992f, 0.553f, 0.235f},
+                                      {0.890f, 0.102f, 0.110f},
+                                      {0.502f, 0.000f, 0.149f}};
+        v = std::clamp(v, 0.0f, 1.0f) * 4;
+        const int i = std::min(3, int(v));
+        const float f = v - i;
+        auto ch = [&](int k) { return int(255 * (c[i][k] + f * (c[i + 1][k] - c[i][k]))); };
+        return IM_COL32(ch(0), ch(1), ch(2), 255);
+      },
+      "0", hi, "reading");
+  ImGui::PopFont();
+  ImGui::SetCursorScreenPos(ImVec2(origin.x, origin.y + area.y));
+}
+
+void FsrMapView::drawTraces(const ViewContext& ctx, ImVec2 size) {
+  const Study& study = *ctx.study;
+  const int trialIndex = std::clamp(ctx.ui->playback.trial, 0, int(study.trials.size()) - 1);
+  const Trial& trial = study.trials[trialIndex];
+  const int64_t n = trial.samples();
+  if (n < 2 || size.y < 40) return;
+  const bool accel = trial.accel.rows() == n && trial.accel.cols() == 3;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const float half = accel ? size.x / 2 : size.x;
+  const double duration = trial.duration();
+  // Decimate to about one point per pixel so long trials stay cheap to draw.
+  const int64_t stride = std::max<int64_t>(1, n / std::max(1, int(half)));
+  auto series = [&](const SignalMatrix& m, int col, std::vector<double>& xs,
+                    std::vector<double>& ys) {
+    xs.clear(), ys.clear();
+    for (int64_t r = 0; r < n; r += stride) {
+      xs.push_back(double(r) / trial.sampleRate);
+      ys.push_back(m(r, col));
+    }
+  };
+  std::vector<double> xs, ys;
+  ImGui::PushFont(fonts().small);
+  {
+    double lo = 0, hi = 1;
+    for (int c : top3_)
+      hi = std::max(hi, double(trial.pressure.col(c).maxCoeff()));
+    Axis xa{0, duration, "time (s)"};
+    Axis ya{lo, hi * 1.05, "reading"};
+    Chart chart(dl, origin, ImVec2(origin.x + half - 6 * ctx.scale, origin.y + size.y), xa, ya,
+                ctx.scale, "Top-3 variance sensors");
+    chart.drawAxes();
+    std::vector<LegendItem> legend;
+    static const ImU32 colours[3] = {IM_COL32(20, 90, 200, 255), IM_COL32(230, 120, 20, 255),
+                                     IM_COL32(60, 160, 80, 255)};
+    for (size_t r = 0; r < top3_.size(); ++r) {
+      series(trial.pressure, top3_[r], xs, ys);
+      chart.polyline(xs, ys, colours[r], 1.5f * ctx.scale, false);
+      legend.push_back(
+          {std::to_string(r + 1) + " " + study.layout.pressure[top3_[r]].name, colours[r], true});
+    }
+    const float cx = float(chart.xToScreen(ctx.ui->playback.time));
+    dl->AddLine(ImVec2(cx, chart.plotMin().y), ImVec2(cx, chart.plotMax().y), palette::accent,
+                1.5f * ctx.scale);
+    drawLegend(dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMin().y + 3 * ctx.scale),
+               legend, ctx.scale);
+  }
+  if (accel) {
+    double lo = trial.accel.minCoeff(), hi = trial.accel.maxCoeff();
+    if (hi - lo < 1e-6) lo -= 1, hi += 1;
+    const double pad = 0.05 * (hi - lo);
+    Axis xa{0, duration, "time (s)"};
+    Axis ya{lo - pad, hi + pad, "acceleration"};
+    const ImVec2 o2(origin.x + half + 6 * ctx.scale, origin.y);
+    Chart chart(dl, o2, ImVec2(origin.x + size.x, origin.y + size.y), xa, ya, ctx.scale,
+                "Accelerometer");
+    chart.drawAxes();
+    static const char* names[3] = {"x", "y", "z"};
+    std::vector<LegendItem> legend;
+    for (int c = 0; c < 3; ++c) {
+      series(trial.accel, c, xs, ys);
+      chart.polyline(xs, ys, palette::axes3[c], 1.3f * ctx.scale, false);
+      legend.push_back({names[c], palette::axes3[c], true});
+    }
+    const float cx = float(chart.xToScreen(ctx.ui->playback.time));
+    dl->AddLine(ImVec2(cx, chart.plotMin().y), ImVec2(cx, chart.plotMax().y), palette::accent,
+                1.5f * ctx.scale);
+    drawLegend(dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMin().y + 3 * ctx.scale),
+               legend, ctx.scale);
+  }
+  ImGui::PopFont();
+  ImGui::Dummy(size);
+}
+
+}  // namespace ta::views

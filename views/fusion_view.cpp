@@ -1,0 +1,138 @@
+#include "views/fusion_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "views/chart.hpp"
+#include "views/style.hpp"
+
+namespace ta::views {
+
+void FusionView::draw(const ViewContext& ctx) {
+  const Analysis* a = ctx.analysis.get();
+  if (!a) {
+    drawMessage("Fusion", ctx.training.running
+                              ? "Training... the fusion curves appear when it finishes."
+                              : "No analysis yet: press Retrain in the training panel.");
+    return;
+  }
+  if (a->fusion.empty() || !a->sweep) {
+    drawMessage("Fusion is not available",
+                a->fusionAbsentReason.empty()
+                    ? "Fusion needs affect and gesture labels and a survey of gesture ratings."
+                    : a->fusionAbsentReason);
+    return;
+  }
+  const FusionSweep& sw = *a->sweep;
+  const double alpha = std::clamp(ctx.ui->alpha, 0.0, 1.0);
+  // Re-fused from the cache at the current alpha: O(n E), cheap enough for every frame.
+  const FusionResult rf = fuse(a->fusion, alpha, GestureSource::Recogniser);
+  const double oracle = fusedAccuracy(a->fusion, alpha, GestureSource::Oracle);
+
+  float value = float(alpha);
+  ImGui::PushFont(fonts().bold);
+  ImGui::TextUnformatted("alpha");
+  ImGui::PopFont();
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(std::min(420 * ctx.scale, ImGui::GetContentRegionAvail().x * 0.5f));
+  if (ImGui::SliderFloat("##alpha", &value, 0.0f, 1.0f, "%.2f"))
+    ctx.commands->push(SetAlphaCommand{double(value)});
+  ImGui::SameLine();
+  ImGui::TextDisabled("1 = direct affect recognition, 0 = affect from gestures only");
+  ImGui::Text(
+      "At alpha = %.2f:  with RF gestures %.1f%%,  with the gesture oracle %.1f%%,  "
+      "direct %.1f%%",
+      alpha, 100 * rf.accuracy, 100 * oracle, 100 * sw.directAccuracy);
+  ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
+  ImGui::Text("Best: RF gestures %.1f%% at alpha %.1f;  oracle %.1f%% at alpha %.1f",
+              100 * sw.bestAccuracyRecogniser, sw.bestAlphaRecogniser, 100 * sw.bestAccuracyOracle,
+              sw.bestAlphaOracle);
+  ImGui::PopStyleColor();
+
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float chartW = avail.x * 0.58f;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  double lo = 1, hi = 0;
+  for (double v : sw.recogniserAccuracy)
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  for (double v : sw.oracleAccuracy)
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  lo = std::min(lo, rf.accuracy), hi = std::max(hi, std::max(rf.accuracy, oracle));
+  const double pad = std::max(0.01, 0.1 * (hi - lo));
+  Axis xa{0, 1, "alpha (weight of direct affect recognition)"};
+  xa.ticks = {0, 0.2, 0.4, 0.6, 0.8, 1.0};
+  Axis ya{100 * std::max(0.0, lo - pad), 100 * std::min(1.0, hi + pad), "accuracy", "%"};
+  Chart chart(dl, o, ImVec2(o.x + chartW, o.y + avail.y - 4), xa, ya, ctx.scale,
+              "Fused affect accuracy against alpha (Fig. 12)");
+  chart.drawAxes();
+  std::vector<double> rec, orc;
+  for (double v : sw.recogniserAccuracy)
+    rec.push_back(100 * v);
+  for (double v : sw.oracleAccuracy)
+    orc.push_back(100 * v);
+  const float direct = float(chart.yToScreen(100 * sw.directAccuracy));
+  for (float x = chart.plotMin().x; x < chart.plotMax().x; x += 8 * ctx.scale)
+    dl->AddLine(ImVec2(x, direct), ImVec2(std::min(x + 4 * ctx.scale, chart.plotMax().x), direct),
+                palette::direct, 1.2f * ctx.scale);
+  chart.polyline(sw.alphas, orc, palette::oracle, 2.2f * ctx.scale, true);
+  chart.polyline(sw.alphas, rec, palette::recogniser, 2.2f * ctx.scale, true);
+  const float cx = float(chart.xToScreen(alpha));
+  dl->AddLine(ImVec2(cx, chart.plotMin().y), ImVec2(cx, chart.plotMax().y), palette::accent,
+              1.5f * ctx.scale);
+  dl->AddCircle(chart.toScreen(alpha, 100 * rf.accuracy), 6 * ctx.scale, palette::accent, 16,
+                2 * ctx.scale);
+  dl->AddCircle(chart.toScreen(alpha, 100 * oracle), 6 * ctx.scale, palette::accent, 16,
+                2 * ctx.scale);
+  ImGui::PushFont(fonts().small);
+  drawLegend(dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMax().y - 22 * ctx.scale),
+             {{"RF gesture recogniser", palette::recogniser, true},
+              {"gesture oracle", palette::oracle, true},
+              {"direct (alpha = 1)", palette::direct, true}},
+             ctx.scale);
+  ImGui::PopFont();
+
+  // Per-emotion recall at this alpha against direct recognition: where fusion helps.
+  const int classes = int(a->emotions.size());
+  std::vector<double> fusedRecall(classes, 0), directRecall(classes, 0), count(classes, 0);
+  const FusionResult d = fuse(a->fusion, 1.0, GestureSource::Recogniser);
+  for (size_t k = 0; k < a->fusion.truth.size(); ++k) {
+    const int t = a->fusion.truth[k];
+    if (t < 0 || t >= classes || rf.decided[k] < 0) continue;
+    count[t] += 1;
+    fusedRecall[t] += rf.decided[k] == t;
+    directRecall[t] += d.decided[k] == t;
+  }
+  Axis bx{-0.5, classes - 0.5};
+  bx.grid = false;
+  double top = 10;
+  for (int e = 0; e < classes; ++e)
+    if (count[e] > 0) {
+      fusedRecall[e] *= 100 / count[e], directRecall[e] *= 100 / count[e];
+      top = std::max(top, std::max(fusedRecall[e], directRecall[e]));
+    }
+  Axis by{0, std::min(100.0, top * 1.15), "recall", "%"};
+  Chart bars(dl, ImVec2(o.x + chartW + 12 * ctx.scale, o.y),
+             ImVec2(o.x + avail.x, o.y + avail.y - 4), bx, by, ctx.scale,
+             "Recall per emotion at this alpha");
+  std::vector<std::string> cats;
+  for (const Emotion& e : a->emotions)
+    cats.push_back(e.code);
+  bars.drawAxes(cats);
+  for (int e = 0; e < classes; ++e) {
+    if (count[e] == 0) continue;
+    dl->AddRectFilled(bars.toScreen(e - 0.38, directRecall[e]), bars.toScreen(e - 0.02, 0),
+                      palette::direct);
+    dl->AddRectFilled(bars.toScreen(e + 0.02, fusedRecall[e]), bars.toScreen(e + 0.38, 0),
+                      palette::recogniser);
+  }
+  ImGui::PushFont(fonts().small);
+  drawLegend(dl, ImVec2(bars.plotMin().x + 6 * ctx.scale, bars.plotMin().y + 4 * ctx.scale),
+             {{"direct", palette::direct}, {"fused (RF gestures)", palette::recogniser}},
+             ctx.scale);
+  ImGui::PopFont();
+  ImGui::Dummy(ImVec2(avail.x, avail.y - 4));
+}
+
+}  // namespace ta::views

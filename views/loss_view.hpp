@@ -1,0 +1,17 @@
+#pragma once
+// View 3, loss charts (the paper's Fig. 11): per emotion, grouped bars of the near-miss measure
+// (RF minus class frequency, percentage decrease of the expected loss against L_D) for L_E,
+// L_E2, L_C, L_V, L_A, pooled and individual; beside them the expected-loss table with baselines.
+#include "views/context.hpp"
+
+namespace ta::views {
+
+class LossView {
+ public:
+  void draw(const ViewContext& ctx);
+
+ private:
+  int tableLoss_ = 0;  // index into grid->losses
+};
+
+}  // namespace ta::views
