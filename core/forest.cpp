@@ -31,6 +31,9 @@ namespace ta {
 namespace {
 
 constexpr uint16_t kLeaf = 0xFFFF;
+// Nothing in a forest file grows with the class count, yet every prediction allocates
+// rows x classes votes: a tiny file must not be able to declare millions of classes.
+constexpr uint32_t kMaxClasses = 1u << 16;
 
 struct Node {
   float threshold = 0;  // x <= threshold goes left
@@ -311,35 +314,41 @@ class TreeGrower {
       const uint64_t* ordered = keys;
       if ((ordered[0] >> 56) == (ordered[m - 1] >> 56)) continue;  // constant in this node
       std::fill(left, left + ctx_.classes, W(0));
-      W nLeft = 0, sumLeft = 0, sumRight = sumSq;
-      uint32_t prevCode = uint32_t(ordered[0] >> 56);
-      for (uint32_t q = 0; q < m; ++q) {
+      // One pass in sorted order. The score of "codes <= this one go left" is computed at every
+      // position and kept only where the next code differs: no data-dependent branch but the
+      // (rare) improvement, which matters because in mid-size nodes nearly every position is a
+      // boundary. Doubles hold the integer counts exactly (< 2^53).
+      const double nodeTotal = double(total);
+      double nLeft = 0, sumLeft = 0, sumRight = double(sumSq);
+      double bestScore = best.score;
+      int bestBin = -1;
+      for (uint32_t q = 0; q + 1 < m; ++q) {
         const uint64_t key = ordered[q];
-        const uint32_t code = uint32_t(key >> 56);
-        if (code != prevCode) {
-          // Boundary between prevCode and code: "bins <= prevCode go left". Compare
-          // sumLeft/nLeft + sumRight/nRight against the best without dividing.
-          const double nR = double(total - nLeft), nL = double(nLeft);
-          const double num = double(sumLeft) * nR + double(sumRight) * nL;
-          if (num > best.score * (nL * nR)) {
-            best.score = num / (nL * nR);
-            best.feature = f;
-            best.bin = int(prevCode);
-          }
-          prevCode = code;
-        }
         const uint32_t cls = uint32_t(key >> 32) & 0xFFFFFFu;
-        W w;
+        double w;
         if constexpr (Weighted)
           w = double(uint32_t(key)) * ctx_.classWeight[cls];
         else
-          w = int64_t(uint32_t(key));
-        const W l = left[cls];
-        const W r = counts[cls] - l;
+          w = double(uint32_t(key));
+        const double l = double(left[cls]);
+        const double r = double(counts[cls]) - l;
         sumLeft += w * (2 * l + w);
         sumRight -= w * (2 * r - w);
-        left[cls] = l + w;
+        left[cls] = W(l + w);
         nLeft += w;
+        const double nRight = nodeTotal - nLeft;
+        const double num = sumLeft * nRight + sumRight * nLeft;
+        const double den = nLeft * nRight;
+        const bool boundary = (key >> 56) != (ordered[q + 1] >> 56);
+        if (boundary & (num > bestScore * den)) {
+          bestScore = num / den;
+          bestBin = int(key >> 56);
+        }
+      }
+      if (bestBin >= 0) {
+        best.score = bestScore;
+        best.feature = f;
+        best.bin = bestBin;
       }
       // Both children pure (score == node total) cannot be beaten: skip the other candidates.
       if (best.score >= double(total)) break;
@@ -451,7 +460,7 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
   if (int64_t(labels.size()) != n)
     throw std::invalid_argument("Forest::train: " + std::to_string(labels.size()) + " labels for " +
                                 std::to_string(n) + " rows");
-  if (classCount < 1 || classCount > 0xFFFFFF)
+  if (classCount < 1 || uint32_t(classCount) > kMaxClasses)
     throw std::invalid_argument("Forest::train: class count out of range");
   if (p < 1 || p >= kLeaf) throw std::invalid_argument("Forest::train: feature count out of range");
   if (n > int64_t(std::numeric_limits<uint32_t>::max() / 2))
@@ -673,8 +682,9 @@ Forest Forest::deserialize(const std::string& bytes, const std::string& source) 
   const uint32_t trees = r.get<uint32_t>("tree count");
   const double oob = r.get<double>("OOB error");
   const uint32_t hasPerm = r.get<uint32_t>("flags");
-  if (classes < 1 || classes > 0xFFFFFF)
-    throw InputError(source, "class count " + std::to_string(classes) + " out of range");
+  if (classes < 1 || classes > kMaxClasses)
+    throw InputError(source, "class count " + std::to_string(classes) + " out of range (1.." +
+                                 std::to_string(kMaxClasses) + ")");
   if (features < 1 || features >= kLeaf)
     throw InputError(source, "feature count " + std::to_string(features) + " out of range");
   if (trees < 1) throw InputError(source, "forest has no trees");
