@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -45,7 +46,12 @@ class StageProgress {
     }
     wake_.notify_all();
     watcher_.join();
-    outer_->done.store(base_ + planned_);  // the stage is over: count it whole
+    // A finished stage counts whole (the engine may train fewer forests than planned, e.g. a
+    // participant with fewer samples than folds); a cancelled one keeps what it did.
+    if (std::uncaught_exceptions() == uncaught_)
+      outer_->done.store(base_ + planned_);
+    else
+      mirror();
   }
   StageProgress(const StageProgress&) = delete;
   StageProgress& operator=(const StageProgress&) = delete;
@@ -60,6 +66,7 @@ class StageProgress {
   Progress* outer_;
   int64_t planned_;
   int64_t base_ = 0;
+  int uncaught_ = std::uncaught_exceptions();
   Progress stage_;
   std::mutex mutex_;
   std::condition_variable wake_;
