@@ -147,9 +147,11 @@ std::string fusionSection(const Analysis& a, int barWidth) {
            std::string(size_t(std::max(0, n)), '#') + "\n";
   }
   out +=
-      fmt("Direct recognition (alpha = 1): %.1f%%.  Best with RF gestures: %.1f%% at alpha = "
-          "%.1f [paper 36.1%% at 0.7].  Best with the gesture oracle: %.1f%% at alpha = %.1f "
-          "[paper 37.6%% at 0.4].  (* = best; bar = RF-gesture curve)\n",
+      fmt("Direct recognition (alpha = 1): %.1f%%   [paper 35.9%%]\n"
+          "Best with RF gestures:          %.1f%% at alpha = %.1f   [paper 36.1%% at 0.7]\n"
+          "Best with the gesture oracle:   %.1f%% at alpha = %.1f   [paper 37.6%% at 0.4]\n"
+          "(* = best, ties to the largest alpha; bar = RF-gesture curve, scaled from its lowest "
+          "to its highest accuracy)\n",
           100 * s.directAccuracy, 100 * s.bestAccuracyRecogniser, s.bestAlphaRecogniser,
           100 * s.bestAccuracyOracle, s.bestAlphaOracle);
   return out;
