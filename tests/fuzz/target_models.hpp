@@ -47,6 +47,9 @@ inline void fixLiveModelChecksum(std::string& bytes) {
 
 inline void checkPredictions(const Forest& f) {
   TA_FUZZ_CHECK(f.classCount() >= 1 && f.featureCount() >= 1 && f.treeCount() >= 1);
+  // Every prediction allocates rows x classes votes: a file may not declare millions of classes
+  // (regressions/forest/huge_class_count_timeout: 8 M classes in 749 bytes).
+  TA_FUZZ_CHECK(f.classCount() <= (1 << 16));
   // Ordinary, extreme and non-finite feature values: every row still reaches a leaf.
   FeatureMatrix x(4, f.featureCount());
   for (int j = 0; j < f.featureCount(); ++j) {
