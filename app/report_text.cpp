@@ -68,13 +68,17 @@ std::string accuracySection(const Analysis& a) {
   std::string out = heading("Affect recognition (" + a.subsetName + ")");
   const CvResult& p = *a.affectPooled;
   const double chance = 1.0 / double(p.classes.size());
-  out += fmt("All participants (pooled, %d-fold CV): %5.1f%%   [paper 35.9%% for 9 emotions]\n",
-             a.options.folds, 100 * p.accuracy);
+  const bool paperSet = a.options.subset.all() && p.classes.size() == 9;  // paper figures apply
+  out += fmt("All participants (pooled, %d-fold CV): %5.1f%%%s\n", a.options.folds,
+             100 * p.accuracy, paperSet ? "   [paper 35.9%]" : "");
   if (a.affectIndividual) {
     const CvResult& ind = *a.affectIndividual;
-    out += fmt("Individual participants (mean of %zu): %5.1f%% (sd %.1f)   [paper 47.8%%]\n",
-               ind.participantAccuracy.size(), 100 * ind.accuracy,
-               100 * stddev(ind.participantAccuracy));
+    const auto people =
+        std::count_if(ind.participantAccuracy.begin(), ind.participantAccuracy.end(),
+                      [](double v) { return std::isfinite(v); });
+    out += fmt("Individual participants (mean of %d): %5.1f%% (sd %.1f)%s\n", int(people),
+               100 * ind.accuracy, 100 * stddev(ind.participantAccuracy),
+               paperSet ? "   [paper 47.8%]" : "");
   }
   out += fmt("Chance: %.1f%%\n\n", 100 * chance);
   out += "emotion            samples   pooled  individual\n";
