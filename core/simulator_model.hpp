@@ -198,24 +198,24 @@ struct SensorModel {
 struct Calibration {
   // Emotion, common to everyone: arousal raises force, tempo and motion energy; negative valence
   // presses harder and is jerkier; positive valence is smoother and more regular.
-  double arousalForce = 0.7, arousalTempo = 0.45, arousalEnergy = 0.5, arousalTravel = 0.15;
+  double arousalForce = 0.9, arousalTempo = 0.55, arousalEnergy = 0.5, arousalTravel = 0.15;
   double valenceForce = 0.08, valenceJitter = 0.35, valenceTremor = 0.5, arousalTremor = 0.3;
   double negativeDistinct = 0.55, neutralDistinct = 0.8;  // positive = 1
   // A person's own way of expressing one emotion (one recording block): force, tempo, energy,
   // the robot's tilt on the lap or in the arms, and where they touch during the block.
-  double blockForceSd = 0.45, blockTempoSd = 0.40, blockEnergySd = 0.25, blockTiltSd = 0.12,
-         blockRegionSd = 0.8;
+  double blockForceSd = 0.75, blockTempoSd = 0.50, blockEnergySd = 0.50, blockTiltSd = 0.20,
+         blockRegionSd = 1.2;
   // Between people.
   double personForceSd = 0.50, personTempoSd = 0.35, personEnergySd = 0.50, personHandSd = 0.20,
          expressivenessSd = 0.35, irregularitySd = 0.3, regionSd = 0.6;
-  double gestureStyleSd = 0.85;  // a person's own way of doing each gesture (force, tempo)
+  double gestureStyleSd = 1.0;  // a person's own way of doing each gesture (force, tempo)
   // Between repetitions.
   double trialForceSd = 0.40, trialTempoSd = 0.35, trialEnergySd = 0.4, trialTiltSd = 0.02;
   // Mixing: chance of an incidental second action, drawn from the gestures the person chose
   // for this emotion; its relative intensity range.
-  double mixChance = 0.7, mixScaleLo = 0.4, mixScaleHi = 1.1;
+  double mixChance = 0.85, mixScaleLo = 0.4, mixScaleHi = 1.1;
   // Handling fidget (g): base, raised by arousal.
-  double fidgetBase = 0.006, arousalFidget = 0.8;
+  double fidgetBase = 0.006, arousalFidget = 1.2;
 };
 
 // Writes one trial's pressure (T x sensors) and accel (T x 3, if enabled) signals.
