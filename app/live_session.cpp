@@ -23,12 +23,13 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
   LiveLoopResult result;
   std::vector<io::ReceivedFrame> batch;
   const auto begin = Clock::now();
-  Clock::time_point first{}, lastArrival{};
+  Clock::time_point first{}, lastArrival{}, lastData = begin;
   bool started = false;
   int lastTouch = 0;
   while (!stop.load(std::memory_order_relaxed)) {
     batch.clear();
     const bool more = receiver.receive(batch, options.pollMs);
+    if (!batch.empty()) lastData = Clock::now();
     for (io::ReceivedFrame& rf : batch) {
       if (!started) {
         started = true;
@@ -58,7 +59,7 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
         std::chrono::duration<double>(now - begin).count() >= options.durationSeconds)
       break;
     if (started && options.idleExitSeconds > 0 &&
-        std::chrono::duration<double>(now - lastArrival).count() >= options.idleExitSeconds)
+        std::chrono::duration<double>(now - lastData).count() >= options.idleExitSeconds)
       break;
   }
   result.touches = lastTouch;
@@ -141,6 +142,7 @@ void LiveSession::publish(const LiveRecognizer& r, bool updated, const std::stri
   s->accel = r.lastAccel();
   s->emotionHistory = history_;
   s->stream = receiver_->stats();
+  s->mismatchedFrames = r.mismatchedFrames();
   LatencyStats l{latencies_};
   s->latencyP50 = l.percentile(50);
   s->latencyP99 = l.percentile(99);

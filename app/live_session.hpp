@@ -11,6 +11,7 @@
 
 #include "core/live_recognizer.hpp"
 #include "io/stream_transport.hpp"
+#include "views/live_view.hpp"
 
 namespace ta::app {
 
@@ -48,25 +49,7 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
                            const LiveLoopOptions& options, const LiveUpdateCallback& onUpdate,
                            const std::atomic<bool>& stop);
 
-// What the GUI's Live view draws; replaced as a whole (never mutated once published).
-struct LiveSnapshot {
-  std::shared_ptr<const LiveModel> model;
-  LiveEstimate estimate;
-  std::vector<float> pressure, accel;              // the last frame
-  std::vector<std::vector<float>> emotionHistory;  // recent direct emotion probabilities
-  StreamStats stream;
-  double latencyP50 = 0, latencyP99 = 0;  // microseconds, over the session
-  std::string source;                     // the listening address
-  std::string status;                     // "listening", "stopped", an error message
-  // Per finished touch: decided emotion and its probability.
-  struct Decision {
-    int touch = 0;
-    int emotion = -1, gesture = -1;
-    float probability = 0;
-    double seconds = 0;
-  };
-  std::vector<Decision> decisions;  // the most recent last
-};
+using LiveSnapshot = views::LiveSnapshot;
 
 // A live session on a worker thread (the GUI's Live mode).
 class LiveSession {

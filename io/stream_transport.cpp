@@ -92,7 +92,10 @@ class UdpReceiver final : public FrameReceiver {
   bool receive(std::vector<ReceivedFrame>& out, int timeoutMs) override {
     if (!waitReadable(sock_.fd, timeoutMs)) return true;
     std::vector<Frame> frames;
-    for (;;) {
+    // At most kBatch datagrams per call, so a receiver that fell behind still hands frames on
+    // promptly (and their latency is measured from when they were read, not queued behind others).
+    constexpr int kBatch = 32;
+    for (int k = 0; k < kBatch; ++k) {
       const ssize_t n = ::recv(sock_.fd, buffer_.data(), buffer_.size(), MSG_TRUNC);
       if (n < 0) {
         if (errno == EINTR) continue;
@@ -125,7 +128,7 @@ class UdpReceiver final : public FrameReceiver {
 
 class TcpReceiver final : public FrameReceiver {
  public:
-  explicit TcpReceiver(const StreamAddress& a) : address_(a), buffer_(1 << 16) {
+  explicit TcpReceiver(const StreamAddress& a) : address_(a), buffer_(8192) {
     sockaddr_in sa = toSockaddr(a);
     listen_ = Fd(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
     if (!listen_) throw sysError("socket");
@@ -194,7 +197,7 @@ class TcpReceiver final : public FrameReceiver {
 
 class StdinReceiver final : public FrameReceiver {
  public:
-  StdinReceiver() : buffer_(1 << 16) {}
+  StdinReceiver() : buffer_(8192) {}
   bool receive(std::vector<ReceivedFrame>& out, int timeoutMs) override {
     if (eof_) return false;
     if (!waitReadable(0, timeoutMs)) return true;

@@ -1,0 +1,241 @@
+#include "views/live_view.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "views/chart.hpp"
+#include "views/style.hpp"
+
+namespace ta::views {
+
+namespace {
+
+void drawFsrMap(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const LiveSnapshot& s, float scale) {
+  const LiveModel& m = *s.model;
+  const int n = m.layout.channelCount();
+  dl->AddRectFilled(p0, p1, palette::panel);
+  dl->AddRect(p0, p1, palette::grid);
+  if (n == 0) return;
+  float minX = 1e9f, maxX = -1e9f, minY = 1e9f, maxY = -1e9f;
+  for (const PressureChannel& c : m.layout.pressure) {
+    minX = std::min(minX, c.position.x()), maxX = std::max(maxX, c.position.x());
+    minY = std::min(minY, c.position.y()), maxY = std::max(maxY, c.position.y());
+  }
+  const bool degenerate = !(maxX - minX > 1e-6f) || !(maxY - minY > 1e-6f);
+  const int cols = m.layout.isGrid() ? m.layout.gridCols : int(std::ceil(std::sqrt(double(n))));
+  const float pad = 14 * scale;
+  const float w = p1.x - p0.x - 2 * pad, h = p1.y - p0.y - 2 * pad;
+  const float r = std::max(3.0f, std::min(w, h) / (degenerate ? float(cols) * 2.4f : 22.0f));
+  for (int i = 0; i < n; ++i) {
+    float u, v;
+    if (degenerate || m.layout.isGrid()) {
+      u = (float(i % cols) + 0.5f) / float(cols);
+      v = (float(i / cols) + 0.5f) / float((n + cols - 1) / cols);
+    } else {
+      u = (m.layout.pressure[size_t(i)].position.x() - minX) / (maxX - minX);
+      v = 1 - (m.layout.pressure[size_t(i)].position.y() - minY) / (maxY - minY);
+    }
+    const ImVec2 c(p0.x + pad + u * w, p0.y + pad + v * h);
+    const float value = i < int(s.pressure.size()) ? s.pressure[size_t(i)] : 0.0f;
+    const float t = value / std::max(1.0f, m.layout.pressureFullScale);
+    dl->AddCircleFilled(c, r, colourViridis(std::clamp(t, 0.0f, 1.0f)));
+    dl->AddCircle(c, r, palette::axis, 0, 1.0f);
+  }
+  if (s.accel.size() == 3) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "accel %+.2f %+.2f %+.2f g", s.accel[0], s.accel[1], s.accel[2]);
+    dl->AddText(ImVec2(p0.x + 6 * scale, p1.y - ImGui::GetTextLineHeight() - 4 * scale),
+                palette::muted, buf);
+  }
+}
+
+// The affect grid: cell shading = fused probability; the decided cell outlined, its grid
+// neighbours (the near misses, Chebyshev distance 1) outlined thinner.
+void drawAffectGrid(ImDrawList* dl, ImVec2 p0, float size, const LiveSnapshot& s) {
+  const LiveModel& m = *s.model;
+  const LiveEstimate& e = s.estimate;
+  const float cell = size / 3;
+  for (int i = 0; i < int(m.emotions.size()); ++i) {
+    const Emotion& em = m.emotions[size_t(i)];
+    const int col = m.emotionsOnAffectGrid ? em.valence + 1 : i % 3;
+    const int row = m.emotionsOnAffectGrid ? 1 - em.arousal : i / 3;
+    const ImVec2 a(p0.x + float(col) * cell, p0.y + float(row) * cell);
+    const ImVec2 b(a.x + cell, a.y + cell);
+    const float p =
+        e.valid && i < int(e.fusedProbabilities.size()) ? e.fusedProbabilities[size_t(i)] : 0.0f;
+    dl->AddRectFilled(a, b, colourBlues(std::min(1.0f, p * 2.5f)));
+    dl->AddRect(a, b, palette::grid);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s %s", em.code.c_str(), em.name.c_str());
+    const ImU32 tc = p > 0.25f ? IM_COL32(255, 255, 255, 255) : palette::text;
+    dl->AddText(ImVec2(a.x + 4, a.y + 3), tc, buf);
+    if (e.valid) {
+      std::snprintf(buf, sizeof buf, "%.0f%%", 100 * p);
+      drawTextCentred(dl, ImVec2((a.x + b.x) / 2, (a.y + b.y) / 2 + 6), tc, buf);
+    }
+  }
+  if (e.valid && e.emotion >= 0 && m.emotionsOnAffectGrid) {
+    const Emotion& d = m.emotions[size_t(e.emotion)];
+    for (const Emotion& em : m.emotions) {
+      const int dist = std::max(std::abs(em.valence - d.valence), std::abs(em.arousal - d.arousal));
+      if (dist > 1) continue;
+      const ImVec2 a(p0.x + float(em.valence + 1) * cell, p0.y + float(1 - em.arousal) * cell);
+      dl->AddRect(ImVec2(a.x + 2, a.y + 2), ImVec2(a.x + cell - 2, a.y + cell - 2),
+                  dist == 0 ? palette::accent : palette::oracle, 0, 0, dist == 0 ? 4.0f : 1.5f);
+    }
+  }
+  drawTextCentred(dl, ImVec2(p0.x + size / 2, p0.y + size + 10), palette::muted,
+                  "valence  -  0  +");
+}
+
+void bars(const char* title, const std::vector<float>& p, const std::vector<std::string>& names,
+          int top, ImU32 colour, float width) {
+  ImGui::TextUnformatted(title);
+  std::vector<int> idx(p.size());
+  for (size_t i = 0; i < idx.size(); ++i)
+    idx[i] = int(i);
+  if (top > 0) {
+    std::stable_sort(idx.begin(), idx.end(),
+                     [&](int a, int b) { return p[size_t(a)] > p[size_t(b)]; });
+    idx.resize(std::min(idx.size(), size_t(top)));
+  }
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float lh = ImGui::GetTextLineHeightWithSpacing();
+  const float label = width * 0.38f;
+  for (int i : idx) {
+    const ImVec2 pos = ImGui::GetCursorScreenPos();
+    dl->AddText(pos, palette::text, names[size_t(i)].c_str());
+    const float v = p[size_t(i)];
+    dl->AddRectFilled(ImVec2(pos.x + label, pos.y + 2),
+                      ImVec2(pos.x + label + (width - label - 40) * v, pos.y + lh - 3), colour);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+    dl->AddText(ImVec2(pos.x + width - 36, pos.y), palette::muted, buf);
+    ImGui::Dummy(ImVec2(width, lh));
+  }
+}
+
+}  // namespace
+
+void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* early,
+                    float scale) {
+  if (!snapshot || !snapshot->model) {
+    drawMessage("Live", "No live session. Start one with a model and a listening address.");
+    return;
+  }
+  const LiveSnapshot& s = *snapshot;
+  const LiveModel& m = *s.model;
+  const LiveEstimate& e = s.estimate;
+  ImGui::Text("%s   frames %llu   %s", s.status.c_str(), static_cast<unsigned long long>(e.frames),
+              e.touching ? "TOUCH" : "idle");
+  ImGui::SameLine();
+  ImGui::TextColored(toVec4(palette::muted),
+                     "activity %.2f   problems: %llu malformed, %llu truncated, %llu late, %llu "
+                     "missing   latency p50 %.2f ms p99 %.2f ms",
+                     e.activity, static_cast<unsigned long long>(s.stream.malformed),
+                     static_cast<unsigned long long>(s.stream.truncated),
+                     static_cast<unsigned long long>(s.stream.outOfOrder),
+                     static_cast<unsigned long long>(s.stream.missing), s.latencyP50 / 1000,
+                     s.latencyP99 / 1000);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float colW = (avail.x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+
+  // Column 1: FSR map + recent decisions.
+  ImGui::BeginGroup();
+  {
+    const ImVec2 p0 = ImGui::GetCursorScreenPos();
+    const float h = std::min(avail.y * 0.6f, colW * 0.9f);
+    drawFsrMap(dl, p0, ImVec2(p0.x + colW, p0.y + h), s, scale);
+    ImGui::Dummy(ImVec2(colW, h));
+    ImGui::TextUnformatted("Recent touches");
+    for (int i = int(s.decisions.size()) - 1, k = 0; i >= 0 && k < 8; --i, ++k) {
+      const auto& d = s.decisions[size_t(i)];
+      ImGui::Text("#%d  %.1f s  %s %s (%.2f)  %s", d.touch, d.seconds,
+                  d.emotion >= 0 ? m.emotions[size_t(d.emotion)].code.c_str() : "-",
+                  d.emotion >= 0 ? m.emotions[size_t(d.emotion)].name.c_str() : "", d.probability,
+                  d.gesture >= 0 ? m.gestures[size_t(d.gesture)].c_str() : "");
+    }
+  }
+  ImGui::EndGroup();
+  ImGui::SameLine();
+
+  // Column 2: affect grid + probability history of the touch.
+  ImGui::BeginGroup();
+  {
+    ImGui::Text("Touch %d  %.1f s  %s", e.touchNumber, e.touchSeconds,
+                e.valid ? (e.final ? "(final)" : "(updating)") : "");
+    const ImVec2 p0 = ImGui::GetCursorScreenPos();
+    const float size = std::min(colW, avail.y * 0.5f);
+    drawAffectGrid(dl, p0, size, s);
+    ImGui::Dummy(ImVec2(colW, size + 22 * scale));
+    const ImVec2 q0 = ImGui::GetCursorScreenPos();
+    const float hh = std::max(80.0f, avail.y - (q0.y - p0.y) - 30 * scale);
+    if (!s.emotionHistory.empty()) {
+      Chart chart(dl, q0, ImVec2(q0.x + colW, q0.y + hh),
+                  Axis(0, double(s.emotionHistory.size()), "updates"), Axis(0, 1, "P(emotion)"),
+                  scale, "emotion probabilities over the stream");
+      chart.drawAxes();
+      const int E = int(m.emotions.size());
+      for (int k = 0; k < E; ++k) {
+        std::vector<double> xs, ys;
+        for (size_t t = 0; t < s.emotionHistory.size(); ++t) {
+          if (int(s.emotionHistory[t].size()) != E) continue;
+          xs.push_back(double(t));
+          ys.push_back(s.emotionHistory[t][size_t(k)]);
+        }
+        chart.polyline(xs, ys, colourViridis(float(k) / float(std::max(1, E - 1))),
+                       k == e.emotion ? 2.5f : 1.0f, false);
+      }
+    }
+    ImGui::Dummy(ImVec2(colW, hh));
+  }
+  ImGui::EndGroup();
+  ImGui::SameLine();
+
+  // Column 3: probability bars + early recognition chart.
+  ImGui::BeginGroup();
+  {
+    std::vector<std::string> names;
+    for (const Emotion& em : m.emotions)
+      names.push_back(em.code + " " + em.name);
+    if (e.valid) {
+      bars("Emotion (fused)", e.fusedProbabilities, names, 0, palette::recogniser, colW);
+      if (!e.gestureProbabilities.empty())
+        bars("Gesture (top 5)", e.gestureProbabilities, m.gestures, 5, palette::oracle, colW);
+    } else {
+      ImGui::TextColored(toVec4(palette::muted), "waiting for a touch...");
+    }
+    if (early && !early->fractions.empty()) {
+      const ImVec2 q0 = ImGui::GetCursorScreenPos();
+      const float hh = std::max(120.0f, avail.y - (q0.y - ImGui::GetWindowPos().y) + 10);
+      Chart chart(dl, q0, ImVec2(q0.x + colW, q0.y + std::min(hh, colW * 0.8f)),
+                  Axis(0, 100, "% of gesture seen", "%"), Axis(0, 1, "accuracy"), scale,
+                  "how early can it tell?");
+      chart.drawAxes();
+      std::vector<double> xs, ye, yg;
+      for (size_t i = 0; i < early->fractions.size(); ++i)
+        xs.push_back(100 * early->fractions[i]);
+      ye.assign(early->emotionAccuracy.begin(), early->emotionAccuracy.end());
+      chart.polyline(xs, ye, palette::recogniser, 2, true);
+      if (!early->gestureAccuracy.empty()) {
+        yg.assign(early->gestureAccuracy.begin(), early->gestureAccuracy.end());
+        chart.polyline(xs, yg, palette::oracle, 2, true);
+      }
+      chart.polyline({0, 100}, {early->emotionChance, early->emotionChance}, palette::direct, 1,
+                     false);
+      drawLegend(dl, ImVec2(chart.plotMin().x + 6, chart.plotMin().y + 4),
+                 {{"emotion", palette::recogniser, true},
+                  {"gesture", palette::oracle, true},
+                  {"emotion chance", palette::direct, true}},
+                 scale);
+      ImGui::Dummy(ImVec2(colW, std::min(hh, colW * 0.8f)));
+    }
+  }
+  ImGui::EndGroup();
+}
+
+}  // namespace ta::views

@@ -1,0 +1,41 @@
+#pragma once
+// The Live view (issue 9): the FSR map showing the incoming frames, the decided emotion on the
+// affect grid with its near-miss neighbourhood, emotion and gesture probability bars, the
+// probability history of the current touch, recent decisions, stream health and latency, and the
+// "how early can it tell?" chart. Draws only from an immutable LiveSnapshot.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/live_recognizer.hpp"
+#include "core/stream_protocol.hpp"
+
+namespace ta::views {
+
+// Published by app/live_session (worker thread); never mutated once published.
+struct LiveSnapshot {
+  std::shared_ptr<const LiveModel> model;
+  LiveEstimate estimate;
+  std::vector<float> pressure, accel;              // the last frame
+  std::vector<std::vector<float>> emotionHistory;  // direct emotion probabilities, oldest first
+  StreamStats stream;
+  uint64_t mismatchedFrames = 0;
+  double latencyP50 = 0, latencyP99 = 0;  // microseconds over the session (NaN before any)
+  std::string source;                     // the listening address
+  std::string status;                     // "listening on ...", "stopped", an error
+  struct Decision {
+    int touch = 0;
+    int emotion = -1, gesture = -1;
+    float probability = 0;
+    double seconds = 0;
+  };
+  std::vector<Decision> decisions;  // finished touches, most recent last
+};
+
+class LiveView {
+ public:
+  // `early` (optional) is drawn as the accuracy-vs-fraction-seen chart.
+  void draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* early, float scale);
+};
+
+}  // namespace ta::views
