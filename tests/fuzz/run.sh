@@ -36,8 +36,8 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 summary="$build/fuzz_summary.md"
 {
-  echo "| target | seconds | executions | exec/s | corpus (seed -> now) | coverage (cov/ft) | crashes |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| target | seconds | executions | exec/s | corpus (seed -> now) | coverage (cov/ft) | crashes | known third-party |"
+  echo "|---|---|---|---|---|---|---|---|"
 } >"$summary"
 status=0
 for t in "${targets[@]}"; do
@@ -50,29 +50,57 @@ for t in "${targets[@]}"; do
     seeds=$(find "tests/fuzz/corpus/$name" -type f | wc -l)
     cp -n tests/fuzz/corpus/"$name"/* "$corpus"/ 2>/dev/null || true
   fi
-  args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512
+  args=(-timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512
         -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/")
   [[ -f "tests/fuzz/dict/$name.dict" ]] && args+=(-dict="tests/fuzz/dict/$name.dict")
   log="$build/$t.log"
-  before=$(find "$artifacts" -type f | wc -l)
+  known_re=$(awk -v n="$name" '$1 == n {print $2}' tests/fuzz/known_third_party.txt 2>/dev/null || true)
   echo "== $t for ${seconds}s" >&2
-  set +e
-  "$build/$t" "${args[@]}" "$corpus" >"$log" 2>&1
-  rc=$?
-  set -e
-  after=$(find "$artifacts" -type f | wc -l)
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
-  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
-  cov=$(grep -oE '(DONE|INITED|pulse|NEW|REDUCE) +cov: [0-9]+ ft: [0-9]+' "$log" | tail -1 |
+  # A crash inside a system library listed in known_third_party.txt (e.g. libhdf5) is counted
+  # and set aside, and the fuzzer restarts for the rest of its time: one unfixable upstream bug
+  # must not stop the search for ours.
+  runs=0 rate=0 cov="" crashes=0 known=0 rc=0 t0=$SECONDS
+  : >"$log"
+  while :; do
+    left=$((seconds - (SECONDS - t0)))
+    ((left > 0)) || break
+    before=$(find "$artifacts" -maxdepth 1 -type f | wc -l)
+    set +e
+    "$build/$t" "${args[@]}" -max_total_time="$left" "$corpus" >"$log.part" 2>&1
+    rc=$?
+    set -e
+    cat "$log.part" >>"$log"
+    r=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log.part" | grep -o '[0-9]*$' | tail -1 || true)
+    runs=$((runs + ${r:-0}))
+    c=$(grep -oE '(DONE|INITED|pulse|NEW|REDUCE) +cov: [0-9]+ ft: [0-9]+' "$log.part" | tail -1 |
         sed -E 's/.*cov: ([0-9]+) ft: ([0-9]+)/\1\/\2/' || true)
+    [[ -n $c ]] && cov=$c
+    new=$(($(find "$artifacts" -maxdepth 1 -type f | wc -l) - before))
+    if ((rc == 0 && new == 0)); then break; fi
+    # Top frames of the report (skipping sanitizer interceptors): third-party if they match.
+    top=$(grep -m1 -A4 -E '^==[0-9]+==ERROR|^SUMMARY|deadly signal' "$log.part" |
+          grep -E '^ +#[0-9]' | grep -v -E 'interceptor|__sanitizer|libclang_rt' | head -1 || true)
+    if [[ -n $known_re && $top =~ $known_re ]]; then
+      known=$((known + new))
+      mkdir -p "$artifacts/known"
+      find "$artifacts" -maxdepth 1 -type f -exec mv {} "$artifacts/known/" \;
+      echo "   known third-party crash ($known_re): set aside, restarting" >&2
+      continue
+    fi
+    crashes=$((crashes + new))
+    ((crashes > 0)) || crashes=1  # a non-zero exit without an artifact is still a failure
+    break
+  done
+  rm -f "$log.part"
+  elapsed=$((SECONDS - t0))
+  ((elapsed > 0)) && rate=$((runs / elapsed))
   now=$(find "$corpus" -type f | wc -l)
-  crashes=$((after - before))
-  if ((rc != 0 || crashes > 0)); then
+  if ((crashes > 0)); then
     status=1
-    echo "!! $t: exit $rc, $crashes new artifact(s) in $artifacts (log: $log)" >&2
+    echo "!! $t: exit $rc, $crashes crash(es) in $artifacts (log: $log)" >&2
     grep -m3 -E 'ERROR: |fuzz finding|runtime error' "$log" >&2 || true
   fi
-  echo "| $t | $seconds | ${runs:-?} | ${rate:-?} | $seeds -> $now | ${cov:-?} | $crashes |" >>"$summary"
+  echo "| $t | $seconds | $runs | $rate | $seeds -> $now | ${cov:-?} | $crashes | $known |" >>"$summary"
 done
 cat "$summary"
 exit $status

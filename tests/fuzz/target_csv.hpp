@@ -59,6 +59,9 @@ inline void fuzzCsvReader(std::string_view data) {
     for (size_t c = 0; c < reader.size() && c < 64; ++c) {
       float f = 0;
       if (io::tryParseFloat(reader[c], f)) TA_FUZZ_CHECK(std::isfinite(f));
+      // The throwing parsers on a few cells only: an exception per cell made this target
+      // 50x slower than the reader it is meant to fuzz.
+      if (row > 8 || c > 3) continue;
       try {
         const double d = io::parseDouble(reader[c], reader.where(c, "x"));
         TA_FUZZ_CHECK(std::isfinite(d));
