@@ -62,6 +62,34 @@ void BM_ExtractFeatures(benchmark::State& state) {
 }
 BENCHMARK(BM_ExtractFeatures)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Forest training on a 2,400 x 48 table shaped like the peers' (9 classes, weak class signal):
+// one fold of the pooled CV. Time per tree = reported time / trees.
+void BM_ForestTrain(benchmark::State& state) {
+  static const auto data = [] {
+    ta::Rng rng(3);
+    std::pair<ta::FeatureMatrix, std::vector<int>> d;
+    d.first.resize(2160, 48);
+    for (int i = 0; i < 2160; ++i) {
+      const int c = int(rng.below(9));
+      d.second.push_back(c);
+      for (int j = 0; j < 48; ++j)
+        d.first(i, j) = float((j % 9 == c ? 0.8 : 0.0) + rng.normal());
+    }
+    return d;
+  }();
+  ta::ForestOptions o;
+  o.trees = 100;
+  o.mtry = 7;
+  o.threads = int(state.range(0));
+  for (auto _ : state) {
+    ta::Forest forest;
+    forest.train(data.first, data.second, 9, o);
+    benchmark::DoNotOptimize(forest.treeCount());
+  }
+  state.counters["trees"] = o.trees;
+}
+BENCHMARK(BM_ForestTrain)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();
