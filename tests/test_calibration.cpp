@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <numeric>
 
 #include "core/cv.hpp"
@@ -43,7 +44,8 @@ Measured measure(const ta::Study& study, bool individual = true) {
     participant.push_back(t.participant);
   }
   std::vector<std::string> emotions;
-  for (const auto& e : study.emotions) emotions.push_back(e.code);
+  for (const auto& e : study.emotions)
+    emotions.push_back(e.code);
   Measured m;
   const ta::CvResult pooled = runCv(x, emotion, emotions, participant, ta::CvMode::Pooled);
   m.affectPooled = pooled.accuracy;
@@ -56,14 +58,18 @@ Measured measure(const ta::Study& study, bool individual = true) {
   m.positiveError = pos;
   m.negativeError = neg;
   if (individual)
-    m.affectIndividual =
-        runCv(x, emotion, emotions, participant, ta::CvMode::Individual).accuracy;
+    m.affectIndividual = runCv(x, emotion, emotions, participant, ta::CvMode::Individual).accuracy;
   m.gesture = runCv(x, gesture, study.gestures, participant, ta::CvMode::Pooled);
   m.gesturePooled = m.gesture.accuracy;
   return m;
 }
 
 void expectInBands(const Measured& m, const std::string& label) {
+  std::printf(
+      "%s: affect pooled %.1f%%, individual %.1f%%, gesture pooled %.1f%%, error "
+      "positive %.2f negative %.2f\n",
+      label.c_str(), 100 * m.affectPooled, 100 * m.affectIndividual, 100 * m.gesturePooled,
+      m.positiveError, m.negativeError);
   EXPECT_GE(m.affectPooled, 0.30 - kMargin) << label;
   EXPECT_LE(m.affectPooled, 0.42 + kMargin) << label;
   EXPECT_GE(m.affectIndividual, 0.42 - kMargin) << label;
@@ -93,6 +99,8 @@ TEST(Calibration, DefaultSeedLandsInThePapersBands) {
   for (const auto& group : similar)
     inGroup = inGroup || (std::count(group.begin(), group.end(), worst.first) &&
                           std::count(group.begin(), group.end(), worst.second));
+  std::printf("most confused gestures: %s / %s (%.2f)\n", worst.first.c_str(), worst.second.c_str(),
+              best);
   EXPECT_TRUE(inGroup) << worst.first << " / " << worst.second;
 }
 
@@ -111,6 +119,7 @@ TEST(Calibration, WithoutAffectRecognitionFallsToChance) {
   o.gestureChoiceStrength = 0;
   const Measured m = measure(ta::simulateStudy(o), false);
   // Chance is 1/9 = 11.1%; the largest class is 14% of the trials.
+  std::printf("no affect: pooled affect %.1f%%\n", 100 * m.affectPooled);
   EXPECT_LT(m.affectPooled, 0.17);
 }
 
