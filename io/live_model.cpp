@@ -1,9 +1,12 @@
 #include "io/live_model.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/features.hpp"
 #include "io/atomic_file.hpp"
 
 namespace ta::io {
@@ -170,7 +173,28 @@ LiveModel deserializeLiveModel(const std::string& bytes, const std::string& sour
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": header", std::string("a valid model header (") + e.what() + ")");
   }
+  // The live recognizer computes features from the header's layout and options for every frame:
+  // they must describe a valid layout and exactly the features the forests were trained on.
+  Study shape;
+  shape.layout = m.layout;
+  validateStudy(shape, source + ": header.layout");
+  if (!(m.layout.pressureFullScale > 0) || !std::isfinite(m.layout.pressureFullScale))
+    throw InputError(source + ": header.layout.pressure_full_scale", "a positive number");
+  const int maxTop = std::max(FeatureOptions{}.topChannels, m.layout.channelCount());
+  if (m.features.topChannels < 0 || m.features.topChannels > maxTop)
+    throw InputError(source + ": header.features.top_channels", "0.." + std::to_string(maxTop));
+  if (m.features.set != FeatureSet::Paper && !m.layout.isGrid())
+    throw InputError(source + ": header.features.set", "grid features only on a grid layout");
+  if (m.emotionsOnAffectGrid)
+    for (const Emotion& e : m.emotions)
+      if (e.valence < -1 || e.valence > 1 || e.arousal < -1 || e.arousal > 1)
+        throw InputError(source + ": header.emotions", "affect-grid coordinates in -1..1");
   m.emotion = Forest::deserialize(emotion, source + ": emotion forest");
+  const size_t featureCount = featureNames(shape, m.features).size();
+  if (size_t(m.emotion.featureCount()) != featureCount)
+    throw InputError(source, "forests on the " + std::to_string(featureCount) +
+                                 " features the header describes (the emotion forest has " +
+                                 std::to_string(m.emotion.featureCount()) + ")");
   if (m.emotion.classCount() != int(m.emotions.size()))
     throw InputError(source, "an emotion forest with one class per emotion");
   if (!gesture.empty()) {
