@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/analysis.hpp"
 #include "core/features.hpp"
 #include "core/simulator.hpp"
 #include "core/study.hpp"
@@ -31,6 +32,12 @@ template <typename Matrix>
       std::memcmp(a.data(), b.data(), sizeof(typename Matrix::Scalar) * size_t(a.size())) != 0)
     return ::testing::AssertionFailure() << what << ": values differ";
   return ::testing::AssertionSuccess();
+}
+
+// Bitwise, so NaN entries (classes without samples) compare equal to themselves.
+bool sameDoubles(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
 }
 
 // Everything a study holds, compared exactly.
@@ -161,6 +168,44 @@ TEST(Determinism, HaartLoadIsIdenticalForAnyThreadCount) {
   o.threads = 5;
   EXPECT_TRUE(sameStudy(one, io::loadHaart(dir.string(), o)));
   fs::remove_all(dir);
+}
+
+// The whole report (analyzeStudy: pooled and individual affect CV, gesture CV with shared folds,
+// loss tables, fusion sweep) on 1 and 2 threads.
+TEST(Determinism, AnalysisIsIdenticalForAnyThreadCount) {
+  const Study study = simulateStudy(smallSimulation(2));
+  auto run = [&](int threads) {
+    AnalysisOptions o;
+    o.forest.trees = 12;
+    o.forest.threads = threads;
+    o.features.threads = threads;
+    o.folds = 3;
+    return analyzeStudy(study, o);
+  };
+  const Analysis a = run(1), b = run(2);
+  ASSERT_TRUE(a.affectPooled && b.affectPooled);
+  EXPECT_TRUE(sameBits(a.affectPooled->probabilities, b.affectPooled->probabilities, "affect"));
+  EXPECT_EQ(a.affectPooled->fold, b.affectPooled->fold);
+  ASSERT_TRUE(a.affectIndividual && b.affectIndividual);
+  EXPECT_TRUE(
+      sameBits(a.affectIndividual->probabilities, b.affectIndividual->probabilities, "individual"));
+  EXPECT_TRUE(sameBits(a.affectIndividual->rowNormalised, b.affectIndividual->rowNormalised,
+                       "individual row-normalised"));
+  ASSERT_TRUE(a.gesturePooled && b.gesturePooled);
+  EXPECT_TRUE(sameBits(a.gesturePooled->probabilities, b.gesturePooled->probabilities, "gesture"));
+  ASSERT_EQ(a.sweep.has_value(), b.sweep.has_value());
+  if (a.sweep) {
+    EXPECT_TRUE(sameDoubles(a.sweep->recogniserAccuracy, b.sweep->recogniserAccuracy));
+    EXPECT_TRUE(sameDoubles(a.sweep->oracleAccuracy, b.sweep->oracleAccuracy));
+  }
+  ASSERT_EQ(a.grid.has_value(), b.grid.has_value());
+  if (a.grid) {
+    ASSERT_EQ(a.grid->pooled.size(), b.grid->pooled.size());
+    for (size_t i = 0; i < a.grid->pooled.size(); ++i)
+      EXPECT_TRUE(
+          sameDoubles(a.grid->pooled[i].classifier.perClass, b.grid->pooled[i].classifier.perClass))
+          << a.grid->pooled[i].key;
+  }
 }
 
 }  // namespace
