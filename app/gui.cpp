@@ -219,6 +219,13 @@ void App::drawInteractive(const views::ViewContext& ctx) {
       }
       ImGui::EndTabItem();
     }
+    // Live mode (issue 9): stream frames in, recognise while the touch happens.
+    if (ImGui::BeginTabItem("Live")) {
+      ImGui::BeginChild("live", ImVec2(0, 0), true);
+      live_.draw(study_, ctx.scale);
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
     ImGui::EndTabBar();
   }
   ImGui::EndChild();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/gui_trainer.hpp"
+#include "app/live_panel.hpp"
 #include "app/platform.hpp"
 #include "views/confusion_view.hpp"
 #include "views/context.hpp"
@@ -73,6 +74,7 @@ class App {
   views::LossView losses_;
   views::FusionView fusion_;
   views::TrainingView training_;
+  LivePanel live_;  // Live mode (issue 9): app/live_panel.hpp
   bool quit_ = false;
   int tab_ = 0;
   std::chrono::steady_clock::time_point lastFrame_;
