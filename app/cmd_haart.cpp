@@ -16,6 +16,7 @@
 #include "app/progress_bar.hpp"
 #include "core/error.hpp"
 #include "core/model_selection.hpp"
+#include "io/atomic_file.hpp"
 #include "io/haart.hpp"
 #include "io/open_study.hpp"
 
@@ -25,6 +26,7 @@ namespace {
 struct HaartCommandOptions {
   std::string dir;
   std::string testParticipants;  // default: the manifest's challenge_split=test participants
+  std::string jsonOut;
   bool json = false, quick = false, quiet = false, skipLopo = false, skipPooled = false;
   int folds = 10;
   int threads = 0;
@@ -243,7 +245,7 @@ void run(const HaartCommandOptions& a) {
   for (int p : testParticipants)
     testIds += (testIds.empty() ? "" : ",") + study.participants[size_t(p)];
 
-  if (a.json) {
+  if (a.json || !a.jsonOut.empty()) {
     nlohmann::json j;
     j["study"] = study.name;
     j["trials"] = study.trials.size();
@@ -269,8 +271,11 @@ void run(const HaartCommandOptions& a) {
       pub.push_back(
           {{"who", p.who}, {"method", p.method}, {"accuracy", p.accuracy}, {"note", p.note}});
     j["published_challenge"] = pub;
-    std::cout << j.dump(2) << "\n";
-    return;
+    if (!a.jsonOut.empty()) io::writeFileAtomically(a.jsonOut, j.dump(2) + "\n");
+    if (a.json) {
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
   }
 
   std::ostream& out = std::cout;
@@ -323,6 +328,7 @@ CommandRegistration reg{
        sub.add_option("--test-participants", o->testParticipants,
                       "Held-out participants, e.g. P1,P2,P9 (default: challenge_split=test)");
        sub.add_flag("--json", o->json, "Print one JSON object instead of tables");
+       sub.add_option("--json-out", o->jsonOut, "Also write the JSON object to this file");
        sub.add_flag("--quick", o->quick, "A small candidate grid and 100 trees (for smoke tests)");
        sub.add_flag("--quiet", o->quiet, "No progress bar");
        sub.add_flag("--skip-lopo", o->skipLopo, "Skip (b) leave-one-participant-out");

@@ -288,6 +288,43 @@ TEST_F(HaartFixture, ErrorInsideRecordingNamesFileLineColumn) {
   EXPECT_NE(e.find("foamfurstroke.csv.gz:2, column 1"), std::string::npos) << e;
 }
 
+// The commands end to end on a small fixture: import-haart writes a study file, and `haart`
+// runs the three evaluations on the folder and on the imported file.
+TEST_F(HaartFixture, CommandsEndToEnd) {
+  const std::string exe = TOUCHAFFECT_BINARY;
+  if (exe.empty()) GTEST_SKIP() << "touchaffect not built";
+  std::string manifest = "file,participant,substrate,cover,gesture,challenge_split,n_frames\n";
+  int offset = 0;
+  for (const char* p : {"P1", "P2", "P3"})
+    for (const auto& g : haartGestures()) {
+      const std::string file = std::string("raw/") + p + "/nonenone" + g + ".csv.gz";
+      writeGzip(dir_ / file, recording(30, 7 * offset++));
+      manifest += file + "," + p + ",none,none," + g + "," +
+                  (std::string(p) == "P1" ? "test" : "train") + ",30\n";
+    }
+  std::ofstream(dir_ / "manifest.csv") << manifest;
+  const std::string h5 = (dir_ / "haart.h5").string();
+  const std::string json = (dir_ / "out.json").string();
+  ASSERT_EQ(
+      std::system((exe + " import-haart " + dir_.string() + " -o " + h5 + " 2>/dev/null").c_str()),
+      0);
+  EXPECT_TRUE(fs::exists(h5));
+  for (const std::string& source : {dir_.string(), h5}) {
+    const std::string cmd = exe + " haart " + source +
+                            " --quick --quiet --sets grid --windows 0 0.2 --trees 5 --folds 2 "
+                            "--json-out " +
+                            json + " > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string text = readGzipFile(json);  // plain text passes through zlib unchanged
+    EXPECT_NE(text.find("\"challenge\""), std::string::npos);
+    EXPECT_NE(text.find("\"lopo\""), std::string::npos);
+    EXPECT_NE(text.find("\"pooled\""), std::string::npos);
+    EXPECT_NE(text.find("\"test_participants\": \"P1\""), std::string::npos) << text.substr(0, 400);
+  }
+  // Bad input: exit code 1 with the file named.
+  EXPECT_NE(std::system((exe + " haart " + (dir_ / "nope").string() + " 2>/dev/null").c_str()), 0);
+}
+
 // The real data set, when ../shared/data/haart (or $TOUCHAFFECT_HAART) exists.
 std::string realHaartDir() {
   if (const char* env = std::getenv("TOUCHAFFECT_HAART")) return env;
