@@ -2,6 +2,7 @@
 // an older one, Cancel keeps the previous results and says so.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -27,7 +28,7 @@ std::shared_ptr<const Study> study() {
 }
 
 TEST(GuiTrainer, PublishesASnapshot) {
-  int changes = 0;
+  std::atomic<int> changes{0};
   app::Trainer trainer(study(), [&] { ++changes; });
   EXPECT_EQ(trainer.latest(), nullptr);
   trainer.request(options(8));
@@ -38,7 +39,10 @@ TEST(GuiTrainer, PublishesASnapshot) {
   EXPECT_TRUE(a->affectPooled.has_value());
   EXPECT_EQ(trainer.status().generation, 1);
   EXPECT_FALSE(trainer.status().running);
-  EXPECT_GE(changes, 1);
+  // The wake-up callback runs just after the result is published.
+  for (int i = 0; i < 500 && changes.load() == 0; ++i)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_GE(changes.load(), 1);
 }
 
 TEST(GuiTrainer, NewerRequestSupersedes) {

@@ -70,9 +70,12 @@ void drawTextCentred(ImDrawList* dl, ImVec2 centre, ImU32 colour, const char* te
 
 void drawTextVertical(ImDrawList* dl, ImVec2 centre, ImU32 colour, const char* text) {
   // Draw horizontally, then rotate the new vertices by 90 degrees about the centre.
+  // AddText drops glyphs outside the clip rect before we rotate them: lay out unclipped.
+  dl->PushClipRectFullScreen();
   const int first = dl->VtxBuffer.Size;
   const ImVec2 ts = ImGui::CalcTextSize(text);
   dl->AddText(ImVec2(centre.x - ts.x / 2, centre.y - ts.y / 2), colour, text);
+  dl->PopClipRect();
   for (int i = first; i < dl->VtxBuffer.Size; ++i) {
     ImVec2& p = dl->VtxBuffer[i].pos;
     const float dx = p.x - centre.x, dy = p.y - centre.y;
@@ -85,8 +88,12 @@ Chart::Chart(ImDrawList* dl, ImVec2 outerMin, ImVec2 outerMax, Axis x, Axis y, f
     : dl_(dl), x_(std::move(x)), y_(std::move(y)), scale_(scale), title_(title) {
   const float line = ImGui::GetTextLineHeight();
   // Left margin: the widest y tick label plus the rotated axis label.
-  if (y_.ticks.empty()) y_.ticks = niceTicks(y_.min, y_.max, 5);
-  if (x_.ticks.empty()) x_.ticks = niceTicks(x_.min, x_.max, 6);
+  if (y_.ticks.empty())
+    y_.ticks =
+        niceTicks(y_.min, y_.max, std::clamp(int((outerMax.y - outerMin.y) / (45 * scale)), 2, 6));
+  if (x_.ticks.empty())
+    x_.ticks =
+        niceTicks(x_.min, x_.max, std::clamp(int((outerMax.x - outerMin.x) / (75 * scale)), 2, 8));
   float widest = 0;
   const double ystep = y_.ticks.size() > 1 ? y_.ticks[1] - y_.ticks[0] : 1;
   for (double t : y_.ticks)

@@ -23,7 +23,11 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
                   fonts().bold);
   const float top = min.y + line * 1.4f;
   const float gap = std::max(3.0f, side * 0.025f);
-  const float block = (side - 2 * gap) / 3;
+  // Room under each block for its emotion's name.
+  const bool names = side > 200 * scale;
+  const float labelH = names ? fonts().small->FontSize + 2 : 0.0f;
+  const float gapY = gap + labelH;
+  const float block = std::min((side - 2 * gap) / 3, (side - 2 * gapY - labelH) / 3);
   const float cell = block / 3;
   // Emotion (class index) at a grid position.
   int at[3][3];
@@ -36,7 +40,7 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   for (int br = 0; br < 3; ++br)
     for (int bc = 0; bc < 3; ++bc) {
-      const ImVec2 b0(min.x + bc * (block + gap), top + br * (block + gap));
+      const ImVec2 b0(min.x + bc * (block + gap), top + br * (block + gapY));
       const int truth = at[br][bc];
       for (int cr = 0; cr < 3; ++cr)
         for (int cc = 0; cc < 3; ++cc) {
@@ -75,7 +79,7 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
           }
         }
       dl->AddRect(b0, ImVec2(b0.x + block, b0.y + block), palette::axis);
-      if (truth >= 0 && block > 60 * scale) {
+      if (truth >= 0 && names) {
         ImGui::PushFont(fonts().small);
         dl->AddText(ImVec2(b0.x + 2, b0.y + block + 1), palette::muted,
                     emotions[truth].name.c_str());
@@ -202,24 +206,29 @@ void ConfusionView::draw(const ViewContext& ctx) {
     const float line = ImGui::GetTextLineHeight();
     const float barSpace = 70 * ctx.scale;
     const float gap = 2.2f * line;
-    const float side =
-        std::max(60.0f, std::min((avail.x - barSpace - 3 * gap) / 3, avail.y - 4.0f * line));
+    // Narrow (the dashboard's quarter): the pooled panel only, large enough to read.
+    const int panels = avail.x >= 640 * ctx.scale ? 3 : 1;
+    const float side = std::max(
+        60.0f, std::min((avail.x - barSpace - panels * gap) / panels, avail.y - 4.0f * line));
     const ImVec2 o = ImGui::GetCursorScreenPos();
     ImDrawList* dl = ImGui::GetWindowDrawList();
     drawGridPanel(dl, ImVec2(o.x + gap, o.y), side, g.gridPooled, a->emotions, &pooled.confusion,
                   t1, ctx.scale, tooltips);
-    if (a->affectIndividual)
-      drawGridPanel(dl, ImVec2(o.x + 2 * gap + side, o.y), side, g.gridIndividual, a->emotions,
-                    nullptr, t2, ctx.scale, tooltips);
-    else
-      drawTextCentred(dl, ImVec2(o.x + 2 * gap + 1.5f * side, o.y + side / 2), palette::muted,
-                      "individual CV was not run");
-    drawGridPanel(dl, ImVec2(o.x + 3 * gap + 2 * side, o.y), side, g.gridPerfect, a->emotions,
-                  nullptr, "Perfect classifier", ctx.scale, tooltips);
+    if (panels == 3) {
+      if (a->affectIndividual)
+        drawGridPanel(dl, ImVec2(o.x + 2 * gap + side, o.y), side, g.gridIndividual, a->emotions,
+                      nullptr, t2, ctx.scale, tooltips);
+      else
+        drawTextCentred(dl, ImVec2(o.x + 2 * gap + 1.5f * side, o.y + side / 2), palette::muted,
+                        "individual CV was not run");
+      drawGridPanel(dl, ImVec2(o.x + 3 * gap + 2 * side, o.y), side, g.gridPerfect, a->emotions,
+                    nullptr, "Perfect classifier", ctx.scale, tooltips);
+    }
     const float top = o.y + line * 1.4f;
-    drawColourBar(dl, ImVec2(o.x + 3 * gap + 3 * side + 14 * ctx.scale, top),
-                  ImVec2(o.x + 3 * gap + 3 * side + 26 * ctx.scale, top + side * 0.8f), colourBlues,
-                  "0", "1", "P(decided | true)");
+    const float right = o.x + panels * (gap + side);
+    drawColourBar(dl, ImVec2(right + 14 * ctx.scale, top),
+                  ImVec2(right + 26 * ctx.scale, top + side * 0.8f), colourBlues, "0", "1",
+                  "P(decided | true)");
     ImGui::Dummy(ImVec2(avail.x, side + 3.2f * line));
     ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
     ImGui::TextWrapped(

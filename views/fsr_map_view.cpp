@@ -42,6 +42,7 @@ void FsrMapView::refreshCaches(const ViewContext& ctx) {
   if (cachedStudy_ != &study) {
     cachedStudy_ = &study;
     cachedTrial_ = -1;
+    sampleOfTrial_.clear();  // re-mapped below
     const int c = study.layout.channelCount();
     layoutX_.assign(c, 0);
     layoutY_.assign(c, 0);
@@ -62,8 +63,8 @@ void FsrMapView::refreshCaches(const ViewContext& ctx) {
       }
     }
   }
-  if (cachedAnalysis_ != ctx.analysis.get()) {
-    cachedAnalysis_ = ctx.analysis.get();
+  if (cachedAnalysis_ != ctx.analysis || sampleOfTrial_.size() != study.trials.size()) {
+    cachedAnalysis_ = ctx.analysis;  // held, so a new snapshot never reuses its address
     sampleOfTrial_.assign(study.trials.size(), -1);
     if (ctx.analysis)
       for (size_t k = 0; k < ctx.analysis->sampleTrial.size(); ++k) {

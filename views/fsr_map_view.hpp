@@ -26,7 +26,7 @@ class FsrMapView {
   bool onlyErrors_ = false;
   // Caches keyed by the snapshot they were computed from.
   const Study* cachedStudy_ = nullptr;
-  const Analysis* cachedAnalysis_ = nullptr;
+  std::shared_ptr<const Analysis> cachedAnalysis_;
   int cachedTrial_ = -1;
   std::vector<int> sampleOfTrial_;  // trial -> sample index of the analysis, -1 if not analysed
   std::vector<int> top3_;

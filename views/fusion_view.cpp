@@ -51,7 +51,8 @@ void FusionView::draw(const ViewContext& ctx) {
   ImGui::PopStyleColor();
 
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float chartW = avail.x * 0.58f;
+  const bool recall = avail.x >= 700 * ctx.scale;  // narrow: the curves only
+  const float chartW = recall ? avail.x * 0.58f : avail.x;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 o = ImGui::GetCursorScreenPos();
   double lo = 1, hi = 0;
@@ -93,6 +94,10 @@ void FusionView::draw(const ViewContext& ctx) {
              ctx.scale);
   ImGui::PopFont();
 
+  if (!recall) {
+    ImGui::Dummy(ImVec2(avail.x, avail.y - 4));
+    return;
+  }
   // Per-emotion recall at this alpha against direct recognition: where fusion helps.
   const int classes = int(a->emotions.size());
   std::vector<double> fusedRecall(classes, 0), directRecall(classes, 0), count(classes, 0);

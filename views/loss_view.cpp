@@ -37,7 +37,7 @@ void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<Nea
   const int n = int(emotions.size());
   Axis xa{-0.5, n - 0.5};
   xa.grid = false;
-  Axis ya{lo < 0 ? lo - pad : 0, hi + pad, "RF minus class frequency (points)"};
+  Axis ya{lo < 0 ? lo - pad : 0, hi + pad, "RF - freq. (points)"};
   Chart chart(dl, min, max, xa, ya, scale, title);
   std::vector<std::string> cats;
   for (const Emotion& e : emotions)
@@ -149,10 +149,10 @@ void LossView::draw(const ViewContext& ctx) {
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH |
                                 ImGuiTableFlags_BordersOuter | ImGuiTableFlags_SizingStretchSame;
   if (ImGui::BeginTable("losses", 6, flags)) {
-    ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.5f);
-    ImGui::TableSetupColumn("RF pooled");
-    ImGui::TableSetupColumn("RF indiv.");
-    ImGui::TableSetupColumn("class freq.");
+    ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 2.2f);
+    ImGui::TableSetupColumn("pooled");
+    ImGui::TableSetupColumn("indiv.");
+    ImGui::TableSetupColumn("freq.");
     ImGui::TableSetupColumn("chance");
     ImGui::TableSetupColumn("worst");
     ImGui::TableHeadersRow();
@@ -195,6 +195,8 @@ void LossView::draw(const ViewContext& ctx) {
   ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
   ImGui::TextWrapped(
       "Expected loss L_i = sum_j L(e_j; e_i) P(e_j; e_i); 0 is perfect, 1 the largest loss. "
+      "Columns: the forest pooled and individual, then the baselines class frequency, chance "
+      "and worst case. "
       "Bold: the forest beats the class-frequency baseline. Bars on the left: how much more the "
       "forest's errors shrink under a graded loss than the baseline's do; high bars mean its "
       "mistakes are near misses on the affect grid.");

@@ -65,8 +65,7 @@ void TrainingView::draw(const ViewContext& ctx) {
   ImGui::SetNextItemWidth(w);
   ImGui::SliderInt("CV folds", &draft_.folds, 2, 20);
   ImGui::Checkbox("individual participants", &draft_.individual);
-  ImGui::SameLine();
-  ImGui::Checkbox("gestures", &draft_.gestures);
+  ImGui::Checkbox("gesture recogniser (fusion)", &draft_.gestures);
   ImGui::SetNextItemWidth(w);
   if (ImGui::Combo("emotions", &subset_, kSubsets, IM_ARRAYSIZE(kSubsets))) subsetError_.clear();
   int rule = int(draft_.decision.rule);
@@ -114,9 +113,9 @@ void TrainingView::draw(const ViewContext& ctx) {
                   static_cast<long long>(st.treesDone), static_cast<long long>(st.treesTotal),
                   st.elapsedSeconds);
   else
-    std::snprintf(overlay, sizeof overlay, "%s", st.generation > 0 ? "done" : "idle");
-  ImGui::ProgressBar(st.running ? float(st.fraction) : (st.generation > 0 ? 1.0f : 0.0f),
-                     ImVec2(-1, 0), overlay);
+    std::snprintf(overlay, sizeof overlay, "%s", ctx.analysis ? "done" : "idle");
+  ImGui::ProgressBar(st.running ? float(st.fraction) : (ctx.analysis ? 1.0f : 0.0f), ImVec2(-1, 0),
+                     overlay);
   if (!st.message.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text,
                           st.failed ? ImVec4(0.75f, 0.15f, 0.12f, 1) : toVec4(palette::muted));
@@ -141,7 +140,7 @@ void TrainingView::draw(const ViewContext& ctx) {
                      a->timings.total);
   ImGui::PopStyleColor();
   if (ImGui::BeginTable("headline", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
-    ImGui::TableSetupColumn("recogniser", ImGuiTableColumnFlags_WidthStretch, 1.6f);
+    ImGui::TableSetupColumn("recogniser", ImGuiTableColumnFlags_WidthStretch, 2.2f);
     ImGui::TableSetupColumn("accuracy");
     ImGui::TableSetupColumn("chance");
     ImGui::TableHeadersRow();
