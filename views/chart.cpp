@@ -71,14 +71,17 @@ void drawTextCentred(ImDrawList* dl, ImVec2 centre, ImU32 colour, const char* te
 void drawTextVertical(ImDrawList* dl, ImVec2 centre, ImU32 colour, const char* text) {
   // Draw horizontally, then rotate the new vertices by 90 degrees about the centre.
   // AddText drops glyphs outside the clip rect before we rotate them: lay out unclipped.
+  // Lay out at the display centre (glyphs left of x = 0 would be culled), then rotate into place.
   dl->PushClipRectFullScreen();
+  const ImVec2 safe(std::floor(ImGui::GetIO().DisplaySize.x / 2),
+                    std::floor(ImGui::GetIO().DisplaySize.y / 2));
   const int first = dl->VtxBuffer.Size;
   const ImVec2 ts = ImGui::CalcTextSize(text);
-  dl->AddText(ImVec2(centre.x - ts.x / 2, centre.y - ts.y / 2), colour, text);
+  dl->AddText(ImVec2(safe.x - ts.x / 2, safe.y - ts.y / 2), colour, text);
   dl->PopClipRect();
   for (int i = first; i < dl->VtxBuffer.Size; ++i) {
     ImVec2& p = dl->VtxBuffer[i].pos;
-    const float dx = p.x - centre.x, dy = p.y - centre.y;
+    const float dx = p.x - safe.x, dy = p.y - safe.y;
     p = ImVec2(centre.x + dy, centre.y - dx);
   }
 }
