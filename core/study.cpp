@@ -28,9 +28,9 @@ int Study::emotionIndex(const std::string& nameOrCode) const {
   return -1;
 }
 
-int Study::gestureIndex(const std::string& name) const {
+int Study::gestureIndex(const std::string& gestureName) const {
   for (size_t i = 0; i < gestures.size(); ++i)
-    if (equalsIgnoreCase(gestures[i], name)) return int(i);
+    if (equalsIgnoreCase(gestures[i], gestureName)) return int(i);
   return -1;
 }
 
