@@ -154,7 +154,9 @@ class TcpReceiver final : public FrameReceiver {
     }
     if (!waitReadable(client_.fd, timeoutMs)) return true;
     std::vector<Frame> frames;
-    for (;;) {
+    // A few reads per call (like the UDP batch bound): a fast sender cannot make one call
+    // swallow the whole stream, so latency is measured per read.
+    for (int k = 0; k < 4; ++k) {
       const ssize_t n = ::recv(client_.fd, buffer_.data(), buffer_.size(), 0);
       if (n < 0) {
         if (errno == EINTR) continue;
