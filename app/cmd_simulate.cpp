@@ -7,7 +7,9 @@
 
 #include "app/command.hpp"
 #include "app/progress_bar.hpp"
+#include "app/stream_player.hpp"
 #include "app/study_source.hpp"
+#include "core/error.hpp"
 #include "core/simulator.hpp"
 #include "io/study_h5.hpp"
 
@@ -19,6 +21,7 @@ struct SimulateArgs {
   std::string output;
   int compression = 0;
   bool quiet = false;
+  StreamPlayOptions stream;  // --stream ADDRESS: play the trials live (issue 9, docs/live.md)
 };
 
 void runSimulate(const SimulateArgs& args) {
@@ -31,6 +34,14 @@ void runSimulate(const SimulateArgs& args) {
   }
   const double simSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (args.output.empty() && args.stream.address.empty())
+    throw InputError("simulate", "-o STUDY.h5 and/or --stream ADDRESS");
+  if (!args.stream.address.empty()) {
+    StreamPlayOptions play = args.stream;
+    play.quiet = args.quiet;
+    playStudy(study, play);
+    if (args.output.empty()) return;
+  }
   io::SaveOptions save;
   save.compression = args.compression;
   io::saveStudy(study, args.output, save);
@@ -57,7 +68,11 @@ CommandRegistration reg{
     {"simulate", "Generate the simulated Haptic Creature study (a digital twin)",
      [](CLI::App& sub) {
        auto args = std::make_shared<SimulateArgs>();
-       sub.add_option("-o,--output", args->output, "Study file to write (.h5)")->required();
+       sub.add_option("-o,--output", args->output, "Study file to write (.h5)");
+       sub.add_option("--stream", args->stream.address,
+                      "Virtual robot: play the trials to udp://HOST:PORT, tcp://... or stdio");
+       sub.add_option("--speed", args->stream.speed, "Stream speed (1 = real time, 0 = max)");
+       sub.add_option("--count", args->stream.count, "Trials to stream (0 = all)");
        addSimulatorOptions(sub, args->sim);
        sub.add_option("--compression", args->compression, "gzip level 0..9 for the signal datasets")
            ->check(CLI::Range(0, 9));
