@@ -38,17 +38,25 @@ class InvariantViolation : public std::logic_error {
 using TargetFn = void (*)(std::string_view data);
 
 // A scratch directory for parsers that take paths; on tmpfs when there is one (fast, no disk I/O),
-// one per process (libFuzzer -fork/-jobs run several processes).
+// one per process (libFuzzer -fork/-jobs run several processes), removed at exit.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    const std::filesystem::path base = std::filesystem::exists("/dev/shm")
+                                           ? std::filesystem::path("/dev/shm")
+                                           : std::filesystem::temp_directory_path();
+    path = base / ("ta_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
-    std::filesystem::path base = std::filesystem::exists("/dev/shm")
-                                     ? std::filesystem::path("/dev/shm")
-                                     : std::filesystem::temp_directory_path();
-    auto d = base / ("ta_fuzz_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const ScratchDir dir;
+  return dir.path;
 }
 
 inline std::string writeScratch(const std::string& name, std::string_view bytes) {
