@@ -92,6 +92,11 @@ if(TOUCHAFFECT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
+  # Tests that run the real binary skip themselves when it is not built (empty path).
+  set(TOUCHAFFECT_BINARY_PATH "")
+  if(TARGET touchaffect)
+    set(TOUCHAFFECT_BINARY_PATH "$<TARGET_FILE:touchaffect>")
+  endif()
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     # tests/test_gui_*.cpp and tests/test_app_*.cpp need the app; the rest only core and io.
@@ -108,7 +113,7 @@ if(TOUCHAFFECT_BUILD_TESTS)
     target_compile_options(${name} PRIVATE ${TOUCHAFFECT_WARNINGS})
     target_compile_definitions(${name} PRIVATE
       TOUCHAFFECT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-      TOUCHAFFECT_BINARY="$<IF:$<TARGET_EXISTS:touchaffect>,$<TARGET_FILE:touchaffect>,>")
+      TOUCHAFFECT_BINARY="${TOUCHAFFECT_BINARY_PATH}")
     gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
   endforeach()
 endif()

@@ -23,7 +23,8 @@ std::string temporaryPathFor(const std::string& path) {
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw std::runtime_error("cannot write " + path + ": " + what + " (" + std::strerror(errno) + ")");
+  throw std::runtime_error("cannot write " + path + ": " + what + " (" + std::strerror(errno) +
+                           ")");
 }
 
 void syncFile(const std::string& path) {

@@ -251,17 +251,17 @@ TEST(Concurrency, CancelStopsForestTrainingPartWay) {
   const Data data = makeData(200, 10);
   for (int threads : {1, 2}) {
     Progress progress;
-    progress.total = 400;
+    progress.total = 5000;
     std::thread canceller([&] {
       while (progress.done.load() < 5)
         std::this_thread::yield();
       progress.cancelRequested = true;
     });
     Forest forest;
-    EXPECT_THROW(forest.train(data.x, data.labels, 3, smallForest(threads, 400), &progress),
+    EXPECT_THROW(forest.train(data.x, data.labels, 3, smallForest(threads, 5000), &progress),
                  Cancelled);
     canceller.join();
-    EXPECT_LT(progress.done.load(), 400) << threads << " threads: ran to the end";
+    EXPECT_LT(progress.done.load(), 5000) << threads << " threads: ran to the end";
   }
 }
 
@@ -272,7 +272,8 @@ TEST(Concurrency, CancelStopsAnalysisPartWay) {
   sim.threads = 2;
   const Study study = simulateStudy(sim);
   AnalysisOptions options;
-  options.forest = smallForest(2, 400);  // enough trees that the cancel lands mid-way
+  // Far more trees than can finish before the canceller thread is scheduled, even on a busy box.
+  options.forest = smallForest(2, 20000);
   options.folds = 3;
   options.individual = false;
   Progress progress;
