@@ -423,4 +423,16 @@ FeatureMatrix extractFeatures(const Study& study, const FeatureOptions& options)
   return x;
 }
 
+const char* featureSetName(FeatureSet set) {
+  switch (set) {
+    case FeatureSet::Paper:
+      return "paper";
+    case FeatureSet::Grid:
+      return "grid";
+    case FeatureSet::PaperAndGrid:
+      return "paper+grid";
+  }
+  return "paper";
+}
+
 }  // namespace ta

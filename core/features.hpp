@@ -21,6 +21,8 @@ enum class FeatureSet {
   PaperAndGrid,
 };
 
+const char* featureSetName(FeatureSet set);  // "paper", "grid", "paper+grid"
+
 struct FeatureOptions {
   FeatureSet set = FeatureSet::Paper;
   int topChannels = 3;

@@ -29,18 +29,6 @@ double effectiveHop(const PipelineConfig& c) {
 
 }  // namespace
 
-const char* featureSetName(FeatureSet set) {
-  switch (set) {
-    case FeatureSet::Paper:
-      return "paper";
-    case FeatureSet::Grid:
-      return "grid";
-    case FeatureSet::PaperAndGrid:
-      return "paper+grid";
-  }
-  return "?";
-}
-
 int PipelineConfig::mtryFor(int featureCount) const {
   const int m = int(std::lround(mtryFactor * std::sqrt(double(featureCount))));
   return std::clamp(m, 1, std::max(1, featureCount));

@@ -30,8 +30,6 @@ struct PipelineConfig {
   int mtryFor(int featureCount) const;
 };
 
-const char* featureSetName(FeatureSet set);  // "paper", "grid", "paper+grid"
-
 // Feature rows of every window of every trial for one (feature set, windowing).
 struct WindowedFeatures {
   FeatureMatrix x;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/random.hpp"
 #include "core/simulator.hpp"
 #include "core/study.hpp"
 
@@ -15,13 +16,6 @@ namespace ta::sim {
 // ---------------------------------------------------------------- random numbers
 // SplitMix64 to derive seeds, xoshiro256** for the streams: fast, and identical on every
 // platform (std:: distributions are implementation-defined, so we write our own).
-inline uint64_t splitmix64(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 // A seed for stream (a, b, c) of the study seed: distinct purposes use distinct `a` tags.
 inline uint64_t deriveSeed(uint64_t seed, uint64_t a, uint64_t b = 0, uint64_t c = 0) {
   uint64_t s = seed;
@@ -34,24 +28,12 @@ inline uint64_t deriveSeed(uint64_t seed, uint64_t a, uint64_t b = 0, uint64_t c
   return splitmix64(s);
 }
 
+// The project's xoshiro256** stream (core/random.hpp) with the distributions the model draws from.
 class Rng {
  public:
-  explicit Rng(uint64_t seed) {
-    for (auto& w : s_)
-      w = splitmix64(seed);
-  }
-  uint64_t next() {
-    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  double uniform() { return double(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  explicit Rng(uint64_t seed) : stream_(seed) {}
+  uint64_t next() { return stream_.next(); }
+  double uniform() { return stream_.uniform(); }  // [0, 1)
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   int below(int n) { return int(uniform() * n); }  // [0, n)
   bool chance(double p) { return uniform() < p; }
@@ -76,8 +58,7 @@ class Rng {
   double lognormalFactor(double sd) { return std::exp(sd * normal()); }  // median 1
 
  private:
-  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::array<uint64_t, 4> s_{};
+  ta::Rng stream_;
   bool haveSpare_ = false;
   double spare_ = 0;
 };

@@ -31,18 +31,6 @@ uint32_t crcOf(const std::string& s, size_t n) {
   return crc32({reinterpret_cast<const uint8_t*>(s.data()), n});
 }
 
-const char* featureSetName(FeatureSet s) {
-  switch (s) {
-    case FeatureSet::Paper:
-      return "paper";
-    case FeatureSet::Grid:
-      return "grid";
-    case FeatureSet::PaperAndGrid:
-      return "paper+grid";
-  }
-  return "paper";
-}
-
 }  // namespace
 
 std::string serializeLiveModel(const LiveModel& m) {
