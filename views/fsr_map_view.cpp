@@ -228,20 +228,23 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
   ImGui::PopStyleColor();
   if (const Analysis* a = ctx.analysis.get()) {
     const int k = sampleOfTrial_.empty() ? -1 : sampleOfTrial_[trialIndex];
-    if (k >= 0 && a->affectPooled && a->affectPooled->decided[k] >= 0) {
+    const bool hasAffect = k >= 0 && a->affectPooled && a->affectPooled->decided[k] >= 0;
+    // Gesture-only studies (HAART) have a gesture recogniser and no affect recogniser.
+    const bool hasGesture = k >= 0 && a->gesturePooled && a->gesturePooled->decided[k] >= 0;
+    if (hasAffect) {
       const CvResult& cv = *a->affectPooled;
       const int d = cv.decided[k];
       ImGui::Text("Forest (out-of-fold): %s, p = %.2f", a->emotions[d].name.c_str(),
                   cv.probabilities(k, d));
-      if (a->gesturePooled && a->gesturePooled->decided[k] >= 0) {
-        const int g = a->gesturePooled->decided[k];
-        ImGui::SameLine();
-        ImGui::Text("  gesture %s, p = %.2f", a->gestureLabels[g].c_str(),
-                    a->gesturePooled->probabilities(k, g));
-      }
-    } else {
-      ImGui::TextDisabled("This trial was not part of the analysis.");
+      if (hasGesture) ImGui::SameLine();
     }
+    if (hasGesture) {
+      const int g = a->gesturePooled->decided[k];
+      ImGui::Text("%sgesture %s, p = %.2f",
+                  hasAffect ? "  " : "Forest (out-of-fold): ", a->gestureLabels[g].c_str(),
+                  a->gesturePooled->probabilities(k, g));
+    }
+    if (!hasAffect && !hasGesture) ImGui::TextDisabled("This trial was not part of the analysis.");
   } else {
     ImGui::TextDisabled("Predictions appear when training finishes.");
   }
