@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   auto specs = commandRegistry();
   std::stable_sort(specs.begin(), specs.end(),
                    [](const CommandSpec& a, const CommandSpec& b) { return a.order < b.order; });
-  for (const CommandSpec& spec : specs) spec.configure(*cli.add_subcommand(spec.name, spec.summary));
+  for (const CommandSpec& spec : specs)
+    spec.configure(*cli.add_subcommand(spec.name, spec.summary));
 
   try {
     cli.parse(argc, argv);

@@ -24,18 +24,18 @@ struct CvOptions {
 
 struct CvResult {
   std::vector<std::string> classes;
-  std::vector<int> truth;           // per sample
-  std::vector<int> decided;         // argmax of probabilities; -1 for samples not tested
-  std::vector<int> fold;            // fold (or participant for LOPO) each sample was tested in
-  std::vector<int> participant;     // per sample
-  Eigen::MatrixXf probabilities;    // n x classes, out-of-fold vote fractions
-  Eigen::MatrixXd confusion;        // counts, rows true, columns decided, summed over folds
+  std::vector<int> truth;         // per sample
+  std::vector<int> decided;       // argmax of probabilities; -1 for samples not tested
+  std::vector<int> fold;          // fold (or participant for LOPO) each sample was tested in
+  std::vector<int> participant;   // per sample
+  Eigen::MatrixXf probabilities;  // n x classes, out-of-fold vote fractions
+  Eigen::MatrixXd confusion;      // counts, rows true, columns decided, summed over folds
   // Individual: the average over participants of their row-normalised confusion matrices
   // (rows with no samples skipped). Other modes: the row-normalised pooled confusion.
   Eigen::MatrixXd rowNormalised;
-  double accuracy = 0;  // pooled/LOPO/held-out: overall; individual: mean over participants
-  double pooledAccuracy = 0;               // over all tested samples, every mode
-  std::vector<double> participantAccuracy; // individual and LOPO: per participant (NaN if none)
+  double accuracy = 0;        // pooled/LOPO/held-out: overall; individual: mean over participants
+  double pooledAccuracy = 0;  // over all tested samples, every mode
+  std::vector<double> participantAccuracy;    // individual and LOPO: per participant (NaN if none)
   std::vector<double> precision, recall, f1;  // per class, from `confusion`
   double seconds = 0;
 };

@@ -19,8 +19,8 @@ namespace ta {
 namespace {
 
 using namespace ta::sim;
-using sim::Rng;  // the model's distributions, not the bare stream ta::Rng
 using sim::deriveSeed;
+using sim::Rng;  // the model's distributions, not the bare stream ta::Rng
 
 // METHOD.md section 1: recorded instances per emotion e1..e9 over 31 participants.
 constexpr double kPaperEmotionCounts[9] = {223, 308, 337, 210, 275, 353, 237, 233, 298};

@@ -43,18 +43,17 @@ int Study::participantIndex(const std::string& id) const {
 std::vector<Emotion> affectGridEmotions() {
   // METHOD.md section 2: rows high/medium/low arousal, columns negative/neutral/positive valence.
   return {
-      {"distressed", "e1", -1, 1}, {"aroused", "e2", 0, 1},   {"excited", "e3", 1, 1},
-      {"miserable", "e4", -1, 0},  {"neutral", "e5", 0, 0},   {"pleased", "e6", 1, 0},
-      {"depressed", "e7", -1, -1}, {"sleepy", "e8", 0, -1},   {"relaxed", "e9", 1, -1},
+      {"distressed", "e1", -1, 1}, {"aroused", "e2", 0, 1}, {"excited", "e3", 1, 1},
+      {"miserable", "e4", -1, 0},  {"neutral", "e5", 0, 0}, {"pleased", "e6", 1, 0},
+      {"depressed", "e7", -1, -1}, {"sleepy", "e8", 0, -1}, {"relaxed", "e9", 1, -1},
   };
 }
 
 const std::vector<std::string>& paperGestures() {
   static const std::vector<std::string> names = {
-      "CONTACT", "CRADLE", "FINGER IDLY", "GRAB",    "HOLD",   "HUG",     "KISS",
-      "LIFT",    "MESSAGE", "NUZZLE",     "PAT",     "PICK",   "POKE",    "PRESS",
-      "PULL",    "PUSH",   "ROCK",        "RUB",     "SCRATCH", "SQUEEZE", "STROKE",
-      "SWING",   "TAP",    "TICKLE",      "TOSS",    "TREMBLE"};
+      "CONTACT", "CRADLE",  "FINGER IDLY", "GRAB",  "HOLD",  "HUG",    "KISS", "LIFT",   "MESSAGE",
+      "NUZZLE",  "PAT",     "PICK",        "POKE",  "PRESS", "PULL",   "PUSH", "ROCK",   "RUB",
+      "SCRATCH", "SQUEEZE", "STROKE",      "SWING", "TAP",   "TICKLE", "TOSS", "TREMBLE"};
   return names;
 }
 
@@ -63,7 +62,8 @@ const std::vector<std::string>& surveyGestures() {
   // least performed; it does not name them. We take four dictionary gestures absent from the 26.
   static const std::vector<std::string> names = [] {
     std::vector<std::string> all = paperGestures();
-    for (const char* dropped : {"CONSTRAIN", "PINCH", "SHAKE", "SLAP"}) all.emplace_back(dropped);
+    for (const char* dropped : {"CONSTRAIN", "PINCH", "SHAKE", "SLAP"})
+      all.emplace_back(dropped);
     return all;
   }();
   return names;
@@ -133,9 +133,9 @@ StudySummary summarize(const Study& study) {
   }
   if (s.trials > 0) {
     s.meanDuration = sum / s.trials;
-    s.sdDuration =
-        s.trials > 1 ? std::sqrt(std::max(0.0, (sumSq - sum * sum / s.trials) / (s.trials - 1)))
-                     : 0.0;
+    s.sdDuration = s.trials > 1
+                       ? std::sqrt(std::max(0.0, (sumSq - sum * sum / s.trials) / (s.trials - 1)))
+                       : 0.0;
   }
   s.surveyCells = int(study.survey.ratings.size());
   s.surveyRatings = int(std::count_if(study.survey.ratings.begin(), study.survey.ratings.end(),

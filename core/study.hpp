@@ -15,8 +15,8 @@ namespace ta {
 using SignalMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct PressureChannel {
-  std::string name;     // e.g. "fsr17" or "r3c7"
-  std::string region;   // body region, e.g. "back"; "grid" for a flat sensor grid
+  std::string name;    // e.g. "fsr17" or "r3c7"
+  std::string region;  // body region, e.g. "back"; "grid" for a flat sensor grid
   Eigen::Vector3f position = Eigen::Vector3f::Zero();  // on the body, metres; z = 0 for 2-D layouts
 };
 
@@ -42,9 +42,9 @@ struct Emotion {
 
 struct Trial {
   std::string id;
-  int participant = -1;  // index into Study::participants
-  int emotion = -1;      // index into Study::emotions, -1 when the study has no emotion labels
-  int gesture = -1;      // index into Study::gestures, -1 when unlabelled
+  int participant = -1;   // index into Study::participants
+  int emotion = -1;       // index into Study::emotions, -1 when the study has no emotion labels
+  int gesture = -1;       // index into Study::gestures, -1 when unlabelled
   double sampleRate = 0;  // Hz, > 0
   SignalMatrix pressure;  // T x channelCount
   SignalMatrix accel;     // T x 3 (same rate as pressure), or 0 x 3 without an accelerometer
@@ -82,8 +82,8 @@ struct Study {
   std::string name;         // shown in the UI, e.g. "simulated (seed 1)"
   std::string description;  // provenance: where it came from, which generator/settings
   SensorLayout layout;
-  std::vector<Emotion> emotions;     // may be empty (HAART has no emotion labels)
-  bool emotionsOnAffectGrid = false; // the 9 emotions of METHOD.md, in e1..e9 order
+  std::vector<Emotion> emotions;      // may be empty (HAART has no emotion labels)
+  bool emotionsOnAffectGrid = false;  // the 9 emotions of METHOD.md, in e1..e9 order
   std::vector<std::string> gestures;
   std::vector<std::string> participants;  // ids, e.g. "P01"
   std::vector<Trial> trials;

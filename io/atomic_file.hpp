@@ -12,7 +12,8 @@ void writeFileAtomically(const std::string& path, std::string_view bytes);
 
 // For writers that need a file name (HDF5, libpng): `write(tempPath)` creates the file at the
 // temporary path; on success it is renamed to `path`, on exception the temporary is removed.
-void writeViaTemporary(const std::string& path, const std::function<void(const std::string&)>& write);
+void writeViaTemporary(const std::string& path,
+                       const std::function<void(const std::string&)>& write);
 
 // Reads a whole file; throws InputError naming the path when it cannot be read.
 std::string readFile(const std::string& path);
