@@ -21,6 +21,11 @@ int main(int argc, char** argv) {
 
   try {
     cli.parse(argc, argv);
+    // No command: the GUI when there is a display (its errors are reported like a command's).
+    if (cli.get_subcommands().empty()) {
+      if (defaultAction()) return defaultAction()();
+      std::cout << cli.help();
+    }
   } catch (const CLI::CallForHelp& e) {
     return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -40,10 +45,6 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "touchaffect: error: " << e.what() << "\n";
     return 1;
-  }
-  if (cli.get_subcommands().empty()) {
-    if (defaultAction()) return defaultAction()();
-    std::cout << cli.help();
   }
   return 0;
 }
