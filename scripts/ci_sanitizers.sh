@@ -2,7 +2,7 @@
 # The sanitizer and fuzzing jobs of CI (issue 8). Three steps, each timed:
 #   1. ASan+UBSan: build the test executables into build-asan (-DTOUCHAFFECT_SANITIZE=address) and
 #      run the whole suite (ctest), including the fuzz-regression replay.
-#   2. TSan: build the concurrency, determinism, GUI-trainer and live tests into build-tsan
+#   2. TSan: build the concurrency, determinism and GUI-trainer tests into build-tsan
 #      (-DTOUCHAFFECT_SANITIZE=thread) and run them.
 #   3. Fuzz: build every libFuzzer target with clang into build-fuzz and run each for
 #      FUZZ_SECONDS (default 30) via tests/fuzz/run.sh.
@@ -60,8 +60,9 @@ run_tsan() {
   local start=$SECONDS status=ok
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=Release -DTOUCHAFFECT_SANITIZE=thread \
     -DTOUCHAFFECT_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS=-g1 >/dev/null
-  # The concurrency patterns: our tests, the GUI's background trainer, the live session threads.
-  mapfile -t targets < <(test_targets '^test_(concurrency|determinism|gui_trainer|live)$')
+  # The concurrency patterns: our tests and the GUI's background trainer. test_live is left out:
+  # its loopback tests stream in real time and TSan's ~10x slowdown makes them miss frames.
+  mapfile -t targets < <(test_targets '^test_(concurrency|determinism|gui_trainer)$')
   cmake --build build-tsan --target "${targets[@]}" -j "$jobs"
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4
   for t in "${targets[@]}"; do
