@@ -121,16 +121,7 @@ class EglPlatform final : public Platform {
     glFinish();
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
-    // GL's origin is bottom-left; PNG rows go top to bottom.
-    const size_t stride = size_t(width_) * 4;
-    std::vector<uint8_t> row(stride);
-    for (int y = 0; y < height_ / 2; ++y) {
-      uint8_t* a = image.rgba.data() + stride * y;
-      uint8_t* b = image.rgba.data() + stride * (height_ - 1 - y);
-      std::memcpy(row.data(), a, stride);
-      std::memcpy(a, b, stride);
-      std::memcpy(b, row.data(), stride);
-    }
+    io::flipRowsVertically(image);
     return image;
   }
 

@@ -105,15 +105,7 @@ class GlfwPlatform final : public Platform {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
     glReadBuffer(GL_BACK);
-    const size_t stride = size_t(w) * 4;
-    std::vector<uint8_t> row(stride);
-    for (int y = 0; y < h / 2; ++y) {
-      uint8_t* a = image.rgba.data() + stride * y;
-      uint8_t* b = image.rgba.data() + stride * (h - 1 - y);
-      std::memcpy(row.data(), a, stride);
-      std::memcpy(a, b, stride);
-      std::memcpy(b, row.data(), stride);
-    }
+    io::flipRowsVertically(image);
     return image;
   }
 

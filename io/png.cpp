@@ -3,6 +3,7 @@
 #include <png.h>
 
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -78,6 +79,18 @@ Image readPng(const std::string& path) {
     throw InputError(path, "corrupt PNG data (" + message + ")");
   }
   return out;
+}
+
+void flipRowsVertically(Image& image) {
+  const size_t stride = size_t(image.width) * 4;
+  std::vector<uint8_t> row(stride);
+  for (int y = 0; y < image.height / 2; ++y) {
+    uint8_t* a = image.pixel(0, y);
+    uint8_t* b = image.pixel(0, image.height - 1 - y);
+    std::memcpy(row.data(), a, stride);
+    std::memcpy(a, b, stride);
+    std::memcpy(b, row.data(), stride);
+  }
 }
 
 }  // namespace ta::io

@@ -18,6 +18,9 @@ struct Image {
   const uint8_t* pixel(int x, int y) const { return rgba.data() + (size_t(y) * width + x) * 4; }
 };
 
+// Reverses the row order in place: GL reads bottom-left first, images go top to bottom.
+void flipRowsVertically(Image& image);
+
 struct PngOptions {
   int compressionLevel = 6;  // zlib 0..9
   bool alpha = false;        // false: drop the alpha channel (screenshots are opaque)
