@@ -16,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/h5_vlen.hpp"
 
 namespace ta::io {
 namespace {
@@ -102,21 +103,25 @@ struct Writer {
               H5Gclose);
   }
 
-  static Id stringType() {
+  // Fixed-length, NUL-padded UTF-8 strings, as long as the longest value (at least 1 byte):
+  // reading them never involves the global heap (see io/h5_vlen.hpp for why that matters).
+  static Id stringType(size_t length) {
     Id t(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_size(t, std::max<size_t>(length, 1));
+    H5Tset_strpad(t, H5T_STR_NULLPAD);
     H5Tset_cset(t, H5T_CSET_UTF8);
     return t;
   }
 
   void attrString(hid_t loc, const char* name, const std::string& value) const {
-    Id type = stringType();
+    Id type = stringType(value.size());
     Id space(H5Screate(H5S_SCALAR), H5Sclose);
     Id a(check(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT),
                std::string("cannot create attribute ") + name),
          H5Aclose);
-    const char* p = value.c_str();
-    check(H5Awrite(a, type, &p), "cannot write attribute", name);
+    std::vector<char> buf(H5Tget_size(type), 0);
+    std::copy(value.begin(), value.end(), buf.begin());
+    check(H5Awrite(a, type, buf.data()), "cannot write attribute", name);
   }
 
   template <class T>
@@ -131,16 +136,20 @@ struct Writer {
   void strings(hid_t loc, const std::string& name, const std::vector<std::string>& values,
                std::vector<hsize_t> dims = {}) const {
     if (dims.empty()) dims = {hsize_t(values.size())};
-    Id type = stringType();
+    size_t longest = 0;
+    for (const std::string& v : values)
+      longest = std::max(longest, v.size());
+    Id type = stringType(longest);
+    const size_t width = H5Tget_size(type);
     Id space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose);
     Id d(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                "cannot create dataset " + name),
          H5Dclose);
     if (values.empty()) return;
-    std::vector<const char*> ptrs(values.size());
+    std::vector<char> buf(values.size() * width, 0);
     for (size_t i = 0; i < values.size(); ++i)
-      ptrs[i] = values[i].c_str();
-    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "cannot write", name);
+      std::copy(values[i].begin(), values[i].end(), buf.begin() + std::ptrdiff_t(i * width));
+    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "cannot write", name);
   }
 
   template <class T>
@@ -335,6 +344,7 @@ uint64_t product(const std::vector<hsize_t>& e) {
 struct Reader {
   std::string path;
   hid_t file = -1;
+  h5::VlenStringReader* vlen = nullptr;
 
   std::string where(const std::string& obj) const { return path + ":" + obj; }
   [[noreturn]] void fail(const std::string& obj, const std::string& what) const {
@@ -429,17 +439,11 @@ struct Reader {
     std::vector<std::string> out(n);
     if (n == 0) return out;
     Id fileType(H5Dget_type(d), H5Tclose);
+    // Variable-length (h5py's default, and this writer's before fixed-length strings): never
+    // through libhdf5's own conversion, which trusts the global heap.
     if (H5Tis_variable_str(fileType) > 0) {
-      Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(memType, H5T_VARIABLE);
-      H5Tset_cset(memType, H5Tget_cset(fileType));
-      std::vector<char*> ptrs(n, nullptr);
-      if (H5Dread(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
-        fail(name, "cannot read strings");
-      for (size_t i = 0; i < n; ++i)
-        if (ptrs[i]) out[i] = ptrs[i];
-      Id space(H5Dget_space(d), H5Sclose);
-      H5Dvlen_reclaim(memType, space, H5P_DEFAULT, ptrs.data());
+      checkAllocation(name, n, 16);
+      return vlen->readDataset(d, n, where(name));
     } else {  // fixed-length strings (numpy 'S' arrays, MATLAB char)
       const size_t size = H5Tget_size(fileType);
       checkAllocation(name, n, size);
@@ -480,23 +484,15 @@ struct Reader {
     Id space(H5Aget_space(a), H5Sclose);
     if (H5Tget_class(type) != H5T_STRING || H5Sget_simple_extent_npoints(space) != 1)
       fail(obj, std::string("attribute '") + name + "' is not a single string");
-    if (H5Tis_variable_str(type) > 0) {
-      Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(memType, H5T_VARIABLE);
-      H5Tset_cset(memType, H5Tget_cset(type));
-      char* p = nullptr;
-      if (H5Aread(a, memType, &p) < 0)
-        fail(obj, std::string("cannot read attribute '") + name + "'");
-      std::string s = p ? p : "";
-      H5free_memory(p);
-      return s;
-    }
+    if (H5Tis_variable_str(type) > 0)
+      return vlen->readAttribute(a, 1, where(obj) + " attribute '" + name + "'").front();
     const size_t size = H5Tget_size(type);
     if (size > (1u << 24)) fail(obj, std::string("attribute '") + name + "' is implausibly long");
     std::vector<char> buf(size + 1, 0);
     Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(memType, size);
     H5Tset_cset(memType, H5Tget_cset(type));
+    H5Tset_strpad(memType, H5T_STR_NULLPAD);  // all `size` bytes (NULLTERM would drop the last)
     if (H5Aread(a, memType, buf.data()) < 0)
       fail(obj, std::string("cannot read attribute '") + name + "'");
     std::string s(buf.data(), strnlen(buf.data(), size));
@@ -545,7 +541,8 @@ Study readStudyFile(const std::string& path) {
   if (f < 0)
     throw InputError(path, "cannot open the HDF5 file; it is truncated or damaged" + hdf5Message());
   Id file(f, H5Fclose);
-  Reader r{path, file};
+  h5::VlenStringReader vlen(file, path);
+  Reader r{path, file, &vlen};
 
   // Identify before reading anything else: foreign files and future versions get a clear message.
   const auto format = r.attrString(file, "/", "format", false);

@@ -429,5 +429,226 @@ TEST_F(StudyH5, ReadsFixedLengthStringsFromOtherTools) {
   EXPECT_EQ(loadStudy(file_).participants, (std::vector<std::string>{"A", "Bx", "Cyzw"}));
 }
 
+// ---- variable-length strings (h5py's default, and this writer's before fixed-length) ----
+
+const char* const kStringDatasets[] = {"/layout/channel_names",
+                                       "/layout/regions",
+                                       "/vocab/emotions/names",
+                                       "/vocab/emotions/codes",
+                                       "/vocab/gestures",
+                                       "/participants",
+                                       "/trials/id",
+                                       "/trials/condition_names",
+                                       "/trials/condition_values",
+                                       "/survey/gestures"};
+const char* const kStringAttributes[] = {"format", "name", "description", "created_by"};
+
+bool isVariableLength(hid_t typed, bool attribute) {
+  const hid_t t = attribute ? H5Aget_type(typed) : H5Dget_type(typed);
+  const bool vl = H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0;
+  H5Tclose(t);
+  return vl;
+}
+
+// Fixed-length strings of an attribute or dataset (as this writer stores them).
+std::vector<std::string> readFixed(hid_t typed, bool attribute, size_t n) {
+  const hid_t fileType = attribute ? H5Aget_type(typed) : H5Dget_type(typed);
+  const size_t width = H5Tget_size(fileType);
+  const hid_t mem = H5Tcopy(H5T_C_S1);
+  H5Tset_size(mem, width);
+  H5Tset_cset(mem, H5Tget_cset(fileType));
+  H5Tclose(fileType);
+  H5Tset_strpad(mem, H5T_STR_NULLPAD);
+  std::vector<char> buf(n * width);
+  EXPECT_GE(attribute ? H5Aread(typed, mem, buf.data())
+                      : H5Dread(typed, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+            0);
+  H5Tclose(mem);
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n; ++i)
+    out.emplace_back(buf.data() + i * width, strnlen(buf.data() + i * width, width));
+  return out;
+}
+
+hid_t vlenType() {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+// Rewrites every string of a saved study as variable-length with libhdf5's own writer: the
+// layout TouchAffect wrote before it switched to fixed-length strings.
+void rewriteStringsAsVariableLength(const std::string& file) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t vl = vlenType();
+  for (const char* name : kStringAttributes) {
+    const hid_t a = H5Aopen(f, name, H5P_DEFAULT);
+    ASSERT_GE(a, 0) << name;
+    const std::string value = readFixed(a, true, 1)[0];
+    H5Aclose(a);
+    H5Adelete(f, name);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t b = H5Acreate2(f, name, vl, space, H5P_DEFAULT, H5P_DEFAULT);
+    const char* p = value.c_str();
+    ASSERT_GE(H5Awrite(b, vl, &p), 0);
+    H5Aclose(b);
+    H5Sclose(space);
+  }
+  for (const char* path : kStringDatasets) {
+    if (H5Lexists(f, "/survey", H5P_DEFAULT) <= 0 && std::string(path).starts_with("/survey"))
+      continue;
+    if (H5Lexists(f, path, H5P_DEFAULT) <= 0) continue;
+    const hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    const auto n = size_t(H5Sget_simple_extent_npoints(space));
+    const std::vector<std::string> values = readFixed(d, false, n);
+    H5Dclose(d);
+    H5Ldelete(f, path, H5P_DEFAULT);
+    const hid_t e = H5Dcreate2(f, path, vl, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    std::vector<const char*> ptrs;
+    for (const auto& v : values)
+      ptrs.push_back(v.c_str());
+    if (n > 0) {
+      ASSERT_GE(H5Dwrite(e, vl, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), 0);
+    }
+    H5Dclose(e);
+    H5Sclose(space);
+  }
+  H5Tclose(vl);
+  H5Fclose(f);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+void spit(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+TEST_F(StudyH5, WritesFixedLengthStringsOnly) {
+  saveStudy(randomStudy(true, true), file_);
+  const hid_t f = H5Fopen(file_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const char* name : kStringAttributes) {
+    const hid_t a = H5Aopen(f, name, H5P_DEFAULT);
+    EXPECT_FALSE(isVariableLength(a, true)) << name;
+    H5Aclose(a);
+  }
+  for (const char* path : kStringDatasets) {
+    const hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
+    ASSERT_GE(d, 0) << path;
+    EXPECT_FALSE(isVariableLength(d, false)) << path;
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  // Not a byte of the file is a global heap collection.
+  EXPECT_EQ(slurp(file_).find("GCOL"), std::string::npos);
+}
+
+TEST_F(StudyH5, ReadsVariableLengthStringsOfEarlierFiles) {
+  for (bool survey : {true, false}) {
+    const Study s = randomStudy(true, survey);
+    saveStudy(s, file_);
+    rewriteStringsAsVariableLength(file_);
+    ASSERT_NE(slurp(file_).find("GCOL"), std::string::npos);  // really on the global heap now
+    expectSameStudy(s, loadStudy(file_));
+  }
+}
+
+TEST_F(StudyH5, ReadsAStudyWrittenByH5py) {
+  // tests/data/h5py/write_study.py (the recipe of docs/formats.md): h5py's default strings are
+  // variable-length, on the global heap.
+  const std::string path = std::string(TOUCHAFFECT_SOURCE_DIR) + "/tests/data/h5py/study_h5py.h5";
+  ASSERT_NE(slurp(path).find("GCOL"), std::string::npos);
+  const Study s = loadStudy(path);
+  EXPECT_EQ(s.name, "written by h5py");
+  EXPECT_EQ(s.participants, (std::vector<std::string>{"P01", "P02"}));
+  ASSERT_EQ(s.layout.channelCount(), 3);
+  EXPECT_EQ(s.layout.pressure[2].name, "tail");
+  EXPECT_EQ(s.layout.pressure[1].region, "back");
+  EXPECT_EQ(s.emotions.size(), 9u);
+  EXPECT_EQ(s.emotions[8].name, "relaxed");
+  ASSERT_EQ(s.trials.size(), 4u);
+  EXPECT_EQ(s.trials[3].id, "P02-02");
+  EXPECT_EQ(s.trials[3].conditions.at("cover"), "fur");
+  EXPECT_EQ(s.trials[1].pressure.rows(), 60);
+  EXPECT_EQ(s.trials[1].pressure(2, 1), 414.0f);  // row 52: (52 * 7 + 50) % 1024
+}
+
+// A damaged global heap: every kind of damage is an InputError naming the file, the object
+// whose string lives there and what was wrong, before libhdf5 reads a byte of the heap (libhdf5
+// 1.10.8 itself crashes on these: docs/reliability.md, finding 3).
+class StudyH5DamagedHeap : public StudyH5 {
+ protected:
+  // Saves a study with variable-length strings and returns the offset of its first collection.
+  size_t saveWithHeap() {
+    saveStudy(randomStudy(true, true), file_);
+    rewriteStringsAsVariableLength(file_);
+    const size_t at = slurp(file_).find("GCOL");
+    EXPECT_NE(at, std::string::npos);
+    return at;
+  }
+  void patch(size_t at, const std::string& bytes) {
+    std::string data = slurp(file_);
+    data.replace(at, bytes.size(), bytes);
+    spit(file_, data);
+  }
+  static std::string le(uint64_t v, size_t n) {
+    std::string s;
+    for (size_t i = 0; i < n; ++i)
+      s += char((v >> (8 * i)) & 0xff);
+    return s;
+  }
+  void expectDamaged(const std::string& what) {
+    const std::string m = loadError(file_);
+    EXPECT_HAS(m, file_ + ":/ attribute 'format'");  // the first string read
+    EXPECT_HAS(m, "global heap");
+    EXPECT_HAS(m, what);
+    EXPECT_HAS(m, "the file is damaged");
+  }
+};
+
+TEST_F(StudyH5DamagedHeap, ObjectSizeBeyondTheCollection) {
+  // The first object's size field (after index, reference count and 4 reserved bytes): the
+  // 2^62-byte length of the fuzzer's reproducer.
+  patch(saveWithHeap() + 16 + 8, le(uint64_t(1) << 62, 8));
+  expectDamaged("does not fit in its");
+}
+
+TEST_F(StudyH5DamagedHeap, ObjectIndexNotInTheCollection) {
+  patch(saveWithHeap() + 16, le(999, 2));  // object 1 (the format string) renumbered
+  expectDamaged("has no such object");
+}
+
+TEST_F(StudyH5DamagedHeap, NotACollection) {
+  patch(saveWithHeap(), "XCOL");
+  expectDamaged("is not a heap collection");
+}
+
+TEST_F(StudyH5DamagedHeap, CollectionLargerThanTheFile) {
+  patch(saveWithHeap() + 8, le(uint64_t(1) << 40, 8));
+  expectDamaged("more than the file holds");
+}
+
+TEST_F(StudyH5DamagedHeap, StringLongerThanItsObject) {
+  // Object 1 (the format string, 17 bytes) shrunk to 3 bytes: the reference still says 17.
+  patch(saveWithHeap() + 16 + 8, le(3, 8));
+  expectDamaged("string of 17 bytes, but its object 1 in the global heap at address");
+  EXPECT_HAS(loadError(file_), "holds 3; the file is damaged");
+}
+
+TEST_F(StudyH5DamagedHeap, TheFuzzersReproducerIsAnInputError) {
+  const std::string path = std::string(TOUCHAFFECT_SOURCE_DIR) +
+                           "/tests/fuzz/regressions/study_h5/libhdf5_H5HG_read_memcpy_overlap";
+  ASSERT_TRUE(fs::exists(path));
+  fs::copy_file(path, file_);
+  const std::string m = loadError(file_);
+  EXPECT_HAS(m, file_ + ":/ attribute 'format': the global heap at address 2048");
+  EXPECT_HAS(m, "does not fit in its 4096 bytes; the file is damaged");
+}
+
 }  // namespace
 }  // namespace ta::io
