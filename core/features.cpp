@@ -1,12 +1,16 @@
 #include "core/features.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <complex>
-#include <map>
+#include <cstring>
 #include <memory>
+#include <mutex>
 #include <numeric>
+#include <shared_mutex>
 #include <stdexcept>
+#include <unordered_map>
 #include <unsupported/Eigen/FFT>
 
 #include "core/thread_pool.hpp"
@@ -40,7 +44,7 @@ bool isSmooth235(int64_t n) {
 }
 
 // The length-n DFT of arbitrary n via Bluestein's chirp-z algorithm on top of Eigen's FFT of a
-// power-of-two length: 2 FFTs of length m >= 2n-1 per transform instead of kissfft's O(n p) for a
+// smooth length: 2 FFTs of length m >= 2n-1 per transform instead of kissfft's O(n p) for a
 // large prime factor p (a 443-point transform: ~340 us with kissfft, ~10 us here).
 struct BluesteinPlan {
   int64_t n = 0, m = 0;
@@ -48,42 +52,31 @@ struct BluesteinPlan {
   std::vector<Complex> filterFft;  // FFT of conj(w) arranged circularly, length m
 };
 
-// Per-thread transform state: one Eigen::FFT object (it caches twiddles per length) and the
-// Bluestein plans, reused across trials.
-class Transformer {
+// Process-wide cache of Bluestein plans (immutable once built): the threads of every pool share
+// them, so a new pool does not rebuild chirps and filter FFTs for every length.
+class BluesteinCache {
  public:
-  Transformer() = default;
-
-  // Full complex DFT of `in` (length n) into `out` (length n).
-  void dft(const std::vector<Complex>& in, std::vector<Complex>& out) {
-    const int64_t n = int64_t(in.size());
-    if (n <= 1) {  // kissfft does not handle length 1
-      out = in;
-      return;
+  std::shared_ptr<const BluesteinPlan> get(int64_t n, Eigen::FFT<float>& fft) {
+    {
+      std::shared_lock lock(mutex_);
+      auto it = plans_.find(n);
+      if (it != plans_.end()) return it->second;
     }
-    if (n <= 64 || isSmooth(n)) {
-      fft_.fwd(out, in);
-      return;
+    std::shared_ptr<const BluesteinPlan> plan = build(n, fft);  // outside the lock
+    std::unique_lock lock(mutex_);
+    // Bound the memory for studies of very varied lengths; holders keep their shared_ptr.
+    if (bytes_ > (size_t(64) << 20)) {
+      plans_.clear();
+      bytes_ = 0;
     }
-    const BluesteinPlan& plan = planFor(n);
-    a_.assign(size_t(plan.m), Complex(0, 0));
-    for (int64_t k = 0; k < n; ++k)
-      a_[k] = in[k] * plan.chirp[k];
-    fft_.fwd(b_, a_);
-    for (int64_t k = 0; k < plan.m; ++k)
-      b_[k] *= plan.filterFft[k];
-    fft_.inv(a_, b_);  // Eigen scales inv by 1/m
-    out.resize(size_t(n));
-    for (int64_t k = 0; k < n; ++k)
-      out[k] = a_[k] * plan.chirp[k];
+    auto [it, inserted] = plans_.emplace(n, plan);
+    if (inserted) bytes_ += sizeof(Complex) * size_t(plan->n + plan->m);
+    return it->second;
   }
 
  private:
-  const BluesteinPlan& planFor(int64_t n) {
-    auto it = plans_.find(n);
-    if (it != plans_.end()) return *it->second;
-    if (plans_.size() > 4096) plans_.clear();  // bound the cache for studies of varied lengths
-    auto plan = std::make_unique<BluesteinPlan>();
+  static std::shared_ptr<const BluesteinPlan> build(int64_t n, Eigen::FFT<float>& fft) {
+    auto plan = std::make_shared<BluesteinPlan>();
     plan->n = n;
     // The smallest 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices), not just a power of two.
     plan->m = 2 * n - 1;
@@ -99,74 +92,355 @@ class Transformer {
     filter[0] = std::conj(plan->chirp[0]);
     for (int64_t k = 1; k < n; ++k)
       filter[k] = filter[plan->m - k] = std::conj(plan->chirp[k]);
-    fft_.fwd(plan->filterFft, filter);
-    return *plans_.emplace(n, std::move(plan)).first->second;
+    plan->filterFft.resize(size_t(plan->m));
+    fft.fwd(plan->filterFft.data(), filter.data(), plan->m);
+    return plan;
   }
 
+  std::shared_mutex mutex_;
+  std::unordered_map<int64_t, std::shared_ptr<const BluesteinPlan>> plans_;
+  size_t bytes_ = 0;
+};
+
+BluesteinCache& bluesteinCache() {
+  static BluesteinCache cache;
+  return cache;
+}
+
+// Per-thread transform state: one Eigen::FFT object (it caches twiddles per length) and the
+// Bluestein plan last used (trials arrive sorted by length, so it is usually the one needed).
+class Transformer {
+ public:
+  // Full complex DFT of in[0..n) into out[0..n).
+  void dft(const Complex* in, int64_t n, Complex* out) {
+    if (n <= 1) {  // kissfft does not handle length 1
+      if (n == 1) out[0] = in[0];
+      return;
+    }
+    if (n <= 64 || isSmooth(n)) {
+      fft_.fwd(out, in, n);
+      return;
+    }
+    if (!plan_ || plan_->n != n) plan_ = bluesteinCache().get(n, fft_);
+    const BluesteinPlan& plan = *plan_;
+    a_.resize(size_t(plan.m));
+    b_.resize(size_t(plan.m));
+    for (int64_t k = 0; k < n; ++k)
+      a_[k] = in[k] * plan.chirp[k];
+    std::fill(a_.begin() + n, a_.end(), Complex(0, 0));
+    fft_.fwd(b_.data(), a_.data(), plan.m);
+    for (int64_t k = 0; k < plan.m; ++k)
+      b_[k] *= plan.filterFft[k];
+    fft_.inv(a_.data(), b_.data(), plan.m);  // Eigen scales inv by 1/m
+    for (int64_t k = 0; k < n; ++k)
+      out[k] = a_[k] * plan.chirp[k];
+  }
+
+ private:
   Eigen::FFT<float> fft_;
-  std::map<int64_t, std::unique_ptr<BluesteinPlan>> plans_;
+  std::shared_ptr<const BluesteinPlan> plan_;
   std::vector<Complex> a_, b_;
 };
 
-// The 8 features except the FFT pair (filled in by the caller, which may transform two real
-// signals at once).
-void timeDomainFeatures(const float* s, int64_t length, int64_t stride,
-                        const FeatureOptions& options, std::vector<float>& scratch, float* out) {
-  if (length <= 0) {
-    std::fill(out, out + 6, 0.0f);
-    return;
-  }
-  double sum = 0;
-  float lo = s[0], hi = s[0];
-  double tv = 0;
-  scratch.resize(size_t(length));
-  for (int64_t t = 0; t < length; ++t) {
-    const float v = s[t * stride];
-    scratch[t] = v;
-    sum += v;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-    if (t > 0) tv += std::abs(double(v) - double(s[(t - 1) * stride]));
-  }
-  const double mean = sum / double(length);
-  double ss = 0;
-  for (int64_t t = 0; t < length; ++t) {
-    const double d = double(scratch[t]) - mean;
-    ss += d * d;
-  }
-  const int64_t divisor =
-      options.varianceDivisor == VarianceDivisor::SampleMinusOne ? length - 1 : length;
-  const double variance = divisor > 0 ? ss / double(divisor) : 0.0;
-  // Median: the middle value, or the mean of the two middle values for even lengths.
-  const int64_t mid = length / 2;
-  std::nth_element(scratch.begin(), scratch.begin() + mid, scratch.end());
-  double median = scratch[mid];
-  if (length % 2 == 0) {
-    const float below = *std::max_element(scratch.begin(), scratch.begin() + mid);
-    median = 0.5 * (double(below) + median);
-  }
-  out[0] = float(mean);
-  out[1] = float(median);
-  out[2] = float(variance);
-  out[3] = lo;
-  out[4] = hi;
-  out[5] = float(tv);
+// One transformer per thread, kept across calls: Eigen's FFT caches twiddles per length.
+Transformer& threadTransformer() {
+  thread_local Transformer transformer;
+  return transformer;
 }
 
-// Peak magnitude and its frequency over the one-sided spectrum X[0..n/2] (k from 1 when the DC
-// bin is excluded). Ties: lowest k.
-void spectralPeak(const Complex* x, int64_t n, int64_t step, double sampleRate,
-                  const FeatureOptions& options, float* out) {
+// GCC/clang vector extensions: SSE2 on x86-64, NEON on ARM, scalar code elsewhere.
+#if defined(__GNUC__)
+#define TA_VECTOR_EXTENSIONS 1
+typedef float Float4 __attribute__((vector_size(16)));
+typedef int32_t Int4 __attribute__((vector_size(16)));
+#endif
+
+// Scratch reused across the trials of one worker (no allocation per trial once warm).
+struct Workspace {
+  std::vector<float> scratch;    // one signal, contiguous (median fallback)
+  std::vector<float> signals;    // the trial's chosen signals, interleaved: [t * S + j]
+  std::vector<uint32_t> counts;  // median histogram
+  std::vector<Complex> in, out;  // FFT input/output
+  std::vector<float> power;      // squared magnitudes of one spectrum (peak prefilter)
+  std::vector<double> sums, sumSquares;
+  std::vector<int64_t> isums, isquares;
+  std::vector<int> order;
+  std::vector<uint32_t> keys;  // radix-select candidates
+#ifdef TA_VECTOR_EXTENSIONS
+  // integerChannelSums' state per group of 4 channels: first values, block sums of d and d^2.
+  std::vector<Float4> firstF;
+  std::vector<Int4> firstI, laneSums, laneSquares;
+#endif
+};
+
+// ---------------------------------------------------------------------------------------------
+// Time-domain features.
+
+// Sum, min, max and total variation of W signals interleaved with `stride`, each accumulated in
+// time order exactly as a lone signal would be (bit-identical); the W chains overlap.
+template <int W>
+void momentsKernel(const float* x, int64_t length, int64_t stride, double* sum, float* lo,
+                   float* hi, double* tv) {
+  double s[W], v[W];
+  float mn[W], mx[W], prev[W];
+  for (int j = 0; j < W; ++j) {
+    prev[j] = mn[j] = mx[j] = x[j];
+    s[j] = x[j];
+    v[j] = 0;
+  }
+  for (int64_t t = 1; t < length; ++t) {
+    const float* row = x + t * stride;
+    for (int j = 0; j < W; ++j) {
+      const float value = row[j];
+      s[j] += value;
+      mn[j] = std::min(mn[j], value);
+      mx[j] = std::max(mx[j], value);
+      v[j] += std::abs(double(value) - double(prev[j]));
+      prev[j] = value;
+    }
+  }
+  for (int j = 0; j < W; ++j) {
+    sum[j] = s[j];
+    lo[j] = mn[j];
+    hi[j] = mx[j];
+    tv[j] = v[j];
+  }
+}
+
+template <int W>
+void squaresKernel(const float* x, int64_t length, int64_t stride, const double* mean,
+                   double* out) {
+  double ss[W] = {};
+  for (int64_t t = 0; t < length; ++t) {
+    const float* row = x + t * stride;
+    for (int j = 0; j < W; ++j) {
+      const double d = double(row[j]) - mean[j];
+      ss[j] += d * d;
+    }
+  }
+  for (int j = 0; j < W; ++j)
+    out[j] = ss[j];
+}
+
+// Median of an integer-valued signal by counting (no data-dependent branches, unlike
+// nth_element): the values must be integers spanning fewer than 4096 steps. Returns false (and
+// leaves `median` alone) when they are not; -0.0 also falls back so that its sign is kept.
+bool countingMedian(const float* x, int64_t length, int64_t stride, float lo, float hi,
+                    std::vector<uint32_t>& counts, double& median) {
+  if (!(hi - lo < 4096.0f) || lo != std::trunc(lo) || std::abs(lo) > 16777216.0f) return false;
+  const int base = int(lo);
+  const int range = int(hi) - base + 1;
+  counts.assign(size_t(range), 0u);
+  uint32_t* c = counts.data();
+  for (int64_t t = 0; t < length; ++t) {
+    const float v = x[t * stride];
+    const int i = int(v);  // lo <= v <= hi, so in range of int
+    if (float(i) != v || (v == 0.0f && std::signbit(v))) return false;
+    ++c[i - base];
+  }
+  const int64_t mid = length / 2;
+  const int64_t target = length % 2 == 0 ? mid - 1 : mid;  // rank of the (lower) middle value
+  int64_t below = 0;
+  int k = 0;
+  while (below + c[k] <= target)
+    below += c[k++];
+  const float lower = float(base + k);
+  if (length % 2 == 1) {
+    median = lower;
+    return true;
+  }
+  float upper = lower;
+  if (below + c[k] <= mid) {  // rank mid is the next occupied bin
+    ++k;
+    while (c[k] == 0)
+      ++k;
+    upper = float(base + k);
+  }
+  median = 0.5 * (double(lower) + double(upper));
+  return true;
+}
+
+// Order-preserving map of a float's bits to an unsigned key (negative values reversed).
+inline uint32_t sortKey(float v) {
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  return bits ^ (uint32_t(int32_t(bits) >> 31) | 0x80000000u);
+}
+
+inline float fromSortKey(uint32_t key) {
+  return std::bit_cast<float>(key & 0x80000000u ? key ^ 0x80000000u : ~key);
+}
+
+// Median of any float signal by radix selection on the keys (8 bits at a time, keeping only the
+// bucket that holds the wanted rank): a few branch-free passes instead of nth_element's
+// mispredicted partitions. Falls back (returns false) for NaN, which nth_element orders
+// arbitrarily, and when a chosen middle value is a zero while both -0.0 and +0.0 occur (which of
+// them nth_element returns is unspecified, and the sign shows in the feature).
+bool radixMedian(const float* x, int64_t length, int64_t stride, Workspace& ws, double& median) {
+  constexpr uint32_t kNegZero = 0x7fffffffu, kPosZero = 0x80000000u;
+  ws.keys.resize(size_t(length));
+  uint32_t* keys = ws.keys.data();
+  uint32_t hist[256] = {};
+  bool nan = false, negZero = false, posZero = false;
+  for (int64_t t = 0; t < length; ++t) {
+    const float v = x[t * stride];
+    const uint32_t key = sortKey(v);
+    nan |= v != v;
+    negZero |= key == kNegZero;
+    posZero |= key == kPosZero;
+    keys[t] = key;
+    ++hist[key >> 24];
+  }
+  if (nan) return false;
+  const int64_t mid = length / 2;
+  int64_t rank = mid, count = length;
+  uint32_t key = 0;
+  for (int shift = 24;; shift -= 8) {
+    if (shift < 24) {
+      std::fill(hist, hist + 256, 0u);
+      for (int64_t i = 0; i < count; ++i)
+        ++hist[(keys[i] >> shift) & 255u];
+    }
+    uint32_t bucket = 0;
+    while (rank >= int64_t(hist[bucket]))
+      rank -= hist[bucket++];
+    // Keep the chosen bucket's keys (in place: the write index never passes the read index).
+    int64_t kept = 0;
+    for (int64_t i = 0; i < count; ++i) {
+      keys[kept] = keys[i];
+      kept += ((keys[i] >> shift) & 255u) == bucket;
+    }
+    count = kept;
+    if (count == 1 || shift == 0) {
+      key = keys[0];  // every kept key is equal once all 32 bits are fixed
+      break;
+    }
+  }
+  uint32_t lowerKey = key;
+  if (length % 2 == 0) {
+    // Rank mid - 1: the same value when it repeats below, else the largest key under it.
+    int64_t less = 0;
+    uint32_t largestBelow = 0;
+    for (int64_t t = 0; t < length; ++t) {
+      const uint32_t k = sortKey(x[t * stride]);
+      const bool below = k < key;
+      less += below;
+      largestBelow = below && k > largestBelow ? k : largestBelow;
+    }
+    if (less == mid) lowerKey = largestBelow;
+  }
+  const auto isZero = [](uint32_t k) { return k == kNegZero || k == kPosZero; };
+  if (negZero && posZero && (isZero(key) || isZero(lowerKey))) return false;
+  const double upper = fromSortKey(key);
+  median = length % 2 == 0 ? 0.5 * (double(fromSortKey(lowerKey)) + upper) : upper;
+  return true;
+}
+
+double selectMedian(const float* x, int64_t length, int64_t stride, float lo, float hi,
+                    Workspace& ws) {
+  double median = 0;
+  if (countingMedian(x, length, stride, lo, hi, ws.counts, median)) return median;
+  if (radixMedian(x, length, stride, ws, median)) return median;
+  // The middle value, or the mean of the two middle values for even lengths.
+  ws.scratch.resize(size_t(length));
+  for (int64_t t = 0; t < length; ++t)
+    ws.scratch[t] = x[t * stride];
+  const int64_t mid = length / 2;
+  std::nth_element(ws.scratch.begin(), ws.scratch.begin() + mid, ws.scratch.end());
+  median = ws.scratch[mid];
+  if (length % 2 == 0) {
+    const float below = *std::max_element(ws.scratch.begin(), ws.scratch.begin() + mid);
+    median = 0.5 * (double(below) + median);
+  }
+  return median;
+}
+
+// The 8 features except the FFT pair for `count` signals interleaved with `stride` (signal j
+// at x[t * stride + j]); out[j] receives 6 values. Same arithmetic, in the same order, as one
+// signal at a time.
+void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int count,
+                        const FeatureOptions& options, Workspace& ws, float* const* out) {
+  if (length <= 0) {
+    for (int j = 0; j < count; ++j)
+      std::fill(out[j], out[j] + 6, 0.0f);
+    return;
+  }
+  constexpr int kMaxWidth = 8;
+  for (int first = 0; first < count; first += kMaxWidth) {
+    const int width = std::min(kMaxWidth, count - first);
+    const float* base = x + first;
+    double sum[kMaxWidth], tv[kMaxWidth], mean[kMaxWidth], ss[kMaxWidth];
+    float lo[kMaxWidth], hi[kMaxWidth];
+    switch (width) {
+#define TA_WIDTH(W)                                          \
+  case W:                                                    \
+    momentsKernel<W>(base, length, stride, sum, lo, hi, tv); \
+    for (int j = 0; j < W; ++j)                              \
+      mean[j] = sum[j] / double(length);                     \
+    squaresKernel<W>(base, length, stride, mean, ss);        \
+    break;
+      TA_WIDTH(1)
+      TA_WIDTH(2)
+      TA_WIDTH(3)
+      TA_WIDTH(4)
+      TA_WIDTH(5)
+      TA_WIDTH(6)
+      TA_WIDTH(7)
+      TA_WIDTH(8)
+#undef TA_WIDTH
+    }
+    const int64_t divisor =
+        options.varianceDivisor == VarianceDivisor::SampleMinusOne ? length - 1 : length;
+    for (int j = 0; j < width; ++j) {
+      const double variance = divisor > 0 ? ss[j] / double(divisor) : 0.0;
+      const double median = selectMedian(base + j, length, stride, lo[j], hi[j], ws);
+      float* o = out[first + j];
+      o[0] = float(mean[j]);
+      o[1] = float(median);
+      o[2] = float(variance);
+      o[3] = lo[j];
+      o[4] = hi[j];
+      o[5] = float(tv[j]);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Spectral features.
+
+// Peak magnitude and its frequency over the one-sided spectrum, bins k = first..n/2 with
+// bin k = (re[k], im[k]) given by `bin`. Ties: lowest k. The magnitude is std::abs (hypotf) as
+// it always was, but only evaluated on the bins whose float squared magnitude is within 1e-4
+// of the largest: every bin that could hold the largest hypotf (1 ulp ~ 1.2e-7) is among them.
+template <typename Bin>
+void spectralPeak(int64_t n, double sampleRate, const FeatureOptions& options, Workspace& ws,
+                  Bin bin, float* out) {
+  const int64_t first = options.excludeDcBin ? 1 : 0;
+  const int64_t last = n / 2;
+  if (first > last) {  // T = 1 with the DC bin excluded: no bins at all
+    out[0] = 0;
+    out[1] = 0;
+    return;
+  }
+  ws.power.resize(size_t(last + 1));
+  float* power = ws.power.data();
+  float top = -1;
+  for (int64_t k = first; k <= last; ++k) {
+    const Complex z = bin(k);
+    power[k] = z.real() * z.real() + z.imag() * z.imag();
+    top = std::max(top, power[k]);
+  }
+  const float threshold = top * (1.0f - 1e-4f);
   float best = -1;
   int64_t bestK = 0;
-  for (int64_t k = options.excludeDcBin ? 1 : 0; k <= n / 2; ++k) {
-    const float mag = std::abs(x[k * step]);
+  for (int64_t k = first; k <= last; ++k) {
+    if (!(power[k] >= threshold) && top >= 0) continue;  // NaN powers: check every bin
+    const float mag = std::abs(bin(k));
     if (mag > best) {
       best = mag;
       bestK = k;
     }
   }
-  if (best < 0) {  // T = 1 with the DC bin excluded: no bins at all
+  if (best < 0) {  // every magnitude NaN
     out[0] = 0;
     out[1] = 0;
     return;
@@ -174,19 +448,6 @@ void spectralPeak(const Complex* x, int64_t n, int64_t step, double sampleRate,
   out[0] = best;
   out[1] = float(double(bestK) * sampleRate / double(n));
 }
-
-// One transformer per thread, kept across calls: Eigen's FFT caches twiddles per length and the
-// Bluestein plans are per length, so a retrain does not rebuild them.
-Transformer& threadTransformer() {
-  thread_local Transformer transformer;
-  return transformer;
-}
-
-struct Workspace {
-  std::vector<float> scratch;
-  std::vector<Complex> in, out;
-  std::vector<double> sums, sumSquares;
-};
 
 // The FFT pair of two real signals a and b with one complex transform of a + i b:
 // A[k] = (Z[k] + conj(Z[n-k])) / 2, B[k] = (Z[k] - conj(Z[n-k])) / 2i.
@@ -199,46 +460,142 @@ void spectralPairFeatures(const float* a, int64_t aStride, const float* b, int64
     return;
   }
   ws.in.resize(size_t(n));
+  ws.out.resize(size_t(n));
   for (int64_t t = 0; t < n; ++t)
     ws.in[t] = Complex(a[t * aStride], b ? b[t * bStride] : 0.0f);
-  threadTransformer().dft(ws.in, ws.out);
+  threadTransformer().dft(ws.in.data(), n, ws.out.data());
+  const Complex* z = ws.out.data();
   if (!b) {
-    spectralPeak(ws.out.data(), n, 1, sampleRate, options, outA);
+    spectralPeak(
+        n, sampleRate, options, ws, [z](int64_t k) { return z[k]; }, outA);
     return;
   }
-  const int64_t half = n / 2;
-  ws.in.resize(size_t(2 * (half + 1)));
-  Complex* sa = ws.in.data();
-  Complex* sb = sa + (half + 1);
-  for (int64_t k = 0; k <= half; ++k) {
-    const Complex z = ws.out[k];
-    const Complex zc = std::conj(ws.out[(n - k) % n]);
-    sa[k] = 0.5f * (z + zc);
-    sb[k] = Complex(0, -0.5f) * (z - zc);
+  // The same float operations as forming 0.5f * (z + zc) and Complex(0, -0.5f) * (z - zc): the
+  // latter is (0.5 d.imag, -0.5 d.real) up to the sign of zero, which |.| ignores.
+  spectralPeak(
+      n, sampleRate, options, ws,
+      [z, n](int64_t k) {
+        const Complex zk = z[k], zc = std::conj(z[(n - k) % n]);
+        return Complex(0.5f * (zk.real() + zc.real()), 0.5f * (zk.imag() + zc.imag()));
+      },
+      outA);
+  spectralPeak(
+      n, sampleRate, options, ws,
+      [z, n](int64_t k) {
+        const Complex zk = z[k], zc = std::conj(z[(n - k) % n]);
+        return Complex(0.5f * (zk.imag() - zc.imag()), -0.5f * (zk.real() - zc.real()));
+      },
+      outB);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Channel variances.
+
+// Exact sums of d and d^2, d = v - (first value of the channel), when every reading is an
+// integer in [0, 4095] (10- and 12-bit ADCs): d^2 < 2^24 is exact in float and the sums are
+// exact in int32 over blocks of 128 rows, so the results equal the double sums bit for bit.
+// Rows are read in memory order (the prefetcher streams the trial in). Returns false (sums
+// undefined) when a reading is not such an integer.
+bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* sums,
+                        int64_t* squares, Workspace& ws) {
+  std::fill(sums, sums + cols, 0);
+  std::fill(squares, squares + cols, 0);
+  constexpr int64_t kBlock = 128;  // 128 * 4095^2 < 2^31
+#ifdef TA_VECTOR_EXTENSIONS
+  const int64_t groups = cols / 4;
+  ws.firstF.resize(size_t(groups));
+  ws.firstI.resize(size_t(groups));
+  ws.laneSums.resize(size_t(groups));
+  ws.laneSquares.resize(size_t(groups));
+  Float4* firstF = ws.firstF.data();
+  Int4* firstI = ws.firstI.data();
+  Int4* s = ws.laneSums.data();
+  Int4* q = ws.laneSquares.data();
+  const Float4 zero = {0, 0, 0, 0}, top = {4095, 4095, 4095, 4095};
+  for (int64_t g = 0; g < groups; ++g) {
+    std::memcpy(&firstF[g], data + 4 * g, sizeof(Float4));
+    const Int4 inRange = (firstF[g] >= zero) & (firstF[g] <= top);
+    firstI[g] = __builtin_convertvector((Float4)((Int4)firstF[g] & inRange), Int4);
   }
-  spectralPeak(sa, n, 1, sampleRate, options, outA);
-  spectralPeak(sb, n, 1, sampleRate, options, outB);
+#else
+  const int64_t groups = 0;
+#endif
+  for (int64_t r0 = 0; r0 < rows; r0 += kBlock) {
+    const int64_t r1 = std::min(rows, r0 + kBlock);
+#ifdef TA_VECTOR_EXTENSIONS
+    Int4 bad = {0, 0, 0, 0};
+    for (int64_t g = 0; g < groups; ++g)
+      s[g] = q[g] = Int4{0, 0, 0, 0};
+#endif
+    bool badTail = false;
+    for (int64_t r = r0; r < r1; ++r) {
+      const float* row = data + r * cols;
+#ifdef TA_VECTOR_EXTENSIONS
+      for (int64_t g = 0; g < groups; ++g) {
+        Float4 v;
+        std::memcpy(&v, row + 4 * g, sizeof v);
+        const Int4 inRange = (v >= zero) & (v <= top);
+        const Float4 clamped = (Float4)((Int4)v & inRange);  // out of range -> 0: a safe cast
+        const Int4 i = __builtin_convertvector(clamped, Int4);
+        bad |= ~inRange | (__builtin_convertvector(i, Float4) != v);
+        s[g] += i - firstI[g];
+        const Float4 d = v - firstF[g];
+        q[g] += __builtin_convertvector(d * d, Int4);
+      }
+#endif
+      for (int64_t c = 4 * groups; c < cols; ++c) {
+        const float v = row[c];
+        if (!(v >= 0.0f && v <= 4095.0f) || float(int(v)) != v) {
+          badTail = true;
+          break;
+        }
+        const int64_t d = int64_t(v) - int64_t(data[c]);
+        sums[c] += d;
+        squares[c] += d * d;
+      }
+    }
+    if (badTail) return false;
+#ifdef TA_VECTOR_EXTENSIONS
+    if (bad[0] | bad[1] | bad[2] | bad[3]) return false;
+    for (int64_t g = 0; g < groups; ++g)
+      for (int j = 0; j < 4; ++j) {
+        sums[4 * g + j] += s[g][j];
+        squares[4 * g + j] += q[g][j];
+      }
+#endif
+  }
+  return true;
 }
 
 // Variance of every channel and the `count` largest in decreasing order, ties to the lower index.
-// One pass of double sums of d and d^2, d = v - (first value of the channel), over the row-major
-// samples (contiguous per time step): the shift makes a constant channel exactly 0 (so constant
-// channels tie and fall back to the lower index) and keeps the cancellation error tiny.
-// Fewer channels than `count`: the list is shorter.
-std::vector<int> topChannels(const Trial& trial, int count, Workspace& ws) {
+// Double sums of d and d^2, d = v - (first value of the channel), over the row-major samples
+// (contiguous per time step): the shift makes a constant channel exactly 0 (so constant
+// channels tie and fall back to the lower index) and keeps the cancellation error tiny. Integer
+// readings take an exact integer path with the same results. Fewer channels than `count`: the
+// list is shorter. Leaves the channel means in ws.sums.
+const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws) {
   const int64_t rows = trial.pressure.rows();
   const int64_t cols = trial.pressure.cols();
   ws.sums.assign(size_t(cols), 0.0);
   ws.sumSquares.assign(size_t(cols), 0.0);
+  ws.isums.resize(size_t(cols));
+  ws.isquares.resize(size_t(cols));
   const float* data = trial.pressure.data();
   double* sums = ws.sums.data();
   double* squares = ws.sumSquares.data();
-  for (int64_t t = 0; t < rows; ++t) {
-    const float* row = data + t * cols;
+  if (rows > 0 && integerChannelSums(data, rows, cols, ws.isums.data(), ws.isquares.data(), ws)) {
     for (int64_t c = 0; c < cols; ++c) {
-      const double d = double(row[c]) - double(data[c]);
-      sums[c] += d;
-      squares[c] += d * d;
+      sums[c] = double(ws.isums[c]);
+      squares[c] = double(ws.isquares[c]);
+    }
+  } else {
+    for (int64_t t = 0; t < rows; ++t) {
+      const float* row = data + t * cols;
+      for (int64_t c = 0; c < cols; ++c) {
+        const double d = double(row[c]) - double(data[c]);
+        sums[c] += d;
+        squares[c] += d * d;
+      }
     }
   }
   const double inv = 1.0 / double(std::max<int64_t>(rows, 1));
@@ -247,16 +604,16 @@ std::vector<int> topChannels(const Trial& trial, int count, Workspace& ws) {
     squares[c] = std::max(0.0, squares[c] - shiftedMean * sums[c]);
     sums[c] = rows > 0 ? shiftedMean + double(data[c]) : 0.0;  // now the channel mean
   }
-  std::vector<int> order(static_cast<size_t>(cols));
-  std::iota(order.begin(), order.end(), 0);
+  ws.order.resize(static_cast<size_t>(cols));
+  std::iota(ws.order.begin(), ws.order.end(), 0);
   const int k = int(std::min<int64_t>(count, cols));
   // The divisor is the same for every channel, so comparing sums of squares is enough.
-  std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int x, int y) {
-    if (ws.sumSquares[x] != ws.sumSquares[y]) return ws.sumSquares[x] > ws.sumSquares[y];
+  std::partial_sort(ws.order.begin(), ws.order.begin() + k, ws.order.end(), [&](int x, int y) {
+    if (squares[x] != squares[y]) return squares[x] > squares[y];
     return x < y;
   });
-  order.resize(size_t(k));
-  return order;
+  ws.order.resize(size_t(k));
+  return ws.order;
 }
 
 bool useAccelerometer(const Study& study) {
@@ -273,41 +630,48 @@ void paperFeatures(const Trial& trial, const Study& study, const FeatureOptions&
                    Workspace& ws, float* out) {
   const int64_t n = trial.pressure.rows();
   const int64_t cols = trial.pressure.cols();
-  const std::vector<int> top = topChannels(trial, options.topChannels, ws);
-  const int64_t used = int64_t(top.size());
+  const std::vector<int>& top = topChannels(trial, options.topChannels, ws);
+  const int used = int(top.size());
   std::fill(out, out + paperFeatureCount(study, options), 0.0f);
-  const float* p = trial.pressure.data();
-  for (int64_t r = 0; r < used; ++r)
-    timeDomainFeatures(p + top[r], n, cols, options, ws.scratch, out + 8 * r);
-  // FFT pairs: (fsr1, fsr2), (fsr3, accx), (accy, accz) for the paper layout.
-  struct Signal {
-    const float* data;
-    int64_t stride;
-    float* out;
-  };
-  std::vector<Signal> signals;
-  for (int64_t r = 0; r < used; ++r)
-    signals.push_back({p + top[r], cols, out + 8 * r + 6});
   float* accOut = out + 8 * options.topChannels;
-  if (useAccelerometer(study)) {
-    const bool haveAccel = trial.accel.rows() == n && trial.accel.cols() == 3;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (!haveAccel) continue;  // validateStudy rejects this; features stay 0
-      const float* a = trial.accel.data() + axis;
-      timeDomainFeatures(a, n, 3, options, ws.scratch, accOut + 8 * axis);
-      signals.push_back({a, 3, accOut + 8 * axis + 6});
+  // validateStudy rejects a mismatched accelerometer; its features then stay 0.
+  const bool accel = useAccelerometer(study) && trial.accel.rows() == n && trial.accel.cols() == 3;
+  // The chosen signals, gathered once into one interleaved block while the trial is in cache:
+  // the top channels by rank, then accel x, y, z.
+  const int count = used + (accel ? 3 : 0);
+  std::vector<float*> outs;
+  outs.reserve(size_t(count));
+  for (int r = 0; r < used; ++r)
+    outs.push_back(out + 8 * r);
+  if (accel)
+    for (int axis = 0; axis < 3; ++axis)
+      outs.push_back(accOut + 8 * axis);
+  if (count > 0 && n > 0) {
+    ws.signals.resize(size_t(n * count));
+    float* g = ws.signals.data();
+    const float* p = trial.pressure.data();
+    const float* acc = accel ? trial.accel.data() : nullptr;
+    for (int64_t t = 0; t < n; ++t) {
+      float* row = g + t * count;
+      for (int r = 0; r < used; ++r)
+        row[r] = p[t * cols + top[size_t(r)]];
+      if (accel)
+        for (int axis = 0; axis < 3; ++axis)
+          row[used + axis] = acc[t * 3 + axis];
     }
-  }
-  for (size_t i = 0; i < signals.size(); i += 2) {
-    const Signal& a = signals[i];
-    const Signal* b = i + 1 < signals.size() ? &signals[i + 1] : nullptr;
-    spectralPairFeatures(a.data, a.stride, b ? b->data : nullptr, b ? b->stride : 0, n,
-                         trial.sampleRate, options, ws, a.out, b ? b->out : nullptr);
+    timeDomainFeatures(g, n, count, count, options, ws, outs.data());
+    // FFT pairs: (fsr1, fsr2), (fsr3, accx), (accy, accz) for the paper layout.
+    for (int i = 0; i < count; i += 2) {
+      const bool pair = i + 1 < count;
+      spectralPairFeatures(g + i, count, pair ? g + i + 1 : nullptr, count, n, trial.sampleRate,
+                           options, ws, outs[size_t(i)] + 6,
+                           pair ? outs[size_t(i) + 1] + 6 : nullptr);
+    }
   }
   if (options.locationFeatures) {
     float* loc = accOut + (useAccelerometer(study) ? 24 : 0);
-    for (int64_t r = 0; r < used; ++r) {
-      const Eigen::Vector3f& pos = study.layout.pressure[size_t(top[r])].position;
+    for (int r = 0; r < used; ++r) {
+      const Eigen::Vector3f& pos = study.layout.pressure[size_t(top[size_t(r)])].position;
       for (int d = 0; d < 3; ++d)
         loc[3 * r + d] = pos[d];
     }
@@ -349,7 +713,8 @@ std::array<float, 8> signalFeatures(const float* signal, int64_t length, int64_t
                                     double sampleRate, const FeatureOptions& options) {
   std::array<float, 8> out{};
   Workspace ws;
-  timeDomainFeatures(signal, length, stride, options, ws.scratch, out.data());
+  float* outs[1] = {out.data()};
+  timeDomainFeatures(signal, length, stride, 1, options, ws, outs);
   spectralPairFeatures(signal, stride, nullptr, 0, length, sampleRate, options, ws, out.data() + 6,
                        nullptr);
   return out;
@@ -398,13 +763,21 @@ FeatureMatrix extractFeatures(const Study& study, const FeatureOptions& options)
   const int64_t n = int64_t(study.trials.size());
   FeatureMatrix x(n, p);
   if (n == 0) return x;
+  // Longest trials first: the threads end together (a long trial costs several short ones),
+  // and trials of one length follow each other, so their FFT plans stay in cache.
+  std::vector<int64_t> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
+    return study.trials[size_t(a)].samples() > study.trials[size_t(b)].samples();
+  });
   ThreadPool pool(int(std::min<int64_t>(ThreadPool::resolveThreads(options.threads), n)));
   std::vector<Workspace> workspaces(size_t(pool.threadCount()));
   // Blocks of trials keep the per-item overhead small; each row depends only on its trial.
-  const int64_t block = 16;
+  const int64_t block = 8;
   pool.parallelFor((n + block - 1) / block, [&](int64_t item, int worker) {
     Workspace& ws = workspaces[size_t(worker)];
-    for (int64_t i = item * block; i < std::min(n, (item + 1) * block); ++i) {
+    for (int64_t j = item * block; j < std::min(n, (item + 1) * block); ++j) {
+      const int64_t i = order[size_t(j)];
       const Trial& trial = study.trials[size_t(i)];
       float* row = x.row(i).data();
       int offset = 0;
