@@ -193,7 +193,8 @@ void momentsKernel(const float* x, int64_t length, int64_t stride, double* sum, 
   float mn[W], mx[W], prev[W];
   for (int j = 0; j < W; ++j) {
     prev[j] = mn[j] = mx[j] = x[j];
-    s[j] = x[j];
+    s[j] = 0.0;  // 0 + x[0], not x[0]: a lone -0.0 sums to +0.0 as it always did
+    s[j] += x[j];
     v[j] = 0;
   }
   for (int64_t t = 1; t < length; ++t) {

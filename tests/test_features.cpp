@@ -1,8 +1,12 @@
 // Features of METHOD.md section 3, checked against values computed by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <complex>
+#include <cstring>
+#include <numeric>
 
 #include "core/features.hpp"
 #include "core/random.hpp"
@@ -213,6 +217,255 @@ TEST(ExtractFeatures, DeterministicForAnyThreadCount) {
   const ta::FeatureMatrix b = ta::extractFeatures(study, two);
   EXPECT_TRUE((a.array() == b.array()).all());
   EXPECT_TRUE(a.allFinite());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The fast paths (integer channel sums, counting and radix medians, interleaved moments, the
+// magnitude prefilter) against a plain reference written as METHOD.md section 3 reads.
+namespace reference {
+
+struct Peak {
+  double magnitude = 0;
+  int64_t bin = 0;
+  std::vector<double> magnitudes;  // per bin, for judging near-ties
+};
+
+// Naive DFT in double over the one-sided bins; ties: lowest k.
+Peak spectralPeak(const std::vector<float>& s, bool excludeDc) {
+  const int64_t n = int64_t(s.size());
+  Peak p;
+  p.magnitudes.assign(size_t(n / 2 + 1), 0.0);
+  double best = -1;
+  std::vector<std::complex<double>> w(static_cast<size_t>(n));  // exp(-2 pi i j / n)
+  for (int64_t j = 0; j < n; ++j)
+    w[size_t(j)] = std::polar(1.0, -2 * M_PI * double(j) / double(n));
+  for (int64_t k = excludeDc ? 1 : 0; k <= n / 2; ++k) {
+    std::complex<double> acc = 0;
+    for (int64_t t = 0; t < n; ++t)
+      acc += double(s[size_t(t)]) * w[size_t((k * t) % n)];
+    p.magnitudes[size_t(k)] = std::abs(acc);
+    if (std::abs(acc) > best) {
+      best = std::abs(acc);
+      p.bin = k;
+    }
+  }
+  p.magnitude = std::max(best, 0.0);
+  return p;
+}
+
+// Features 1-6 in double, summed in time order (so equal to the fast path bit for bit).
+std::array<float, 6> timeDomain(const std::vector<float>& s, ta::VarianceDivisor divisor) {
+  const size_t n = s.size();
+  double sum = 0, tv = 0;
+  for (size_t t = 0; t < n; ++t) {
+    sum += s[t];
+    if (t > 0) tv += std::abs(double(s[t]) - double(s[t - 1]));
+  }
+  const double mean = sum / double(n);
+  double ss = 0;
+  for (float v : s)
+    ss += (double(v) - mean) * (double(v) - mean);
+  const int64_t d = divisor == ta::VarianceDivisor::SampleMinusOne ? int64_t(n) - 1 : int64_t(n);
+  std::vector<float> sorted = s;
+  std::sort(sorted.begin(), sorted.end());
+  const double median =
+      n % 2 ? sorted[n / 2] : 0.5 * (double(sorted[n / 2 - 1]) + double(sorted[n / 2]));
+  return {float(mean),    float(median), float(d > 0 ? ss / double(d) : 0.0),
+          sorted.front(), sorted.back(), float(tv)};
+}
+
+// The documented top-channel rule: double sums of d and d^2 with d = v - (first value), the
+// shifted-mean correction, decreasing, ties to the lower index.
+std::vector<int> topChannels(const ta::SignalMatrix& p, int count) {
+  const int64_t rows = p.rows(), cols = p.cols();
+  std::vector<double> score(static_cast<size_t>(cols));
+  for (int64_t c = 0; c < cols; ++c) {
+    double s = 0, q = 0;
+    for (int64_t r = 0; r < rows; ++r) {
+      const double d = double(p(r, c)) - double(p(0, c));
+      s += d;
+      q += d * d;
+    }
+    const double shiftedMean = s * (1.0 / double(std::max<int64_t>(rows, 1)));
+    score[size_t(c)] = std::max(0.0, q - shiftedMean * s);
+  }
+  std::vector<int> order(static_cast<size_t>(cols));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return score[size_t(a)] > score[size_t(b)]; });
+  order.resize(size_t(std::min<int64_t>(count, cols)));
+  return order;
+}
+
+}  // namespace reference
+
+// `partnerScale`: the size of the signal sharing the complex FFT (its rounding leaks across).
+void expectMatchesReference(const std::vector<float>& s, double fs, const FeatureOptions& o,
+                            const std::array<float, 8>& f, const std::string& what,
+                            double partnerScale = 0) {
+  SCOPED_TRACE(what + ", T = " + std::to_string(s.size()));
+  const std::array<float, 6> t = reference::timeDomain(s, o.varianceDivisor);
+  // Which zero std::sort puts in the middle when -0.0 and +0.0 both occur is unspecified.
+  const bool bothZeros =
+      std::any_of(s.begin(), s.end(), [](float v) { return v == 0 && std::signbit(v); }) &&
+      std::any_of(s.begin(), s.end(), [](float v) { return v == 0 && !std::signbit(v); });
+  for (int i = 0; i < 6; ++i) {  // same arithmetic in the same order: the same bits
+    if (i == 1 && bothZeros && t[1] == 0) {
+      EXPECT_EQ(f[1], 0.0f);
+      continue;
+    }
+    EXPECT_EQ(std::bit_cast<uint32_t>(f[size_t(i)]), std::bit_cast<uint32_t>(t[size_t(i)]))
+        << "feature " << i << ": " << f[size_t(i)] << " vs " << t[size_t(i)];
+  }
+  const reference::Peak peak = reference::spectralPeak(s, o.excludeDcBin);
+  double scale = 1 + partnerScale;
+  for (float v : s)
+    scale += std::abs(v);
+  const double tol = 2e-5 * scale;  // float FFT rounding, relative to the signal's size
+  EXPECT_NEAR(f[6], peak.magnitude, tol);
+  if (s.size() == 1 && o.excludeDcBin) {
+    EXPECT_EQ(f[7], 0.0f);
+    return;
+  }
+  const int64_t bin = std::llround(double(f[7]) * double(s.size()) / fs);
+  ASSERT_GE(bin, o.excludeDcBin ? 1 : 0);
+  ASSERT_LE(bin, int64_t(s.size()) / 2);
+  EXPECT_FLOAT_EQ(f[7], float(double(bin) * fs / double(s.size())));
+  // Another bin only for a tie within rounding, and then never a higher one of equal size.
+  if (bin != peak.bin) {
+    EXPECT_NEAR(peak.magnitudes[size_t(bin)], peak.magnitude, tol);
+  }
+}
+
+std::vector<std::vector<float>> edgeCaseSignals() {
+  std::vector<std::vector<float>> out = {
+      {7},
+      {-0.0f},
+      {1, 3},
+      {3, 3},
+      {5, 5, 5},
+      {2, 1, 2, 1, 2},                   // ties in the median
+      {0, 0, 0, 9, 0, 0, 0},             // mostly one value
+      {-3, 4, -3, 4, -3, 4},             // negative integers, even length
+      {0.5f, 0.25f, 0.5f, 0.75f},        // not integers
+      {0.0f, -0.0f, 0.0f, -0.0f, 1},     // both zero signs: the median falls back
+      {-0.0f, -0.0f, 2, 3},              // a -0.0 median
+      {0, 4095, 0, 4095, 17},            // the widest counted integer range
+      {0, 4096, 0, 4096, 17},            // one step wider: radix select
+      {1e-30f, -1e-30f, 3e30f, -2e30f},  // huge and tiny magnitudes
+      {1, 0, 0, 0, 0},                   // impulse: every bin ties
+  };
+  ta::Rng rng(5);
+  for (int n : {2, 3, 17, 31, 64, 97, 127, 128, 129, 443, 500}) {
+    std::vector<float> ints(static_cast<size_t>(n)), reals(ints), steps(ints);
+    for (int t = 0; t < n; ++t) {
+      ints[size_t(t)] = float(rng.below(1024));
+      reals[size_t(t)] = float(rng.normal());
+      steps[size_t(t)] = float(std::round(rng.normal() * 8) * 0.0625);  // quantised, repeats
+    }
+    out.push_back(ints);
+    out.push_back(reals);
+    out.push_back(steps);
+  }
+  return out;
+}
+
+TEST(FastPath, SignalFeaturesMatchPlainReference) {
+  FeatureOptions defaults, variant;
+  variant.varianceDivisor = ta::VarianceDivisor::Population;
+  variant.excludeDcBin = false;
+  for (const std::vector<float>& s : edgeCaseSignals())
+    for (const FeatureOptions& o : {defaults, variant}) {
+      const auto f = ta::signalFeatures(s.data(), int64_t(s.size()), 1, 50.0, o);
+      expectMatchesReference(s, 50.0, o, f, o.excludeDcBin ? "defaults" : "variant");
+    }
+}
+
+TEST(FastPath, NegativeZeroMedianKeepsItsSign) {
+  const std::vector<float> s = {-0.0f, 5, -0.0f};
+  EXPECT_TRUE(std::signbit(features(s, 10.0)[1]));
+  const std::vector<float> mixed = {-0.0f, 0.0f, -0.0f, 0.0f, 0.0f};
+  EXPECT_EQ(features(mixed, 10.0)[1], 0.0f);
+}
+
+// Random studies of every awkward shape through extractFeatures against the reference, trial by
+// trial: integer readings (the exact integer path, including block boundaries at 128 rows and
+// channel counts that are not a multiple of 4), readings that leave that path part-way (a
+// non-integer, a negative value, 4096), tied channels, and very short trials.
+TEST(FastPath, ExtractFeaturesMatchesPlainReference) {
+  ta::Rng rng(21);
+  for (int channels : {1, 2, 3, 5, 8, 13, 56}) {
+    ta::Study study = smallStudy(true, channels);
+    for (int i = 0; i < 40; ++i) {
+      ta::Trial t;
+      t.id = std::to_string(i);
+      t.participant = 0;
+      t.gesture = 0;
+      t.emotion = i % 9;
+      t.sampleRate = 50;
+      const int lengths[] = {1, 2, 3, 127, 128, 129, 257, 443};
+      const int n = i < 8 ? lengths[i] : 4 + int(rng.below(400));
+      t.pressure.resize(n, channels);
+      t.accel.resize(n, 3);
+      const int kind = i % 5;
+      for (int r = 0; r < n; ++r) {
+        for (int c = 0; c < channels; ++c) {
+          float v = float(rng.below(c % 3 == 0 ? 4096 : 64));
+          if (kind == 1 && c == channels / 2) v = 7;                          // a constant channel
+          if (kind == 2 && c > 0 && c == channels - 1) v = t.pressure(r, 0);  // ties channel 0
+          t.pressure(r, c) = v;
+        }
+        for (int c = 0; c < 3; ++c)
+          t.accel(r, c) = float(std::round(rng.normal() * 20) * 0.05);
+      }
+      if (kind == 3 && n > 1) t.pressure(n / 2, channels - 1) += 0.5f;  // leaves the integer path
+      if (kind == 4 && n > 1) t.pressure(n - 1, 0) = (i % 2) ? -1.0f : 4096.0f;
+      study.trials.push_back(std::move(t));
+    }
+    FeatureOptions o, two;
+    o.threads = 1;
+    two.threads = 2;
+    const ta::FeatureMatrix x = ta::extractFeatures(study, o);
+    const ta::FeatureMatrix x2 = ta::extractFeatures(study, two);
+    EXPECT_EQ(std::memcmp(x.data(), x2.data(), sizeof(float) * size_t(x.size())), 0);
+    {
+      for (size_t i = 0; i < study.trials.size(); ++i) {
+        const ta::Trial& t = study.trials[i];
+        const std::vector<int> top = reference::topChannels(t.pressure, 3);
+        ASSERT_EQ(ta::topVarianceChannels(t, 3), top) << channels << " channels, trial " << i;
+        const std::string what = std::to_string(channels) + " channels, trial " + t.id;
+        // The signals in feature order: top channels by rank, then accel x, y, z.
+        std::vector<std::vector<float>> signals;
+        for (int c : top) {
+          signals.emplace_back(static_cast<size_t>(t.samples()));
+          for (int64_t k = 0; k < t.samples(); ++k)
+            signals.back()[size_t(k)] = t.pressure(k, c);
+        }
+        for (int axis = 0; axis < 3; ++axis) {
+          signals.emplace_back(static_cast<size_t>(t.samples()));
+          for (int64_t k = 0; k < t.samples(); ++k)
+            signals.back()[size_t(k)] = t.accel(k, axis);
+        }
+        double largest = 0;
+        for (const std::vector<float>& sig : signals) {
+          double sum = 0;
+          for (float v : sig)
+            sum += std::abs(v);
+          largest = std::max(largest, sum);
+        }
+        for (size_t j = 0; j < signals.size(); ++j) {
+          const bool accel = j >= top.size();
+          const int64_t column = accel ? 24 + 8 * int64_t(j - top.size()) : 8 * int64_t(j);
+          std::array<float, 8> f;
+          for (int q = 0; q < 8; ++q)
+            f[size_t(q)] = x(int64_t(i), column + q);
+          expectMatchesReference(signals[j], 50.0, o, f,
+                                 what + (accel ? ", axis " : ", rank ") + std::to_string(j),
+                                 largest);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
