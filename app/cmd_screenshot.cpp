@@ -5,6 +5,7 @@
 #include "app/command.hpp"
 #include "app/gui.hpp"
 #include "app/gui_options.hpp"
+#include "core/error.hpp"
 
 namespace ta::app {
 namespace {
@@ -17,12 +18,22 @@ CommandRegistration reg{
        sub.add_option("study", gui->studyPath, "Study file or folder (default: simulated study)");
        sub.add_option("--out,-o", shots->outDir, "Output directory for the PNG files")->required();
        sub.add_option("--view", shots->views,
-                      "Views to render: fsr_map, confusion, losses, fusion, training, dashboard "
-                      "(default: all)");
+                      "Views to render: fsr_map, confusion, losses, fusion, training, live, "
+                      "dashboard (default: all)");
+       sub.add_option("--live-trees", shots->liveTrees,
+                      "Trees of the live view's replayed session and its early-recognition CV "
+                      "(0: no live demo)")
+           ->default_val(shots->liveTrees)
+           ->check(CLI::NonNegativeNumber);
+       sub.add_option("--early-folds", shots->earlyFolds,
+                      "Folds of the live view's early-recognition chart (0: no chart)")
+           ->default_val(shots->earlyFolds)
+           ->check(CLI::NonNegativeNumber);
        addAnalysisOptions(sub, gui->analysis);
        addDisplayOptions(sub, *gui);
        sub.callback([gui, shots] {
          ScreenshotOptions o = *shots;
+         if (o.earlyFolds == 1) throw InputError("--early-folds", "0 or at least 2 folds");
          o.studyPath = gui->studyPath;
          o.width = gui->width;
          o.height = gui->height;
@@ -32,10 +43,10 @@ CommandRegistration reg{
          for (const std::string& f : r.files)
            std::cout << f << "\n";
          std::fprintf(stderr,
-                      "screenshot: study %.2f s, training+evaluation %.2f s, rendering %.2f s "
-                      "(%zu images), total %.2f s\n",
-                      r.studySeconds, r.trainSeconds, r.renderSeconds, r.files.size(),
-                      r.totalSeconds);
+                      "screenshot: study %.2f s, training+evaluation %.2f s, live demo %.2f s, "
+                      "rendering %.2f s (%zu images), total %.2f s\n",
+                      r.studySeconds, r.trainSeconds, r.liveSeconds, r.renderSeconds,
+                      r.files.size(), r.totalSeconds);
        });
      },
      40}};

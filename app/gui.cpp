@@ -27,11 +27,9 @@ struct ViewInfo {
   const char* name;
   const char* title;
 };
-const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"},
-                           {"confusion", "Confusion grid"},
-                           {"losses", "Loss charts"},
-                           {"fusion", "Gesture fusion"},
-                           {"training", "Training"}};
+const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"}, {"confusion", "Confusion grid"},
+                           {"losses", "Loss charts"},   {"fusion", "Gesture fusion"},
+                           {"training", "Training"},    {"live", "Live"}};
 
 const char* titleOf(const std::string& name) {
   for (const ViewInfo& v : kViews)
@@ -73,17 +71,82 @@ App::App(Platform& platform, std::shared_ptr<const Study> study, std::string stu
     std::cerr << "touchaffect: " << heatmapError_ << "\n";
   }
   commands_.setOnPush([this] { platform_.wake(); });
-  if (study_) {
-    trainer_ = std::make_unique<Trainer>(study_, [this] { platform_.wake(); });
-    if (!study_->trials.empty()) {
-      // Start on a trial of a well-recognised class with a clear touch, at its peak.
-      ui_.playback.trial = 0;
-    }
-  }
+  adoptStudy();
   lastFrame_ = Clock::now();
 }
 
+void App::adoptStudy() {
+  if (!study_) return;
+  trainer_ = std::make_unique<Trainer>(study_, [this] { platform_.wake(); });
+  ui_.playback.trial = 0;
+}
+
+void App::loadStudyAsync(std::function<Study()> load, std::string what, bool retrain) {
+  loadingWhat_ = std::move(what);
+  retrainWhenLoaded_ = retrain;
+  loadingSince_ = Clock::now();
+  loading_ = std::async(std::launch::async, [this, load = std::move(load)] {
+    struct Wake {  // wake the event loop however the load ends
+      Platform& p;
+      ~Wake() { p.wake(); }
+    } wake{platform_};
+    return std::make_shared<const Study>(load());
+  });
+}
+
+void App::pollLoading() {
+  using namespace std::chrono_literals;
+  if (!loading_.valid() || loading_.wait_for(0s) != std::future_status::ready) return;
+  try {
+    study_ = loading_.get();
+    studyError_.clear();
+  } catch (const std::exception& e) {
+    study_ = nullptr;
+    studyError_ = e.what();
+    std::cerr << "touchaffect: " << studyError_ << "\n";
+  }
+  adoptStudy();
+  if (study_ && retrainWhenLoaded_) {
+    if (previewTrees_ > 0 && previewTrees_ < ui_.options.forest.trees) {
+      AnalysisOptions preview = ui_.options;
+      preview.forest.trees = previewTrees_;
+      afterPreview_ = ui_.options;
+      trainer_->request(preview);
+    } else {
+      trainer_->request(ui_.options);
+    }
+  }
+}
+
+void App::drawLoading(const views::ViewContext& ctx) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  ImGui::Begin("TouchAffect", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  const float w = std::min(520 * ctx.scale, display.x * 0.8f);
+  ImGui::SetCursorPos(ImVec2((display.x - w) / 2, display.y * 0.38f));
+  ImGui::BeginGroup();
+  ImGui::PushFont(views::fonts().title);
+  ImGui::TextUnformatted("TouchAffect");
+  ImGui::PopFont();
+  const double t = secondsSince(loadingSince_);
+  ImGui::Text("Opening %s...", loadingWhat_.c_str());
+  // No progress is reported by the loader: a bar sweeping once a second shows it is alive.
+  char overlay[32];
+  std::snprintf(overlay, sizeof overlay, "%.1f s", t);
+  ImGui::ProgressBar(float(std::fmod(t, 1.0)), ImVec2(w, 0), overlay);
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  ImGui::TextWrapped(
+      "The analysis trains in the background once the study is open; the views "
+      "fill in as results arrive.");
+  ImGui::PopStyleColor();
+  ImGui::EndGroup();
+  views::noteMessage("Opening " + loadingWhat_);
+  ImGui::End();
+}
+
 App::~App() {
+  if (loading_.valid()) loading_.wait();  // the loader wakes the platform when done
   commands_.setOnPush({});
   trainer_.reset();  // joins the worker before the platform goes away
 }
@@ -94,9 +157,11 @@ void App::applyCommands() {
         [&](auto&& c) {
           using T = std::decay_t<decltype(c)>;
           if constexpr (std::is_same_v<T, views::RetrainCommand>) {
+            afterPreview_.reset();  // the user's request replaces the staged one
             ui_.options = c.options;
             if (trainer_) trainer_->request(c.options);
           } else if constexpr (std::is_same_v<T, views::CancelTrainingCommand>) {
+            afterPreview_.reset();
             if (trainer_) trainer_->cancel();
           } else if constexpr (std::is_same_v<T, views::SetAlphaCommand>) {
             ui_.alpha = std::clamp(c.alpha, 0.0, 1.0);
@@ -113,6 +178,8 @@ void App::applyCommands() {
             ui_.playback.speed = std::clamp(c.speed, 0.05f, 16.0f);
           } else if constexpr (std::is_same_v<T, views::QuitCommand>) {
             quit_ = true;
+          } else if constexpr (std::is_same_v<T, views::SelectTabCommand>) {
+            selectTab_ = c.tab;
           }
         },
         command);
@@ -123,9 +190,22 @@ void App::setAnalysis(std::shared_ptr<const Analysis> analysis) {
   injected_ = std::move(analysis);
 }
 
+void App::setLive(std::shared_ptr<const views::LiveSnapshot> snapshot,
+                  std::shared_ptr<const EarlyRecognitionResult> early) {
+  injectedLive_ = std::move(snapshot);
+  injectedEarly_ = std::move(early);
+}
+
 bool App::frame(const std::string& only) {
+  views::clearMessagesShown();
+  pollLoading();
   applyCommands();
   if (quit_) return false;
+  if (afterPreview_ && trainer_ && !trainer_->busy()) {
+    // The preview is on screen (or failed): start the requested analysis.
+    if (trainer_->latest()) trainer_->request(*afterPreview_);
+    afterPreview_.reset();
+  }
   const double dt = ImGui::GetIO().DeltaTime;
   if (ui_.playback.playing && study_ && !study_->trials.empty()) {
     const Trial& t =
@@ -147,7 +227,9 @@ bool App::frame(const std::string& only) {
   ctx.scale = platform_.scale();
   ctx.screenshot = platform_.headless();
 
-  if (only.empty())
+  if (loading_.valid())
+    drawLoading(ctx);
+  else if (only.empty())
     drawInteractive(ctx);
   else if (only == "dashboard")
     drawDashboard(ctx);
@@ -167,6 +249,12 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     fusion_.draw(ctx);
   else if (name == "training")
     training_.draw(ctx);
+  else if (name == "live") {
+    if (injectedLive_)
+      liveView_.draw(injectedLive_.get(), injectedEarly_.get(), ctx.scale);
+    else
+      live_.draw(study_, ctx.scale);
+  }
 }
 
 void App::drawStatusBar(const views::ViewContext& ctx) {
@@ -199,15 +287,19 @@ void App::drawInteractive(const views::ViewContext& ctx) {
   ImGui::SameLine();
   ImGui::BeginChild("main", ImVec2(0, h), false);
   if (ImGui::BeginTabBar("views")) {
+    // A SelectTabCommand opens its tab once (ImGui then keeps the user's choice).
+    auto flags = [&](const char* name) {
+      return selectTab_ == name ? ImGuiTabItemFlags_SetSelected : ImGuiTabItemFlags_None;
+    };
     for (int i = 0; i < 4; ++i) {
-      if (ImGui::BeginTabItem(kViews[i].title)) {
+      if (ImGui::BeginTabItem(kViews[i].title, nullptr, flags(kViews[i].name))) {
         ImGui::BeginChild(kViews[i].name, ImVec2(0, 0), true);
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
         ImGui::EndTabItem();
       }
     }
-    if (ImGui::BeginTabItem("All views")) {
+    if (ImGui::BeginTabItem("All views", nullptr, flags("all"))) {
       const ImVec2 avail = ImGui::GetContentRegionAvail();
       const float spacing = ImGui::GetStyle().ItemSpacing.x;
       const float w = (avail.x - spacing) / 2, hh = (avail.y - spacing) / 2;
@@ -220,13 +312,14 @@ void App::drawInteractive(const views::ViewContext& ctx) {
       ImGui::EndTabItem();
     }
     // Live mode (issue 9): stream frames in, recognise while the touch happens.
-    if (ImGui::BeginTabItem("Live")) {
+    if (ImGui::BeginTabItem("Live", nullptr, flags("live"))) {
       ImGui::BeginChild("live", ImVec2(0, 0), true);
-      live_.draw(study_, ctx.scale);
+      drawView(ctx, "live");
       ImGui::EndChild();
       ImGui::EndTabItem();
     }
     ImGui::EndTabBar();
+    selectTab_.clear();
   }
   ImGui::EndChild();
   drawStatusBar(ctx);
@@ -288,7 +381,8 @@ void App::runLoop() {
   trainingFrameMs_.clear();
   while (true) {
     // Idle: sleep until an event (input, a command, the trainer) arrives; busy: poll.
-    const bool animating = ui_.playback.playing || (trainer_ && trainer_->busy());
+    const bool animating =
+        ui_.playback.playing || loading_.valid() || (trainer_ && trainer_->busy());
     if (!platform_.beginFrame(animating ? 0.0 : 0.25)) break;
     const auto start = Clock::now();
     const bool training = trainer_ && trainer_->busy();
@@ -328,6 +422,7 @@ std::vector<io::Image> renderViews(const RenderRequest& request) {
     App app(*platform, request.study, request.studyError,
             request.analysis ? request.analysis->options : AnalysisOptions{});
     app.setAnalysis(request.analysis);
+    app.setLive(request.live, request.early);
     app.commands().push(views::SetAlphaCommand{request.alpha});
     if (request.study && !request.study->trials.empty()) {
       const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
@@ -349,6 +444,7 @@ std::vector<io::Image> renderViews(const RenderRequest& request) {
         platform->endFrame();
       }
       images.push_back(platform->capture());
+      if (request.messages) request.messages->push_back(views::messagesShown());
     }
   }
   return images;
@@ -366,8 +462,8 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
     if (n != "dashboard" &&
         std::find(viewNames().begin(), viewNames().end(), n) == viewNames().end())
       throw InputError("--view", "unknown view '" + n +
-                                     "'; expected fsr_map, confusion, losses, fusion, training "
-                                     "or dashboard");
+                                     "'; expected fsr_map, confusion, losses, fusion, training, "
+                                     "live or dashboard");
   std::error_code ec;
   std::filesystem::create_directories(options.outDir, ec);
   if (!std::filesystem::is_directory(options.outDir))
@@ -393,7 +489,6 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   }
   report.trainSeconds = secondsSince(t1);
 
-  const auto t2 = Clock::now();
   RenderRequest rr;
   rr.study = study;
   rr.analysis = analysis;
@@ -411,6 +506,32 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
       }
   }
   if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+
+  // The Live view: the virtual robot replays touches of a held-out participant through a live
+  // model, ending mid-touch on the trial the FSR map shows.
+  const auto tl = Clock::now();
+  if (options.liveTrees > 0 && std::find(names.begin(), names.end(), "live") != names.end()) {
+    LiveDemoOptions lo;
+    lo.trees = options.liveTrees;
+    lo.earlyTrees = options.liveTrees;
+    lo.earlyFolds = options.earlyFolds;
+    lo.lastTrial = rr.trial;
+    lo.seed = options.analysis.forest.seed;
+    try {
+      if (!options.quiet)
+        std::cerr << "live view: training a live model and replaying touches...\n";
+      LiveDemo demo = makeLiveDemo(*study, lo);
+      rr.live = demo.snapshot;
+      rr.early = demo.early;
+      if (!demo.snapshot && !options.quiet)
+        std::cerr << "touchaffect: no live demo: " << demo.why << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
+    }
+  }
+  report.liveSeconds = secondsSince(tl);
+
+  const auto t2 = Clock::now();
   std::vector<io::Image> images = renderViews(rr);
   report.renderSeconds = secondsSince(t2);
   for (size_t i = 0; i < names.size(); ++i) {

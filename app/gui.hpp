@@ -2,10 +2,14 @@
 // The interactive app: one main loop that applies queued commands, advances playback and draws
 // every view from the latest immutable analysis, windowed (GLFW) or headless (EGL screenshots).
 #include <chrono>
+#include <functional>
+#include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "app/gui_live_demo.hpp"
 #include "app/gui_trainer.hpp"
 #include "app/live_panel.hpp"
 #include "app/platform.hpp"
@@ -14,13 +18,14 @@
 #include "views/fsr_map_view.hpp"
 #include "views/fusion_view.hpp"
 #include "views/heatmap.hpp"
+#include "views/live_view.hpp"
 #include "views/loss_view.hpp"
 #include "views/training_view.hpp"
 
 namespace ta::app {
 
 // View names on the command line and in screenshot file names (NAME.png).
-const std::vector<std::string>& viewNames();  // fsr_map, confusion, losses, fusion, training
+const std::vector<std::string>& viewNames();  // fsr_map, confusion, losses, fusion, training, live
 
 class App {
  public:
@@ -29,11 +34,25 @@ class App {
       const AnalysisOptions& initial);
   ~App();
 
+  // Loads the study on a worker thread while the window already draws (a "loading" panel with
+  // elapsed time); then trains it when `retrain`. Load errors show in every view, as at startup.
+  // `what` names the study in the loading panel.
+  void loadStudyAsync(std::function<Study()> load, std::string what, bool retrain);
+  bool loading() const { return loading_.valid(); }
+  // The first analysis after loading uses this many trees (quick results on screen), then the
+  // requested one starts; 0 or >= the requested trees: only the requested one.
+  void setPreviewTrees(int trees) { previewTrees_ = trees; }
+
   views::CommandQueue& commands() { return commands_; }
   Trainer* trainer() { return trainer_.get(); }
+  const views::HeatmapRenderer* heatmap() const { return heatmap_.get(); }
   const views::UiState& ui() const { return ui_; }
   // Shows a precomputed analysis (headless rendering) until the trainer publishes one.
   void setAnalysis(std::shared_ptr<const Analysis> analysis);
+  // Shows a fixed live snapshot (headless export: a replayed session) in the "live" view instead
+  // of the Live panel's own session.
+  void setLive(std::shared_ptr<const views::LiveSnapshot> snapshot,
+               std::shared_ptr<const EarlyRecognitionResult> early);
 
   // One frame: apply commands, advance playback by the frame's time, draw. `only` = one view
   // name filling the frame ("" = the interactive layout; "dashboard" = every view at once).
@@ -54,6 +73,9 @@ class App {
 
  private:
   void applyCommands();
+  void adoptStudy();
+  void pollLoading();
+  void drawLoading(const views::ViewContext& ctx);
   void drawInteractive(const views::ViewContext& ctx);
   void drawDashboard(const views::ViewContext& ctx);
   void drawSingle(const views::ViewContext& ctx, const std::string& name);
@@ -74,9 +96,18 @@ class App {
   views::LossView losses_;
   views::FusionView fusion_;
   views::TrainingView training_;
-  LivePanel live_;  // Live mode (issue 9): app/live_panel.hpp
+  LivePanel live_;            // Live mode (issue 9): app/live_panel.hpp
+  views::LiveView liveView_;  // draws an injected snapshot (setLive)
+  std::shared_ptr<const views::LiveSnapshot> injectedLive_;
+  std::shared_ptr<const EarlyRecognitionResult> injectedEarly_;
   bool quit_ = false;
-  int tab_ = 0;
+  std::future<std::shared_ptr<const Study>> loading_;
+  std::string loadingWhat_;
+  bool retrainWhenLoaded_ = false;
+  int previewTrees_ = 0;
+  std::optional<AnalysisOptions> afterPreview_;  // the full analysis, requested after the preview
+  std::chrono::steady_clock::time_point loadingSince_;
+  std::string selectTab_;  // SelectTabCommand, applied in the next interactive frame
   std::chrono::steady_clock::time_point lastFrame_;
   std::vector<double> frameMs_, trainingFrameMs_;
 };
@@ -88,11 +119,13 @@ struct ScreenshotOptions {
   float scale = 1;
   std::vector<std::string> views;  // empty = every view and the dashboard
   AnalysisOptions analysis;
+  int liveTrees = 100;  // forests of the live view's replayed session (0: no live demo)
+  int earlyFolds = 5;   // the live view's early-recognition chart (0: none)
   bool quiet = false;
 };
 struct ScreenshotReport {
   std::vector<std::string> files;
-  double studySeconds = 0, trainSeconds = 0, renderSeconds = 0, totalSeconds = 0;
+  double studySeconds = 0, trainSeconds = 0, liveSeconds = 0, renderSeconds = 0, totalSeconds = 0;
 };
 // Loads or simulates the study, trains synchronously, renders each view headless and writes
 // NAME.png files (and dashboard.png) into outDir atomically.
@@ -101,7 +134,9 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options);
 // The render part only, for a given study and analysis (golden tests, benchmarks).
 struct RenderRequest {
   std::shared_ptr<const Study> study;
-  std::shared_ptr<const Analysis> analysis;  // may be null
+  std::shared_ptr<const Analysis> analysis;             // may be null
+  std::shared_ptr<const views::LiveSnapshot> live;      // the "live" view's session (may be null)
+  std::shared_ptr<const EarlyRecognitionResult> early;  // its early-recognition chart (may be null)
   std::string studyError;
   int width = 1280, height = 800;
   float scale = 1;
@@ -109,6 +144,8 @@ struct RenderRequest {
   int trial = 0;
   double time = -1;  // < 0: the moment of peak total pressure of the trial
   double alpha = 0.7;
+  // When set: per requested view, the messages it showed (views::messagesShown()).
+  std::vector<std::vector<std::string>>* messages = nullptr;
 };
 // Returns one image per requested view, in order.
 std::vector<io::Image> renderViews(const RenderRequest& request);

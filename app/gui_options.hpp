@@ -13,6 +13,9 @@ struct GuiCommandOptions {
   int width = 1280, height = 800;
   float scale = 0;
   bool verbose = false;
+  std::string tab;        // initial tab: fsr_map, confusion, losses, fusion, all, live
+  double quitAfter = 0;   // > 0: close the window after this many seconds (scripted demos)
+  int previewTrees = 50;  // gui: a quick first analysis with this many trees, then --trees
 };
 
 // --trees, --mtry, --seed, --folds, --threads, --no-individual.

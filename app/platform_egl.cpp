@@ -109,6 +109,8 @@ class EglPlatform final : public Platform {
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
 
+  void finish() override { glFinish(); }
+
   void wake() override {}
   void requestClose() override { closeRequested_ = true; }
 

@@ -90,6 +90,8 @@ class GlfwPlatform final : public Platform {
     glfwSwapBuffers(window_);
   }
 
+  void finish() override { glFinish(); }
+
   void wake() override { glfwPostEmptyEvent(); }
   void requestClose() override { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
 

@@ -10,8 +10,10 @@
 #include "core/analysis.hpp"
 #include "core/decision.hpp"
 #include "core/fusion.hpp"
+#include "core/live_recognizer.hpp"
 #include "core/losses.hpp"
 #include "core/study.hpp"
+#include "views/live_view.hpp"
 
 namespace ta::testing {
 
@@ -190,6 +192,71 @@ inline Analysis fixtureAnalysis(const Study& s) {
   a.sweep = sweepAlpha(a.fusion, 0.1);
   a.timings.total = 1.25;
   return a;
+}
+
+// A live snapshot as a LiveSession would publish it mid-touch, without forests: synthetic
+// probabilities (so the Live view's golden does not move with the forest), the fixture trial
+// `trial`'s readings at 60% of it, three finished touches, fixed latency figures.
+inline std::shared_ptr<const views::LiveSnapshot> fixtureLiveSnapshot(const Study& s, int trial) {
+  auto model = std::make_shared<LiveModel>();
+  model->layout = s.layout;
+  model->emotions = s.emotions;
+  model->emotionsOnAffectGrid = s.emotionsOnAffectGrid;
+  model->gestures = s.gestures;
+  model->sampleRate = s.nominalSampleRate;
+  model->description = "fixture";
+  auto snap = std::make_shared<views::LiveSnapshot>();
+  snap->model = model;
+  const Trial& t = s.trials[size_t(trial)];
+  const Eigen::Index row = Eigen::Index(0.6 * double(t.pressure.rows()));
+  for (Eigen::Index c = 0; c < t.pressure.cols(); ++c)
+    snap->pressure.push_back(t.pressure(row, c));
+  for (Eigen::Index c = 0; c < t.accel.cols(); ++c)
+    snap->accel.push_back(t.accel(row, c));
+  const int E = int(s.emotions.size()), G = int(s.gestures.size());
+  // 150 updates over three touches; the current one converges on the trial's emotion.
+  for (int u = 0; u < 150; ++u) {
+    const int target = u < 50 ? 2 : u < 100 ? 5 : t.emotion;
+    const Eigen::MatrixXf p =
+        syntheticProbabilities({target}, E, 500 + u / 5, 0.3 + 0.02 * (u % 50));
+    snap->emotionHistory.emplace_back(p.data(), p.data() + E);
+  }
+  LiveEstimate& e = snap->estimate;
+  e.frames = 612;
+  e.touching = true;
+  e.touchNumber = 4;
+  e.touchFrames = row + 1;
+  e.touchSeconds = double(row + 1) / t.sampleRate;
+  e.valid = true;
+  e.emotionProbabilities = snap->emotionHistory.back();
+  const Eigen::MatrixXf fused = syntheticProbabilities({t.emotion}, E, 77, 1.2);
+  e.fusedProbabilities.assign(fused.data(), fused.data() + E);
+  const Eigen::MatrixXf g = syntheticProbabilities({t.gesture}, G, 78, 1.0);
+  e.gestureProbabilities.assign(g.data(), g.data() + G);
+  e.emotion = int(std::max_element(e.fusedProbabilities.begin(), e.fusedProbabilities.end()) -
+                  e.fusedProbabilities.begin());
+  e.gesture = int(std::max_element(e.gestureProbabilities.begin(), e.gestureProbabilities.end()) -
+                  e.gestureProbabilities.begin());
+  e.activity = 3.2;
+  snap->decisions = {{1, 2, 0, 0.41f, 2.4}, {2, 5, 1, 0.38f, 3.1}, {3, 5, 3, 0.29f, 2.2}};
+  snap->stream.frames = 612;
+  snap->latencyP50 = 850;
+  snap->latencyP99 = 4200;
+  snap->source = "fixture";
+  snap->status = "replay of 4 touches (fixture)";
+  return snap;
+}
+
+inline std::shared_ptr<const EarlyRecognitionResult> fixtureEarly() {
+  auto r = std::make_shared<EarlyRecognitionResult>();
+  r->fractions = {0.1, 0.25, 0.5, 0.75, 1.0};
+  r->emotionAccuracy = {0.21, 0.26, 0.29, 0.31, 0.32};
+  r->gestureAccuracy = {0.17, 0.29, 0.37, 0.40, 0.43};
+  r->meanSecondsSeen = {0.9, 2.2, 4.4, 6.6, 8.8};
+  r->emotionChance = 1.0 / 9;
+  r->gestureChance = 1.0 / 26;
+  r->samples = 54;
+  return r;
 }
 
 }  // namespace ta::testing

@@ -8,10 +8,14 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
+#include <thread>
 
 #include "app/gui.hpp"
+#include "core/error.hpp"
 #include "gui_fixture.hpp"
 #include "io/png.hpp"
+#include "views/chart.hpp"
 
 namespace ta {
 namespace {
@@ -89,6 +93,8 @@ app::RenderRequest request(std::vector<std::string> views) {
   r.views = std::move(views);
   r.trial = 4;
   r.alpha = 0.6;
+  r.live = testing::fixtureLiveSnapshot(*study(), 4);
+  r.early = testing::fixtureEarly();
   return r;
 }
 
@@ -114,7 +120,72 @@ TEST_P(GuiGolden, MatchesGolden) {
 
 INSTANTIATE_TEST_SUITE_P(Views, GuiGolden,
                          ::testing::Values("fsr_map", "confusion", "losses", "fusion", "training",
-                                           "dashboard"));
+                                           "live", "dashboard"));
+
+TEST(GuiRender, EveryViewHasAName) {
+  const auto& names = app::viewNames();
+  for (const char* n : {"fsr_map", "confusion", "losses", "fusion", "training", "live"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+}
+
+// The live replay the export shows: a model trained on two participants, the third one's touches
+// played through the recogniser by the virtual robot.
+TEST(GuiLive, ReplayOfHeldOutTouches) {
+  app::LiveDemoOptions o;
+  o.trees = 20;
+  o.touches = 3;
+  o.lastTrial = 40;  // participant P03
+  const app::LiveDemo demo = app::makeLiveDemo(*study(), o);
+  ASSERT_TRUE(demo.snapshot) << demo.why;
+  const views::LiveSnapshot& s = *demo.snapshot;
+  EXPECT_EQ(s.pressure.size(), 20u);
+  EXPECT_EQ(s.accel.size(), 3u);
+  EXPECT_NE(s.status.find("P03"), std::string::npos) << s.status;
+  // Stopped mid-touch of the third trial: two finished touches before it, probabilities live.
+  EXPECT_TRUE(s.estimate.touching);
+  EXPECT_TRUE(s.estimate.valid);
+  EXPECT_FALSE(s.estimate.final);
+  EXPECT_EQ(s.estimate.touchNumber, 3);
+  EXPECT_EQ(s.decisions.size(), 2u);
+  EXPECT_FALSE(s.emotionHistory.empty());
+  EXPECT_TRUE(s.latencyP50 > 0 && s.latencyP99 >= s.latencyP50);
+  EXPECT_EQ(s.stream.problems(), 0u);
+  EXPECT_EQ(s.mismatchedFrames, 0u);
+  // Every replayed trial belongs to the held-out participant, who is not in the model's data.
+  EXPECT_EQ(demo.model->emotion.treeCount(), 20);
+}
+
+TEST(GuiLive, NoDemoWithoutEmotionsOrSecondParticipant) {
+  Study s = *study();
+  s.emotions.clear();
+  EXPECT_FALSE(app::makeLiveDemo(s, {}).snapshot);
+  Study one = *study();
+  std::erase_if(one.trials, [](const Trial& t) { return t.participant != 0; });
+  one.participants.resize(1);
+  const app::LiveDemo d = app::makeLiveDemo(one, {});
+  EXPECT_FALSE(d.snapshot);
+  EXPECT_FALSE(d.why.empty());
+}
+
+TEST(GuiLive, ReplayRejectsBadTrials) {
+  const app::LiveDemo demo = app::makeLiveDemo(*study(), {.trees = 5});
+  ASSERT_TRUE(demo.model);
+  app::LiveReplayOptions o;
+  o.trials = {int(study()->trials.size())};
+  EXPECT_THROW(app::replayLive(*study(), demo.model, o), InputError);
+  o.trials = {};
+  EXPECT_THROW(app::replayLive(*study(), demo.model, o), InputError);
+}
+
+TEST(GuiLive, WithoutSnapshotTheLiveViewSaysHowToStart) {
+  auto r = request({"live"});
+  r.live = nullptr;
+  r.early = nullptr;
+  const auto images = app::renderViews(r);
+  ASSERT_EQ(images.size(), 1u);
+  EXPECT_TRUE(hasContent(images[0]));
+  EXPECT_NE(images[0].rgba, app::renderViews(request({"live"}))[0].rgba);
+}
 
 TEST(GuiRender, IsDeterministic) {
   const auto a = app::renderViews(request({"losses"}));
@@ -202,6 +273,194 @@ TEST(GuiRender, ClassWithoutSamples) {
   r.width = 800, r.height = 500;
   r.views = {"confusion", "losses", "fusion"};
   EXPECT_EQ(app::renderViews(r).size(), 3u);
+}
+
+// Which UI state each view showed: the messages it drew (views::messagesShown()).
+bool shown(const std::vector<std::string>& messages, const std::string& part) {
+  return std::any_of(messages.begin(), messages.end(),
+                     [&](const std::string& m) { return m.find(part) != std::string::npos; });
+}
+
+TEST(GuiMessages, FailedLoadNamesTheError) {
+  app::RenderRequest r;
+  r.studyError = "study.h5: not an HDF5 file";
+  r.width = 640, r.height = 400;
+  r.views = {"fsr_map", "confusion", "training"};
+  std::vector<std::vector<std::string>> messages;
+  r.messages = &messages;
+  app::renderViews(r);
+  ASSERT_EQ(messages.size(), 3u);
+  EXPECT_TRUE(shown(messages[0], "study.h5: not an HDF5 file"));
+  EXPECT_TRUE(shown(messages[0], "No study loaded"));
+  EXPECT_FALSE(messages[1].empty());  // the confusion view says why it is empty
+}
+
+TEST(GuiMessages, EmptyStudy) {
+  app::RenderRequest r;
+  r.study = std::make_shared<const Study>();
+  r.width = 640, r.height = 400;
+  r.views = {"fsr_map", "losses", "fusion", "training"};
+  std::vector<std::vector<std::string>> messages;
+  r.messages = &messages;
+  app::renderViews(r);
+  ASSERT_EQ(messages.size(), 4u);
+  EXPECT_TRUE(shown(messages[0], "Empty study"));
+  for (size_t i = 1; i < 4; ++i)
+    EXPECT_FALSE(messages[i].empty()) << r.views[i];
+}
+
+TEST(GuiMessages, ClassWithoutSamples) {
+  Study s = *study();
+  std::erase_if(s.trials, [](const Trial& t) { return t.emotion == 3; });
+  app::RenderRequest r;
+  r.study = std::make_shared<const Study>(s);
+  r.analysis = std::make_shared<const Analysis>(testing::fixtureAnalysis(s));
+  r.width = 1024, r.height = 640;
+  r.views = {"confusion", "losses"};
+  std::vector<std::vector<std::string>> messages;
+  r.messages = &messages;
+  app::renderViews(r);
+  ASSERT_EQ(messages.size(), 2u);
+  EXPECT_TRUE(shown(messages[0], "no samples of " + s.emotions[3].name));
+  EXPECT_TRUE(shown(messages[1], "n/a"));
+  // With every class present there is no such message.
+  r.study = study();
+  r.analysis = analysis();
+  messages.clear();
+  app::renderViews(r);
+  EXPECT_FALSE(shown(messages[0], "no samples"));
+  EXPECT_FALSE(shown(messages[1], "n/a"));
+}
+
+TEST(GuiMessages, CancelledTrainingKeepsThePreviousResults) {
+  app::PlatformOptions po;
+  po.width = 800, po.height = 500;
+  po.fixedDeltaTime = 1.0f / 60;
+  auto platform = app::createHeadlessPlatform(po);
+  AnalysisOptions slow;
+  slow.forest.trees = 20000;  // long enough to be cancelled while it runs
+  app::App app(*platform, study(), "", slow);
+  app.setAnalysis(analysis());
+  app.commands().push(views::RetrainCommand{slow});
+  auto draw = [&] {
+    platform->beginFrame(0);
+    app.frame("training");
+    platform->endFrame();
+    return views::messagesShown();
+  };
+  draw();  // applies the Retrain
+  ASSERT_TRUE(app.trainer()->busy());
+  // Cancel once the analysis runs (a request still pending would just be dropped, silently).
+  for (int i = 0; i < 3000 && app.trainer()->status().treesTotal == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GT(app.trainer()->status().treesTotal, 0);
+  app.commands().push(views::CancelTrainingCommand{});
+  draw();
+  ASSERT_TRUE(app.trainer()->waitIdle(std::chrono::seconds(60)));
+  const auto messages = draw();
+  EXPECT_TRUE(shown(messages, "cancelled")) << ::testing::PrintToString(messages);
+  EXPECT_FALSE(shown(messages, "No results yet."));  // the injected analysis stays
+}
+
+// The window opens before the study is there: a loading panel, then the views and training.
+TEST(GuiMessages, StudyLoadsBehindALoadingPanel) {
+  app::PlatformOptions po;
+  po.width = 800, po.height = 500;
+  po.fixedDeltaTime = 1.0f / 60;
+  auto platform = app::createHeadlessPlatform(po);
+  AnalysisOptions quick;
+  quick.forest.trees = 5;
+  quick.folds = 3;
+  quick.individual = false;
+  app::App app(*platform, nullptr, "", quick);
+  app.setPreviewTrees(2);
+  std::promise<void> release;
+  std::shared_future<void> gate = release.get_future().share();
+  app.loadStudyAsync(
+      [gate] {
+        gate.wait();  // the test decides when loading ends
+        return testing::fixtureStudy();
+      },
+      "the fixture", true);
+  auto draw = [&](const std::string& only = {}) {
+    platform->beginFrame(0);
+    app.frame(only);
+    platform->endFrame();
+    return views::messagesShown();
+  };
+  EXPECT_TRUE(app.loading());
+  EXPECT_TRUE(shown(draw(), "Opening the fixture"));
+  EXPECT_EQ(app.trainer(), nullptr);
+  release.set_value();
+  for (int i = 0; i < 2000 && app.loading(); ++i) {
+    draw();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_FALSE(app.loading());
+  ASSERT_NE(app.trainer(), nullptr);
+  EXPECT_TRUE(app.trainer()->busy() || app.trainer()->latest());  // training was requested
+  // First the 2-tree preview, then the requested 5 trees (started by the frame loop).
+  for (int i = 0; i < 6000; ++i) {
+    draw();
+    const auto latest = app.trainer()->latest();
+    if (latest && latest->options.forest.trees == 5 && !app.trainer()->busy()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(app.trainer()->latest());
+  EXPECT_EQ(app.trainer()->latest()->options.forest.trees, 5);
+  EXPECT_EQ(app.trainer()->status().generation, 2);
+  EXPECT_FALSE(shown(draw("fsr_map"), "No study loaded"));
+}
+
+TEST(GuiMessages, AsyncLoadFailureShowsTheError) {
+  app::PlatformOptions po;
+  po.width = 640, po.height = 400;
+  po.fixedDeltaTime = 1.0f / 60;
+  auto platform = app::createHeadlessPlatform(po);
+  app::App app(*platform, nullptr, "", {});
+  app.loadStudyAsync([]() -> Study { throw InputError("missing.h5", "an existing study file"); },
+                     "missing.h5", true);
+  std::vector<std::string> messages;
+  for (int i = 0; i < 2000; ++i) {
+    platform->beginFrame(0);
+    const bool wasLoading = app.loading();
+    app.frame("fsr_map");
+    platform->endFrame();
+    messages = views::messagesShown();
+    if (!wasLoading) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_FALSE(app.loading());
+  EXPECT_EQ(app.trainer(), nullptr);
+  EXPECT_TRUE(shown(messages, "missing.h5")) << ::testing::PrintToString(messages);
+  EXPECT_TRUE(shown(messages, "No study loaded"));
+}
+
+// Per-frame work is cached: a paused trial does not re-run the heat-map shader every frame.
+TEST(GuiRender, PausedFsrMapReusesTheHeatmap) {
+  app::PlatformOptions po;
+  po.width = 800, po.height = 500;
+  po.fixedDeltaTime = 1.0f / 60;
+  auto platform = app::createHeadlessPlatform(po);
+  app::App app(*platform, study(), "", {});
+  app.setAnalysis(analysis());
+  ASSERT_TRUE(app.heatmap() && app.heatmap()->ok());
+  app.commands().push(views::SelectTrialCommand{4});
+  app.commands().push(views::SetTimeCommand{1.0});
+  auto frames = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      platform->beginFrame(0);
+      app.frame("fsr_map");
+      platform->endFrame();
+    }
+  };
+  frames(3);
+  const int settled = app.heatmap()->passes();
+  frames(10);
+  EXPECT_EQ(app.heatmap()->passes(), settled);  // nothing changed: no shader pass
+  app.commands().push(views::SetPlayingCommand{true});
+  frames(10);
+  EXPECT_GE(app.heatmap()->passes(), settled + 5);  // playback: new readings most frames
 }
 
 TEST(GuiRender, PngRoundTrip) {

@@ -219,7 +219,26 @@ void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), 
     drawTextVertical(dl, ImVec2(max.x + 4 + line, (min.y + max.y) / 2), palette::text, label);
 }
 
+namespace {
+std::vector<std::string>& messageLog() {
+  static std::vector<std::string> log;  // UI thread only, like ImGui itself
+  return log;
+}
+}  // namespace
+
+void noteMessage(const std::string& text) {
+  auto& log = messageLog();
+  if (std::find(log.begin(), log.end(), text) == log.end()) log.push_back(text);
+}
+const std::vector<std::string>& messagesShown() {
+  return messageLog();
+}
+void clearMessagesShown() {
+  messageLog().clear();
+}
+
 void drawMessage(const char* title, const std::string& body) {
+  noteMessage(std::string(title) + ": " + body);
   ImGui::PushFont(fonts().bold);
   ImGui::TextUnformatted(title);
   ImGui::PopFont();

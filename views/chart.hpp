@@ -72,4 +72,10 @@ void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), 
 // Text in a bordered box filling the area: "no data because ..." messages of the views.
 void drawMessage(const char* title, const std::string& body);
 
+// The messages (drawMessage titles and bodies, outcome lines, "n/a" cells) shown since the last
+// clear, each once: the app clears it every frame, tests read which UI state was shown.
+void noteMessage(const std::string& text);
+const std::vector<std::string>& messagesShown();
+void clearMessagesShown();
+
 }  // namespace ta::views

@@ -79,6 +79,14 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
           }
         }
       dl->AddRect(b0, ImVec2(b0.x + block, b0.y + block), palette::axis);
+      if (truth >= 0 && !std::isfinite(grid.cells(3 * br, 3 * bc))) {
+        // A class without samples has no row to shade: say so in its block.
+        ImGui::PushFont(fonts().small);
+        drawTextCentred(dl, ImVec2(b0.x + block / 2, b0.y + block / 2), palette::muted,
+                        block > 60 * scale ? "no samples" : "n/a");
+        ImGui::PopFont();
+        noteMessage("no samples of " + emotions[truth].name);
+      }
       if (truth >= 0 && names) {
         ImGui::PushFont(fonts().small);
         dl->AddText(ImVec2(b0.x + 2, b0.y + block + 1), palette::muted,

@@ -38,9 +38,14 @@ struct SetSpeedCommand {
   float speed = 1;
 };
 struct QuitCommand {};
+// Brings a tab of the interactive layout to the front: a view name (fsr_map, confusion, losses,
+// fusion, live) or "all" for the "All views" tab.
+struct SelectTabCommand {
+  std::string tab;
+};
 using Command =
     std::variant<RetrainCommand, CancelTrainingCommand, SetAlphaCommand, SelectTrialCommand,
-                 SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand>;
+                 SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand, SelectTabCommand>;
 
 // Thread-safe: a test thread may push while the UI thread drains.
 class CommandQueue {

@@ -69,8 +69,29 @@ HeatmapRenderer::~HeatmapRenderer() {
   if (sensorTexture_) glDeleteTextures(1, &sensorTexture_);
 }
 
+namespace {
+bool sameRequest(const HeatmapRequest& a, const HeatmapRequest& b) {
+  if (a.width != b.width || a.height != b.height || a.xmin != b.xmin || a.ymin != b.ymin ||
+      a.xmax != b.xmax || a.ymax != b.ymax || a.bodyCentreX != b.bodyCentreX ||
+      a.bodyCentreY != b.bodyCentreY || a.bodyHalfX != b.bodyHalfX || a.bodyHalfY != b.bodyHalfY ||
+      a.bodyExponent != b.bodyExponent || a.sigma != b.sigma || a.gamma != b.gamma ||
+      a.sensors.size() != b.sensors.size())
+    return false;
+  for (size_t i = 0; i < a.sensors.size(); ++i)
+    if (a.sensors[i].x != b.sensors[i].x || a.sensors[i].y != b.sensors[i].y ||
+        a.sensors[i].value != b.sensors[i].value)
+      return false;
+  return true;
+}
+}  // namespace
+
 ImTextureID HeatmapRenderer::render(const HeatmapRequest& r) {
   if (!program_ || r.width < 1 || r.height < 1) return nullptr;
+  if (haveLast_ && sameRequest(r, last_))
+    return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(target_));
+  last_ = r;
+  haveLast_ = true;
+  ++passes_;
   GLint prevFbo = 0, prevProgram = 0, prevVao = 0, prevTexture = 0, prevActive = 0;
   GLint prevViewport[4] = {};
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &prevFbo);

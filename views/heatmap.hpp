@@ -31,12 +31,18 @@ class HeatmapRenderer {
 
   // Renders and returns the texture to draw with uv0 = (0, 1), uv1 = (1, 0) (GL rows are
   // bottom-up). Restores the framebuffer, viewport and program it changes.
+  // A request equal to the previous one reuses its texture (no GL work): a paused trial costs
+  // nothing per frame.
   ImTextureID render(const HeatmapRequest& request);
   bool ok() const { return program_ != 0; }
+  int passes() const { return passes_; }  // shader passes actually run (tests, benchmarks)
 
  private:
   unsigned program_ = 0, vao_ = 0, fbo_ = 0, target_ = 0, sensorTexture_ = 0;
   int width_ = 0, height_ = 0;
+  HeatmapRequest last_;
+  bool haveLast_ = false;
+  int passes_ = 0;
   int locSensors_ = -1, locCount_ = -1, locSigma_ = -1, locBounds_ = -1, locCentre_ = -1,
       locHalf_ = -1, locExponent_ = -1, locGamma_ = -1;
 };

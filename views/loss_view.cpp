@@ -160,6 +160,7 @@ void LossView::draw(const ViewContext& ctx) {
       ImGui::TableNextColumn();
       if (!defined || !std::isfinite(v)) {
         ImGui::TextDisabled("n/a");
+        noteMessage("n/a");
         return;
       }
       if (best) ImGui::PushFont(fonts().bold);

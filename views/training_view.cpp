@@ -121,12 +121,14 @@ void TrainingView::draw(const ViewContext& ctx) {
                           st.failed ? ImVec4(0.75f, 0.15f, 0.12f, 1) : toVec4(palette::muted));
     ImGui::TextWrapped("%s", st.message.c_str());
     ImGui::PopStyleColor();
+    noteMessage(st.message);
   }
 
   ImGui::Separator();
   const Analysis* a = ctx.analysis.get();
   if (!a) {
     ImGui::TextDisabled("No results yet.");
+    noteMessage("No results yet.");
     return;
   }
   ImGui::PushFont(fonts().bold);

@@ -1,0 +1,147 @@
+// Frame time of the app at 1280x800, headless on Mesa llvmpipe (EGL), issue 6: "<= 16 ms a frame
+// while a forest trains". One app on the simulated default study renders every tab of the
+// interactive layout (and the dashboard) with the background trainer idle, then the same while
+// the trainer runs the default analysis (500 trees, 10-fold, pooled + individual + gestures).
+// A frame = beginFrame + App::frame + endFrame + glFinish (the rasteriser's work included).
+// Counters: mean_ms, p95_ms, max_ms over the frames of each benchmark; training_frac = the share
+// of those frames during which the trainer was busy (should be 1 in the training group).
+//   build/bench_frame [--benchmark_filter=...]   (TOUCHAFFECT_BENCH_FRAMES=N frames per case)
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/gui.hpp"
+#include "app/study_source.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace ta;
+
+struct Session {
+  std::unique_ptr<app::Platform> platform;
+  std::unique_ptr<app::App> app;
+  std::shared_ptr<const Study> study;
+  AnalysisOptions full;  // the default analysis, trained while the "training" group runs
+  uint64_t seed = 1;
+};
+Session* session = nullptr;
+
+int framesPerCase() {
+  const char* v = std::getenv("TOUCHAFFECT_BENCH_FRAMES");
+  return v ? std::max(10, std::atoi(v)) : 120;
+}
+
+// Keeps the trainer busy: a new request (next seed) whenever it finished.
+void keepTraining() {
+  if (!session->app->trainer()->busy()) {
+    AnalysisOptions o = session->full;
+    o.forest.seed = ++session->seed;
+    session->app->commands().push(views::RetrainCommand{o});
+  }
+}
+
+void frameBench(benchmark::State& state, std::string tab, bool training) {
+  app::App& a = *session->app;
+  app::Platform& p = *session->platform;
+  if (training) {
+    keepTraining();
+  } else {
+    a.commands().push(views::CancelTrainingCommand{});
+    a.trainer()->waitIdle(std::chrono::seconds(120));
+  }
+  const bool dashboard = tab == "dashboard";
+  if (!dashboard) a.commands().push(views::SelectTabCommand{tab});
+  // Playback on the FSR map: the heat map changes every frame (its worst case).
+  a.commands().push(views::SetPlayingCommand{tab == "fsr_map" || tab == "all"});
+  for (int i = 0; i < 3; ++i) {  // settle: the tab switch and first-use allocations
+    p.beginFrame(0);
+    a.frame(dashboard ? "dashboard" : "");
+    p.endFrame();
+    p.finish();
+  }
+  std::vector<double> ms;
+  int busy = 0;
+  for (auto _ : state) {
+    if (training) keepTraining();
+    const auto t0 = Clock::now();
+    p.beginFrame(0);
+    a.frame(dashboard ? "dashboard" : "");
+    p.endFrame();
+    p.finish();
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    state.SetIterationTime(s);
+    ms.push_back(1000 * s);
+    busy += a.trainer()->busy() ? 1 : 0;
+  }
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  state.counters["mean_ms"] = std::accumulate(ms.begin(), ms.end(), 0.0) / double(ms.size());
+  state.counters["p95_ms"] =
+      sorted[std::min(sorted.size() - 1, size_t(0.95 * double(sorted.size())))];
+  state.counters["max_ms"] = sorted.back();
+  state.counters["training_frac"] = double(busy) / double(ms.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  const auto t0 = Clock::now();
+  Session s;
+  s.study = std::make_shared<const Study>(app::openStudyOrDefault(""));
+  app::PlatformOptions po;
+  po.width = 1280;
+  po.height = 800;
+  po.scale = 1;
+  po.fixedDeltaTime = 1.0f / 60.0f;
+  s.platform = app::createHeadlessPlatform(po);
+  s.app = std::make_unique<app::App>(*s.platform, s.study, "", s.full);
+  session = &s;
+  // Something to show: a quick analysis (50 trees) through the app's own trainer; the views then
+  // draw real results (26x26 gesture matrix, loss tables, fusion curves) in both groups.
+  AnalysisOptions quick = s.full;
+  quick.forest.trees = 50;
+  s.app->commands().push(views::RetrainCommand{quick});
+  s.platform->beginFrame(0);
+  s.app->frame();
+  s.platform->endFrame();
+  s.app->trainer()->waitIdle(std::chrono::seconds(600));
+  std::fprintf(stderr,
+               "bench_frame: study + %d-tree analysis ready in %.1f s; %d frames per case\n",
+               quick.forest.trees, std::chrono::duration<double>(Clock::now() - t0).count(),
+               framesPerCase());
+  if (!s.app->trainer()->latest()) {
+    std::fprintf(stderr, "bench_frame: the analysis failed: %s\n",
+                 s.app->trainer()->status().message.c_str());
+    return 1;
+  }
+  const int n = framesPerCase();
+  for (bool training : {false, true})
+    for (const char* tab : {"fsr_map", "confusion", "losses", "fusion", "all", "live", "dashboard"})
+      benchmark::RegisterBenchmark(
+          (std::string("BM_Frame1280x800/") + (training ? "training/" : "idle/") + tab).c_str(),
+          [tab = std::string(tab), training](benchmark::State& st) {
+            frameBench(st, tab, training);
+          })
+          ->UseManualTime()
+          ->Iterations(n)
+          ->Unit(benchmark::kMillisecond);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  s.app->commands().push(views::CancelTrainingCommand{});
+  s.platform->beginFrame(0);
+  s.app->frame();
+  s.platform->endFrame();
+  s.app.reset();  // joins the trainer before the GL context goes away
+  s.platform.reset();
+  return 0;
+}
