@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/command.hpp"
+#include "app/output_check.hpp"
 #include "app/study_source.hpp"
 #include "core/error.hpp"
 #include "core/features.hpp"
@@ -34,6 +35,7 @@ CommandRegistration featuresReg{
        sub.add_flag("--names", a->names, "Print the feature names (f0 = first) and exit");
        sub.callback([a] {
          if (a->folds < 2) throw InputError("--folds", "expected at least 2 folds");
+         if (!a->names) checkOutputFile(a->out, "-o");
          const Study study = openStudyOrDefault(a->study);
          FeatureOptions fo;
          fo.threads = a->threads;

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/command.hpp"
+#include "app/output_check.hpp"
 #include "app/progress_bar.hpp"
 #include "core/error.hpp"
 #include "core/model_selection.hpp"
@@ -142,6 +143,7 @@ nlohmann::json evaluationJson(const Evaluation& e) {
 }
 
 void run(const HaartCommandOptions& a) {
+  checkOutputFile(a.jsonOut, "--json-out");  // before the cross-validation
   const auto start = std::chrono::steady_clock::now();
   const std::string dir = a.dir.empty() ? defaultDir() : a.dir;
   const Study study = io::openStudy(dir);

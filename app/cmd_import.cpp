@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "app/output_check.hpp"
 #include "io/csv_import.hpp"
 #include "io/study_h5.hpp"
 
@@ -51,6 +52,7 @@ CommandRegistration reg{
            ->check(CLI::Range(0, 9));
        sub.add_option("-o,--output", o->output, "Study file to write (.h5)")->required();
        sub.callback([o] {
+         checkOutputFile(o->output, "-o");  // before reading every trial
          io::ImportOptions options;
          if (!o->survey.empty())
            options.surveyPath = o->survey;

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "app/output_check.hpp"
 #include "io/haart.hpp"
 #include "io/study_h5.hpp"
 
@@ -33,6 +34,7 @@ CommandRegistration reg{
        sub.add_option("--compress", o->compression, "gzip level 0..9 for the signals in the .h5")
            ->check(CLI::Range(0, 9));
        sub.callback([o] {
+         checkOutputFile(o->output, "-o");  // before decompressing the data set
          const auto start = std::chrono::steady_clock::now();
          io::HaartOptions options;
          options.maxFrames = o->maxFrames;

@@ -9,6 +9,7 @@
 
 #include "app/command.hpp"
 #include "app/live_session.hpp"
+#include "app/output_check.hpp"
 #include "app/stream_player.hpp"
 #include "app/study_source.hpp"
 #include "core/error.hpp"
@@ -95,6 +96,7 @@ void printEstimate(const LiveModel& m, const LiveEstimate& e, bool json) {
 }
 
 void runLive(const LiveArgs& a) {
+  checkOutputFile(a.statsJson, "--stats-json");  // before the session, which may run for hours
   auto model = std::make_shared<const LiveModel>(io::loadLiveModel(a.model));
   if (a.alpha < 1 && !model->canFuse())
     throw InputError(a.model,

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "app/command.hpp"
+#include "app/output_check.hpp"
 #include "app/report_text.hpp"
 #include "app/study_source.hpp"
 #include "core/analysis.hpp"
@@ -63,6 +64,7 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
 }
 
 void runReport(const ReportOptions& o) {
+  checkOutputDirectory(o.csvDir, "--csv");  // before the analysis
   const Study study = openStudyOrDefault(o.study);
   AnalysisOptions a;
   a.forest.trees = o.trees;

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "app/output_check.hpp"
 #include "app/progress_bar.hpp"
 #include "app/stream_player.hpp"
 #include "app/study_source.hpp"
@@ -25,6 +26,9 @@ struct SimulateArgs {
 };
 
 void runSimulate(const SimulateArgs& args) {
+  if (args.output.empty() && args.stream.address.empty())
+    throw InputError("simulate", "-o STUDY.h5 and/or --stream ADDRESS");
+  checkOutputFile(args.output, "-o");  // before minutes of simulation
   const auto start = std::chrono::steady_clock::now();
   Progress progress;
   Study study;
@@ -34,8 +38,6 @@ void runSimulate(const SimulateArgs& args) {
   }
   const double simSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (args.output.empty() && args.stream.address.empty())
-    throw InputError("simulate", "-o STUDY.h5 and/or --stream ADDRESS");
   if (!args.stream.address.empty()) {
     StreamPlayOptions play = args.stream;
     play.quiet = args.quiet;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.hpp"
+#include "app/output_check.hpp"
 #include "app/study_source.hpp"
 #include "core/error.hpp"
 #include "core/live_recognizer.hpp"
@@ -47,6 +48,7 @@ CommandRegistration trainReg{
        sub.add_option("--sim-seed", a->simSeed, "Seed of the simulated study");
        sub.add_option("--participants", a->participants, "Simulated participants (0 = default)");
        sub.callback([a] {
+         checkOutputFile(a->out, "-o");  // before the training
          const Study study = loadStudy(a->study, a->simSeed, a->participants);
          LiveTrainOptions o;
          o.forest.trees = a->trees;
@@ -90,6 +92,7 @@ CommandRegistration earlyReg{
        sub.add_option("--participants", a->participants, "Simulated participants (0 = default)");
        sub.add_option("--json", a->json, "Also write the table as JSON to FILE");
        sub.callback([a] {
+         checkOutputFile(a->json, "--json");
          const Study study = loadStudy(a->study, a->simSeed, a->participants);
          EarlyRecognitionOptions o;
          o.fractions = a->fractions;
