@@ -2,8 +2,8 @@
 # The sanitizer and fuzzing jobs of CI (issue 8). Three steps, each timed:
 #   1. ASan+UBSan: build the test executables into build-asan (-DTOUCHAFFECT_SANITIZE=address) and
 #      run the whole suite (ctest), including the fuzz-regression replay.
-#   2. TSan: build the concurrency, determinism and GUI-trainer tests into build-tsan
-#      (-DTOUCHAFFECT_SANITIZE=thread) and run them.
+#   2. TSan: build the concurrency, determinism, GUI-trainer and live (loopback streaming) tests
+#      into build-tsan (-DTOUCHAFFECT_SANITIZE=thread) and run them.
 #   3. Fuzz: build every libFuzzer target with clang into build-fuzz and run each for
 #      FUZZ_SECONDS (default 30) via tests/fuzz/run.sh.
 # Usage: scripts/ci_sanitizers.sh [asan] [tsan] [fuzz]   (default: all three)
@@ -17,14 +17,16 @@ ctest_timeout=${CTEST_TIMEOUT:-900}
 steps=("$@")
 ((${#steps[@]})) || steps=(asan tsan fuzz)
 
-bash scripts/setup.sh --fuzz  # clang + its runtime (sanitizer and libFuzzer libraries)
-
 summary=build-sanitizers-summary.txt
 : >"$summary"
 failed=0
 record() {  # name seconds status
   printf '%-6s %5ds  %s\n' "$1" "$2" "$3" | tee -a "$summary" >&2
 }
+
+setup_start=$SECONDS
+bash scripts/setup.sh --fuzz  # clang + its runtime (sanitizer and libFuzzer libraries)
+record setup $((SECONDS - setup_start)) ok
 
 # The test executables CMake would build (tests/test_*.cpp), optionally filtered by a regex.
 test_targets() {
@@ -67,9 +69,10 @@ run_tsan() {
   local start=$SECONDS status=ok
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=Release -DTOUCHAFFECT_SANITIZE=thread \
     -DTOUCHAFFECT_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS=-g1 >/dev/null
-  # The concurrency patterns: our tests and the GUI's background trainer. test_live is left out:
-  # its loopback tests stream in real time and TSan's ~10x slowdown makes them miss frames.
-  mapfile -t targets < <(test_targets '^test_(concurrency|determinism|gui_trainer)$')
+  # The concurrency patterns: our tests, the GUI's background trainer, and the live session's
+  # sender/receiver threads over loopback (paced by acknowledgement, not by the clock, so TSan's
+  # ~10x slowdown makes them slower, never lossy).
+  mapfile -t targets < <(test_targets '^test_(concurrency|determinism|gui_trainer|live)$')
   cmake --build build-tsan --target "${targets[@]}" -j "$jobs"
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4
   for t in "${targets[@]}"; do
@@ -87,7 +90,9 @@ run_fuzz() {
     status=FAILED
   fi
   [[ $status == ok ]] || failed=1
-  record fuzz $((SECONDS - start)) "$status (each target ${fuzz_seconds}s; table in build-fuzz/fuzz_summary.md)"
+  local built
+  built=$(grep -o 'build of [0-9]* target(s): [0-9]* s' build-fuzz/fuzz_summary.md 2>/dev/null || true)
+  record fuzz $((SECONDS - start)) "$status (${built:-build ?}; each target ${fuzz_seconds}s; table in build-fuzz/fuzz_summary.md)"
 }
 
 for step in "${steps[@]}"; do

@@ -114,12 +114,22 @@ struct NetResult {
   uint64_t framesSent = 0, framesReceived = 0;
 };
 
-NetResult playOverNetwork(const std::string& scheme, int trials, int pauseEvery) {
+// No wall-clock pacing and no deadline on the whole run, so a slow build (TSan, ~10x) changes the
+// duration, never the outcome: TCP flow-controls itself; over UDP the sender keeps at most
+// `window` frames ahead of what the receiver has taken (acknowledged through `received`), so the
+// socket buffer never overflows however slowly the recogniser runs. A frame the kernel drops
+// anyway stalls the window, and the sender goes on after kStall. The only timeout is for
+// liveness: no frame at all for kSilence fails the test instead of hanging it.
+constexpr auto kStall = std::chrono::milliseconds(500);
+constexpr auto kSilence = std::chrono::seconds(120);
+
+NetResult playOverNetwork(const std::string& scheme, int trials, uint64_t window) {
   const Fixture& fx = fixture();
   auto receiver = io::FrameReceiver::open(io::StreamAddress::parse(scheme + "://127.0.0.1:0"));
   const std::string address = scheme + "://127.0.0.1:" + std::to_string(receiver->port());
   NetResult r;
   std::atomic<bool> done{false};
+  std::atomic<uint64_t> received{0};
   std::thread sender([&] {
     VirtualRobotOptions vo;
     vo.trials = someTrials(trials);
@@ -127,9 +137,21 @@ NetResult playOverNetwork(const std::string& scheme, int trials, int pauseEvery)
     auto out = io::FrameSender::open(io::StreamAddress::parse(address));
     Frame f;
     while (robot.next(f)) {
+      if (window > 0) {
+        uint64_t seen = received.load();
+        auto since = std::chrono::steady_clock::now();
+        while (robot.framesSent() > seen + window) {
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+          const uint64_t now = received.load();
+          if (now != seen) {
+            seen = now;
+            since = std::chrono::steady_clock::now();
+          } else if (std::chrono::steady_clock::now() - since > kStall) {
+            break;  // a frame was dropped: it will never be acknowledged
+          }
+        }
+      }
       out->send(f);
-      if (pauseEvery > 0 && robot.framesSent() % uint64_t(pauseEvery) == 0)
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     r.framesSent = robot.framesSent();
     done = true;
@@ -137,16 +159,23 @@ NetResult playOverNetwork(const std::string& scheme, int trials, int pauseEvery)
   Collector c(fx.model);
   std::vector<io::ReceivedFrame> batch;
   bool ended = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!ended && std::chrono::steady_clock::now() < deadline) {
+  auto lastFrame = std::chrono::steady_clock::now();
+  while (!ended) {
     batch.clear();
     receiver->receive(batch, 50);
+    if (!batch.empty()) lastFrame = std::chrono::steady_clock::now();
     for (auto& rf : batch) {
       ++r.framesReceived;
+      received.store(r.framesReceived);
       if (rf.frame.type == FrameType::EndOfStream) ended = true;
       c.push(rf.frame, -1);
     }
     if (done && batch.empty() && scheme == "udp") break;  // the end frame itself may be lost
+    if (std::chrono::steady_clock::now() - lastFrame > kSilence) {
+      ADD_FAILURE() << scheme << ": no frame for " << kSilence.count() << " s after "
+                    << r.framesReceived << " frames";
+      break;
+    }
   }
   sender.join();
   r.decisions = c.decisions;
@@ -155,7 +184,7 @@ NetResult playOverNetwork(const std::string& scheme, int trials, int pauseEvery)
 }
 
 TEST(LiveOverLoopback, TcpIsLosslessAndMatchesTheInProcessResult) {
-  const NetResult net = playOverNetwork("tcp", 6, 0);
+  const NetResult net = playOverNetwork("tcp", 6, 0);  // TCP: no window, its own flow control
   EXPECT_EQ(net.framesReceived, net.framesSent);
   EXPECT_EQ(net.stats.problems(), 0u);
   // The same frames pushed directly give the same decisions, bit for bit.
@@ -175,7 +204,7 @@ TEST(LiveOverLoopback, TcpIsLosslessAndMatchesTheInProcessResult) {
 }
 
 TEST(LiveOverLoopback, UdpDeliversAndAccountsForEveryFrame) {
-  const NetResult net = playOverNetwork("udp", 4, 20);
+  const NetResult net = playOverNetwork("udp", 4, 32);
   ASSERT_GT(net.framesReceived, 0u);
   // Whatever the kernel dropped is counted as missing, never silently lost.
   EXPECT_GE(net.framesReceived + net.stats.missing + 1, net.framesSent);
@@ -210,7 +239,8 @@ TEST(LiveOverLoopback, MalformedBytesOverTcpAreCountedAndSkipped) {
     out->sendRaw(cut);
   });
   std::vector<io::ReceivedFrame> got;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  // Liveness only: the loop ends as soon as everything arrived, however slow the build.
+  const auto deadline = std::chrono::steady_clock::now() + kSilence;
   while (std::chrono::steady_clock::now() < deadline) {
     receiver->receive(got, 20);
     if (receiver->connections() == 1 && receiver->stats().truncated == 1) break;
