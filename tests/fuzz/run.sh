@@ -15,6 +15,7 @@ shift
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${JOBS:-2}
 
+build_start=$SECONDS  # configure + build
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DTOUCHAFFECT_BUILD_FUZZ=ON -DTOUCHAFFECT_BUILD_APP=OFF -DTOUCHAFFECT_BUILD_TESTS=OFF \
@@ -31,11 +32,15 @@ if ((${#targets[@]} == 0)); then
   for src in tests/fuzz/fuzz_*.cpp; do targets+=("$(basename "$src" .cpp)"); done
 fi
 cmake --build "$build" --target "${targets[@]}" -j "$jobs"
+build_seconds=$((SECONDS - build_start))
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0}
 summary="$build/fuzz_summary.md"
 {
+  echo "Configure + build of ${#targets[@]} target(s): ${build_seconds} s. \"seconds\" is each target's measured wall time."
+  echo
   echo "| target | seconds | executions | exec/s | corpus (seed -> now) | coverage (cov/ft) | crashes | known third-party |"
   echo "|---|---|---|---|---|---|---|---|"
 } >"$summary"
@@ -78,8 +83,10 @@ for t in "${targets[@]}"; do
     new=$(($(find "$artifacts" -maxdepth 1 -type f | wc -l) - before))
     if ((rc == 0 && new == 0)); then break; fi
     # Top frames of the report (skipping sanitizer interceptors): third-party if they match.
-    top=$(grep -m1 -A4 -E '^==[0-9]+==ERROR|^SUMMARY|deadly signal' "$log.part" |
-          grep -E '^ +#[0-9]' | grep -v -E 'interceptor|__sanitizer|libclang_rt' | head -1 || true)
+    # (allocator frames too: a leak report starts at malloc, the culprit is the frame below it).
+    top=$(grep -m1 -A6 -E '^==[0-9]+==ERROR|^SUMMARY|deadly signal' "$log.part" |
+          grep -E '^ +#[0-9]' | grep -v -E 'interceptor|__sanitizer|libclang_rt' |
+          grep -v -E ' in (malloc|calloc|realloc|free|operator new|operator delete)' | head -1 || true)
     if [[ -n $known_re && $top =~ $known_re ]]; then
       known=$((known + new))
       mkdir -p "$artifacts/known"
@@ -100,7 +107,7 @@ for t in "${targets[@]}"; do
     echo "!! $t: exit $rc, $crashes crash(es) in $artifacts (log: $log)" >&2
     grep -m3 -E 'ERROR: |fuzz finding|runtime error' "$log" >&2 || true
   fi
-  echo "| $t | $seconds | $runs | $rate | $seeds -> $now | ${cov:-?} | $crashes | $known |" >>"$summary"
+  echo "| $t | $elapsed | $runs | $rate | $seeds -> $now | ${cov:-?} | $crashes | $known |" >>"$summary"
 done
 cat "$summary"
 exit $status
