@@ -37,9 +37,11 @@ const char* titleOf(const std::string& name) {
   return name == "dashboard" ? "Dashboard" : "?";
 }
 
+// The full-screen windows: no background of their own (the platform clears to WindowBg).
 constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
-                                    ImGuiWindowFlags_NoBringToFrontOnFocus;
+                                    ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                    ImGuiWindowFlags_NoBackground;
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;

@@ -104,7 +104,10 @@ class EglPlatform final : public Platform {
     ImGui::Render();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
     glViewport(0, 0, width_, height_);
-    glClearColor(0.11f, 0.12f, 0.14f, 1.0f);
+    // The clear is the window background: the app's full-screen windows draw none (one blended
+    // full-screen layer less per frame, bench/bench_frame).
+    const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+    glClearColor(bg.x, bg.y, bg.z, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }

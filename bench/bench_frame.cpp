@@ -3,17 +3,25 @@
 // interactive layout (and the dashboard) with the background trainer idle, then the same while
 // the trainer runs the default analysis (500 trees, 10-fold, pooled + individual + gestures).
 // A frame = beginFrame + App::frame + endFrame + glFinish (the rasteriser's work included).
-// Counters: mean_ms, p95_ms, max_ms over the frames of each benchmark; training_frac = the share
-// of those frames during which the trainer was busy (should be 1 in the training group).
+// Counters: mean_ms, p95_ms, max_ms (wall) over the frames of each benchmark; training_frac = the
+// share of those frames during which the trainer was busy (should be 1 in the training group);
+// ui_cpu_ms and raster_cpu_ms = CPU per frame of the UI thread and of Mesa's llvmpipe rasteriser
+// threads (from /proc/self/task, 10 ms ticks summed over the run): what a frame costs whatever
+// else the machine runs, so a shared, loaded machine's wall times can be read against them.
 //   build/bench_frame [--benchmark_filter=...]   (TOUCHAFFECT_BENCH_FRAMES=N frames per case)
 #include <benchmark/benchmark.h>
+#include <dirent.h>
+#include <imgui.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <numeric>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +48,41 @@ int framesPerCase() {
   return v ? std::max(10, std::atoi(v)) : 120;
 }
 
+// CPU seconds so far of the UI (main) thread and of the llvmpipe threads.
+struct ThreadCpu {
+  double ui = 0, raster = 0;
+};
+ThreadCpu threadCpu() {
+  ThreadCpu t;
+  const double tick = 1.0 / double(sysconf(_SC_CLK_TCK));
+  const std::string self = std::to_string(getpid());
+  DIR* dir = opendir("/proc/self/task");
+  if (!dir) return t;
+  while (dirent* e = readdir(dir)) {
+    if (e->d_name[0] == '.') continue;
+    std::ifstream in(std::string("/proc/self/task/") + e->d_name + "/stat");
+    std::string line;
+    std::getline(in, line);
+    const size_t open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    const std::string comm = line.substr(open + 1, close - open - 1);
+    std::istringstream rest(line.substr(close + 2));
+    std::string field;
+    double utime = 0, stime = 0;
+    for (int i = 3; i <= 15 && rest >> field; ++i) {  // fields 14, 15: utime, stime (ticks)
+      if (i == 14) utime = std::stod(field);
+      if (i == 15) stime = std::stod(field);
+    }
+    const double seconds = (utime + stime) * tick;
+    if (self == e->d_name)
+      t.ui += seconds;
+    else if (comm.rfind("llvmpipe", 0) == 0)
+      t.raster += seconds;
+  }
+  closedir(dir);
+  return t;
+}
+
 // Keeps the trainer busy: a new request (next seed) whenever it finished.
 void keepTraining() {
   if (!session->app->trainer()->busy()) {
@@ -59,22 +102,33 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
     a.trainer()->waitIdle(std::chrono::seconds(120));
   }
   const bool dashboard = tab == "dashboard";
-  if (!dashboard) a.commands().push(views::SelectTabCommand{tab});
+  // "empty": one full-screen window with a line of text, no views: llvmpipe's floor per frame.
+  const bool empty = tab == "empty";
+  auto draw = [&] {
+    if (!empty) return void(a.frame(dashboard ? "dashboard" : ""));
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
+    ImGui::Begin("empty", nullptr, ImGuiWindowFlags_NoDecoration);
+    ImGui::TextUnformatted("empty frame");
+    ImGui::End();
+  };
+  if (!dashboard && !empty) a.commands().push(views::SelectTabCommand{tab});
   // Playback on the FSR map: the heat map changes every frame (its worst case).
   a.commands().push(views::SetPlayingCommand{tab == "fsr_map" || tab == "all"});
   for (int i = 0; i < 3; ++i) {  // settle: the tab switch and first-use allocations
     p.beginFrame(0);
-    a.frame(dashboard ? "dashboard" : "");
+    draw();
     p.endFrame();
     p.finish();
   }
   std::vector<double> ms;
   int busy = 0;
+  const ThreadCpu cpu0 = threadCpu();
   for (auto _ : state) {
     if (training) keepTraining();
     const auto t0 = Clock::now();
     p.beginFrame(0);
-    a.frame(dashboard ? "dashboard" : "");
+    draw();
     p.endFrame();
     p.finish();
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -82,6 +136,9 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
     ms.push_back(1000 * s);
     busy += a.trainer()->busy() ? 1 : 0;
   }
+  const ThreadCpu cpu1 = threadCpu();
+  state.counters["ui_cpu_ms"] = 1000 * (cpu1.ui - cpu0.ui) / double(ms.size());
+  state.counters["raster_cpu_ms"] = 1000 * (cpu1.raster - cpu0.raster) / double(ms.size());
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   state.counters["mean_ms"] = std::accumulate(ms.begin(), ms.end(), 0.0) / double(ms.size());
@@ -126,7 +183,8 @@ int main(int argc, char** argv) {
   }
   const int n = framesPerCase();
   for (bool training : {false, true})
-    for (const char* tab : {"fsr_map", "confusion", "losses", "fusion", "all", "live", "dashboard"})
+    for (const char* tab :
+         {"empty", "fsr_map", "confusion", "losses", "fusion", "all", "live", "dashboard"})
       benchmark::RegisterBenchmark(
           (std::string("BM_Frame1280x800/") + (training ? "training/" : "idle/") + tab).c_str(),
           [tab = std::string(tab), training](benchmark::State& st) {

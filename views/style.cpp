@@ -66,7 +66,9 @@ void applyStyle(float scale) {
   c[ImGuiCol_Text] = ImVec4(0.12f, 0.13f, 0.15f, 1);
   c[ImGuiCol_TextDisabled] = ImVec4(0.45f, 0.47f, 0.50f, 1);
   c[ImGuiCol_WindowBg] = ImVec4(0.985f, 0.985f, 0.99f, 1);
-  c[ImGuiCol_ChildBg] = ImVec4(1, 1, 1, 1);
+  // Children are transparent: an opaque child background is one more full-size blended layer per
+  // panel, and on llvmpipe overdraw is most of a frame's cost (bench/bench_frame).
+  c[ImGuiCol_ChildBg] = ImVec4(0, 0, 0, 0);
   c[ImGuiCol_PopupBg] = ImVec4(1, 1, 1, 0.98f);
   c[ImGuiCol_Border] = ImVec4(0.80f, 0.82f, 0.85f, 1);
   c[ImGuiCol_FrameBg] = ImVec4(0.95f, 0.96f, 0.97f, 1);
