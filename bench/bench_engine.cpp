@@ -10,6 +10,7 @@
 #include "core/features.hpp"
 #include "core/forest.hpp"
 #include "core/random.hpp"
+#include "core/simulator.hpp"
 
 namespace {
 
@@ -60,7 +61,32 @@ void BM_ExtractFeatures(benchmark::State& state) {
   }
   state.counters["trials"] = double(study.trials.size());
 }
-BENCHMARK(BM_ExtractFeatures)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// CPU = the whole process (both threads), wall = real time.
+BENCHMARK(BM_ExtractFeatures)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// The same on the real simulated default study (ta::simulateStudy: 31 participants, integer
+// 10-bit FSR readings that are mostly 0, quantised accelerometer), the data the app extracts.
+void BM_ExtractFeaturesSimulated(benchmark::State& state) {
+  static const ta::Study study = ta::simulateStudy();
+  ta::FeatureOptions options;
+  options.threads = int(state.range(0));
+  for (auto _ : state) {
+    ta::FeatureMatrix x = ta::extractFeatures(study, options);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["trials"] = double(study.trials.size());
+}
+BENCHMARK(BM_ExtractFeaturesSimulated)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Forest training on a 2,400 x 48 table shaped like the peers' (9 classes, weak class signal):
 // one fold of the pooled CV. Time per tree = reported time / trees.

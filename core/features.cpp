@@ -35,13 +35,22 @@ namespace {
 
 using Complex = std::complex<float>;
 
-bool isSmooth(int64_t n) {
-  // kissfft (inside Eigen's FFT) has fast butterflies for radix 2, 3, 4, 5 and a generic O(p^2)
-  // one for other primes; lengths with a prime factor above 7 go through Bluestein instead.
-  for (int64_t p : {2, 3, 5, 7})
-    while (n % p == 0)
-      n /= p;
-  return n == 1;
+// Estimated cost of kissfft's direct transform of length n: its stages (factorize(): 4s first,
+// then 2s, then 3, 5, 7, ...) times instructions per point of each stage, measured with callgrind
+// on this file's build: radix 4: 28, 2: 49, 3: 33, 5: 35, and the generic O(p) butterfly for
+// other primes ~23 p, counted as 30 p for its lower instruction rate.
+double directCost(int64_t n) {
+  double perPoint = 0;
+  int64_t rest = n, p = 4;
+  while (rest > 1) {
+    while (rest % p) {
+      p = p == 4 ? 2 : p == 2 ? 3 : p + 2;
+      if (p * p > rest) p = rest;
+    }
+    rest /= p;
+    perPoint += p == 4 ? 28 : p == 2 ? 49 : p == 3 ? 33 : p == 5 ? 35 : 30.0 * double(p);
+  }
+  return perPoint * double(n);
 }
 
 bool isSmooth235(int64_t n) {
@@ -49,6 +58,23 @@ bool isSmooth235(int64_t n) {
     while (n % p == 0)
       n /= p;
   return n == 1;
+}
+
+// Bluestein's FFT length: the smallest 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices).
+int64_t bluesteinLength(int64_t n) {
+  int64_t m = 2 * n - 1;
+  while (!isSmooth235(m))
+    ++m;
+  return m;
+}
+
+// Direct transform or Bluestein, whichever the cost model says is cheaper: Bluestein is 2 FFTs
+// of length m ~ 2n plus 3 pointwise passes, so it pays only for a prime factor above ~20 (or
+// several above 7). Either is the exact DFT up to float rounding.
+bool useBluestein(int64_t n) {
+  if (n <= 2) return false;
+  const int64_t m = bluesteinLength(n);
+  return 2 * directCost(m) + 12.0 * double(m) + 10.0 * double(n) < directCost(n);
 }
 
 // The length-n DFT of arbitrary n via Bluestein's chirp-z algorithm on top of Eigen's FFT of a
@@ -86,10 +112,7 @@ class BluesteinCache {
   static std::shared_ptr<const BluesteinPlan> build(int64_t n, Eigen::FFT<float>& fft) {
     auto plan = std::make_shared<BluesteinPlan>();
     plan->n = n;
-    // The smallest 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices), not just a power of two.
-    plan->m = 2 * n - 1;
-    while (!isSmooth235(plan->m))
-      ++plan->m;
+    plan->m = bluesteinLength(n);
     plan->chirp.resize(size_t(n));
     for (int64_t k = 0; k < n; ++k) {
       // k^2 mod 2n keeps the angle exact for long signals.
@@ -125,7 +148,11 @@ class Transformer {
       if (n == 1) out[0] = in[0];
       return;
     }
-    if (n <= 64 || isSmooth(n)) {
+    if (n != decidedN_) {
+      decidedN_ = n;
+      bluestein_ = useBluestein(n);
+    }
+    if (!bluestein_) {
       fft_.fwd(out, in, n);
       return;
     }
@@ -146,6 +173,8 @@ class Transformer {
 
  private:
   Eigen::FFT<float> fft_;
+  int64_t decidedN_ = -1;  // the length last decided on, and the decision
+  bool bluestein_ = false;
   std::shared_ptr<const BluesteinPlan> plan_;
   std::vector<Complex> a_, b_;
 };
@@ -174,11 +203,6 @@ struct Workspace {
   std::vector<int64_t> isums, isquares;
   std::vector<int> order;
   std::vector<uint32_t> keys;  // radix-select candidates
-#ifdef TA_VECTOR_EXTENSIONS
-  // integerChannelSums' state per group of 4 channels: first values, block sums of d and d^2.
-  std::vector<Float4> firstF;
-  std::vector<Int4> firstI, laneSums, laneSquares;
-#endif
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -503,56 +527,49 @@ void spectralPairFeatures(const float* a, int64_t aStride, const float* b, int64
 // Exact sums of d and d^2, d = v - (first value of the channel), when every reading is an
 // integer in [0, 4095] (10- and 12-bit ADCs): d^2 < 2^24 is exact in float and the sums are
 // exact in int32 over blocks of 128 rows, so the results equal the double sums bit for bit.
-// Rows are read in memory order (the prefetcher streams the trial in). Returns false (sums
-// undefined) when a reading is not such an integer.
-bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* sums,
-                        int64_t* squares, Workspace& ws) {
-  std::fill(sums, sums + cols, 0);
-  std::fill(squares, squares + cols, 0);
-  constexpr int64_t kBlock = 128;  // 128 * 4095^2 < 2^31
+// Rows are read in memory order (the prefetcher streams the trial in), L channels per vector.
+// Returns false (sums undefined) when a reading is not such an integer.
 #ifdef TA_VECTOR_EXTENSIONS
-  const int64_t groups = cols / 4;
-  ws.firstF.resize(size_t(groups));
-  ws.firstI.resize(size_t(groups));
-  ws.laneSums.resize(size_t(groups));
-  ws.laneSquares.resize(size_t(groups));
-  Float4* firstF = ws.firstF.data();
-  Int4* firstI = ws.firstI.data();
-  Int4* s = ws.laneSums.data();
-  Int4* q = ws.laneSquares.data();
-  const Float4 zero = {0, 0, 0, 0}, top = {4095, 4095, 4095, 4095};
-  for (int64_t g = 0; g < groups; ++g) {
-    std::memcpy(&firstF[g], data + 4 * g, sizeof(Float4));
-    const Int4 inRange = (firstF[g] >= zero) & (firstF[g] <= top);
-    firstI[g] = __builtin_convertvector((Float4)((Int4)firstF[g] & inRange), Int4);
+constexpr int64_t kMaxLaneGroups = 64;  // wider layouts take the 4-lane path or the scalar one
+
+template <typename F, typename I, int L>
+__attribute__((always_inline)) inline bool integerChannelSumsLanes(const float* data, int64_t rows,
+                                                                   int64_t cols, int64_t* sums,
+                                                                   int64_t* squares) {
+  constexpr int64_t kBlock = 128;  // 128 * 4095^2 < 2^31
+  const int64_t groups = cols / L;
+  F firstF[kMaxLaneGroups];
+  I firstI[kMaxLaneGroups], s[kMaxLaneGroups], q[kMaxLaneGroups];
+  F zero, top;
+  for (int j = 0; j < L; ++j) {
+    zero[j] = 0;
+    top[j] = 4095;
   }
-#else
-  const int64_t groups = 0;
-#endif
+  for (int64_t g = 0; g < groups; ++g) {
+    std::memcpy(&firstF[g], data + L * g, sizeof(F));
+    const I inRange = (firstF[g] >= zero) & (firstF[g] <= top);
+    firstI[g] = __builtin_convertvector((F)((I)firstF[g] & inRange), I);
+  }
   for (int64_t r0 = 0; r0 < rows; r0 += kBlock) {
     const int64_t r1 = std::min(rows, r0 + kBlock);
-#ifdef TA_VECTOR_EXTENSIONS
-    Int4 bad = {0, 0, 0, 0};
+    I bad = zero < zero;  // all false
     for (int64_t g = 0; g < groups; ++g)
-      s[g] = q[g] = Int4{0, 0, 0, 0};
-#endif
+      s[g] = q[g] = bad;
     bool badTail = false;
     for (int64_t r = r0; r < r1; ++r) {
       const float* row = data + r * cols;
-#ifdef TA_VECTOR_EXTENSIONS
       for (int64_t g = 0; g < groups; ++g) {
-        Float4 v;
-        std::memcpy(&v, row + 4 * g, sizeof v);
-        const Int4 inRange = (v >= zero) & (v <= top);
-        const Float4 clamped = (Float4)((Int4)v & inRange);  // out of range -> 0: a safe cast
-        const Int4 i = __builtin_convertvector(clamped, Int4);
-        bad |= ~inRange | (__builtin_convertvector(i, Float4) != v);
+        F v;
+        std::memcpy(&v, row + L * g, sizeof v);
+        const I inRange = (v >= zero) & (v <= top);
+        const F clamped = (F)((I)v & inRange);  // out of range -> 0: a safe conversion
+        const I i = __builtin_convertvector(clamped, I);
+        bad |= ~inRange | (__builtin_convertvector(i, F) != v);
         s[g] += i - firstI[g];
-        const Float4 d = v - firstF[g];
-        q[g] += __builtin_convertvector(d * d, Int4);
+        const F d = v - firstF[g];
+        q[g] += __builtin_convertvector(d * d, I);
       }
-#endif
-      for (int64_t c = 4 * groups; c < cols; ++c) {
+      for (int64_t c = L * groups; c < cols; ++c) {
         const float v = row[c];
         if (!(v >= 0.0f && v <= 4095.0f) || float(int(v)) != v) {
           badTail = true;
@@ -563,16 +580,58 @@ bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* 
         squares[c] += d * d;
       }
     }
-    if (badTail) return false;
-#ifdef TA_VECTOR_EXTENSIONS
-    if (bad[0] | bad[1] | bad[2] | bad[3]) return false;
+    int anyBad = 0;
+    for (int j = 0; j < L; ++j)
+      anyBad |= bad[j];
+    if (badTail || anyBad) return false;
     for (int64_t g = 0; g < groups; ++g)
-      for (int j = 0; j < 4; ++j) {
-        sums[4 * g + j] += s[g][j];
-        squares[4 * g + j] += q[g][j];
+      for (int j = 0; j < L; ++j) {
+        sums[L * g + j] += s[g][j];
+        squares[L * g + j] += q[g][j];
       }
-#endif
   }
+  return true;
+}
+
+bool integerChannelSums4(const float* data, int64_t rows, int64_t cols, int64_t* sums,
+                         int64_t* squares) {
+  return integerChannelSumsLanes<Float4, Int4, 4>(data, rows, cols, sums, squares);
+}
+
+#if defined(__x86_64__)
+#define TA_HAVE_AVX2_PATH 1
+typedef float Float8 __attribute__((vector_size(32)));
+typedef int32_t Int8 __attribute__((vector_size(32)));
+// The same integer sums 8 lanes wide where the CPU has AVX2 (chosen at run time; exact either
+// way, so the results do not depend on the machine).
+__attribute__((target("avx2"))) bool integerChannelSums8(const float* data, int64_t rows,
+                                                         int64_t cols, int64_t* sums,
+                                                         int64_t* squares) {
+  return integerChannelSumsLanes<Float8, Int8, 8>(data, rows, cols, sums, squares);
+}
+#endif
+#endif
+
+bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* sums,
+                        int64_t* squares) {
+  std::fill(sums, sums + cols, 0);
+  std::fill(squares, squares + cols, 0);
+#ifdef TA_VECTOR_EXTENSIONS
+#ifdef TA_HAVE_AVX2_PATH
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && cols / 8 <= kMaxLaneGroups)
+    return integerChannelSums8(data, rows, cols, sums, squares);
+#endif
+  if (cols / 4 <= kMaxLaneGroups) return integerChannelSums4(data, rows, cols, sums, squares);
+#endif
+  for (int64_t r = 0; r < rows; ++r)
+    for (int64_t c = 0; c < cols; ++c) {
+      const float v = data[r * cols + c];
+      if (!(v >= 0.0f && v <= 4095.0f) || float(int(v)) != v) return false;
+      const int64_t d = int64_t(v) - int64_t(data[c]);
+      sums[c] += d;
+      squares[c] += d * d;
+    }
   return true;
 }
 
@@ -592,7 +651,7 @@ const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws
   const float* data = trial.pressure.data();
   double* sums = ws.sums.data();
   double* squares = ws.sumSquares.data();
-  if (rows > 0 && integerChannelSums(data, rows, cols, ws.isums.data(), ws.isquares.data(), ws)) {
+  if (rows > 0 && integerChannelSums(data, rows, cols, ws.isums.data(), ws.isquares.data())) {
     for (int64_t c = 0; c < cols; ++c) {
       sums[c] = double(ws.isums[c]);
       squares[c] = double(ws.isquares[c]);
