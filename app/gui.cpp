@@ -81,6 +81,13 @@ void App::adoptStudy() {
   if (!study_) return;
   trainer_ = std::make_unique<Trainer>(study_, [this] { platform_.wake(); });
   ui_.playback.trial = 0;
+  ui_.playback.time = 0;
+  if (!study_->trials.empty()) {  // open on the first trial's moment of peak total pressure
+    const Trial& t = study_->trials.front();
+    Eigen::Index best = 0;
+    if (t.pressure.rows() > 0 && t.pressure.cols() > 0) t.pressure.rowwise().sum().maxCoeff(&best);
+    if (t.sampleRate > 0) ui_.playback.time = double(best) / t.sampleRate;
+  }
 }
 
 void App::loadStudyAsync(std::function<Study()> load, std::string what, bool retrain) {

@@ -115,7 +115,9 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
   if (!dashboard && !empty) a.commands().push(views::SelectTabCommand{tab});
   // Playback on the FSR map: the heat map changes every frame (its worst case).
   a.commands().push(views::SetPlayingCommand{tab == "fsr_map" || tab == "all"});
-  for (int i = 0; i < 3; ++i) {  // settle: the tab switch and first-use allocations
+  // Settle: the tab switch, first-use allocations and llvmpipe's JIT of new shader variants
+  // (hundreds of ms once, not a per-frame cost).
+  for (int i = 0; i < 30; ++i) {
     p.beginFrame(0);
     draw();
     p.endFrame();

@@ -183,24 +183,34 @@ void Chart::polyline(const std::vector<double>& xs, const std::vector<double>& y
       dl_->AddCircleFilled(p, 3.0f * scale_, colour, 12);
 }
 
-ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& items, float scale) {
+ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& items, float scale,
+                  float maxWidth) {
   const float line = ImGui::GetTextLineHeight();
-  float x = pos.x;
+  const float box = line * 0.7f;
+  float x = pos.x, y = pos.y, widest = 0;
   for (const LegendItem& item : items) {
-    const float box = line * 0.7f;
-    const float cy = pos.y + line / 2;
+    const float sample = item.line ? 2 * box + 5 * scale : box + 5 * scale;
+    const float w = sample + ImGui::CalcTextSize(item.label.c_str()).x;
+    if (maxWidth > 0 && x > pos.x && x + w > pos.x + maxWidth) {  // wrap
+      x = pos.x;
+      y += line;
+    }
+    const float cy = y + line / 2;
+    widest = std::max(widest, x + w - pos.x);
+    if (!dl) {  // measuring only
+      x += w + 14 * scale;
+      continue;
+    }
     if (item.line) {
       dl->AddLine(ImVec2(x, cy), ImVec2(x + 2 * box, cy), item.colour, 2.5f * scale);
       dl->AddCircleFilled(ImVec2(x + box, cy), 3 * scale, item.colour);
-      x += 2 * box + 5 * scale;
     } else {
       dl->AddRectFilled(ImVec2(x, cy - box / 2), ImVec2(x + box, cy + box / 2), item.colour);
-      x += box + 5 * scale;
     }
-    dl->AddText(ImVec2(x, pos.y), palette::text, item.label.c_str());
-    x += ImGui::CalcTextSize(item.label.c_str()).x + 14 * scale;
+    dl->AddText(ImVec2(x + sample, y), palette::text, item.label.c_str());
+    x += w + 14 * scale;
   }
-  return ImVec2(x - pos.x, line);
+  return ImVec2(widest, y + line - pos.y);
 }
 
 void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), const char* lo,

@@ -63,7 +63,10 @@ struct LegendItem {
   bool line = false;  // a line sample instead of a filled square
 };
 // Horizontal legend starting at `pos`; returns its size.
-ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& items, float scale);
+// Items that would pass `maxWidth` (> 0) wrap onto the next line, so a legend stays inside its
+// chart in small panes. With dl == nullptr it only measures.
+ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& items, float scale,
+                  float maxWidth = 0);
 
 // A vertical colour bar with min/max labels.
 void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), const char* lo,

@@ -96,7 +96,7 @@ void FsrMapView::draw(const ViewContext& ctx) {
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   // Narrow (the dashboard's quarter): the map and traces only; the browser needs room.
   if (avail.x >= 680 * ctx.scale) {
-    const float browserWidth = std::clamp(avail.x * 0.36f, 250.0f * ctx.scale, 430.0f * ctx.scale);
+    const float browserWidth = std::clamp(avail.x * 0.38f, 250.0f * ctx.scale, 430.0f * ctx.scale);
     ImGui::BeginChild("browser", ImVec2(browserWidth, avail.y), true);
     drawBrowser(ctx, browserWidth);
     ImGui::EndChild();
@@ -148,7 +148,11 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
   const int columns = 3 + (haveAffect ? 1 : 0) + (haveGesture ? 1 : 0);
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
-  if (ImGui::BeginTable("trials", columns, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
+  // The small font: five columns of names fit the browser's width at 1280x800.
+  ImGui::PushFont(fonts().small);
+  const bool table =
+      ImGui::BeginTable("trials", columns, flags, ImVec2(0, ImGui::GetContentRegionAvail().y));
+  if (table) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("who", ImGuiTableColumnFlags_WidthStretch, 0.6f);
     ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
@@ -201,6 +205,7 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
     }
     ImGui::EndTable();
   }
+  ImGui::PopFont();
   (void)width;
 }
 
@@ -470,7 +475,7 @@ void FsrMapView::drawTraces(const ViewContext& ctx, ImVec2 size) {
     dl->AddLine(ImVec2(cx, chart.plotMin().y), ImVec2(cx, chart.plotMax().y), palette::accent,
                 1.5f * ctx.scale);
     drawLegend(dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMin().y + 3 * ctx.scale),
-               legend, ctx.scale);
+               legend, ctx.scale, chart.plotMax().x - chart.plotMin().x - 12 * ctx.scale);
   }
   if (accel) {
     double lo = trial.accel.minCoeff(), hi = trial.accel.maxCoeff();
@@ -493,7 +498,7 @@ void FsrMapView::drawTraces(const ViewContext& ctx, ImVec2 size) {
     dl->AddLine(ImVec2(cx, chart.plotMin().y), ImVec2(cx, chart.plotMax().y), palette::accent,
                 1.5f * ctx.scale);
     drawLegend(dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMin().y + 3 * ctx.scale),
-               legend, ctx.scale);
+               legend, ctx.scale, chart.plotMax().x - chart.plotMin().x - 12 * ctx.scale);
   }
   ImGui::PopFont();
   ImGui::Dummy(size);

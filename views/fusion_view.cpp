@@ -39,15 +39,17 @@ void FusionView::draw(const ViewContext& ctx) {
   if (ImGui::SliderFloat("##alpha", &value, 0.0f, 1.0f, "%.2f"))
     ctx.commands->push(SetAlphaCommand{double(value)});
   ImGui::SameLine();
-  ImGui::TextDisabled("1 = direct affect recognition, 0 = affect from gestures only");
-  ImGui::Text(
+  ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
+  ImGui::TextWrapped("1 = direct affect recognition, 0 = affect from gestures only");
+  ImGui::PopStyleColor();
+  ImGui::TextWrapped(
       "At alpha = %.2f:  with RF gestures %.1f%%,  with the gesture oracle %.1f%%,  "
       "direct %.1f%%",
       alpha, 100 * rf.accuracy, 100 * oracle, 100 * sw.directAccuracy);
   ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
-  ImGui::Text("Best: RF gestures %.1f%% at alpha %.1f;  oracle %.1f%% at alpha %.1f",
-              100 * sw.bestAccuracyRecogniser, sw.bestAlphaRecogniser, 100 * sw.bestAccuracyOracle,
-              sw.bestAlphaOracle);
+  ImGui::TextWrapped("Best: RF gestures %.1f%% at alpha %.1f;  oracle %.1f%% at alpha %.1f",
+                     100 * sw.bestAccuracyRecogniser, sw.bestAlphaRecogniser,
+                     100 * sw.bestAccuracyOracle, sw.bestAlphaOracle);
   ImGui::PopStyleColor();
 
   const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -87,11 +89,16 @@ void FusionView::draw(const ViewContext& ctx) {
   dl->AddCircle(chart.toScreen(alpha, 100 * oracle), 6 * ctx.scale, palette::accent, 16,
                 2 * ctx.scale);
   ImGui::PushFont(fonts().small);
-  drawLegend(dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMax().y - 22 * ctx.scale),
-             {{"RF gesture recogniser", palette::recogniser, true},
-              {"gesture oracle", palette::oracle, true},
-              {"direct (alpha = 1)", palette::direct, true}},
-             ctx.scale);
+  {
+    const std::vector<LegendItem> items = {{"RF gesture recogniser", palette::recogniser, true},
+                                           {"gesture oracle", palette::oracle, true},
+                                           {"direct (alpha = 1)", palette::direct, true}};
+    const float maxW = chart.plotMax().x - chart.plotMin().x - 12 * ctx.scale;
+    const ImVec2 size = drawLegend(nullptr, ImVec2(0, 0), items, ctx.scale, maxW);
+    drawLegend(
+        dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMax().y - size.y - 6 * ctx.scale),
+        items, ctx.scale, maxW);
+  }
   ImGui::PopFont();
 
   if (!recall) {
