@@ -278,7 +278,17 @@ void App::drawStatusBar(const views::ViewContext& ctx) {
   else
     ImGui::TextUnformatted(ctx.study ? "no results yet" : "no study");
   ImGui::SameLine(ImGui::GetWindowWidth() - 260 * ctx.scale);
-  ImGui::Text("TouchAffect %s  -  %.0f fps", TOUCHAFFECT_VERSION, ImGui::GetIO().Framerate);
+  // The time a frame takes to draw (not ImGui's frame rate: an idle window sleeps between
+  // events, which would read as a low rate).
+  if (frameMs_.empty()) {
+    ImGui::Text("TouchAffect %s", TOUCHAFFECT_VERSION);
+  } else {
+    const size_t n = std::min<size_t>(30, frameMs_.size());
+    double sum = 0;
+    for (size_t i = frameMs_.size() - n; i < frameMs_.size(); ++i)
+      sum += frameMs_[i];
+    ImGui::Text("TouchAffect %s  -  frame %.1f ms", TOUCHAFFECT_VERSION, sum / double(n));
+  }
   ImGui::PopStyleColor();
 }
 
