@@ -5,15 +5,20 @@
 //   and leaf votes) so a node holds each distinct row once;
 // - a node is a [start, end) range of one per-tree index array, partitioned in place; nothing is
 //   allocated per node (all scratch lives in a per-thread Workspace);
-// - split search per candidate: counting sort of the node's codes (radix 256) for large nodes,
-//   an insertion/std::sort of packed (code, class, weight) keys for small ones, then one sweep with
-//   O(1) Gini updates through running sums of squared class counts (ranger's criterion
-//   sum_l/n_l + sum_r/n_r);
+// - split search per candidate (core/forest_split.hpp): the node's draws per (code, class) in a
+//   histogram swept in ascending code order with the left class counts in SIMD lanes, or (more
+//   than 32 classes) a sort of packed (code, class, draws) keys and one sweep with O(1) Gini
+//   updates; class-weighted forests use the general double-precision search. All evaluate ranger's
+//   criterion sum_l/n_l + sum_r/n_r identically, so they grow the same trees;
 // - trees are independent tasks seeded by (seed, tree), written to their own slot: output is
 //   identical for any thread count.
 #include "core/forest.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -24,6 +29,7 @@
 
 #include "core/error.hpp"
 #include "core/forest_binning.hpp"
+#include "core/forest_split.hpp"
 #include "core/random.hpp"
 #include "core/thread_pool.hpp"
 
@@ -69,6 +75,13 @@ struct Workspace {
   std::vector<uint64_t> sortedKeys;
   std::vector<uint64_t> radixTemp;
   std::vector<uint32_t> binStart;  // counting sort: 257 entries
+  // The unweighted kernels (core/forest_split.hpp). hist16 and binDraws are all zero between uses.
+  std::vector<uint32_t> classDraws;  // per node row: class << 16 | draws
+  std::vector<uint32_t> keys32, keysTemp32;
+  std::vector<int64_t> left64;
+  std::vector<int32_t> nodeCount32;
+  std::vector<int16_t> hist16;
+  std::vector<int32_t> binDraws;
   std::vector<int64_t> classLeftInt, nodeCountInt;
   std::vector<double> classLeftW, nodeCountW;
   std::vector<int> featurePerm;
@@ -121,7 +134,12 @@ struct Sweeper {
 
 class TreeGrower {
  public:
-  TreeGrower(const TrainContext& ctx, Workspace& ws) : ctx_(ctx), ws_(ws) {}
+  TreeGrower(const TrainContext& ctx, Workspace& ws)
+      : ctx_(ctx),
+        ws_(ws),
+        fastPath_(fastPathFits(ctx)),
+        lanes_(fastPath_ ? lanes(ctx) : 0),
+        sweep_(histogramKernel(lanes_)) {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
   void grow(Rng& rng, Tree& tree, std::vector<double>& importance) {
@@ -141,6 +159,16 @@ class TreeGrower {
     ws_.classLeftW.resize(size_t(c));
     ws_.nodeCountW.resize(size_t(c));
     ws_.binStart.resize(257);
+    if (fastPath_) {
+      const size_t rows = ws_.index.size();
+      ws_.classDraws.resize(rows);
+      ws_.keys32.resize(rows);
+      ws_.keysTemp32.resize(rows);
+      ws_.left64.assign(size_t(c), 0);
+      ws_.nodeCount32.assign(size_t(std::max(c, lanes_)), 0);
+      ws_.hist16.assign(size_t(256 * lanes_), 0);
+      ws_.binDraws.assign(256, 0);
+    }
     ws_.keys.resize(ws_.index.size());
     ws_.sortedKeys.resize(ws_.index.size());
     ws_.radixTemp.resize(ws_.index.size());
@@ -188,7 +216,18 @@ class TreeGrower {
     const bool stop = nonEmpty <= 1 || samples <= ctx_.minNodeSize ||
                       (ctx_.maxDepth > 0 && job.depth >= ctx_.maxDepth);
     Split best;
-    if (!stop) best = findSplit<Weighted>(job, rng, counts, left, total, sumSq);
+    if (!stop) {
+      if constexpr (!Weighted) {
+        if (fastPath_)
+          best = lanes_ == 16   ? unweightedSplit<16>(job, rng, counts, total, sumSq)
+                 : lanes_ == 32 ? unweightedSplit<32>(job, rng, counts, total, sumSq)
+                                : unweightedSplit<0>(job, rng, counts, total, sumSq);
+        else
+          best = findSplit<Weighted>(job, rng, counts, left, total, sumSq);
+      } else {
+        best = findSplit<Weighted>(job, rng, counts, left, total, sumSq);
+      }
+    }
     if (best.feature < 0) {
       makeLeaf(job.node, counts, rng);
       return;
@@ -236,6 +275,122 @@ class TreeGrower {
     Node& node = ws_.nodes[size_t(nodeIndex)];
     node.feature = kLeaf;
     node.left = bestClass;
+  }
+
+  // The unweighted split search (core/forest_split.hpp): with <= 32 classes the histogram kernel
+  // for every node (measured faster than sorting even for nodes of a few rows: it has no
+  // data-dependent branches), else a sort of 32-bit keys and one sweep.
+  template <int L>
+  Split unweightedSplit(const Workspace::Pending& job, Rng& rng, const int64_t* counts,
+                        int64_t total, int64_t sumSq) {
+    const detail::BinnedData& d = *ctx_.data;
+    const int p = d.features;
+    const int mtry = std::min(ctx_.mtry, p);
+    int* perm = ws_.featurePerm.data();
+    Split best;
+    const uint32_t m = job.end - job.start;
+    const uint32_t* idx = ws_.index.data() + job.start;
+    const std::vector<int>& labels = *ctx_.labels;
+    const uint32_t* mult = ws_.multiplicity.data();
+    uint32_t* classDraws = ws_.classDraws.data();
+    for (uint32_t j = 0; j < m; ++j) {
+      const uint32_t row = idx[j];
+      classDraws[j] = (uint32_t(labels[row]) << detail::kKeyClassShift) | mult[row];
+    }
+    int32_t* nodeCount = ws_.nodeCount32.data();
+    for (int k = 0; k < ctx_.classes; ++k)
+      nodeCount[k] = int32_t(counts[k]);
+    const detail::NodeClasses node{nodeCount, total, sumSq};
+    const bool histogramFits = L > 0 && total <= 32767;
+    uint32_t* keys = ws_.keys32.data();
+    for (int k = 0; k < mtry; ++k) {
+      // Partial Fisher-Yates: mtry distinct features per node.
+      const int j = k + int(rng.below(uint32_t(p - k)));
+      std::swap(perm[k], perm[j]);
+      const int f = perm[k];
+      const uint8_t* col = d.column(f);
+      const int bins = d.binCount[size_t(f)];
+      if (bins < 2) continue;
+      detail::Boundary found;
+      if (histogramFits) {
+        int16_t* hist = ws_.hist16.data();
+        int32_t* binDraws = ws_.binDraws.data();
+        uint64_t occupied[4] = {0, 0, 0, 0};
+        for (uint32_t q = 0; q < m; ++q) {
+          const uint32_t code = col[idx[q]];
+          const uint32_t e = classDraws[q];
+          const int32_t w = int32_t(e & detail::kKeyDrawsMask);
+          hist[code * uint32_t(L) + (e >> detail::kKeyClassShift)] += int16_t(w);
+          binDraws[code] += w;
+          occupied[code >> 6] |= uint64_t(1) << (code & 63);
+        }
+        found = sweep_(hist, binDraws, occupied, node, best.score);
+      } else {
+        sortByCode(col, idx, classDraws, m, bins, keys);
+        if ((keys[0] >> detail::kKeyCodeShift) == (keys[m - 1] >> detail::kKeyCodeShift))
+          continue;  // constant in this node
+        int64_t* left = ws_.left64.data();
+        found = detail::sweepSortedKeys(keys, m, node, left, best.score);
+        std::fill(left, left + ctx_.classes, 0);
+      }
+      if (found.bin >= 0) {
+        best.score = found.score;
+        best.feature = f;
+        best.bin = found.bin;
+      }
+      // Both children pure (score == node total) cannot be beaten: skip the other candidates.
+      if (best.score >= double(total)) break;
+    }
+    return best;
+  }
+
+  // keys[0..m) = code << 24 | classDraws, ascending by code.
+  void sortByCode(const uint8_t* col, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
+                  int bins, uint32_t* keys) {
+    constexpr int s = detail::kKeyCodeShift;
+    if (m <= 16) {
+      for (uint32_t q = 0; q < m; ++q) {
+        const uint32_t v = (uint32_t(col[idx[q]]) << s) | classDraws[q];
+        uint32_t r = q;
+        while (r > 0 && keys[r - 1] > v) {
+          keys[r] = keys[r - 1];
+          --r;
+        }
+        keys[r] = v;
+      }
+    } else if (bins <= 32 || m >= 64) {
+      // Counting sort over the column's bins: O(m + bins).
+      uint32_t start[257] = {0};
+      for (uint32_t q = 0; q < m; ++q)
+        ++start[col[idx[q]] + 1];
+      for (int b = 0; b < bins; ++b)
+        start[b + 1] += start[b];
+      for (uint32_t q = 0; q < m; ++q) {
+        const uint32_t code = col[idx[q]];
+        keys[start[code]++] = (code << s) | classDraws[q];
+      }
+    } else {
+      // Two stable passes on 4-bit digits of the code: O(m + 16).
+      uint32_t* tmp = ws_.keysTemp32.data();
+      uint32_t lo[17] = {0}, hi[17] = {0};
+      for (uint32_t q = 0; q < m; ++q) {
+        const uint32_t code = col[idx[q]];
+        ++lo[(code & 15) + 1];
+        ++hi[(code >> 4) + 1];
+      }
+      for (int b = 0; b < 16; ++b) {
+        lo[b + 1] += lo[b];
+        hi[b + 1] += hi[b];
+      }
+      for (uint32_t q = 0; q < m; ++q) {
+        const uint32_t code = col[idx[q]];
+        tmp[lo[code & 15]++] = (code << s) | classDraws[q];
+      }
+      for (uint32_t q = 0; q < m; ++q) {
+        const uint32_t key = tmp[q];
+        keys[hi[key >> (s + 4)]++] = key;
+      }
+    }
   }
 
   template <bool Weighted, typename W>
@@ -356,8 +511,30 @@ class TreeGrower {
     return best;
   }
 
+  // The 32-bit keys hold a class in 8 bits and a row's draws in 16 (draws <= rows).
+  static bool fastPathFits(const TrainContext& ctx) {
+    return !ctx.weighted && ctx.classes <= 256 && ctx.data->rows <= 65535;
+  }
+  // int16 lanes of the histogram kernel: 16 or 32 classes; 0 = sort kernel only.
+  static int lanes(const TrainContext& ctx) {
+    return ctx.classes <= 16 ? 16 : ctx.classes <= 32 ? 32 : 0;
+  }
+
   const TrainContext& ctx_;
   Workspace& ws_;
+  using HistogramKernel = detail::Boundary (*)(int16_t*, int32_t*, const uint64_t*,
+                                               const detail::NodeClasses&, double);
+  static HistogramKernel histogramKernel(int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx2())
+      return lanes == 16 ? &detail::sweepHistogramAvx2<16> : &detail::sweepHistogramAvx2<32>;
+#endif
+    return lanes == 16 ? &detail::sweepHistogram<16> : &detail::sweepHistogram<32>;
+  }
+
+  const bool fastPath_;
+  const int lanes_;
+  const HistogramKernel sweep_;
 };
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};
@@ -748,24 +925,38 @@ Forest Forest::deserialize(const std::string& bytes, const std::string& source) 
 
 void Forest::save(const std::string& path) const {
   const std::string bytes = serialize();
-  // core has no io dependency: write beside the target, then rename over it (atomic on POSIX).
-  const std::string temp = path + ".tmp" + std::to_string(uint64_t(this) & 0xFFFFFF);
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + temp);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(temp, ec);
-      throw std::runtime_error("cannot write " + temp);
-    }
+  // core has no io dependency: write beside the target, fsync, then rename over it (atomic on
+  // POSIX; the fsyncs make it survive a power cut, not only a killed process).
+  const std::string temp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(uint64_t(this) & 0xFFFFFF);
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + temp + ": " + std::strerror(errno));
+  size_t written = 0;
+  bool ok = true;
+  while (ok && written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) written += size_t(n);
   }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::filesystem::remove(temp, ec);
-    throw std::runtime_error("cannot rename " + temp + " to " + path);
+  const int error = ok ? 0 : errno;
+  ok = ok && ::fsync(fd) == 0;
+  ok = (::close(fd) == 0) && ok;
+  if (!ok) {
+    ::unlink(temp.c_str());
+    throw std::runtime_error("cannot write " + temp + ": " + std::strerror(error ? error : errno));
+  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int renameError = errno;
+    ::unlink(temp.c_str());
+    throw std::runtime_error("cannot rename " + temp + " to " + path + ": " +
+                             std::strerror(renameError));
+  }
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  const int dirFd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dirFd >= 0) {
+    ::fsync(dirFd);
+    ::close(dirFd);
   }
 }
 

@@ -1,0 +1,174 @@
+// The forest's split-search kernels (core/forest_split.hpp) against a brute-force search, and the
+// three split paths of Forest::train growing the same trees.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "core/forest.hpp"
+#include "core/forest_split.hpp"
+#include "core/random.hpp"
+
+namespace {
+
+using ta::detail::Boundary;
+using ta::detail::NodeClasses;
+
+struct Row {
+  int code, cls, draws;
+};
+
+// A random node: m rows over `codes` codes (few codes = many rows per code), classes, draws 1..4.
+std::vector<Row> randomNode(ta::Rng& rng, int m, int codes, int classes) {
+  std::vector<Row> rows(static_cast<size_t>(m));
+  const int offset = int(rng.below(uint32_t(256 - codes + 1)));
+  for (Row& r : rows)
+    r = {offset + int(rng.below(uint32_t(codes))), int(rng.below(uint32_t(classes))),
+         1 + int(rng.below(4))};
+  return rows;
+}
+
+// By definition: every boundary between distinct codes, score sum_l^2/n_l + sum_r^2/n_r, the
+// first maximum.
+Boundary bruteForce(const std::vector<Row>& rows, int classes) {
+  Boundary best{-1, -1};
+  for (int cut = 0; cut < 255; ++cut) {
+    std::vector<double> left(size_t(classes), 0), right(size_t(classes), 0);
+    double nLeft = 0, nRight = 0;
+    for (const Row& r : rows) {
+      (r.code <= cut ? left : right)[size_t(r.cls)] += r.draws;
+      (r.code <= cut ? nLeft : nRight) += r.draws;
+    }
+    if (nLeft == 0 || nRight == 0) continue;
+    double sl = 0, sr = 0;
+    for (int k = 0; k < classes; ++k) {
+      sl += left[size_t(k)] * left[size_t(k)];
+      sr += right[size_t(k)] * right[size_t(k)];
+    }
+    const double score = sl / nLeft + sr / nRight;
+    if (score > best.score * (1 + 1e-12)) best = {score, cut};
+  }
+  return best;
+}
+
+struct Node {
+  std::vector<int32_t> count;
+  NodeClasses classes;
+};
+
+Node nodeOf(const std::vector<Row>& rows, int lanes) {
+  Node n;
+  n.count.assign(size_t(lanes), 0);
+  int64_t total = 0, sumSq = 0;
+  for (const Row& r : rows) {
+    n.count[size_t(r.cls)] += r.draws;
+    total += r.draws;
+  }
+  for (int32_t c : n.count)
+    sumSq += int64_t(c) * c;
+  n.classes = {n.count.data(), total, sumSq};
+  return n;
+}
+
+template <int L, typename Kernel>
+Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel) {
+  std::vector<int16_t> hist(256 * L, 0);
+  std::vector<int32_t> binDraws(256, 0);
+  uint64_t occupied[4] = {0, 0, 0, 0};
+  for (const Row& r : rows) {
+    hist[size_t(r.code * L + r.cls)] += int16_t(r.draws);
+    binDraws[size_t(r.code)] += r.draws;
+    occupied[r.code >> 6] |= uint64_t(1) << (r.code & 63);
+  }
+  const Node node = nodeOf(rows, L);
+  const Boundary b = kernel(hist.data(), binDraws.data(), occupied, node.classes, -1.0);
+  for (int16_t h : hist)
+    EXPECT_EQ(h, 0) << "the histogram must be all zero again";
+  for (int32_t w : binDraws)
+    EXPECT_EQ(w, 0);
+  return b;
+}
+
+Boundary runSorted(std::vector<Row> rows, int classes) {
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.code < b.code; });
+  std::vector<uint32_t> keys;
+  for (const Row& r : rows)
+    keys.push_back(uint32_t(r.code) << ta::detail::kKeyCodeShift |
+                   uint32_t(r.cls) << ta::detail::kKeyClassShift | uint32_t(r.draws));
+  const Node node = nodeOf(rows, classes);
+  std::vector<int64_t> left(size_t(classes), 0);
+  return ta::detail::sweepSortedKeys(keys.data(), uint32_t(keys.size()), node.classes, left.data(),
+                                     -1.0);
+}
+
+void expectSame(const Boundary& got, const Boundary& want, const char* kernel, int trial) {
+  EXPECT_EQ(got.bin, want.bin) << kernel << " trial " << trial;
+  if (want.bin >= 0) {
+    EXPECT_NEAR(got.score, want.score, 1e-9 * want.score) << kernel;
+  }
+}
+
+TEST(ForestSplit, KernelsFindTheBruteForceBoundary) {
+  ta::Rng rng(11);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int classes = 2 + int(rng.below(31));  // 2..32
+    const int m = 1 + int(rng.below(trial % 4 == 0 ? 600 : 40));
+    const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
+    const std::vector<Row> rows = randomNode(rng, m, codes, classes);
+    const Boundary want = bruteForce(rows, classes);
+    expectSame(runSorted(rows, classes), want, "sorted keys", trial);
+    if (classes <= 16) {
+      expectSame(runHistogram<16>(rows, ta::detail::sweepHistogram<16>), want, "sse2 16", trial);
+#if defined(TA_HAVE_AVX2_KERNEL)
+      if (ta::detail::cpuHasAvx2())
+        expectSame(runHistogram<16>(rows, ta::detail::sweepHistogramAvx2<16>), want, "avx2 16",
+                   trial);
+#endif
+    }
+    expectSame(runHistogram<32>(rows, ta::detail::sweepHistogram<32>), want, "sse2 32", trial);
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (ta::detail::cpuHasAvx2())
+      expectSame(runHistogram<32>(rows, ta::detail::sweepHistogramAvx2<32>), want, "avx2 32",
+                 trial);
+#endif
+  }
+}
+
+TEST(ForestSplit, FloorKeepsTheEarlierCandidate) {
+  // Two codes, perfectly separating: score = total. A floor at that score is not beaten.
+  const std::vector<Row> rows = {{3, 0, 2}, {9, 1, 3}};
+  const Boundary free = runSorted(rows, 2);
+  ASSERT_EQ(free.bin, 3);
+  EXPECT_DOUBLE_EQ(free.score, 5.0);
+  const Node node = nodeOf(rows, 2);
+  std::vector<uint32_t> keys = {3u << 24 | 0u << 16 | 2u, 9u << 24 | 1u << 16 | 3u};
+  std::vector<int64_t> left(2, 0);
+  EXPECT_EQ(ta::detail::sweepSortedKeys(keys.data(), 2, node.classes, left.data(), 5.0).bin, -1);
+}
+
+// Unweighted forests take the histogram kernel (<= 32 classes) or the sorted-key kernel (more
+// classes); class weights of 1 take the general weighted search. All must grow the same trees.
+TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
+  for (int classes : {9, 26, 40}) {
+    ta::Rng rng(static_cast<uint64_t>(classes));
+    const int n = 900;
+    ta::FeatureMatrix x(n, 12);
+    std::vector<int> y(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      y[size_t(i)] = int(rng.below(uint32_t(classes)));
+      for (int j = 0; j < 12; ++j)
+        x(i, j) = float((j % 5 == y[size_t(i)] % 5 ? 1.0 : 0.0) + rng.normal());
+      x(i, 11) = float(rng.below(6));  // a few distinct values: many rows per code
+    }
+    ta::ForestOptions o;
+    o.trees = 20;
+    o.threads = 1;
+    ta::Forest fast, general;
+    fast.train(x, y, classes, o);
+    o.classWeights.assign(size_t(classes), 1.0);
+    general.train(x, y, classes, o);
+    EXPECT_EQ(fast.serialize(), general.serialize()) << classes << " classes";
+  }
+}
+
+}  // namespace
