@@ -15,8 +15,11 @@
 namespace {
 
 // A random study of the default study's size: 2,474 trials, durations ~ N(8.8 s, 4.8 s) clipped
-// to >= 0.5 s, 50 Hz, 56 FSRs plus a 3-axis accelerometer. The feature cost depends only on the
-// shapes, so it stands in for the simulator here (and keeps this benchmark self-contained).
+// to >= 0.5 s, 50 Hz, 56 FSRs plus a 3-axis accelerometer. The feature cost depends mostly on
+// the shapes (the values pick the paths: integer readings in [0, 4095], as here and in the
+// simulator, take the exact integer channel sums and the counting median), so it stands in for
+// the simulator and keeps this benchmark self-contained; BM_ExtractFeaturesSimulated runs the
+// simulator's own study.
 const ta::Study& defaultSizeStudy() {
   static const ta::Study study = [] {
     ta::Study s;
