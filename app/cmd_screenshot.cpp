@@ -5,6 +5,7 @@
 #include "app/command.hpp"
 #include "app/gui.hpp"
 #include "app/gui_options.hpp"
+#include "app/output_check.hpp"
 #include "core/error.hpp"
 
 namespace ta::app {
@@ -34,6 +35,7 @@ CommandRegistration reg{
        sub.callback([gui, shots] {
          ScreenshotOptions o = *shots;
          if (o.earlyFolds == 1) throw InputError("--early-folds", "0 or at least 2 folds");
+         checkOutputDirectory(o.outDir, "--out");  // before the study, the training, the live demo
          o.studyPath = gui->studyPath;
          o.width = gui->width;
          o.height = gui->height;

@@ -137,6 +137,7 @@ TEST_F(Outputs, EveryCommandChecksItsOutputFirst) {
       {"import-haart " + nope + " -o " + bad + ".h5", bad + ".h5"},
       {"haart " + nope + " --json-out " + bad + ".json", bad + ".json"},
       {"live --model " + nope + " --stats-json " + bad + ".json", bad + ".json"},
+      {"screenshot " + nope + " --out " + bad + "/shots", bad + "/shots"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);
