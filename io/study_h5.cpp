@@ -341,6 +341,12 @@ uint64_t product(const std::vector<hsize_t>& e) {
   return n;
 }
 
+// Bounds on element sizes read from the file, checked before libhdf5 allocates by them: numbers
+// are at most 16 bytes (long double); a fixed-length string element (a name, an id, a condition
+// value) at most 64 KiB.
+constexpr size_t kMaxNumberBytes = 16;
+constexpr size_t kMaxStringBytes = size_t(64) << 10;
+
 struct Reader {
   std::string path;
   hid_t file = -1;
@@ -411,6 +417,11 @@ struct Reader {
     Id type(H5Dget_type(d), H5Tclose);
     const H5T_class_t c = H5Tget_class(type);
     if (c != want) fail(name, std::string("wrong element type; expected ") + wantName);
+    // libhdf5 sizes its conversion buffers by the file's element size without a bound.
+    const size_t size = H5Tget_size(type);
+    if ((c == H5T_INTEGER || c == H5T_FLOAT) && (size == 0 || size > kMaxNumberBytes))
+      fail(name, "elements of " + std::to_string(size) + " bytes; expected a number of at most " +
+                     std::to_string(kMaxNumberBytes) + " bytes (the file is damaged)");
   }
 
   template <class T>
@@ -446,6 +457,9 @@ struct Reader {
       return vlen->readDataset(d, n, where(name));
     } else {  // fixed-length strings (numpy 'S' arrays, MATLAB char)
       const size_t size = H5Tget_size(fileType);
+      if (size == 0 || size > kMaxStringBytes)
+        fail(name, "strings of " + std::to_string(size) + " bytes each; expected at most " +
+                       std::to_string(kMaxStringBytes) + " (the file is damaged)");
       checkAllocation(name, n, size);
       Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(memType, size);
@@ -510,6 +524,9 @@ struct Reader {
     const H5T_class_t c = H5Tget_class(type);
     if ((c != H5T_INTEGER && c != H5T_FLOAT) || H5Sget_simple_extent_npoints(space) != 1)
       fail(obj, std::string("attribute '") + name + "' is not a single number");
+    if (H5Tget_size(type) == 0 || H5Tget_size(type) > kMaxNumberBytes)
+      fail(obj, std::string("attribute '") + name + "' has a number of " +
+                    std::to_string(H5Tget_size(type)) + " bytes (the file is damaged)");
     T v{};
     if (H5Aread(a, memType, &v) < 0) fail(obj, std::string("cannot read attribute '") + name + "'");
     return v;

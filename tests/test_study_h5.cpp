@@ -408,6 +408,28 @@ TEST_F(StudyH5, WrongElementType) {
   EXPECT_HAS(loadError(file_), ":/participants: wrong element type; expected strings");
 }
 
+TEST_F(StudyH5, ImplausibleElementSizesAreRejectedBeforeReading) {
+  // libhdf5 allocates by the file's element size (the fuzzer found a 1.5 GB "float32"): numbers
+  // wider than 16 bytes are refused before any read.
+  saveStudy(randomStudy(false, false), file_);
+  edit([](hid_t f) {
+    H5Ldelete(f, "/layout/positions", H5P_DEFAULT);
+    const hid_t wide = H5Tcopy(H5T_IEEE_F32LE);
+    ASSERT_GE(H5Tset_size(wide, 32), 0);  // still 32 bits of precision, 32 bytes per element
+    const hsize_t dims[2] = {6, 3};
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    const hid_t d =
+        H5Dcreate2(f, "/layout/positions", wide, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Tclose(wide);
+  });
+  const std::string m = loadError(file_);
+  EXPECT_HAS(m,
+             file_ + ":/layout/positions: elements of 32 bytes; expected a number of at most 16");
+}
+
 TEST_F(StudyH5, ReadsFixedLengthStringsFromOtherTools) {
   // numpy 'S' arrays and MATLAB write fixed-length strings; accept them.
   saveStudy(randomStudy(false, false), file_);

@@ -64,6 +64,12 @@ for t in "${targets[@]}"; do
   # A crash inside a system library listed in known_third_party.txt (e.g. libhdf5) is counted
   # and set aside, and the fuzzer restarts for the rest of its time: one unfixable upstream bug
   # must not stop the search for ours.
+  # libhdf5 mallocs sizes read from a damaged file (object header chunks); as in a normal build,
+  # malloc then returns NULL for the absurd ones and libhdf5 fails cleanly, where ASan's default
+  # would abort. C malloc only: operator new still aborts on a huge size, so an unchecked size of
+  # ours is still a finding (and -malloc_limit_mb still reports any allocation above 512 MB).
+  target_asan=$ASAN_OPTIONS
+  [[ $name == study_h5 ]] && target_asan=${ASAN_OPTIONS/allocator_may_return_null=0/allocator_may_return_null=1}
   runs=0 rate=0 cov="" crashes=0 known=0 rc=0 t0=$SECONDS
   : >"$log"
   while :; do
@@ -71,7 +77,7 @@ for t in "${targets[@]}"; do
     ((left > 0)) || break
     before=$(find "$artifacts" -maxdepth 1 -type f | wc -l)
     set +e
-    "$build/$t" "${args[@]}" -max_total_time="$left" "$corpus" >"$log.part" 2>&1
+    ASAN_OPTIONS=$target_asan "$build/$t" "${args[@]}" -max_total_time="$left" "$corpus" >"$log.part" 2>&1
     rc=$?
     set -e
     cat "$log.part" >>"$log"
@@ -84,9 +90,11 @@ for t in "${targets[@]}"; do
     if ((rc == 0 && new == 0)); then break; fi
     # Top frames of the report (skipping sanitizer interceptors): third-party if they match.
     # (allocator frames too: a leak report starts at malloc, the culprit is the frame below it).
-    top=$(grep -m1 -A6 -E '^==[0-9]+==ERROR|^SUMMARY|deadly signal' "$log.part" |
-          grep -E '^ +#[0-9]' | grep -v -E 'interceptor|__sanitizer|libclang_rt' |
-          grep -v -E ' in (malloc|calloc|realloc|free|operator new|operator delete)' | head -1 || true)
+    # libFuzzer's own reports (malloc limit, timeout) put its hooks and the allocator on top.
+    top=$(grep -m1 -A24 -E '^==[0-9]+== ?ERROR|^SUMMARY|deadly signal' "$log.part" |
+          grep -E '^ +#[0-9]' | grep -v -E 'interceptor|__sanitizer|__asan|__lsan|fuzzer::|libclang_rt' |
+          grep -v -E ' in (malloc|calloc|realloc|free|operator new|operator delete|str[a-z]*|mem[a-z]*) ' |
+          head -1 || true)
     if [[ -n $known_re && $top =~ $known_re ]]; then
       known=$((known + new))
       mkdir -p "$artifacts/known"
