@@ -198,7 +198,7 @@ struct Workspace {
   std::vector<float> signals;    // the trial's chosen signals, interleaved: [t * S + j]
   std::vector<uint32_t> counts;  // median histogram
   std::vector<Complex> in, out;  // FFT input/output
-  std::vector<float> power;      // squared magnitudes of one spectrum (peak prefilter)
+  std::vector<double> power;     // squared magnitudes of one spectrum (peak prefilter)
   std::vector<double> sums, sumSquares;
   std::vector<int64_t> isums, isquares;
   std::vector<int> order;
@@ -267,7 +267,8 @@ bool countingMedian(const float* x, int64_t length, int64_t stride, float lo, fl
   uint32_t* c = counts.data();
   for (int64_t t = 0; t < length; ++t) {
     const float v = x[t * stride];
-    const int i = int(v);  // lo <= v <= hi, so in range of int
+    if (!(v >= lo && v <= hi)) return false;  // NaN (min/max skip it)
+    const int i = int(v);
     if (float(i) != v || (v == 0.0f && std::signbit(v))) return false;
     ++c[i - base];
   }
@@ -442,8 +443,8 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
 
 // Peak magnitude and its frequency over the one-sided spectrum, bins k = first..n/2 with
 // bin k = (re[k], im[k]) given by `bin`. Ties: lowest k. The magnitude is std::abs (hypotf) as
-// it always was, but only evaluated on the bins whose float squared magnitude is within 1e-4
-// of the largest: every bin that could hold the largest hypotf (1 ulp ~ 1.2e-7) is among them.
+// it always was, but only evaluated on the bins whose squared magnitude is within 1e-4 of the
+// largest: every bin that could hold the largest hypotf (1 ulp ~ 1.2e-7) is among them.
 template <typename Bin>
 void spectralPeak(int64_t n, double sampleRate, const FeatureOptions& options, Workspace& ws,
                   Bin bin, float* out) {
@@ -455,14 +456,14 @@ void spectralPeak(int64_t n, double sampleRate, const FeatureOptions& options, W
     return;
   }
   ws.power.resize(size_t(last + 1));
-  float* power = ws.power.data();
-  float top = -1;
+  double* power = ws.power.data();  // double: no overflow or underflow for float inputs
+  double top = -1;
   for (int64_t k = first; k <= last; ++k) {
     const Complex z = bin(k);
-    power[k] = z.real() * z.real() + z.imag() * z.imag();
+    power[k] = double(z.real()) * z.real() + double(z.imag()) * z.imag();
     top = std::max(top, power[k]);
   }
-  const float threshold = top * (1.0f - 1e-4f);
+  const double threshold = top * (1.0 - 1e-4);
   float best = -1;
   int64_t bestK = 0;
   for (int64_t k = first; k <= last; ++k) {

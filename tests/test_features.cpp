@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 #include "core/features.hpp"
@@ -386,6 +387,16 @@ TEST(FastPath, NegativeZeroMedianKeepsItsSign) {
   EXPECT_TRUE(std::signbit(features(s, 10.0)[1]));
   const std::vector<float> mixed = {-0.0f, 0.0f, -0.0f, 0.0f, 0.0f};
   EXPECT_EQ(features(mixed, 10.0)[1], 0.0f);
+}
+
+// validateStudy rejects NaN, but the single-signal API must still not crash or convert it.
+TEST(FastPath, NaNTakesTheGeneralPath) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const std::vector<float>& s : {std::vector<float>{1, nan, 3}, {nan, 2, 2, 4}, {5, 6, nan}}) {
+    const auto f = features(s, 10.0);
+    EXPECT_TRUE(std::isnan(f[0]));
+    EXPECT_TRUE(std::isnan(f[2]));
+  }
 }
 
 // Random studies of every awkward shape through extractFeatures against the reference, trial by
