@@ -351,6 +351,7 @@ struct Reader {
   std::string path;
   hid_t file = -1;
   h5::VlenStringReader* vlen = nullptr;
+  uint64_t fileBytes = 0;
 
   std::string where(const std::string& obj) const { return path + ":" + obj; }
   [[noreturn]] void fail(const std::string& obj, const std::string& what) const {
@@ -404,6 +405,15 @@ struct Reader {
     return got;
   }
 
+  // Every element of the small arrays (names, ids, indices, ratings) takes at least a byte of the
+  // file: a count beyond the file's size is a damaged shape, refused before allocating by it.
+  void checkCount(const std::string& name, uint64_t count) const {
+    if (count > fileBytes)
+      throw InputError(where(name),
+                       "declares " + std::to_string(count) + " elements, more than the file's " +
+                           std::to_string(fileBytes) + " bytes hold; the file is damaged");
+  }
+
   void checkAllocation(const std::string& name, uint64_t count, uint64_t elementBytes) const {
     const uint64_t limit = memoryLimitBytes();
     if (elementBytes != 0 && count > limit / elementBytes)
@@ -432,6 +442,7 @@ struct Reader {
     expectClass(d, name, cls, cls == H5T_FLOAT ? "floating point" : "integer");
     const std::vector<hsize_t> e = expectShape(d, name, shapeWanted);
     const uint64_t n = product(e);
+    checkCount(name, n);
     checkAllocation(name, n, sizeof(T));
     std::vector<T> out(n);
     if (n > 0 && H5Dread(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
@@ -446,6 +457,7 @@ struct Reader {
     expectClass(d, name, H5T_STRING, "strings");
     const std::vector<hsize_t> e = expectShape(d, name, shapeWanted);
     const uint64_t n = product(e);
+    checkCount(name, n);
     checkAllocation(name, n, 64);
     std::vector<std::string> out(n);
     if (n == 0) return out;
@@ -559,7 +571,8 @@ Study readStudyFile(const std::string& path) {
     throw InputError(path, "cannot open the HDF5 file; it is truncated or damaged" + hdf5Message());
   Id file(f, H5Fclose);
   h5::VlenStringReader vlen(file, path);
-  Reader r{path, file, &vlen};
+  std::error_code sizeError;
+  Reader r{path, file, &vlen, std::filesystem::file_size(path, sizeError)};
 
   // Identify before reading anything else: foreign files and future versions get a clear message.
   const auto format = r.attrString(file, "/", "format", false);

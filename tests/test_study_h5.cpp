@@ -390,6 +390,25 @@ TEST_F(StudyH5, SizesTooLargeToAllocate) {
     H5Sclose(space);
   });
   EXPECT_HAS(loadError(file_), ":/trials/offset: declares 1125899906842624 elements");
+  // And a string dataset declaring 2^26 names in a file of a few KB (found by the fuzzer: the
+  // vector of strings alone would take 2 GB).
+  saveStudy(randomStudy(false, false), file_);
+  edit([](hid_t f) {
+    H5Ldelete(f, "/participants", H5P_DEFAULT);
+    const hsize_t n = hsize_t(1) << 26, chunk = 1024;
+    const hid_t space = H5Screate_simple(1, &n, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, &chunk);
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, 4);
+    const hid_t d = H5Dcreate2(f, "/participants", type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Dclose(d);
+    H5Tclose(type);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+  });
+  const std::string names = loadError(file_);
+  EXPECT_HAS(names, ":/participants: declares 67108864 elements, more than the file's");
 }
 
 TEST_F(StudyH5, WrongElementType) {
