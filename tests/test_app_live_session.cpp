@@ -1,0 +1,99 @@
+// The GUI's Live mode end to end: app::LiveSession listening on loopback TCP, the virtual robot
+// streaming simulated trials into it, the published snapshots showing the incoming frames and
+// each finished touch, the same decisions as the frames pushed in-process, and a clean stop.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <numeric>
+#include <thread>
+
+#include "app/live_session.hpp"
+#include "core/live_recognizer.hpp"
+#include "core/simulator.hpp"
+#include "core/virtual_robot.hpp"
+#include "io/stream_transport.hpp"
+
+namespace ta {
+namespace {
+
+struct Fixture {
+  Study study;
+  std::shared_ptr<const LiveModel> model;
+  Fixture() {
+    SimulatorOptions so;
+    so.participants = 3;
+    study = simulateStudy(so);
+    LiveTrainOptions o;
+    o.forest.trees = 30;
+    model = std::make_shared<const LiveModel>(trainLiveModel(study, o));
+  }
+};
+
+VirtualRobotOptions firstTrials(int n) {
+  VirtualRobotOptions vo;
+  vo.trials.resize(static_cast<size_t>(n));
+  std::iota(vo.trials.begin(), vo.trials.end(), 0);
+  return vo;
+}
+
+TEST(AppLiveSession, StreamsIntoSnapshotsAndStops) {
+  const Fixture fx;
+  app::LiveSession session(fx.model, "tcp://127.0.0.1:0");
+  ASSERT_GT(session.port(), 0);
+  std::atomic<int> published{0};
+  session.setOnPublish([&] { ++published; });
+
+  uint64_t framesSent = 0;
+  {
+    auto out = io::FrameSender::open(
+        io::StreamAddress::parse("tcp://127.0.0.1:" + std::to_string(session.port())));
+    VirtualRobot robot(fx.study, firstTrials(4));
+    Frame f;
+    while (robot.next(f))
+      out->send(f);
+    framesSent = robot.framesSent();
+  }  // closing the sender ends the stream
+
+  // The same frames in-process: the touches the session must report.
+  LiveRecognizer direct(fx.model);
+  std::vector<int> directEmotions;
+  {
+    VirtualRobot robot(fx.study, firstTrials(4));
+    Frame f;
+    while (robot.next(f))
+      if (direct.push(f) && direct.estimate().final && direct.estimate().valid)
+        directEmotions.push_back(direct.estimate().emotion);
+  }
+  ASSERT_GE(directEmotions.size(), 3u);
+
+  // Liveness only: a slow (sanitizer) build takes longer, the outcome is the same.
+  std::shared_ptr<const app::LiveSnapshot> snap;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    snap = session.snapshot();
+    if (snap && snap->decisions.size() >= directEmotions.size() &&
+        snap->stream.frames + 1 >= framesSent)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(snap);
+  EXPECT_GT(published.load(), 0);
+  EXPECT_EQ(snap->stream.problems(), 0u);
+  EXPECT_EQ(snap->mismatchedFrames, 0u);
+  EXPECT_EQ(snap->pressure.size(), fx.study.layout.pressure.size());  // the last frame is shown
+  ASSERT_EQ(snap->decisions.size(), directEmotions.size());
+  for (size_t i = 0; i < directEmotions.size(); ++i)
+    EXPECT_EQ(snap->decisions[i].emotion, directEmotions[i]) << "touch " << i;
+  EXPECT_GT(snap->latencyP99, 0);
+
+  session.stop();
+  EXPECT_FALSE(session.snapshot()->status.empty());
+}
+
+TEST(AppLiveSession, BadAddressIsAClearError) {
+  const Fixture fx;
+  EXPECT_ANY_THROW(app::LiveSession(fx.model, "carrier-pigeon://nowhere"));
+}
+
+}  // namespace
+}  // namespace ta
