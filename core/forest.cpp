@@ -74,7 +74,6 @@ struct Workspace {
   std::vector<uint64_t> keys;          // (code << 48 | class << 32 | weight) for the sort path
   std::vector<uint64_t> sortedKeys;
   std::vector<uint64_t> radixTemp;
-  std::vector<uint32_t> binStart;  // counting sort: 257 entries
   // The unweighted kernels (core/forest_split.hpp). hist16 and binDraws are all zero between uses.
   std::vector<uint32_t> classDraws;  // per node row: class << 16 | draws
   std::vector<uint32_t> keys32, keysTemp32;
@@ -158,7 +157,6 @@ class TreeGrower {
     ws_.nodeCountInt.resize(size_t(c));
     ws_.classLeftW.resize(size_t(c));
     ws_.nodeCountW.resize(size_t(c));
-    ws_.binStart.resize(257);
     if (fastPath_) {
       const size_t rows = ws_.index.size();
       ws_.classDraws.resize(rows);
@@ -326,7 +324,7 @@ class TreeGrower {
         }
         found = sweep_(hist, binDraws, occupied, node, best.score);
       } else {
-        sortByCode(col, idx, classDraws, m, bins, keys);
+        sortByCode(col, idx, classDraws, m, bins, keys, ws_.keysTemp32.data());
         if ((keys[0] >> detail::kKeyCodeShift) == (keys[m - 1] >> detail::kKeyCodeShift))
           continue;  // constant in this node
         int64_t* left = ws_.left64.data();
@@ -344,13 +342,15 @@ class TreeGrower {
     return best;
   }
 
-  // keys[0..m) = code << 24 | classDraws, ascending by code.
-  void sortByCode(const uint8_t* col, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
-                  int bins, uint32_t* keys) {
-    constexpr int s = detail::kKeyCodeShift;
+  // keys[0..m) = code << (bits of Key - 8) | payload[q], ascending by code; stable but for the
+  // smallest nodes (insertion sort on the whole key), which the sweeps do not depend on.
+  template <typename Key>
+  static void sortByCode(const uint8_t* col, const uint32_t* idx, const Key* payload, uint32_t m,
+                         int bins, Key* keys, Key* tmp) {
+    constexpr int s = int(sizeof(Key)) * 8 - 8;
     if (m <= 16) {
       for (uint32_t q = 0; q < m; ++q) {
-        const uint32_t v = (uint32_t(col[idx[q]]) << s) | classDraws[q];
+        const Key v = (Key(col[idx[q]]) << s) | payload[q];
         uint32_t r = q;
         while (r > 0 && keys[r - 1] > v) {
           keys[r] = keys[r - 1];
@@ -367,11 +367,10 @@ class TreeGrower {
         start[b + 1] += start[b];
       for (uint32_t q = 0; q < m; ++q) {
         const uint32_t code = col[idx[q]];
-        keys[start[code]++] = (code << s) | classDraws[q];
+        keys[start[code]++] = (Key(code) << s) | payload[q];
       }
     } else {
-      // Two stable passes on 4-bit digits of the code: O(m + 16).
-      uint32_t* tmp = ws_.keysTemp32.data();
+      // Mid-size node, many bins: two stable passes on 4-bit digits of the code, O(m + 16).
       uint32_t lo[17] = {0}, hi[17] = {0};
       for (uint32_t q = 0; q < m; ++q) {
         const uint32_t code = col[idx[q]];
@@ -384,10 +383,10 @@ class TreeGrower {
       }
       for (uint32_t q = 0; q < m; ++q) {
         const uint32_t code = col[idx[q]];
-        tmp[lo[code & 15]++] = (code << s) | classDraws[q];
+        tmp[lo[code & 15]++] = (Key(code) << s) | payload[q];
       }
       for (uint32_t q = 0; q < m; ++q) {
-        const uint32_t key = tmp[q];
+        const Key key = tmp[q];
         keys[hi[key >> (s + 4)]++] = key;
       }
     }
@@ -420,52 +419,7 @@ class TreeGrower {
       const uint8_t* col = d.column(f);
       const int bins = d.binCount[size_t(f)];
       if (bins < 2) continue;
-      if (m <= 16) {
-        for (uint32_t q = 0; q < m; ++q)
-          keys[q] = (uint64_t(col[idx[q]]) << 56) | sorted[q];
-        for (uint32_t q = 1; q < m; ++q) {
-          const uint64_t v = keys[q];
-          uint32_t r = q;
-          while (r > 0 && keys[r - 1] > v) {
-            keys[r] = keys[r - 1];
-            --r;
-          }
-          keys[r] = v;
-        }
-      } else if (bins <= 32 || m >= 4 * uint32_t(bins)) {
-        // Counting sort by code (only this column's bins): O(m + bins).
-        uint32_t* start = ws_.binStart.data();
-        std::fill(start, start + bins + 1, 0u);
-        for (uint32_t q = 0; q < m; ++q)
-          ++start[col[idx[q]] + 1];
-        for (int b = 0; b < bins; ++b)
-          start[b + 1] += start[b];
-        for (uint32_t q = 0; q < m; ++q) {
-          const uint8_t code = col[idx[q]];
-          keys[start[code]++] = (uint64_t(code) << 56) | sorted[q];
-        }
-      } else {
-        // Mid-size node, many bins: two stable passes on 4-bit digits, O(m + 16).
-        uint64_t* tmp = ws_.radixTemp.data();
-        uint32_t lo[17] = {0}, hi[17] = {0};
-        for (uint32_t q = 0; q < m; ++q) {
-          const uint8_t code = col[idx[q]];
-          ++lo[(code & 15) + 1];
-          ++hi[(code >> 4) + 1];
-        }
-        for (int b = 0; b < 16; ++b) {
-          lo[b + 1] += lo[b];
-          hi[b + 1] += hi[b];
-        }
-        for (uint32_t q = 0; q < m; ++q) {
-          const uint8_t code = col[idx[q]];
-          tmp[lo[code & 15]++] = (uint64_t(code) << 56) | sorted[q];
-        }
-        for (uint32_t q = 0; q < m; ++q) {
-          const uint64_t key = tmp[q];
-          keys[hi[key >> 60]++] = key;
-        }
-      }
+      sortByCode(col, idx, sorted, m, bins, keys, ws_.radixTemp.data());
       const uint64_t* ordered = keys;
       if ((ordered[0] >> 56) == (ordered[m - 1] >> 56)) continue;  // constant in this node
       std::fill(left, left + ctx_.classes, W(0));
