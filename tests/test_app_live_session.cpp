@@ -4,40 +4,25 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <numeric>
 #include <thread>
 
 #include "app/live_session.hpp"
 #include "core/live_recognizer.hpp"
-#include "core/simulator.hpp"
 #include "core/virtual_robot.hpp"
 #include "io/stream_transport.hpp"
+#include "tests/live_fixture.hpp"
 
 namespace ta {
 namespace {
 
-struct Fixture {
-  Study study;
-  std::shared_ptr<const LiveModel> model;
-  Fixture() {
-    SimulatorOptions so;
-    so.participants = 3;
-    study = simulateStudy(so);
-    LiveTrainOptions o;
-    o.forest.trees = 30;
-    model = std::make_shared<const LiveModel>(trainLiveModel(study, o));
-  }
-};
-
 VirtualRobotOptions firstTrials(int n) {
   VirtualRobotOptions vo;
-  vo.trials.resize(static_cast<size_t>(n));
-  std::iota(vo.trials.begin(), vo.trials.end(), 0);
+  vo.trials = testing::firstTrials(n);
   return vo;
 }
 
 TEST(AppLiveSession, StreamsIntoSnapshotsAndStops) {
-  const Fixture fx;
+  const testing::LiveFixture& fx = testing::liveFixture();
   app::LiveSession session(fx.model, "tcp://127.0.0.1:0");
   ASSERT_GT(session.port(), 0);
   std::atomic<int> published{0};
@@ -91,7 +76,7 @@ TEST(AppLiveSession, StreamsIntoSnapshotsAndStops) {
 }
 
 TEST(AppLiveSession, BadAddressIsAClearError) {
-  const Fixture fx;
+  const testing::LiveFixture& fx = testing::liveFixture();
   EXPECT_ANY_THROW(app::LiveSession(fx.model, "carrier-pigeon://nowhere"));
 }
 

@@ -17,32 +17,17 @@
 #include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
 #include "io/stream_transport.hpp"
+#include "tests/live_fixture.hpp"
 
 namespace ta {
 namespace {
 
-// A small simulated study and a small model, shared by the tests (built once).
-struct Fixture {
-  Study study;
-  std::shared_ptr<const LiveModel> model;
-  Fixture() {
-    SimulatorOptions so;
-    so.participants = 3;
-    study = simulateStudy(so);
-    LiveTrainOptions o;
-    o.forest.trees = 40;
-    model = std::make_shared<const LiveModel>(trainLiveModel(study, o));
-  }
-};
+using Fixture = testing::LiveFixture;
 const Fixture& fixture() {
-  static Fixture f;
-  return f;
+  return testing::liveFixture();
 }
-
 std::vector<int> someTrials(int n) {
-  std::vector<int> t(static_cast<size_t>(n));
-  std::iota(t.begin(), t.end(), 0);
-  return t;
+  return testing::firstTrials(n);
 }
 
 struct Decision {
