@@ -11,27 +11,20 @@
 #include <string>
 
 #include "io/study_h5.hpp"
+#include "tests/command_runner.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
 const std::string kExample = std::string(TOUCHAFFECT_SOURCE_DIR) + "/tests/data/example";
 
-struct CommandResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using ta::testing::CommandResult;
+using ta::testing::slurp;
 
 class IoCommands : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (std::string(TOUCHAFFECT_BINARY).empty() || !fs::exists(TOUCHAFFECT_BINARY))
-      GTEST_SKIP() << "touchaffect executable not built";
+    if (!ta::testing::touchaffectBuilt()) GTEST_SKIP() << "touchaffect executable not built";
     dir_ = fs::temp_directory_path() /
            ("ta_cmd_" + std::to_string(::getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
@@ -42,17 +35,7 @@ class IoCommands : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
 
-  CommandResult run(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("'") + TOUCHAFFECT_BINARY + "' " + args + " >'" +
-                            out.string() + "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    CommandResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  CommandResult run(const std::string& args) { return ta::testing::runTouchaffect(args, dir_); }
 
   fs::path dir_;
 };

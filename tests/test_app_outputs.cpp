@@ -13,6 +13,7 @@
 
 #include "app/output_check.hpp"
 #include "core/error.hpp"
+#include "tests/command_runner.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -20,15 +21,8 @@ namespace fs = std::filesystem;
 // sysfs takes no new files, not even from root (a chmod'ed directory would not stop root).
 const std::string kUnwritableDir = "/sys";
 
-struct CommandResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using ta::testing::CommandResult;
+using ta::testing::slurp;
 
 class Outputs : public ::testing::Test {
  protected:
@@ -60,20 +54,8 @@ class Outputs : public ::testing::Test {
     return n;
   }
 
-  bool binaryBuilt() const {
-    return !std::string(TOUCHAFFECT_BINARY).empty() && fs::exists(TOUCHAFFECT_BINARY);
-  }
-  CommandResult run(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("'") + TOUCHAFFECT_BINARY + "' " + args + " >'" +
-                            out.string() + "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    CommandResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  bool binaryBuilt() const { return ta::testing::touchaffectBuilt(); }
+  CommandResult run(const std::string& args) { return ta::testing::runTouchaffect(args, dir_); }
 
   fs::path dir_, out_;
 };
