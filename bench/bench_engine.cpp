@@ -54,8 +54,9 @@ const ta::Study& defaultSizeStudy() {
   return study;
 }
 
-void BM_ExtractFeatures(benchmark::State& state) {
-  const ta::Study& study = defaultSizeStudy();
+// Features of every trial of `study`, on state.range(0) threads. CPU = the whole process (both
+// threads), wall = real time.
+void extractFeaturesOf(benchmark::State& state, const ta::Study& study) {
   ta::FeatureOptions options;
   options.threads = int(state.range(0));
   for (auto _ : state) {
@@ -64,7 +65,10 @@ void BM_ExtractFeatures(benchmark::State& state) {
   }
   state.counters["trials"] = double(study.trials.size());
 }
-// CPU = the whole process (both threads), wall = real time.
+
+void BM_ExtractFeatures(benchmark::State& state) {
+  extractFeaturesOf(state, defaultSizeStudy());
+}
 BENCHMARK(BM_ExtractFeatures)
     ->Arg(1)
     ->Arg(2)
@@ -76,13 +80,7 @@ BENCHMARK(BM_ExtractFeatures)
 // 10-bit FSR readings that are mostly 0, quantised accelerometer), the data the app extracts.
 void BM_ExtractFeaturesSimulated(benchmark::State& state) {
   static const ta::Study study = ta::simulateStudy();
-  ta::FeatureOptions options;
-  options.threads = int(state.range(0));
-  for (auto _ : state) {
-    ta::FeatureMatrix x = ta::extractFeatures(study, options);
-    benchmark::DoNotOptimize(x.data());
-  }
-  state.counters["trials"] = double(study.trials.size());
+  extractFeaturesOf(state, study);
 }
 BENCHMARK(BM_ExtractFeaturesSimulated)
     ->Arg(1)

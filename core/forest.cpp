@@ -275,6 +275,15 @@ class TreeGrower {
     node.left = bestClass;
   }
 
+  // The k-th of the node's mtry candidate features: a partial Fisher-Yates over featurePerm, so
+  // the candidates are distinct.
+  int drawCandidate(int k, Rng& rng) {
+    int* perm = ws_.featurePerm.data();
+    const int j = k + int(rng.below(uint32_t(ctx_.data->features - k)));
+    std::swap(perm[k], perm[j]);
+    return perm[k];
+  }
+
   // The unweighted split search (core/forest_split.hpp): with <= 32 classes the histogram kernel
   // for every node (measured faster than sorting even for nodes of a few rows: it has no
   // data-dependent branches), else a sort of 32-bit keys and one sweep.
@@ -284,7 +293,6 @@ class TreeGrower {
     const detail::BinnedData& d = *ctx_.data;
     const int p = d.features;
     const int mtry = std::min(ctx_.mtry, p);
-    int* perm = ws_.featurePerm.data();
     Split best;
     const uint32_t m = job.end - job.start;
     const uint32_t* idx = ws_.index.data() + job.start;
@@ -302,10 +310,7 @@ class TreeGrower {
     const bool histogramFits = L > 0 && total <= 32767;
     uint32_t* keys = ws_.keys32.data();
     for (int k = 0; k < mtry; ++k) {
-      // Partial Fisher-Yates: mtry distinct features per node.
-      const int j = k + int(rng.below(uint32_t(p - k)));
-      std::swap(perm[k], perm[j]);
-      const int f = perm[k];
+      const int f = drawCandidate(k, rng);
       const uint8_t* col = d.column(f);
       const int bins = d.binCount[size_t(f)];
       if (bins < 2) continue;
@@ -398,7 +403,6 @@ class TreeGrower {
     const detail::BinnedData& d = *ctx_.data;
     const int p = d.features;
     const int mtry = std::min(ctx_.mtry, p);
-    int* perm = ws_.featurePerm.data();
     Split best;
     const uint32_t m = job.end - job.start;
     const uint32_t* idx = ws_.index.data() + job.start;
@@ -412,10 +416,7 @@ class TreeGrower {
       sorted[j] = (uint64_t(uint32_t(labels[row])) << 32) | mult[row];
     }
     for (int k = 0; k < mtry; ++k) {
-      // Partial Fisher-Yates: mtry distinct features per node.
-      const int j = k + int(rng.below(uint32_t(p - k)));
-      std::swap(perm[k], perm[j]);
-      const int f = perm[k];
+      const int f = drawCandidate(k, rng);
       const uint8_t* col = d.column(f);
       const int bins = d.binCount[size_t(f)];
       if (bins < 2) continue;
