@@ -164,8 +164,13 @@ class TreeGrower {
       ws_.keysTemp32.resize(rows);
       ws_.left64.assign(size_t(c), 0);
       ws_.nodeCount32.assign(size_t(std::max(c, lanes_)), 0);
-      ws_.hist16.assign(size_t(256 * lanes_), 0);
-      ws_.binDraws.assign(256, 0);
+      // All zero between uses (every sweep re-zeroes what its scatter wrote): set once per
+      // workspace, not per tree (8-16 KB a tree is a tenth of a small per-participant tree).
+      const size_t histogramSize = size_t(detail::kHistogramRows * lanes_);
+      if (ws_.hist16.size() != histogramSize) {
+        ws_.hist16.assign(histogramSize, 0);
+        ws_.binDraws.assign(detail::kHistogramRows, 0);
+      }
     }
     ws_.keys.resize(ws_.index.size());
     ws_.sortedKeys.resize(ws_.index.size());
@@ -318,16 +323,30 @@ class TreeGrower {
       if (histogramFits) {
         int16_t* hist = ws_.hist16.data();
         int32_t* binDraws = ws_.binDraws.data();
-        uint64_t occupied[4] = {0, 0, 0, 0};
-        for (uint32_t q = 0; q < m; ++q) {
-          const uint32_t code = col[idx[q]];
-          const uint32_t e = classDraws[q];
-          const int32_t w = int32_t(e & detail::kKeyDrawsMask);
-          hist[code * uint32_t(L) + (e >> detail::kKeyClassShift)] += int16_t(w);
-          binDraws[code] += w;
-          occupied[code >> 6] |= uint64_t(1) << (code & 63);
+        uint16_t codes[256 + 4];
+        int occupiedCodes;
+        const auto scatter = [&](auto&& mark) {
+#pragma GCC unroll 4
+          for (uint32_t q = 0; q < m; ++q) {
+            const uint32_t code = col[idx[q]];
+            const uint32_t e = classDraws[q];
+            const int32_t w = int32_t(e & detail::kKeyDrawsMask);
+            hist[code * uint32_t(L) + (e >> detail::kKeyClassShift)] += int16_t(w);
+            binDraws[code] += w;
+            mark(code);
+          }
+        };
+        // A node with few rows per bin marks its occupied codes in a bitmap while scattering;
+        // otherwise a vectorised scan of the draws per code is cheaper (measured with callgrind).
+        if (m * 8 < uint32_t(bins)) {
+          uint64_t occupied[4] = {0, 0, 0, 0};
+          scatter([&](uint32_t code) { occupied[code >> 6] |= uint64_t(1) << (code & 63); });
+          occupiedCodes = detail::listOccupied(occupied, codes);
+        } else {
+          scatter([](uint32_t) {});
+          occupiedCodes = detail::listOccupiedOfDraws(binDraws, bins, codes);
         }
-        found = sweep_(hist, binDraws, occupied, node, best.score);
+        found = sweep_(hist, binDraws, codes, occupiedCodes, node, best.score);
       } else {
         sortByCode(col, idx, classDraws, m, bins, keys, ws_.keysTemp32.data());
         if ((keys[0] >> detail::kKeyCodeShift) == (keys[m - 1] >> detail::kKeyCodeShift))
@@ -477,7 +496,7 @@ class TreeGrower {
 
   const TrainContext& ctx_;
   Workspace& ws_;
-  using HistogramKernel = detail::Boundary (*)(int16_t*, int32_t*, const uint64_t*,
+  using HistogramKernel = detail::Boundary (*)(int16_t*, int32_t*, const uint16_t*, int,
                                                const detail::NodeClasses&, double);
   static HistogramKernel histogramKernel(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)

@@ -27,6 +27,10 @@ constexpr int kKeyCodeShift = 24;
 constexpr int kKeyClassShift = 16;
 constexpr uint32_t kKeyDrawsMask = 0xFFFF;
 
+// Histogram rows: one per 8-bit code plus kEmptyCode, a row that is always zero.
+constexpr int kEmptyCode = 256;
+constexpr int kHistogramRows = 257;
+
 struct NodeClasses {
   const int32_t* count;  // per class, zero padded to the kernel's lane count
   int64_t total;         // sum of counts (bootstrap draws in the node)
@@ -74,12 +78,38 @@ inline Boundary sweepSortedKeys(const uint32_t* keys, uint32_t m, const NodeClas
   return best;
 }
 
-// hist[code * L + class]: draws (int16); binDraws[code]: their sum; occupied: bit per code with
-// draws. Visits the occupied codes in ascending order and zeroes what it reads, so the caller's
-// buffers are all zero again afterwards. The node total must be <= 32767 (int16 lanes; the
-// pmaddwd sums stay below 2^31).
+// The occupied codes of a node's candidate column, ascending, padded with kEmptyCode to a
+// multiple of 4 (codes needs 256 + 4 slots); returns how many are real.
+// From a bitmap of the occupied codes (built while scattering; for small nodes):
+inline int listOccupied(const uint64_t occupied[4], uint16_t* codes) {
+  int n = 0;
+  for (int word = 0; word < 4; ++word)
+    for (uint64_t bits = occupied[word]; bits != 0; bits &= bits - 1)
+      codes[n++] = uint16_t(word * 64 + __builtin_ctzll(bits));
+  for (int i = 0; i < 4; ++i)
+    codes[n + i] = kEmptyCode;
+  return n;
+}
+
+// From the draws per code (a scan of the first `bins` codes; for larger nodes, where it is
+// cheaper than a bitmap update per row).
+inline int listOccupied(const int32_t* binDraws, int bins, uint16_t* codes) {
+  int n = 0;
+  for (int b = 0; b < bins; ++b) {
+    codes[n] = uint16_t(b);
+    n += binDraws[b] != 0;
+  }
+  for (int i = 0; i < 4; ++i)
+    codes[n + i] = kEmptyCode;
+  return n;
+}
+
+// hist[code * L + class]: draws (int16); binDraws[code]: their sum; codes[0..n): the occupied
+// codes ascending (listOccupied). Zeroes what it reads, so the caller's buffers are all zero
+// again afterwards. The node total must be <= 32767 (int16 lanes; the pmaddwd sums stay below
+// 2^31).
 template <int L>
-Boundary sweepHistogram(int16_t* hist, int32_t* binDraws, const uint64_t occupied[4],
+Boundary sweepHistogram(int16_t* hist, int32_t* binDraws, const uint16_t* codes, int n,
                         const NodeClasses& node, double floor) {
   static_assert(L % 8 == 0);
   Boundary best{floor, -1};
@@ -97,54 +127,80 @@ Boundary sweepHistogram(int16_t* hist, int32_t* binDraws, const uint64_t occupie
 #else
   int32_t left[L] = {};
 #endif
-  for (int word = 0; word < 4; ++word) {
-    for (uint64_t bits = occupied[word]; bits != 0; bits &= bits - 1) {
-      const int b = word * 64 + __builtin_ctzll(bits);
-      nLeft += binDraws[b];
-      binDraws[b] = 0;
-      int16_t* h = hist + b * L;
+  for (int i = 0; i < n; ++i) {
+    const int b = codes[i];
+    nLeft += binDraws[b];
+    binDraws[b] = 0;
+    int16_t* h = hist + b * L;
 #if defined(__SSE2__)
-      __m128i* hv = reinterpret_cast<__m128i*>(h);
-      __m128i sq = _mm_setzero_si128(), dt = _mm_setzero_si128();
-      for (int v = 0; v < V; ++v) {
-        left[v] = _mm_add_epi16(left[v], _mm_loadu_si128(hv + v));
-        _mm_storeu_si128(hv + v, _mm_setzero_si128());
-        sq = _mm_add_epi32(sq, _mm_madd_epi16(left[v], left[v]));
-        dt = _mm_add_epi32(dt, _mm_madd_epi16(left[v], count[v]));
-      }
-      if (nLeft == node.total) continue;  // the last code: no boundary after it
-      // [sq0+sq2, sq1+sq3, dt0+dt2, dt1+dt3], then pairwise: lane 0 = sum sq, lane 2 = sum dt.
-      __m128i s = _mm_add_epi32(_mm_unpacklo_epi64(sq, dt), _mm_unpackhi_epi64(sq, dt));
-      s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xB1));
-      const int64_t sumLeftSq = _mm_cvtsi128_si32(s);
-      const int64_t dot = _mm_cvtsi128_si32(_mm_unpackhi_epi64(s, s));
-#else
-      int64_t sumLeftSq = 0, dot = 0;
-      for (int c = 0; c < L; ++c) {
-        left[c] += h[c];
-        h[c] = 0;
-        sumLeftSq += int64_t(left[c]) * left[c];
-        dot += int64_t(left[c]) * node.count[c];
-      }
-      if (nLeft == node.total) continue;
-#endif
-      if (improves(sumLeftSq, dot, nLeft, node, best.score)) best.bin = b;
+    __m128i* hv = reinterpret_cast<__m128i*>(h);
+    __m128i sq = _mm_setzero_si128(), dt = _mm_setzero_si128();
+    for (int v = 0; v < V; ++v) {
+      left[v] = _mm_add_epi16(left[v], _mm_loadu_si128(hv + v));
+      _mm_storeu_si128(hv + v, _mm_setzero_si128());
+      sq = _mm_add_epi32(sq, _mm_madd_epi16(left[v], left[v]));
+      dt = _mm_add_epi32(dt, _mm_madd_epi16(left[v], count[v]));
     }
+    if (nLeft == node.total) continue;  // the last code: no boundary after it
+    // [sq0+sq2, sq1+sq3, dt0+dt2, dt1+dt3], then pairwise: lane 0 = sum sq, lane 2 = sum dt.
+    __m128i s = _mm_add_epi32(_mm_unpacklo_epi64(sq, dt), _mm_unpackhi_epi64(sq, dt));
+    s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xB1));
+    const int64_t sumLeftSq = _mm_cvtsi128_si32(s);
+    const int64_t dot = _mm_cvtsi128_si32(_mm_unpackhi_epi64(s, s));
+#else
+    int64_t sumLeftSq = 0, dot = 0;
+    for (int c = 0; c < L; ++c) {
+      left[c] += h[c];
+      h[c] = 0;
+      sumLeftSq += int64_t(left[c]) * left[c];
+      dot += int64_t(left[c]) * node.count[c];
+    }
+    if (nLeft == node.total) continue;
+#endif
+    if (improves(sumLeftSq, dot, nLeft, node, best.score)) best.bin = b;
   }
   return best;
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TA_HAVE_AVX2_KERNEL 1
-// The same sweep with 16 int16 lanes per AVX2 register (chosen at run time, see cpuHasAvx2).
+// Adds code b's histogram row to the left counts (and zeroes it); yields the left draws and
+// sum l^2, sum l*n in 8 int32 lanes each.
+template <int L>
+__attribute__((target("avx2"), always_inline)) inline int32_t addCodeAvx2(
+    int b, int16_t* hist, int32_t* binDraws, __m256i* left, const __m256i* count, int32_t& nLeft,
+    __m256i& sq, __m256i& dt) {
+  nLeft += binDraws[b];
+  binDraws[b] = 0;
+  __m256i* hv = reinterpret_cast<__m256i*>(hist + b * L);
+  sq = dt = _mm256_setzero_si256();
+  for (int v = 0; v < L / 16; ++v) {
+    left[v] = _mm256_add_epi16(left[v], _mm256_loadu_si256(hv + v));
+    _mm256_storeu_si256(hv + v, _mm256_setzero_si256());
+    sq = _mm256_add_epi32(sq, _mm256_madd_epi16(left[v], left[v]));
+    dt = _mm256_add_epi32(dt, _mm256_madd_epi16(left[v], count[v]));
+  }
+  return nLeft;
+}
+
+// The same sweep with 16 int16 lanes per AVX2 register (chosen at run time, see cpuHasAvx2),
+// four occupied codes at a time, without a data-dependent branch but the rare improvement:
+// - the occupied codes come padded to a multiple of 4 with the always-empty code kEmptyCode (its
+//   row adds nothing, so a padding lane repeats the last real boundary, after which nLeft = total);
+// - the four codes' sum l^2 and sum l*n are reduced together (three hadds, not one reduction per
+//   code) and their scores compared with the best in 4 double lanes;
+// - only when a lane beats the best are the batch's codes re-scored one by one with improves(),
+//   in order, so the chosen boundary is exactly the sequential one (a lane that does not beat the
+//   older, lower best cannot beat a later one). The double operations are improves()'s, in its
+//   order, with no FMA in this target, so the vector test rounds identically.
+// hist and binDraws need kHistogramRows rows (the last one zero).
 template <int L>
 __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32_t* binDraws,
-                                                            const uint64_t occupied[4],
+                                                            const uint16_t* codes, int n,
                                                             const NodeClasses& node, double floor) {
   static_assert(L % 16 == 0);
   constexpr int V = L / 16;
   Boundary best{floor, -1};
-  int64_t nLeft = 0;
   __m256i left[V], count[V];
   for (int v = 0; v < V; ++v) {
     left[v] = _mm256_setzero_si256();
@@ -153,30 +209,82 @@ __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32
       c[i] = int16_t(node.count[16 * v + i]);
     count[v] = _mm256_load_si256(reinterpret_cast<const __m256i*>(c));
   }
-  for (int word = 0; word < 4; ++word) {
-    for (uint64_t bits = occupied[word]; bits != 0; bits &= bits - 1) {
-      const int b = word * 64 + __builtin_ctzll(bits);
-      nLeft += binDraws[b];
-      binDraws[b] = 0;
-      __m256i* hv = reinterpret_cast<__m256i*>(hist + b * L);
-      __m256i sq = _mm256_setzero_si256(), dt = _mm256_setzero_si256();
-      for (int v = 0; v < V; ++v) {
-        left[v] = _mm256_add_epi16(left[v], _mm256_loadu_si256(hv + v));
-        _mm256_storeu_si256(hv + v, _mm256_setzero_si256());
-        sq = _mm256_add_epi32(sq, _mm256_madd_epi16(left[v], left[v]));
-        dt = _mm256_add_epi32(dt, _mm256_madd_epi16(left[v], count[v]));
-      }
-      if (nLeft == node.total) continue;  // the last code: no boundary after it
-      // 8 + 8 lanes -> [sq, sq, dt, dt] partial sums -> lane 0 = sum sq, lane 2 = sum dt.
-      const __m256i pair = _mm256_hadd_epi32(sq, dt);  // per 128-bit half: sq01 sq23 dt01 dt23
-      __m128i s = _mm_add_epi32(_mm256_castsi256_si128(pair), _mm256_extracti128_si256(pair, 1));
-      s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xB1));
-      const int64_t sumLeftSq = _mm_cvtsi128_si32(s);
-      const int64_t dot = _mm_cvtsi128_si32(_mm_unpackhi_epi64(s, s));
-      if (improves(sumLeftSq, dot, nLeft, node, best.score)) best.bin = b;
-    }
+  const __m256d total = _mm256_set1_pd(double(node.total));
+  const __m256d sumSq = _mm256_set1_pd(double(node.sumSq));
+  int32_t nLeft = 0;
+  for (int i = 0; i < n; i += 4) {
+    __m256i sq0, sq1, sq2, sq3, dt0, dt1, dt2, dt3;
+    const int32_t n0 = addCodeAvx2<L>(codes[i], hist, binDraws, left, count, nLeft, sq0, dt0);
+    const int32_t n1 = addCodeAvx2<L>(codes[i + 1], hist, binDraws, left, count, nLeft, sq1, dt1);
+    const int32_t n2 = addCodeAvx2<L>(codes[i + 2], hist, binDraws, left, count, nLeft, sq2, dt2);
+    const int32_t n3 = addCodeAvx2<L>(codes[i + 3], hist, binDraws, left, count, nLeft, sq3, dt3);
+    // 8 lanes per code -> one int32 per code: lane j = code i + j.
+    const __m256i sq4 = _mm256_hadd_epi32(_mm256_hadd_epi32(sq0, sq1), _mm256_hadd_epi32(sq2, sq3));
+    const __m256i dt4 = _mm256_hadd_epi32(_mm256_hadd_epi32(dt0, dt1), _mm256_hadd_epi32(dt2, dt3));
+    const __m128i sumLeftSqI =
+        _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1));
+    const __m128i dotI =
+        _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1));
+    const __m128i nLeftI = _mm_setr_epi32(n0, n1, n2, n3);
+    // As improves(): every integer here is below 2^53, so exact in a double.
+    const __m256d sumLeft = _mm256_cvtepi32_pd(sumLeftSqI);
+    const __m256d dot = _mm256_cvtepi32_pd(dotI);
+    const __m256d leftN = _mm256_cvtepi32_pd(nLeftI);
+    const __m256d sumRight = _mm256_add_pd(_mm256_sub_pd(sumSq, _mm256_add_pd(dot, dot)), sumLeft);
+    const __m256d rightN = _mm256_sub_pd(total, leftN);
+    const __m256d num =
+        _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
+    const __m256d den = _mm256_mul_pd(leftN, rightN);
+    // After the last code (nLeft == total) num = den = 0: never greater than best * 0.
+    const __m256d better =
+        _mm256_cmp_pd(num, _mm256_mul_pd(_mm256_set1_pd(best.score), den), _CMP_GT_OQ);
+    if (_mm256_movemask_pd(better) == 0) [[likely]]
+      continue;
+    alignas(16) int32_t sumLeftSqOf[4], dotOf[4], nLeftOf[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(sumLeftSqOf), sumLeftSqI);
+    _mm_store_si128(reinterpret_cast<__m128i*>(dotOf), dotI);
+    _mm_store_si128(reinterpret_cast<__m128i*>(nLeftOf), nLeftI);
+    for (int j = 0; j < 4 && i + j < n; ++j)
+      if (nLeftOf[j] != node.total &&
+          improves(sumLeftSqOf[j], dotOf[j], nLeftOf[j], node, best.score))
+        best.bin = codes[i + j];
   }
   return best;
+}
+
+// listOccupied(binDraws, bins, codes) with 8 codes per step: a compare gives an 8-bit mask of
+// the occupied ones, and a table maps each mask to its set positions (left-packed).
+struct PackedPositions {
+  alignas(16) uint8_t at[256][8];
+  uint8_t count[256];
+  constexpr PackedPositions() : at(), count() {
+    for (int mask = 0; mask < 256; ++mask) {
+      int n = 0;
+      for (int bit = 0; bit < 8; ++bit)
+        if (mask >> bit & 1) at[mask][n++] = uint8_t(bit);
+      count[mask] = uint8_t(n);
+    }
+  }
+};
+inline constexpr PackedPositions kPackedPositions{};
+
+__attribute__((target("avx2"))) inline int listOccupiedAvx2(const int32_t* binDraws, int bins,
+                                                            uint16_t* codes) {
+  int n = 0;
+  const __m256i zero = _mm256_setzero_si256();
+  for (int b = 0; b < bins; b += 8) {  // binDraws has kHistogramRows >= 256 + 1 entries
+    const __m256i draws = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(binDraws + b));
+    int mask = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(draws, zero)));
+    if (bins - b < 8) mask &= (1 << (bins - b)) - 1;
+    const __m128i at = _mm_cvtepu8_epi16(
+        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(kPackedPositions.at[mask])));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(codes + n),
+                     _mm_add_epi16(at, _mm_set1_epi16(int16_t(b))));
+    n += kPackedPositions.count[mask];
+  }
+  for (int i = 0; i < 4; ++i)
+    codes[n + i] = kEmptyCode;
+  return n;
 }
 
 inline bool cpuHasAvx2() {
@@ -184,5 +292,13 @@ inline bool cpuHasAvx2() {
   return has;
 }
 #endif
+
+// listOccupied from the draws per code, vectorised where the CPU allows.
+inline int listOccupiedOfDraws(const int32_t* binDraws, int bins, uint16_t* codes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+  if (cpuHasAvx2()) return listOccupiedAvx2(binDraws, bins, codes);
+#endif
+  return listOccupied(binDraws, bins, codes);
+}
 
 }  // namespace ta::detail

@@ -72,8 +72,8 @@ Node nodeOf(const std::vector<Row>& rows, int lanes) {
 
 template <int L, typename Kernel>
 Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel) {
-  std::vector<int16_t> hist(256 * L, 0);
-  std::vector<int32_t> binDraws(256, 0);
+  std::vector<int16_t> hist(ta::detail::kHistogramRows * L, 0);
+  std::vector<int32_t> binDraws(ta::detail::kHistogramRows, 0);
   uint64_t occupied[4] = {0, 0, 0, 0};
   for (const Row& r : rows) {
     hist[size_t(r.code * L + r.cls)] += int16_t(r.draws);
@@ -81,7 +81,14 @@ Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel) {
     occupied[r.code >> 6] |= uint64_t(1) << (r.code & 63);
   }
   const Node node = nodeOf(rows, L);
-  const Boundary b = kernel(hist.data(), binDraws.data(), occupied, node.classes, -1.0);
+  // Both ways of listing the occupied codes give the same list.
+  uint16_t codes[256 + 4], codesOfDraws[256 + 4];
+  const int n = ta::detail::listOccupied(occupied, codes);
+  EXPECT_EQ(ta::detail::listOccupied(binDraws.data(), 256, codesOfDraws), n);
+  EXPECT_TRUE(std::equal(codes, codes + n + 4, codesOfDraws));
+  EXPECT_EQ(ta::detail::listOccupiedOfDraws(binDraws.data(), 256, codesOfDraws), n);
+  EXPECT_TRUE(std::equal(codes, codes + n + 4, codesOfDraws));
+  const Boundary b = kernel(hist.data(), binDraws.data(), codes, n, node.classes, -1.0);
   for (int16_t h : hist)
     EXPECT_EQ(h, 0) << "the histogram must be all zero again";
   for (int32_t w : binDraws)
