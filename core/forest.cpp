@@ -71,7 +71,8 @@ int predictRow(const Tree& tree, const float* row) {
 struct Workspace {
   std::vector<uint32_t> multiplicity;  // bootstrap count per row
   std::vector<uint32_t> index;         // rows of the current tree, node ranges partitioned in place
-  std::vector<uint64_t> keys;          // (code << 48 | class << 32 | weight) for the sort path
+  std::vector<uint32_t> partitionRight;  // a node's right-child rows while partitioning
+  std::vector<uint64_t> keys;            // (code << 48 | class << 32 | weight) for the sort path
   std::vector<uint64_t> sortedKeys;
   std::vector<uint64_t> radixTemp;
   // The unweighted kernels (core/forest_split.hpp). hist16 and binDraws are all zero between uses.
@@ -172,6 +173,7 @@ class TreeGrower {
         ws_.binDraws.assign(detail::kHistogramRows, 0);
       }
     }
+    ws_.partitionRight.resize(ws_.index.size());
     ws_.keys.resize(ws_.index.size());
     ws_.sortedKeys.resize(ws_.index.size());
     ws_.radixTemp.resize(ws_.index.size());
@@ -235,16 +237,22 @@ class TreeGrower {
       makeLeaf(job.node, counts, rng);
       return;
     }
-    // Partition [start, end) in place: bins <= best.bin first.
+    // Partition [start, end): bins <= best.bin first. Stable and without a data-dependent branch
+    // (a branchy in-place partition mispredicts about every other row); stable keeps each
+    // node's rows ascending, so the per-candidate column reads go forward through memory.
     const uint8_t* col = ctx_.data->column(best.feature);
     uint32_t* ix = ws_.index.data();
-    uint32_t lo = job.start, hi = job.end;
-    while (lo < hi) {
-      if (col[ix[lo]] <= best.bin)
-        ++lo;
-      else
-        std::swap(ix[lo], ix[--hi]);
+    uint32_t* right = ws_.partitionRight.data();
+    uint32_t lo = job.start, r = 0;
+    for (uint32_t j = job.start; j < job.end; ++j) {
+      const uint32_t row = ix[j];
+      const bool goesLeft = col[row] <= best.bin;
+      ix[lo] = row;
+      right[r] = row;
+      lo += goesLeft;
+      r += !goesLeft;
     }
+    std::copy(right, right + r, ix + lo);
     const detail::BinnedData& d = *ctx_.data;
     Node& node = ws_.nodes[size_t(job.node)];
     node.feature = uint16_t(best.feature);
