@@ -81,6 +81,8 @@ struct Workspace {
   std::vector<int64_t> left64;
   std::vector<int32_t> nodeCount32;
   std::vector<int16_t> hist16;
+  std::vector<int16_t> rowClasses;  // small nodes: per row, its draws in its class's lane
+  std::vector<int32_t> rowDraws;
   std::vector<int32_t> binDraws;
   std::vector<int64_t> classLeftInt, nodeCountInt;
   std::vector<double> classLeftW, nodeCountW;
@@ -139,7 +141,8 @@ class TreeGrower {
         ws_(ws),
         fastPath_(fastPathFits(ctx)),
         lanes_(fastPath_ ? lanes(ctx) : 0),
-        sweep_(histogramKernel(lanes_)) {}
+        sweep_(histogramKernel(lanes_)),
+        smallSweep_(smallNodeKernel(lanes_)) {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
   void grow(Rng& rng, Tree& tree, std::vector<double>& importance) {
@@ -167,6 +170,8 @@ class TreeGrower {
       ws_.nodeCount32.assign(size_t(std::max(c, lanes_)), 0);
       // All zero between uses (every sweep re-zeroes what its scatter wrote): set once per
       // workspace, not per tree (8-16 KB a tree is a tenth of a small per-participant tree).
+      ws_.rowClasses.resize(size_t((detail::kSmallNode + 1) * lanes_));  // the last row stays 0
+      ws_.rowDraws.resize(detail::kSmallNode + 1);
       const size_t histogramSize = size_t(detail::kHistogramRows * lanes_);
       if (ws_.hist16.size() != histogramSize) {
         ws_.hist16.assign(histogramSize, 0);
@@ -321,6 +326,16 @@ class TreeGrower {
       nodeCount[k] = int32_t(counts[k]);
     const detail::NodeClasses node{nodeCount, total, sumSq};
     const bool histogramFits = L > 0 && total <= 32767;
+    const bool smallNode = histogramFits && smallSweep_ && m <= uint32_t(detail::kSmallNode);
+    if (smallNode) {  // each row's draws in its class's lane, for sweepSmallNodeAvx2
+      int16_t* rows = ws_.rowClasses.data();
+      std::fill(rows, rows + m * uint32_t(std::max(L, 1)), int16_t(0));
+      for (uint32_t q = 0; q < m; ++q) {
+        const uint32_t e = classDraws[q];
+        ws_.rowDraws[q] = int32_t(e & detail::kKeyDrawsMask);
+        rows[q * uint32_t(L) + (e >> detail::kKeyClassShift)] = int16_t(e & detail::kKeyDrawsMask);
+      }
+    }
     uint32_t* keys = ws_.keys32.data();
     for (int k = 0; k < mtry; ++k) {
       const int f = drawCandidate(k, rng);
@@ -328,7 +343,13 @@ class TreeGrower {
       const int bins = d.binCount[size_t(f)];
       if (bins < 2) continue;
       detail::Boundary found;
-      if (histogramFits) {
+      if (smallNode) {
+        uint16_t smallKeys[detail::kSmallNode];
+        for (uint32_t q = 0; q < m; ++q)
+          smallKeys[q] = uint16_t(col[idx[q]] << 8 | q);
+        found = smallSweep_(smallKeys, int(m), ws_.rowClasses.data(), ws_.rowDraws.data(), node,
+                            best.score);
+      } else if (histogramFits) {
         int16_t* hist = ws_.hist16.data();
         int32_t* binDraws = ws_.binDraws.data();
         uint16_t codes[256 + 4];
@@ -514,9 +535,21 @@ class TreeGrower {
     return lanes == 16 ? &detail::sweepHistogram<16> : &detail::sweepHistogram<32>;
   }
 
+  using SmallNodeKernel = detail::Boundary (*)(const uint16_t*, int, const int16_t*, const int32_t*,
+                                               const detail::NodeClasses&, double);
+  static SmallNodeKernel smallNodeKernel(int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx2() && lanes > 0)
+      return lanes == 16 ? &detail::sweepSmallNodeAvx2<16> : &detail::sweepSmallNodeAvx2<32>;
+#endif
+    (void)lanes;
+    return nullptr;
+  }
+
   const bool fastPath_;
   const int lanes_;
   const HistogramKernel sweep_;
+  const SmallNodeKernel smallSweep_;  // null: no AVX2, small nodes take the histogram
 };
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

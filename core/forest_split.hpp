@@ -164,6 +164,13 @@ Boundary sweepHistogram(int16_t* hist, int32_t* binDraws, const uint16_t* codes,
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TA_HAVE_AVX2_KERNEL 1
+// 16 of a node's int32 class counts (<= 32767) as int16 lanes, in order.
+__attribute__((target("avx2"), always_inline)) inline __m256i countsAvx2(const int32_t* count) {
+  const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(count));
+  const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(count + 8));
+  return _mm256_permute4x64_epi64(_mm256_packs_epi32(lo, hi), 0xD8);
+}
+
 // Adds code b's histogram row to the left counts (and zeroes it); yields the left draws and
 // sum l^2, sum l*n in 8 int32 lanes each.
 template <int L>
@@ -204,10 +211,7 @@ __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32
   __m256i left[V], count[V];
   for (int v = 0; v < V; ++v) {
     left[v] = _mm256_setzero_si256();
-    alignas(32) int16_t c[16];
-    for (int i = 0; i < 16; ++i)
-      c[i] = int16_t(node.count[16 * v + i]);
-    count[v] = _mm256_load_si256(reinterpret_cast<const __m256i*>(c));
+    count[v] = countsAvx2(node.count + 16 * v);
   }
   const __m256d total = _mm256_set1_pd(double(node.total));
   const __m256d sumSq = _mm256_set1_pd(double(node.sumSq));
@@ -285,6 +289,137 @@ __attribute__((target("avx2"))) inline int listOccupiedAvx2(const int32_t* binDr
   for (int i = 0; i < 4; ++i)
     codes[n + i] = kEmptyCode;
   return n;
+}
+
+// Nodes of at most kSmallNode rows skip the histogram: the rows are ranked by code (each key
+// compared with all others in two registers, no branch), then swept in that order, each row adding
+// its own class vector (rowClasses[q]: draws in its class's lane) to the left counts; a row is a
+// boundary when the next row's code differs. The same boundaries, integers and improves() order as
+// the histogram sweep, without scattering, listing occupied codes, or their mispredicted loops.
+constexpr int kSmallNode = 32;
+
+// The 4-lane masks of a 4-bit boundary pattern (bit j: lane j).
+struct LaneMasks {
+  alignas(32) int64_t of[16][4];
+  constexpr LaneMasks() : of() {
+    for (int bits = 0; bits < 16; ++bits)
+      for (int j = 0; j < 4; ++j)
+        of[bits][j] = (bits >> j & 1) ? -1 : 0;
+  }
+};
+inline constexpr LaneMasks kLaneMasks{};
+
+// keys[q] = code << 8 | q for q < m (m <= kSmallNode; keys has kSmallNode slots, the rest
+// ignored); rowClasses: kSmallNode + 1 vectors of L int16 lanes, row q's draws in its class's lane,
+// the last row all zero; draws[q]: row q's draws, draws[kSmallNode] = 0.
+template <int L>
+__attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys, int m,
+                                                            const int16_t* rowClasses,
+                                                            const int32_t* draws,
+                                                            const NodeClasses& node, double floor) {
+  static_assert(L % 16 == 0);
+  constexpr int V = L / 16;
+  const __m256i lane = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m256i lane16 = _mm256_add_epi16(lane, _mm256_set1_epi16(16));
+  const __m256i rows = _mm256_set1_epi16(int16_t(m));
+  // Rank sort, in signed 16-bit compares (sign bit flipped); keys past m become the largest key,
+  // which ranks m and lands on a slot that the sentinel overwrites.
+  const __m256i sign = _mm256_set1_epi16(int16_t(0x8000));
+  const __m256i largest = _mm256_set1_epi16(0x7FFF);
+  alignas(32) uint16_t flipped[kSmallNode];
+  const __m256i k0 = _mm256_blendv_epi8(
+      largest, _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys)), sign),
+      _mm256_cmpgt_epi16(rows, lane));
+  const __m256i k1 = _mm256_blendv_epi8(
+      largest,
+      _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + 16)), sign),
+      _mm256_cmpgt_epi16(rows, lane16));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(flipped), k0);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(flipped + 16), k1);
+  alignas(32) uint16_t sorted[kSmallNode + 8];
+  const int ranked = m <= 8 ? 8 : m <= 16 ? 16 : kSmallNode;  // few trip counts: few mispredicts
+  for (int q = 0; q < ranked; ++q) {
+    const __m256i k = _mm256_set1_epi16(int16_t(flipped[q]));
+    const int below =
+        __builtin_popcount(uint32_t(_mm256_movemask_epi8(_mm256_cmpgt_epi16(k, k0)))) +
+        __builtin_popcount(uint32_t(_mm256_movemask_epi8(_mm256_cmpgt_epi16(k, k1))));
+    sorted[below / 2] = uint16_t(flipped[q] ^ 0x8000);
+  }
+  for (int i = 0; i < 8; ++i)
+    sorted[m + i] = uint16_t(kSmallNode);  // code 0, the zero row: adds nothing
+  // Boundary after sorted row r: r + 1 < m and the next row's code differs. Bit r of `boundary`.
+  const __m256i before = _mm256_set1_epi16(int16_t(m - 1));
+  const __m256i s0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(sorted));
+  const __m256i n0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sorted + 1));
+  const __m256i s1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(sorted + 16));
+  const __m256i n1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sorted + 17));
+  const __m256i b0 =
+      _mm256_andnot_si256(_mm256_cmpeq_epi16(_mm256_srli_epi16(s0, 8), _mm256_srli_epi16(n0, 8)),
+                          _mm256_cmpgt_epi16(before, lane));
+  const __m256i b1 =
+      _mm256_andnot_si256(_mm256_cmpeq_epi16(_mm256_srli_epi16(s1, 8), _mm256_srli_epi16(n1, 8)),
+                          _mm256_cmpgt_epi16(before, lane16));
+  // Pack to bytes (per 128-bit half: b0 lo, b1 lo, b0 hi, b1 hi), reorder to 0..31, one bit each.
+  const uint32_t boundary =
+      uint32_t(_mm256_movemask_epi8(_mm256_permute4x64_epi64(_mm256_packs_epi16(b0, b1), 0xD8)));
+
+  Boundary best{floor, -1};
+  __m256i left[V], count[V];
+  for (int v = 0; v < V; ++v) {
+    left[v] = _mm256_setzero_si256();
+    count[v] = countsAvx2(node.count + 16 * v);
+  }
+  const __m256d total = _mm256_set1_pd(double(node.total));
+  const __m256d sumSq = _mm256_set1_pd(double(node.sumSq));
+  int32_t nLeft = 0;
+  for (int r = 0; r < m; r += 4) {
+    __m256i sq[4], dt[4];
+    alignas(16) int32_t nLeftOf[4];
+#pragma GCC unroll 4
+    for (int j = 0; j < 4; ++j) {
+      const int q = sorted[r + j] & 0xFF;
+      const __m256i* row = reinterpret_cast<const __m256i*>(rowClasses + q * L);
+      nLeft += draws[q];
+      sq[j] = dt[j] = _mm256_setzero_si256();
+      for (int v = 0; v < V; ++v) {
+        left[v] = _mm256_add_epi16(left[v], _mm256_loadu_si256(row + v));
+        sq[j] = _mm256_add_epi32(sq[j], _mm256_madd_epi16(left[v], left[v]));
+        dt[j] = _mm256_add_epi32(dt[j], _mm256_madd_epi16(left[v], count[v]));
+      }
+      nLeftOf[j] = nLeft;
+    }
+    const __m256i sq4 =
+        _mm256_hadd_epi32(_mm256_hadd_epi32(sq[0], sq[1]), _mm256_hadd_epi32(sq[2], sq[3]));
+    const __m256i dt4 =
+        _mm256_hadd_epi32(_mm256_hadd_epi32(dt[0], dt[1]), _mm256_hadd_epi32(dt[2], dt[3]));
+    const __m128i sumLeftSqI =
+        _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1));
+    const __m128i dotI =
+        _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1));
+    const __m128i nLeftI = _mm_load_si128(reinterpret_cast<const __m128i*>(nLeftOf));
+    const __m256d sumLeft = _mm256_cvtepi32_pd(sumLeftSqI);
+    const __m256d dot = _mm256_cvtepi32_pd(dotI);
+    const __m256d leftN = _mm256_cvtepi32_pd(nLeftI);
+    const __m256d sumRight = _mm256_add_pd(_mm256_sub_pd(sumSq, _mm256_add_pd(dot, dot)), sumLeft);
+    const __m256d rightN = _mm256_sub_pd(total, leftN);
+    const __m256d num =
+        _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
+    const __m256d den = _mm256_mul_pd(leftN, rightN);
+    const uint32_t lanes = boundary >> r & 15;
+    const __m256d isBoundary =
+        _mm256_load_pd(reinterpret_cast<const double*>(kLaneMasks.of[lanes]));
+    const __m256d better = _mm256_and_pd(
+        isBoundary, _mm256_cmp_pd(num, _mm256_mul_pd(_mm256_set1_pd(best.score), den), _CMP_GT_OQ));
+    if (_mm256_movemask_pd(better) == 0) [[likely]]
+      continue;
+    alignas(16) int32_t sumLeftSqOf[4], dotOf[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(sumLeftSqOf), sumLeftSqI);
+    _mm_store_si128(reinterpret_cast<__m128i*>(dotOf), dotI);
+    for (int j = 0; j < 4; ++j)
+      if ((lanes >> j & 1) && improves(sumLeftSqOf[j], dotOf[j], nLeftOf[j], node, best.score))
+        best.bin = int(sorted[r + j] >> 8);
+  }
+  return best;
 }
 
 inline bool cpuHasAvx2() {

@@ -96,6 +96,25 @@ Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel) {
   return b;
 }
 
+#if defined(TA_HAVE_AVX2_KERNEL)
+// The small-node kernel: rows as (code << 8 | row) keys and per-row class vectors.
+template <int L>
+Boundary runSmall(const std::vector<Row>& rows) {
+  const int m = int(rows.size());
+  std::vector<uint16_t> keys(ta::detail::kSmallNode, 0xABCD);  // slots past m must be ignored
+  std::vector<int16_t> rowClasses(size_t((ta::detail::kSmallNode + 1) * L), 0);
+  std::vector<int32_t> draws(ta::detail::kSmallNode + 1, 0);
+  for (int q = 0; q < m; ++q) {
+    keys[size_t(q)] = uint16_t(rows[size_t(q)].code << 8 | q);
+    rowClasses[size_t(q * L + rows[size_t(q)].cls)] = int16_t(rows[size_t(q)].draws);
+    draws[size_t(q)] = rows[size_t(q)].draws;
+  }
+  const Node node = nodeOf(rows, L);
+  return ta::detail::sweepSmallNodeAvx2<L>(keys.data(), m, rowClasses.data(), draws.data(),
+                                           node.classes, -1.0);
+}
+#endif
+
 Boundary runSorted(std::vector<Row> rows, int classes) {
   std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.code < b.code; });
   std::vector<uint32_t> keys;
@@ -124,6 +143,12 @@ TEST(ForestSplit, KernelsFindTheBruteForceBoundary) {
     const std::vector<Row> rows = randomNode(rng, m, codes, classes);
     const Boundary want = bruteForce(rows, classes);
     expectSame(runSorted(rows, classes), want, "sorted keys", trial);
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (m <= ta::detail::kSmallNode && ta::detail::cpuHasAvx2()) {
+      if (classes <= 16) expectSame(runSmall<16>(rows), want, "small node 16", trial);
+      expectSame(runSmall<32>(rows), want, "small node 32", trial);
+    }
+#endif
     if (classes <= 16) {
       expectSame(runHistogram<16>(rows, ta::detail::sweepHistogram<16>), want, "sse2 16", trial);
 #if defined(TA_HAVE_AVX2_KERNEL)
