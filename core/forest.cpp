@@ -139,7 +139,7 @@ class TreeGrower {
   TreeGrower(const TrainContext& ctx, Workspace& ws)
       : ctx_(ctx),
         ws_(ws),
-        fastPath_(fastPathFits(ctx)),
+        fastPath_(fastPathFits(ctx, ws)),
         lanes_(fastPath_ ? lanes(ctx) : 0),
         sweep_(histogramKernel(lanes_)),
         smallSweep_(smallNodeKernel(lanes_)) {}
@@ -514,9 +514,12 @@ class TreeGrower {
     return best;
   }
 
-  // The 32-bit keys hold a class in 8 bits and a row's draws in 16 (draws <= rows).
-  static bool fastPathFits(const TrainContext& ctx) {
-    return !ctx.weighted && ctx.classes <= 256 && ctx.data->rows <= 65535;
+  // The 32-bit keys hold a class in 8 bits and a row's draws in 16: any number of rows, as long
+  // as no row was drawn more than 65,535 times (with n draws of n rows, in practice a handful).
+  static bool fastPathFits(const TrainContext& ctx, const Workspace& ws) {
+    if (ctx.weighted || ctx.classes > 256) return false;
+    if (ctx.data->rows <= 65535) return true;
+    return *std::max_element(ws.multiplicity.begin(), ws.multiplicity.end()) <= 65535;
   }
   // int16 lanes of the histogram kernel: 16 or 32 classes; 0 = sort kernel only.
   static int lanes(const TrainContext& ctx) {

@@ -203,4 +203,27 @@ TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
   }
 }
 
+TEST(ForestSplit, MoreThan65535RowsGrowTheSameTreesOnEveryPath) {
+  // Draw counts are packed in 16 bits; beyond 65,535 rows the fast path checks the largest
+  // draw count instead of the row count, and nodes above 32,767 draws take the sorted keys.
+  ta::Rng rng(5);
+  const int n = 70000;
+  ta::FeatureMatrix x(n, 3);
+  std::vector<int> y(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    y[size_t(i)] = int(rng.below(4));
+    for (int j = 0; j < 3; ++j)
+      x(i, j) = float((j == y[size_t(i)] % 3 ? 1.0 : 0.0) + rng.normal());
+  }
+  ta::ForestOptions o;
+  o.trees = 2;
+  o.threads = 1;
+  o.maxDepth = 6;
+  ta::Forest fast, general;
+  fast.train(x, y, 4, o);
+  o.classWeights.assign(4, 1.0);
+  general.train(x, y, 4, o);
+  EXPECT_EQ(fast.serialize(), general.serialize());
+}
+
 }  // namespace
