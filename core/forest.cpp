@@ -68,7 +68,7 @@ int predictRow(const Tree& tree, const float* row) {
 }
 
 // Scratch of one worker thread, reused for every tree it grows.
-struct Workspace {
+struct alignas(64) Workspace {         // one cache-line-aligned slot per worker: no false sharing
   std::vector<uint32_t> multiplicity;  // bootstrap count per row
   std::vector<uint32_t> index;         // rows of the current tree, node ranges partitioned in place
   std::vector<uint32_t> partitionRight;  // a node's right-child rows while partitioning

@@ -323,7 +323,7 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
   const __m256i lane16 = _mm256_add_epi16(lane, _mm256_set1_epi16(16));
   const __m256i rows = _mm256_set1_epi16(int16_t(m));
   // Rank sort, in signed 16-bit compares (sign bit flipped); keys past m become the largest key,
-  // which ranks m and lands on a slot that the sentinel overwrites.
+  // so they never count as smaller than a row's key.
   const __m256i sign = _mm256_set1_epi16(int16_t(0x8000));
   const __m256i largest = _mm256_set1_epi16(0x7FFF);
   alignas(32) uint16_t flipped[kSmallNode];
@@ -337,14 +337,26 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
   _mm256_store_si256(reinterpret_cast<__m256i*>(flipped), k0);
   _mm256_store_si256(reinterpret_cast<__m256i*>(flipped + 16), k1);
   alignas(32) uint16_t sorted[kSmallNode + 8];
-  const int ranked = m <= 8 ? 8 : m <= 16 ? 16 : kSmallNode;  // few trip counts: few mispredicts
-  for (int q = 0; q < ranked; ++q) {
-    const __m256i k = _mm256_set1_epi16(int16_t(flipped[q]));
-    const int below =
-        __builtin_popcount(uint32_t(_mm256_movemask_epi8(_mm256_cmpgt_epi16(k, k0)))) +
-        __builtin_popcount(uint32_t(_mm256_movemask_epi8(_mm256_cmpgt_epi16(k, k1))));
-    sorted[below / 2] = uint16_t(flipped[q] ^ 0x8000);
+  // rank[i] = how many keys are smaller than key i: all 16 (or 32) ranks at once, one broadcast
+  // key per step. A fixed trip count per size class: few mispredicted loop exits.
+  __m256i rank0 = _mm256_setzero_si256(), rank1 = _mm256_setzero_si256();
+  const int ranked = m <= 8 ? 8 : m <= 16 ? 16 : kSmallNode;
+  if (ranked <= 16) {
+    for (int j = 0; j < ranked; ++j)
+      rank0 =
+          _mm256_sub_epi16(rank0, _mm256_cmpgt_epi16(k0, _mm256_set1_epi16(int16_t(flipped[j]))));
+  } else {
+    for (int j = 0; j < kSmallNode; ++j) {
+      const __m256i k = _mm256_set1_epi16(int16_t(flipped[j]));
+      rank0 = _mm256_sub_epi16(rank0, _mm256_cmpgt_epi16(k0, k));
+      rank1 = _mm256_sub_epi16(rank1, _mm256_cmpgt_epi16(k1, k));
+    }
   }
+  alignas(32) uint16_t rankOf[kSmallNode];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(rankOf), rank0);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(rankOf + 16), rank1);
+  for (int q = 0; q < ranked; ++q)  // past m: the largest key, ranked m, under the sentinel
+    sorted[rankOf[q]] = uint16_t(flipped[q] ^ 0x8000);
   for (int i = 0; i < 8; ++i)
     sorted[m + i] = uint16_t(kSmallNode);  // code 0, the zero row: adds nothing
   // Boundary after sorted row r: r + 1 < m and the next row's code differs. Bit r of `boundary`.
