@@ -3,13 +3,14 @@
 //   so one candidate column of a node is a small, cache-resident byte array;
 // - bootstrap as per-row multiplicities (identical to ranger's duplicated rows for Gini, counts,
 //   and leaf votes) so a node holds each distinct row once;
-// - a node is a [start, end) range of one per-tree index array, partitioned in place; nothing is
+// - a node is a [start, end) range of one per-tree index array, partitioned stably; nothing is
 //   allocated per node (all scratch lives in a per-thread Workspace);
-// - split search per candidate (core/forest_split.hpp): the node's draws per (code, class) in a
-//   histogram swept in ascending code order with the left class counts in SIMD lanes, or (more
-//   than 32 classes) a sort of packed (code, class, draws) keys and one sweep with O(1) Gini
-//   updates; class-weighted forests use the general double-precision search. All evaluate ranger's
-//   criterion sum_l/n_l + sum_r/n_r identically, so they grow the same trees;
+// - split search per candidate (core/forest_split.hpp): small nodes ranked by code and swept row
+//   by row, larger ones through a histogram of draws per (code, class) swept in ascending code
+//   order, the left class counts in SIMD lanes; more than 32 classes: a sort of packed (code,
+//   class, draws) keys and one sweep with O(1) Gini updates; class-weighted forests use the
+//   general double-precision search. All evaluate ranger's criterion sum_l/n_l + sum_r/n_r
+//   identically, so they grow the same trees;
 // - trees are independent tasks seeded by (seed, tree), written to their own slot: output is
 //   identical for any thread count.
 #include "core/forest.hpp"
@@ -302,9 +303,8 @@ class TreeGrower {
     return perm[k];
   }
 
-  // The unweighted split search (core/forest_split.hpp): with <= 32 classes the histogram kernel
-  // for every node (measured faster than sorting even for nodes of a few rows: it has no
-  // data-dependent branches), else a sort of 32-bit keys and one sweep.
+  // The unweighted split search (core/forest_split.hpp): with <= 32 classes the small-node sweep
+  // (<= 32 rows, AVX2) or the histogram kernel, else a sort of 32-bit keys and one sweep.
   template <int L>
   Split unweightedSplit(const Workspace::Pending& job, Rng& rng, const int64_t* counts,
                         int64_t total, int64_t sumSq) {

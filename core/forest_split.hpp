@@ -1,18 +1,19 @@
 #pragma once
-// The two split-search kernels of the unweighted forest (internal to core/forest.cpp; a header
-// so the tests can check them against a brute-force search).
+// The split-search kernels of the unweighted forest (internal to core/forest.cpp; a header so
+// the tests can check them against a brute-force search).
 //
-// Both find, for one candidate column of one node, the best boundary "codes <= bin go left" by
+// All find, for one candidate column of one node, the best boundary "codes <= bin go left" by
 // ranger's Gini form: score = sum_k l_k^2 / n_l + sum_k r_k^2 / n_r (larger is better). Counts
-// are integers, the score is formed from exact doubles in one fixed order, so the two kernels
-// (and the generic weighted search in forest.cpp) choose the same boundary: only a strictly
-// better score than `floor` is taken, ties go to the lower code.
+// are integers, the score is formed from exact doubles in one fixed order, so the kernels (and
+// the generic weighted search in forest.cpp) choose the same boundary: only a strictly better
+// score than `floor` is taken, ties go to the lower code.
 //
 // - sweepSortedKeys: the node's rows as 32-bit keys (code << 24 | class << 16 | draws), sorted
-//   by code; one pass with O(1) updates per row. For small and mid-size nodes.
-// - sweepHistogram: the node's draws per (code, class) in int16 lanes; one pass over the codes
-//   with the left counts in SIMD registers (two pmaddwd give sum l^2 and sum l*n). For nodes with
-//   several rows per code, where it visits bins instead of rows.
+//   by code; one pass with O(1) updates per row. More than 32 classes, or huge nodes.
+// - sweepHistogram(Avx2): the node's draws per (code, class) in int16 lanes; one pass over the
+//   occupied codes with the left counts in SIMD registers (two pmaddwd give sum l^2 and
+//   sum l*n). Nodes of more than 32 rows.
+// - sweepSmallNodeAvx2: nodes of at most 32 rows, ranked by code and swept row by row.
 #include <cstdint>
 #if defined(__SSE2__)
 #include <emmintrin.h>
