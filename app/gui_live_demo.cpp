@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "core/virtual_robot.hpp"
 
 namespace ta::app {
@@ -104,20 +107,56 @@ LiveDemo makeLiveDemo(const Study& study, const LiveDemoOptions& options) {
   int heldOut = int(study.participants.size()) - 1;
   if (options.lastTrial >= 0 && options.lastTrial < int(study.trials.size()))
     heldOut = study.trials[size_t(options.lastTrial)].participant;
-  Study train = study;
-  std::erase_if(train.trials, [&](const Trial& t) { return t.participant == heldOut; });
-  std::vector<int> mine;
-  for (int i = 0; i < int(study.trials.size()); ++i)
-    if (study.trials[size_t(i)].participant == heldOut && study.trials[size_t(i)].emotion >= 0)
+  std::vector<int> train, mine;
+  for (int i = 0; i < int(study.trials.size()); ++i) {
+    const Trial& t = study.trials[size_t(i)];
+    if (t.participant != heldOut)
+      train.push_back(i);
+    else if (t.emotion >= 0)
       mine.push_back(i);
-  if (train.trials.empty() || mine.empty()) {
+  }
+  if (train.empty() || mine.empty()) {
     demo.why = "a live demo needs trials of at least two participants";
     return demo;
   }
+  // The whole trials' features, once: the live model learns the rows of the other participants,
+  // the early-recognition CV all of them.
+  const FeatureOptions featureOptions;  // what LiveTrainOptions and EarlyRecognitionOptions use
+  std::shared_ptr<const FeatureMatrix> features = options.features;
+  if (!features)
+    features = std::make_shared<const FeatureMatrix>(extractFeatures(study, featureOptions));
+  if (features->rows() != int64_t(study.trials.size()))
+    throw std::invalid_argument("makeLiveDemo: features of " + std::to_string(features->rows()) +
+                                " trials for " + std::to_string(study.trials.size()));
+
+  // The CV needs neither the model nor the replay: it runs beside them (its pool and the model's
+  // keep both cores busy while the replay uses one). Declared after what it reads, so that its
+  // future (which waits in its destructor) goes first if anything below throws.
+  Progress earlyProgress;  // cancelled if the model or the replay fails: the CV stops early
+  std::future<EarlyRecognitionResult> early;
+  struct CancelOnThrow {
+    Progress& p;
+    int exceptions = std::uncaught_exceptions();
+    ~CancelOnThrow() {
+      if (std::uncaught_exceptions() > exceptions) p.cancelRequested = true;
+    }
+  } cancelOnThrow{earlyProgress};
+  if (options.earlyFolds > 1) {
+    EarlyRecognitionOptions eo;
+    eo.folds = options.earlyFolds;
+    eo.forest.trees = options.earlyTrees;
+    eo.seed = options.seed;
+    eo.features = featureOptions;
+    early = std::async(std::launch::async, [&study, eo, features, &earlyProgress] {
+      return earlyRecognition(study, eo, *features, &earlyProgress);
+    });
+  }
+
   LiveTrainOptions lo;
   lo.forest.trees = options.trees;
   lo.forest.seed = options.seed;
-  demo.model = std::make_shared<const LiveModel>(trainLiveModel(train, lo));
+  lo.features = featureOptions;
+  demo.model = std::make_shared<const LiveModel>(trainLiveModel(study, *features, train, lo));
 
   // A few of the held-out participant's trials of different emotions, ending on the preferred one.
   std::vector<int> play;
@@ -139,14 +178,7 @@ LiveDemo makeLiveDemo(const Study& study, const LiveDemoOptions& options) {
   ro.status = "virtual robot: " + std::to_string(play.size()) + " trials of " +
               study.participants[size_t(heldOut)] + " (held out of the model), in-process";
   demo.snapshot = replayLive(study, demo.model, ro);
-
-  if (options.earlyFolds > 1) {
-    EarlyRecognitionOptions eo;
-    eo.folds = options.earlyFolds;
-    eo.forest.trees = options.earlyTrees;
-    eo.seed = options.seed;
-    demo.early = std::make_shared<const EarlyRecognitionResult>(earlyRecognition(study, eo));
-  }
+  if (early.valid()) demo.early = std::make_shared<const EarlyRecognitionResult>(early.get());
   return demo;
 }
 

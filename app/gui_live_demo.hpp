@@ -32,7 +32,9 @@ std::shared_ptr<const views::LiveSnapshot> replayLive(const Study& study,
 // What the export shows: a live model trained on all participants but one (`trees` per forest),
 // and up to `touches` trials of the held-out participant, ending on `lastTrial` when it belongs
 // to them. Null (and `why` set) when the study cannot have a live model (no emotions, one
-// participant, no trials).
+// participant, no trials). The features of the whole trials are extracted once and shared by the
+// live model and the early-recognition CV; the CV runs on a thread of its own while the model
+// trains and the (single-threaded) replay plays.
 struct LiveDemo {
   std::shared_ptr<const LiveModel> model;
   std::shared_ptr<const views::LiveSnapshot> snapshot;
@@ -46,6 +48,9 @@ struct LiveDemoOptions {
   int earlyFolds = 0;    // > 0: also measure early recognition (k-fold, `trees` trees)
   int earlyTrees = 100;  // forests of the early-recognition CV
   uint64_t seed = 1;
+  // Features of every trial of the study with the default FeatureOptions, when the caller has
+  // them already (one row per trial); null: extracted here, once, for the live model and the CV.
+  std::shared_ptr<const FeatureMatrix> features = nullptr;
 };
 LiveDemo makeLiveDemo(const Study& study, const LiveDemoOptions& options);
 

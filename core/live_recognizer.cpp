@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "core/cv.hpp"
 #include "core/error.hpp"
 #include "core/fusion.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ta {
 
@@ -30,20 +32,36 @@ int argmax(const Vec& v) {
 
 LiveModel trainLiveModel(const Study& study, const LiveTrainOptions& options, Progress* progress) {
   if (study.emotions.empty()) throw InputError(study.name, "the study has no emotion labels");
+  std::vector<int> all(study.trials.size());
+  std::iota(all.begin(), all.end(), 0);
+  return trainLiveModel(study, extractFeatures(study, options.features), all, options, progress);
+}
+
+LiveModel trainLiveModel(const Study& study, const FeatureMatrix& features,
+                         const std::vector<int>& trials, const LiveTrainOptions& options,
+                         Progress* progress) {
+  if (study.emotions.empty()) throw InputError(study.name, "the study has no emotion labels");
+  const int n = int(study.trials.size());
+  if (features.rows() != n)
+    throw std::invalid_argument("trainLiveModel: " + std::to_string(features.rows()) +
+                                " feature rows for " + std::to_string(n) + " trials");
+  for (int t : trials)
+    if (t < 0 || t >= n)
+      throw std::invalid_argument("trainLiveModel: trial index " + std::to_string(t) +
+                                  " out of range");
   LiveModel model;
   model.layout = study.layout;
   model.emotions = study.emotions;
   model.emotionsOnAffectGrid = study.emotionsOnAffectGrid;
   model.features = options.features;
   model.sampleRate = study.nominalSampleRate > 0 ? study.nominalSampleRate
-                     : study.trials.empty()      ? 0
-                                                 : study.trials.front().sampleRate;
+                     : trials.empty()            ? 0
+                                                 : study.trials[size_t(trials.front())].sampleRate;
   if (!(model.sampleRate > 0)) throw InputError(study.name, "a sample rate > 0");
-  const FeatureMatrix x = extractFeatures(study, options.features);
 
   auto trainOn = [&](bool gesture, Forest& forest) {
     std::vector<int> rows, labels;
-    for (int i = 0; i < int(study.trials.size()); ++i) {
+    for (int i : trials) {
       const int label = gesture ? study.trials[size_t(i)].gesture : study.trials[size_t(i)].emotion;
       if (label < 0) continue;
       rows.push_back(i);
@@ -51,9 +69,9 @@ LiveModel trainLiveModel(const Study& study, const LiveTrainOptions& options, Pr
     }
     if (rows.empty())
       throw InputError(study.name, gesture ? "trials with gesture labels" : "trials with emotions");
-    FeatureMatrix sub(Eigen::Index(rows.size()), x.cols());
+    FeatureMatrix sub(Eigen::Index(rows.size()), features.cols());
     for (size_t r = 0; r < rows.size(); ++r)
-      sub.row(Eigen::Index(r)) = x.row(rows[r]);
+      sub.row(Eigen::Index(r)) = features.row(rows[r]);
     const int classes = gesture ? int(study.gestures.size()) : int(study.emotions.size());
     forest.train(sub, labels, classes, options.forest, progress);
   };
@@ -71,7 +89,7 @@ LiveModel trainLiveModel(const Study& study, const LiveTrainOptions& options, Pr
       }
     }
   }
-  model.description = "trained on " + study.name + " (" + std::to_string(study.trials.size()) +
+  model.description = "trained on " + study.name + " (" + std::to_string(trials.size()) +
                       " trials, " + std::to_string(options.forest.trees) + " trees, seed " +
                       std::to_string(options.forest.seed) + ")";
   return model;
@@ -209,10 +227,106 @@ Trial trialPrefix(const Trial& trial, int64_t samples) {
   return t;
 }
 
+namespace {
+
+// trialPrefix's length for a fraction in [0, 1] (before its clamping to [1, T]).
+int64_t prefixLength(const Trial& t, double fraction) {
+  return int64_t(std::ceil(fraction * double(t.samples())));
+}
+
+// The duration of trialPrefix(t, prefixLength(t, fraction)), without copying the signals.
+double prefixSeconds(const Trial& t, double fraction) {
+  if (fraction >= 1.0) return t.duration();
+  const int64_t samples =
+      std::clamp<int64_t>(prefixLength(t, fraction), 1, std::max<int64_t>(1, t.samples()));
+  const int64_t rows = std::min<int64_t>(samples, t.pressure.rows());
+  return t.sampleRate > 0 ? double(rows) / t.sampleRate : 0.0;
+}
+
+}  // namespace
+
+std::vector<FeatureMatrix> prefixFeatures(const Study& study, const std::vector<double>& fractions,
+                                          const FeatureOptions& options,
+                                          const FeatureMatrix* fullFeatures) {
+  const int64_t n = int64_t(study.trials.size());
+  if (fullFeatures && fullFeatures->rows() != n)
+    throw std::invalid_argument("prefixFeatures: " + std::to_string(fullFeatures->rows()) +
+                                " feature rows for " + std::to_string(n) + " trials");
+  std::vector<FeatureMatrix> out(fractions.size());
+  std::vector<size_t> partial;  // fractions < 1, computed below
+  std::vector<double> partialFraction;
+  for (size_t f = 0; f < fractions.size(); ++f) {
+    const double frac = std::clamp(fractions[f], 0.0, 1.0);
+    if (frac < 1.0) {
+      partial.push_back(f);
+      partialFraction.push_back(frac);
+    }
+  }
+  if (partial.size() < fractions.size()) {
+    FeatureMatrix owned;
+    if (!fullFeatures) owned = extractFeatures(study, options);
+    const FeatureMatrix& whole = fullFeatures ? *fullFeatures : owned;
+    for (size_t f = 0; f < fractions.size(); ++f)
+      if (std::find(partial.begin(), partial.end(), f) == partial.end()) out[f] = whole;
+  }
+  if (partial.empty()) return out;
+
+  // A study without trials has the same layout and vocabularies: its (empty) features give the
+  // column count, and each worker's copy holds the prefixes of one block of trials at a time.
+  Study base;
+  base.name = study.name;
+  base.layout = study.layout;
+  base.emotions = study.emotions;
+  base.gestures = study.gestures;
+  base.nominalSampleRate = study.nominalSampleRate;
+  const Eigen::Index p = extractFeatures(base, options).cols();
+  for (size_t f : partial)
+    out[f].resize(n, p);
+  if (n == 0) return out;
+
+  // Longest trials first, so the threads finish together (as extractFeatures orders them).
+  std::vector<int64_t> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
+    return study.trials[size_t(a)].samples() > study.trials[size_t(b)].samples();
+  });
+  const int64_t block = 8;  // trials per work item (x the partial fractions' prefixes)
+  const int64_t items = (n + block - 1) / block;
+  ThreadPool pool(int(std::min<int64_t>(ThreadPool::resolveThreads(options.threads), items)));
+  std::vector<Study> scratch(size_t(pool.threadCount()), base);
+  FeatureOptions inner = options;
+  inner.threads = 1;  // the pool is already parallel over blocks
+  pool.parallelFor(items, [&](int64_t item, int worker) {
+    Study& s = scratch[size_t(worker)];
+    s.trials.clear();
+    const int64_t end = std::min(n, (item + 1) * block);
+    for (int64_t j = item * block; j < end; ++j) {
+      const Trial& t = study.trials[size_t(order[size_t(j)])];
+      for (double frac : partialFraction)
+        s.trials.push_back(trialPrefix(t, prefixLength(t, frac)));
+    }
+    const FeatureMatrix x = extractFeatures(s, inner);
+    Eigen::Index r = 0;
+    for (int64_t j = item * block; j < end; ++j)
+      for (size_t f : partial)
+        out[f].row(order[size_t(j)]) = x.row(r++);
+  });
+  return out;
+}
+
 EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecognitionOptions& options,
                                         Progress* progress) {
   if (study.emotions.empty()) throw InputError(study.name, "the study has no emotion labels");
+  return earlyRecognition(study, options, extractFeatures(study, options.features), progress);
+}
+
+EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecognitionOptions& options,
+                                        const FeatureMatrix& fullFeatures, Progress* progress) {
+  if (study.emotions.empty()) throw InputError(study.name, "the study has no emotion labels");
   const int n = int(study.trials.size());
+  if (fullFeatures.rows() != n)
+    throw std::invalid_argument("earlyRecognition: " + std::to_string(fullFeatures.rows()) +
+                                " feature rows for " + std::to_string(n) + " trials");
   const bool gestures = options.gesture && !study.gestures.empty();
   EarlyRecognitionResult r;
   r.fractions = options.fractions;
@@ -221,44 +335,14 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
   r.gestureChance = gestures ? 1.0 / double(study.gestures.size()) : 0;
   const int nf = int(options.fractions.size());
 
-  // Features of every prefix, built in chunks of trials so only a slice of the study is copied.
-  std::vector<FeatureMatrix> prefixFeatures(static_cast<size_t>(nf));
+  const std::vector<FeatureMatrix> prefix =
+      prefixFeatures(study, options.fractions, options.features, &fullFeatures);
   r.meanSecondsSeen.assign(size_t(nf), 0);
-  const int chunk = 256;
   for (int f = 0; f < nf; ++f) {
     const double frac = std::clamp(options.fractions[size_t(f)], 0.0, 1.0);
-    FeatureMatrix& xf = prefixFeatures[size_t(f)];
-    if (frac >= 1.0) {
-      xf = extractFeatures(study, options.features);
-      for (const Trial& t : study.trials)
-        r.meanSecondsSeen[size_t(f)] += t.duration();
-    } else {
-      Study part;
-      part.layout = study.layout;
-      part.emotions = study.emotions;
-      part.gestures = study.gestures;
-      part.nominalSampleRate = study.nominalSampleRate;
-      for (int s = 0; s < n; s += chunk) {
-        part.trials.clear();
-        for (int i = s; i < std::min(n, s + chunk); ++i) {
-          const Trial& t = study.trials[size_t(i)];
-          part.trials.push_back(trialPrefix(t, int64_t(std::ceil(frac * double(t.samples())))));
-          r.meanSecondsSeen[size_t(f)] += part.trials.back().duration();
-        }
-        const FeatureMatrix x = extractFeatures(part, options.features);
-        if (xf.size() == 0) xf.resize(n, x.cols());
-        xf.middleRows(s, x.rows()) = x;
-      }
-    }
+    for (const Trial& t : study.trials)
+      r.meanSecondsSeen[size_t(f)] += prefixSeconds(t, frac);
     r.meanSecondsSeen[size_t(f)] /= std::max(1, n);
-  }
-  const FeatureMatrix* full = nullptr;
-  for (int f = 0; f < nf; ++f)
-    if (options.fractions[size_t(f)] >= 1.0) full = &prefixFeatures[size_t(f)];
-  FeatureMatrix fullOwned;
-  if (!full) {
-    fullOwned = extractFeatures(study, options.features);
-    full = &fullOwned;
   }
 
   std::vector<int> emotion(static_cast<size_t>(n), -1), gesture(static_cast<size_t>(n), -1);
@@ -269,6 +353,9 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
   const std::vector<int> folds = stratifiedFolds(emotion, options.folds, options.seed);
   if (progress)
     progress->addTotal(int64_t(options.folds) * options.forest.trees * (gestures ? 2 : 1));
+  // One pool for every forest and every prediction of the CV.
+  ThreadPool pool(options.forest.threads);
+  const Eigen::Index p = fullFeatures.cols();
   std::vector<int64_t> correctE(size_t(nf), 0), correctG(size_t(nf), 0);
   int64_t testedE = 0, testedG = 0;
   for (int k = 0; k < options.folds; ++k) {
@@ -282,22 +369,28 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
         if (folds[size_t(i)] != k) trainLabels.push_back(labels[size_t(i)]);
       }
       if (testRows.empty() || trainRows.empty()) continue;
-      FeatureMatrix xt(Eigen::Index(trainRows.size()), full->cols());
+      FeatureMatrix xt(Eigen::Index(trainRows.size()), p);
       for (size_t r2 = 0; r2 < trainRows.size(); ++r2)
-        xt.row(Eigen::Index(r2)) = full->row(trainRows[r2]);
+        xt.row(Eigen::Index(r2)) = fullFeatures.row(trainRows[r2]);
       Forest forest;
       const int classes = isGesture ? int(study.gestures.size()) : int(study.emotions.size());
-      forest.train(xt, trainLabels, classes, options.forest, progress);
+      forest.train(xt, trainLabels, classes, options.forest, progress, pool);
       (isGesture ? testedG : testedE) += int64_t(testRows.size());
-      for (int f = 0; f < nf; ++f) {
-        FeatureMatrix xs(Eigen::Index(testRows.size()), full->cols());
-        for (size_t r2 = 0; r2 < testRows.size(); ++r2)
-          xs.row(Eigen::Index(r2)) = prefixFeatures[size_t(f)].row(testRows[r2]);
-        const std::vector<int> decided = forest.predict(xs);
-        for (size_t r2 = 0; r2 < testRows.size(); ++r2)
-          if (decided[r2] == labels[size_t(testRows[r2])])
+      // The held-out trials at every fraction, predicted in one parallel pass.
+      const Eigen::Index m = Eigen::Index(testRows.size());
+      FeatureMatrix xs(m * nf, p);
+      for (int f = 0; f < nf; ++f)
+        for (Eigen::Index r2 = 0; r2 < m; ++r2)
+          xs.row(f * m + r2) = prefix[size_t(f)].row(testRows[size_t(r2)]);
+      const Eigen::MatrixXi votes = forest.voteCounts(xs, &pool);
+      for (int f = 0; f < nf; ++f)
+        for (Eigen::Index r2 = 0; r2 < m; ++r2) {
+          int best = 0;  // Forest::predict's argmax: ties go to the lowest class
+          for (int c = 1; c < votes.cols(); ++c)
+            if (votes(f * m + r2, c) > votes(f * m + r2, best)) best = c;
+          if (best == labels[size_t(testRows[size_t(r2)])])
             ++(isGesture ? correctG : correctE)[size_t(f)];
-      }
+        }
     }
   }
   for (int f = 0; f < nf; ++f) {

@@ -47,6 +47,13 @@ struct LiveTrainOptions {
 };
 LiveModel trainLiveModel(const Study& study, const LiveTrainOptions& options,
                          Progress* progress = nullptr);
+// The same on features computed beforehand (shared with other work): `features` has one row per
+// trial of `study`, extracted with options.features, and the forests learn only the rows listed in
+// `trials` (e.g. every trial but one participant's). The same model as trainLiveModel on a copy
+// of the study holding just those trials, without copying any signal.
+LiveModel trainLiveModel(const Study& study, const FeatureMatrix& features,
+                         const std::vector<int>& trials, const LiveTrainOptions& options,
+                         Progress* progress = nullptr);
 
 struct LiveOptions {
   SegmenterOptions segmenter;
@@ -131,6 +138,21 @@ struct EarlyRecognitionResult {
 };
 EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecognitionOptions& options,
                                         Progress* progress = nullptr);
+// The same with the features of the whole trials computed beforehand (`fullFeatures` =
+// extractFeatures(study, options.features), e.g. shared with trainLiveModel): only the prefixes'
+// features are extracted. Same result.
+EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecognitionOptions& options,
+                                        const FeatureMatrix& fullFeatures,
+                                        Progress* progress = nullptr);
+
+// Features of the first ceil(f * T) samples (trialPrefix) of every trial, for each fraction f in
+// `fractions` (clamped to [0, 1]): one matrix per fraction, one row per trial in study.trials
+// order, equal to extractFeatures on a study of those prefixes. Computed trial by trial on a thread
+// pool (options.threads), so only a few prefixes are copied at a time. Fractions >= 1 are the whole
+// trials: `fullFeatures` when given, else extracted.
+std::vector<FeatureMatrix> prefixFeatures(const Study& study, const std::vector<double>& fractions,
+                                          const FeatureOptions& options,
+                                          const FeatureMatrix* fullFeatures = nullptr);
 
 // The first `samples` samples of a trial (at least 1).
 Trial trialPrefix(const Trial& trial, int64_t samples);
