@@ -172,6 +172,62 @@ __attribute__((target("avx2"), always_inline)) inline __m256i countsAvx2(const i
   return _mm256_permute4x64_epi64(_mm256_packs_epi32(lo, hi), 0xD8);
 }
 
+// The 4-lane masks of a 4-bit boundary pattern (bit j: lane j).
+struct LaneMasks {
+  alignas(32) int64_t of[16][4];
+  constexpr LaneMasks() : of() {
+    for (int bits = 0; bits < 16; ++bits)
+      for (int j = 0; j < 4; ++j)
+        of[bits][j] = (bits >> j & 1) ? -1 : 0;
+  }
+};
+inline constexpr LaneMasks kLaneMasks{};
+
+// Four candidate boundaries at once, as four improves() calls in order would score them:
+// sq[j], dt[j] hold boundary j's sum l^2 and sum l*n in 8 int32 lanes, nLeft its left draws;
+// `lanes` bit j says boundary j is one; binOf(j) is its code. The four sums are reduced together
+// (three hadds), their scores compared with the best in 4 double lanes (the same double
+// operations as improves(), no FMA in this target: the same rounding), and only when a lane beats
+// the best are the four re-scored one by one with improves(), so the result is exactly the
+// sequential one (a lane that does not beat the older, lower best cannot beat a later one).
+struct ScoreConstants {
+  __m256d total, sumSq;
+};
+template <typename BinOf>
+__attribute__((target("avx2"), always_inline)) inline void scoreFourAvx2(
+    const __m256i* sq, const __m256i* dt, __m128i nLeftI, uint32_t lanes, BinOf binOf,
+    const NodeClasses& node, const ScoreConstants& k, Boundary& best) {
+  const __m256i sq4 =
+      _mm256_hadd_epi32(_mm256_hadd_epi32(sq[0], sq[1]), _mm256_hadd_epi32(sq[2], sq[3]));
+  const __m256i dt4 =
+      _mm256_hadd_epi32(_mm256_hadd_epi32(dt[0], dt[1]), _mm256_hadd_epi32(dt[2], dt[3]));
+  const __m128i sumLeftSqI =
+      _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1));
+  const __m128i dotI = _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1));
+  // As improves(): every integer here is below 2^53, so exact in a double.
+  const __m256d sumLeft = _mm256_cvtepi32_pd(sumLeftSqI);
+  const __m256d dot = _mm256_cvtepi32_pd(dotI);
+  const __m256d leftN = _mm256_cvtepi32_pd(nLeftI);
+  const __m256d sumRight = _mm256_add_pd(_mm256_sub_pd(k.sumSq, _mm256_add_pd(dot, dot)), sumLeft);
+  const __m256d rightN = _mm256_sub_pd(k.total, leftN);
+  const __m256d num = _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
+  const __m256d den = _mm256_mul_pd(leftN, rightN);
+  // With nLeft == total (after the last code) num = den = 0: never greater than best * 0.
+  const __m256d better =
+      _mm256_and_pd(_mm256_load_pd(reinterpret_cast<const double*>(kLaneMasks.of[lanes])),
+                    _mm256_cmp_pd(num, _mm256_mul_pd(_mm256_set1_pd(best.score), den), _CMP_GT_OQ));
+  if (_mm256_movemask_pd(better) == 0) [[likely]]
+    return;
+  alignas(16) int32_t sumLeftSqOf[4], dotOf[4], nLeftOf[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(sumLeftSqOf), sumLeftSqI);
+  _mm_store_si128(reinterpret_cast<__m128i*>(dotOf), dotI);
+  _mm_store_si128(reinterpret_cast<__m128i*>(nLeftOf), nLeftI);
+  for (int j = 0; j < 4; ++j)
+    if ((lanes >> j & 1) && nLeftOf[j] != node.total &&
+        improves(sumLeftSqOf[j], dotOf[j], nLeftOf[j], node, best.score))
+      best.bin = binOf(j);
+}
+
 // Adds code b's histogram row to the left counts (and zeroes it); yields the left draws and
 // sum l^2, sum l*n in 8 int32 lanes each.
 template <int L>
@@ -192,15 +248,8 @@ __attribute__((target("avx2"), always_inline)) inline int32_t addCodeAvx2(
 }
 
 // The same sweep with 16 int16 lanes per AVX2 register (chosen at run time, see cpuHasAvx2),
-// four occupied codes at a time, without a data-dependent branch but the rare improvement:
-// - the occupied codes come padded to a multiple of 4 with the always-empty code kEmptyCode (its
-//   row adds nothing, so a padding lane repeats the last real boundary, after which nLeft = total);
-// - the four codes' sum l^2 and sum l*n are reduced together (three hadds, not one reduction per
-//   code) and their scores compared with the best in 4 double lanes;
-// - only when a lane beats the best are the batch's codes re-scored one by one with improves(),
-//   in order, so the chosen boundary is exactly the sequential one (a lane that does not beat the
-//   older, lower best cannot beat a later one). The double operations are improves()'s, in its
-//   order, with no FMA in this target, so the vector test rounds identically.
+// four occupied codes at a time (scoreFourAvx2), without a data-dependent branch but the rare
+// improvement. The codes come padded to a multiple of 4 with the always-empty code kEmptyCode.
 // hist and binDraws need kHistogramRows rows (the last one zero).
 template <int L>
 __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32_t* binDraws,
@@ -214,45 +263,21 @@ __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32
     left[v] = _mm256_setzero_si256();
     count[v] = countsAvx2(node.count + 16 * v);
   }
-  const __m256d total = _mm256_set1_pd(double(node.total));
-  const __m256d sumSq = _mm256_set1_pd(double(node.sumSq));
+  const ScoreConstants k{_mm256_set1_pd(double(node.total)), _mm256_set1_pd(double(node.sumSq))};
   int32_t nLeft = 0;
   for (int i = 0; i < n; i += 4) {
-    __m256i sq0, sq1, sq2, sq3, dt0, dt1, dt2, dt3;
-    const int32_t n0 = addCodeAvx2<L>(codes[i], hist, binDraws, left, count, nLeft, sq0, dt0);
-    const int32_t n1 = addCodeAvx2<L>(codes[i + 1], hist, binDraws, left, count, nLeft, sq1, dt1);
-    const int32_t n2 = addCodeAvx2<L>(codes[i + 2], hist, binDraws, left, count, nLeft, sq2, dt2);
-    const int32_t n3 = addCodeAvx2<L>(codes[i + 3], hist, binDraws, left, count, nLeft, sq3, dt3);
-    // 8 lanes per code -> one int32 per code: lane j = code i + j.
-    const __m256i sq4 = _mm256_hadd_epi32(_mm256_hadd_epi32(sq0, sq1), _mm256_hadd_epi32(sq2, sq3));
-    const __m256i dt4 = _mm256_hadd_epi32(_mm256_hadd_epi32(dt0, dt1), _mm256_hadd_epi32(dt2, dt3));
-    const __m128i sumLeftSqI =
-        _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1));
-    const __m128i dotI =
-        _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1));
-    const __m128i nLeftI = _mm_setr_epi32(n0, n1, n2, n3);
-    // As improves(): every integer here is below 2^53, so exact in a double.
-    const __m256d sumLeft = _mm256_cvtepi32_pd(sumLeftSqI);
-    const __m256d dot = _mm256_cvtepi32_pd(dotI);
-    const __m256d leftN = _mm256_cvtepi32_pd(nLeftI);
-    const __m256d sumRight = _mm256_add_pd(_mm256_sub_pd(sumSq, _mm256_add_pd(dot, dot)), sumLeft);
-    const __m256d rightN = _mm256_sub_pd(total, leftN);
-    const __m256d num =
-        _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
-    const __m256d den = _mm256_mul_pd(leftN, rightN);
-    // After the last code (nLeft == total) num = den = 0: never greater than best * 0.
-    const __m256d better =
-        _mm256_cmp_pd(num, _mm256_mul_pd(_mm256_set1_pd(best.score), den), _CMP_GT_OQ);
-    if (_mm256_movemask_pd(better) == 0) [[likely]]
-      continue;
-    alignas(16) int32_t sumLeftSqOf[4], dotOf[4], nLeftOf[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(sumLeftSqOf), sumLeftSqI);
-    _mm_store_si128(reinterpret_cast<__m128i*>(dotOf), dotI);
-    _mm_store_si128(reinterpret_cast<__m128i*>(nLeftOf), nLeftI);
-    for (int j = 0; j < 4 && i + j < n; ++j)
-      if (nLeftOf[j] != node.total &&
-          improves(sumLeftSqOf[j], dotOf[j], nLeftOf[j], node, best.score))
-        best.bin = codes[i + j];
+    __m256i sq[4], dt[4];
+    const int32_t n0 = addCodeAvx2<L>(codes[i], hist, binDraws, left, count, nLeft, sq[0], dt[0]);
+    const int32_t n1 =
+        addCodeAvx2<L>(codes[i + 1], hist, binDraws, left, count, nLeft, sq[1], dt[1]);
+    const int32_t n2 =
+        addCodeAvx2<L>(codes[i + 2], hist, binDraws, left, count, nLeft, sq[2], dt[2]);
+    const int32_t n3 =
+        addCodeAvx2<L>(codes[i + 3], hist, binDraws, left, count, nLeft, sq[3], dt[3]);
+    // Every code is a boundary but the last; it and the padding after it have nLeft == total.
+    scoreFourAvx2(
+        sq, dt, _mm_setr_epi32(n0, n1, n2, n3), 15, [&](int j) { return int(codes[i + j]); }, node,
+        k, best);
   }
   return best;
 }
@@ -298,17 +323,6 @@ __attribute__((target("avx2"))) inline int listOccupiedAvx2(const int32_t* binDr
 // boundary when the next row's code differs. The same boundaries, integers and improves() order as
 // the histogram sweep, without scattering, listing occupied codes, or their mispredicted loops.
 constexpr int kSmallNode = 32;
-
-// The 4-lane masks of a 4-bit boundary pattern (bit j: lane j).
-struct LaneMasks {
-  alignas(32) int64_t of[16][4];
-  constexpr LaneMasks() : of() {
-    for (int bits = 0; bits < 16; ++bits)
-      for (int j = 0; j < 4; ++j)
-        of[bits][j] = (bits >> j & 1) ? -1 : 0;
-  }
-};
-inline constexpr LaneMasks kLaneMasks{};
 
 // keys[q] = code << 8 | q for q < m (m <= kSmallNode; keys has kSmallNode slots, the rest
 // ignored); rowClasses: kSmallNode + 1 vectors of L int16 lanes, row q's draws in its class's lane,
@@ -382,8 +396,7 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
     left[v] = _mm256_setzero_si256();
     count[v] = countsAvx2(node.count + 16 * v);
   }
-  const __m256d total = _mm256_set1_pd(double(node.total));
-  const __m256d sumSq = _mm256_set1_pd(double(node.sumSq));
+  const ScoreConstants k{_mm256_set1_pd(double(node.total)), _mm256_set1_pd(double(node.sumSq))};
   int32_t nLeft = 0;
   for (int r = 0; r < m; r += 4) {
     __m256i sq[4], dt[4];
@@ -401,36 +414,9 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
       }
       nLeftOf[j] = nLeft;
     }
-    const __m256i sq4 =
-        _mm256_hadd_epi32(_mm256_hadd_epi32(sq[0], sq[1]), _mm256_hadd_epi32(sq[2], sq[3]));
-    const __m256i dt4 =
-        _mm256_hadd_epi32(_mm256_hadd_epi32(dt[0], dt[1]), _mm256_hadd_epi32(dt[2], dt[3]));
-    const __m128i sumLeftSqI =
-        _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1));
-    const __m128i dotI =
-        _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1));
-    const __m128i nLeftI = _mm_load_si128(reinterpret_cast<const __m128i*>(nLeftOf));
-    const __m256d sumLeft = _mm256_cvtepi32_pd(sumLeftSqI);
-    const __m256d dot = _mm256_cvtepi32_pd(dotI);
-    const __m256d leftN = _mm256_cvtepi32_pd(nLeftI);
-    const __m256d sumRight = _mm256_add_pd(_mm256_sub_pd(sumSq, _mm256_add_pd(dot, dot)), sumLeft);
-    const __m256d rightN = _mm256_sub_pd(total, leftN);
-    const __m256d num =
-        _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
-    const __m256d den = _mm256_mul_pd(leftN, rightN);
-    const uint32_t lanes = boundary >> r & 15;
-    const __m256d isBoundary =
-        _mm256_load_pd(reinterpret_cast<const double*>(kLaneMasks.of[lanes]));
-    const __m256d better = _mm256_and_pd(
-        isBoundary, _mm256_cmp_pd(num, _mm256_mul_pd(_mm256_set1_pd(best.score), den), _CMP_GT_OQ));
-    if (_mm256_movemask_pd(better) == 0) [[likely]]
-      continue;
-    alignas(16) int32_t sumLeftSqOf[4], dotOf[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(sumLeftSqOf), sumLeftSqI);
-    _mm_store_si128(reinterpret_cast<__m128i*>(dotOf), dotI);
-    for (int j = 0; j < 4; ++j)
-      if ((lanes >> j & 1) && improves(sumLeftSqOf[j], dotOf[j], nLeftOf[j], node, best.score))
-        best.bin = int(sorted[r + j] >> 8);
+    scoreFourAvx2(
+        sq, dt, _mm_load_si128(reinterpret_cast<const __m128i*>(nLeftOf)), boundary >> r & 15,
+        [&](int j) { return int(sorted[r + j] >> 8); }, node, k, best);
   }
   return best;
 }
