@@ -8,6 +8,9 @@
 // ui_cpu_ms and raster_cpu_ms = CPU per frame of the UI thread and of Mesa's llvmpipe rasteriser
 // threads (from /proc/self/task, 10 ms ticks summed over the run): what a frame costs whatever
 // else the machine runs, so a shared, loaded machine's wall times can be read against them.
+// "fsr_map_paused" is the FSR map tab with playback stopped (no heat-map pass): against
+// "fsr_map" it shows what the heat map costs a playing frame. BM_Heatmap/{coarse,per_pixel_half}
+// time the heat map alone (see heatmapBench).
 //   build/bench_frame [--benchmark_filter=...]   (TOUCHAFFECT_BENCH_FRAMES=N frames per case)
 #include <benchmark/benchmark.h>
 #include <dirent.h>
@@ -16,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -28,6 +32,7 @@
 
 #include "app/gui.hpp"
 #include "app/study_source.hpp"
+#include "views/heatmap.hpp"
 
 namespace {
 
@@ -112,7 +117,10 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
     ImGui::TextUnformatted("empty frame");
     ImGui::End();
   };
-  if (!dashboard && !empty) a.commands().push(views::SelectTabCommand{tab});
+  // "fsr_map_paused": the same tab with playback stopped, so the heat map is not re-rendered;
+  // the difference to "fsr_map" is what the heat-map passes cost.
+  const bool paused = tab == "fsr_map_paused";
+  if (!dashboard && !empty) a.commands().push(views::SelectTabCommand{paused ? "fsr_map" : tab});
   // Playback on the FSR map: the heat map changes every frame (its worst case).
   a.commands().push(views::SetPlayingCommand{tab == "fsr_map" || tab == "all"});
   // Settle: the tab switch, first-use allocations and llvmpipe's JIT of new shader variants
@@ -150,6 +158,55 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
   state.counters["training_frac"] = double(busy) / double(ms.size());
 }
 
+// The heat map alone: the FSR map's own request at 1280x800 (captured from the app) rendered
+// with new readings every iteration, + glFinish. "coarse" is what the view uses (the field on
+// a grid every sigma/6, then the colour pass at the on-screen size); "per_pixel_half" is the
+// view's previous configuration, the peer: the Gaussians evaluated at every pixel of a texture
+// of half the on-screen size (magnified by ImGui).
+views::HeatmapRequest heatmapTemplate;
+
+void heatmapBench(benchmark::State& state, bool perPixel) {
+  app::Platform& p = *session->platform;
+  p.beginFrame(0);  // a current context and a frame to render inside, as in the app
+  views::HeatmapRenderer renderer;
+  views::HeatmapRequest r = heatmapTemplate;
+  if (perPixel) {  // the previous single pass: Gaussians at every pixel of a half-size texture
+    r.fieldPitch = 0;
+    r.width = std::max(8, r.width / 2);
+    r.height = std::max(8, r.height / 2);
+  }
+  auto readings = [&](int frame) {
+    for (size_t i = 0; i < r.sensors.size(); ++i)
+      r.sensors[i].value = 0.5f + 0.5f * std::sin(0.37f * float(i) + 0.05f * float(frame));
+  };
+  int frame = 0;
+  for (int i = 0; i < 10; ++i) {  // llvmpipe's JIT of the shaders
+    readings(frame++);
+    renderer.render(r);
+  }
+  p.finish();
+  std::vector<double> ms;
+  const ThreadCpu cpu0 = threadCpu();
+  for (auto _ : state) {
+    readings(frame++);
+    const auto t0 = Clock::now();
+    renderer.render(r);
+    p.finish();
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    state.SetIterationTime(s);
+    ms.push_back(1000 * s);
+  }
+  const ThreadCpu cpu1 = threadCpu();
+  p.endFrame();  // close the frame
+  state.counters["ui_cpu_ms"] = 1000 * (cpu1.ui - cpu0.ui) / double(ms.size());
+  state.counters["raster_cpu_ms"] = 1000 * (cpu1.raster - cpu0.raster) / double(ms.size());
+  state.counters["mean_ms"] = std::accumulate(ms.begin(), ms.end(), 0.0) / double(ms.size());
+  const views::FieldGrid g = views::fieldGridFor(r);
+  state.counters["field_texels"] = double(g.width) * g.height;
+  state.counters["pixels"] = double(r.width) * r.height;
+  state.counters["passes"] = renderer.passes();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -183,10 +240,21 @@ int main(int argc, char** argv) {
                  s.app->trainer()->status().message.c_str());
     return 1;
   }
+  // The FSR map's heat-map request at this size, for the heat-map benchmarks.
+  s.app->commands().push(views::SelectTabCommand{"fsr_map"});
+  for (int i = 0; i < 3; ++i) {
+    s.platform->beginFrame(0);
+    s.app->frame();
+    s.platform->endFrame();
+  }
+  if (s.app->heatmap()) heatmapTemplate = s.app->heatmap()->lastRequest();
+  std::fprintf(stderr, "bench_frame: FSR heat map %dx%d px, %zu sensors, sigma %.4f m\n",
+               heatmapTemplate.width, heatmapTemplate.height, heatmapTemplate.sensors.size(),
+               heatmapTemplate.sigma);
   const int n = framesPerCase();
   for (bool training : {false, true})
-    for (const char* tab :
-         {"empty", "fsr_map", "confusion", "losses", "fusion", "all", "live", "dashboard"})
+    for (const char* tab : {"empty", "fsr_map", "fsr_map_paused", "confusion", "losses", "fusion",
+                            "all", "live", "dashboard"})
       benchmark::RegisterBenchmark(
           (std::string("BM_Frame1280x800/") + (training ? "training/" : "idle/") + tab).c_str(),
           [tab = std::string(tab), training](benchmark::State& st) {
@@ -195,6 +263,13 @@ int main(int argc, char** argv) {
           ->UseManualTime()
           ->Iterations(n)
           ->Unit(benchmark::kMillisecond);
+  for (bool perPixel : {false, true})
+    benchmark::RegisterBenchmark(
+        (std::string("BM_Heatmap/") + (perPixel ? "per_pixel_half" : "coarse")).c_str(),
+        [perPixel](benchmark::State& st) { heatmapBench(st, perPixel); })
+        ->UseManualTime()
+        ->Iterations(n)
+        ->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   s.app->commands().push(views::CancelTrainingCommand{});

@@ -1,15 +1,12 @@
 #version 330 core
-// Pressure heat map of the FSR map view. Each sensor is one texel of `sensors`
-// (x, y in metres on the top view, normalised reading 0..1, unused). The field between sensors
-// is a Gaussian-weighted average: v(p) = sum w_i v_i / max(sum w_i, 1), w_i = exp(-d_i^2 / 2s^2).
-// Dividing by at least 1 makes the field fade to zero away from every sensor instead of
-// extrapolating a lone reading over the whole body. Outside the body mask it is transparent.
+// Colour pass of the FSR heat map, at the on-screen resolution: the pressure field of
+// heatmap_field_frag.glsl (a coarse grid covering the same rectangle; the field is smooth, so
+// bilinear filtering reproduces it) through the colour map, masked by the body outline computed
+// here per pixel so the edge stays crisp. Outside the body mask it is transparent.
 in vec2 uv;
 out vec4 colour;
 
-uniform sampler2D sensors;
-uniform int sensorCount;
-uniform float sigma;        // metres
+uniform sampler2D field;    // R: the interpolated reading 0..1
 uniform vec4 bounds;        // world xmin, ymin, xmax, ymax of the texture
 uniform vec2 bodyCentre;    // world
 uniform vec2 bodyHalfSize;  // world
@@ -40,16 +37,6 @@ void main() {
     colour = vec4(0.0);
     return;
   }
-  float wsum = 0.0;
-  float vsum = 0.0;
-  float inv = 1.0 / (2.0 * sigma * sigma);
-  for (int i = 0; i < sensorCount; ++i) {
-    vec4 s = texelFetch(sensors, ivec2(i, 0), 0);
-    vec2 d = p - s.xy;
-    float w = exp(-dot(d, d) * inv);
-    wsum += w;
-    vsum += w * s.z;
-  }
-  float v = pow(clamp(vsum / max(wsum, 1.0), 0.0, 1.0), gamma);
+  float v = pow(clamp(texture(field, uv).r, 0.0, 1.0), gamma);
   colour = vec4(heat(v), inside);
 }

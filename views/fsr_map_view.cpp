@@ -325,11 +325,10 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
   const float fullScale = layout.pressureFullScale > 0 ? layout.pressureFullScale : 1.0f;
   const float peak = std::max(trialPeak_, fullScale * 0.05f);
   HeatmapRequest req;
-  // The field is smooth (Gaussians wider than a sensor spacing): rendered at half the on-screen
-  // resolution and magnified linearly it looks the same, for a quarter of the fragments (the
-  // shader loops over every sensor per fragment; on llvmpipe that pass dominated the frame).
-  req.width = std::max(8, texW / 2);
-  req.height = std::max(8, texH / 2);
+  // At the on-screen resolution: the renderer evaluates the smooth field on a coarse grid and
+  // only the colour map and the body mask run per pixel, so the edge is crisp and cheap.
+  req.width = texW;
+  req.height = texH;
   req.xmin = bx0, req.xmax = bx1, req.ymin = by0, req.ymax = by1;
   req.bodyCentreX = (minx + maxx) / 2, req.bodyCentreY = (miny + maxy) / 2;
   req.bodyHalfX = (maxx - minx) / 2 + margin * (grid ? 1.0f : 0.8f);
