@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 
@@ -469,9 +470,18 @@ std::vector<io::Image> renderViews(const RenderRequest& request) {
   return images;
 }
 
+namespace {
+// CPU seconds of the whole process (all threads): what a step costs, whatever else the shared
+// machine runs, unlike its wall time.
+double processCpuSeconds() {
+  return double(std::clock()) / CLOCKS_PER_SEC;
+}
+}  // namespace
+
 ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   ScreenshotReport report;
   const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
   std::vector<std::string> names = options.views;
   if (names.empty()) {
     names = viewNames();
@@ -490,6 +500,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
 
   auto study = std::make_shared<const Study>(openStudyOrDefault(options.studyPath));
   report.studySeconds = secondsSince(t0);
+  const double c1 = processCpuSeconds();
 
   const auto t1 = Clock::now();
   std::shared_ptr<const Analysis> analysis;
@@ -507,6 +518,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
     std::cerr << "touchaffect: analysis failed: " << error << "\n";
   }
   report.trainSeconds = secondsSince(t1);
+  const double c2 = processCpuSeconds();
 
   RenderRequest rr;
   rr.study = study;
@@ -549,6 +561,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
     }
   }
   report.liveSeconds = secondsSince(tl);
+  const double c3 = processCpuSeconds();
 
   const auto t2 = Clock::now();
   std::vector<io::Image> images = renderViews(rr);
@@ -559,6 +572,14 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
     report.files.push_back(path);
   }
   report.totalSeconds = secondsSince(t0);
+  if (!options.quiet) {
+    const double c4 = processCpuSeconds();
+    std::fprintf(
+        stderr,
+        "screenshot CPU (all threads): study %.2f s, training+evaluation %.2f s, live demo "
+        "%.2f s, rendering+PNG %.2f s, total %.2f s\n",
+        c1 - c0, c2 - c1, c3 - c2, c4 - c3, c4 - c0);
+  }
   if (!error.empty() && !analysis)
     std::cerr << "touchaffect: the screenshots show the failure message\n";
   return report;

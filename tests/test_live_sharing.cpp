@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 #include "core/cv.hpp"
 #include "core/error.hpp"
@@ -186,6 +187,29 @@ TEST(LiveSharing, EarlyRecognitionOnSharedFeaturesIsTheOutOfFoldReference) {
   // One step per tree trained, and the total announced up front is what was trained.
   EXPECT_EQ(progress.total.load(), int64_t(o.folds) * o.forest.trees * 2);
   EXPECT_EQ(progress.done.load(), progress.total.load());
+}
+
+// What the export's live demo does: the CV on one thread and the live model on another, both
+// reading the same features (each with its own pool). Same results as one after the other.
+TEST(LiveSharing, ModelAndEarlyRecognitionConcurrentlyOnSharedFeatures) {
+  const FeatureMatrix full = extractFeatures(study());
+  std::vector<int> rows;
+  for (int i = 0; i < int(study().trials.size()); ++i)
+    if (study().trials[size_t(i)].participant != 0) rows.push_back(i);
+  LiveTrainOptions lo;
+  lo.forest.trees = 10;
+  EarlyRecognitionOptions eo;
+  eo.folds = 3;
+  eo.forest.trees = 8;
+  eo.fractions = {0.25, 1.0};
+  EarlyRecognitionResult concurrent;
+  std::thread cv([&] { concurrent = earlyRecognition(study(), eo, full); });
+  const LiveModel model = trainLiveModel(study(), full, rows, lo);
+  cv.join();
+  EXPECT_EQ(model.emotion.serialize(), trainLiveModel(study(), full, rows, lo).emotion.serialize());
+  const EarlyRecognitionResult alone = earlyRecognition(study(), eo, full);
+  EXPECT_EQ(concurrent.emotionAccuracy, alone.emotionAccuracy);
+  EXPECT_EQ(concurrent.gestureAccuracy, alone.gestureAccuracy);
 }
 
 TEST(LiveSharing, CancelledEarlyRecognitionStops) {
