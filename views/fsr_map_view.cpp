@@ -451,6 +451,9 @@ void FsrMapView::drawTraces(const ViewContext& ctx, ImVec2 size) {
     }
   };
   std::vector<double> xs, ys;
+  // Whole-pixel widths: ImGui then draws anti-aliased lines as one textured quad a segment
+  // instead of three; on llvmpipe the six traces cost ~1 ms less rasteriser CPU a frame.
+  auto width = [&](float w) { return std::max(1.0f, std::round(w * ctx.scale)); };
   ImGui::PushFont(fonts().small);
   {
     double lo = 0, hi = 1;
@@ -466,7 +469,7 @@ void FsrMapView::drawTraces(const ViewContext& ctx, ImVec2 size) {
                                      IM_COL32(60, 160, 80, 255)};
     for (size_t r = 0; r < top3_.size(); ++r) {
       series(trial.pressure, top3_[r], xs, ys);
-      chart.polyline(xs, ys, colours[r], 1.5f * ctx.scale, false);
+      chart.polyline(xs, ys, colours[r], width(1.5f), false);
       legend.push_back(
           {std::to_string(r + 1) + " " + study.layout.pressure[top3_[r]].name, colours[r], true});
     }
@@ -490,7 +493,7 @@ void FsrMapView::drawTraces(const ViewContext& ctx, ImVec2 size) {
     std::vector<LegendItem> legend;
     for (int c = 0; c < 3; ++c) {
       series(trial.accel, c, xs, ys);
-      chart.polyline(xs, ys, palette::axes3[c], 1.3f * ctx.scale, false);
+      chart.polyline(xs, ys, palette::axes3[c], width(1.3f), false);
       legend.push_back({names[c], palette::axes3[c], true});
     }
     const float cx = float(chart.xToScreen(ctx.ui->playback.time));
