@@ -131,8 +131,8 @@ HeatmapRenderer::~HeatmapRenderer() {
   if (sensorTexture_) glDeleteTextures(1, &sensorTexture_);
 }
 
-void HeatmapRenderer::resize(Pass& pass, int width, int height, unsigned internalFormat) {
-  if (pass.fbo && pass.width == width && pass.height == height) return;
+bool HeatmapRenderer::resize(Pass& pass, int width, int height, unsigned internalFormat) {
+  if (pass.fbo && pass.width == width && pass.height == height) return pass.complete;
   if (!pass.fbo) glGenFramebuffers(1, &pass.fbo);
   if (!pass.texture) glGenTextures(1, &pass.texture);
   glBindTexture(GL_TEXTURE_2D, pass.texture);
@@ -147,6 +147,9 @@ void HeatmapRenderer::resize(Pass& pass, int width, int height, unsigned interna
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, pass.texture, 0);
   pass.width = width;
   pass.height = height;
+  // A size or format the driver cannot render into: no picture rather than garbage.
+  pass.complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  return pass.complete;
 }
 
 ImTextureID HeatmapRenderer::render(const HeatmapRequest& r) {
@@ -172,9 +175,26 @@ ImTextureID HeatmapRenderer::render(const HeatmapRequest& r) {
   glBindVertexArray(vao_);
 
   const FieldGrid grid = fieldGridFor(r);
-  resize(field_, grid.width, grid.height, GL_R16F);
-  resize(colour_, r.width, r.height, GL_RGBA8);
+  const bool targets = resize(field_, grid.width, grid.height, GL_R16F) &&
+                       resize(colour_, r.width, r.height, GL_RGBA8);
+  if (targets) draw(r);
 
+  glBindVertexArray(GLuint(prevVao));
+  glUseProgram(GLuint(prevProgram));
+  glBindTexture(GL_TEXTURE_2D, GLuint(prevTexture));
+  glActiveTexture(GLenum(prevActive));
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prevFbo));
+  glViewport(prevViewport[0], prevViewport[1], prevViewport[2], prevViewport[3]);
+  if (blend) glEnable(GL_BLEND);
+  if (scissor) glEnable(GL_SCISSOR_TEST);
+  if (!targets) {
+    haveLast_ = false;  // retried with the next request
+    return nullptr;
+  }
+  return textureId(colour_.texture);
+}
+
+void HeatmapRenderer::draw(const HeatmapRequest& r) {
   // Field pass: only the sensors' values change while a trial plays.
   std::vector<float> texels(std::max<size_t>(1, r.sensors.size()) * 4, 0.0f);
   for (size_t i = 0; i < r.sensors.size(); ++i) {
@@ -212,16 +232,6 @@ ImTextureID HeatmapRenderer::render(const HeatmapRequest& r) {
   glUniform1f(locExponent_, r.bodyExponent);
   glUniform1f(locGamma_, r.gamma);
   glDrawArrays(GL_TRIANGLES, 0, 3);
-
-  glBindVertexArray(GLuint(prevVao));
-  glUseProgram(GLuint(prevProgram));
-  glBindTexture(GL_TEXTURE_2D, GLuint(prevTexture));
-  glActiveTexture(GLenum(prevActive));
-  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prevFbo));
-  glViewport(prevViewport[0], prevViewport[1], prevViewport[2], prevViewport[3]);
-  if (blend) glEnable(GL_BLEND);
-  if (scissor) glEnable(GL_SCISSOR_TEST);
-  return textureId(colour_.texture);
 }
 
 }  // namespace ta::views

@@ -62,8 +62,11 @@ class HeatmapRenderer {
   struct Pass {
     unsigned program = 0, fbo = 0, texture = 0;
     int width = 0, height = 0;
+    bool complete = false;  // the framebuffer can be rendered into
   };
-  void resize(Pass& pass, int width, int height, unsigned internalFormat);
+  // (Re)allocates the pass's texture if the size changed; false if it cannot be rendered into.
+  bool resize(Pass& pass, int width, int height, unsigned internalFormat);
+  void draw(const HeatmapRequest& request);  // both passes; targets bound and sized
 
   Pass field_, colour_;
   unsigned vao_ = 0, sensorTexture_ = 0;
