@@ -1,5 +1,7 @@
 #include "app/gui_trainer.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -69,9 +71,13 @@ bool Trainer::waitIdle(std::chrono::milliseconds timeout) const {
 }
 
 void Trainer::run() {
-  // Train at a lower priority than the UI thread so frames keep their rate on 2 cores. Linux
-  // nice values are per thread and inherited by the threads the forest starts from here.
-  setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 10);
+  // Train only on CPU time the UI does not want, so frames keep their rate on 2 cores: Linux's
+  // SCHED_IDLE (per thread, inherited by the threads the forest starts from here), which a
+  // nice +10 thread was not (it still took a share of the CPU from llvmpipe's rasteriser
+  // threads, p95 frames over 16 ms while training). Where SCHED_IDLE is refused: nice +10.
+  sched_param idle{};
+  if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle) != 0)
+    setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 10);
   std::unique_lock lock(mutex_);
   while (true) {
     cv_.wait(lock, [&] { return stop_ || pending_.has_value(); });
