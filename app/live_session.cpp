@@ -29,7 +29,10 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
   while (!stop.load(std::memory_order_relaxed)) {
     batch.clear();
     const bool more = receiver.receive(batch, options.pollMs);
-    if (!batch.empty()) lastData = Clock::now();
+    if (!batch.empty())
+      lastData = Clock::now();
+    else if (options.onIdle)
+      options.onIdle();
     for (io::ReceivedFrame& rf : batch) {
       if (!started) {
         started = true;
@@ -84,6 +87,11 @@ LiveSession::LiveSession(std::shared_ptr<const LiveModel> model, const std::stri
     LiveLoopOptions loop;
     loop.stopAtEndOfStream = false;  // the GUI keeps listening for the next session
     std::string status = "listening on " + receiver_->describe();
+    loop.onIdle = [&] {  // the last frames before a pause, which the throttle held back
+      if (!heldBack_) return;
+      lastPublish_ = {};
+      publish(recognizer, false, status);
+    };
     try {
       runLiveLoop(
           *receiver_, recognizer, loop,
@@ -133,8 +141,12 @@ void LiveSession::publish(const LiveRecognizer& r, bool updated, const std::stri
   }
   // At most ~60 snapshots a second (a final decision is always published).
   const auto now = std::chrono::steady_clock::now();
-  if (!(updated && e.final) && now - lastPublish_ < std::chrono::milliseconds(16)) return;
+  if (!(updated && e.final) && now - lastPublish_ < std::chrono::milliseconds(16)) {
+    heldBack_ = true;
+    return;
+  }
   lastPublish_ = now;
+  heldBack_ = false;
   auto s = std::make_shared<LiveSnapshot>();
   s->model = model_;
   s->estimate = e;

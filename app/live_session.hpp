@@ -20,6 +20,9 @@ struct LiveLoopOptions {
   double idleExitSeconds = 0;  // stop when nothing arrived for this long after the first frame
   bool stopAtEndOfStream = true;
   int pollMs = 20;
+  // Called after a poll that brought no frame (the stream paused or ended): a caller that
+  // throttles its updates publishes what it held back.
+  std::function<void()> onIdle;
 };
 
 // Latency of each probability update: frame arrival (bytes read) -> probabilities updated.
@@ -82,6 +85,7 @@ class LiveSession {
   std::vector<LiveSnapshot::Decision> decisions_;
   std::vector<float> latencies_;
   std::chrono::steady_clock::time_point lastPublish_{};
+  bool heldBack_ = false;  // frames arrived since the last published snapshot (throttle)
   std::thread worker_;
 };
 
