@@ -548,6 +548,8 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
     lo.earlyFolds = options.earlyFolds;
     lo.lastTrial = rr.trial;
     lo.seed = options.analysis.forest.seed;
+    if (analysis && analysis->trialFeatures && options.analysis.features.sameFeaturesAs({}))
+      lo.features = analysis->trialFeatures;  // the live demo's features are the defaults
     try {
       if (!options.quiet)
         std::cerr << "live view: training a live model and replaying touches...\n";

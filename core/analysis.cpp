@@ -213,8 +213,8 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
 
   auto t = Clock::now();
   a.featureNames = featureNames(study, options.features);
-  const FeatureMatrix x =
-      selectRows(extractFeatures(study, options.features), plan.selection.trials);
+  a.trialFeatures = std::make_shared<const FeatureMatrix>(extractFeatures(study, options.features));
+  const FeatureMatrix x = selectRows(*a.trialFeatures, plan.selection.trials);
   a.timings.features = since(t);
   checkCancelled(progress);
 

@@ -2,6 +2,7 @@
 // The analysis snapshot: everything the paper's results section shows, computed once and then
 // immutable (the GUI holds std::shared_ptr<const Analysis>; the report command prints it).
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,9 @@ struct Analysis {
   std::vector<std::string> gestureLabels;
   std::vector<std::string> featureNames;
   std::vector<int> sampleTrial;  // sample k of every CvResult -> study trial index
+  // The features of every study trial (options.features), one row per trial: what the analysis
+  // trained on (rows sampleTrial), kept for whatever else needs them (the live demo).
+  std::shared_ptr<const FeatureMatrix> trialFeatures;
   std::string subsetName;
 
   // Affect recognition; absent (with a reason) when the study has no emotion labels.

@@ -30,6 +30,12 @@ struct FeatureOptions {
   bool excludeDcBin = true;       // FFT peak over k = 1..T/2 (the mean-removed spectrum)
   bool locationFeatures = false;  // position of the top channels / pressure centroid (off: paper)
   int threads = 0;                // 0 = hardware concurrency
+
+  // The same features (the thread count does not change them).
+  bool sameFeaturesAs(const FeatureOptions& o) const {
+    return set == o.set && topChannels == o.topChannels && varianceDivisor == o.varianceDivisor &&
+           excludeDcBin == o.excludeDcBin && locationFeatures == o.locationFeatures;
+  }
 };
 
 // The 8 features of one signal, in METHOD.md order:

@@ -86,6 +86,9 @@ TEST(Analysis, FullStudyPartsAreConsistent) {
   EXPECT_EQ(a.sampleTrial.size(), study.trials.size());
   EXPECT_EQ(a.emotionLabels.size(), 9u);
   EXPECT_EQ(a.featureNames.size(), 48u);
+  // The features it keeps for others (the live demo) are every trial's, as extracted afresh.
+  ASSERT_TRUE(a.trialFeatures);
+  EXPECT_TRUE(*a.trialFeatures == ta::extractFeatures(study, smallOptions().features));
 
   // Progress counted every planned tree, exactly once.
   EXPECT_EQ(progress.total.load(), ta::plannedTrees(study, smallOptions()));
