@@ -193,6 +193,17 @@ inline constexpr LaneMasks kLaneMasks{};
 struct ScoreConstants {
   __m256d total, sumSq;
 };
+// A sweep's start: left counts zero, the node's counts as int16 lanes, the score constants.
+template <int V>
+__attribute__((target("avx2"), always_inline)) inline ScoreConstants startSweepAvx2(
+    const NodeClasses& node, __m256i* left, __m256i* count) {
+  for (int v = 0; v < V; ++v) {
+    left[v] = _mm256_setzero_si256();
+    count[v] = countsAvx2(node.count + 16 * v);
+  }
+  return {_mm256_set1_pd(double(node.total)), _mm256_set1_pd(double(node.sumSq))};
+}
+
 template <typename BinOf>
 __attribute__((target("avx2"), always_inline)) inline void scoreFourAvx2(
     const __m256i* sq, const __m256i* dt, __m128i nLeftI, uint32_t lanes, BinOf binOf,
@@ -259,11 +270,7 @@ __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32
   constexpr int V = L / 16;
   Boundary best{floor, -1};
   __m256i left[V], count[V];
-  for (int v = 0; v < V; ++v) {
-    left[v] = _mm256_setzero_si256();
-    count[v] = countsAvx2(node.count + 16 * v);
-  }
-  const ScoreConstants k{_mm256_set1_pd(double(node.total)), _mm256_set1_pd(double(node.sumSq))};
+  const ScoreConstants k = startSweepAvx2<V>(node, left, count);
   int32_t nLeft = 0;
   for (int i = 0; i < n; i += 4) {
     __m256i sq[4], dt[4];
@@ -392,11 +399,7 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
 
   Boundary best{floor, -1};
   __m256i left[V], count[V];
-  for (int v = 0; v < V; ++v) {
-    left[v] = _mm256_setzero_si256();
-    count[v] = countsAvx2(node.count + 16 * v);
-  }
-  const ScoreConstants k{_mm256_set1_pd(double(node.total)), _mm256_set1_pd(double(node.sumSq))};
+  const ScoreConstants k = startSweepAvx2<V>(node, left, count);
   int32_t nLeft = 0;
   for (int r = 0; r < m; r += 4) {
     __m256i sq[4], dt[4];
