@@ -69,9 +69,9 @@ int predictRow(const Tree& tree, const float* row) {
 }
 
 // Scratch of one worker thread, reused for every tree it grows.
-struct alignas(64) Workspace {         // one cache-line-aligned slot per worker: no false sharing
-  std::vector<uint32_t> multiplicity;  // bootstrap count per row
-  std::vector<uint32_t> index;         // rows of the current tree, node ranges partitioned in place
+struct alignas(64) Workspace {           // one cache-line-aligned slot per worker: no false sharing
+  std::vector<uint32_t> multiplicity;    // bootstrap count per row
+  std::vector<uint32_t> index;           // rows of the current tree, node ranges partitioned stably
   std::vector<uint32_t> partitionRight;  // a node's right-child rows while partitioning
   std::vector<uint64_t> keys;            // (code << 48 | class << 32 | weight) for the sort path
   std::vector<uint64_t> sortedKeys;
@@ -169,10 +169,10 @@ class TreeGrower {
       ws_.keysTemp32.resize(rows);
       ws_.left64.assign(size_t(c), 0);
       ws_.nodeCount32.assign(size_t(std::max(c, lanes_)), 0);
-      // All zero between uses (every sweep re-zeroes what its scatter wrote): set once per
-      // workspace, not per tree (8-16 KB a tree is a tenth of a small per-participant tree).
       ws_.rowClasses.resize(size_t((detail::kSmallNode + 1) * lanes_));  // the last row stays 0
       ws_.rowDraws.resize(detail::kSmallNode + 1);
+      // All zero between uses (every sweep re-zeroes what its scatter wrote): set once per
+      // workspace, not per tree (8-16 KB a tree is a tenth of a small per-participant tree).
       const size_t histogramSize = size_t(detail::kHistogramRows * lanes_);
       if (ws_.hist16.size() != histogramSize) {
         ws_.hist16.assign(histogramSize, 0);
