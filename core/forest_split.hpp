@@ -81,7 +81,7 @@ inline Boundary sweepSortedKeys(const uint32_t* keys, uint32_t m, const NodeClas
 
 // The occupied codes of a node's candidate column, ascending, padded with kEmptyCode to a
 // multiple of 4 (codes needs 256 + 4 slots); returns how many are real.
-// From a bitmap of the occupied codes (built while scattering; for small nodes):
+// From a bitmap of the occupied codes (built while scattering; for few rows per bin):
 inline int listOccupied(const uint64_t occupied[4], uint16_t* codes) {
   int n = 0;
   for (int word = 0; word < 4; ++word)
@@ -92,8 +92,8 @@ inline int listOccupied(const uint64_t occupied[4], uint16_t* codes) {
   return n;
 }
 
-// From the draws per code (a scan of the first `bins` codes; for larger nodes, where it is
-// cheaper than a bitmap update per row).
+// From the draws per code (a scan of the first `bins` codes; for several rows per bin, where it
+// is cheaper than a bitmap update per row).
 inline int listOccupied(const int32_t* binDraws, int bins, uint16_t* codes) {
   int n = 0;
   for (int b = 0; b < bins; ++b) {
@@ -183,13 +183,6 @@ struct LaneMasks {
 };
 inline constexpr LaneMasks kLaneMasks{};
 
-// Four candidate boundaries at once, as four improves() calls in order would score them:
-// sq[j], dt[j] hold boundary j's sum l^2 and sum l*n in 8 int32 lanes, nLeft its left draws;
-// `lanes` bit j says boundary j is one; binOf(j) is its code. The four sums are reduced together
-// (three hadds), their scores compared with the best in 4 double lanes (the same double
-// operations as improves(), no FMA in this target: the same rounding), and only when a lane beats
-// the best are the four re-scored one by one with improves(), so the result is exactly the
-// sequential one (a lane that does not beat the older, lower best cannot beat a later one).
 struct ScoreConstants {
   __m256d total, sumSq;
 };
@@ -204,6 +197,13 @@ __attribute__((target("avx2"), always_inline)) inline ScoreConstants startSweepA
   return {_mm256_set1_pd(double(node.total)), _mm256_set1_pd(double(node.sumSq))};
 }
 
+// Four candidate boundaries at once, as four improves() calls in order would score them:
+// sq[j], dt[j] hold boundary j's sum l^2 and sum l*n in 8 int32 lanes, nLeftI its left draws;
+// `lanes` bit j says boundary j is one; binOf(j) is its code. The four sums are reduced together
+// (three hadds), their scores compared with the best in 4 double lanes (the same double
+// operations as improves(), no FMA in this target: the same rounding), and only when a lane beats
+// the best are the four re-scored one by one with improves(), so the result is exactly the
+// sequential one (a lane that does not beat the older, lower best cannot beat a later one).
 template <typename BinOf>
 __attribute__((target("avx2"), always_inline)) inline void scoreFourAvx2(
     const __m256i* sq, const __m256i* dt, __m128i nLeftI, uint32_t lanes, BinOf binOf,
