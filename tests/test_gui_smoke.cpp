@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
 #include "app/gui.hpp"
@@ -16,6 +18,9 @@ namespace ta {
 namespace {
 
 using namespace std::chrono_literals;
+
+// The child's exit status when the virtual X server could not be opened.
+constexpr int kNoXServer = 75;
 
 bool haveDisplay() {
   const char* d = std::getenv("DISPLAY");
@@ -49,10 +54,15 @@ TEST(GuiSmoke, WindowRetrainAlphaQuit) {
     if (std::getenv("TOUCHAFFECT_SMOKE_CHILD")) GTEST_FAIL() << "xvfb-run gave no DISPLAY";
     if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
       GTEST_SKIP() << "no display and no xvfb-run";
-    // Re-run just this test inside a virtual X server.
+    // Re-run just this test inside a virtual X server. A server that could not be reached
+    // (seen once in CI: "X11: Failed to open display :99" from a fresh xvfb-run) is retried.
     const std::string cmd = "TOUCHAFFECT_SMOKE_CHILD=1 xvfb-run -a -s '-screen 0 1280x800x24' '" +
                             self() + "' --gtest_filter=GuiSmoke.WindowRetrainAlphaQuit";
-    const int rc = std::system(cmd.c_str());
+    int rc = 0;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      rc = std::system(cmd.c_str());
+      if (!WIFEXITED(rc) || WEXITSTATUS(rc) != kNoXServer) break;
+    }
     ASSERT_TRUE(WIFEXITED(rc)) << cmd;
     EXPECT_EQ(WEXITSTATUS(rc), 0) << cmd;
     return;
@@ -61,7 +71,14 @@ TEST(GuiSmoke, WindowRetrainAlphaQuit) {
   app::PlatformOptions po;
   po.vsync = false;
   po.scale = 1;
-  auto platform = app::createWindowedPlatform(po);
+  std::unique_ptr<app::Platform> platform;
+  try {
+    platform = app::createWindowedPlatform(po);
+  } catch (const std::exception& e) {
+    if (!std::getenv("TOUCHAFFECT_SMOKE_CHILD")) throw;
+    std::fprintf(stderr, "no X server to open a window in: %s\n", e.what());
+    std::_Exit(kNoXServer);  // the parent tries a new xvfb-run
+  }
   auto study = std::make_shared<const Study>(testing::fixtureStudy());
   app::App app(*platform, study, "", smallOptions(10));
 
