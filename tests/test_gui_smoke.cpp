@@ -67,6 +67,11 @@ TEST(GuiSmoke, WindowRetrainAlphaQuit) {
     EXPECT_EQ(WEXITSTATUS(rc), 0) << cmd;
     return;
   }
+  const bool child = std::getenv("TOUCHAFFECT_SMOKE_CHILD") != nullptr;
+  if (child && !app::displayAvailable()) {
+    std::fprintf(stderr, "no X server to open a window in\n");
+    std::_Exit(kNoXServer);  // the parent tries a new xvfb-run
+  }
   ASSERT_TRUE(app::displayAvailable());
   app::PlatformOptions po;
   po.vsync = false;
@@ -75,7 +80,7 @@ TEST(GuiSmoke, WindowRetrainAlphaQuit) {
   try {
     platform = app::createWindowedPlatform(po);
   } catch (const std::exception& e) {
-    if (!std::getenv("TOUCHAFFECT_SMOKE_CHILD")) throw;
+    if (!child) throw;
     std::fprintf(stderr, "no X server to open a window in: %s\n", e.what());
     std::_Exit(kNoXServer);  // the parent tries a new xvfb-run
   }
