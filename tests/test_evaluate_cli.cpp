@@ -2,6 +2,7 @@
 // CSV export, and errors with exit codes (1 bad input naming file:line:column, 2 usage).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -22,8 +23,13 @@ struct CliRun {
   std::string out, err;
 };
 
+// One directory per test and process: ctest runs this file's tests in parallel, and a shared
+// stderr file let one test read another's (an empty or foreign error message).
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / "ta_test_evaluate_cli";
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() /
+                       ("ta_test_evaluate_cli_" + std::string(test ? test->name() : "none") + "_" +
+                        std::to_string(getpid()));
   fs::create_directories(dir);
   return dir;
 }
@@ -76,6 +82,10 @@ class Cli : public ::testing::Test {
   void SetUp() override {
     if (std::string(TOUCHAFFECT_BINARY).empty() || !fs::exists(TOUCHAFFECT_BINARY))
       GTEST_SKIP() << "touchaffect binary not built";
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(scratch(), ec);
   }
 };
 

@@ -1,6 +1,7 @@
 // Loss tables, baselines, near misses and the confusion grid against hand-computed values
 // (METHOD.md section 6 check values), and the user loss-matrix CSV reader.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -237,8 +238,16 @@ TEST(ConfusionGrid, BlocksAtGridPositions) {
 
 class LossCsv : public ::testing::Test {
  protected:
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(std::filesystem::path(path("x")).parent_path(), ec);
+  }
   std::string path(const std::string& name) {
-    const auto dir = std::filesystem::temp_directory_path() / "ta_test_losses";
+    // Per test and process: ctest runs the tests of this file in parallel.
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("ta_test_losses_" +
+                      std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                      "_" + std::to_string(getpid()));
     std::filesystem::create_directories(dir);
     return (dir / name).string();
   }
