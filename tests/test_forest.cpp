@@ -1,5 +1,6 @@
 // Random Forest: correctness, determinism, persistence and agreement with the peers.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -255,12 +256,20 @@ TEST(Forest, AgreesWithPeerAccuracyOnSharedCsv) {
   const char* env = std::getenv("TOUCHAFFECT_SYNTH_CSV");
   std::string path = env ? env : "/tmp/touchaffect-synth-42.csv";
   if (!std::filesystem::exists(path)) {
-    const std::string gen = "/work/shared/bench/make_synth.py";
+    // ../shared beside the checkout (as in CI), else the workstation's copy.
+    std::string gen = std::string(TOUCHAFFECT_SOURCE_DIR) + "/../shared/bench/make_synth.py";
+    if (!std::filesystem::exists(gen)) gen = "/work/shared/bench/make_synth.py";
     if (!std::filesystem::exists(gen) || !std::filesystem::exists("/usr/bin/python3"))
       GTEST_SKIP() << "no make_synth.py";
+    // Written beside the target and renamed: a concurrent or interrupted run never sees half.
+    const std::string partial = path + ".partial." + std::to_string(getpid());
     if (std::system(
-            ("/usr/bin/python3 " + gen + " --seed 42 --out " + path + " 2>/dev/null").c_str()) != 0)
+            ("/usr/bin/python3 '" + gen + "' --seed 42 --out '" + partial + "' >/dev/null 2>&1")
+                .c_str()) != 0) {
+      std::filesystem::remove(partial);
       GTEST_SKIP() << "make_synth.py failed (needs numpy)";
+    }
+    std::filesystem::rename(partial, path);
   }
   std::ifstream in(path);
   std::string line;
