@@ -53,9 +53,10 @@ run_asan() {
   if ! (cd build-asan && ctest -E 'Gui' --output-on-failure --timeout "$ctest_timeout" -j "$jobs"); then
     status=FAILED
   fi
-  # The GUI tests load Mesa's GL driver with dlopen; its allocations are reported as leaks from an
-  # "<unknown module>" once it is unloaded, which no suppression can name. ASan and UBSan still
-  # check every access in them; only leak detection is off.
+  # The GUI tests (every test suite that renders is named Gui*) load Mesa's GL driver with
+  # dlopen; its allocations are reported as leaks from an "<unknown module>" once it is unloaded,
+  # which no suppression can name. ASan and UBSan still check every access in them; only leak
+  # detection is off.
   if ! (cd build-asan && ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} \
     ctest -R 'Gui' --output-on-failure --timeout "$ctest_timeout" -j "$jobs"); then
     status=FAILED

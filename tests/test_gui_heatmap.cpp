@@ -67,7 +67,7 @@ std::array<float, 3> heat(float t) {
           c[i][2] + f * (c[i + 1][2] - c[i][2])};
 }
 
-class Heatmap : public ::testing::Test {
+class GuiHeatmap : public ::testing::Test {
  protected:
   void SetUp() override {
     app::PlatformOptions po;
@@ -87,7 +87,7 @@ class Heatmap : public ::testing::Test {
   std::unique_ptr<views::HeatmapRenderer> renderer_;
 };
 
-TEST(HeatmapGrid, PitchIsASixthOfSigmaAndNeverFinerThanTheOutput) {
+TEST(GuiHeatmapGrid, PitchIsASixthOfSigmaAndNeverFinerThanTheOutput) {
   views::HeatmapRequest r = request(255, 351, 1);
   const views::FieldGrid g = views::fieldGridFor(r);
   // 0.40 m x 0.56 m at 0.021 / 6 m: ceil(114.3) + 1 x ceil(160) + 1 texels.
@@ -103,7 +103,7 @@ TEST(HeatmapGrid, PitchIsASixthOfSigmaAndNeverFinerThanTheOutput) {
 }
 
 // The picture of the coarse grid is the per-pixel picture: no visible difference.
-TEST_F(Heatmap, CoarseGridMatchesThePerPixelField) {
+TEST_F(GuiHeatmap, CoarseGridMatchesThePerPixelField) {
   for (uint32_t seed : {1u, 2u, 3u}) {
     views::HeatmapRequest r = request(255, 351, seed);
     const auto coarse = readTexture(renderer_->render(r), r.width, r.height);
@@ -129,7 +129,7 @@ TEST_F(Heatmap, CoarseGridMatchesThePerPixelField) {
 }
 
 // The per-pixel evaluation is the documented field: v = sum w v / max(sum w, 1), Gaussian w.
-TEST_F(Heatmap, PerPixelFieldIsTheGaussianWeightedAverage) {
+TEST_F(GuiHeatmap, PerPixelFieldIsTheGaussianWeightedAverage) {
   views::HeatmapRequest r = request(120, 168, 7);
   r.fieldPitch = 0;
   const auto exact = readTexture(renderer_->render(r), r.width, r.height);
@@ -155,7 +155,7 @@ TEST_F(Heatmap, PerPixelFieldIsTheGaussianWeightedAverage) {
   EXPECT_LE(worst, 2);
 }
 
-TEST_F(Heatmap, RendersOnlyWhenTheRequestChanges) {
+TEST_F(GuiHeatmap, RendersOnlyWhenTheRequestChanges) {
   views::HeatmapRequest r = request(100, 140, 4);
   renderer_->render(r);
   const int first = renderer_->passes();
