@@ -329,7 +329,7 @@ class TreeGrower {
     const bool smallNode = histogramFits && smallSweep_ && m <= uint32_t(detail::kSmallNode);
     if (smallNode) {  // each row's draws in its class's lane, for sweepSmallNodeAvx2
       int16_t* rows = ws_.rowClasses.data();
-      std::fill(rows, rows + m * uint32_t(std::max(L, 1)), int16_t(0));
+      std::fill(rows, rows + m * uint32_t(L), int16_t(0));
       for (uint32_t q = 0; q < m; ++q) {
         const uint32_t e = classDraws[q];
         ws_.rowDraws[q] = int32_t(e & detail::kKeyDrawsMask);
