@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -159,9 +160,19 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     }
   }
 
-  ThreadPool pool(options.forest.threads);
+  // Each split's forest has its own seed stream, so splits are independent of one another and
+  // the result is the same however they are scheduled. Many small forests (the per-participant
+  // mode: 310 of ~70 rows) are grown one per worker, each on one thread: their trees take
+  // microseconds, too little to share out. Otherwise the trees of one forest are shared out.
+  const int threads = ThreadPool::resolveThreads(options.forest.threads);
+  const bool forestPerWorker = threads > 1 && splits.size() >= size_t(4 * threads);
+  ThreadPool pool(threads);
+  std::vector<std::unique_ptr<ThreadPool>> serial;
+  if (forestPerWorker)
+    for (int w = 0; w < threads; ++w)
+      serial.push_back(std::make_unique<ThreadPool>(1));
   if (progress) progress->addTotal(int64_t(splits.size()) * options.forest.trees);
-  for (size_t si = 0; si < splits.size(); ++si) {
+  auto runSplit = [&](size_t si, ThreadPool& treePool) {
     const Split& s = splits[si];
     FeatureMatrix xt(int64_t(s.train.size()), x.cols()), xs(int64_t(s.test.size()), x.cols());
     std::vector<int> yt(s.train.size());
@@ -172,13 +183,12 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     for (size_t i = 0; i < s.test.size(); ++i)
       xs.row(int64_t(i)) = x.row(s.test[i]);
     ForestOptions fo = options.forest;
-    // Each split's forest has its own seed stream, so splits are independent of one another.
     fo.seed = deriveSeed(options.forest.seed, si);
     Forest forest;
-    forest.train(xt, yt, c, fo, progress, pool);
-    const Eigen::MatrixXi votes = forest.voteCounts(xs, &pool);
+    forest.train(xt, yt, c, fo, progress, treePool);
+    const Eigen::MatrixXi votes = forest.voteCounts(xs, &treePool);
     const float trees = float(forest.treeCount());
-    for (size_t i = 0; i < s.test.size(); ++i) {
+    for (size_t i = 0; i < s.test.size(); ++i) {  // test rows are the split's own
       const int row = s.test[i];
       int best = 0;
       for (int k = 0; k < c; ++k) {
@@ -188,7 +198,14 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
       result.decided[size_t(row)] = best;
       result.fold[size_t(row)] = s.fold;
     }
-  }
+  };
+  if (forestPerWorker)
+    pool.parallelFor(int64_t(splits.size()), [&](int64_t si, int worker) {
+      runSplit(size_t(si), *serial[size_t(worker)]);
+    });
+  else
+    for (size_t si = 0; si < splits.size(); ++si)
+      runSplit(si, pool);
 
   // Metrics over the tested samples.
   result.confusion = Eigen::MatrixXd::Zero(c, c);

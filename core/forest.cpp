@@ -143,7 +143,10 @@ class TreeGrower {
         fastPath_(fastPathFits(ctx, ws)),
         lanes_(fastPath_ ? lanes(ctx) : 0),
         sweep_(histogramKernel(lanes_)),
-        smallSweep_(smallNodeKernel(lanes_)) {}
+        smallSweep_(smallNodeKernel(lanes_)),
+        tinyScore_{tinyNodeKernel<1>(lanes_), tinyNodeKernel<2>(lanes_),
+                   tinyNodeKernel<3>(lanes_), tinyNodeKernel<4>(lanes_),
+                   tinyNodeKernel<5>(lanes_), tinyNodeKernel<6>(lanes_)} {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
   void grow(Rng& rng, Tree& tree, std::vector<double>& importance) {
@@ -296,11 +299,55 @@ class TreeGrower {
 
   // The k-th of the node's mtry candidate features: a partial Fisher-Yates over featurePerm, so
   // the candidates are distinct.
-  int drawCandidate(int k, Rng& rng) {
+  int drawCandidate(int k, Rng& rng, int* swappedWith = nullptr) {
     int* perm = ws_.featurePerm.data();
     const int j = k + int(rng.below(uint32_t(ctx_.data->features - k)));
     std::swap(perm[k], perm[j]);
+    if (swappedWith) *swappedWith = j;
     return perm[k];
+  }
+
+  // Tiny nodes (sweepTinyNodeAvx512): the first candidate alone, since in a node of a few rows
+  // it often splits perfectly, which ends the search; then the others kTinyBatch at a time,
+  // scored together. If a perfect split ends the search inside a batch, the draws after it are
+  // taken back, so the random stream is exactly that of the one-at-a-time search.
+  static constexpr int kTinyBatch = 6;  // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
+  Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
+                      const detail::NodeClasses& node) {
+    const detail::BinnedData& d = *ctx_.data;
+    const int mtry = std::min(ctx_.mtry, d.features);
+    Split best;
+    detail::TinyNodeScores scores[kTinyBatch];
+    for (int k = 0; k < mtry;) {
+      const int batch = k == 0 ? 1 : std::min(kTinyBatch, mtry - k);
+      const Rng before = rng;
+      int feature[kTinyBatch], swappedWith[kTinyBatch];
+      const uint8_t* cols[kTinyBatch];
+      for (int b = 0; b < batch; ++b) {
+        feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
+        cols[b] = d.column(feature[b]);  // a constant column has no boundary: nothing beats
+      }
+      tinyScore_[batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
+      for (int b = 0; b < batch; ++b) {
+        const detail::Boundary found = detail::bestTinyNodeBoundary(scores[b], node, best.score);
+        if (found.bin >= 0) {
+          best.score = found.score;
+          best.feature = feature[b];
+          best.bin = found.bin;
+        }
+        if (best.score >= double(node.total)) {  // both children pure: cannot be beaten
+          int* perm = ws_.featurePerm.data();
+          for (int later = batch - 1; later > b; --later)
+            std::swap(perm[k + later], perm[swappedWith[later]]);
+          rng = before;
+          for (int drawn = 0; drawn <= b; ++drawn)
+            rng.below(uint32_t(d.features - (k + drawn)));
+          return best;
+        }
+      }
+      k += batch;
+    }
+    return best;
   }
 
   // The unweighted split search (core/forest_split.hpp): with <= 32 classes the small-node sweep
@@ -317,16 +364,21 @@ class TreeGrower {
     const std::vector<int>& labels = *ctx_.labels;
     const uint32_t* mult = ws_.multiplicity.data();
     uint32_t* classDraws = ws_.classDraws.data();
+    uint32_t drawBits = 0;  // >= the most draws of a row
     for (uint32_t j = 0; j < m; ++j) {
       const uint32_t row = idx[j];
       classDraws[j] = (uint32_t(labels[row]) << detail::kKeyClassShift) | mult[row];
+      drawBits |= mult[row];
     }
     int32_t* nodeCount = ws_.nodeCount32.data();
     for (int k = 0; k < ctx_.classes; ++k)
       nodeCount[k] = int32_t(counts[k]);
     const detail::NodeClasses node{nodeCount, total, sumSq};
     const bool histogramFits = L > 0 && total <= 32767;
-    const bool smallNode = histogramFits && smallSweep_ && m <= uint32_t(detail::kSmallNode);
+    const bool tinyNode = histogramFits && tinyScore_[0] && m <= uint32_t(detail::kTinyNode) &&
+                          drawBits <= detail::kTinyNodeMaxDraws;
+    const bool smallNode =
+        !tinyNode && histogramFits && smallSweep_ && m <= uint32_t(detail::kSmallNode);
     if (smallNode) {  // each row's draws in its class's lane, for sweepSmallNodeAvx2
       int16_t* rows = ws_.rowClasses.data();
       std::fill(rows, rows + m * uint32_t(L), int16_t(0));
@@ -336,6 +388,7 @@ class TreeGrower {
         rows[q * uint32_t(L) + (e >> detail::kKeyClassShift)] = int16_t(e & detail::kKeyDrawsMask);
       }
     }
+    if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, node);
     uint32_t* keys = ws_.keys32.data();
     for (int k = 0; k < mtry; ++k) {
       const int f = drawCandidate(k, rng);
@@ -549,10 +602,25 @@ class TreeGrower {
     return nullptr;
   }
 
+  using TinyNodeKernel = void (*)(const uint8_t* const*, const uint32_t*, const uint32_t*, int,
+                                  const detail::NodeClasses&, double, detail::TinyNodeScores*);
+  template <int Batch>
+  static TinyNodeKernel tinyNodeKernel(int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx512() && lanes > 0)
+      return lanes == 16 ? &detail::scoreTinyNodeAvx512<16, Batch>
+                         : &detail::scoreTinyNodeAvx512<32, Batch>;
+#endif
+    (void)lanes;
+    return nullptr;
+  }
+
   const bool fastPath_;
   const int lanes_;
   const HistogramKernel sweep_;
   const SmallNodeKernel smallSweep_;  // null: no AVX2, small nodes take the histogram
+  // Scoring 1 to kTinyBatch candidates at once; null: no AVX-512, tiny nodes are small nodes.
+  const TinyNodeKernel tinyScore_[kTinyBatch];
 };
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

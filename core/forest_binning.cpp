@@ -13,7 +13,7 @@ BinnedData binColumns(const FeatureMatrix& x, int maxBins) {
   out.rows = x.rows();
   out.features = int(x.cols());
   const int64_t n = x.rows();
-  out.codes.resize(size_t(n) * size_t(out.features));
+  out.codes.resize(size_t(n) * size_t(out.features) + kCodePadding);
   out.binCount.resize(size_t(out.features));
   out.binOffset.resize(size_t(out.features));
   std::vector<std::pair<float, uint32_t>> sorted(static_cast<size_t>(n));

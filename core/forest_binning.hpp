@@ -10,10 +10,13 @@
 
 namespace ta::detail {
 
+// Zero bytes after the last column: a kernel may load 4 bytes at any row's code (a gather).
+constexpr size_t kCodePadding = 4;
+
 struct BinnedData {
   int64_t rows = 0;
   int features = 0;
-  std::vector<uint8_t> codes;       // column-major: codes[f * rows + i]
+  std::vector<uint8_t> codes;       // column-major: codes[f * rows + i], then kCodePadding
   std::vector<int> binCount;        // per feature
   std::vector<uint32_t> binOffset;  // per feature, into splitValue
   // splitValue[binOffset[f] + b]: a value v with (max of bin b) <= v < (min of bin b + 1), so

@@ -14,6 +14,8 @@
 //   occupied codes with the left counts in SIMD registers (two pmaddwd give sum l^2 and
 //   sum l*n). Nodes of more than 32 rows.
 // - sweepSmallNodeAvx2: nodes of at most 32 rows, ranked by code and swept row by row.
+// - sweepTinyNodeAvx512: nodes of at most 16 rows, sorted in one register; every boundary scored
+//   at once from lane-parallel prefix sums.
 #include <cstdint>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -404,7 +406,7 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
   for (int r = 0; r < m; r += 4) {
     __m256i sq[4], dt[4];
     alignas(16) int32_t nLeftOf[4];
-#pragma GCC unroll 4
+#pragma GCC unroll 8
     for (int j = 0; j < 4; ++j) {
       const int q = sorted[r + j] & 0xFF;
       const __m256i* row = reinterpret_cast<const __m256i*>(rowClasses + q * L);
@@ -426,6 +428,204 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
 
 inline bool cpuHasAvx2() {
   static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// Nodes of at most kTinyNode rows, none drawn more than kTinyNodeMaxDraws times, with AVX-512
+// (chosen at run time, see cpuHasAvx512): no histogram and no scattered stores; one register
+// per candidate column, and B candidate columns of the node at once, their instructions
+// interleaved: one candidate is a single chain of dependent steps, too long for the CPU to
+// overlap with the next one on its own.
+// - The rows' keys code << 24 | class << 16 | draws (the code gathered from the column, the rest
+//   from classDraws) are sorted in one register by a bitonic network.
+// - In that order, every position's left draws, sum l^2 and sum l*n are prefix sums over lanes:
+//   a row adds w to the draws, w (2 l + w) to sum l^2 and w n_c to sum l*n, where l is the draws
+//   of its class in the earlier rows, read from vpconflictd's mask of those rows (summed by the
+//   bit planes of w, hence the bound on the draws).
+// - The scores are improves()'s double operations, 8 lanes at a time, compared with the floor;
+//   bestTinyNodeBoundary() then re-scores only the boundaries that beat it, in order, with
+//   improves(). A boundary that does not beat a lower floor cannot beat a higher best, so the
+//   result is the sequential one, also for candidates scored against an earlier floor.
+// Each column must be readable 3 bytes past every row (BinnedData pads its codes).
+constexpr int kTinyNode = 16;
+constexpr uint32_t kTinyNodeMaxDraws = 7;
+
+// One candidate column's boundaries, in ascending code order (lane i: codes <= code[i] go left).
+struct TinyNodeScores {
+  alignas(64) int32_t nLeft[16];
+  alignas(64) int32_t sumLeftSq[16];
+  alignas(64) int32_t dot[16];
+  alignas(64) int32_t code[16];
+  uint32_t beatsFloor;  // the boundary lanes whose score beats the floor they were scored with
+};
+
+inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses& node,
+                                     double floor) {
+  Boundary best{floor, -1};
+  for (uint32_t lanes = s.beatsFloor; lanes != 0; lanes &= lanes - 1) {
+    const int i = __builtin_ctz(lanes);
+    if (improves(s.sumLeftSq[i], s.dot[i], s.nLeft[i], node, best.score)) best.bin = s.code[i];
+  }
+  return best;
+}
+
+// GCC 12's AVX-512 headers self-initialise their "undefined" registers, which -Wuninitialized
+// reports at every inlined use.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#define TA_AVX512_TARGET target("avx512f,avx512cd,avx512bw,avx512dq,avx512vl,avx512vpopcntdq")
+
+// One step of the bitonic network on B registers: lanes exchange with the lane J apart; in
+// blocks of K lanes sorted ascending (descending where bit K of the lane is set), the upper lane
+// keeps the larger.
+template <int J, int K, int B>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i* v) {
+  constexpr __mmask16 takesLarger = [] {
+    unsigned mask = 0;
+    for (int lane = 0; lane < 16; ++lane)
+      if (((lane & J) != 0) != ((lane & K) != 0)) mask |= 1u << lane;
+    return __mmask16(mask);
+  }();
+#pragma GCC unroll 8
+  for (int b = 0; b < B; ++b) {
+    __m512i partner;
+    if constexpr (J == 1)
+      partner = _mm512_shuffle_epi32(v[b], _MM_PERM_CDAB);
+    else if constexpr (J == 2)
+      partner = _mm512_shuffle_epi32(v[b], _MM_PERM_BADC);
+    else if constexpr (J == 4)
+      partner = _mm512_shuffle_i32x4(v[b], v[b], 0xB1);
+    else
+      partner = _mm512_shuffle_i32x4(v[b], v[b], 0x4E);
+    v[b] = _mm512_mask_blend_epi32(takesLarger, _mm512_min_epu32(v[b], partner),
+                                   _mm512_max_epu32(v[b], partner));
+  }
+}
+
+template <int B>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void sortSixteen(__m512i* v) {
+  bitonicStep<1, 2, B>(v);
+  bitonicStep<2, 4, B>(v);
+  bitonicStep<1, 4, B>(v);
+  bitonicStep<4, 8, B>(v);
+  bitonicStep<2, 8, B>(v);
+  bitonicStep<1, 8, B>(v);
+  bitonicStep<8, 16, B>(v);
+  bitonicStep<4, 16, B>(v);
+  bitonicStep<2, 16, B>(v);
+  bitonicStep<1, 16, B>(v);
+}
+
+// Inclusive prefix sum over the 16 int32 lanes.
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i prefixSum(__m512i x) {
+  const __m512i zero = _mm512_setzero_si512();
+  x = _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 15));
+  x = _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 14));
+  x = _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 12));
+  return _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 8));
+}
+
+// Lanes of the positions whose score beats `floor`: improves()'s comparison, 8 at a time. The
+// explicitly rounded operations keep the compiler from fusing them (AVX-512 implies FMA).
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __mmask8 beatsFloor(
+    __m256i nLeftI, __m256i sumLeftSqI, __m256i sumRightI, __m512d total, __m512d floor) {
+  constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  const __m512d left = _mm512_cvtepi32_pd(nLeftI);
+  const __m512d right = _mm512_sub_round_pd(total, left, kNearest);
+  const __m512d num = _mm512_add_round_pd(
+      _mm512_mul_round_pd(_mm512_cvtepi32_pd(sumLeftSqI), right, kNearest),
+      _mm512_mul_round_pd(_mm512_cvtepi32_pd(sumRightI), left, kNearest), kNearest);
+  const __m512d den = _mm512_mul_round_pd(left, right, kNearest);
+  return _mm512_cmp_pd_mask(num, _mm512_mul_round_pd(floor, den, kNearest), _CMP_GT_OQ);
+}
+
+// Scores B candidate columns of one node: cols[b]; idx[0..m): the node's rows; classDraws[q] =
+// class << 16 | draws of row idx[q]; node.count has L (16 or 32) zero-padded lanes.
+template <int L, int B>
+__attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const* cols,
+                                                           const uint32_t* idx,
+                                                           const uint32_t* classDraws, int m,
+                                                           const NodeClasses& node, double floor,
+                                                           TinyNodeScores* out) {
+  static_assert(L == 16 || L == 32);
+  const __mmask16 rows = __mmask16((1u << m) - 1);
+  const __m512i index = _mm512_maskz_loadu_epi32(rows, idx);
+  const __m512i payload = _mm512_maskz_loadu_epi32(rows, classDraws);
+  const __m512i byteMask = _mm512_set1_epi32(0xFF);
+  // Lanes past m sort last (above any real key: their class is 0xFF) and carry no draws.
+  const __m512i padding = _mm512_set1_epi32(int32_t(0xFFFF0000u));
+  __m512i sorted[B];
+#pragma GCC unroll 8
+  for (int b = 0; b < B; ++b) {
+    const __m512i codes = _mm512_and_si512(
+        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), rows, index, cols[b], 1), byteMask);
+    sorted[b] = _mm512_mask_or_epi32(padding, rows, _mm512_slli_epi32(codes, 24), payload);
+  }
+  sortSixteen<B>(sorted);
+  const __m512i count0 = _mm512_loadu_si512(node.count);
+  const __m512i count1 = L == 32 ? _mm512_loadu_si512(node.count + 16) : count0;
+  const __m512i sumSq = _mm512_set1_epi32(int32_t(node.sumSq));
+  const __m512d total = _mm512_set1_pd(double(node.total));
+  const __m512d floorV = _mm512_set1_pd(floor);
+  // A boundary after lane i: lane i + 1 is a row and its code differs.
+  const __mmask16 beforeLastRow = __mmask16((1u << (m - 1)) - 1);
+#pragma GCC unroll 8
+  for (int b = 0; b < B; ++b) {
+    const __m512i code = _mm512_srli_epi32(sorted[b], 24);
+    const __m512i cls = _mm512_and_si512(_mm512_srli_epi32(sorted[b], 16), byteMask);
+    const __m512i draws = _mm512_and_si512(sorted[b], _mm512_set1_epi32(0xFFFF));
+    // l: draws of the same class in earlier lanes, by the bit planes of the draws (<= 7).
+    const __m512i earlier = _mm512_conflict_epi32(cls);
+    __m512i plane[3];
+#pragma GCC unroll 3
+    for (int bit = 0; bit < 3; ++bit)
+      plane[bit] = _mm512_slli_epi32(_mm512_popcnt_epi32(_mm512_and_si512(
+                                         earlier, _mm512_broadcastmw_epi32(_mm512_test_epi32_mask(
+                                                      draws, _mm512_set1_epi32(1 << bit))))),
+                                     bit);
+    const __m512i sameClassBefore =
+        _mm512_add_epi32(_mm512_add_epi32(plane[0], plane[1]), plane[2]);
+    const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(cls, count0)
+                                       : _mm512_permutex2var_epi32(count0, cls, count1);
+    const __m512i nLeft = prefixSum(draws);
+    const __m512i sumLeftSq = prefixSum(_mm512_mullo_epi32(
+        draws, _mm512_add_epi32(_mm512_add_epi32(sameClassBefore, sameClassBefore), draws)));
+    const __m512i dot = prefixSum(_mm512_mullo_epi32(draws, classCount));
+    const __m512i sumRight =
+        _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot, dot)), sumLeftSq);
+    const __mmask16 boundary = _mm512_mask_cmpneq_epi32_mask(
+        beforeLastRow, code, _mm512_alignr_epi32(_mm512_setzero_si512(), code, 1));
+    const __mmask8 low =
+        beatsFloor(_mm512_castsi512_si256(nLeft), _mm512_castsi512_si256(sumLeftSq),
+                   _mm512_castsi512_si256(sumRight), total, floorV);
+    const __mmask8 high =
+        beatsFloor(_mm512_extracti64x4_epi64(nLeft, 1), _mm512_extracti64x4_epi64(sumLeftSq, 1),
+                   _mm512_extracti64x4_epi64(sumRight, 1), total, floorV);
+    TinyNodeScores& o = out[b];
+    o.beatsFloor = boundary & (uint32_t(low) | uint32_t(high) << 8);
+    _mm512_store_si512(o.nLeft, nLeft);
+    _mm512_store_si512(o.sumLeftSq, sumLeftSq);
+    _mm512_store_si512(o.dot, dot);
+    _mm512_store_si512(o.code, code);
+  }
+}
+#undef TA_AVX512_TARGET
+#pragma GCC diagnostic pop
+
+// One candidate column (the tests' entry point; the forest scores several at once).
+template <int L>
+Boundary sweepTinyNodeAvx512(const uint8_t* col, const uint32_t* idx, const uint32_t* classDraws,
+                             int m, const NodeClasses& node, double floor) {
+  TinyNodeScores scores;
+  scoreTinyNodeAvx512<L, 1>(&col, idx, classDraws, m, node, floor, &scores);
+  return bestTinyNodeBoundary(scores, node, floor);
+}
+
+inline bool cpuHasAvx512() {
+  static const bool has =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vpopcntdq");
   return has;
 }
 #endif

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/forest.hpp"
+#include "core/forest_binning.hpp"
 #include "core/forest_split.hpp"
 #include "core/random.hpp"
 
@@ -113,9 +114,42 @@ Boundary runSmall(const std::vector<Row>& rows) {
   return ta::detail::sweepSmallNodeAvx2<L>(keys.data(), m, rowClasses.data(), draws.data(),
                                            node.classes, -1.0);
 }
+
+// The tiny-node kernel reads each row's code from a column by row number: row q is row q here.
+struct TinyColumns {
+  std::vector<std::vector<uint8_t>> columns;  // each padded as BinnedData pads its codes
+  std::vector<uint32_t> idx, classDraws;
+  std::vector<const uint8_t*> pointers;
+};
+
+TinyColumns tinyColumns(const std::vector<std::vector<Row>>& candidates) {
+  TinyColumns t;
+  for (const std::vector<Row>& rows : candidates) {
+    std::vector<uint8_t> col(rows.size() + ta::detail::kCodePadding, 0);
+    for (size_t q = 0; q < rows.size(); ++q)
+      col[q] = uint8_t(rows[q].code);
+    t.columns.push_back(std::move(col));
+  }
+  for (size_t q = 0; q < candidates[0].size(); ++q) {
+    t.idx.push_back(uint32_t(q));
+    t.classDraws.push_back(uint32_t(candidates[0][q].cls) << ta::detail::kKeyClassShift |
+                           uint32_t(candidates[0][q].draws));
+  }
+  for (const auto& col : t.columns)
+    t.pointers.push_back(col.data());
+  return t;
+}
+
+template <int L>
+Boundary runTiny(const std::vector<Row>& rows) {
+  const TinyColumns t = tinyColumns({rows});
+  const Node node = nodeOf(rows, L);
+  return ta::detail::sweepTinyNodeAvx512<L>(t.pointers[0], t.idx.data(), t.classDraws.data(),
+                                            int(rows.size()), node.classes, -1.0);
+}
 #endif
 
-Boundary runSorted(std::vector<Row> rows, int classes) {
+Boundary runSorted(std::vector<Row> rows, int classes, double floor = -1.0) {
   std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.code < b.code; });
   std::vector<uint32_t> keys;
   for (const Row& r : rows)
@@ -124,7 +158,7 @@ Boundary runSorted(std::vector<Row> rows, int classes) {
   const Node node = nodeOf(rows, classes);
   std::vector<int64_t> left(size_t(classes), 0);
   return ta::detail::sweepSortedKeys(keys.data(), uint32_t(keys.size()), node.classes, left.data(),
-                                     -1.0);
+                                     floor);
 }
 
 void expectSame(const Boundary& got, const Boundary& want, const char* kernel, int trial) {
@@ -147,6 +181,10 @@ TEST(ForestSplit, KernelsFindTheBruteForceBoundary) {
     if (m <= ta::detail::kSmallNode && ta::detail::cpuHasAvx2()) {
       if (classes <= 16) expectSame(runSmall<16>(rows), want, "small node 16", trial);
       expectSame(runSmall<32>(rows), want, "small node 32", trial);
+    }
+    if (m <= ta::detail::kTinyNode && ta::detail::cpuHasAvx512()) {  // draws 1..4: in range
+      if (classes <= 16) expectSame(runTiny<16>(rows), want, "tiny node 16", trial);
+      expectSame(runTiny<32>(rows), want, "tiny node 32", trial);
     }
 #endif
     if (classes <= 16) {
@@ -177,6 +215,50 @@ TEST(ForestSplit, FloorKeepsTheEarlierCandidate) {
   std::vector<int64_t> left(2, 0);
   EXPECT_EQ(ta::detail::sweepSortedKeys(keys.data(), 2, node.classes, left.data(), 5.0).bin, -1);
 }
+
+#if defined(TA_HAVE_AVX2_KERNEL)
+// The forest scores up to six candidate columns of a tiny node at once against the floor it had
+// before them, then resolves them in order: the same boundaries and scores as one sequential
+// search, whose floor rises from candidate to candidate.
+template <int L>
+void expectBatchIsSequential(ta::Rng& rng, int trial) {
+  constexpr int kBatch = 6;
+  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
+  const int m = 1 + int(rng.below(uint32_t(ta::detail::kTinyNode)));
+  const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
+  std::vector<Row> node = randomNode(rng, m, codes, classes);
+  for (Row& r : node)
+    r.draws = 1 + int(rng.below(ta::detail::kTinyNodeMaxDraws));
+  std::vector<std::vector<Row>> candidates(kBatch, node);
+  for (auto& rows : candidates)
+    for (Row& r : rows)
+      r.code = int(rng.below(uint32_t(codes)));
+  const TinyColumns t = tinyColumns(candidates);
+  const Node counts = nodeOf(node, L);
+  const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
+  ta::detail::TinyNodeScores scores[kBatch];
+  ta::detail::scoreTinyNodeAvx512<L, kBatch>(t.pointers.data(), t.idx.data(), t.classDraws.data(),
+                                             m, counts.classes, start, scores);
+  double floorWanted = start, floorGot = start;
+  for (int b = 0; b < kBatch; ++b) {
+    const Boundary want = runSorted(candidates[size_t(b)], classes, floorWanted);
+    const Boundary got = ta::detail::bestTinyNodeBoundary(scores[b], counts.classes, floorGot);
+    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b;
+    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
+    floorWanted = want.score;
+    floorGot = got.score;
+  }
+}
+
+TEST(ForestSplit, TinyNodeBatchIsTheSequentialSearch) {
+  if (!ta::detail::cpuHasAvx512()) GTEST_SKIP() << "this CPU has no AVX-512";
+  ta::Rng rng(29);
+  for (int trial = 0; trial < 300; ++trial) {
+    expectBatchIsSequential<16>(rng, trial);
+    expectBatchIsSequential<32>(rng, trial);
+  }
+}
+#endif
 
 // Unweighted forests take the histogram kernel (<= 32 classes) or the sorted-key kernel (more
 // classes); class weights of 1 take the general weighted search. All must grow the same trees.
