@@ -77,7 +77,9 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
   std::vector<uint64_t> sortedKeys;
   std::vector<uint64_t> radixTemp;
   // The unweighted kernels (core/forest_split.hpp). hist16 and binDraws are all zero between uses.
-  std::vector<uint32_t> classDraws;  // per node row: class << 16 | draws
+  // Beside index, partitioned with it (fast path): each row's class << 16 | draws, so a node's
+  // rows are one contiguous read instead of two random ones per row.
+  std::vector<uint32_t> classDraws, partitionRightClassDraws;
   std::vector<uint32_t> keys32, keysTemp32;
   std::vector<int64_t> left64;
   std::vector<int32_t> nodeCount32;
@@ -168,6 +170,12 @@ class TreeGrower {
     if (fastPath_) {
       const size_t rows = ws_.index.size();
       ws_.classDraws.resize(rows);
+      ws_.partitionRightClassDraws.resize(rows);
+      for (size_t j = 0; j < rows; ++j) {
+        const uint32_t row = ws_.index[j];
+        ws_.classDraws[j] =
+            uint32_t((*ctx_.labels)[row]) << detail::kKeyClassShift | ws_.multiplicity[row];
+      }
       ws_.keys32.resize(rows);
       ws_.keysTemp32.resize(rows);
       ws_.left64.assign(size_t(c), 0);
@@ -209,16 +217,27 @@ class TreeGrower {
     W* left = Weighted ? reinterpret_cast<W*>(ws_.classLeftW.data())
                        : reinterpret_cast<W*>(ws_.classLeftInt.data());
     std::fill(counts, counts + c, W(0));
-    int64_t samples = 0;  // bootstrap draws in the node (ranger's num_samples_node)
-    for (uint32_t j = job.start; j < job.end; ++j) {
-      const uint32_t row = idx[j];
-      const uint32_t m = ws_.multiplicity[row];
-      samples += m;
-      const int cls = labels[row];
-      if constexpr (Weighted)
-        counts[cls] += double(m) * ctx_.classWeight[size_t(cls)];
-      else
-        counts[cls] += m;
+    int64_t samples = 0;    // bootstrap draws in the node (ranger's num_samples_node)
+    uint32_t drawBits = 0;  // >= the most draws of a row (fast path)
+    if (!Weighted && fastPath_) {
+      const uint32_t* classDraws = ws_.classDraws.data();
+      for (uint32_t j = job.start; j < job.end; ++j) {
+        const uint32_t e = classDraws[j], m = e & detail::kKeyDrawsMask;
+        samples += m;
+        drawBits |= m;
+        counts[e >> detail::kKeyClassShift] += W(m);
+      }
+    } else {
+      for (uint32_t j = job.start; j < job.end; ++j) {
+        const uint32_t row = idx[j];
+        const uint32_t m = ws_.multiplicity[row];
+        samples += m;
+        const int cls = labels[row];
+        if constexpr (Weighted)
+          counts[cls] += double(m) * ctx_.classWeight[size_t(cls)];
+        else
+          counts[cls] += m;
+      }
     }
     int nonEmpty = 0;
     W total = 0, sumSq = 0;
@@ -233,9 +252,9 @@ class TreeGrower {
     if (!stop) {
       if constexpr (!Weighted) {
         if (fastPath_)
-          best = lanes_ == 16   ? unweightedSplit<16>(job, rng, counts, total, sumSq)
-                 : lanes_ == 32 ? unweightedSplit<32>(job, rng, counts, total, sumSq)
-                                : unweightedSplit<0>(job, rng, counts, total, sumSq);
+          best = lanes_ == 16   ? unweightedSplit<16>(job, rng, counts, total, sumSq, drawBits)
+                 : lanes_ == 32 ? unweightedSplit<32>(job, rng, counts, total, sumSq, drawBits)
+                                : unweightedSplit<0>(job, rng, counts, total, sumSq, drawBits);
         else
           best = findSplit<Weighted>(job, rng, counts, left, total, sumSq);
       } else {
@@ -253,13 +272,29 @@ class TreeGrower {
     uint32_t* ix = ws_.index.data();
     uint32_t* right = ws_.partitionRight.data();
     uint32_t lo = job.start, r = 0;
-    for (uint32_t j = job.start; j < job.end; ++j) {
-      const uint32_t row = ix[j];
-      const bool goesLeft = col[row] <= best.bin;
-      ix[lo] = row;
-      right[r] = row;
-      lo += goesLeft;
-      r += !goesLeft;
+    if (!Weighted && fastPath_) {
+      uint32_t* cd = ws_.classDraws.data();
+      uint32_t* cdRight = ws_.partitionRightClassDraws.data();
+      for (uint32_t j = job.start; j < job.end; ++j) {
+        const uint32_t row = ix[j], e = cd[j];
+        const bool goesLeft = col[row] <= best.bin;
+        ix[lo] = row;
+        cd[lo] = e;
+        right[r] = row;
+        cdRight[r] = e;
+        lo += goesLeft;
+        r += !goesLeft;
+      }
+      std::copy(cdRight, cdRight + r, cd + lo);
+    } else {
+      for (uint32_t j = job.start; j < job.end; ++j) {
+        const uint32_t row = ix[j];
+        const bool goesLeft = col[row] <= best.bin;
+        ix[lo] = row;
+        right[r] = row;
+        lo += goesLeft;
+        r += !goesLeft;
+      }
     }
     std::copy(right, right + r, ix + lo);
     const detail::BinnedData& d = *ctx_.data;
@@ -354,22 +389,14 @@ class TreeGrower {
   // (<= 32 rows, AVX2) or the histogram kernel, else a sort of 32-bit keys and one sweep.
   template <int L>
   Split unweightedSplit(const Workspace::Pending& job, Rng& rng, const int64_t* counts,
-                        int64_t total, int64_t sumSq) {
+                        int64_t total, int64_t sumSq, uint32_t drawBits) {
     const detail::BinnedData& d = *ctx_.data;
     const int p = d.features;
     const int mtry = std::min(ctx_.mtry, p);
     Split best;
     const uint32_t m = job.end - job.start;
     const uint32_t* idx = ws_.index.data() + job.start;
-    const std::vector<int>& labels = *ctx_.labels;
-    const uint32_t* mult = ws_.multiplicity.data();
-    uint32_t* classDraws = ws_.classDraws.data();
-    uint32_t drawBits = 0;  // >= the most draws of a row
-    for (uint32_t j = 0; j < m; ++j) {
-      const uint32_t row = idx[j];
-      classDraws[j] = (uint32_t(labels[row]) << detail::kKeyClassShift) | mult[row];
-      drawBits |= mult[row];
-    }
+    const uint32_t* classDraws = ws_.classDraws.data() + job.start;
     int32_t* nodeCount = ws_.nodeCount32.data();
     for (int k = 0; k < ctx_.classes; ++k)
       nodeCount[k] = int32_t(counts[k]);

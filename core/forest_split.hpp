@@ -17,6 +17,7 @@
 // - sweepTinyNodeAvx512: nodes of at most 16 rows, sorted in one register; every boundary scored
 //   at once from lane-parallel prefix sums.
 #include <cstdint>
+#include <limits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -456,7 +457,8 @@ struct TinyNodeScores {
   alignas(64) int32_t sumLeftSq[16];
   alignas(64) int32_t dot[16];
   alignas(64) int32_t code[16];
-  uint32_t beatsFloor;  // the boundary lanes whose score beats the floor they were scored with
+  uint32_t beatsFloor;  // the boundary lanes that beat the floor they were scored with (and
+                        // that can improve on the best at all, see possibleRecords)
 };
 
 inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses& node,
@@ -525,18 +527,59 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i prefixSum(__m512
   return _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 8));
 }
 
-// Lanes of the positions whose score beats `floor`: improves()'s comparison, 8 at a time. The
-// explicitly rounded operations keep the compiler from fusing them (AVX-512 implies FMA).
-__attribute__((TA_AVX512_TARGET, always_inline)) inline __mmask8 beatsFloor(
-    __m256i nLeftI, __m256i sumLeftSqI, __m256i sumRightI, __m512d total, __m512d floor) {
-  constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+// improves()'s numerator and denominator of 8 positions' scores. The explicitly rounded
+// operations keep the compiler from fusing them (AVX-512 implies FMA).
+struct ScoreParts {
+  __m512d num, den;
+};
+constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+__attribute__((TA_AVX512_TARGET, always_inline)) inline ScoreParts scoreParts(__m256i nLeftI,
+                                                                              __m256i sumLeftSqI,
+                                                                              __m256i sumRightI,
+                                                                              __m512d total) {
   const __m512d left = _mm512_cvtepi32_pd(nLeftI);
   const __m512d right = _mm512_sub_round_pd(total, left, kNearest);
   const __m512d num = _mm512_add_round_pd(
       _mm512_mul_round_pd(_mm512_cvtepi32_pd(sumLeftSqI), right, kNearest),
       _mm512_mul_round_pd(_mm512_cvtepi32_pd(sumRightI), left, kNearest), kNearest);
-  const __m512d den = _mm512_mul_round_pd(left, right, kNearest);
-  return _mm512_cmp_pd_mask(num, _mm512_mul_round_pd(floor, den, kNearest), _CMP_GT_OQ);
+  return {num, _mm512_mul_round_pd(left, right, kNearest)};
+}
+
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __mmask8 beats(const ScoreParts& s,
+                                                                       __m512d floor) {
+  return _mm512_cmp_pd_mask(s.num, _mm512_mul_round_pd(floor, s.den, kNearest), _CMP_GT_OQ);
+}
+
+// The boundary lanes that can improve on the sequential search's best at all. A position whose
+// score q = num / den was not taken left the best at >= q (1 - 2^-52); one that is taken has
+// q >= the best before it. So a lane whose q is below (1 - 1e-12) x the largest q before it (or
+// the floor) is never taken, and need not be re-scored: in the first candidate of a node,
+// where every boundary beats the floor, this leaves about ln(rows) of them.
+// The largest q of the lanes before each lane (lane 0: `before`'s): a prefix maximum, shifted up.
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__m512d q,
+                                                                              __m512d before) {
+  const __m512i fill = _mm512_castpd_si512(before);
+  __m512d m = _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(q), fill, 7));
+  m = _mm512_max_pd(m, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(m), fill, 7)));
+  m = _mm512_max_pd(m, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(m), fill, 6)));
+  return _mm512_max_pd(m,
+                       _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(m), fill, 4)));
+}
+
+__attribute__((TA_AVX512_TARGET, always_inline)) inline uint32_t possibleRecords(
+    const ScoreParts& low, const ScoreParts& high, __mmask16 boundary, double floor) {
+  const __m512d none = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  const __m512d qLow =
+      _mm512_mask_div_round_pd(none, __mmask8(boundary), low.num, low.den, kNearest);
+  const __m512d qHigh =
+      _mm512_mask_div_round_pd(none, __mmask8(boundary >> 8), high.num, high.den, kNearest);
+  const __m512d beforeLow = largestBefore(qLow, _mm512_set1_pd(floor));
+  const __m512d lowMax =
+      _mm512_permutexvar_pd(_mm512_set1_epi64(7), _mm512_max_pd(beforeLow, qLow));
+  const __m512d beforeHigh = largestBefore(qHigh, lowMax);
+  const __m512d margin = _mm512_set1_pd(1 - 1e-12);
+  return uint32_t(_mm512_cmp_pd_mask(qLow, _mm512_mul_pd(beforeLow, margin), _CMP_GE_OQ)) |
+         uint32_t(_mm512_cmp_pd_mask(qHigh, _mm512_mul_pd(beforeHigh, margin), _CMP_GE_OQ)) << 8;
 }
 
 // Scores B candidate columns of one node: cols[b]; idx[0..m): the node's rows; classDraws[q] =
@@ -595,14 +638,16 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
         _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot, dot)), sumLeftSq);
     const __mmask16 boundary = _mm512_mask_cmpneq_epi32_mask(
         beforeLastRow, code, _mm512_alignr_epi32(_mm512_setzero_si512(), code, 1));
-    const __mmask8 low =
-        beatsFloor(_mm512_castsi512_si256(nLeft), _mm512_castsi512_si256(sumLeftSq),
-                   _mm512_castsi512_si256(sumRight), total, floorV);
-    const __mmask8 high =
-        beatsFloor(_mm512_extracti64x4_epi64(nLeft, 1), _mm512_extracti64x4_epi64(sumLeftSq, 1),
-                   _mm512_extracti64x4_epi64(sumRight, 1), total, floorV);
+    const ScoreParts low =
+        scoreParts(_mm512_castsi512_si256(nLeft), _mm512_castsi512_si256(sumLeftSq),
+                   _mm512_castsi512_si256(sumRight), total);
+    const ScoreParts high =
+        scoreParts(_mm512_extracti64x4_epi64(nLeft, 1), _mm512_extracti64x4_epi64(sumLeftSq, 1),
+                   _mm512_extracti64x4_epi64(sumRight, 1), total);
     TinyNodeScores& o = out[b];
-    o.beatsFloor = boundary & (uint32_t(low) | uint32_t(high) << 8);
+    o.beatsFloor = boundary & (uint32_t(beats(low, floorV)) | uint32_t(beats(high, floorV)) << 8);
+    // A node's first candidate, alone in its call, has every boundary above the floor.
+    if constexpr (B == 1) o.beatsFloor &= possibleRecords(low, high, boundary, floor);
     _mm512_store_si512(o.nLeft, nLeft);
     _mm512_store_si512(o.sumLeftSq, sumLeftSq);
     _mm512_store_si512(o.dot, dot);
