@@ -68,11 +68,13 @@ TEST(GuiSmoke, WindowRetrainAlphaQuit) {
     return;
   }
   const bool child = std::getenv("TOUCHAFFECT_SMOKE_CHILD") != nullptr;
-  if (child && !app::displayAvailable()) {
+  // Asked once: a second connection to a fresh (or loaded) Xvfb can fail where the first did not.
+  const bool displayWorks = app::displayAvailable();
+  if (child && !displayWorks) {
     std::fprintf(stderr, "no X server to open a window in\n");
     std::_Exit(kNoXServer);  // the parent tries a new xvfb-run
   }
-  ASSERT_TRUE(app::displayAvailable());
+  ASSERT_TRUE(displayWorks);
   app::PlatformOptions po;
   po.vsync = false;
   po.scale = 1;
