@@ -63,6 +63,9 @@ struct Split {
   int fold = 0;
 };
 
+// Training sets up to this size grow whole forests per worker (see crossValidate).
+constexpr size_t kSmallForestRows = 1000;
+
 Eigen::MatrixXd rowNormalise(const Eigen::MatrixXd& m) {
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(m.rows(), m.cols());
   for (int r = 0; r < m.rows(); ++r) {
@@ -163,9 +166,14 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   // Each split's forest has its own seed stream, so splits are independent of one another and
   // the result is the same however they are scheduled. Many small forests (the per-participant
   // mode: 310 of ~70 rows) are grown one per worker, each on one thread: their trees take
-  // microseconds, too little to share out. Otherwise the trees of one forest are shared out.
+  // microseconds, too little to share out. Otherwise the trees of one forest are shared out,
+  // which also keeps one forest in memory at a time.
   const int threads = ThreadPool::resolveThreads(options.forest.threads);
-  const bool forestPerWorker = threads > 1 && splits.size() >= size_t(4 * threads);
+  size_t largestTraining = 0;
+  for (const Split& s : splits)
+    largestTraining = std::max(largestTraining, s.train.size());
+  const bool forestPerWorker =
+      threads > 1 && splits.size() >= size_t(4 * threads) && largestTraining <= kSmallForestRows;
   ThreadPool pool(threads);
   std::vector<std::unique_ptr<ThreadPool>> serial;
   if (forestPerWorker)

@@ -128,15 +128,23 @@ TEST(CrossValidate, MetricsAndOutOfFoldOnNoisyData) {
   }
 }
 
+// One thread; or several, sharing out the trees of one forest (few splits) or growing a whole
+// forest per worker (many small splits): the same result.
 TEST(CrossValidate, IdenticalForAnyThreadCount) {
   const Data d = makeData(3, 40, 2.0);
-  ta::CvOptions o = quick(ta::CvMode::Pooled);
-  o.forest.threads = 1;
-  const ta::CvResult a = ta::crossValidate(d.x, d.y, d.classes, d.participant, o);
-  o.forest.threads = 2;
-  const ta::CvResult b = ta::crossValidate(d.x, d.y, d.classes, d.participant, o);
-  EXPECT_TRUE((a.probabilities.array() == b.probabilities.array()).all());
-  EXPECT_EQ(a.decided, b.decided);
+  for (ta::CvMode mode :
+       {ta::CvMode::Pooled, ta::CvMode::Individual, ta::CvMode::LeaveOneParticipantOut}) {
+    ta::CvOptions o = quick(mode);
+    o.forest.threads = 1;
+    const ta::CvResult a = ta::crossValidate(d.x, d.y, d.classes, d.participant, o);
+    for (int threads : {2, 3}) {
+      o.forest.threads = threads;
+      const ta::CvResult b = ta::crossValidate(d.x, d.y, d.classes, d.participant, o);
+      EXPECT_TRUE((a.probabilities.array() == b.probabilities.array()).all())
+          << int(mode) << " on " << threads << " threads";
+      EXPECT_EQ(a.decided, b.decided);
+    }
+  }
 }
 
 TEST(CrossValidate, FoldOverrideIsHonoured) {
