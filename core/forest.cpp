@@ -68,6 +68,29 @@ int predictRow(const Tree& tree, const float* row) {
   return leafClass(tree, [row](const Node& n) { return row[n.feature] <= n.threshold; });
 }
 
+// kWalkTogether consecutive rows (row-major, `stride` floats apart) walk one tree in lock step:
+// their node loads are independent, so the memory system serves them at once, where one walk
+// waits on each node in turn (a forest of 500 deep trees does not fit the caches). A row at its
+// leaf stays there; the walk ends when all are. Yields each row's leaf class.
+constexpr int kWalkTogether = 8;
+void walkTogether(const Tree& tree, const float* rows, int64_t stride, int32_t* leafClass) {
+  const Node* nodes = tree.nodes.data();
+  int32_t at[kWalkTogether] = {};
+  for (bool moving = true; moving;) {
+    moving = false;
+    for (int k = 0; k < kWalkTogether; ++k) {
+      const Node& node = nodes[at[k]];
+      const bool leaf = node.feature == kLeaf;
+      const float value = rows[k * stride + (leaf ? 0 : node.feature)];
+      const int32_t next = node.left + (value <= node.threshold ? 0 : 1);
+      at[k] = leaf ? at[k] : next;
+      moving |= !leaf;
+    }
+  }
+  for (int k = 0; k < kWalkTogether; ++k)
+    leafClass[k] = nodes[at[k]].left;
+}
+
 // Scratch of one worker thread, reused for every tree it grows.
 struct alignas(64) Workspace {           // one cache-line-aligned slot per worker: no false sharing
   std::vector<uint32_t> multiplicity;    // bootstrap count per row
@@ -883,10 +906,18 @@ Eigen::MatrixXi Forest::voteCounts(const FeatureMatrix& x, ThreadPool* pool) con
   const int64_t block = 64;
   const int64_t blocks = (n + block - 1) / block;
   auto work = [&](int64_t b, int) {
-    const int64_t end = std::min(n, (b + 1) * block);
-    for (const Tree& tree : m.trees)
-      for (int64_t i = b * block; i < end; ++i)
+    const int64_t begin = b * block, end = std::min(n, (b + 1) * block);
+    for (const Tree& tree : m.trees) {
+      int64_t i = begin;
+      for (; i + kWalkTogether <= end; i += kWalkTogether) {
+        int32_t leaf[kWalkTogether];
+        walkTogether(tree, &x(i, 0), x.cols(), leaf);
+        for (int k = 0; k < kWalkTogether; ++k)
+          ++votes(i + k, leaf[k]);
+      }
+      for (; i < end; ++i)
         ++votes(i, predictRow(tree, x.row(i).data()));
+    }
   };
   if (pool) {
     pool->parallelFor(blocks, work);
