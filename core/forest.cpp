@@ -169,9 +169,12 @@ class TreeGrower {
         lanes_(fastPath_ ? lanes(ctx) : 0),
         sweep_(histogramKernel(lanes_)),
         smallSweep_(smallNodeKernel(lanes_)),
-        tinyScore_{tinyNodeKernel<1>(lanes_), tinyNodeKernel<2>(lanes_),
-                   tinyNodeKernel<3>(lanes_), tinyNodeKernel<4>(lanes_),
-                   tinyNodeKernel<5>(lanes_), tinyNodeKernel<6>(lanes_)} {}
+        tinyScore_{{tinyNodeKernel<1, 16>(lanes_), tinyNodeKernel<2, 16>(lanes_),
+                    tinyNodeKernel<3, 16>(lanes_), tinyNodeKernel<4, 16>(lanes_),
+                    tinyNodeKernel<5, 16>(lanes_), tinyNodeKernel<6, 16>(lanes_)},
+                   {tinyNodeKernel<1, 32>(lanes_), tinyNodeKernel<2, 32>(lanes_),
+                    tinyNodeKernel<3, 32>(lanes_), tinyNodeKernel<4, 32>(lanes_),
+                    tinyNodeKernel<5, 32>(lanes_), tinyNodeKernel<6, 32>(lanes_)}} {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
   void grow(Rng& rng, Tree& tree, std::vector<double>& importance) {
@@ -385,7 +388,7 @@ class TreeGrower {
         feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
         cols[b] = d.column(feature[b]);  // a constant column has no boundary: nothing beats
       }
-      tinyScore_[batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
+      tinyScore_[m > 16][batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
       for (int b = 0; b < batch; ++b) {
         const detail::Boundary found = detail::bestTinyNodeBoundary(scores[b], node, best.score);
         if (found.bin >= 0) {
@@ -425,7 +428,7 @@ class TreeGrower {
       nodeCount[k] = int32_t(counts[k]);
     const detail::NodeClasses node{nodeCount, total, sumSq};
     const bool histogramFits = L > 0 && total <= 32767;
-    const bool tinyNode = histogramFits && tinyScore_[0] && m <= uint32_t(detail::kTinyNode) &&
+    const bool tinyNode = histogramFits && tinyScore_[0][0] && m <= uint32_t(detail::kTinyNode) &&
                           drawBits <= detail::kTinyNodeMaxDraws;
     const bool smallNode =
         !tinyNode && histogramFits && smallSweep_ && m <= uint32_t(detail::kSmallNode);
@@ -654,12 +657,12 @@ class TreeGrower {
 
   using TinyNodeKernel = void (*)(const uint8_t* const*, const uint32_t*, const uint32_t*, int,
                                   const detail::NodeClasses&, double, detail::TinyNodeScores*);
-  template <int Batch>
+  template <int Batch, int Rows>
   static TinyNodeKernel tinyNodeKernel(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     if (detail::cpuHasAvx512() && lanes > 0)
-      return lanes == 16 ? &detail::scoreTinyNodeAvx512<16, Batch>
-                         : &detail::scoreTinyNodeAvx512<32, Batch>;
+      return lanes == 16 ? &detail::scoreTinyNodeAvx512<16, Batch, Rows>
+                         : &detail::scoreTinyNodeAvx512<32, Batch, Rows>;
 #endif
     (void)lanes;
     return nullptr;
@@ -669,8 +672,9 @@ class TreeGrower {
   const int lanes_;
   const HistogramKernel sweep_;
   const SmallNodeKernel smallSweep_;  // null: no AVX2, small nodes take the histogram
-  // Scoring 1 to kTinyBatch candidates at once; null: no AVX-512, tiny nodes are small nodes.
-  const TinyNodeKernel tinyScore_[kTinyBatch];
+  // [nodes of 17-32 rows][scoring 1 to kTinyBatch candidates at once]; null: no AVX-512, tiny
+  // nodes are small nodes.
+  const TinyNodeKernel tinyScore_[2][kTinyBatch];
 };
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

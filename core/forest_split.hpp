@@ -433,30 +433,31 @@ inline bool cpuHasAvx2() {
 }
 
 // Nodes of at most kTinyNode rows, none drawn more than kTinyNodeMaxDraws times, with AVX-512
-// (chosen at run time, see cpuHasAvx512): no histogram and no scattered stores; one register
-// per candidate column, and B candidate columns of the node at once, their instructions
+// (chosen at run time, see cpuHasAvx512): no histogram and no scattered stores; one register per
+// 16 rows of a candidate column, and B candidate columns of the node at once, their instructions
 // interleaved: one candidate is a single chain of dependent steps, too long for the CPU to
 // overlap with the next one on its own.
 // - The rows' keys code << 24 | class << 16 | draws (the code gathered from the column, the rest
-//   from classDraws) are sorted in one register by a bitonic network.
+//   from classDraws) are sorted in one or two registers by a bitonic network.
 // - In that order, every position's left draws, sum l^2 and sum l*n are prefix sums over lanes:
 //   a row adds w to the draws, w (2 l + w) to sum l^2 and w n_c to sum l*n, where l is the draws
 //   of its class in the earlier rows, read from vpconflictd's mask of those rows (summed by the
-//   bit planes of w, hence the bound on the draws).
+//   bit planes of w, hence the bound on the draws). With two registers, the upper one's rows
+//   find their class in the lower one by vpconflictd on each pair of 8-lane halves.
 // - The scores are improves()'s double operations, 8 lanes at a time, compared with the floor;
 //   bestTinyNodeBoundary() then re-scores only the boundaries that beat it, in order, with
 //   improves(). A boundary that does not beat a lower floor cannot beat a higher best, so the
 //   result is the sequential one, also for candidates scored against an earlier floor.
 // Each column must be readable 3 bytes past every row (BinnedData pads its codes).
-constexpr int kTinyNode = 16;
+constexpr int kTinyNode = 32;
 constexpr uint32_t kTinyNodeMaxDraws = 7;
 
 // One candidate column's boundaries, in ascending code order (lane i: codes <= code[i] go left).
 struct TinyNodeScores {
-  alignas(64) int32_t nLeft[16];
-  alignas(64) int32_t sumLeftSq[16];
-  alignas(64) int32_t dot[16];
-  alignas(64) int32_t code[16];
+  alignas(64) int32_t nLeft[kTinyNode];
+  alignas(64) int32_t sumLeftSq[kTinyNode];
+  alignas(64) int32_t dot[kTinyNode];
+  alignas(64) int32_t code[kTinyNode];
   uint32_t beatsFloor;  // the boundary lanes that beat the floor they were scored with (and
                         // that can improve on the best at all, see possibleRecords)
 };
@@ -477,45 +478,62 @@ inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses&
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #define TA_AVX512_TARGET target("avx512f,avx512cd,avx512bw,avx512dq,avx512vl,avx512vpopcntdq")
 
-// One step of the bitonic network on B registers: lanes exchange with the lane J apart; in
-// blocks of K lanes sorted ascending (descending where bit K of the lane is set), the upper lane
-// keeps the larger.
-template <int J, int K, int B>
+// One step of the bitonic network on the R registers (16 R keys) of each of B candidates,
+// v[b * R + r]: keys exchange with the key J apart; in blocks of K keys sorted ascending
+// (descending where bit K of the key's position is set), the upper one keeps the larger.
+template <int J, int K, int B, int R>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i* v) {
-  constexpr __mmask16 takesLarger = [] {
-    unsigned mask = 0;
-    for (int lane = 0; lane < 16; ++lane)
-      if (((lane & J) != 0) != ((lane & K) != 0)) mask |= 1u << lane;
-    return __mmask16(mask);
-  }();
+  if constexpr (J == 16) {  // between the two registers (K == 32: ascending)
 #pragma GCC unroll 8
-  for (int b = 0; b < B; ++b) {
-    __m512i partner;
-    if constexpr (J == 1)
-      partner = _mm512_shuffle_epi32(v[b], _MM_PERM_CDAB);
-    else if constexpr (J == 2)
-      partner = _mm512_shuffle_epi32(v[b], _MM_PERM_BADC);
-    else if constexpr (J == 4)
-      partner = _mm512_shuffle_i32x4(v[b], v[b], 0xB1);
-    else
-      partner = _mm512_shuffle_i32x4(v[b], v[b], 0x4E);
-    v[b] = _mm512_mask_blend_epi32(takesLarger, _mm512_min_epu32(v[b], partner),
-                                   _mm512_max_epu32(v[b], partner));
+    for (int b = 0; b < B; ++b) {
+      const __m512i lower = v[2 * b], upper = v[2 * b + 1];
+      v[2 * b] = _mm512_min_epu32(lower, upper);
+      v[2 * b + 1] = _mm512_max_epu32(lower, upper);
+    }
+  } else {
+    constexpr auto takesLarger = [](int r) {
+      unsigned mask = 0;
+      for (int lane = 0; lane < 16; ++lane)
+        if (((lane & J) != 0) != (((16 * r + lane) & K) != 0)) mask |= 1u << lane;
+      return __mmask16(mask);
+    };
+#pragma GCC unroll 16
+    for (int i = 0; i < B * R; ++i) {
+      __m512i partner;
+      if constexpr (J == 1)
+        partner = _mm512_shuffle_epi32(v[i], _MM_PERM_CDAB);
+      else if constexpr (J == 2)
+        partner = _mm512_shuffle_epi32(v[i], _MM_PERM_BADC);
+      else if constexpr (J == 4)
+        partner = _mm512_shuffle_i32x4(v[i], v[i], 0xB1);
+      else
+        partner = _mm512_shuffle_i32x4(v[i], v[i], 0x4E);
+      const __mmask16 mask = R == 2 && (i & 1) ? takesLarger(1) : takesLarger(0);
+      v[i] = _mm512_mask_blend_epi32(mask, _mm512_min_epu32(v[i], partner),
+                                     _mm512_max_epu32(v[i], partner));
+    }
   }
 }
 
-template <int B>
-__attribute__((TA_AVX512_TARGET, always_inline)) inline void sortSixteen(__m512i* v) {
-  bitonicStep<1, 2, B>(v);
-  bitonicStep<2, 4, B>(v);
-  bitonicStep<1, 4, B>(v);
-  bitonicStep<4, 8, B>(v);
-  bitonicStep<2, 8, B>(v);
-  bitonicStep<1, 8, B>(v);
-  bitonicStep<8, 16, B>(v);
-  bitonicStep<4, 16, B>(v);
-  bitonicStep<2, 16, B>(v);
-  bitonicStep<1, 16, B>(v);
+template <int B, int R>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void sortKeys(__m512i* v) {
+  bitonicStep<1, 2, B, R>(v);
+  bitonicStep<2, 4, B, R>(v);
+  bitonicStep<1, 4, B, R>(v);
+  bitonicStep<4, 8, B, R>(v);
+  bitonicStep<2, 8, B, R>(v);
+  bitonicStep<1, 8, B, R>(v);
+  bitonicStep<8, 16, B, R>(v);
+  bitonicStep<4, 16, B, R>(v);
+  bitonicStep<2, 16, B, R>(v);
+  bitonicStep<1, 16, B, R>(v);
+  if constexpr (R == 2) {
+    bitonicStep<16, 32, B, R>(v);
+    bitonicStep<8, 32, B, R>(v);
+    bitonicStep<4, 32, B, R>(v);
+    bitonicStep<2, 32, B, R>(v);
+    bitonicStep<1, 32, B, R>(v);
+  }
 }
 
 // Inclusive prefix sum over the 16 int32 lanes.
@@ -525,6 +543,28 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i prefixSum(__m512
   x = _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 14));
   x = _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 12));
   return _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 8));
+}
+
+// The prefix sum over R registers: the upper register starts from the lower one's last lane.
+template <int R>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void prefixSums(const __m512i* x,
+                                                                        __m512i* sum) {
+  sum[0] = prefixSum(x[0]);
+  if constexpr (R == 2)
+    sum[1] =
+        _mm512_add_epi32(prefixSum(x[1]), _mm512_permutexvar_epi32(_mm512_set1_epi32(15), sum[0]));
+}
+
+// sum over the bit planes b of the draws: popcount(rows & plane b) << b, per lane: the draws of
+// the rows in each lane's mask `rows` (bit j: lane j of the register whose planes are given).
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i drawsOf(__m512i rows,
+                                                                        const __mmask16* plane) {
+  __m512i sum[3];
+#pragma GCC unroll 3
+  for (int bit = 0; bit < 3; ++bit)
+    sum[bit] = _mm512_slli_epi32(
+        _mm512_popcnt_epi32(_mm512_and_si512(rows, _mm512_broadcastmw_epi32(plane[bit]))), bit);
+  return _mm512_add_epi32(_mm512_add_epi32(sum[0], sum[1]), sum[2]);
 }
 
 // improves()'s numerator and denominator of 8 positions' scores. The explicitly rounded
@@ -550,11 +590,6 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __mmask8 beats(const Sco
   return _mm512_cmp_pd_mask(s.num, _mm512_mul_round_pd(floor, s.den, kNearest), _CMP_GT_OQ);
 }
 
-// The boundary lanes that can improve on the sequential search's best at all. A position whose
-// score q = num / den was not taken left the best at >= q (1 - 2^-52); one that is taken has
-// q >= the best before it. So a lane whose q is below (1 - 1e-12) x the largest q before it (or
-// the floor) is never taken, and need not be re-scored: in the first candidate of a node,
-// where every boundary beats the floor, this leaves about ln(rows) of them.
 // The largest q of the lanes before each lane (lane 0: `before`'s): a prefix maximum, shifted up.
 __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__m512d q,
                                                                               __m512d before) {
@@ -566,92 +601,142 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__
                        _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(m), fill, 4)));
 }
 
+// The boundary lanes that can improve on the sequential search's best at all. A position whose
+// score q = num / den was not taken left the best at >= q (1 - 2^-52); one that is taken has
+// q >= the best before it. So a lane whose q is below (1 - 1e-12) x the largest q before it (or
+// the floor) is never taken, and need not be re-scored: in the first candidate of a node,
+// where every boundary beats the floor, this leaves about ln(rows) of them. parts[h]: lanes
+// 8h..8h+7.
+template <int Halves>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline uint32_t possibleRecords(
-    const ScoreParts& low, const ScoreParts& high, __mmask16 boundary, double floor) {
+    const ScoreParts* parts, uint32_t boundary, double floor) {
   const __m512d none = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
-  const __m512d qLow =
-      _mm512_mask_div_round_pd(none, __mmask8(boundary), low.num, low.den, kNearest);
-  const __m512d qHigh =
-      _mm512_mask_div_round_pd(none, __mmask8(boundary >> 8), high.num, high.den, kNearest);
-  const __m512d beforeLow = largestBefore(qLow, _mm512_set1_pd(floor));
-  const __m512d lowMax =
-      _mm512_permutexvar_pd(_mm512_set1_epi64(7), _mm512_max_pd(beforeLow, qLow));
-  const __m512d beforeHigh = largestBefore(qHigh, lowMax);
   const __m512d margin = _mm512_set1_pd(1 - 1e-12);
-  return uint32_t(_mm512_cmp_pd_mask(qLow, _mm512_mul_pd(beforeLow, margin), _CMP_GE_OQ)) |
-         uint32_t(_mm512_cmp_pd_mask(qHigh, _mm512_mul_pd(beforeHigh, margin), _CMP_GE_OQ)) << 8;
+  __m512d before = _mm512_set1_pd(floor);
+  uint32_t possible = 0;
+#pragma GCC unroll 4
+  for (int h = 0; h < Halves; ++h) {
+    const __m512d q = _mm512_mask_div_round_pd(none, __mmask8(boundary >> (8 * h)), parts[h].num,
+                                               parts[h].den, kNearest);
+    const __m512d largest = largestBefore(q, before);
+    possible |= uint32_t(_mm512_cmp_pd_mask(q, _mm512_mul_pd(largest, margin), _CMP_GE_OQ))
+                << (8 * h);
+    before = _mm512_permutexvar_pd(_mm512_set1_epi64(7), _mm512_max_pd(largest, q));
+  }
+  return possible;
 }
 
-// Scores B candidate columns of one node: cols[b]; idx[0..m): the node's rows; classDraws[q] =
-// class << 16 | draws of row idx[q]; node.count has L (16 or 32) zero-padded lanes.
-template <int L, int B>
+// Scores B candidate columns of one node of m <= Rows (16 or 32) rows: cols[b]; idx[0..m): the
+// node's rows; classDraws[q] = class << 16 | draws of row idx[q]; node.count has L (16 or 32)
+// zero-padded lanes.
+template <int L, int B, int Rows>
 __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const* cols,
                                                            const uint32_t* idx,
                                                            const uint32_t* classDraws, int m,
                                                            const NodeClasses& node, double floor,
                                                            TinyNodeScores* out) {
   static_assert(L == 16 || L == 32);
-  const __mmask16 rows = __mmask16((1u << m) - 1);
-  const __m512i index = _mm512_maskz_loadu_epi32(rows, idx);
-  const __m512i payload = _mm512_maskz_loadu_epi32(rows, classDraws);
+  static_assert(Rows == 16 || Rows == 32);
+  constexpr int R = Rows / 16;
+  const uint32_t rowMask = m >= 32 ? ~0u : (1u << m) - 1;
   const __m512i byteMask = _mm512_set1_epi32(0xFF);
   // Lanes past m sort last (above any real key: their class is 0xFF) and carry no draws.
   const __m512i padding = _mm512_set1_epi32(int32_t(0xFFFF0000u));
-  __m512i sorted[B];
-#pragma GCC unroll 8
-  for (int b = 0; b < B; ++b) {
-    const __m512i codes = _mm512_and_si512(
-        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), rows, index, cols[b], 1), byteMask);
-    sorted[b] = _mm512_mask_or_epi32(padding, rows, _mm512_slli_epi32(codes, 24), payload);
+  __mmask16 rows[R];
+  __m512i index[R], payload[R];
+  for (int r = 0; r < R; ++r) {
+    rows[r] = __mmask16(rowMask >> (16 * r));
+    index[r] = _mm512_maskz_loadu_epi32(rows[r], idx + 16 * r);
+    payload[r] = _mm512_maskz_loadu_epi32(rows[r], classDraws + 16 * r);
   }
-  sortSixteen<B>(sorted);
+  __m512i sorted[B * R];
+#pragma GCC unroll 16
+  for (int i = 0; i < B * R; ++i) {
+    const int b = i / R, r = i % R;
+    const __m512i codes = _mm512_and_si512(
+        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), rows[r], index[r], cols[b], 1),
+        byteMask);
+    sorted[i] = _mm512_mask_or_epi32(padding, rows[r], _mm512_slli_epi32(codes, 24), payload[r]);
+  }
+  sortKeys<B, R>(sorted);
   const __m512i count0 = _mm512_loadu_si512(node.count);
   const __m512i count1 = L == 32 ? _mm512_loadu_si512(node.count + 16) : count0;
   const __m512i sumSq = _mm512_set1_epi32(int32_t(node.sumSq));
   const __m512d total = _mm512_set1_pd(double(node.total));
   const __m512d floorV = _mm512_set1_pd(floor);
   // A boundary after lane i: lane i + 1 is a row and its code differs.
-  const __mmask16 beforeLastRow = __mmask16((1u << (m - 1)) - 1);
+  const uint32_t beforeLastRow = (1u << (m - 1)) - 1;
 #pragma GCC unroll 8
   for (int b = 0; b < B; ++b) {
-    const __m512i code = _mm512_srli_epi32(sorted[b], 24);
-    const __m512i cls = _mm512_and_si512(_mm512_srli_epi32(sorted[b], 16), byteMask);
-    const __m512i draws = _mm512_and_si512(sorted[b], _mm512_set1_epi32(0xFFFF));
-    // l: draws of the same class in earlier lanes, by the bit planes of the draws (<= 7).
-    const __m512i earlier = _mm512_conflict_epi32(cls);
-    __m512i plane[3];
-#pragma GCC unroll 3
-    for (int bit = 0; bit < 3; ++bit)
-      plane[bit] = _mm512_slli_epi32(_mm512_popcnt_epi32(_mm512_and_si512(
-                                         earlier, _mm512_broadcastmw_epi32(_mm512_test_epi32_mask(
-                                                      draws, _mm512_set1_epi32(1 << bit))))),
-                                     bit);
-    const __m512i sameClassBefore =
-        _mm512_add_epi32(_mm512_add_epi32(plane[0], plane[1]), plane[2]);
-    const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(cls, count0)
-                                       : _mm512_permutex2var_epi32(count0, cls, count1);
-    const __m512i nLeft = prefixSum(draws);
-    const __m512i sumLeftSq = prefixSum(_mm512_mullo_epi32(
-        draws, _mm512_add_epi32(_mm512_add_epi32(sameClassBefore, sameClassBefore), draws)));
-    const __m512i dot = prefixSum(_mm512_mullo_epi32(draws, classCount));
-    const __m512i sumRight =
-        _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot, dot)), sumLeftSq);
-    const __mmask16 boundary = _mm512_mask_cmpneq_epi32_mask(
-        beforeLastRow, code, _mm512_alignr_epi32(_mm512_setzero_si512(), code, 1));
-    const ScoreParts low =
-        scoreParts(_mm512_castsi512_si256(nLeft), _mm512_castsi512_si256(sumLeftSq),
-                   _mm512_castsi512_si256(sumRight), total);
-    const ScoreParts high =
-        scoreParts(_mm512_extracti64x4_epi64(nLeft, 1), _mm512_extracti64x4_epi64(sumLeftSq, 1),
-                   _mm512_extracti64x4_epi64(sumRight, 1), total);
+    __m512i code[R], cls[R], draws[R], sameClassBefore[R], inc[R], weighted[R];
+    __mmask16 plane[R][3];
+    for (int r = 0; r < R; ++r) {
+      code[r] = _mm512_srli_epi32(sorted[b * R + r], 24);
+      cls[r] = _mm512_and_si512(_mm512_srli_epi32(sorted[b * R + r], 16), byteMask);
+      draws[r] = _mm512_and_si512(sorted[b * R + r], _mm512_set1_epi32(0xFFFF));
+      for (int bit = 0; bit < 3; ++bit)
+        plane[r][bit] = _mm512_test_epi32_mask(draws[r], _mm512_set1_epi32(1 << bit));
+      // l: draws of the same class in earlier lanes of this register.
+      sameClassBefore[r] = drawsOf(_mm512_conflict_epi32(cls[r]), plane[r]);
+    }
+    if constexpr (R == 2) {
+      // ... and, for the upper register, in the lower one: in lanes 8-15 of vpconflictd over
+      // (8 lower lanes, 8 upper lanes), bits 0-7 are the lower lanes of the same class.
+      const __m256i lowerA = _mm512_castsi512_si256(cls[0]);
+      const __m256i lowerB = _mm512_extracti64x4_epi64(cls[0], 1);
+      const __m256i upperA = _mm512_castsi512_si256(cls[1]);
+      const __m256i upperB = _mm512_extracti64x4_epi64(cls[1], 1);
+      const auto inLower = [&](__m256i upper) __attribute__((TA_AVX512_TARGET)) {
+        const __m512i inA =
+            _mm512_conflict_epi32(_mm512_inserti64x4(_mm512_castsi256_si512(lowerA), upper, 1));
+        const __m512i inB =
+            _mm512_conflict_epi32(_mm512_inserti64x4(_mm512_castsi256_si512(lowerB), upper, 1));
+        return _mm512_or_si512(_mm512_and_si512(inA, byteMask),
+                               _mm512_slli_epi32(_mm512_and_si512(inB, byteMask), 8));
+      };
+      const __m512i lowerRows = _mm512_shuffle_i64x2(inLower(upperA), inLower(upperB), 0xEE);
+      sameClassBefore[1] = _mm512_add_epi32(sameClassBefore[1], drawsOf(lowerRows, plane[0]));
+    }
+    for (int r = 0; r < R; ++r) {
+      inc[r] = _mm512_mullo_epi32(
+          draws[r],
+          _mm512_add_epi32(_mm512_add_epi32(sameClassBefore[r], sameClassBefore[r]), draws[r]));
+      const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(cls[r], count0)
+                                         : _mm512_permutex2var_epi32(count0, cls[r], count1);
+      weighted[r] = _mm512_mullo_epi32(draws[r], classCount);
+    }
+    __m512i nLeft[R], sumLeftSq[R], dot[R];
+    prefixSums<R>(draws, nLeft);
+    prefixSums<R>(inc, sumLeftSq);
+    prefixSums<R>(weighted, dot);
     TinyNodeScores& o = out[b];
-    o.beatsFloor = boundary & (uint32_t(beats(low, floorV)) | uint32_t(beats(high, floorV)) << 8);
+    uint32_t boundary = 0, beaten = 0;
+    ScoreParts parts[2 * R];
+    for (int r = 0; r < R; ++r) {
+      const __m512i sumRight =
+          _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot[r], dot[r])), sumLeftSq[r]);
+      const __m512i following = r + 1 < R ? code[r + 1] : _mm512_setzero_si512();
+      boundary |=
+          uint32_t(_mm512_mask_cmpneq_epi32_mask(__mmask16(beforeLastRow >> (16 * r)), code[r],
+                                                 _mm512_alignr_epi32(following, code[r], 1)))
+          << (16 * r);
+      parts[2 * r] =
+          scoreParts(_mm512_castsi512_si256(nLeft[r]), _mm512_castsi512_si256(sumLeftSq[r]),
+                     _mm512_castsi512_si256(sumRight), total);
+      parts[2 * r + 1] = scoreParts(_mm512_extracti64x4_epi64(nLeft[r], 1),
+                                    _mm512_extracti64x4_epi64(sumLeftSq[r], 1),
+                                    _mm512_extracti64x4_epi64(sumRight, 1), total);
+      beaten |=
+          (uint32_t(beats(parts[2 * r], floorV)) | uint32_t(beats(parts[2 * r + 1], floorV)) << 8)
+          << (16 * r);
+      _mm512_store_si512(o.nLeft + 16 * r, nLeft[r]);
+      _mm512_store_si512(o.sumLeftSq + 16 * r, sumLeftSq[r]);
+      _mm512_store_si512(o.dot + 16 * r, dot[r]);
+      _mm512_store_si512(o.code + 16 * r, code[r]);
+    }
+    o.beatsFloor = boundary & beaten;
     // A node's first candidate, alone in its call, has every boundary above the floor.
-    if constexpr (B == 1) o.beatsFloor &= possibleRecords(low, high, boundary, floor);
-    _mm512_store_si512(o.nLeft, nLeft);
-    _mm512_store_si512(o.sumLeftSq, sumLeftSq);
-    _mm512_store_si512(o.dot, dot);
-    _mm512_store_si512(o.code, code);
+    if constexpr (B == 1) o.beatsFloor &= possibleRecords<2 * R>(parts, boundary, floor);
   }
 }
 #undef TA_AVX512_TARGET
@@ -662,7 +747,10 @@ template <int L>
 Boundary sweepTinyNodeAvx512(const uint8_t* col, const uint32_t* idx, const uint32_t* classDraws,
                              int m, const NodeClasses& node, double floor) {
   TinyNodeScores scores;
-  scoreTinyNodeAvx512<L, 1>(&col, idx, classDraws, m, node, floor, &scores);
+  if (m <= 16)
+    scoreTinyNodeAvx512<L, 1, 16>(&col, idx, classDraws, m, node, floor, &scores);
+  else
+    scoreTinyNodeAvx512<L, 1, 32>(&col, idx, classDraws, m, node, floor, &scores);
   return bestTinyNodeBoundary(scores, node, floor);
 }
 

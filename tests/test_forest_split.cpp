@@ -237,8 +237,12 @@ void expectBatchIsSequential(ta::Rng& rng, int trial) {
   const Node counts = nodeOf(node, L);
   const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
   ta::detail::TinyNodeScores scores[kBatch];
-  ta::detail::scoreTinyNodeAvx512<L, kBatch>(t.pointers.data(), t.idx.data(), t.classDraws.data(),
-                                             m, counts.classes, start, scores);
+  if (m <= 16)
+    ta::detail::scoreTinyNodeAvx512<L, kBatch, 16>(
+        t.pointers.data(), t.idx.data(), t.classDraws.data(), m, counts.classes, start, scores);
+  else
+    ta::detail::scoreTinyNodeAvx512<L, kBatch, 32>(
+        t.pointers.data(), t.idx.data(), t.classDraws.data(), m, counts.classes, start, scores);
   double floorWanted = start, floorGot = start;
   for (int b = 0; b < kBatch; ++b) {
     const Boundary want = runSorted(candidates[size_t(b)], classes, floorWanted);
