@@ -174,7 +174,9 @@ class TreeGrower {
                     tinyNodeKernel<5, 16>(lanes_), tinyNodeKernel<6, 16>(lanes_)},
                    {tinyNodeKernel<1, 32>(lanes_), tinyNodeKernel<2, 32>(lanes_),
                     tinyNodeKernel<3, 32>(lanes_), tinyNodeKernel<4, 32>(lanes_),
-                    tinyNodeKernel<5, 32>(lanes_), tinyNodeKernel<6, 32>(lanes_)}} {}
+                    tinyNodeKernel<5, 32>(lanes_), tinyNodeKernel<6, 32>(lanes_)},
+                   {tinyNodeKernel<1, 64>(lanes_), tinyNodeKernel<2, 64>(lanes_),
+                    tinyNodeKernel<3, 64>(lanes_)}} {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
   void grow(Rng& rng, Tree& tree, std::vector<double>& importance) {
@@ -372,7 +374,8 @@ class TreeGrower {
   // it often splits perfectly, which ends the search; then the others kTinyBatch at a time,
   // scored together. If a perfect split ends the search inside a batch, the draws after it are
   // taken back, so the random stream is exactly that of the one-at-a-time search.
-  static constexpr int kTinyBatch = 6;  // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
+  static constexpr int kTinyBatch = 6;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
+  static constexpr int kWideTinyBatch = 3;  // 33-64 rows: four registers a candidate
   Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
                       const detail::NodeClasses& node) {
     const detail::BinnedData& d = *ctx_.data;
@@ -380,7 +383,7 @@ class TreeGrower {
     Split best;
     detail::TinyNodeScores scores[kTinyBatch];
     for (int k = 0; k < mtry;) {
-      const int batch = k == 0 ? 1 : std::min(kTinyBatch, mtry - k);
+      const int batch = k == 0 ? 1 : std::min(m > 32 ? kWideTinyBatch : kTinyBatch, mtry - k);
       const Rng before = rng;
       int feature[kTinyBatch], swappedWith[kTinyBatch];
       const uint8_t* cols[kTinyBatch];
@@ -388,7 +391,9 @@ class TreeGrower {
         feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
         cols[b] = d.column(feature[b]);  // a constant column has no boundary: nothing beats
       }
-      tinyScore_[m > 16][batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
+      tinyScore_[m > 32   ? 2
+                 : m > 16 ? 1
+                          : 0][batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
       for (int b = 0; b < batch; ++b) {
         const detail::Boundary found = detail::bestTinyNodeBoundary(scores[b], node, best.score);
         if (found.bin >= 0) {
@@ -672,9 +677,9 @@ class TreeGrower {
   const int lanes_;
   const HistogramKernel sweep_;
   const SmallNodeKernel smallSweep_;  // null: no AVX2, small nodes take the histogram
-  // [nodes of 17-32 rows][scoring 1 to kTinyBatch candidates at once]; null: no AVX-512, tiny
-  // nodes are small nodes.
-  const TinyNodeKernel tinyScore_[2][kTinyBatch];
+  // [nodes of up to 16, 32, 64 rows][scoring 1 to kTinyBatch candidates at once (64 rows: up to
+  // kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or the histogram.
+  const TinyNodeKernel tinyScore_[3][kTinyBatch];
 };
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

@@ -438,18 +438,18 @@ inline bool cpuHasAvx2() {
 // interleaved: one candidate is a single chain of dependent steps, too long for the CPU to
 // overlap with the next one on its own.
 // - The rows' keys code << 24 | class << 16 | draws (the code gathered from the column, the rest
-//   from classDraws) are sorted in one or two registers by a bitonic network.
+//   from classDraws) are sorted in one, two or four registers by a bitonic network.
 // - In that order, every position's left draws, sum l^2 and sum l*n are prefix sums over lanes:
 //   a row adds w to the draws, w (2 l + w) to sum l^2 and w n_c to sum l*n, where l is the draws
 //   of its class in the earlier rows, read from vpconflictd's mask of those rows (summed by the
-//   bit planes of w, hence the bound on the draws). With two registers, the upper one's rows
-//   find their class in the lower one by vpconflictd on each pair of 8-lane halves.
+//   bit planes of w, hence the bound on the draws). With several registers, each one's rows find
+//   their class in every lower one by vpconflictd on each pair of 8-lane halves.
 // - The scores are improves()'s double operations, 8 lanes at a time, compared with the floor;
 //   bestTinyNodeBoundary() then re-scores only the boundaries that beat it, in order, with
 //   improves(). A boundary that does not beat a lower floor cannot beat a higher best, so the
 //   result is the sequential one, also for candidates scored against an earlier floor.
 // Each column must be readable 3 bytes past every row (BinnedData pads its codes).
-constexpr int kTinyNode = 32;
+constexpr int kTinyNode = 64;
 constexpr uint32_t kTinyNodeMaxDraws = 7;
 
 // One candidate column's boundaries, in ascending code order (lane i: codes <= code[i] go left).
@@ -458,15 +458,15 @@ struct TinyNodeScores {
   alignas(64) int32_t sumLeftSq[kTinyNode];
   alignas(64) int32_t dot[kTinyNode];
   alignas(64) int32_t code[kTinyNode];
-  uint32_t beatsFloor;  // the boundary lanes that beat the floor they were scored with (and
+  uint64_t beatsFloor;  // the boundary lanes that beat the floor they were scored with (and
                         // that can improve on the best at all, see possibleRecords)
 };
 
 inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses& node,
                                      double floor) {
   Boundary best{floor, -1};
-  for (uint32_t lanes = s.beatsFloor; lanes != 0; lanes &= lanes - 1) {
-    const int i = __builtin_ctz(lanes);
+  for (uint64_t lanes = s.beatsFloor; lanes != 0; lanes &= lanes - 1) {
+    const int i = __builtin_ctzll(lanes);
     if (improves(s.sumLeftSq[i], s.dot[i], s.nLeft[i], node, best.score)) best.bin = s.code[i];
   }
   return best;
@@ -483,20 +483,27 @@ inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses&
 // (descending where bit K of the key's position is set), the upper one keeps the larger.
 template <int J, int K, int B, int R>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i* v) {
-  if constexpr (J == 16) {  // between the two registers (K == 32: ascending)
-#pragma GCC unroll 8
-    for (int b = 0; b < B; ++b) {
-      const __m512i lower = v[2 * b], upper = v[2 * b + 1];
-      v[2 * b] = _mm512_min_epu32(lower, upper);
-      v[2 * b + 1] = _mm512_max_epu32(lower, upper);
+  if constexpr (J >= 16) {  // between registers J / 16 apart
+    constexpr int apart = J / 16;
+#pragma GCC unroll 16
+    for (int i = 0; i < B * R; ++i) {
+      const int r = i % R;
+      if (r & apart) continue;
+      const bool descending = ((16 * r) & K) != 0;
+      const __m512i lower = v[i], upper = v[i + apart];
+      const __m512i small = _mm512_min_epu32(lower, upper), large = _mm512_max_epu32(lower, upper);
+      v[i] = descending ? large : small;
+      v[i + apart] = descending ? small : large;
     }
   } else {
-    constexpr auto takesLarger = [](int r) {
+    constexpr auto takesLargerIn = [](int r) {
       unsigned mask = 0;
       for (int lane = 0; lane < 16; ++lane)
         if (((lane & J) != 0) != (((16 * r + lane) & K) != 0)) mask |= 1u << lane;
       return __mmask16(mask);
     };
+    constexpr __mmask16 takesLarger[4] = {takesLargerIn(0), takesLargerIn(1), takesLargerIn(2),
+                                          takesLargerIn(3)};
 #pragma GCC unroll 16
     for (int i = 0; i < B * R; ++i) {
       __m512i partner;
@@ -508,8 +515,7 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i
         partner = _mm512_shuffle_i32x4(v[i], v[i], 0xB1);
       else
         partner = _mm512_shuffle_i32x4(v[i], v[i], 0x4E);
-      const __mmask16 mask = R == 2 && (i & 1) ? takesLarger(1) : takesLarger(0);
-      v[i] = _mm512_mask_blend_epi32(mask, _mm512_min_epu32(v[i], partner),
+      v[i] = _mm512_mask_blend_epi32(takesLarger[i % R], _mm512_min_epu32(v[i], partner),
                                      _mm512_max_epu32(v[i], partner));
     }
   }
@@ -527,12 +533,20 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void sortKeys(__m512i* v
   bitonicStep<4, 16, B, R>(v);
   bitonicStep<2, 16, B, R>(v);
   bitonicStep<1, 16, B, R>(v);
-  if constexpr (R == 2) {
+  if constexpr (R >= 2) {
     bitonicStep<16, 32, B, R>(v);
     bitonicStep<8, 32, B, R>(v);
     bitonicStep<4, 32, B, R>(v);
     bitonicStep<2, 32, B, R>(v);
     bitonicStep<1, 32, B, R>(v);
+  }
+  if constexpr (R == 4) {
+    bitonicStep<32, 64, B, R>(v);
+    bitonicStep<16, 64, B, R>(v);
+    bitonicStep<8, 64, B, R>(v);
+    bitonicStep<4, 64, B, R>(v);
+    bitonicStep<2, 64, B, R>(v);
+    bitonicStep<1, 64, B, R>(v);
   }
 }
 
@@ -545,14 +559,36 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i prefixSum(__m512
   return _mm512_add_epi32(x, _mm512_alignr_epi32(x, zero, 8));
 }
 
-// The prefix sum over R registers: the upper register starts from the lower one's last lane.
+// The prefix sum over R registers: each one starts from the last lane of the one before.
 template <int R>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void prefixSums(const __m512i* x,
                                                                         __m512i* sum) {
   sum[0] = prefixSum(x[0]);
-  if constexpr (R == 2)
-    sum[1] =
-        _mm512_add_epi32(prefixSum(x[1]), _mm512_permutexvar_epi32(_mm512_set1_epi32(15), sum[0]));
+#pragma GCC unroll 8
+  for (int r = 1; r < R; ++r)
+    sum[r] = _mm512_add_epi32(prefixSum(x[r]),
+                              _mm512_permutexvar_epi32(_mm512_set1_epi32(15), sum[r - 1]));
+}
+
+// Per lane of `upper`, the lanes of `lower` with the same class (bit j: lane j of lower): in
+// lanes 8-15 of vpconflictd over (8 lower lanes, 8 upper lanes), bits 0-7 are those lower lanes.
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i sameClassIn(__m512i lower,
+                                                                            __m512i upper) {
+  const __m512i byteMask = _mm512_set1_epi32(0xFF);
+  const __m256i lowerA = _mm512_castsi512_si256(lower);
+  const __m256i lowerB = _mm512_extracti64x4_epi64(lower, 1);
+  __m512i half[2];
+#pragma GCC unroll 8
+  for (int h = 0; h < 2; ++h) {
+    const __m256i u = h == 0 ? _mm512_castsi512_si256(upper) : _mm512_extracti64x4_epi64(upper, 1);
+    const __m512i inA =
+        _mm512_conflict_epi32(_mm512_inserti64x4(_mm512_castsi256_si512(lowerA), u, 1));
+    const __m512i inB =
+        _mm512_conflict_epi32(_mm512_inserti64x4(_mm512_castsi256_si512(lowerB), u, 1));
+    half[h] = _mm512_or_si512(_mm512_and_si512(inA, byteMask),
+                              _mm512_slli_epi32(_mm512_and_si512(inB, byteMask), 8));
+  }
+  return _mm512_shuffle_i64x2(half[0], half[1], 0xEE);  // the upper 8 lanes of each
 }
 
 // sum over the bit planes b of the draws: popcount(rows & plane b) << b, per lane: the draws of
@@ -608,25 +644,25 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__
 // where every boundary beats the floor, this leaves about ln(rows) of them. parts[h]: lanes
 // 8h..8h+7.
 template <int Halves>
-__attribute__((TA_AVX512_TARGET, always_inline)) inline uint32_t possibleRecords(
-    const ScoreParts* parts, uint32_t boundary, double floor) {
+__attribute__((TA_AVX512_TARGET, always_inline)) inline uint64_t possibleRecords(
+    const ScoreParts* parts, uint64_t boundary, double floor) {
   const __m512d none = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
   const __m512d margin = _mm512_set1_pd(1 - 1e-12);
   __m512d before = _mm512_set1_pd(floor);
-  uint32_t possible = 0;
+  uint64_t possible = 0;
 #pragma GCC unroll 4
   for (int h = 0; h < Halves; ++h) {
     const __m512d q = _mm512_mask_div_round_pd(none, __mmask8(boundary >> (8 * h)), parts[h].num,
                                                parts[h].den, kNearest);
     const __m512d largest = largestBefore(q, before);
-    possible |= uint32_t(_mm512_cmp_pd_mask(q, _mm512_mul_pd(largest, margin), _CMP_GE_OQ))
+    possible |= uint64_t(_mm512_cmp_pd_mask(q, _mm512_mul_pd(largest, margin), _CMP_GE_OQ))
                 << (8 * h);
     before = _mm512_permutexvar_pd(_mm512_set1_epi64(7), _mm512_max_pd(largest, q));
   }
   return possible;
 }
 
-// Scores B candidate columns of one node of m <= Rows (16 or 32) rows: cols[b]; idx[0..m): the
+// Scores B candidate columns of one node of m <= Rows (16, 32 or 64) rows: cols[b]; idx[0..m): the
 // node's rows; classDraws[q] = class << 16 | draws of row idx[q]; node.count has L (16 or 32)
 // zero-padded lanes.
 template <int L, int B, int Rows>
@@ -636,14 +672,15 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
                                                            const NodeClasses& node, double floor,
                                                            TinyNodeScores* out) {
   static_assert(L == 16 || L == 32);
-  static_assert(Rows == 16 || Rows == 32);
+  static_assert(Rows == 16 || Rows == 32 || Rows == 64);
   constexpr int R = Rows / 16;
-  const uint32_t rowMask = m >= 32 ? ~0u : (1u << m) - 1;
+  const uint64_t rowMask = m >= 64 ? ~uint64_t(0) : (uint64_t(1) << m) - 1;
   const __m512i byteMask = _mm512_set1_epi32(0xFF);
   // Lanes past m sort last (above any real key: their class is 0xFF) and carry no draws.
   const __m512i padding = _mm512_set1_epi32(int32_t(0xFFFF0000u));
   __mmask16 rows[R];
   __m512i index[R], payload[R];
+#pragma GCC unroll 8
   for (int r = 0; r < R; ++r) {
     rows[r] = __mmask16(rowMask >> (16 * r));
     index[r] = _mm512_maskz_loadu_epi32(rows[r], idx + 16 * r);
@@ -665,38 +702,30 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
   const __m512d total = _mm512_set1_pd(double(node.total));
   const __m512d floorV = _mm512_set1_pd(floor);
   // A boundary after lane i: lane i + 1 is a row and its code differs.
-  const uint32_t beforeLastRow = (1u << (m - 1)) - 1;
+  const uint64_t beforeLastRow = (uint64_t(1) << (m - 1)) - 1;
 #pragma GCC unroll 8
   for (int b = 0; b < B; ++b) {
     __m512i code[R], cls[R], draws[R], sameClassBefore[R], inc[R], weighted[R];
     __mmask16 plane[R][3];
+#pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
       code[r] = _mm512_srli_epi32(sorted[b * R + r], 24);
       cls[r] = _mm512_and_si512(_mm512_srli_epi32(sorted[b * R + r], 16), byteMask);
       draws[r] = _mm512_and_si512(sorted[b * R + r], _mm512_set1_epi32(0xFFFF));
+#pragma GCC unroll 8
       for (int bit = 0; bit < 3; ++bit)
         plane[r][bit] = _mm512_test_epi32_mask(draws[r], _mm512_set1_epi32(1 << bit));
       // l: draws of the same class in earlier lanes of this register.
       sameClassBefore[r] = drawsOf(_mm512_conflict_epi32(cls[r]), plane[r]);
     }
-    if constexpr (R == 2) {
-      // ... and, for the upper register, in the lower one: in lanes 8-15 of vpconflictd over
-      // (8 lower lanes, 8 upper lanes), bits 0-7 are the lower lanes of the same class.
-      const __m256i lowerA = _mm512_castsi512_si256(cls[0]);
-      const __m256i lowerB = _mm512_extracti64x4_epi64(cls[0], 1);
-      const __m256i upperA = _mm512_castsi512_si256(cls[1]);
-      const __m256i upperB = _mm512_extracti64x4_epi64(cls[1], 1);
-      const auto inLower = [&](__m256i upper) __attribute__((TA_AVX512_TARGET)) {
-        const __m512i inA =
-            _mm512_conflict_epi32(_mm512_inserti64x4(_mm512_castsi256_si512(lowerA), upper, 1));
-        const __m512i inB =
-            _mm512_conflict_epi32(_mm512_inserti64x4(_mm512_castsi256_si512(lowerB), upper, 1));
-        return _mm512_or_si512(_mm512_and_si512(inA, byteMask),
-                               _mm512_slli_epi32(_mm512_and_si512(inB, byteMask), 8));
-      };
-      const __m512i lowerRows = _mm512_shuffle_i64x2(inLower(upperA), inLower(upperB), 0xEE);
-      sameClassBefore[1] = _mm512_add_epi32(sameClassBefore[1], drawsOf(lowerRows, plane[0]));
-    }
+    // ... and in every lower register.
+#pragma GCC unroll 8
+    for (int r = 1; r < R; ++r)
+#pragma GCC unroll 8
+      for (int lower = 0; lower < r; ++lower)
+        sameClassBefore[r] = _mm512_add_epi32(
+            sameClassBefore[r], drawsOf(sameClassIn(cls[lower], cls[r]), plane[lower]));
+#pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
       inc[r] = _mm512_mullo_epi32(
           draws[r],
@@ -710,14 +739,15 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
     prefixSums<R>(inc, sumLeftSq);
     prefixSums<R>(weighted, dot);
     TinyNodeScores& o = out[b];
-    uint32_t boundary = 0, beaten = 0;
+    uint64_t boundary = 0, beaten = 0;
     ScoreParts parts[2 * R];
+#pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
       const __m512i sumRight =
           _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot[r], dot[r])), sumLeftSq[r]);
       const __m512i following = r + 1 < R ? code[r + 1] : _mm512_setzero_si512();
       boundary |=
-          uint32_t(_mm512_mask_cmpneq_epi32_mask(__mmask16(beforeLastRow >> (16 * r)), code[r],
+          uint64_t(_mm512_mask_cmpneq_epi32_mask(__mmask16(beforeLastRow >> (16 * r)), code[r],
                                                  _mm512_alignr_epi32(following, code[r], 1)))
           << (16 * r);
       parts[2 * r] =
@@ -727,7 +757,7 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
                                     _mm512_extracti64x4_epi64(sumLeftSq[r], 1),
                                     _mm512_extracti64x4_epi64(sumRight, 1), total);
       beaten |=
-          (uint32_t(beats(parts[2 * r], floorV)) | uint32_t(beats(parts[2 * r + 1], floorV)) << 8)
+          (uint64_t(beats(parts[2 * r], floorV)) | uint64_t(beats(parts[2 * r + 1], floorV)) << 8)
           << (16 * r);
       _mm512_store_si512(o.nLeft + 16 * r, nLeft[r]);
       _mm512_store_si512(o.sumLeftSq + 16 * r, sumLeftSq[r]);
@@ -749,8 +779,10 @@ Boundary sweepTinyNodeAvx512(const uint8_t* col, const uint32_t* idx, const uint
   TinyNodeScores scores;
   if (m <= 16)
     scoreTinyNodeAvx512<L, 1, 16>(&col, idx, classDraws, m, node, floor, &scores);
-  else
+  else if (m <= 32)
     scoreTinyNodeAvx512<L, 1, 32>(&col, idx, classDraws, m, node, floor, &scores);
+  else
+    scoreTinyNodeAvx512<L, 1, 64>(&col, idx, classDraws, m, node, floor, &scores);
   return bestTinyNodeBoundary(scores, node, floor);
 }
 

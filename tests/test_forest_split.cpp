@@ -172,7 +172,7 @@ TEST(ForestSplit, KernelsFindTheBruteForceBoundary) {
   ta::Rng rng(11);
   for (int trial = 0; trial < 400; ++trial) {
     const int classes = 2 + int(rng.below(31));  // 2..32
-    const int m = 1 + int(rng.below(trial % 4 == 0 ? 600 : 40));
+    const int m = 1 + int(rng.below(trial % 4 == 0 ? 600 : 70));
     const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
     const std::vector<Row> rows = randomNode(rng, m, codes, classes);
     const Boundary want = bruteForce(rows, classes);
@@ -237,12 +237,15 @@ void expectBatchIsSequential(ta::Rng& rng, int trial) {
   const Node counts = nodeOf(node, L);
   const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
   ta::detail::TinyNodeScores scores[kBatch];
+  const auto score = [&](auto kernel) {
+    kernel(t.pointers.data(), t.idx.data(), t.classDraws.data(), m, counts.classes, start, scores);
+  };
   if (m <= 16)
-    ta::detail::scoreTinyNodeAvx512<L, kBatch, 16>(
-        t.pointers.data(), t.idx.data(), t.classDraws.data(), m, counts.classes, start, scores);
+    score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 16>);
+  else if (m <= 32)
+    score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 32>);
   else
-    ta::detail::scoreTinyNodeAvx512<L, kBatch, 32>(
-        t.pointers.data(), t.idx.data(), t.classDraws.data(), m, counts.classes, start, scores);
+    score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 64>);
   double floorWanted = start, floorGot = start;
   for (int b = 0; b < kBatch; ++b) {
     const Boundary want = runSorted(candidates[size_t(b)], classes, floorWanted);
