@@ -119,7 +119,11 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
     int32_t node;
     int32_t depth;
   };
+  // Nodes still to grow, depth first: at most one pending right sibling per level, so never more
+  // than rows + 1 entries; sized once per workspace, used through stackTop (no push_back and
+  // its reallocation path in the node loop).
   std::vector<Pending> stack;
+  size_t stackTop = 0;
   std::vector<uint32_t> oob;
   std::vector<uint8_t> permutedCodes;
 };
@@ -186,8 +190,9 @@ class TreeGrower {
       if (ws_.multiplicity[size_t(i)] > 0) ws_.index.push_back(uint32_t(i));
     ws_.nodes.clear();
     ws_.nodes.emplace_back();
-    ws_.stack.clear();
-    ws_.stack.push_back({0, uint32_t(ws_.index.size()), 0, 0});
+    if (ws_.stack.size() < ws_.index.size() + 2) ws_.stack.resize(ws_.index.size() + 2);
+    ws_.stack[0] = {0, uint32_t(ws_.index.size()), 0, 0};
+    ws_.stackTop = 1;
     ws_.featurePerm.resize(size_t(d.features));
     std::iota(ws_.featurePerm.begin(), ws_.featurePerm.end(), 0);
     const int c = ctx_.classes;
@@ -222,9 +227,8 @@ class TreeGrower {
     ws_.keys.resize(ws_.index.size());
     ws_.sortedKeys.resize(ws_.index.size());
     ws_.radixTemp.resize(ws_.index.size());
-    while (!ws_.stack.empty()) {
-      const Workspace::Pending job = ws_.stack.back();
-      ws_.stack.pop_back();
+    while (ws_.stackTop > 0) {
+      const Workspace::Pending job = ws_.stack[--ws_.stackTop];
       if (ctx_.weighted)
         processNode<true>(job, rng, importance);
       else
@@ -336,8 +340,8 @@ class TreeGrower {
     ws_.nodes.emplace_back();
     ws_.nodes.emplace_back();
     // Right pushed first so the left subtree is grown first (depth-first, deterministic).
-    ws_.stack.push_back({lo, job.end, child + 1, job.depth + 1});
-    ws_.stack.push_back({job.start, lo, child, job.depth + 1});
+    ws_.stack[ws_.stackTop++] = {lo, job.end, child + 1, job.depth + 1};
+    ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1};
   }
 
   template <typename W>
