@@ -183,11 +183,17 @@ class TreeGrower {
                     tinyNodeKernel<3, 64>(lanes_)}} {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
-  void grow(Rng& rng, Tree& tree, std::vector<double>& importance) {
+  void grow(Rng& rng, Tree& tree, double* importance) {
     const detail::BinnedData& d = *ctx_.data;
-    ws_.index.clear();
-    for (int64_t i = 0; i < d.rows; ++i)
-      if (ws_.multiplicity[size_t(i)] > 0) ws_.index.push_back(uint32_t(i));
+    // The drawn rows, compacted without a branch (about a third of the rows are not drawn).
+    const uint32_t rows = uint32_t(d.rows);
+    ws_.index.resize(rows);
+    uint32_t drawn = 0;
+    for (uint32_t i = 0; i < rows; ++i) {
+      ws_.index[drawn] = i;
+      drawn += ws_.multiplicity[i] > 0;
+    }
+    ws_.index.resize(drawn);
     ws_.nodes.clear();
     ws_.nodes.emplace_back();
     if (ws_.stack.size() < ws_.index.size() + 2) ws_.stack.resize(ws_.index.size() + 2);
@@ -239,7 +245,7 @@ class TreeGrower {
 
  private:
   template <bool Weighted>
-  void processNode(const Workspace::Pending& job, Rng& rng, std::vector<double>& importance) {
+  void processNode(const Workspace::Pending& job, Rng& rng, double* importance) {
     using W = typename Sweeper<Weighted>::W;
     const std::vector<int>& labels = *ctx_.labels;
     const uint32_t* idx = ws_.index.data();
@@ -819,7 +825,8 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
   impl->features = p;
   const int trees = options.trees;
   impl->trees.resize(size_t(trees));
-  std::vector<std::vector<double>> treeImportance(static_cast<size_t>(trees));
+  // Row t: tree t's impurity decrease per feature (one allocation, not one per tree).
+  std::vector<double> treeImportance(size_t(trees) * size_t(p), 0.0);
   // OOB: per tree, the (row, predicted class) of its out-of-bag rows, and the accuracy drop per
   // permuted feature; reduced in tree order afterwards.
   std::vector<std::vector<std::pair<uint32_t, int32_t>>> treeOob(options.computeOob ? trees : 0);
@@ -833,8 +840,7 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
     ws.multiplicity.assign(size_t(n), 0);
     for (int64_t i = 0; i < n; ++i)
       ++ws.multiplicity[rng.below(uint32_t(n))];
-    std::vector<double>& importance = treeImportance[size_t(t)];
-    importance.assign(size_t(p), 0.0);
+    double* importance = treeImportance.data() + size_t(t) * size_t(p);
     Tree& tree = impl->trees[size_t(t)];
     TreeGrower(ctx, ws).grow(rng, tree, importance);
     if (options.computeOob) {
@@ -879,9 +885,10 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
   });
 
   impl->impurity.assign(size_t(p), 0.0);
-  for (const auto& imp : treeImportance)
+  for (int t = 0; t < trees; ++t)  // in tree order: the same sums for any thread count
     for (int f = 0; f < p; ++f)
-      impl->impurity[size_t(f)] += imp[size_t(f)] / double(trees);
+      impl->impurity[size_t(f)] +=
+          treeImportance[size_t(t) * size_t(p) + size_t(f)] / double(trees);
   if (options.computeOob) {
     std::vector<int32_t> votes(size_t(n) * size_t(classCount), 0);
     for (const auto& list : treeOob)
