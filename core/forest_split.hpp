@@ -407,7 +407,7 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
   for (int r = 0; r < m; r += 4) {
     __m256i sq[4], dt[4];
     alignas(16) int32_t nLeftOf[4];
-#pragma GCC unroll 8
+#pragma GCC unroll 4
     for (int j = 0; j < 4; ++j) {
       const int q = sorted[r + j] & 0xFF;
       const __m256i* row = reinterpret_cast<const __m256i*>(rowClasses + q * L);
