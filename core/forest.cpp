@@ -186,10 +186,10 @@ class TreeGrower {
   void grow(Rng& rng, Tree& tree, double* importance) {
     const detail::BinnedData& d = *ctx_.data;
     // The drawn rows, compacted without a branch (about a third of the rows are not drawn).
-    const uint32_t rows = uint32_t(d.rows);
-    ws_.index.resize(rows);
+    const uint32_t allRows = uint32_t(d.rows);
+    ws_.index.resize(allRows);
     uint32_t drawn = 0;
-    for (uint32_t i = 0; i < rows; ++i) {
+    for (uint32_t i = 0; i < allRows; ++i) {
       ws_.index[drawn] = i;
       drawn += ws_.multiplicity[i] > 0;
     }
