@@ -5,12 +5,13 @@
 //   and leaf votes) so a node holds each distinct row once;
 // - a node is a [start, end) range of one per-tree index array, partitioned stably; nothing is
 //   allocated per node (all scratch lives in a per-thread Workspace);
-// - split search per candidate (core/forest_split.hpp): small nodes ranked by code and swept row
-//   by row, larger ones through a histogram of draws per (code, class) swept in ascending code
-//   order, the left class counts in SIMD lanes; more than 32 classes: a sort of packed (code,
-//   class, draws) keys and one sweep with O(1) Gini updates; class-weighted forests use the
-//   general double-precision search. All evaluate ranger's criterion sum_l/n_l + sum_r/n_r
-//   identically, so they grow the same trees;
+// - split search (core/forest_split.hpp): with AVX-512, nodes of up to 64 rows sorted in
+//   registers and all boundaries scored at once, several candidates per call; otherwise small
+//   nodes ranked by code and swept row by row; larger ones through a histogram of draws per
+//   (code, class) swept in ascending code order, the left class counts in SIMD lanes; more than
+//   32 classes: a sort of packed (code, class, draws) keys and one sweep with O(1) Gini updates;
+//   class-weighted forests use the general double-precision search. All evaluate ranger's
+//   criterion sum_l/n_l + sum_r/n_r identically, so they grow the same trees;
 // - trees are independent tasks seeded by (seed, tree), written to their own slot: output is
 //   identical for any thread count.
 #include "core/forest.hpp"

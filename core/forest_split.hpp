@@ -14,8 +14,9 @@
 //   occupied codes with the left counts in SIMD registers (two pmaddwd give sum l^2 and
 //   sum l*n). Nodes of more than 32 rows.
 // - sweepSmallNodeAvx2: nodes of at most 32 rows, ranked by code and swept row by row.
-// - sweepTinyNodeAvx512: nodes of at most 16 rows, sorted in one register; every boundary scored
-//   at once from lane-parallel prefix sums.
+// - scoreTinyNodeAvx512: with AVX-512, nodes of at most 64 rows (no row drawn more than 7
+//   times), sorted in 1, 2 or 4 registers; every boundary scored at once from lane-parallel prefix
+//   sums, several candidate columns per call.
 #include <cstdint>
 #include <limits>
 #if defined(__SSE2__)
