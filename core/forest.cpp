@@ -393,8 +393,10 @@ class TreeGrower {
     const int mtry = std::min(ctx_.mtry, d.features);
     Split best;
     detail::TinyNodeScores scores[kTinyBatch];
+    const int registers = m > 32 ? 2 : m > 16 ? 1 : 0;  // index of 1, 2 or 4 registers a candidate
+    const int largestBatch = registers == 2 ? kWideTinyBatch : kTinyBatch;
     for (int k = 0; k < mtry;) {
-      const int batch = k == 0 ? 1 : std::min(m > 32 ? kWideTinyBatch : kTinyBatch, mtry - k);
+      const int batch = k == 0 ? 1 : std::min(largestBatch, mtry - k);
       const Rng before = rng;
       int feature[kTinyBatch], swappedWith[kTinyBatch];
       const uint8_t* cols[kTinyBatch];
@@ -402,9 +404,7 @@ class TreeGrower {
         feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
         cols[b] = d.column(feature[b]);  // a constant column has no boundary: nothing beats
       }
-      tinyScore_[m > 32   ? 2
-                 : m > 16 ? 1
-                          : 0][batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
+      tinyScore_[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
       for (int b = 0; b < batch; ++b) {
         const detail::Boundary found = detail::bestTinyNodeBoundary(scores[b], node, best.score);
         if (found.bin >= 0) {
