@@ -381,7 +381,7 @@ class TreeGrower {
     return perm[k];
   }
 
-  // Tiny nodes (sweepTinyNodeAvx512): the first candidate alone, since in a node of a few rows
+  // Tiny nodes (scoreTinyNodeAvx512): the first candidate alone, since in a node of a few rows
   // it often splits perfectly, which ends the search; then the others kTinyBatch at a time,
   // scored together. If a perfect split ends the search inside a batch, the draws after it are
   // taken back, so the random stream is exactly that of the one-at-a-time search.

@@ -522,33 +522,18 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i
   }
 }
 
-template <int B, int R>
+// Merges the bitonic blocks of K keys: exchanges J = K/2, K/4, ..., 1 apart.
+template <int J, int K, int B, int R>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicMerge(__m512i* v) {
+  bitonicStep<J, K, B, R>(v);
+  if constexpr (J > 1) bitonicMerge<J / 2, K, B, R>(v);
+}
+
+// Sorts the 16 R keys of each candidate: blocks of 2, 4, ... up to 16 R keys merged in turn.
+template <int B, int R, int K = 2>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void sortKeys(__m512i* v) {
-  bitonicStep<1, 2, B, R>(v);
-  bitonicStep<2, 4, B, R>(v);
-  bitonicStep<1, 4, B, R>(v);
-  bitonicStep<4, 8, B, R>(v);
-  bitonicStep<2, 8, B, R>(v);
-  bitonicStep<1, 8, B, R>(v);
-  bitonicStep<8, 16, B, R>(v);
-  bitonicStep<4, 16, B, R>(v);
-  bitonicStep<2, 16, B, R>(v);
-  bitonicStep<1, 16, B, R>(v);
-  if constexpr (R >= 2) {
-    bitonicStep<16, 32, B, R>(v);
-    bitonicStep<8, 32, B, R>(v);
-    bitonicStep<4, 32, B, R>(v);
-    bitonicStep<2, 32, B, R>(v);
-    bitonicStep<1, 32, B, R>(v);
-  }
-  if constexpr (R == 4) {
-    bitonicStep<32, 64, B, R>(v);
-    bitonicStep<16, 64, B, R>(v);
-    bitonicStep<8, 64, B, R>(v);
-    bitonicStep<4, 64, B, R>(v);
-    bitonicStep<2, 64, B, R>(v);
-    bitonicStep<1, 64, B, R>(v);
-  }
+  bitonicMerge<K / 2, K, B, R>(v);
+  if constexpr (K < 16 * R) sortKeys<B, R, 2 * K>(v);
 }
 
 // Inclusive prefix sum over the 16 int32 lanes.
