@@ -210,15 +210,23 @@ TEST(Concurrency, ReadersSeeConsistentSnapshotsWhileRetraining) {
         std::this_thread::yield();
       }
     });
+  // The readers keep reading through every retraining. Each round waits until they have read at
+  // least once, so the consistency check is never vacuous, however fast the forests grow.
+  const auto readersCatchUp = [&](int before) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (reads.load() <= before && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::yield();
+    return reads.load() > before;
+  };
   for (uint64_t seed = 2; seed <= 4; ++seed) {
     trainer.waitForLatest();
+    EXPECT_TRUE(readersCatchUp(reads.load())) << "no reader saw the snapshot of seed " << seed - 1;
     trainer.request(seed);
   }
   const auto last = trainer.waitForLatest();
   done = true;
   for (auto& t : readers)
     t.join();
-  EXPECT_GT(reads.load(), 0);
   // The latest snapshot is exactly what a fresh, single-threaded run with its seed gives.
   const CvResult fresh =
       crossValidate(data.x, data.labels, data.classes, data.participants, smallCv(1, 4));
