@@ -102,6 +102,11 @@ hid_t VlenStringReader::rawType(const std::string& where) {
   return t;
 }
 
+uint64_t VlenStringReader::diskElementBytes(const std::string& where) {
+  init(where);
+  return 4 + sizeofAddr_ + 4;
+}
+
 std::vector<std::string> VlenStringReader::readAttribute(hid_t attr, size_t n,
                                                          const std::string& where) {
   const Type type{rawType(where)};

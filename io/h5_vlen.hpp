@@ -28,6 +28,8 @@ class VlenStringReader {
   // for messages ("file.h5:/trials/id"). Throws InputError on anything malformed.
   std::vector<std::string> readAttribute(hid_t attr, size_t n, const std::string& where);
   std::vector<std::string> readDataset(hid_t dataset, size_t n, const std::string& where);
+  // Bytes an element takes in the file (length, heap address, object index).
+  uint64_t diskElementBytes(const std::string& where);
 
  private:
   struct Collection {

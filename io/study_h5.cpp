@@ -423,6 +423,26 @@ struct Reader {
                                         std::to_string(limit >> 20) + " MiB; the file is damaged");
   }
 
+  // libhdf5 1.10.8 copies a compact dataset's elements out of its object header without checking
+  // that the header holds them all: a damaged size made it memcpy from a null pointer (fuzzing,
+  // docs/reliability.md finding 8). Refused here, before any read. `rows` of `perRow` elements.
+  void expectStoredElements(hid_t d, const std::string& name, uint64_t rows,
+                            uint64_t perRow = 1) const {
+    Id dcpl(H5Dget_create_plist(d), H5Pclose);
+    if (!dcpl.valid()) fail(name, "cannot read the dataset's storage layout");
+    if (H5Pget_layout(dcpl) != H5D_COMPACT || rows == 0) return;
+    Id type(H5Dget_type(d), H5Tclose);
+    const uint64_t elementBytes =
+        H5Tis_variable_str(type) > 0 ? vlen->diskElementBytes(where(name)) : H5Tget_size(type);
+    const uint64_t stored = H5Dget_storage_size(d);
+    if (elementBytes == 0 || perRow == 0 || rows > stored / elementBytes / perRow)
+      throw InputError(where(name),
+                       "holds " + std::to_string(stored) + " bytes of data, too few for " +
+                           std::to_string(rows) + (perRow > 1 ? " rows of " : "") +
+                           (perRow > 1 ? std::to_string(perRow) : "") + " elements of " +
+                           std::to_string(elementBytes) + " bytes; the file is damaged");
+  }
+
   void expectClass(hid_t d, const std::string& name, H5T_class_t want, const char* wantName) const {
     Id type(H5Dget_type(d), H5Tclose);
     const H5T_class_t c = H5Tget_class(type);
@@ -444,6 +464,7 @@ struct Reader {
     const uint64_t n = product(e);
     checkCount(name, n);
     checkAllocation(name, n, sizeof(T));
+    expectStoredElements(d, name, n);
     std::vector<T> out(n);
     if (n > 0 && H5Dread(d, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       fail(name, "cannot read dataset");
@@ -466,6 +487,7 @@ struct Reader {
     // through libhdf5's own conversion, which trusts the global heap.
     if (H5Tis_variable_str(fileType) > 0) {
       checkAllocation(name, n, 16);
+      expectStoredElements(d, name, n);
       return vlen->readDataset(d, n, where(name));
     } else {  // fixed-length strings (numpy 'S' arrays, MATLAB char)
       const size_t size = H5Tget_size(fileType);
@@ -473,6 +495,7 @@ struct Reader {
         fail(name, "strings of " + std::to_string(size) + " bytes each; expected at most " +
                        std::to_string(kMaxStringBytes) + " (the file is damaged)");
       checkAllocation(name, n, size);
+      expectStoredElements(d, name, n);
       Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(memType, size);
       H5Tset_cset(memType, H5Tget_cset(fileType));
@@ -660,11 +683,13 @@ Study readStudyFile(const std::string& path) {
     Id pressure = r.openDataset("/trials/pressure");
     r.expectClass(pressure, "/trials/pressure", H5T_FLOAT, "floating point");
     const hsize_t rows = r.expectShape(pressure, "/trials/pressure", {-1, C})[0];
+    r.expectStoredElements(pressure, "/trials/pressure", rows, uint64_t(C));
     Id accel;
     if (s.layout.hasAccelerometer) {
       accel = r.openDataset("/trials/accel");
       r.expectClass(accel, "/trials/accel", H5T_FLOAT, "floating point");
       r.expectShape(accel, "/trials/accel", {int64_t(rows), 3});
+      r.expectStoredElements(accel, "/trials/accel", rows, 3);
     }
     uint64_t total = 0;
     for (int64_t i = 0; i < N; ++i) {

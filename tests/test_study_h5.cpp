@@ -691,5 +691,18 @@ TEST_F(StudyH5DamagedHeap, TheFuzzersReproducerIsAnInputError) {
   EXPECT_HAS(m, "does not fit in its 4096 bytes; the file is damaged");
 }
 
+TEST_F(StudyH5DamagedHeap, CompactDatasetTooSmallForItsShapeIsAnInputError) {
+  // Found by fuzzing: a compact dataset of 4 strings whose object header holds none of their bytes
+  // made libhdf5 1.10.8 memcpy from a null pointer in H5Dread.
+  const std::string path =
+      std::string(TOUCHAFFECT_SOURCE_DIR) +
+      "/tests/fuzz/regressions/study_h5/libhdf5_compact_dataset_without_its_data";
+  ASSERT_TRUE(fs::exists(path));
+  fs::copy_file(path, file_);
+  EXPECT_HAS(loadError(file_), file_ +
+                                   ":/layout/channel_names: holds 0 bytes of data, too few "
+                                   "for 4 elements of 16 bytes; the file is damaged");
+}
+
 }  // namespace
 }  // namespace ta::io
