@@ -311,12 +311,20 @@ class TreeGrower {
     uint32_t* ix = ws_.index.data();
     uint32_t* right = ws_.partitionRight.data();
     uint32_t lo = job.start, r = 0;
+    // Fast path: the bits every row of a side has (all) and any row has (any). A side whose rows
+    // agree on the class bits is pure: it becomes a leaf here, without a pass of its own.
+    uint32_t allLeft = ~0u, anyLeft = 0, allRight = ~0u, anyRight = 0;
     if (!Weighted && fastPath_) {
       uint32_t* cd = ws_.classDraws.data();
       uint32_t* cdRight = ws_.partitionRightClassDraws.data();
       for (uint32_t j = job.start; j < job.end; ++j) {
         const uint32_t row = ix[j], e = cd[j];
         const bool goesLeft = col[row] <= best.bin;
+        const uint32_t leftMask = 0u - uint32_t(goesLeft);
+        allLeft &= e | ~leftMask;
+        anyLeft |= e & leftMask;
+        allRight &= e | leftMask;
+        anyRight |= e & ~leftMask;
         ix[lo] = row;
         cd[lo] = e;
         right[r] = row;
@@ -346,9 +354,21 @@ class TreeGrower {
     importance[size_t(best.feature)] += best.score - double(sumSq) / double(total);
     ws_.nodes.emplace_back();
     ws_.nodes.emplace_back();
+    // A pure leaf draws no random number (no tie to break), so growing it here instead of from
+    // the stack leaves the random stream, and the tree, as they were.
+    const bool leftPure =
+        !Weighted && fastPath_ && ((allLeft ^ anyLeft) >> detail::kKeyClassShift) == 0;
+    const bool rightPure =
+        !Weighted && fastPath_ && ((allRight ^ anyRight) >> detail::kKeyClassShift) == 0;
     // Right pushed first so the left subtree is grown first (depth-first, deterministic).
-    ws_.stack[ws_.stackTop++] = {lo, job.end, child + 1, job.depth + 1};
-    ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1};
+    if (rightPure)
+      ws_.nodes[size_t(child) + 1].left = int32_t(anyRight >> detail::kKeyClassShift);
+    else
+      ws_.stack[ws_.stackTop++] = {lo, job.end, child + 1, job.depth + 1};
+    if (leftPure)
+      ws_.nodes[size_t(child)].left = int32_t(anyLeft >> detail::kKeyClassShift);
+    else
+      ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1};
   }
 
   template <typename W>
@@ -405,21 +425,32 @@ class TreeGrower {
         cols[b] = d.column(feature[b]);  // a constant column has no boundary: nothing beats
       }
       tinyScore_[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
-      for (int b = 0; b < batch; ++b) {
-        const detail::Boundary found = detail::bestTinyNodeBoundary(scores[b], node, best.score);
-        if (found.bin >= 0) {
-          best.score = found.score;
+      // The boundaries that beat the floor, in the one-at-a-time search's order (candidate by
+      // candidate, codes ascending), packed into words of `perWord` candidates: one loop over all
+      // of them rather than one per candidate (each loop's exit is a mispredicted branch).
+      const int lanesPerCandidate = 16 << registers, perWord = 64 / lanesPerCandidate;
+      for (int first = 0; first < batch; first += perWord) {
+        uint64_t lanes = 0;
+        for (int b = first; b < std::min(batch, first + perWord); ++b)
+          lanes |= scores[b].beatsFloor << ((b - first) * lanesPerCandidate);
+        for (; lanes != 0; lanes &= lanes - 1) {
+          const int bit = __builtin_ctzll(lanes);
+          const int b = first + bit / lanesPerCandidate, i = bit % lanesPerCandidate;
+          const detail::TinyNodeScores& s = scores[b];
+          if (!detail::improves(s.sumLeftSq[i], s.dot[i], s.nLeft[i], node, best.score)) continue;
           best.feature = feature[b];
-          best.bin = found.bin;
-        }
-        if (best.score >= double(node.total)) {  // both children pure: cannot be beaten
-          int* perm = ws_.featurePerm.data();
-          for (int later = batch - 1; later > b; --later)
-            std::swap(perm[k + later], perm[swappedWith[later]]);
-          rng = before;
-          for (int drawn = 0; drawn <= b; ++drawn)
-            rng.below(uint32_t(d.features - (k + drawn)));
-          return best;
+          best.bin = s.code[i];
+          // Both children pure: nothing later can beat it (its score is the node's total, and
+          // improves() is strict), so the search ends at candidate b.
+          if (best.score >= double(node.total)) {
+            int* perm = ws_.featurePerm.data();
+            for (int later = batch - 1; later > b; --later)
+              std::swap(perm[k + later], perm[swappedWith[later]]);
+            rng = before;
+            for (int drawn = 0; drawn <= b; ++drawn)
+              rng.below(uint32_t(d.features - (k + drawn)));
+            return best;
+          }
         }
       }
       k += batch;
