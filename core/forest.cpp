@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -181,7 +182,10 @@ class TreeGrower {
                     tinyNodeKernel<3, 32>(lanes_), tinyNodeKernel<4, 32>(lanes_),
                     tinyNodeKernel<5, 32>(lanes_), tinyNodeKernel<6, 32>(lanes_)},
                    {tinyNodeKernel<1, 64>(lanes_), tinyNodeKernel<2, 64>(lanes_),
-                    tinyNodeKernel<3, 64>(lanes_)}} {}
+                    tinyNodeKernel<3, 64>(lanes_)}},
+        segmentScore_{
+            {segmentKernels<4, true>(ctx, lanes_), segmentKernels<4, false>(ctx, lanes_)},
+            {segmentKernels<8, true>(ctx, lanes_), segmentKernels<8, false>(ctx, lanes_)}} {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
   void grow(Rng& rng, Tree& tree, double* importance) {
@@ -401,6 +405,62 @@ class TreeGrower {
     return perm[k];
   }
 
+  // Candidates k..k+batch-1 were drawn from `before` on; the search ended at k+b: the later
+  // draws are undone, so the random stream and featurePerm are the one-at-a-time search's.
+  void takeBackDrawsAfter(int b, int k, int batch, const int* swappedWith, const Rng& before,
+                          Rng& rng) {
+    int* perm = ws_.featurePerm.data();
+    for (int later = batch - 1; later > b; --later)
+      std::swap(perm[k + later], perm[swappedWith[later]]);
+    rng = before;
+    for (int drawn = 0; drawn <= b; ++drawn)
+      rng.below(uint32_t(ctx_.data->features - (k + drawn)));
+  }
+
+  // Nodes of up to 8 rows (scoreSegmentedTinyNodeAvx512): one register holds 4 candidates (up to
+  // 4 rows) or 2 (up to 8), so the first call scores that many at the cost of one, and the next
+  // call all the others (up to 4 registers).
+  static constexpr int kMostSegmentRegisters = 4;
+  Split segmentedTinySplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
+                           const detail::NodeClasses& node) {
+    const detail::BinnedData& d = *ctx_.data;
+    const int mtry = std::min(ctx_.mtry, d.features);
+    const int wide = m > 4;  // segments of 8 lanes, else 4
+    const int segment = wide ? 8 : 4, perRegister = 16 / segment;
+    Split best;
+    detail::TinySegmentScores scores;
+    for (int k = 0; k < mtry;) {
+      const int registers =
+          k == 0 ? 1 : std::min(kMostSegmentRegisters, (mtry - k + perRegister - 1) / perRegister);
+      const int batch = std::min(registers * perRegister, mtry - k);
+      const Rng before = rng;
+      int feature[16], swappedWith[16];
+      int32_t offset[16];
+      for (int b = 0; b < batch; ++b) {
+        feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
+        offset[b] = int32_t(int64_t(feature[b]) * d.rows);
+      }
+      for (int b = batch; b < registers * perRegister; ++b)
+        offset[b] = offset[0];  // unused slots: any column
+      segmentScore_[wide][k == 0 ? 0 : 1][registers - 1](
+          d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
+      for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
+        const int i = __builtin_ctzll(lanes), b = i / segment;
+        if (!detail::improves(scores.sumLeftSq[i], scores.dot[i], scores.nLeft[i], node,
+                              best.score))
+          continue;
+        best.feature = feature[b];
+        best.bin = scores.code[i];
+        if (best.score >= double(node.total)) {  // see tinyNodeSplit
+          takeBackDrawsAfter(b, k, batch, swappedWith, before, rng);
+          return best;
+        }
+      }
+      k += batch;
+    }
+    return best;
+  }
+
   // Tiny nodes (scoreTinyNodeAvx512): the first candidate alone, since in a node of a few rows
   // it often splits perfectly, which ends the search; then the others kTinyBatch at a time,
   // scored together. If a perfect split ends the search inside a batch, the draws after it are
@@ -443,12 +503,7 @@ class TreeGrower {
           // Both children pure: nothing later can beat it (its score is the node's total, and
           // improves() is strict), so the search ends at candidate b.
           if (best.score >= double(node.total)) {
-            int* perm = ws_.featurePerm.data();
-            for (int later = batch - 1; later > b; --later)
-              std::swap(perm[k + later], perm[swappedWith[later]]);
-            rng = before;
-            for (int drawn = 0; drawn <= b; ++drawn)
-              rng.below(uint32_t(d.features - (k + drawn)));
+            takeBackDrawsAfter(b, k, batch, swappedWith, before, rng);
             return best;
           }
         }
@@ -488,6 +543,8 @@ class TreeGrower {
         rows[q * uint32_t(L) + (e >> detail::kKeyClassShift)] = int16_t(e & detail::kKeyDrawsMask);
       }
     }
+    if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && segmentScore_[0][0][0])
+      return segmentedTinySplit(rng, idx, classDraws, m, node);
     if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, node);
     uint32_t* keys = ws_.keys32.data();
     for (int k = 0; k < mtry; ++k) {
@@ -715,6 +772,31 @@ class TreeGrower {
     return nullptr;
   }
 
+  using SegmentKernel = void (*)(const uint8_t*, const int32_t*, int, const uint32_t*,
+                                 const uint32_t*, int, const detail::NodeClasses&, double,
+                                 detail::TinySegmentScores*);
+  // Null without AVX-512, or when a column's start does not fit the gather's 32-bit offsets.
+  template <int S, int G, bool First>
+  static SegmentKernel segmentKernel(const TrainContext& ctx, int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    const bool offsetsFit =
+        int64_t(ctx.data->rows) * ctx.data->features <= std::numeric_limits<int32_t>::max();
+    if (detail::cpuHasAvx512() && lanes > 0 && offsetsFit)
+      return lanes == 16 ? &detail::scoreSegmentedTinyNodeAvx512<16, S, G, First>
+                         : &detail::scoreSegmentedTinyNodeAvx512<32, S, G, First>;
+#endif
+    (void)ctx;
+    (void)lanes;
+    return nullptr;
+  }
+
+  template <int S, bool First>
+  static std::array<SegmentKernel, kMostSegmentRegisters> segmentKernels(const TrainContext& ctx,
+                                                                         int lanes) {
+    return {segmentKernel<S, 1, First>(ctx, lanes), segmentKernel<S, 2, First>(ctx, lanes),
+            segmentKernel<S, 3, First>(ctx, lanes), segmentKernel<S, 4, First>(ctx, lanes)};
+  }
+
   const bool fastPath_;
   const int lanes_;
   const HistogramKernel sweep_;
@@ -722,6 +804,8 @@ class TreeGrower {
   // [nodes of up to 16, 32, 64 rows][scoring 1 to kTinyBatch candidates at once (64 rows: up to
   // kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or the histogram.
   const TinyNodeKernel tinyScore_[3][kTinyBatch];
+  // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
+  const std::array<SegmentKernel, kMostSegmentRegisters> segmentScore_[2][2];
 };
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

@@ -17,6 +17,7 @@
 // - scoreTinyNodeAvx512: with AVX-512, nodes of at most 64 rows (no row drawn more than 7
 //   times), sorted in 1, 2 or 4 registers; every boundary scored at once from lane-parallel prefix
 //   sums, several candidate columns per call.
+#include <array>
 #include <cstdint>
 #include <limits>
 #if defined(__SSE2__)
@@ -480,9 +481,9 @@ inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses&
 #define TA_AVX512_TARGET target("avx512f,avx512cd,avx512bw,avx512dq,avx512vl,avx512vpopcntdq")
 
 // One step of the bitonic network on the R registers (16 R keys) of each of B candidates,
-// v[b * R + r]: keys exchange with the key J apart; in blocks of K keys sorted ascending
-// (descending where bit K of the key's position is set), the upper one keeps the larger.
-template <int J, int K, int B, int R>
+// v[b * R + r]: keys exchange with the key J apart; in blocks sorted ascending (descending where
+// bit Down of the key's position is set; Down = 0: all ascending), the upper one keeps the larger.
+template <int J, int Down, int B, int R>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i* v) {
   if constexpr (J >= 16) {  // between registers J / 16 apart
     constexpr int apart = J / 16;
@@ -490,7 +491,7 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i
     for (int i = 0; i < B * R; ++i) {
       const int r = i % R;
       if (r & apart) continue;
-      const bool descending = ((16 * r) & K) != 0;
+      const bool descending = ((16 * r) & Down) != 0;
       const __m512i lower = v[i], upper = v[i + apart];
       const __m512i small = _mm512_min_epu32(lower, upper), large = _mm512_max_epu32(lower, upper);
       v[i] = descending ? large : small;
@@ -500,7 +501,7 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i
     constexpr auto takesLargerIn = [](int r) {
       unsigned mask = 0;
       for (int lane = 0; lane < 16; ++lane)
-        if (((lane & J) != 0) != (((16 * r + lane) & K) != 0)) mask |= 1u << lane;
+        if (((lane & J) != 0) != (((16 * r + lane) & Down) != 0)) mask |= 1u << lane;
       return __mmask16(mask);
     };
     constexpr __mmask16 takesLarger[4] = {takesLargerIn(0), takesLargerIn(1), takesLargerIn(2),
@@ -522,18 +523,19 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicStep(__m512i
   }
 }
 
-// Merges the bitonic blocks of K keys: exchanges J = K/2, K/4, ..., 1 apart.
-template <int J, int K, int B, int R>
+// Merges bitonic blocks: exchanges J, J/2, ..., 1 apart.
+template <int J, int Down, int B, int R>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void bitonicMerge(__m512i* v) {
-  bitonicStep<J, K, B, R>(v);
-  if constexpr (J > 1) bitonicMerge<J / 2, K, B, R>(v);
+  bitonicStep<J, Down, B, R>(v);
+  if constexpr (J > 1) bitonicMerge<J / 2, Down, B, R>(v);
 }
 
-// Sorts the 16 R keys of each candidate: blocks of 2, 4, ... up to 16 R keys merged in turn.
-template <int B, int R, int K = 2>
+// Sorts every block of Top keys ascending (Top = 16 R: each candidate's keys; less: segments of
+// one register): blocks of 2, 4, ... up to Top keys merged in turn, the last one ascending.
+template <int B, int R, int Top = 16 * R, int K = 2>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void sortKeys(__m512i* v) {
-  bitonicMerge<K / 2, K, B, R>(v);
-  if constexpr (K < 16 * R) sortKeys<B, R, 2 * K>(v);
+  bitonicMerge<K / 2, (K < Top ? K : 0), B, R>(v);
+  if constexpr (K < Top) sortKeys<B, R, Top, 2 * K>(v);
 }
 
 // Inclusive prefix sum over the 16 int32 lanes.
@@ -754,6 +756,138 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
     // A node's first candidate, alone in its call, has every boundary above the floor.
     if constexpr (B == 1) o.beatsFloor &= possibleRecords<2 * R>(parts, boundary, floor);
   }
+}
+
+// Nodes of at most S = 8 or 4 rows: 16 / S candidates share a register, one per segment of S
+// lanes (lane l: candidate l / S, row l % S), so one register scores two or four candidates.
+// The steps of scoreTinyNodeAvx512 within segments: a sorting network of S keys, vpconflictd's
+// masks cut to the lane's segment, prefix sums restarting at each segment.
+constexpr int kSegmentedTinyNode = 8;
+
+// Boundaries of up to 16 candidates of one node; lane b * S + i: candidate b's boundary i.
+struct TinySegmentScores {
+  alignas(64) int32_t nLeft[64];
+  alignas(64) int32_t sumLeftSq[64];
+  alignas(64) int32_t dot[64];
+  alignas(64) int32_t code[64];
+  uint64_t beatsFloor;  // as in TinyNodeScores, one bit per lane
+};
+
+// Per lane, its segment's lanes before it (bit j: lane j).
+template <int S>
+constexpr std::array<uint32_t, 16> earlierLanesOfSegment() {
+  std::array<uint32_t, 16> bits{};
+  for (int lane = 0; lane < 16; ++lane)
+    bits[size_t(lane)] = ((1u << lane) - 1) & ~((1u << (lane - lane % S)) - 1);
+  return bits;
+}
+
+// Inclusive prefix sum within each segment of S lanes.
+template <int S>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i segmentedPrefixSum(__m512i x) {
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i rowOfLane =
+      _mm512_and_si512(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                       _mm512_set1_epi32(S - 1));
+  x = _mm512_add_epi32(
+      x, _mm512_maskz_alignr_epi32(_mm512_cmpge_epi32_mask(rowOfLane, _mm512_set1_epi32(1)), x,
+                                   zero, 15));
+  x = _mm512_add_epi32(
+      x, _mm512_maskz_alignr_epi32(_mm512_cmpge_epi32_mask(rowOfLane, _mm512_set1_epi32(2)), x,
+                                   zero, 14));
+  if constexpr (S == 8)
+    x = _mm512_add_epi32(
+        x, _mm512_maskz_alignr_epi32(_mm512_cmpge_epi32_mask(rowOfLane, _mm512_set1_epi32(4)), x,
+                                     zero, 12));
+  return x;
+}
+
+// Scores `candidates` (<= 16 G / S) candidate columns of a node of m <= S rows in G registers:
+// column b starts at codes + offset[b] (offset has 16 G / S entries; unused ones any column's).
+// First: the node's first call, every boundary above the floor (see possibleRecords).
+template <int L, int S, int G, bool First>
+__attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
+    const uint8_t* codes, const int32_t* offset, int candidates, const uint32_t* idx,
+    const uint32_t* classDraws, int m, const NodeClasses& node, double floor,
+    TinySegmentScores* out) {
+  static_assert(L == 16 || L == 32);
+  static_assert(S == 4 || S == 8);
+  static_assert(G >= 1 && G <= 4);
+  constexpr int C = 16 / S;  // candidates a register
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i rowOfLane = _mm512_and_si512(lane, _mm512_set1_epi32(S - 1));
+  const __m512i candidateOfLane = _mm512_srli_epi32(lane, S == 8 ? 3 : 2);
+  const __mmask16 rows = _mm512_cmplt_epi32_mask(rowOfLane, _mm512_set1_epi32(m));
+  const __mmask16 nodeRows = __mmask16((1u << m) - 1);
+  // Every segment holds the node's rows: lane l takes row l % S.
+  const __m512i index =
+      _mm512_permutexvar_epi32(rowOfLane, _mm512_maskz_loadu_epi32(nodeRows, idx));
+  const __m512i payload =
+      _mm512_permutexvar_epi32(rowOfLane, _mm512_maskz_loadu_epi32(nodeRows, classDraws));
+  const __m512i byteMask = _mm512_set1_epi32(0xFF);
+  const __m512i padding = _mm512_set1_epi32(int32_t(0xFFFF0000u));
+  __m512i sorted[G];
+#pragma GCC unroll 4
+  for (int g = 0; g < G; ++g) {
+    const __m512i columnStart = _mm512_permutexvar_epi32(
+        candidateOfLane, _mm512_maskz_loadu_epi32(__mmask16((1u << C) - 1), offset + g * C));
+    const __m512i codesOf = _mm512_and_si512(
+        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), rows,
+                                    _mm512_add_epi32(columnStart, index), codes, 1),
+        byteMask);
+    sorted[g] = _mm512_mask_or_epi32(padding, rows, _mm512_slli_epi32(codesOf, 24), payload);
+  }
+  sortKeys<G, 1, S>(sorted);
+  static constexpr std::array<uint32_t, 16> earlier = earlierLanesOfSegment<S>();
+  const __m512i earlierInSegment = _mm512_loadu_si512(earlier.data());
+  const __m512i count0 = _mm512_loadu_si512(node.count);
+  const __m512i count1 = L == 32 ? _mm512_loadu_si512(node.count + 16) : count0;
+  const __m512i sumSq = _mm512_set1_epi32(int32_t(node.sumSq));
+  const __m512d total = _mm512_set1_pd(double(node.total));
+  const __m512d floorV = _mm512_set1_pd(floor);
+  const __mmask16 beforeLastRow = _mm512_cmplt_epi32_mask(rowOfLane, _mm512_set1_epi32(m - 1));
+  const uint64_t used = candidates * S >= 64 ? ~uint64_t(0) : (uint64_t(1) << (candidates * S)) - 1;
+  uint64_t boundary = 0, beaten = 0;
+  ScoreParts parts[2 * G];
+#pragma GCC unroll 4
+  for (int g = 0; g < G; ++g) {
+    const __m512i code = _mm512_srli_epi32(sorted[g], 24);
+    const __m512i cls = _mm512_and_si512(_mm512_srli_epi32(sorted[g], 16), byteMask);
+    const __m512i draws = _mm512_and_si512(sorted[g], _mm512_set1_epi32(0xFFFF));
+    __mmask16 plane[3];
+#pragma GCC unroll 3
+    for (int bit = 0; bit < 3; ++bit)
+      plane[bit] = _mm512_test_epi32_mask(draws, _mm512_set1_epi32(1 << bit));
+    const __m512i sameClassBefore =
+        drawsOf(_mm512_and_si512(_mm512_conflict_epi32(cls), earlierInSegment), plane);
+    const __m512i inc = _mm512_mullo_epi32(
+        draws, _mm512_add_epi32(_mm512_add_epi32(sameClassBefore, sameClassBefore), draws));
+    const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(cls, count0)
+                                       : _mm512_permutex2var_epi32(count0, cls, count1);
+    const __m512i nLeft = segmentedPrefixSum<S>(draws);
+    const __m512i sumLeftSq = segmentedPrefixSum<S>(inc);
+    const __m512i dot = segmentedPrefixSum<S>(_mm512_mullo_epi32(draws, classCount));
+    const __m512i sumRight =
+        _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot, dot)), sumLeftSq);
+    boundary |= uint64_t(_mm512_mask_cmpneq_epi32_mask(
+                    beforeLastRow, code, _mm512_alignr_epi32(_mm512_setzero_si512(), code, 1)))
+                << (16 * g);
+    parts[2 * g] = scoreParts(_mm512_castsi512_si256(nLeft), _mm512_castsi512_si256(sumLeftSq),
+                              _mm512_castsi512_si256(sumRight), total);
+    parts[2 * g + 1] =
+        scoreParts(_mm512_extracti64x4_epi64(nLeft, 1), _mm512_extracti64x4_epi64(sumLeftSq, 1),
+                   _mm512_extracti64x4_epi64(sumRight, 1), total);
+    beaten |=
+        (uint64_t(beats(parts[2 * g], floorV)) | uint64_t(beats(parts[2 * g + 1], floorV)) << 8)
+        << (16 * g);
+    _mm512_store_si512(out->nLeft + 16 * g, nLeft);
+    _mm512_store_si512(out->sumLeftSq + 16 * g, sumLeftSq);
+    _mm512_store_si512(out->dot + 16 * g, dot);
+    _mm512_store_si512(out->code + 16 * g, code);
+  }
+  boundary &= used;
+  out->beatsFloor = boundary & beaten;
+  if constexpr (First) out->beatsFloor &= possibleRecords<2 * G>(parts, boundary, floor);
 }
 #undef TA_AVX512_TARGET
 #pragma GCC diagnostic pop

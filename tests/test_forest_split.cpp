@@ -257,6 +257,71 @@ void expectBatchIsSequential(ta::Rng& rng, int trial) {
   }
 }
 
+// Nodes of up to 8 rows score 2 or 4 candidates a register (scoreSegmentedTinyNodeAvx512):
+// resolved candidate by candidate, the same boundaries and scores as one sequential search, for
+// any number of candidates and registers, in a node's first call (every boundary above the floor,
+// filtered by possibleRecords) and in later ones.
+template <int L, int S, int G, bool First>
+void expectSegmentsAreSequential(ta::Rng& rng, int trial) {
+  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
+  const int m = 2 + int(rng.below(uint32_t(S - 1)));  // 2..S
+  const int codes = 1 + int(rng.below(trial % 3 == 0 ? 3 : 256));
+  std::vector<Row> node = randomNode(rng, m, codes, classes);
+  for (Row& r : node)
+    r.draws = 1 + int(rng.below(ta::detail::kTinyNodeMaxDraws));
+  constexpr int kSlots = 16 / S * G;
+  const int candidates = 1 + int(rng.below(kSlots));
+  std::vector<std::vector<Row>> columns(size_t(candidates), node);
+  std::vector<uint8_t> codesOf(size_t(candidates * m) + ta::detail::kCodePadding, 0);
+  int32_t offset[kSlots] = {};
+  for (int b = 0; b < candidates; ++b) {
+    offset[b] = b * m;
+    for (int q = 0; q < m; ++q) {
+      columns[size_t(b)][size_t(q)].code = int(rng.below(uint32_t(codes)));
+      codesOf[size_t(b * m + q)] = uint8_t(columns[size_t(b)][size_t(q)].code);
+    }
+  }
+  const TinyColumns t = tinyColumns({node});  // rows 0..m-1 and their classes and draws
+  const Node counts = nodeOf(node, L);
+  const double start =
+      First || trial % 2 == 0 ? -1.0 : double(counts.classes.total) * (0.5 + 0.1 * (trial % 5));
+  ta::detail::TinySegmentScores scores;
+  ta::detail::scoreSegmentedTinyNodeAvx512<L, S, G, First>(codesOf.data(), offset, candidates,
+                                                           t.idx.data(), t.classDraws.data(), m,
+                                                           counts.classes, start, &scores);
+  double floorWanted = start, floorGot = start;
+  for (int b = 0; b < candidates; ++b) {
+    const Boundary want = runSorted(columns[size_t(b)], classes, floorWanted);
+    Boundary got{floorGot, -1};
+    for (int i = b * S; i < (b + 1) * S; ++i)
+      if ((scores.beatsFloor >> i & 1) &&
+          ta::detail::improves(scores.sumLeftSq[i], scores.dot[i], scores.nLeft[i], counts.classes,
+                               got.score))
+        got.bin = scores.code[i];
+    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b << " of " << candidates
+                                 << ", " << m << " rows";
+    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
+    floorWanted = want.score;
+    floorGot = got.score;
+  }
+  if (candidates * S < 64) {
+    EXPECT_EQ(scores.beatsFloor >> (candidates * S), 0u) << "an unused slot beat the floor";
+  }
+}
+
+TEST(ForestSplit, SegmentedTinyNodesAreTheSequentialSearch) {
+  if (!ta::detail::cpuHasAvx512()) GTEST_SKIP() << "this CPU has no AVX-512";
+  ta::Rng rng(31);
+  for (int trial = 0; trial < 200; ++trial) {
+    expectSegmentsAreSequential<16, 4, 1, true>(rng, trial);
+    expectSegmentsAreSequential<32, 8, 1, true>(rng, trial);
+    expectSegmentsAreSequential<16, 4, 1, false>(rng, trial);
+    expectSegmentsAreSequential<16, 8, 3, false>(rng, trial);
+    expectSegmentsAreSequential<32, 4, 4, false>(rng, trial);
+    expectSegmentsAreSequential<32, 8, 2, true>(rng, trial);
+  }
+}
+
 TEST(ForestSplit, TinyNodeBatchIsTheSequentialSearch) {
   if (!ta::detail::cpuHasAvx512()) GTEST_SKIP() << "this CPU has no AVX-512";
   ta::Rng rng(29);
