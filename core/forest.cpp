@@ -426,7 +426,7 @@ class TreeGrower {
     const detail::BinnedData& d = *ctx_.data;
     const int mtry = std::min(ctx_.mtry, d.features);
     const int wide = m > 4;  // segments of 8 lanes, else 4
-    const int segment = wide ? 8 : 4, perRegister = 16 / segment;
+    const int segmentBits = wide ? 3 : 2, perRegister = 16 >> segmentBits;  // 8 or 4 lanes
     Split best;
     detail::TinySegmentScores scores;
     for (int k = 0; k < mtry;) {
@@ -445,7 +445,7 @@ class TreeGrower {
       segmentScore_[wide][k == 0 ? 0 : 1][registers - 1](
           d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
-        const int i = __builtin_ctzll(lanes), b = i / segment;
+        const int i = __builtin_ctzll(lanes), b = i >> segmentBits;
         if (!detail::improves(scores.sumLeftSq[i], scores.dot[i], scores.nLeft[i], node,
                               best.score))
           continue;
@@ -495,7 +495,7 @@ class TreeGrower {
           lanes |= scores[b].beatsFloor << ((b - first) * lanesPerCandidate);
         for (; lanes != 0; lanes &= lanes - 1) {
           const int bit = __builtin_ctzll(lanes);
-          const int b = first + bit / lanesPerCandidate, i = bit % lanesPerCandidate;
+          const int b = first + (bit >> (4 + registers)), i = bit & (lanesPerCandidate - 1);
           const detail::TinyNodeScores& s = scores[b];
           if (!detail::improves(s.sumLeftSq[i], s.dot[i], s.nLeft[i], node, best.score)) continue;
           best.feature = feature[b];
