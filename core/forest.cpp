@@ -446,9 +446,7 @@ class TreeGrower {
           d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
         const int i = __builtin_ctzll(lanes), b = i >> segmentBits;
-        if (!detail::improves(scores.sumLeftSq[i], scores.dot[i], scores.nLeft[i], node,
-                              best.score))
-          continue;
+        if (!detail::beatsScore(scores.num[i], scores.den[i], best.score)) continue;
         best.feature = feature[b];
         best.bin = scores.code[i];
         if (best.score >= double(node.total)) {  // see tinyNodeSplit
@@ -497,7 +495,7 @@ class TreeGrower {
           const int bit = __builtin_ctzll(lanes);
           const int b = first + (bit >> (4 + registers)), i = bit & (lanesPerCandidate - 1);
           const detail::TinyNodeScores& s = scores[b];
-          if (!detail::improves(s.sumLeftSq[i], s.dot[i], s.nLeft[i], node, best.score)) continue;
+          if (!detail::beatsScore(s.num[i], s.den[i], best.score)) continue;
           best.feature = feature[b];
           best.bin = s.code[i];
           // Both children pure: nothing later can beat it (its score is the node's total, and

@@ -48,6 +48,13 @@ struct Boundary {
   int bin;  // -1: no boundary better than the floor
 };
 
+// A boundary with score num / den against the best so far.
+inline bool beatsScore(double num, double den, double& bestScore) {
+  if (!(num > bestScore * den)) return false;
+  bestScore = num / den;
+  return true;
+}
+
 // One boundary's score, in the one order every kernel uses.
 inline bool improves(int64_t sumLeftSq, int64_t dot, int64_t nLeft, const NodeClasses& node,
                      double& bestScore) {
@@ -56,11 +63,7 @@ inline bool improves(int64_t sumLeftSq, int64_t dot, int64_t nLeft, const NodeCl
   const double sumRight = double(node.sumSq - 2 * dot + sumLeftSq);
   const double left = double(nLeft);
   const double right = double(node.total) - left;
-  const double num = sumLeft * right + sumRight * left;
-  const double den = left * right;
-  if (!(num > bestScore * den)) return false;
-  bestScore = num / den;
-  return true;
+  return beatsScore(sumLeft * right + sumRight * left, left * right, bestScore);
 }
 
 // `left` has a slot per class and is all zero on entry; it is left dirty (the caller re-zeroes).
@@ -456,9 +459,8 @@ constexpr uint32_t kTinyNodeMaxDraws = 7;
 
 // One candidate column's boundaries, in ascending code order (lane i: codes <= code[i] go left).
 struct TinyNodeScores {
-  alignas(64) int32_t nLeft[kTinyNode];
-  alignas(64) int32_t sumLeftSq[kTinyNode];
-  alignas(64) int32_t dot[kTinyNode];
+  alignas(64) double num[kTinyNode];  // improves()'s numerator and denominator, as it rounds them
+  alignas(64) double den[kTinyNode];
   alignas(64) int32_t code[kTinyNode];
   uint64_t beatsFloor;  // the boundary lanes that beat the floor they were scored with (and
                         // that can improve on the best at all, see possibleRecords)
@@ -469,7 +471,7 @@ inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses&
   Boundary best{floor, -1};
   for (uint64_t lanes = s.beatsFloor; lanes != 0; lanes &= lanes - 1) {
     const int i = __builtin_ctzll(lanes);
-    if (improves(s.sumLeftSq[i], s.dot[i], s.nLeft[i], node, best.score)) best.bin = s.code[i];
+    if (beatsScore(s.num[i], s.den[i], best.score)) best.bin = s.code[i];
   }
   return best;
 }
@@ -614,6 +616,15 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __mmask8 beats(const Sco
   return _mm512_cmp_pd_mask(s.num, _mm512_mul_round_pd(floor, s.den, kNearest), _CMP_GT_OQ);
 }
 
+// 16 lanes' numerators and denominators.
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void storeScores(const ScoreParts* parts,
+                                                                         double* num, double* den) {
+  _mm512_store_pd(num, parts[0].num);
+  _mm512_store_pd(num + 8, parts[1].num);
+  _mm512_store_pd(den, parts[0].den);
+  _mm512_store_pd(den + 8, parts[1].den);
+}
+
 // The largest q of the lanes before each lane (lane 0: `before`'s): a prefix maximum, shifted up.
 __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__m512d q,
                                                                               __m512d before) {
@@ -747,9 +758,7 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
       beaten |=
           (uint64_t(beats(parts[2 * r], floorV)) | uint64_t(beats(parts[2 * r + 1], floorV)) << 8)
           << (16 * r);
-      _mm512_store_si512(o.nLeft + 16 * r, nLeft[r]);
-      _mm512_store_si512(o.sumLeftSq + 16 * r, sumLeftSq[r]);
-      _mm512_store_si512(o.dot + 16 * r, dot[r]);
+      storeScores(parts + 2 * r, o.num + 16 * r, o.den + 16 * r);
       _mm512_store_si512(o.code + 16 * r, code[r]);
     }
     o.beatsFloor = boundary & beaten;
@@ -766,9 +775,8 @@ constexpr int kSegmentedTinyNode = 8;
 
 // Boundaries of up to 16 candidates of one node; lane b * S + i: candidate b's boundary i.
 struct TinySegmentScores {
-  alignas(64) int32_t nLeft[64];
-  alignas(64) int32_t sumLeftSq[64];
-  alignas(64) int32_t dot[64];
+  alignas(64) double num[64];
+  alignas(64) double den[64];
   alignas(64) int32_t code[64];
   uint64_t beatsFloor;  // as in TinyNodeScores, one bit per lane
 };
@@ -880,9 +888,7 @@ __attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
     beaten |=
         (uint64_t(beats(parts[2 * g], floorV)) | uint64_t(beats(parts[2 * g + 1], floorV)) << 8)
         << (16 * g);
-    _mm512_store_si512(out->nLeft + 16 * g, nLeft);
-    _mm512_store_si512(out->sumLeftSq + 16 * g, sumLeftSq);
-    _mm512_store_si512(out->dot + 16 * g, dot);
+    storeScores(parts + 2 * g, out->num + 16 * g, out->den + 16 * g);
     _mm512_store_si512(out->code + 16 * g, code);
   }
   boundary &= used;

@@ -295,8 +295,7 @@ void expectSegmentsAreSequential(ta::Rng& rng, int trial) {
     Boundary got{floorGot, -1};
     for (int i = b * S; i < (b + 1) * S; ++i)
       if ((scores.beatsFloor >> i & 1) &&
-          ta::detail::improves(scores.sumLeftSq[i], scores.dot[i], scores.nLeft[i], counts.classes,
-                               got.score))
+          ta::detail::beatsScore(scores.num[i], scores.den[i], got.score))
         got.bin = scores.code[i];
     ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b << " of " << candidates
                                  << ", " << m << " rows";
