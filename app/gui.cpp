@@ -12,6 +12,7 @@
 
 #include "app/study_source.hpp"
 #include "core/error.hpp"
+#include "core/thread_pool.hpp"
 #include "io/png.hpp"
 #include "views/chart.hpp"
 #include "views/style.hpp"
@@ -568,11 +569,13 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   const auto t2 = Clock::now();
   std::vector<io::Image> images = renderViews(rr);
   report.renderSeconds = secondsSince(t2);
-  for (size_t i = 0; i < names.size(); ++i) {
-    const std::string path = (std::filesystem::path(options.outDir) / (names[i] + ".png")).string();
-    io::writePng(path, images[i]);
-    report.files.push_back(path);
-  }
+  for (const std::string& name : names)
+    report.files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
+  // zlib's compression is most of a PNG's time and each image is independent: on every core.
+  ThreadPool(options.analysis.forest.threads)
+      .parallelFor(int64_t(images.size()), [&](int64_t i, int) {
+        io::writePng(report.files[size_t(i)], images[size_t(i)]);
+      });
   report.totalSeconds = secondsSince(t0);
   if (!options.quiet) {
     const double c4 = processCpuSeconds();
