@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/prefault.hpp"
 #include "core/simulator_model.hpp"
 
 namespace ta::sim {
@@ -449,6 +450,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     const auto& table = noiseTable();
     const double sdA = sm.accelNoise * options.noise;
     trial.accel.resize(T, 3);
+    prefaultForWriting(trial.accel.data(), size_t(trial.accel.size()) * sizeof(float));
     float* out = trial.accel.data();
     for (int64_t t = 0; t < T; ++t) {
       const uint64_t r = rng.next();
@@ -474,6 +476,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
   Eigen::Map<Eigen::ArrayXf> forceA(force.data(), nSensors), sxA(sx.data(), nSensors),
       syA(sy.data(), nSensors);
   trial.pressure.resize(T, nSensors);
+  prefaultForWriting(trial.pressure.data(), size_t(trial.pressure.size()) * sizeof(float));
   float* out = trial.pressure.data();
   const auto& table = noiseTable();
   const float noiseSd = float(sm.noiseCounts * options.noise);
