@@ -449,10 +449,11 @@ inline bool cpuHasAvx2() {
 //   of its class in the earlier rows, read from vpconflictd's mask of those rows (summed by the
 //   bit planes of w, hence the bound on the draws). With several registers, each one's rows find
 //   their class in every lower one by vpconflictd on each pair of 8-lane halves.
-// - The scores are improves()'s double operations, 8 lanes at a time, compared with the floor;
-//   bestTinyNodeBoundary() then re-scores only the boundaries that beat it, in order, with
-//   improves(). A boundary that does not beat a lower floor cannot beat a higher best, so the
-//   result is the sequential one, also for candidates scored against an earlier floor.
+// - The scores are improves()'s double operations, 8 lanes at a time, compared with the floor
+//   and kept as improves() rounds them; bestTinyNodeBoundary() (or the forest's loop over a
+//   batch) then takes, in order, only the boundaries that beat it, as improves() would. A
+//   boundary that does not beat a lower floor cannot beat a higher best, so the result is the
+//   sequential one, also for candidates scored against an earlier floor.
 // Each column must be readable 3 bytes past every row (BinnedData pads its codes).
 constexpr int kTinyNode = 64;
 constexpr uint32_t kTinyNodeMaxDraws = 7;
