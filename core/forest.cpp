@@ -168,24 +168,16 @@ struct Sweeper {
 
 class TreeGrower {
  public:
-  TreeGrower(const TrainContext& ctx, Workspace& ws)
+  struct Kernels;
+  // The split kernels for the forest's class count on this CPU: chosen once per forest.
+  static Kernels kernelsFor(const TrainContext& ctx);
+
+  TreeGrower(const TrainContext& ctx, const Kernels& kernels, Workspace& ws)
       : ctx_(ctx),
         ws_(ws),
         fastPath_(fastPathFits(ctx, ws)),
         lanes_(fastPath_ ? lanes(ctx) : 0),
-        sweep_(histogramKernel(lanes_)),
-        smallSweep_(smallNodeKernel(lanes_)),
-        tinyScore_{{tinyNodeKernel<1, 16>(lanes_), tinyNodeKernel<2, 16>(lanes_),
-                    tinyNodeKernel<3, 16>(lanes_), tinyNodeKernel<4, 16>(lanes_),
-                    tinyNodeKernel<5, 16>(lanes_), tinyNodeKernel<6, 16>(lanes_)},
-                   {tinyNodeKernel<1, 32>(lanes_), tinyNodeKernel<2, 32>(lanes_),
-                    tinyNodeKernel<3, 32>(lanes_), tinyNodeKernel<4, 32>(lanes_),
-                    tinyNodeKernel<5, 32>(lanes_), tinyNodeKernel<6, 32>(lanes_)},
-                   {tinyNodeKernel<1, 64>(lanes_), tinyNodeKernel<2, 64>(lanes_),
-                    tinyNodeKernel<3, 64>(lanes_)}},
-        segmentScore_{
-            {segmentKernels<4, true>(ctx, lanes_), segmentKernels<4, false>(ctx, lanes_)},
-            {segmentKernels<8, true>(ctx, lanes_), segmentKernels<8, false>(ctx, lanes_)}} {}
+        kernels_(kernels) {}
 
   // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
   void grow(Rng& rng, Tree& tree, double* importance) {
@@ -442,7 +434,7 @@ class TreeGrower {
       }
       for (int b = batch; b < registers * perRegister; ++b)
         offset[b] = offset[0];  // unused slots: any column
-      segmentScore_[wide][k == 0 ? 0 : 1][registers - 1](
+      kernels_.segmentScore[wide][k == 0 ? 0 : 1][registers - 1](
           d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
         const int i = __builtin_ctzll(lanes), b = i >> segmentBits;
@@ -482,7 +474,8 @@ class TreeGrower {
         feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
         cols[b] = d.column(feature[b]);  // a constant column has no boundary: nothing beats
       }
-      tinyScore_[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score, scores);
+      kernels_.tinyScore[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score,
+                                               scores);
       // The boundaries that beat the floor, in the one-at-a-time search's order (candidate by
       // candidate, codes ascending), packed into words of `perWord` candidates: one loop over all
       // of them rather than one per candidate (each loop's exit is a mispredicted branch).
@@ -528,10 +521,10 @@ class TreeGrower {
       nodeCount[k] = int32_t(counts[k]);
     const detail::NodeClasses node{nodeCount, total, sumSq};
     const bool histogramFits = L > 0 && total <= 32767;
-    const bool tinyNode = histogramFits && tinyScore_[0][0] && m <= uint32_t(detail::kTinyNode) &&
-                          drawBits <= detail::kTinyNodeMaxDraws;
+    const bool tinyNode = histogramFits && kernels_.tinyScore[0][0] &&
+                          m <= uint32_t(detail::kTinyNode) && drawBits <= detail::kTinyNodeMaxDraws;
     const bool smallNode =
-        !tinyNode && histogramFits && smallSweep_ && m <= uint32_t(detail::kSmallNode);
+        !tinyNode && histogramFits && kernels_.smallSweep && m <= uint32_t(detail::kSmallNode);
     if (smallNode) {  // each row's draws in its class's lane, for sweepSmallNodeAvx2
       int16_t* rows = ws_.rowClasses.data();
       std::fill(rows, rows + m * uint32_t(L), int16_t(0));
@@ -541,7 +534,7 @@ class TreeGrower {
         rows[q * uint32_t(L) + (e >> detail::kKeyClassShift)] = int16_t(e & detail::kKeyDrawsMask);
       }
     }
-    if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && segmentScore_[0][0][0])
+    if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0])
       return segmentedTinySplit(rng, idx, classDraws, m, node);
     if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, node);
     uint32_t* keys = ws_.keys32.data();
@@ -555,8 +548,8 @@ class TreeGrower {
         uint16_t smallKeys[detail::kSmallNode];
         for (uint32_t q = 0; q < m; ++q)
           smallKeys[q] = uint16_t(col[idx[q]] << 8 | q);
-        found = smallSweep_(smallKeys, int(m), ws_.rowClasses.data(), ws_.rowDraws.data(), node,
-                            best.score);
+        found = kernels_.smallSweep(smallKeys, int(m), ws_.rowClasses.data(), ws_.rowDraws.data(),
+                                    node, best.score);
       } else if (histogramFits) {
         int16_t* hist = ws_.hist16.data();
         int32_t* binDraws = ws_.binDraws.data();
@@ -583,7 +576,7 @@ class TreeGrower {
           scatter([](uint32_t) {});
           occupiedCodes = detail::listOccupiedOfDraws(binDraws, bins, codes);
         }
-        found = sweep_(hist, binDraws, codes, occupiedCodes, node, best.score);
+        found = kernels_.sweep(hist, binDraws, codes, occupiedCodes, node, best.score);
       } else {
         sortByCode(col, idx, classDraws, m, bins, keys, ws_.keysTemp32.data());
         if ((keys[0] >> detail::kKeyCodeShift) == (keys[m - 1] >> detail::kKeyCodeShift))
@@ -795,16 +788,35 @@ class TreeGrower {
             segmentKernel<S, 3, First>(ctx, lanes), segmentKernel<S, 4, First>(ctx, lanes)};
   }
 
+ public:
+  struct Kernels {
+    HistogramKernel sweep;
+    SmallNodeKernel smallSweep;  // null: no AVX2, small nodes take the histogram
+    // [nodes of up to 16, 32, 64 rows][scoring 1 to kTinyBatch candidates at once (64 rows: up
+    // to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or histogram.
+    TinyNodeKernel tinyScore[3][kTinyBatch];
+    // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
+    std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2][2];
+  };
+
+ private:
   const bool fastPath_;
-  const int lanes_;
-  const HistogramKernel sweep_;
-  const SmallNodeKernel smallSweep_;  // null: no AVX2, small nodes take the histogram
-  // [nodes of up to 16, 32, 64 rows][scoring 1 to kTinyBatch candidates at once (64 rows: up to
-  // kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or the histogram.
-  const TinyNodeKernel tinyScore_[3][kTinyBatch];
-  // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
-  const std::array<SegmentKernel, kMostSegmentRegisters> segmentScore_[2][2];
+  const int lanes_;  // 0 off the fast path, where no kernel of kernels_ is used
+  const Kernels& kernels_;
 };
+
+TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
+  const int l = lanes(ctx);
+  return {histogramKernel(l),
+          smallNodeKernel(l),
+          {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
+            tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l)},
+           {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
+            tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
+           {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
+          {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
+           {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};
+}
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};
 constexpr uint32_t kFormatVersion = 1;
@@ -946,6 +958,7 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
   std::vector<std::vector<std::pair<uint32_t, int32_t>>> treeOob(options.computeOob ? trees : 0);
   std::vector<std::vector<double>> treePermDrop(options.computeOob ? trees : 0);
 
+  const TreeGrower::Kernels kernels = TreeGrower::kernelsFor(ctx);
   std::vector<Workspace> workspaces(size_t(pool.threadCount()));
   pool.parallelFor(trees, [&](int64_t t, int worker) {
     if (progress && progress->cancelled()) throw Cancelled();
@@ -956,7 +969,7 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
       ++ws.multiplicity[rng.below(uint32_t(n))];
     double* importance = treeImportance.data() + size_t(t) * size_t(p);
     Tree& tree = impl->trees[size_t(t)];
-    TreeGrower(ctx, ws).grow(rng, tree, importance);
+    TreeGrower(ctx, kernels, ws).grow(rng, tree, importance);
     if (options.computeOob) {
       ws.oob.clear();
       for (int64_t i = 0; i < n; ++i)
