@@ -626,6 +626,48 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void storeScores(const S
   _mm512_store_pd(den + 8, parts[1].den);
 }
 
+// A register of sorted keys code << 24 | class << 16 | draws, taken apart; plane[bit]: the lanes
+// whose draws have that bit set (for drawsOf).
+struct UnpackedKeys {
+  __m512i code, cls, draws;
+  __mmask16 plane[3];
+};
+__attribute__((TA_AVX512_TARGET, always_inline)) inline UnpackedKeys unpackKeys(__m512i keys) {
+  UnpackedKeys k;
+  k.code = _mm512_srli_epi32(keys, 24);
+  k.cls = _mm512_and_si512(_mm512_srli_epi32(keys, 16), _mm512_set1_epi32(0xFF));
+  k.draws = _mm512_and_si512(keys, _mm512_set1_epi32(0xFFFF));
+#pragma GCC unroll 3
+  for (int bit = 0; bit < 3; ++bit)
+    k.plane[bit] = _mm512_test_epi32_mask(k.draws, _mm512_set1_epi32(1 << bit));
+  return k;
+}
+
+// What a row adds to sum l^2, w (2 l + w), from its draws w and the draws l of its class before
+// it.
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i sumSqIncrement(
+    __m512i draws, __m512i sameClassBefore) {
+  return _mm512_mullo_epi32(
+      draws, _mm512_add_epi32(_mm512_add_epi32(sameClassBefore, sameClassBefore), draws));
+}
+
+// One register's 16 positions scored (parts[0..1]) and stored (num, den, code: 16 lanes each);
+// returns the lanes whose score beats the floor.
+__attribute__((TA_AVX512_TARGET, always_inline)) inline uint32_t scoreRegister(
+    __m512i nLeft, __m512i sumLeftSq, __m512i dot, __m512i code, __m512i sumSq, __m512d total,
+    __m512d floor, ScoreParts* parts, double* num, double* den, int32_t* codeOut) {
+  const __m512i sumRight =
+      _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot, dot)), sumLeftSq);
+  parts[0] = scoreParts(_mm512_castsi512_si256(nLeft), _mm512_castsi512_si256(sumLeftSq),
+                        _mm512_castsi512_si256(sumRight), total);
+  parts[1] =
+      scoreParts(_mm512_extracti64x4_epi64(nLeft, 1), _mm512_extracti64x4_epi64(sumLeftSq, 1),
+                 _mm512_extracti64x4_epi64(sumRight, 1), total);
+  storeScores(parts, num, den);
+  _mm512_store_si512(codeOut, code);
+  return uint32_t(beats(parts[0], floor)) | uint32_t(beats(parts[1], floor)) << 8;
+}
+
 // The largest q of the lanes before each lane (lane 0: `before`'s): a prefix maximum, shifted up.
 __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__m512d q,
                                                                               __m512d before) {
@@ -709,12 +751,13 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
     __mmask16 plane[R][3];
 #pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
-      code[r] = _mm512_srli_epi32(sorted[b * R + r], 24);
-      cls[r] = _mm512_and_si512(_mm512_srli_epi32(sorted[b * R + r], 16), byteMask);
-      draws[r] = _mm512_and_si512(sorted[b * R + r], _mm512_set1_epi32(0xFFFF));
-#pragma GCC unroll 8
+      const UnpackedKeys k = unpackKeys(sorted[b * R + r]);
+      code[r] = k.code;
+      cls[r] = k.cls;
+      draws[r] = k.draws;
+#pragma GCC unroll 3
       for (int bit = 0; bit < 3; ++bit)
-        plane[r][bit] = _mm512_test_epi32_mask(draws[r], _mm512_set1_epi32(1 << bit));
+        plane[r][bit] = k.plane[bit];
       // l: draws of the same class in earlier lanes of this register.
       sameClassBefore[r] = drawsOf(_mm512_conflict_epi32(cls[r]), plane[r]);
     }
@@ -727,9 +770,7 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
             sameClassBefore[r], drawsOf(sameClassIn(cls[lower], cls[r]), plane[lower]));
 #pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
-      inc[r] = _mm512_mullo_epi32(
-          draws[r],
-          _mm512_add_epi32(_mm512_add_epi32(sameClassBefore[r], sameClassBefore[r]), draws[r]));
+      inc[r] = sumSqIncrement(draws[r], sameClassBefore[r]);
       const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(cls[r], count0)
                                          : _mm512_permutex2var_epi32(count0, cls[r], count1);
       weighted[r] = _mm512_mullo_epi32(draws[r], classCount);
@@ -743,24 +784,15 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
     ScoreParts parts[2 * R];
 #pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
-      const __m512i sumRight =
-          _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot[r], dot[r])), sumLeftSq[r]);
       const __m512i following = r + 1 < R ? code[r + 1] : _mm512_setzero_si512();
       boundary |=
           uint64_t(_mm512_mask_cmpneq_epi32_mask(__mmask16(beforeLastRow >> (16 * r)), code[r],
                                                  _mm512_alignr_epi32(following, code[r], 1)))
           << (16 * r);
-      parts[2 * r] =
-          scoreParts(_mm512_castsi512_si256(nLeft[r]), _mm512_castsi512_si256(sumLeftSq[r]),
-                     _mm512_castsi512_si256(sumRight), total);
-      parts[2 * r + 1] = scoreParts(_mm512_extracti64x4_epi64(nLeft[r], 1),
-                                    _mm512_extracti64x4_epi64(sumLeftSq[r], 1),
-                                    _mm512_extracti64x4_epi64(sumRight, 1), total);
       beaten |=
-          (uint64_t(beats(parts[2 * r], floorV)) | uint64_t(beats(parts[2 * r + 1], floorV)) << 8)
+          uint64_t(scoreRegister(nLeft[r], sumLeftSq[r], dot[r], code[r], sumSq, total, floorV,
+                                 parts + 2 * r, o.num + 16 * r, o.den + 16 * r, o.code + 16 * r))
           << (16 * r);
-      storeScores(parts + 2 * r, o.num + 16 * r, o.den + 16 * r);
-      _mm512_store_si512(o.code + 16 * r, code[r]);
     }
     o.beatsFloor = boundary & beaten;
     // A node's first candidate, alone in its call, has every boundary above the floor.
@@ -860,37 +892,21 @@ __attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
   ScoreParts parts[2 * G];
 #pragma GCC unroll 4
   for (int g = 0; g < G; ++g) {
-    const __m512i code = _mm512_srli_epi32(sorted[g], 24);
-    const __m512i cls = _mm512_and_si512(_mm512_srli_epi32(sorted[g], 16), byteMask);
-    const __m512i draws = _mm512_and_si512(sorted[g], _mm512_set1_epi32(0xFFFF));
-    __mmask16 plane[3];
-#pragma GCC unroll 3
-    for (int bit = 0; bit < 3; ++bit)
-      plane[bit] = _mm512_test_epi32_mask(draws, _mm512_set1_epi32(1 << bit));
+    const UnpackedKeys k = unpackKeys(sorted[g]);
     const __m512i sameClassBefore =
-        drawsOf(_mm512_and_si512(_mm512_conflict_epi32(cls), earlierInSegment), plane);
-    const __m512i inc = _mm512_mullo_epi32(
-        draws, _mm512_add_epi32(_mm512_add_epi32(sameClassBefore, sameClassBefore), draws));
-    const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(cls, count0)
-                                       : _mm512_permutex2var_epi32(count0, cls, count1);
-    const __m512i nLeft = segmentedPrefixSum<S>(draws);
-    const __m512i sumLeftSq = segmentedPrefixSum<S>(inc);
-    const __m512i dot = segmentedPrefixSum<S>(_mm512_mullo_epi32(draws, classCount));
-    const __m512i sumRight =
-        _mm512_add_epi32(_mm512_sub_epi32(sumSq, _mm512_add_epi32(dot, dot)), sumLeftSq);
+        drawsOf(_mm512_and_si512(_mm512_conflict_epi32(k.cls), earlierInSegment), k.plane);
+    const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(k.cls, count0)
+                                       : _mm512_permutex2var_epi32(count0, k.cls, count1);
+    const __m512i nLeft = segmentedPrefixSum<S>(k.draws);
+    const __m512i sumLeftSq = segmentedPrefixSum<S>(sumSqIncrement(k.draws, sameClassBefore));
+    const __m512i dot = segmentedPrefixSum<S>(_mm512_mullo_epi32(k.draws, classCount));
     boundary |= uint64_t(_mm512_mask_cmpneq_epi32_mask(
-                    beforeLastRow, code, _mm512_alignr_epi32(_mm512_setzero_si512(), code, 1)))
+                    beforeLastRow, k.code, _mm512_alignr_epi32(_mm512_setzero_si512(), k.code, 1)))
                 << (16 * g);
-    parts[2 * g] = scoreParts(_mm512_castsi512_si256(nLeft), _mm512_castsi512_si256(sumLeftSq),
-                              _mm512_castsi512_si256(sumRight), total);
-    parts[2 * g + 1] =
-        scoreParts(_mm512_extracti64x4_epi64(nLeft, 1), _mm512_extracti64x4_epi64(sumLeftSq, 1),
-                   _mm512_extracti64x4_epi64(sumRight, 1), total);
     beaten |=
-        (uint64_t(beats(parts[2 * g], floorV)) | uint64_t(beats(parts[2 * g + 1], floorV)) << 8)
+        uint64_t(scoreRegister(nLeft, sumLeftSq, dot, k.code, sumSq, total, floorV, parts + 2 * g,
+                               out->num + 16 * g, out->den + 16 * g, out->code + 16 * g))
         << (16 * g);
-    storeScores(parts + 2 * g, out->num + 16 * g, out->den + 16 * g);
-    _mm512_store_si512(out->code + 16 * g, code);
   }
   boundary &= used;
   out->beatsFloor = boundary & beaten;
