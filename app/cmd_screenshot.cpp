@@ -46,9 +46,10 @@ CommandRegistration reg{
            std::cout << f << "\n";
          std::fprintf(stderr,
                       "screenshot: study %.2f s, training+evaluation %.2f s, live demo %.2f s, "
-                      "rendering %.2f s (%zu images), total %.2f s\n",
+                      "rendering %.2f s (%zu images, beside the live demo; renderer start-up "
+                      "%.2f s, beside the study), total %.2f s\n",
                       r.studySeconds, r.trainSeconds, r.liveSeconds, r.renderSeconds,
-                      r.files.size(), r.totalSeconds);
+                      r.files.size(), r.rendererStartSeconds, r.totalSeconds);
        });
      },
      40}};

@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <future>
 #include <iostream>
+#include <numeric>
 
 #include "app/study_source.hpp"
 #include "core/error.hpp"
@@ -438,36 +440,64 @@ std::vector<io::Image> renderViews(const RenderRequest& request) {
   po.scale = request.scale;
   po.fixedDeltaTime = 1.0f / 60.0f;
   auto platform = createHeadlessPlatform(po);
-  std::vector<io::Image> images;
-  {
-    App app(*platform, request.study, request.studyError,
-            request.analysis ? request.analysis->options : AnalysisOptions{});
-    app.setAnalysis(request.analysis);
-    app.setLive(request.live, request.early);
-    app.commands().push(views::SetAlphaCommand{request.alpha});
-    if (request.study && !request.study->trials.empty()) {
-      const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
-      app.commands().push(views::SelectTrialCommand{trial});
-      double time = request.time;
-      if (time < 0) {  // the moment of peak total pressure shows the touch best
-        const Trial& t = request.study->trials[trial];
-        Eigen::Index best = 0;
-        if (t.pressure.rows() > 0) t.pressure.rowwise().sum().maxCoeff(&best);
-        time = t.sampleRate > 0 ? double(best) / t.sampleRate : 0.0;
-      }
-      app.commands().push(views::SetTimeCommand{time});
+  return renderViews(*platform, request);
+}
+
+std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& request) {
+  const size_t count = request.views.size();
+  std::vector<io::Image> images(count);
+  if (request.messages) request.messages->assign(count, {});
+  App app(platform, request.study, request.studyError,
+          request.analysis ? request.analysis->options : AnalysisOptions{});
+  app.setAnalysis(request.analysis);
+  app.setLive(request.live, request.early);
+  app.commands().push(views::SetAlphaCommand{request.alpha});
+  if (request.study && !request.study->trials.empty()) {
+    const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
+    app.commands().push(views::SelectTrialCommand{trial});
+    double time = request.time;
+    if (time < 0) {  // the moment of peak total pressure shows the touch best
+      const Trial& t = request.study->trials[trial];
+      Eigen::Index best = 0;
+      if (t.pressure.rows() > 0) t.pressure.rowwise().sum().maxCoeff(&best);
+      time = t.sampleRate > 0 ? double(best) / t.sampleRate : 0.0;
     }
-    for (const std::string& name : request.views) {
-      // Two frames: the first one's window focus and sizes differ (ARCHITECTURE.md).
-      for (int f = 0; f < 3; ++f) {
-        platform->beginFrame(0);
-        app.frame(name);
-        platform->endFrame();
-      }
-      images.push_back(platform->capture());
-      if (request.messages) request.messages->push_back(views::messagesShown());
-    }
+    app.commands().push(views::SetTimeCommand{time});
   }
+  // While the live inputs are still being computed, every other view renders first (no view's
+  // pixels depend on the order).
+  bool liveAwaited = request.liveLater.valid();
+  std::vector<size_t> order(count);
+  std::iota(order.begin(), order.end(), size_t(0));
+  if (liveAwaited)
+    std::stable_partition(order.begin(), order.end(),
+                          [&](size_t i) { return request.views[i] != "live"; });
+  double renderSeconds = 0, waitSeconds = 0;
+  for (size_t i : order) {
+    const std::string& name = request.views[i];
+    if (name == "live" && liveAwaited) {
+      const auto t = Clock::now();
+      const LiveInputs& live = request.liveLater.get();
+      waitSeconds += secondsSince(t);
+      app.setLive(live.live, live.early);
+      liveAwaited = false;
+    }
+    const auto t = Clock::now();
+    // Three frames, as ever, but only the last one rasterised: the earlier ones settle the
+    // layout (the first one's window focus and sizes differ, ARCHITECTURE.md).
+    for (int f = 0; f < 3; ++f) {
+      platform.beginFrame(0);
+      app.frame(name);
+      if (f < 2)
+        platform.discardFrame();
+      else
+        platform.endFrame();
+    }
+    images[i] = platform.capture();
+    renderSeconds += secondsSince(t);
+    if (request.messages) (*request.messages)[i] = views::messagesShown();
+  }
+  if (request.stats) *request.stats = {renderSeconds, waitSeconds};
   return images;
 }
 
@@ -499,9 +529,38 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   if (!std::filesystem::is_directory(options.outDir))
     throw std::runtime_error("cannot create the output directory " + options.outDir);
 
+  // The renderer starts at once, on its own thread: loading Mesa and LLVM and creating the EGL
+  // context (one core, ~0.2 s) overlap the study, and the views render while the live demo
+  // computes. The promises are declared after the future, so that if anything below throws they
+  // break first (the renderer stops waiting) and the future's destructor then joins the thread.
+  PlatformOptions po;
+  po.width = options.width;
+  po.height = options.height;
+  po.scale = options.scale;
+  po.fixedDeltaTime = 1.0f / 60.0f;
+  RenderStats renderStats;
+  double platformSeconds = 0;
+  std::future<std::vector<io::Image>> rendering;
+  std::promise<RenderRequest> renderInputs;
+  std::promise<LiveInputs> liveInputs;
+  rendering = std::async(std::launch::async, [po, &renderStats, &platformSeconds,
+                                              inputs = renderInputs.get_future()]() mutable {
+    const auto t = Clock::now();
+    auto platform = createHeadlessPlatform(po);
+    platformSeconds = secondsSince(t);
+    RenderRequest request = inputs.get();
+    request.stats = &renderStats;
+    return renderViews(*platform, request);
+  });
+  // The renderer can only have finished early by failing (no EGL): fail before the training.
+  auto rethrowRendererFailure = [&rendering] {
+    if (rendering.wait_for(std::chrono::seconds(0)) == std::future_status::ready) rendering.get();
+  };
+
   auto study = std::make_shared<const Study>(openStudyOrDefault(options.studyPath));
   report.studySeconds = secondsSince(t0);
   const double c1 = processCpuSeconds();
+  rethrowRendererFailure();
 
   const auto t1 = Clock::now();
   std::shared_ptr<const Analysis> analysis;
@@ -520,6 +579,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   }
   report.trainSeconds = secondsSince(t1);
   const double c2 = processCpuSeconds();
+  rethrowRendererFailure();
 
   RenderRequest rr;
   rr.study = study;
@@ -538,16 +598,20 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
       }
   }
   if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+  rr.liveLater = liveInputs.get_future().share();
+  const int liveTrial = rr.trial;
+  renderInputs.set_value(std::move(rr));
 
   // The Live view: the virtual robot replays touches of a held-out participant through a live
-  // model, ending mid-touch on the trial the FSR map shows.
+  // model, ending mid-touch on the trial the FSR map shows. The other views render meanwhile.
   const auto tl = Clock::now();
+  LiveInputs live;
   if (options.liveTrees > 0 && std::find(names.begin(), names.end(), "live") != names.end()) {
     LiveDemoOptions lo;
     lo.trees = options.liveTrees;
     lo.earlyTrees = options.liveTrees;
     lo.earlyFolds = options.earlyFolds;
-    lo.lastTrial = rr.trial;
+    lo.lastTrial = liveTrial;
     lo.seed = options.analysis.forest.seed;
     if (analysis && analysis->trialFeatures && options.analysis.features.sameFeaturesAs({}))
       lo.features = analysis->trialFeatures;  // the live demo's features are the defaults
@@ -555,20 +619,19 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
       if (!options.quiet)
         std::cerr << "live view: training a live model and replaying touches...\n";
       LiveDemo demo = makeLiveDemo(*study, lo);
-      rr.live = demo.snapshot;
-      rr.early = demo.early;
+      live = {demo.snapshot, demo.early};
       if (!demo.snapshot && !options.quiet)
         std::cerr << "touchaffect: no live demo: " << demo.why << "\n";
     } catch (const std::exception& e) {
       std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
     }
   }
+  liveInputs.set_value(std::move(live));
   report.liveSeconds = secondsSince(tl);
-  const double c3 = processCpuSeconds();
 
-  const auto t2 = Clock::now();
-  std::vector<io::Image> images = renderViews(rr);
-  report.renderSeconds = secondsSince(t2);
+  std::vector<io::Image> images = rendering.get();
+  report.renderSeconds = renderStats.renderSeconds;
+  report.rendererStartSeconds = platformSeconds;
   for (const std::string& name : names)
     report.files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
   // zlib's compression is most of a PNG's time and each image is independent: on every core.
@@ -578,12 +641,11 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
       });
   report.totalSeconds = secondsSince(t0);
   if (!options.quiet) {
-    const double c4 = processCpuSeconds();
-    std::fprintf(
-        stderr,
-        "screenshot CPU (all threads): study %.2f s, training+evaluation %.2f s, live demo "
-        "%.2f s, rendering+PNG %.2f s, total %.2f s\n",
-        c1 - c0, c2 - c1, c3 - c2, c4 - c3, c4 - c0);
+    const double c3 = processCpuSeconds();
+    std::fprintf(stderr,
+                 "screenshot CPU (all threads): study %.2f s, training+evaluation %.2f s, live "
+                 "demo+rendering+PNG %.2f s, total %.2f s\n",
+                 c1 - c0, c2 - c1, c3 - c2, c3 - c0);
   }
   if (!error.empty() && !analysis)
     std::cerr << "touchaffect: the screenshots show the failure message\n";

@@ -125,11 +125,25 @@ struct ScreenshotOptions {
 };
 struct ScreenshotReport {
   std::vector<std::string> files;
-  double studySeconds = 0, trainSeconds = 0, liveSeconds = 0, renderSeconds = 0, totalSeconds = 0;
+  double studySeconds = 0, trainSeconds = 0, liveSeconds = 0, totalSeconds = 0;
+  double renderSeconds = 0;         // drawing the views (beside the live demo)
+  double rendererStartSeconds = 0;  // creating the EGL context (beside the study)
 };
 // Loads or simulates the study, trains synchronously, renders each view headless and writes
-// NAME.png files (and dashboard.png) into outDir atomically.
+// NAME.png files (and dashboard.png) into outDir atomically. The renderer runs on a thread of its
+// own: it starts beside the study and draws the views beside the live demo.
 ScreenshotReport renderScreenshots(const ScreenshotOptions& options);
+
+// What the "live" view shows headless: a replayed session and its early-recognition chart.
+struct LiveInputs {
+  std::shared_ptr<const views::LiveSnapshot> live;      // may be null
+  std::shared_ptr<const EarlyRecognitionResult> early;  // may be null
+};
+// Where a render's time went (wall seconds), when RenderRequest::stats asks.
+struct RenderStats {
+  double renderSeconds = 0;  // drawing and reading back the frames
+  double waitSeconds = 0;    // waiting for liveLater
+};
 
 // The render part only, for a given study and analysis (golden tests, benchmarks).
 struct RenderRequest {
@@ -137,6 +151,10 @@ struct RenderRequest {
   std::shared_ptr<const Analysis> analysis;             // may be null
   std::shared_ptr<const views::LiveSnapshot> live;      // the "live" view's session (may be null)
   std::shared_ptr<const EarlyRecognitionResult> early;  // its early-recognition chart (may be null)
+  // When valid, replaces live and early, which are still being computed: the views that do not
+  // show them render first, then the "live" view waits for them.
+  std::shared_future<LiveInputs> liveLater;
+  RenderStats* stats = nullptr;
   std::string studyError;
   int width = 1280, height = 800;
   float scale = 1;
@@ -147,7 +165,8 @@ struct RenderRequest {
   // When set: per requested view, the messages it showed (views::messagesShown()).
   std::vector<std::vector<std::string>>* messages = nullptr;
 };
-// Returns one image per requested view, in order.
+// Returns one image per requested view, in order. The first form creates a headless platform.
 std::vector<io::Image> renderViews(const RenderRequest& request);
+std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& request);
 
 }  // namespace ta::app

@@ -30,6 +30,9 @@ class Platform {
   virtual bool beginFrame(double waitSeconds) = 0;
   // Renders ImGui's draw data and presents it (windowed: swap; headless: into the FBO).
   virtual void endFrame() = 0;
+  // Ends the ImGui frame without rendering it: a headless warm-up frame, whose layout the next
+  // frame needs but whose pixels nobody reads.
+  virtual void discardFrame() = 0;
   // Blocks until the GPU (llvmpipe: its rasteriser threads) has finished the frame, so a frame
   // time includes the rendering and not only the command submission.
   virtual void finish() = 0;

@@ -112,6 +112,8 @@ class EglPlatform final : public Platform {
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
 
+  void discardFrame() override { ImGui::EndFrame(); }
+
   void finish() override { glFinish(); }
 
   void wake() override {}

@@ -93,6 +93,8 @@ class GlfwPlatform final : public Platform {
     glfwSwapBuffers(window_);
   }
 
+  void discardFrame() override { ImGui::EndFrame(); }
+
   void finish() override { glFinish(); }
 
   void wake() override { glfwPostEmptyEvent(); }

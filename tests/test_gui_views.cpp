@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <future>
@@ -185,6 +186,46 @@ TEST(GuiLive, WithoutSnapshotTheLiveViewSaysHowToStart) {
   ASSERT_EQ(images.size(), 1u);
   EXPECT_TRUE(hasContent(images[0]));
   EXPECT_NE(images[0].rgba, app::renderViews(request({"live"}))[0].rgba);
+}
+
+// The headless export computes the live inputs while the other views render: the live view
+// waits for them, the images come back in the requested order and equal a render with the
+// inputs given up front.
+TEST(GuiRender, LiveInputsThatArriveLaterRenderTheSameViews) {
+  const std::vector<std::string> views = {"live", "losses", "dashboard"};
+  std::vector<std::vector<std::string>> messagesNow, messagesLater;
+  auto now = request(views);
+  now.messages = &messagesNow;
+  const auto expected = app::renderViews(now);
+
+  auto later = request(views);
+  later.messages = &messagesLater;
+  std::promise<app::LiveInputs> inputs;
+  later.liveLater = inputs.get_future().share();
+  later.live = nullptr;
+  later.early = nullptr;
+  app::RenderStats stats;
+  later.stats = &stats;
+  std::thread producer([&, live = now.live, early = now.early] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    inputs.set_value({live, early});
+  });
+  const auto images = app::renderViews(later);
+  producer.join();
+  ASSERT_EQ(images.size(), 3u);
+  for (size_t i = 0; i < views.size(); ++i)
+    EXPECT_EQ(images[i].rgba, expected[i].rgba) << views[i];
+  EXPECT_EQ(messagesLater, messagesNow);
+  EXPECT_GT(stats.renderSeconds, 0);
+  EXPECT_GE(stats.waitSeconds, 0);
+
+  // Views that do not show them never wait for them.
+  std::promise<app::LiveInputs> never;
+  auto others = request({"losses", "dashboard"});
+  others.liveLater = never.get_future().share();
+  const auto otherImages = app::renderViews(others);
+  ASSERT_EQ(otherImages.size(), 2u);
+  EXPECT_EQ(otherImages[0].rgba, expected[1].rgba);
 }
 
 TEST(GuiRender, IsDeterministic) {
