@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 
@@ -61,6 +62,7 @@ namespace {
 struct Split {
   std::vector<int> train, test;
   int fold = 0;
+  int group = 0;  // the rows its training rows are drawn from (crossValidate's `groups`)
 };
 
 // Training sets up to this size grow whole forests per worker (see crossValidate).
@@ -103,8 +105,11 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   result.fold.assign(size_t(n), -1);
   result.probabilities = Eigen::MatrixXf::Zero(n, c);
 
-  // The train/test splits of the protocol, in a fixed order.
+  // The train/test splits of the protocol, in a fixed order, and the groups of rows their
+  // training rows come from (all rows; per participant in the individual mode).
   std::vector<Split> splits;
+  std::vector<std::vector<int>> groups(1, std::vector<int>(size_t(n)));
+  std::iota(groups[0].begin(), groups[0].end(), 0);
   std::set<int> people(participants.begin(), participants.end());
   auto foldsFor = [&](bool withinParticipants) {
     if (!options.foldOverride.empty()) return options.foldOverride;
@@ -128,15 +133,21 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     case CvMode::Individual: {
       const std::vector<int> fold = foldsFor(true);
       const int k = *std::max_element(fold.begin(), fold.end()) + 1;
-      for (int p : people)
+      groups.clear();
+      for (int p : people) {
+        std::vector<int> rows;
+        for (int64_t i = 0; i < n; ++i)
+          if (participants[size_t(i)] == p) rows.push_back(int(i));
         for (int f = 0; f < k; ++f) {
           Split s;
           s.fold = f;
-          for (int64_t i = 0; i < n; ++i)
-            if (participants[size_t(i)] == p)
-              (fold[size_t(i)] == f ? s.test : s.train).push_back(int(i));
+          s.group = int(groups.size());
+          for (int i : rows)
+            (fold[size_t(i)] == f ? s.test : s.train).push_back(i);
           if (!s.test.empty() && !s.train.empty()) splits.push_back(std::move(s));
         }
+        groups.push_back(std::move(rows));
+      }
       break;
     }
     case CvMode::LeaveOneParticipantOut:
@@ -180,20 +191,23 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     for (int w = 0; w < threads; ++w)
       serial.push_back(std::make_unique<ThreadPool>(1));
   if (progress) progress->addTotal(int64_t(splits.size()) * options.forest.trees);
+  // Each group's columns are sorted once: every split's forest bins its rows in one pass.
+  std::vector<std::unique_ptr<SortedColumns>> sorted(groups.size());
+  pool.parallelFor(int64_t(groups.size()), [&](int64_t g, int) {
+    sorted[size_t(g)] = std::make_unique<SortedColumns>(x, groups[size_t(g)]);
+  });
   auto runSplit = [&](size_t si, ThreadPool& treePool) {
     const Split& s = splits[si];
-    FeatureMatrix xt(int64_t(s.train.size()), x.cols()), xs(int64_t(s.test.size()), x.cols());
+    FeatureMatrix xs(int64_t(s.test.size()), x.cols());
     std::vector<int> yt(s.train.size());
-    for (size_t i = 0; i < s.train.size(); ++i) {
-      xt.row(int64_t(i)) = x.row(s.train[i]);
+    for (size_t i = 0; i < s.train.size(); ++i)
       yt[i] = labels[size_t(s.train[i])];
-    }
     for (size_t i = 0; i < s.test.size(); ++i)
       xs.row(int64_t(i)) = x.row(s.test[i]);
     ForestOptions fo = options.forest;
     fo.seed = deriveSeed(options.forest.seed, si);
     Forest forest;
-    forest.train(xt, yt, c, fo, progress, treePool);
+    forest.train(*sorted[size_t(s.group)], s.train, yt, c, fo, progress, treePool);
     const Eigen::MatrixXi votes = forest.voteCounts(xs, &treePool);
     const float trees = float(forest.treeCount());
     for (size_t i = 0; i < s.test.size(); ++i) {  // test rows are the split's own

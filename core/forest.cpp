@@ -910,10 +910,9 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
   train(x, labels, classCount, options, progress, pool);
 }
 
-void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
-                   const ForestOptions& options, Progress* progress, ThreadPool& pool) {
-  const int64_t n = x.rows();
-  const int p = int(x.cols());
+namespace {
+void checkTrainingInput(int64_t n, int p, const std::vector<int>& labels, int classCount,
+                        const ForestOptions& options) {
   if (n == 0) throw std::invalid_argument("Forest::train: no training rows");
   if (int64_t(labels.size()) != n)
     throw std::invalid_argument("Forest::train: " + std::to_string(labels.size()) + " labels for " +
@@ -933,8 +932,33 @@ void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int c
   for (double w : options.classWeights)
     if (!(w >= 0) || !std::isfinite(w))
       throw std::invalid_argument("Forest::train: class weights must be finite and >= 0");
+}
+}  // namespace
 
-  const detail::BinnedData data = detail::binColumns(x, 256);
+SortedColumns::SortedColumns(const FeatureMatrix& x, const std::vector<int>& rows)
+    : x_(x), order_(std::make_unique<const detail::ColumnOrder>(detail::sortColumns(x, rows))) {}
+SortedColumns::~SortedColumns() = default;
+
+void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
+                   const ForestOptions& options, Progress* progress, ThreadPool& pool) {
+  checkTrainingInput(x.rows(), int(x.cols()), labels, classCount, options);
+  trainBinned(detail::binColumns(x, 256), labels, classCount, options, progress, pool);
+}
+
+void Forest::train(const SortedColumns& sorted, const std::vector<int>& rows,
+                   const std::vector<int>& labels, int classCount, const ForestOptions& options,
+                   Progress* progress, ThreadPool& pool) {
+  checkTrainingInput(int64_t(rows.size()), int(sorted.matrix().cols()), labels, classCount,
+                     options);
+  trainBinned(detail::binRows(sorted.matrix(), sorted.order(), rows, 256), labels, classCount,
+              options, progress, pool);
+}
+
+void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>& labels,
+                         int classCount, const ForestOptions& options, Progress* progress,
+                         ThreadPool& pool) {
+  const int64_t n = data.rows;
+  const int p = data.features;
   TrainContext ctx;
   ctx.data = &data;
   ctx.labels = &labels;

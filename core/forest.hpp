@@ -12,6 +12,10 @@
 namespace ta {
 
 class ThreadPool;
+namespace detail {
+struct BinnedData;
+struct ColumnOrder;
+}  // namespace detail
 
 struct ForestOptions {
   int trees = 500;
@@ -24,6 +28,25 @@ struct ForestOptions {
   // criterion and in the leaf's majority vote (the bootstrap stays uniform).
   std::vector<double> classWeights;
   bool computeOob = false;  // out-of-bag error and permutation importance
+};
+
+// A feature matrix's columns sorted once over some of its rows, so that forests trained on
+// subsets of those rows (the folds of a cross-validation) bin each column in one pass instead of
+// sorting it again. Keeps a reference to x, which must outlive it.
+class SortedColumns {
+ public:
+  // Throws std::invalid_argument for a row outside x or a feature value that is not finite.
+  SortedColumns(const FeatureMatrix& x, const std::vector<int>& rows);
+  ~SortedColumns();
+  SortedColumns(const SortedColumns&) = delete;
+  SortedColumns& operator=(const SortedColumns&) = delete;
+
+  const FeatureMatrix& matrix() const { return x_; }
+  const detail::ColumnOrder& order() const { return *order_; }
+
+ private:
+  const FeatureMatrix& x_;
+  std::unique_ptr<const detail::ColumnOrder> order_;
 };
 
 class Forest {
@@ -42,6 +65,11 @@ class Forest {
   // whole job, e.g. folds x trees).
   void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
              const ForestOptions& options, Progress* progress, ThreadPool& pool);
+  // The same forest as the above on the rows `rows` of sorted.matrix() copied out (distinct, each
+  // among the rows sorted), without the copy and the sorts; labels[i] is row rows[i]'s.
+  void train(const SortedColumns& sorted, const std::vector<int>& rows,
+             const std::vector<int>& labels, int classCount, const ForestOptions& options,
+             Progress* progress, ThreadPool& pool);
 
   // Rows of x -> rows of vote fractions (n x classCount).
   Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const;
@@ -64,6 +92,9 @@ class Forest {
   static Forest deserialize(const std::string& bytes, const std::string& source);
 
  private:
+  void trainBinned(const detail::BinnedData& data, const std::vector<int>& labels, int classCount,
+                   const ForestOptions& options, Progress* progress, ThreadPool& pool);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

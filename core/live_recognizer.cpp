@@ -353,9 +353,14 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
   const std::vector<int> folds = stratifiedFolds(emotion, options.folds, options.seed);
   if (progress)
     progress->addTotal(int64_t(options.folds) * options.forest.trees * (gestures ? 2 : 1));
-  // One pool for every forest and every prediction of the CV.
+  // One pool for every forest and every prediction of the CV, and the labelled rows' columns
+  // sorted once for every fold's forests.
   ThreadPool pool(options.forest.threads);
   const Eigen::Index p = fullFeatures.cols();
+  std::vector<int> labelled;
+  for (int i = 0; i < n; ++i)
+    if (emotion[size_t(i)] >= 0 || (gestures && gesture[size_t(i)] >= 0)) labelled.push_back(i);
+  const SortedColumns sorted(fullFeatures, labelled);
   std::vector<int64_t> correctE(size_t(nf), 0), correctG(size_t(nf), 0);
   int64_t testedE = 0, testedG = 0;
   for (int k = 0; k < options.folds; ++k) {
@@ -369,12 +374,9 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
         if (folds[size_t(i)] != k) trainLabels.push_back(labels[size_t(i)]);
       }
       if (testRows.empty() || trainRows.empty()) continue;
-      FeatureMatrix xt(Eigen::Index(trainRows.size()), p);
-      for (size_t r2 = 0; r2 < trainRows.size(); ++r2)
-        xt.row(Eigen::Index(r2)) = fullFeatures.row(trainRows[r2]);
       Forest forest;
       const int classes = isGesture ? int(study.gestures.size()) : int(study.emotions.size());
-      forest.train(xt, trainLabels, classes, options.forest, progress, pool);
+      forest.train(sorted, trainRows, trainLabels, classes, options.forest, progress, pool);
       (isGesture ? testedG : testedE) += int64_t(testRows.size());
       // The held-out trials at every fraction, predicted in one parallel pass.
       const Eigen::Index m = Eigen::Index(testRows.size());

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/forest.hpp"
 #include "core/random.hpp"
+#include "core/thread_pool.hpp"
 
 namespace {
 
@@ -172,6 +173,48 @@ TEST(Forest, RejectsBadTrainingInput) {
   ta::FeatureMatrix nan = d.x;
   nan(2, 1) = std::nanf("");
   EXPECT_THROW(forest.train(nan, d.y, 2, o), std::invalid_argument);
+}
+
+// Training on rows of presorted columns (cross-validation) is training on those rows copied out:
+// the same trees, for values with ties, signed zeros and more distinct values than bins.
+TEST(Forest, TrainingOnSortedColumnsIsTrainingOnTheRowsCopiedOut) {
+  Data d = blobs(700, 5, 3, 1.0, 21);
+  for (int i = 0; i < 700; ++i) {
+    d.x(i, 1) = float(i % 7) - 3.0f;                // ties
+    d.x(i, 2) = i % 3 == 0 ? -0.0f : float(i % 5);  // -0 and +0 are one value
+  }
+  std::vector<int> group;  // every row but a few, and not in order of value
+  for (int i = 0; i < 700; ++i)
+    if (i % 11) group.push_back(i);
+  const ta::SortedColumns sorted(d.x, group);
+  ta::ForestOptions o;
+  o.trees = 20;
+  o.threads = 1;
+  o.computeOob = true;
+  ta::ThreadPool pool(1);
+  for (int fold = 0; fold < 3; ++fold) {
+    std::vector<int> rows, labels;
+    for (int i : group)
+      if (i % 3 != fold) {
+        rows.push_back(i);
+        labels.push_back(d.y[size_t(i)]);
+      }
+    ta::FeatureMatrix copied(Eigen::Index(rows.size()), d.x.cols());
+    for (size_t k = 0; k < rows.size(); ++k)
+      copied.row(Eigen::Index(k)) = d.x.row(rows[k]);
+    ta::Forest fromCopy, fromSorted;
+    fromCopy.train(copied, labels, 3, o, nullptr, pool);
+    fromSorted.train(sorted, rows, labels, 3, o, nullptr, pool);
+    EXPECT_EQ(fromSorted.serialize(), fromCopy.serialize()) << "fold " << fold;
+  }
+  // Rows outside the sorted ones, or repeated, are refused.
+  std::vector<int> labels(2, 0);
+  ta::Forest f;
+  EXPECT_THROW(f.train(sorted, {11, 12}, labels, 3, o, nullptr, pool), std::invalid_argument);
+  EXPECT_THROW(f.train(sorted, {12, 12}, labels, 3, o, nullptr, pool), std::invalid_argument);
+  ta::FeatureMatrix nan = d.x;
+  nan(4, 0) = std::nanf("");
+  EXPECT_THROW(ta::SortedColumns(nan, group), std::invalid_argument);
 }
 
 class ForestFile : public ::testing::Test {
