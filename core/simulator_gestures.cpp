@@ -3,6 +3,9 @@
 // sustained two-handed pressure; RUB/MESSAGE/STROKE a palm moving or kneading at ~1 Hz; PAT/TAP
 // impulses at 1.5-2.5 Hz), so a recogniser confuses them the way the paper's did.
 #include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -286,6 +289,36 @@ void addContacts(const GestureSpec& g, double F, double tempo, double travel, Re
   }
 }
 
+// The FSR curve and the 10-bit ADC of one sample of every sensor: the force above threshold
+// through the divider curve, plus the resting reading and noise, rounded half up (by truncation
+// after the clamp) to counts in 0..1023; a dead sensor reads 0.
+void readSensors(const float* force, const float* noise, const float* offset,
+                 const float* fullScale, const float* alive, int n, float noiseSd, float thr,
+                 float half, float* row) {
+  int i = 0;
+#if defined(__SSE2__)
+  // Four sensors at a time; the curve's lanes at fe <= 0 are computed and masked off.
+  const __m128 vThr = _mm_set1_ps(thr), vHalf = _mm_set1_ps(half), vSd = _mm_set1_ps(noiseSd);
+  const __m128 zero = _mm_setzero_ps(), vHalfCount = _mm_set1_ps(0.5f), top = _mm_set1_ps(1023.5f);
+  for (; i + 4 <= n; i += 4) {
+    const __m128 fe = _mm_sub_ps(_mm_loadu_ps(force + i), vThr);
+    const __m128 curve =
+        _mm_div_ps(_mm_mul_ps(_mm_loadu_ps(fullScale + i), fe), _mm_add_ps(fe, vHalf));
+    __m128 reading = _mm_add_ps(_mm_loadu_ps(offset + i), _mm_mul_ps(vSd, _mm_loadu_ps(noise + i)));
+    reading = _mm_add_ps(reading, _mm_and_ps(_mm_cmpgt_ps(fe, zero), curve));
+    const __m128 clamped = _mm_min_ps(_mm_max_ps(_mm_add_ps(reading, vHalfCount), zero), top);
+    const __m128 counts = _mm_cvtepi32_ps(_mm_cvttps_epi32(clamped));
+    _mm_storeu_ps(row + i, _mm_and_ps(_mm_cmpgt_ps(_mm_loadu_ps(alive + i), zero), counts));
+  }
+#endif
+  for (; i < n; ++i) {
+    float reading = offset[i] + noiseSd * noise[i];
+    const float fe = force[i] - thr;
+    if (fe > 0) reading += fullScale[i] * fe / (fe + half);
+    row[i] = alive[i] > 0 ? float(int(std::clamp(reading + 0.5f, 0.0f, 1023.5f))) : 0.0f;
+  }
+}
+
 }  // namespace
 
 void synthesize(const Performance& perf, const Body& body, const SensorModel& sm,
@@ -475,6 +508,13 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
   }
   Eigen::Map<Eigen::ArrayXf> forceA(force.data(), nSensors), sxA(sx.data(), nSensors),
       syA(sy.data(), nSensors);
+  // Per sensor: resting reading, full-scale counts (gain x 1023) and whether it is alive.
+  Eigen::ArrayXf offset(nSensors), fullScale(nSensors), alive(nSensors);
+  for (int i = 0; i < nSensors; ++i) {
+    offset[i] = body.sensors[i].offset;
+    fullScale[i] = body.sensors[i].gain * 1023.0f;
+    alive[i] = body.sensors[i].gain > 0 ? 1.0f : 0.0f;
+  }
   trial.pressure.resize(T, nSensors);
   prefaultForWriting(trial.pressure.data(), size_t(trial.pressure.size()) * sizeof(float));
   float* out = trial.pressure.data();
@@ -487,6 +527,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     invR2[k] = float(1 / r2);
     share[k] = float(std::min(1.0, 3 * pickup * pickup / r2));  // pressure x sensor area
   }
+  Eigen::ArrayXf noise(nSensors);
   for (int64_t t = 0; t < T; ++t) {
     forceA.setZero();
     for (size_t k = 0; k < contacts.size(); ++k) {
@@ -498,28 +539,14 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
                         .max(0.0f)
                         .square();
     }
-    float* row = out + t * nSensors;
-    uint64_t r = 0;
-    int bitsLeft = 0;
-    for (int i = 0; i < nSensors; ++i) {
-      if (bitsLeft < 12) {
-        r = rng.next();
-        bitsLeft = 60;
-      }
-      const float n = table[r & 4095];
-      r >>= 12;
-      bitsLeft -= 12;
-      const Sensor& s = body.sensors[i];
-      if (s.gain <= 0) {
-        row[i] = 0.0f;
-        continue;
-      }
-      float reading = s.offset + noiseSd * n;
-      const float fe = force[i] - thr;
-      if (fe > 0) reading += s.gain * 1023.0f * fe / (fe + half);
-      // Round half up by truncation after the clamp (std::round is a libm call here).
-      row[i] = float(int(std::clamp(reading + 0.5f, 0.0f, 1023.5f)));
+    // Each sensor's noise draw: 12 bits of a random word, five words' worth per 64-bit draw.
+    for (int i = 0; i < nSensors; i += 5) {
+      uint64_t r = rng.next();
+      for (int j = i; j < std::min(nSensors, i + 5); ++j, r >>= 12)
+        noise[j] = table[r & 4095];
     }
+    readSensors(force.data(), noise.data(), offset.data(), fullScale.data(), alive.data(), nSensors,
+                noiseSd, thr, half, out + t * nSensors);
   }
 }
 
