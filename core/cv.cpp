@@ -207,8 +207,9 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     ForestOptions fo = options.forest;
     fo.seed = deriveSeed(options.forest.seed, si);
     Forest forest;
-    forest.train(*sorted[size_t(s.group)], s.train, yt, c, fo, progress, treePool);
-    const Eigen::MatrixXi votes = forest.voteCounts(xs, &treePool);
+    HeldOutVotes test{&xs, {}};
+    forest.train(*sorted[size_t(s.group)], s.train, yt, c, fo, progress, treePool, &test);
+    const Eigen::MatrixXi& votes = test.counts;
     const float trees = float(forest.treeCount());
     for (size_t i = 0; i < s.test.size(); ++i) {  // test rows are the split's own
       const int row = s.test[i];

@@ -93,6 +93,20 @@ void walkTogether(const Tree& tree, const float* rows, int64_t stride, int32_t* 
     leafClass[k] = nodes[at[k]].left;
 }
 
+// Adds `tree`'s vote for each of the rows [begin, end) of x to votes (rows x classes).
+void addVotes(const Tree& tree, const FeatureMatrix& x, int64_t begin, int64_t end,
+              Eigen::MatrixXi& votes) {
+  int64_t i = begin;
+  for (; i + kWalkTogether <= end; i += kWalkTogether) {
+    int32_t leaf[kWalkTogether];
+    walkTogether(tree, &x(i, 0), x.cols(), leaf);
+    for (int k = 0; k < kWalkTogether; ++k)
+      ++votes(i + k, leaf[k]);
+  }
+  for (; i < end; ++i)
+    ++votes(i, predictRow(tree, x.row(i).data()));
+}
+
 // Scratch of one worker thread, reused for every tree it grows.
 struct alignas(64) Workspace {           // one cache-line-aligned slot per worker: no false sharing
   std::vector<uint32_t> multiplicity;    // bootstrap count per row
@@ -942,21 +956,21 @@ SortedColumns::~SortedColumns() = default;
 void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
                    const ForestOptions& options, Progress* progress, ThreadPool& pool) {
   checkTrainingInput(x.rows(), int(x.cols()), labels, classCount, options);
-  trainBinned(detail::binColumns(x, 256), labels, classCount, options, progress, pool);
+  trainBinned(detail::binColumns(x, 256), labels, classCount, options, progress, pool, nullptr);
 }
 
 void Forest::train(const SortedColumns& sorted, const std::vector<int>& rows,
                    const std::vector<int>& labels, int classCount, const ForestOptions& options,
-                   Progress* progress, ThreadPool& pool) {
+                   Progress* progress, ThreadPool& pool, HeldOutVotes* heldOut) {
   checkTrainingInput(int64_t(rows.size()), int(sorted.matrix().cols()), labels, classCount,
                      options);
   trainBinned(detail::binRows(sorted.matrix(), sorted.order(), rows, 256), labels, classCount,
-              options, progress, pool);
+              options, progress, pool, heldOut);
 }
 
 void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>& labels,
                          int classCount, const ForestOptions& options, Progress* progress,
-                         ThreadPool& pool) {
+                         ThreadPool& pool, HeldOutVotes* heldOut) {
   const int64_t n = data.rows;
   const int p = data.features;
   TrainContext ctx;
@@ -984,6 +998,16 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
 
   const TreeGrower::Kernels kernels = TreeGrower::kernelsFor(ctx);
   std::vector<Workspace> workspaces(size_t(pool.threadCount()));
+  if (heldOut) {
+    if (!heldOut->rows || heldOut->rows->cols() != p)
+      throw std::invalid_argument("Forest::train: held-out rows of " + std::to_string(p) +
+                                  " features expected");
+    heldOut->counts = Eigen::MatrixXi::Zero(heldOut->rows->rows(), classCount);
+  }
+  // Integer votes per worker, summed afterwards: the same for any thread count.
+  std::vector<Eigen::MatrixXi> workerVotes(
+      heldOut ? size_t(pool.threadCount()) : 0,
+      Eigen::MatrixXi::Zero(heldOut ? heldOut->rows->rows() : 0, classCount));
   pool.parallelFor(trees, [&](int64_t t, int worker) {
     if (progress && progress->cancelled()) throw Cancelled();
     Workspace& ws = workspaces[size_t(worker)];
@@ -994,6 +1018,8 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
     double* importance = treeImportance.data() + size_t(t) * size_t(p);
     Tree& tree = impl->trees[size_t(t)];
     TreeGrower(ctx, kernels, ws).grow(rng, tree, importance);
+    if (heldOut)
+      addVotes(tree, *heldOut->rows, 0, heldOut->rows->rows(), workerVotes[size_t(worker)]);
     if (options.computeOob) {
       ws.oob.clear();
       for (int64_t i = 0; i < n; ++i)
@@ -1035,6 +1061,9 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
     if (progress) progress->advance();
   });
 
+  if (heldOut)
+    for (const Eigen::MatrixXi& v : workerVotes)
+      heldOut->counts += v;
   impl->impurity.assign(size_t(p), 0.0);
   for (int t = 0; t < trees; ++t)  // in tree order: the same sums for any thread count
     for (int f = 0; f < p; ++f)
@@ -1078,17 +1107,8 @@ Eigen::MatrixXi Forest::voteCounts(const FeatureMatrix& x, ThreadPool* pool) con
   const int64_t blocks = (n + block - 1) / block;
   auto work = [&](int64_t b, int) {
     const int64_t begin = b * block, end = std::min(n, (b + 1) * block);
-    for (const Tree& tree : m.trees) {
-      int64_t i = begin;
-      for (; i + kWalkTogether <= end; i += kWalkTogether) {
-        int32_t leaf[kWalkTogether];
-        walkTogether(tree, &x(i, 0), x.cols(), leaf);
-        for (int k = 0; k < kWalkTogether; ++k)
-          ++votes(i + k, leaf[k]);
-      }
-      for (; i < end; ++i)
-        ++votes(i, predictRow(tree, x.row(i).data()));
-    }
+    for (const Tree& tree : m.trees)
+      addVotes(tree, x, begin, end, votes);
   };
   if (pool) {
     pool->parallelFor(blocks, work);

@@ -49,6 +49,13 @@ class SortedColumns {
   std::unique_ptr<const detail::ColumnOrder> order_;
 };
 
+// Rows that each tree votes on as soon as it is grown, while its nodes are still in cache (the
+// test rows of a cross-validation fold): counts = voteCounts(*rows) of the trained forest.
+struct HeldOutVotes {
+  const FeatureMatrix* rows = nullptr;
+  Eigen::MatrixXi counts;  // rows x classes, filled by train
+};
+
 class Forest {
  public:
   Forest();
@@ -66,10 +73,11 @@ class Forest {
   void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
              const ForestOptions& options, Progress* progress, ThreadPool& pool);
   // The same forest as the above on the rows `rows` of sorted.matrix() copied out (distinct, each
-  // among the rows sorted), without the copy and the sorts; labels[i] is row rows[i]'s.
+  // among the rows sorted), without the copy and the sorts; labels[i] is row rows[i]'s. With
+  // `heldOut`, also counts the trees' votes on its rows.
   void train(const SortedColumns& sorted, const std::vector<int>& rows,
              const std::vector<int>& labels, int classCount, const ForestOptions& options,
-             Progress* progress, ThreadPool& pool);
+             Progress* progress, ThreadPool& pool, HeldOutVotes* heldOut = nullptr);
 
   // Rows of x -> rows of vote fractions (n x classCount).
   Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const;
@@ -93,7 +101,8 @@ class Forest {
 
  private:
   void trainBinned(const detail::BinnedData& data, const std::vector<int>& labels, int classCount,
-                   const ForestOptions& options, Progress* progress, ThreadPool& pool);
+                   const ForestOptions& options, Progress* progress, ThreadPool& pool,
+                   HeldOutVotes* heldOut);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -374,17 +374,18 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
         if (folds[size_t(i)] != k) trainLabels.push_back(labels[size_t(i)]);
       }
       if (testRows.empty() || trainRows.empty()) continue;
-      Forest forest;
-      const int classes = isGesture ? int(study.gestures.size()) : int(study.emotions.size());
-      forest.train(sorted, trainRows, trainLabels, classes, options.forest, progress, pool);
       (isGesture ? testedG : testedE) += int64_t(testRows.size());
-      // The held-out trials at every fraction, predicted in one parallel pass.
+      // The held-out trials at every fraction, voted on by each tree as it is grown.
       const Eigen::Index m = Eigen::Index(testRows.size());
       FeatureMatrix xs(m * nf, p);
       for (int f = 0; f < nf; ++f)
         for (Eigen::Index r2 = 0; r2 < m; ++r2)
           xs.row(f * m + r2) = prefix[size_t(f)].row(testRows[size_t(r2)]);
-      const Eigen::MatrixXi votes = forest.voteCounts(xs, &pool);
+      Forest forest;
+      const int classes = isGesture ? int(study.gestures.size()) : int(study.emotions.size());
+      HeldOutVotes test{&xs, {}};
+      forest.train(sorted, trainRows, trainLabels, classes, options.forest, progress, pool, &test);
+      const Eigen::MatrixXi& votes = test.counts;
       for (int f = 0; f < nf; ++f)
         for (Eigen::Index r2 = 0; r2 < m; ++r2) {
           int best = 0;  // Forest::predict's argmax: ties go to the lowest class
