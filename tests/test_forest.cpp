@@ -176,7 +176,8 @@ TEST(Forest, RejectsBadTrainingInput) {
 }
 
 // Training on rows of presorted columns (cross-validation) is training on those rows copied out:
-// the same trees, for values with ties, signed zeros and more distinct values than bins.
+// the same trees, for values with ties, signed zeros and more distinct values than bins; the
+// held-out votes counted while training are the trained forest's votes.
 TEST(Forest, TrainingOnSortedColumnsIsTrainingOnTheRowsCopiedOut) {
   Data d = blobs(700, 5, 3, 1.0, 21);
   for (int i = 0; i < 700; ++i) {
@@ -204,8 +205,11 @@ TEST(Forest, TrainingOnSortedColumnsIsTrainingOnTheRowsCopiedOut) {
       copied.row(Eigen::Index(k)) = d.x.row(rows[k]);
     ta::Forest fromCopy, fromSorted;
     fromCopy.train(copied, labels, 3, o, nullptr, pool);
-    fromSorted.train(sorted, rows, labels, 3, o, nullptr, pool);
+    ta::HeldOutVotes heldOut{&d.x, {}};  // votes on every row, counted as each tree is grown
+    ta::ThreadPool two(2);
+    fromSorted.train(sorted, rows, labels, 3, o, nullptr, two, &heldOut);
     EXPECT_EQ(fromSorted.serialize(), fromCopy.serialize()) << "fold " << fold;
+    EXPECT_EQ(heldOut.counts, fromCopy.voteCounts(d.x)) << "fold " << fold;
   }
   // Rows outside the sorted ones, or repeated, are refused.
   std::vector<int> labels(2, 0);
