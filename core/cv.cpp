@@ -207,10 +207,10 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     ForestOptions fo = options.forest;
     fo.seed = deriveSeed(options.forest.seed, si);
     Forest forest;
-    HeldOutVotes test{&xs, {}};
+    HeldOutVotes test{&xs, {}, false};
     forest.train(*sorted[size_t(s.group)], s.train, yt, c, fo, progress, treePool, &test);
     const Eigen::MatrixXi& votes = test.counts;
-    const float trees = float(forest.treeCount());
+    const float trees = float(fo.trees);
     for (size_t i = 0; i < s.test.size(); ++i) {  // test rows are the split's own
       const int row = s.test[i];
       int best = 0;

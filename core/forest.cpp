@@ -58,16 +58,15 @@ struct Tree {
 };
 
 template <typename Fetch>
-int32_t leafClass(const Tree& tree, Fetch value) {
-  const Node* nodes = tree.nodes.data();
+int32_t leafClass(const Node* nodes, Fetch value) {
   int32_t i = 0;
   while (nodes[i].feature != kLeaf)
     i = nodes[i].left + (value(nodes[i]) ? 0 : 1);
   return nodes[i].left;
 }
 
-int predictRow(const Tree& tree, const float* row) {
-  return leafClass(tree, [row](const Node& n) { return row[n.feature] <= n.threshold; });
+int predictRow(const Node* nodes, const float* row) {
+  return leafClass(nodes, [row](const Node& n) { return row[n.feature] <= n.threshold; });
 }
 
 // kWalkTogether consecutive rows (row-major, `stride` floats apart) walk one tree in lock step:
@@ -75,8 +74,7 @@ int predictRow(const Tree& tree, const float* row) {
 // waits on each node in turn (a forest of 500 deep trees does not fit the caches). A row at its
 // leaf stays there; the walk ends when all are. Yields each row's leaf class.
 constexpr int kWalkTogether = 8;
-void walkTogether(const Tree& tree, const float* rows, int64_t stride, int32_t* leafClass) {
-  const Node* nodes = tree.nodes.data();
+void walkTogether(const Node* nodes, const float* rows, int64_t stride, int32_t* leafClass) {
   int32_t at[kWalkTogether] = {};
   for (bool moving = true; moving;) {
     moving = false;
@@ -93,18 +91,19 @@ void walkTogether(const Tree& tree, const float* rows, int64_t stride, int32_t* 
     leafClass[k] = nodes[at[k]].left;
 }
 
-// Adds `tree`'s vote for each of the rows [begin, end) of x to votes (rows x classes).
-void addVotes(const Tree& tree, const FeatureMatrix& x, int64_t begin, int64_t end,
+// Adds the vote of the tree `nodes` for each of the rows [begin, end) of x to votes (rows x
+// classes).
+void addVotes(const Node* nodes, const FeatureMatrix& x, int64_t begin, int64_t end,
               Eigen::MatrixXi& votes) {
   int64_t i = begin;
   for (; i + kWalkTogether <= end; i += kWalkTogether) {
     int32_t leaf[kWalkTogether];
-    walkTogether(tree, &x(i, 0), x.cols(), leaf);
+    walkTogether(nodes, &x(i, 0), x.cols(), leaf);
     for (int k = 0; k < kWalkTogether; ++k)
       ++votes(i + k, leaf[k]);
   }
   for (; i < end; ++i)
-    ++votes(i, predictRow(tree, x.row(i).data()));
+    ++votes(i, predictRow(nodes, x.row(i).data()));
 }
 
 // Scratch of one worker thread, reused for every tree it grows.
@@ -193,8 +192,10 @@ class TreeGrower {
         lanes_(fastPath_ ? lanes(ctx) : 0),
         kernels_(kernels) {}
 
-  // Grows one tree from the rows with multiplicity > 0; returns the impurity decrease per feature.
-  void grow(Rng& rng, Tree& tree, double* importance) {
+  // Grows one tree from the rows with multiplicity > 0 and adds the impurity decrease per feature
+  // to `importance`. Returns its nodes (valid until the workspace grows another tree), which are
+  // also copied into `tree` unless it is null.
+  const Node* grow(Rng& rng, Tree* tree, double* importance) {
     const detail::BinnedData& d = *ctx_.data;
     // The drawn rows, compacted without a branch (about a third of the rows are not drawn).
     const uint32_t allRows = uint32_t(d.rows);
@@ -251,7 +252,8 @@ class TreeGrower {
       else
         processNode<false>(job, rng, importance);
     }
-    tree.nodes.assign(ws_.nodes.begin(), ws_.nodes.end());
+    if (tree) tree->nodes.assign(ws_.nodes.begin(), ws_.nodes.end());
+    return ws_.nodes.data();
   }
 
  private:
@@ -984,17 +986,22 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
   ctx.weighted = !options.classWeights.empty();
   ctx.classWeight = options.classWeights;
 
+  // Only the held-out votes are wanted: the trees are voted on and dropped, and this forest
+  // stays as it was.
+  const bool keep = !heldOut || heldOut->keepForest;
+  const bool computeOob = keep && options.computeOob;
   auto impl = std::make_unique<Impl>();
   impl->classes = classCount;
   impl->features = p;
   const int trees = options.trees;
-  impl->trees.resize(size_t(trees));
-  // Row t: tree t's impurity decrease per feature (one allocation, not one per tree).
-  std::vector<double> treeImportance(size_t(trees) * size_t(p), 0.0);
+  if (keep) impl->trees.resize(size_t(trees));
+  // Row t: tree t's impurity decrease per feature (one allocation, not one per tree); without
+  // keeping the forest, one scratch row per worker.
+  std::vector<double> treeImportance(size_t(keep ? trees : pool.threadCount()) * size_t(p), 0.0);
   // OOB: per tree, the (row, predicted class) of its out-of-bag rows, and the accuracy drop per
   // permuted feature; reduced in tree order afterwards.
-  std::vector<std::vector<std::pair<uint32_t, int32_t>>> treeOob(options.computeOob ? trees : 0);
-  std::vector<std::vector<double>> treePermDrop(options.computeOob ? trees : 0);
+  std::vector<std::vector<std::pair<uint32_t, int32_t>>> treeOob(computeOob ? trees : 0);
+  std::vector<std::vector<double>> treePermDrop(computeOob ? trees : 0);
 
   const TreeGrower::Kernels kernels = TreeGrower::kernelsFor(ctx);
   std::vector<Workspace> workspaces(size_t(pool.threadCount()));
@@ -1015,12 +1022,12 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
     ws.multiplicity.assign(size_t(n), 0);
     for (int64_t i = 0; i < n; ++i)
       ++ws.multiplicity[rng.below(uint32_t(n))];
-    double* importance = treeImportance.data() + size_t(t) * size_t(p);
-    Tree& tree = impl->trees[size_t(t)];
-    TreeGrower(ctx, kernels, ws).grow(rng, tree, importance);
+    double* importance = treeImportance.data() + size_t(keep ? t : worker) * size_t(p);
+    const Node* nodes = TreeGrower(ctx, kernels, ws)
+                            .grow(rng, keep ? &impl->trees[size_t(t)] : nullptr, importance);
     if (heldOut)
-      addVotes(tree, *heldOut->rows, 0, heldOut->rows->rows(), workerVotes[size_t(worker)]);
-    if (options.computeOob) {
+      addVotes(nodes, *heldOut->rows, 0, heldOut->rows->rows(), workerVotes[size_t(worker)]);
+    if (computeOob) {
       ws.oob.clear();
       for (int64_t i = 0; i < n; ++i)
         if (ws.multiplicity[size_t(i)] == 0) ws.oob.push_back(uint32_t(i));
@@ -1028,8 +1035,8 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
       out.reserve(ws.oob.size());
       int64_t correct = 0;
       for (uint32_t row : ws.oob) {
-        const int32_t cls =
-            leafClass(tree, [&](const Node& nd) { return data.column(nd.feature)[row] <= nd.bin; });
+        const int32_t cls = leafClass(
+            nodes, [&](const Node& nd) { return data.column(nd.feature)[row] <= nd.bin; });
         out.emplace_back(row, cls);
         correct += cls == labels[row];
       }
@@ -1048,7 +1055,7 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
           for (size_t q = 0; q < ws.oob.size(); ++q) {
             const uint32_t row = ws.oob[q];
             const uint8_t shuffled = ws.permutedCodes[q];
-            const int32_t cls = leafClass(tree, [&](const Node& nd) {
+            const int32_t cls = leafClass(nodes, [&](const Node& nd) {
               const uint8_t code = nd.feature == f ? shuffled : data.column(nd.feature)[row];
               return code <= nd.bin;
             });
@@ -1064,12 +1071,13 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
   if (heldOut)
     for (const Eigen::MatrixXi& v : workerVotes)
       heldOut->counts += v;
+  if (!keep) return;
   impl->impurity.assign(size_t(p), 0.0);
   for (int t = 0; t < trees; ++t)  // in tree order: the same sums for any thread count
     for (int f = 0; f < p; ++f)
       impl->impurity[size_t(f)] +=
           treeImportance[size_t(t) * size_t(p) + size_t(f)] / double(trees);
-  if (options.computeOob) {
+  if (computeOob) {
     std::vector<int32_t> votes(size_t(n) * size_t(classCount), 0);
     for (const auto& list : treeOob)
       for (const auto& [row, cls] : list)
@@ -1108,7 +1116,7 @@ Eigen::MatrixXi Forest::voteCounts(const FeatureMatrix& x, ThreadPool* pool) con
   auto work = [&](int64_t b, int) {
     const int64_t begin = b * block, end = std::min(n, (b + 1) * block);
     for (const Tree& tree : m.trees)
-      addVotes(tree, x, begin, end, votes);
+      addVotes(tree.nodes.data(), x, begin, end, votes);
   };
   if (pool) {
     pool->parallelFor(blocks, work);

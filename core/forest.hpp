@@ -54,6 +54,9 @@ class SortedColumns {
 struct HeldOutVotes {
   const FeatureMatrix* rows = nullptr;
   Eigen::MatrixXi counts;  // rows x classes, filled by train
+  // false: only the votes are wanted. The trees are dropped once they have voted (no copies, no
+  // importance, no OOB) and the forest is left as it was.
+  bool keepForest = true;
 };
 
 class Forest {

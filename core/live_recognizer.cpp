@@ -383,7 +383,7 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
           xs.row(f * m + r2) = prefix[size_t(f)].row(testRows[size_t(r2)]);
       Forest forest;
       const int classes = isGesture ? int(study.gestures.size()) : int(study.emotions.size());
-      HeldOutVotes test{&xs, {}};
+      HeldOutVotes test{&xs, {}, false};
       forest.train(sorted, trainRows, trainLabels, classes, options.forest, progress, pool, &test);
       const Eigen::MatrixXi& votes = test.counts;
       for (int f = 0; f < nf; ++f)

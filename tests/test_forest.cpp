@@ -210,6 +210,11 @@ TEST(Forest, TrainingOnSortedColumnsIsTrainingOnTheRowsCopiedOut) {
     fromSorted.train(sorted, rows, labels, 3, o, nullptr, two, &heldOut);
     EXPECT_EQ(fromSorted.serialize(), fromCopy.serialize()) << "fold " << fold;
     EXPECT_EQ(heldOut.counts, fromCopy.voteCounts(d.x)) << "fold " << fold;
+    ta::HeldOutVotes votesOnly{&d.x, {}, false};  // the trees vote and are dropped
+    ta::Forest untouched;
+    untouched.train(sorted, rows, labels, 3, o, nullptr, two, &votesOnly);
+    EXPECT_EQ(votesOnly.counts, heldOut.counts) << "fold " << fold;
+    EXPECT_EQ(untouched.treeCount(), 0);
   }
   // Rows outside the sorted ones, or repeated, are refused.
   std::vector<int> labels(2, 0);
