@@ -106,6 +106,18 @@ void addVotes(const Node* nodes, const FeatureMatrix& x, int64_t begin, int64_t 
     ++votes(i, predictRow(nodes, x.row(i).data()));
 }
 
+// Copies n 32-bit words. Most nodes are small, and for them a plain loop beats the call to
+// memmove that std::copy (and the compiler, for a plain loop) makes of it.
+__attribute__((optimize("no-tree-loop-distribute-patterns"))) inline void copyWords(
+    const uint32_t* from, uint32_t n, uint32_t* to) {
+  if (n > 64) {
+    std::copy(from, from + n, to);
+    return;
+  }
+  for (uint32_t i = 0; i < n; ++i)
+    to[i] = from[i];
+}
+
 // Scratch of one worker thread, reused for every tree it grows.
 struct alignas(64) Workspace {           // one cache-line-aligned slot per worker: no false sharing
   std::vector<uint32_t> multiplicity;    // bootstrap count per row
@@ -344,7 +356,7 @@ class TreeGrower {
         lo += goesLeft;
         r += !goesLeft;
       }
-      std::copy(cdRight, cdRight + r, cd + lo);
+      copyWords(cdRight, r, cd + lo);
     } else {
       for (uint32_t j = job.start; j < job.end; ++j) {
         const uint32_t row = ix[j];
@@ -355,7 +367,7 @@ class TreeGrower {
         r += !goesLeft;
       }
     }
-    std::copy(right, right + r, ix + lo);
+    copyWords(right, r, ix + lo);
     const detail::BinnedData& d = *ctx_.data;
     Node& node = ws_.nodes[size_t(job.node)];
     node.feature = uint16_t(best.feature);
