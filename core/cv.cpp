@@ -65,9 +65,6 @@ struct Split {
   int group = 0;  // the rows its training rows are drawn from (crossValidate's `groups`)
 };
 
-// Training sets up to this size grow whole forests per worker (see crossValidate).
-constexpr size_t kSmallForestRows = 1000;
-
 Eigen::MatrixXd rowNormalise(const Eigen::MatrixXd& m) {
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(m.rows(), m.cols());
   for (int r = 0; r < m.rows(); ++r) {
@@ -175,16 +172,14 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   }
 
   // Each split's forest has its own seed stream, so splits are independent of one another and
-  // the result is the same however they are scheduled. Many small forests (the per-participant
-  // mode: 310 of ~70 rows) are grown one per worker, each on one thread: their trees take
-  // microseconds, too little to share out. Otherwise the trees of one forest are shared out,
-  // which also keeps one forest in memory at a time.
+  // the result is the same however they are scheduled. With at least 4 splits per thread, each
+  // worker grows whole forests on one thread, one split after another: the per-participant
+  // mode's 310 forests of ~70 rows have trees of microseconds, too little to share out, and a
+  // pooled 10-fold CV is ~3.5% faster than with each forest's trees shared out (no forest is
+  // kept, so two at once cost only their binned rows). Otherwise the trees of one forest are
+  // shared out.
   const int threads = ThreadPool::resolveThreads(options.forest.threads);
-  size_t largestTraining = 0;
-  for (const Split& s : splits)
-    largestTraining = std::max(largestTraining, s.train.size());
-  const bool forestPerWorker =
-      threads > 1 && splits.size() >= size_t(4 * threads) && largestTraining <= kSmallForestRows;
+  const bool forestPerWorker = threads > 1 && splits.size() >= size_t(4 * threads);
   ThreadPool pool(threads);
   std::vector<std::unique_ptr<ThreadPool>> serial;
   if (forestPerWorker)
