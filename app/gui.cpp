@@ -483,12 +483,12 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
       liveAwaited = false;
     }
     const auto t = Clock::now();
-    // Three frames, as ever, but only the last one rasterised: the earlier ones settle the
-    // layout (the first one's window focus and sizes differ, ARCHITECTURE.md).
-    for (int f = 0; f < 3; ++f) {
+    // Two frames, only the second one rasterised: the first one's window focus and sizes differ
+    // (ARCHITECTURE.md). A third changed no pixel of any view (goldens, default study).
+    for (int f = 0; f < 2; ++f) {
       platform.beginFrame(0);
       app.frame(name);
-      if (f < 2)
+      if (f < 1)
         platform.discardFrame();
       else
         platform.endFrame();
