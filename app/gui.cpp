@@ -433,13 +433,18 @@ App::FrameStats App::frameStats() const {
   return s;
 }
 
-std::vector<io::Image> renderViews(const RenderRequest& request) {
+PlatformOptions screenshotPlatformOptions(int width, int height, float scale) {
   PlatformOptions po;
-  po.width = request.width;
-  po.height = request.height;
-  po.scale = request.scale;
+  po.width = width;
+  po.height = height;
+  po.scale = scale;
   po.fixedDeltaTime = 1.0f / 60.0f;
-  auto platform = createHeadlessPlatform(po);
+  return po;
+}
+
+std::vector<io::Image> renderViews(const RenderRequest& request) {
+  auto platform = createHeadlessPlatform(
+      screenshotPlatformOptions(request.width, request.height, request.scale));
   return renderViews(*platform, request);
 }
 
@@ -533,11 +538,8 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   // context (one core, ~0.2 s) overlap the study, and the views render while the live demo
   // computes. The promises are declared after the future, so that if anything below throws they
   // break first (the renderer stops waiting) and the future's destructor then joins the thread.
-  PlatformOptions po;
-  po.width = options.width;
-  po.height = options.height;
-  po.scale = options.scale;
-  po.fixedDeltaTime = 1.0f / 60.0f;
+  const PlatformOptions po =
+      screenshotPlatformOptions(options.width, options.height, options.scale);
   RenderStats renderStats;
   double platformSeconds = 0;
   std::future<std::vector<io::Image>> rendering;

@@ -165,6 +165,8 @@ struct RenderRequest {
   // When set: per requested view, the messages it showed (views::messagesShown()).
   std::vector<std::vector<std::string>>* messages = nullptr;
 };
+// The headless platform the screenshots use: that size and scale, a fixed 1/60 s per frame.
+PlatformOptions screenshotPlatformOptions(int width, int height, float scale);
 // Returns one image per requested view, in order. The first form creates a headless platform.
 std::vector<io::Image> renderViews(const RenderRequest& request);
 std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& request);

@@ -214,12 +214,7 @@ int main(int argc, char** argv) {
   const auto t0 = Clock::now();
   Session s;
   s.study = std::make_shared<const Study>(app::openStudyOrDefault(""));
-  app::PlatformOptions po;
-  po.width = 1280;
-  po.height = 800;
-  po.scale = 1;
-  po.fixedDeltaTime = 1.0f / 60.0f;
-  s.platform = app::createHeadlessPlatform(po);
+  s.platform = app::createHeadlessPlatform(app::screenshotPlatformOptions(1280, 800, 1));
   s.app = std::make_unique<app::App>(*s.platform, s.study, "", s.full);
   session = &s;
   // Something to show: a quick analysis (50 trees) through the app's own trainer; the views then
