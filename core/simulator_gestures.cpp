@@ -539,7 +539,7 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
                         .max(0.0f)
                         .square();
     }
-    // Each sensor's noise draw: 12 bits of a random word, five words' worth per 64-bit draw.
+    // Each sensor's noise: 12 bits of a 64-bit random draw, five sensors to a draw.
     for (int i = 0; i < nSensors; i += 5) {
       uint64_t r = rng.next();
       for (int j = i; j < std::min(nSensors, i + 5); ++j, r >>= 12)
