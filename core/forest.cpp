@@ -145,6 +145,7 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
     uint32_t start, end;
     int32_t node;
     int32_t depth;
+    uint64_t localRows;  // presorted trees: the node's local rows (detail::PresortedTree)
   };
   // Nodes still to grow, depth first: at most one pending right sibling per level, so never more
   // than rows + 1 entries; sized once per workspace, used through stackTop (no push_back and
@@ -153,6 +154,7 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
   size_t stackTop = 0;
   std::vector<uint32_t> oob;
   std::vector<uint8_t> permutedCodes;
+  detail::PresortedTree presorted;  // the tree's tables when it is presorted (TreeGrower::grow)
 };
 
 struct TrainContext {
@@ -212,16 +214,20 @@ class TreeGrower {
     // The drawn rows, compacted without a branch (about a third of the rows are not drawn).
     const uint32_t allRows = uint32_t(d.rows);
     ws_.index.resize(allRows);
-    uint32_t drawn = 0;
+    uint32_t drawn = 0, drawBits = 0;
     for (uint32_t i = 0; i < allRows; ++i) {
       ws_.index[drawn] = i;
       drawn += ws_.multiplicity[i] > 0;
+      drawBits |= ws_.multiplicity[i];
     }
     ws_.index.resize(drawn);
     ws_.nodes.clear();
     ws_.nodes.emplace_back();
     if (ws_.stack.size() < ws_.index.size() + 2) ws_.stack.resize(ws_.index.size() + 2);
-    ws_.stack[0] = {0, uint32_t(ws_.index.size()), 0, 0};
+    presorted_ = fastPath_ && kernels_.presortedScore[0][0] && !d.orderedRows.empty() &&
+                 drawn <= uint32_t(detail::kPresortedTreeRows) &&
+                 drawBits <= detail::kTinyNodeMaxDraws;
+    ws_.stack[0] = {0, drawn, 0, 0, presorted_ ? presortTree(drawn) : 0};
     ws_.stackTop = 1;
     ws_.featurePerm.resize(size_t(d.features));
     std::iota(ws_.featurePerm.begin(), ws_.featurePerm.end(), 0);
@@ -269,6 +275,25 @@ class TreeGrower {
   }
 
  private:
+  // The presorted tables of the tree's `drawn` rows (ws_.index); returns the root's local rows.
+  uint64_t presortTree(uint32_t drawn) {
+    const detail::BinnedData& d = *ctx_.data;
+    detail::PresortedTree& tree = ws_.presorted;
+    std::fill(std::begin(tree.localOf), std::end(tree.localOf), uint8_t(detail::kNotDrawn));
+    for (uint32_t j = 0; j < drawn; ++j) {
+      const uint32_t row = ws_.index[j];
+      tree.localOf[row] = uint8_t(j);
+      tree.row[j] = uint8_t(row);
+      tree.cls[j] = uint8_t((*ctx_.labels)[row]);
+      tree.draws[j] = uint8_t(ws_.multiplicity[row]);
+    }
+    const size_t bytes = size_t(d.features) * detail::kPresortedTreeRows;
+    tree.order.resize(bytes);
+    tree.codes.resize(bytes);
+    detail::presortTree(d.orderedRows.data(), d.orderedCodes.data(), d.features, tree);
+    return drawn >= 64 ? ~uint64_t(0) : (uint64_t(1) << drawn) - 1;
+  }
+
   template <bool Weighted>
   void processNode(const Workspace::Pending& job, Rng& rng, double* importance) {
     using W = typename Sweeper<Weighted>::W;
@@ -376,6 +401,11 @@ class TreeGrower {
     const int32_t child = int32_t(ws_.nodes.size());
     node.left = child;
     importance[size_t(best.feature)] += best.score - double(sumSq) / double(total);
+    uint64_t leftRows = 0, rightRows = 0;
+    if (presorted_) {
+      leftRows = job.localRows & detail::nodeRowsAtMost(col, ws_.presorted, best.bin);
+      rightRows = job.localRows & ~leftRows;
+    }
     ws_.nodes.emplace_back();
     ws_.nodes.emplace_back();
     // A pure leaf draws no random number (no tie to break), so growing it here instead of from
@@ -388,11 +418,11 @@ class TreeGrower {
     if (rightPure)
       ws_.nodes[size_t(child) + 1].left = int32_t(anyRight >> detail::kKeyClassShift);
     else
-      ws_.stack[ws_.stackTop++] = {lo, job.end, child + 1, job.depth + 1};
+      ws_.stack[ws_.stackTop++] = {lo, job.end, child + 1, job.depth + 1, rightRows};
     if (leftPure)
       ws_.nodes[size_t(child)].left = int32_t(anyLeft >> detail::kKeyClassShift);
     else
-      ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1};
+      ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1, leftRows};
   }
 
   template <typename W>
@@ -466,7 +496,10 @@ class TreeGrower {
           d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
         const int i = __builtin_ctzll(lanes), b = i >> segmentBits;
-        if (!detail::beatsScore(scores.num[i], scores.den[i], best.score)) continue;
+        const bool taken = k == 0 ? detail::beatsScore(scores.num[i], scores.den[i],
+                                                       scores.quotient[i], best.score)
+                                  : detail::beatsScore(scores.num[i], scores.den[i], best.score);
+        if (!taken) continue;
         best.feature = feature[b];
         best.bin = scores.code[i];
         if (best.score >= double(node.total)) {  // see tinyNodeSplit
@@ -486,7 +519,7 @@ class TreeGrower {
   static constexpr int kTinyBatch = 6;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
   static constexpr int kWideTinyBatch = 3;  // 33-64 rows: four registers a candidate
   Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
-                      const detail::NodeClasses& node) {
+                      uint64_t localRows, const detail::NodeClasses& node) {
     const detail::BinnedData& d = *ctx_.data;
     const int mtry = std::min(ctx_.mtry, d.features);
     Split best;
@@ -497,13 +530,25 @@ class TreeGrower {
       const int batch = k == 0 ? 1 : std::min(largestBatch, mtry - k);
       const Rng before = rng;
       int feature[kTinyBatch], swappedWith[kTinyBatch];
-      const uint8_t* cols[kTinyBatch];
+      const uint8_t* cols[kTinyBatch];  // or the presorted order
+      const uint8_t* presortedCodes[kTinyBatch];
       for (int b = 0; b < batch; ++b) {
         feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
-        cols[b] = d.column(feature[b]);  // a constant column has no boundary: nothing beats
+        // A constant column has no boundary: nothing beats.
+        if (presorted_) {
+          const size_t at = size_t(feature[b]) * detail::kPresortedTreeRows;
+          cols[b] = ws_.presorted.order.data() + at;
+          presortedCodes[b] = ws_.presorted.codes.data() + at;
+        } else {
+          cols[b] = d.column(feature[b]);
+        }
       }
-      kernels_.tinyScore[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score,
-                                               scores);
+      if (presorted_)
+        kernels_.presortedScore[registers][batch - 1](
+            cols, presortedCodes, localRows, ws_.presorted, int(m), node, best.score, scores);
+      else
+        kernels_.tinyScore[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score,
+                                                 scores);
       // The boundaries that beat the floor, in the one-at-a-time search's order (candidate by
       // candidate, codes ascending), packed into words of `perWord` candidates: one loop over all
       // of them rather than one per candidate (each loop's exit is a mispredicted branch).
@@ -516,7 +561,10 @@ class TreeGrower {
           const int bit = __builtin_ctzll(lanes);
           const int b = first + (bit >> (4 + registers)), i = bit & (lanesPerCandidate - 1);
           const detail::TinyNodeScores& s = scores[b];
-          if (!detail::beatsScore(s.num[i], s.den[i], best.score)) continue;
+          const bool taken = k == 0
+                                 ? detail::beatsScore(s.num[i], s.den[i], s.quotient[i], best.score)
+                                 : detail::beatsScore(s.num[i], s.den[i], best.score);
+          if (!taken) continue;
           best.feature = feature[b];
           best.bin = s.code[i];
           // Both children pure: nothing later can beat it (its score is the node's total, and
@@ -564,7 +612,7 @@ class TreeGrower {
     }
     if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0])
       return segmentedTinySplit(rng, idx, classDraws, m, node);
-    if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, node);
+    if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, job.localRows, node);
     uint32_t* keys = ws_.keys32.data();
     for (int k = 0; k < mtry; ++k) {
       const int f = drawCandidate(k, rng);
@@ -791,6 +839,20 @@ class TreeGrower {
     return nullptr;
   }
 
+  using PresortedKernel = void (*)(const uint8_t* const*, const uint8_t* const*, uint64_t,
+                                   const detail::PresortedTree&, int, const detail::NodeClasses&,
+                                   double, detail::TinyNodeScores*);
+  template <int Batch, int Rows>
+  static PresortedKernel presortedKernel(int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx512Presorted() && lanes > 0)
+      return lanes == 16 ? &detail::scorePresortedTinyNodeAvx512<16, Batch, Rows>
+                         : &detail::scorePresortedTinyNodeAvx512<32, Batch, Rows>;
+#endif
+    (void)lanes;
+    return nullptr;
+  }
+
   using SegmentKernel = void (*)(const uint8_t*, const int32_t*, int, const uint32_t*,
                                  const uint32_t*, int, const detail::NodeClasses&, double,
                                  detail::TinySegmentScores*);
@@ -823,13 +885,17 @@ class TreeGrower {
     // [nodes of up to 16, 32, 64 rows][scoring 1 to kTinyBatch candidates at once (64 rows: up
     // to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or histogram.
     TinyNodeKernel tinyScore[3][kTinyBatch];
+    // The same for presorted trees; null: not this CPU (cpuHasAvx512Presorted).
+    PresortedKernel presortedScore[3][kTinyBatch];
     // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
     std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2][2];
   };
 
  private:
   const bool fastPath_;
-  const int lanes_;  // 0 off the fast path, where no kernel of kernels_ is used
+  const int lanes_;
+  bool presorted_ = false;  // this tree's tiny nodes take the presorted kernels  // 0 off the fast
+                            // path, where no kernel of kernels_ is used
   const Kernels& kernels_;
 };
 
@@ -842,6 +908,11 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
            {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
             tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
            {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
+          {{presortedKernel<1, 16>(l), presortedKernel<2, 16>(l), presortedKernel<3, 16>(l),
+            presortedKernel<4, 16>(l), presortedKernel<5, 16>(l), presortedKernel<6, 16>(l)},
+           {presortedKernel<1, 32>(l), presortedKernel<2, 32>(l), presortedKernel<3, 32>(l),
+            presortedKernel<4, 32>(l), presortedKernel<5, 32>(l), presortedKernel<6, 32>(l)},
+           {presortedKernel<1, 64>(l), presortedKernel<2, 64>(l), presortedKernel<3, 64>(l)}},
           {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
            {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};
 }

@@ -20,6 +20,9 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <vector>
+
+#include "core/forest_binning.hpp"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -52,6 +55,13 @@ struct Boundary {
 inline bool beatsScore(double num, double den, double& bestScore) {
   if (!(num > bestScore * den)) return false;
   bestScore = num / den;
+  return true;
+}
+// The same with num / den computed beforehand (by a kernel): no division in the chain from one
+// boundary's comparison to the next.
+inline bool beatsScore(double num, double den, double quotient, double& bestScore) {
+  if (!(num > bestScore * den)) return false;
+  bestScore = quotient;
   return true;
 }
 
@@ -463,6 +473,7 @@ struct TinyNodeScores {
   alignas(64) double num[kTinyNode];  // improves()'s numerator and denominator, as it rounds them
   alignas(64) double den[kTinyNode];
   alignas(64) int32_t code[kTinyNode];
+  alignas(64) double quotient[kTinyNode];  // num / den at boundaries: a node's first call only
   uint64_t beatsFloor;  // the boundary lanes that beat the floor they were scored with (and
                         // that can improve on the best at all, see possibleRecords)
 };
@@ -684,10 +695,10 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__
 // q >= the best before it. So a lane whose q is below (1 - 1e-12) x the largest q before it (or
 // the floor) is never taken, and need not be re-scored: in the first candidate of a node,
 // where every boundary beats the floor, this leaves about ln(rows) of them. parts[h]: lanes
-// 8h..8h+7.
+// 8h..8h+7. Stores q at the boundaries (quotient[8h..8h+7]).
 template <int Halves>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline uint64_t possibleRecords(
-    const ScoreParts* parts, uint64_t boundary, double floor) {
+    const ScoreParts* parts, uint64_t boundary, double floor, double* quotient) {
   const __m512d none = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
   const __m512d margin = _mm512_set1_pd(1 - 1e-12);
   __m512d before = _mm512_set1_pd(floor);
@@ -696,6 +707,7 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline uint64_t possibleRecords
   for (int h = 0; h < Halves; ++h) {
     const __m512d q = _mm512_mask_div_round_pd(none, __mmask8(boundary >> (8 * h)), parts[h].num,
                                                parts[h].den, kNearest);
+    _mm512_store_pd(quotient + 8 * h, q);
     const __m512d largest = largestBefore(q, before);
     possible |= uint64_t(_mm512_cmp_pd_mask(q, _mm512_mul_pd(largest, margin), _CMP_GE_OQ))
                 << (8 * h);
@@ -704,40 +716,14 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline uint64_t possibleRecords
   return possible;
 }
 
-// Scores B candidate columns of one node of m <= Rows (16, 32 or 64) rows: cols[b]; idx[0..m): the
-// node's rows; classDraws[q] = class << 16 | draws of row idx[q]; node.count has L (16 or 32)
-// zero-padded lanes.
-template <int L, int B, int Rows>
-__attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const* cols,
-                                                           const uint32_t* idx,
-                                                           const uint32_t* classDraws, int m,
-                                                           const NodeClasses& node, double floor,
-                                                           TinyNodeScores* out) {
-  static_assert(L == 16 || L == 32);
-  static_assert(Rows == 16 || Rows == 32 || Rows == 64);
-  constexpr int R = Rows / 16;
-  const uint64_t rowMask = m >= 64 ? ~uint64_t(0) : (uint64_t(1) << m) - 1;
-  const __m512i byteMask = _mm512_set1_epi32(0xFF);
-  // Lanes past m sort last (above any real key: their class is 0xFF) and carry no draws.
-  const __m512i padding = _mm512_set1_epi32(int32_t(0xFFFF0000u));
-  __mmask16 rows[R];
-  __m512i index[R], payload[R];
-#pragma GCC unroll 8
-  for (int r = 0; r < R; ++r) {
-    rows[r] = __mmask16(rowMask >> (16 * r));
-    index[r] = _mm512_maskz_loadu_epi32(rows[r], idx + 16 * r);
-    payload[r] = _mm512_maskz_loadu_epi32(rows[r], classDraws + 16 * r);
-  }
-  __m512i sorted[B * R];
-#pragma GCC unroll 16
-  for (int i = 0; i < B * R; ++i) {
-    const int b = i / R, r = i % R;
-    const __m512i codes = _mm512_and_si512(
-        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), rows[r], index[r], cols[b], 1),
-        byteMask);
-    sorted[i] = _mm512_mask_or_epi32(padding, rows[r], _mm512_slli_epi32(codes, 24), payload[r]);
-  }
-  sortKeys<B, R>(sorted);
+// The scoring steps of the tiny-node kernels, from each candidate's rows in ascending code order:
+// rowsOf(b * R + r) takes apart candidate b's rows 16 r .. 16 r + 15. Lanes past the node's m
+// rows may hold anything: no boundary is scored there, and the prefix sums and class masks of a
+// lane only reach back. Called in the loop over candidates, so that only one candidate's rows
+// are taken apart at a time (few registers live).
+template <int L, int B, int R, typename RowsOf>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
+    RowsOf rowsOf, int m, const NodeClasses& node, double floor, TinyNodeScores* out) {
   const __m512i count0 = _mm512_loadu_si512(node.count);
   const __m512i count1 = L == 32 ? _mm512_loadu_si512(node.count + 16) : count0;
   const __m512i sumSq = _mm512_set1_epi32(int32_t(node.sumSq));
@@ -751,7 +737,7 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
     __mmask16 plane[R][3];
 #pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
-      const UnpackedKeys k = unpackKeys(sorted[b * R + r]);
+      const UnpackedKeys k = rowsOf(b * R + r);
       code[r] = k.code;
       cls[r] = k.cls;
       draws[r] = k.draws;
@@ -796,8 +782,179 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
     }
     o.beatsFloor = boundary & beaten;
     // A node's first candidate, alone in its call, has every boundary above the floor.
-    if constexpr (B == 1) o.beatsFloor &= possibleRecords<2 * R>(parts, boundary, floor);
+    if constexpr (B == 1)
+      o.beatsFloor &= possibleRecords<2 * R>(parts, boundary, floor, o.quotient);
   }
+}
+
+// Scores B candidate columns of one node of m <= Rows (16, 32 or 64) rows: cols[b]; idx[0..m): the
+// node's rows; classDraws[q] = class << 16 | draws of row idx[q]; node.count has L (16 or 32)
+// zero-padded lanes.
+template <int L, int B, int Rows>
+__attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const* cols,
+                                                           const uint32_t* idx,
+                                                           const uint32_t* classDraws, int m,
+                                                           const NodeClasses& node, double floor,
+                                                           TinyNodeScores* out) {
+  static_assert(L == 16 || L == 32);
+  static_assert(Rows == 16 || Rows == 32 || Rows == 64);
+  constexpr int R = Rows / 16;
+  const uint64_t rowMask = m >= 64 ? ~uint64_t(0) : (uint64_t(1) << m) - 1;
+  const __m512i byteMask = _mm512_set1_epi32(0xFF);
+  // Lanes past m sort last (above any real key: their class is 0xFF) and carry no draws.
+  const __m512i padding = _mm512_set1_epi32(int32_t(0xFFFF0000u));
+  __mmask16 rows[R];
+  __m512i index[R], payload[R];
+#pragma GCC unroll 8
+  for (int r = 0; r < R; ++r) {
+    rows[r] = __mmask16(rowMask >> (16 * r));
+    index[r] = _mm512_maskz_loadu_epi32(rows[r], idx + 16 * r);
+    payload[r] = _mm512_maskz_loadu_epi32(rows[r], classDraws + 16 * r);
+  }
+  __m512i sorted[B * R];
+#pragma GCC unroll 16
+  for (int i = 0; i < B * R; ++i) {
+    const int b = i / R, r = i % R;
+    const __m512i codes = _mm512_and_si512(
+        _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), rows[r], index[r], cols[b], 1),
+        byteMask);
+    sorted[i] = _mm512_mask_or_epi32(padding, rows[r], _mm512_slli_epi32(codes, 24), payload[r]);
+  }
+  sortKeys<B, R>(sorted);
+  const auto rowsOf = [&](int i) __attribute__((TA_AVX512_TARGET, always_inline)) {
+    return unpackKeys(sorted[i]);
+  };
+  scoreTinyNodeRows<L, B, R>(rowsOf, m, node, floor, out);
+}
+
+// Trees of at most kPresortedTreeRows drawn rows of a forest of at most kPresortedRows rows (every
+// per-participant forest), with AVX-512 VBMI2 and BITALG: the tiny-node kernels read each
+// candidate's rows already in order of code instead of gathering and sorting them.
+// - Per forest (binRows): each column's rows in order of code, and those codes.
+// - Per tree (presortTree): the tree's drawn rows numbered 0..u-1 ("local rows", ascending);
+//   each column's local rows in order of code, and their codes, 64 bytes a column: a byte
+//   lookup (vpermi2b) of the forest's order through the local numbers, compressed (vpcompressb).
+// - Per node: the bit mask of its local rows. A candidate's node rows in order are its tree
+//   order compressed by the mask (vpshufbitqmb tests each row's bit); their class and draws are
+//   byte lookups (vpermb) by local row; the children's masks are one compare of the split
+//   column's codes of the local rows (nodeRowsAtMost).
+// Rows with equal codes come in another order than the sort's, which changes no score at a
+// boundary (a prefix sum over the same rows), so the scores are those of scoreTinyNodeAvx512.
+constexpr int kPresortedTreeRows = 64;
+constexpr int kNotDrawn = 0xFF;  // local number of a row the tree did not draw
+
+struct PresortedTree {
+  alignas(64) uint8_t cls[kPresortedTreeRows];    // class of each local row
+  alignas(64) uint8_t draws[kPresortedTreeRows];  // and its draws
+  alignas(64) uint8_t row[kPresortedTreeRows];    // and its row of the forest's data
+  alignas(64) uint8_t localOf[kPresortedRows];    // per row of the data: its local row, kNotDrawn
+  // order[f * 64 + k]: the local row with the k-th smallest code of column f; codes: that code.
+  // Past the tree's rows: local row 63 (never in a node of fewer rows) and code 0xFF.
+  std::vector<uint8_t> order, codes;
+};
+
+#define TA_PRESORTED_TARGET                                                                 \
+  target(                                                                                   \
+      "avx512f,avx512cd,avx512bw,avx512dq,avx512vl,avx512vpopcntdq,avx512vbmi,avx512vbmi2," \
+      "avx512bitalg")
+
+// tree.order and tree.codes of every column, from the forest's per-column order (orderedRows,
+// orderedCodes: kPresortedRows bytes a column) and tree.localOf.
+__attribute__((TA_PRESORTED_TARGET)) inline void presortTree(const uint8_t* orderedRows,
+                                                             const uint8_t* orderedCodes,
+                                                             int features, PresortedTree& tree) {
+  const __m512i localLo = _mm512_load_si512(tree.localOf);
+  const __m512i localHi = _mm512_load_si512(tree.localOf + 64);
+  const __m512i notDrawn = _mm512_set1_epi8(char(kNotDrawn));
+  const __m512i lastLocal = _mm512_set1_epi8(kPresortedTreeRows - 1);
+  const __m512i lane = _mm512_set_epi8(
+      63, 62, 61, 60, 59, 58, 57, 56, 55, 54, 53, 52, 51, 50, 49, 48, 47, 46, 45, 44, 43, 42, 41,
+      40, 39, 38, 37, 36, 35, 34, 33, 32, 31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18,
+      17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+  for (int f = 0; f < features; ++f) {
+    const uint8_t* rows = orderedRows + size_t(f) * kPresortedRows;
+    const uint8_t* codes = orderedCodes + size_t(f) * kPresortedRows;
+    // The two halves of the column's order, each compressed to its drawn rows...
+    const __m512i local0 = _mm512_permutex2var_epi8(localLo, _mm512_loadu_si512(rows), localHi);
+    const __m512i local1 =
+        _mm512_permutex2var_epi8(localLo, _mm512_loadu_si512(rows + 64), localHi);
+    const __mmask64 drawn0 = _mm512_cmpneq_epi8_mask(local0, notDrawn);
+    const __mmask64 drawn1 = _mm512_cmpneq_epi8_mask(local1, notDrawn);
+    const __m512i order0 = _mm512_maskz_compress_epi8(drawn0, local0);
+    const __m512i order1 = _mm512_mask_compress_epi8(lastLocal, drawn1, local1);
+    const __m512i codes0 = _mm512_mask_compress_epi8(notDrawn, drawn0, _mm512_loadu_si512(codes));
+    const __m512i codes1 =
+        _mm512_mask_compress_epi8(notDrawn, drawn1, _mm512_loadu_si512(codes + 64));
+    // ... the second one's moved up behind the first one's (at most 64 drawn rows in all).
+    const int first = int(_mm_popcnt_u64(drawn0));
+    const __mmask64 behind = first >= 64 ? 0 : ~uint64_t(0) << first;
+    const __m512i from = _mm512_sub_epi8(lane, _mm512_set1_epi8(char(first)));
+    _mm512_storeu_si512(tree.order.data() + size_t(f) * kPresortedTreeRows,
+                        _mm512_mask_permutexvar_epi8(order0, behind, from, order1));
+    _mm512_storeu_si512(tree.codes.data() + size_t(f) * kPresortedTreeRows,
+                        _mm512_mask_permutexvar_epi8(codes0, behind, from, codes1));
+  }
+}
+
+// The local rows whose code in `column` (the forest's data, readable 128 bytes from its start)
+// is at most `bin` (lanes past the tree's rows: any).
+__attribute__((TA_PRESORTED_TARGET)) inline uint64_t nodeRowsAtMost(const uint8_t* column,
+                                                                    const PresortedTree& tree,
+                                                                    int bin) {
+  const __m512i codes = _mm512_permutex2var_epi8(
+      _mm512_loadu_si512(column), _mm512_load_si512(tree.row), _mm512_loadu_si512(column + 64));
+  return _mm512_cmple_epu8_mask(codes, _mm512_set1_epi8(char(bin)));
+}
+
+// The r-th 128 bits of v (r a constant once unrolled: every case has its immediate).
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m128i quarterOf(__m512i v, int r) {
+  switch (r) {
+    case 0:
+      return _mm512_castsi512_si128(v);
+    case 1:
+      return _mm512_extracti32x4_epi32(v, 1);
+    case 2:
+      return _mm512_extracti32x4_epi32(v, 2);
+    default:
+      return _mm512_extracti32x4_epi32(v, 3);
+  }
+}
+
+// scoreTinyNodeAvx512 for a node of a presorted tree: `rows` its local rows (m of them),
+// order[b] and codes[b] candidate b's tree order and codes.
+template <int L, int B, int Rows>
+__attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
+    const uint8_t* const* order, const uint8_t* const* codes, uint64_t rows,
+    const PresortedTree& tree, int m, const NodeClasses& node, double floor, TinyNodeScores* out) {
+  static_assert(L == 16 || L == 32);
+  static_assert(Rows == 16 || Rows == 32 || Rows == 64);
+  constexpr int R = Rows / 16;
+  const __m512i rowBits = _mm512_set1_epi64(int64_t(rows));
+  const __m512i classOf = _mm512_load_si512(tree.cls);
+  const __m512i drawsOf = _mm512_load_si512(tree.draws);
+  __m512i code8[B], cls8[B], draws8[B];  // byte lane k: the node's k-th row in order of code
+#pragma GCC unroll 8
+  for (int b = 0; b < B; ++b) {
+    const __m512i local = _mm512_loadu_si512(order[b]);
+    const __mmask64 inNode = _mm512_bitshuffle_epi64_mask(rowBits, local);
+    const __m512i nodeLocal = _mm512_maskz_compress_epi8(inNode, local);
+    code8[b] = _mm512_maskz_compress_epi8(inNode, _mm512_loadu_si512(codes[b]));
+    cls8[b] = _mm512_permutexvar_epi8(nodeLocal, classOf);
+    draws8[b] = _mm512_permutexvar_epi8(nodeLocal, drawsOf);
+  }
+  // Bytes 16 r .. 16 r + 15 of a candidate's, one to an int32 lane.
+  const auto rowsOf = [&](int i) __attribute__((TA_AVX512_TARGET, always_inline)) {
+    const int b = i / R, r = i % R;
+    UnpackedKeys k;
+    k.code = _mm512_cvtepu8_epi32(quarterOf(code8[b], r));
+    k.cls = _mm512_cvtepu8_epi32(quarterOf(cls8[b], r));
+    k.draws = _mm512_cvtepu8_epi32(quarterOf(draws8[b], r));
+#pragma GCC unroll 3
+    for (int bit = 0; bit < 3; ++bit)
+      k.plane[bit] = _mm512_test_epi32_mask(k.draws, _mm512_set1_epi32(1 << bit));
+    return k;
+  };
+  scoreTinyNodeRows<L, B, R>(rowsOf, m, node, floor, out);
 }
 
 // Nodes of at most S = 8 or 4 rows: 16 / S candidates share a register, one per segment of S
@@ -811,7 +968,8 @@ struct TinySegmentScores {
   alignas(64) double num[64];
   alignas(64) double den[64];
   alignas(64) int32_t code[64];
-  uint64_t beatsFloor;  // as in TinyNodeScores, one bit per lane
+  alignas(64) double quotient[64];  // as in TinyNodeScores
+  uint64_t beatsFloor;              // as in TinyNodeScores, one bit per lane
 };
 
 // Per lane, its segment's lanes before it (bit j: lane j).
@@ -910,9 +1068,11 @@ __attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
   }
   boundary &= used;
   out->beatsFloor = boundary & beaten;
-  if constexpr (First) out->beatsFloor &= possibleRecords<2 * G>(parts, boundary, floor);
+  if constexpr (First)
+    out->beatsFloor &= possibleRecords<2 * G>(parts, boundary, floor, out->quotient);
 }
 #undef TA_AVX512_TARGET
+#undef TA_PRESORTED_TARGET
 #pragma GCC diagnostic pop
 
 // One candidate column (the tests' entry point; the forest scores several at once).
@@ -934,6 +1094,14 @@ inline bool cpuHasAvx512() {
       __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
       __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vpopcntdq");
+  return has;
+}
+
+// What the presorted kernels need besides cpuHasAvx512.
+inline bool cpuHasAvx512Presorted() {
+  static const bool has = cpuHasAvx512() && __builtin_cpu_supports("avx512vbmi") &&
+                          __builtin_cpu_supports("avx512vbmi2") &&
+                          __builtin_cpu_supports("avx512bitalg");
   return has;
 }
 #endif

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
 #include <vector>
 
 #include "core/forest.hpp"
@@ -321,6 +322,130 @@ TEST(ForestSplit, SegmentedTinyNodesAreTheSequentialSearch) {
   }
 }
 
+// A presorted tree (ta::detail::PresortedTree): `rows` data rows of random codes in `features`
+// columns, a bootstrap of at most 64 distinct rows. Its nodes, scored by the presorted kernel,
+// give what the sorted keys give, and nodeRowsAtMost the rows at or below a code.
+template <int L>
+void expectPresortedIsSorted(ta::Rng& rng, int trial) {
+  if (!ta::detail::cpuHasAvx512Presorted()) return;
+  constexpr int kFeatures = 6, kBatch = 6;
+  const int rows = 1 + int(rng.below(ta::detail::kPresortedRows));
+  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
+  const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
+  std::vector<uint8_t> data(size_t(rows * kFeatures) + ta::detail::kCodePadding, 0);
+  std::vector<int> cls(static_cast<size_t>(rows)), draws(static_cast<size_t>(rows), 0);
+  for (int i = 0; i < rows; ++i)
+    cls[size_t(i)] = int(rng.below(uint32_t(classes)));
+  for (uint8_t& c : data)
+    c = uint8_t(rng.below(uint32_t(codes)));
+  std::fill(data.end() - ta::detail::kCodePadding, data.end(), uint8_t(0));
+  // The forest's order of each column (by code, ties by row), padded as binRows pads it.
+  const size_t stride = ta::detail::kPresortedRows;
+  std::vector<uint8_t> orderedRows(stride * kFeatures, stride - 1),
+      orderedCodes(stride * kFeatures, 0xFF);
+  for (int f = 0; f < kFeatures; ++f) {
+    std::vector<int> order(static_cast<size_t>(rows));
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return data[size_t(f * rows + a)] < data[size_t(f * rows + b)];
+    });
+    for (int k = 0; k < rows; ++k) {
+      orderedRows[size_t(f) * stride + size_t(k)] = uint8_t(order[size_t(k)]);
+      orderedCodes[size_t(f) * stride + size_t(k)] = data[size_t(f * rows + order[size_t(k)])];
+    }
+  }
+  // The tree: at most 64 distinct rows, each drawn 1..7 times.
+  ta::detail::PresortedTree tree;
+  std::fill(std::begin(tree.localOf), std::end(tree.localOf), uint8_t(ta::detail::kNotDrawn));
+  std::vector<int> local;  // data row of each local row
+  for (int i = 0; i < rows && local.size() < 64; ++i)
+    if (rng.below(3) != 0) {
+      tree.localOf[i] = uint8_t(local.size());
+      tree.row[local.size()] = uint8_t(i);
+      tree.cls[local.size()] = uint8_t(cls[size_t(i)]);
+      draws[size_t(i)] = 1 + int(rng.below(ta::detail::kTinyNodeMaxDraws));
+      tree.draws[local.size()] = uint8_t(draws[size_t(i)]);
+      local.push_back(i);
+    }
+  if (local.empty()) return;
+  tree.order.resize(size_t(kFeatures) * 64);
+  tree.codes.resize(size_t(kFeatures) * 64);
+  ta::detail::presortTree(orderedRows.data(), orderedCodes.data(), kFeatures, tree);
+  // A node: some of the tree's rows.
+  uint64_t member = 0;
+  std::vector<int> nodeRows;
+  for (size_t j = 0; j < local.size(); ++j)
+    if (trial % 4 == 0 || rng.below(2) == 0) {
+      member |= uint64_t(1) << j;
+      nodeRows.push_back(local[j]);
+    }
+  if (nodeRows.empty()) return;
+  const int m = int(nodeRows.size());
+  std::vector<std::vector<Row>> candidates(kBatch);
+  const uint8_t* order[kBatch];
+  const uint8_t* orderCodes[kBatch];
+  for (int b = 0; b < kBatch; ++b) {
+    const int f = int(rng.below(kFeatures));
+    for (int i : nodeRows)
+      candidates[size_t(b)].push_back(
+          {data[size_t(f * rows + i)], cls[size_t(i)], draws[size_t(i)]});
+    order[b] = tree.order.data() + size_t(f) * 64;
+    orderCodes[b] = tree.codes.data() + size_t(f) * 64;
+    const int bin = int(rng.below(uint32_t(codes)));
+    uint64_t atMost = 0;
+    for (size_t j = 0; j < local.size(); ++j)
+      if (data[size_t(f * rows + local[j])] <= bin) atMost |= uint64_t(1) << j;
+    const uint64_t used = local.size() == 64 ? ~uint64_t(0) : (uint64_t(1) << local.size()) - 1;
+    ASSERT_EQ(ta::detail::nodeRowsAtMost(data.data() + size_t(f * rows), tree, bin) & used, atMost)
+        << "trial " << trial << " column " << f << " bin " << bin;
+  }
+  const Node counts = nodeOf(candidates[0], L);
+  const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
+  // The first candidate alone (quotients kept), then all of them at once (64 rows: 3).
+  ta::detail::TinyNodeScores first, batch[kBatch];
+  const int batched = m > 32 ? 3 : kBatch;
+  const auto score = [&](auto one, auto many) {
+    one(order, orderCodes, member, tree, m, counts.classes, start, &first);
+    many(order, orderCodes, member, tree, m, counts.classes, start, batch);
+  };
+  using ta::detail::scorePresortedTinyNodeAvx512;
+  if (m <= 16)
+    score(scorePresortedTinyNodeAvx512<L, 1, 16>, scorePresortedTinyNodeAvx512<L, kBatch, 16>);
+  else if (m <= 32)
+    score(scorePresortedTinyNodeAvx512<L, 1, 32>, scorePresortedTinyNodeAvx512<L, kBatch, 32>);
+  else
+    score(scorePresortedTinyNodeAvx512<L, 1, 64>, scorePresortedTinyNodeAvx512<L, 3, 64>);
+  const Boundary alone = runSorted(candidates[0], classes, start);
+  Boundary got{start, -1};
+  for (uint64_t lanes = first.beatsFloor; lanes != 0; lanes &= lanes - 1) {
+    const int i = __builtin_ctzll(lanes);
+    if (ta::detail::beatsScore(first.num[i], first.den[i], first.quotient[i], got.score))
+      got.bin = first.code[i];
+  }
+  ASSERT_EQ(got.bin, alone.bin) << "trial " << trial << ", first candidate of " << m << " rows";
+  ASSERT_EQ(got.score, alone.score) << "trial " << trial;
+  double floorWanted = start, floorGot = start;
+  for (int b = 0; b < batched; ++b) {
+    const Boundary want = runSorted(candidates[size_t(b)], classes, floorWanted);
+    const Boundary found = ta::detail::bestTinyNodeBoundary(batch[b], counts.classes, floorGot);
+    ASSERT_EQ(found.bin, want.bin)
+        << "trial " << trial << " candidate " << b << ", " << m << " rows";
+    ASSERT_EQ(found.score, want.score) << "trial " << trial << " candidate " << b;
+    floorWanted = want.score;
+    floorGot = found.score;
+  }
+}
+
+TEST(ForestSplit, PresortedTinyNodesScoreAsTheSortedKeys) {
+  if (!ta::detail::cpuHasAvx512Presorted())
+    GTEST_SKIP() << "this CPU has no AVX-512 VBMI2 and BITALG";
+  ta::Rng rng(37);
+  for (int trial = 0; trial < 400; ++trial) {
+    expectPresortedIsSorted<16>(rng, trial);
+    expectPresortedIsSorted<32>(rng, trial);
+  }
+}
+
 TEST(ForestSplit, TinyNodeBatchIsTheSequentialSearch) {
   if (!ta::detail::cpuHasAvx512()) GTEST_SKIP() << "this CPU has no AVX-512";
   ta::Rng rng(29);
@@ -353,6 +478,32 @@ TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
     o.classWeights.assign(size_t(classes), 1.0);
     general.train(x, y, classes, o);
     EXPECT_EQ(fast.serialize(), general.serialize()) << classes << " classes";
+  }
+}
+
+// Forests of at most 128 rows grow the trees of at most 64 distinct rows on the presorted kernels
+// (core/forest_split.hpp): the same trees as the general search.
+TEST(ForestSplit, PresortedTreesAreTheTreesOfTheGeneralSearch) {
+  for (int classes : {9, 26}) {
+    for (int n : {20, 75, 100, 128}) {
+      ta::Rng rng(static_cast<uint64_t>(classes * 1000 + n));
+      ta::FeatureMatrix x(n, 10);
+      std::vector<int> y(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        y[size_t(i)] = int(rng.below(uint32_t(classes)));
+        for (int j = 0; j < 10; ++j)
+          x(i, j) = float((j % 4 == y[size_t(i)] % 4 ? 1.0 : 0.0) + rng.normal());
+        x(i, 9) = float(rng.below(3));
+      }
+      ta::ForestOptions o;
+      o.trees = 60;
+      o.threads = 1;
+      ta::Forest fast, general;
+      fast.train(x, y, classes, o);
+      o.classWeights.assign(size_t(classes), 1.0);
+      general.train(x, y, classes, o);
+      EXPECT_EQ(fast.serialize(), general.serialize()) << classes << " classes, " << n << " rows";
+    }
   }
 }
 
