@@ -265,7 +265,9 @@ class TreeGrower {
     ws_.radixTemp.resize(ws_.index.size());
     while (ws_.stackTop > 0) {
       const Workspace::Pending job = ws_.stack[--ws_.stackTop];
-      if (ctx_.weighted)
+      if (presorted_)
+        processPresortedNode(job, rng, importance);
+      else if (ctx_.weighted)
         processNode<true>(job, rng, importance);
       else
         processNode<false>(job, rng, importance);
@@ -280,18 +282,85 @@ class TreeGrower {
     const detail::BinnedData& d = *ctx_.data;
     detail::PresortedTree& tree = ws_.presorted;
     std::fill(std::begin(tree.localOf), std::end(tree.localOf), uint8_t(detail::kNotDrawn));
+    std::fill(std::begin(tree.classRows), std::end(tree.classRows), 0);
+    std::fill(std::begin(tree.drawBitRows), std::end(tree.drawBitRows), 0);
     for (uint32_t j = 0; j < drawn; ++j) {
-      const uint32_t row = ws_.index[j];
+      const uint32_t row = ws_.index[j], cls = uint32_t((*ctx_.labels)[row]);
+      const uint32_t draws = ws_.multiplicity[row];
+      const uint64_t bit = uint64_t(1) << j;
       tree.localOf[row] = uint8_t(j);
       tree.row[j] = uint8_t(row);
-      tree.cls[j] = uint8_t((*ctx_.labels)[row]);
-      tree.draws[j] = uint8_t(ws_.multiplicity[row]);
+      tree.cls[j] = uint8_t(cls);
+      tree.draws[j] = uint8_t(draws);
+      tree.classRows[cls] |= bit;
+      for (int b = 0; b < 3; ++b)
+        tree.drawBitRows[b] |= (draws >> b & 1) ? bit : 0;
     }
     const size_t bytes = size_t(d.features) * detail::kPresortedTreeRows;
     tree.order.resize(bytes);
     tree.codes.resize(bytes);
     detail::presortTree(d.orderedRows.data(), d.orderedCodes.data(), d.features, tree);
     return drawn >= 64 ? ~uint64_t(0) : (uint64_t(1) << drawn) - 1;
+  }
+
+  // processNode for a presorted tree: the node is its mask of local rows; its class counts and its
+  // children's rows are a few mask operations, without a pass over its rows.
+  void processPresortedNode(const Workspace::Pending& job, Rng& rng, double* importance) {
+    const detail::PresortedTree& tree = ws_.presorted;
+    int32_t* nodeCount = ws_.nodeCount32.data();  // lanes_ lanes: zero past the classes
+    const detail::PresortedNode n = kernels_.presortedCounts(tree, job.localRows, nodeCount);
+    const bool oneClass = (n.classes & (n.classes - 1)) == 0;
+    const bool stop = oneClass || n.total <= ctx_.minNodeSize ||
+                      (ctx_.maxDepth > 0 && job.depth >= ctx_.maxDepth);
+    Split best;
+    if (!stop) {
+      const detail::NodeClasses node{nodeCount, n.total, n.sumSq};
+      const uint32_t m = uint32_t(n.rows);
+      if (m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0]) {
+        // The segmented kernels read the node's rows and their class and draws.
+        uint32_t idx[detail::kSegmentedTinyNode], classDraws[detail::kSegmentedTinyNode];
+        uint32_t q = 0;
+        for (uint64_t rows = job.localRows; rows != 0; rows &= rows - 1, ++q) {
+          const int j = __builtin_ctzll(rows);
+          idx[q] = tree.row[j];
+          classDraws[q] = uint32_t(tree.cls[j]) << detail::kKeyClassShift | tree.draws[j];
+        }
+        best = segmentedTinySplit(rng, idx, classDraws, m, node);
+      } else {
+        best = tinyNodeSplit(rng, nullptr, nullptr, m, job.localRows, node);
+      }
+    }
+    if (best.feature < 0) {
+      if (oneClass) {  // makeLeaf's result, without its loop: no tie to break
+        Node& leaf = ws_.nodes[size_t(job.node)];
+        leaf.feature = kLeaf;
+        leaf.left = __builtin_ctz(n.classes);
+      } else {
+        int64_t* counts = ws_.nodeCountInt.data();
+        for (int k = 0; k < ctx_.classes; ++k)
+          counts[k] = nodeCount[k];
+        makeLeaf(job.node, counts, rng);
+      }
+      return;
+    }
+    const int64_t total = n.total, sumSq = n.sumSq;
+    const detail::BinnedData& d = *ctx_.data;
+    const uint64_t leftRows =
+        job.localRows & detail::nodeRowsAtMost(d.column(best.feature), tree, best.bin);
+    const uint64_t rightRows = job.localRows & ~leftRows;
+    Node& node = ws_.nodes[size_t(job.node)];
+    node.feature = uint16_t(best.feature);
+    node.bin = uint8_t(best.bin);
+    node.threshold = d.splitValue[d.binOffset[size_t(best.feature)] + uint32_t(best.bin)];
+    const int32_t child = int32_t(ws_.nodes.size());
+    node.left = child;
+    importance[size_t(best.feature)] += best.score - double(sumSq) / double(total);
+    ws_.nodes.emplace_back();
+    ws_.nodes.emplace_back();
+    // A pure child becomes a leaf when it is taken from the stack, drawing no random number (no
+    // tie to break): the tree is the one processNode grows.
+    ws_.stack[ws_.stackTop++] = {0, 0, child + 1, job.depth + 1, rightRows};
+    ws_.stack[ws_.stackTop++] = {0, 0, child, job.depth + 1, leftRows};
   }
 
   template <bool Weighted>
@@ -853,6 +922,17 @@ class TreeGrower {
     return nullptr;
   }
 
+  using PresortedCounts = detail::PresortedNode (*)(const detail::PresortedTree&, uint64_t,
+                                                    int32_t*);
+  static PresortedCounts presortedCounts(int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx512Presorted() && lanes > 0)
+      return lanes == 16 ? &detail::presortedNodeCounts<16> : &detail::presortedNodeCounts<32>;
+#endif
+    (void)lanes;
+    return nullptr;
+  }
+
   using SegmentKernel = void (*)(const uint8_t*, const int32_t*, int, const uint32_t*,
                                  const uint32_t*, int, const detail::NodeClasses&, double,
                                  detail::TinySegmentScores*);
@@ -887,6 +967,7 @@ class TreeGrower {
     TinyNodeKernel tinyScore[3][kTinyBatch];
     // The same for presorted trees; null: not this CPU (cpuHasAvx512Presorted).
     PresortedKernel presortedScore[3][kTinyBatch];
+    PresortedCounts presortedCounts;
     // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
     std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2][2];
   };
@@ -913,6 +994,7 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
            {presortedKernel<1, 32>(l), presortedKernel<2, 32>(l), presortedKernel<3, 32>(l),
             presortedKernel<4, 32>(l), presortedKernel<5, 32>(l), presortedKernel<6, 32>(l)},
            {presortedKernel<1, 64>(l), presortedKernel<2, 64>(l), presortedKernel<3, 64>(l)}},
+          presortedCounts(l),
           {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
            {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};
 }

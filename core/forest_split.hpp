@@ -848,6 +848,8 @@ struct PresortedTree {
   alignas(64) uint8_t draws[kPresortedTreeRows];  // and its draws
   alignas(64) uint8_t row[kPresortedTreeRows];    // and its row of the forest's data
   alignas(64) uint8_t localOf[kPresortedRows];    // per row of the data: its local row, kNotDrawn
+  alignas(64) uint64_t classRows[32];             // per class (<= 32): its local rows
+  uint64_t drawBitRows[3];                        // per bit of the draws: the local rows with it
   // order[f * 64 + k]: the local row with the k-th smallest code of column f; codes: that code.
   // Past the tree's rows: local row 63 (never in a node of fewer rows) and code 0xFF.
   std::vector<uint8_t> order, codes;
@@ -918,6 +920,42 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m128i quarterOf(__m512
     default:
       return _mm512_extracti32x4_epi32(v, 3);
   }
+}
+
+// What the split search needs of a presorted tree's node: its draws per class (count[0..L), the
+// caller's), their sum and sum of squares, the classes it has (a bit each) and its rows.
+struct PresortedNode {
+  int64_t total, sumSq;
+  uint32_t classes;
+  int rows;
+};
+// From the bit masks of the classes and of the draws' bits (`rows`: the node's local rows).
+template <int L>
+__attribute__((TA_PRESORTED_TARGET)) PresortedNode presortedNodeCounts(const PresortedTree& tree,
+                                                                       uint64_t rows,
+                                                                       int32_t* count) {
+  const __m512i node = _mm512_set1_epi64(int64_t(rows));
+  __m512i plane[3];
+#pragma GCC unroll 3
+  for (int bit = 0; bit < 3; ++bit)
+    plane[bit] = _mm512_set1_epi64(int64_t(tree.drawBitRows[bit]));
+  __m512i sum = _mm512_setzero_si512(), sumSq = _mm512_setzero_si512();
+  uint32_t classes = 0;
+#pragma GCC unroll 4
+  for (int v = 0; v < L / 8; ++v) {
+    const __m512i inNode = _mm512_and_si512(_mm512_load_si512(tree.classRows + 8 * v), node);
+    __m512i draws = _mm512_setzero_si512();
+#pragma GCC unroll 3
+    for (int bit = 0; bit < 3; ++bit)
+      draws = _mm512_add_epi64(
+          draws, _mm512_slli_epi64(_mm512_popcnt_epi64(_mm512_and_si512(inNode, plane[bit])), bit));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(count + 8 * v), _mm512_cvtepi64_epi32(draws));
+    sum = _mm512_add_epi64(sum, draws);
+    sumSq = _mm512_add_epi64(sumSq, _mm512_mul_epu32(draws, draws));
+    classes |= uint32_t(_mm512_test_epi64_mask(draws, draws)) << (8 * v);
+  }
+  return {_mm512_reduce_add_epi64(sum), _mm512_reduce_add_epi64(sumSq), classes,
+          int(_mm_popcnt_u64(rows))};
 }
 
 // scoreTinyNodeAvx512 for a node of a presorted tree: `rows` its local rows (m of them),
