@@ -145,7 +145,7 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
     uint32_t start, end;
     int32_t node;
     int32_t depth;
-    uint64_t localRows;  // presorted trees: the node's local rows (detail::PresortedTree)
+    detail::LocalRows localRows;  // presorted trees: the node's rows (detail::PresortedTree)
   };
   // Nodes still to grow, depth first: at most one pending right sibling per level, so never more
   // than rows + 1 entries; sized once per workspace, used through stackTop (no push_back and
@@ -224,10 +224,15 @@ class TreeGrower {
     ws_.nodes.clear();
     ws_.nodes.emplace_back();
     if (ws_.stack.size() < ws_.index.size() + 2) ws_.stack.resize(ws_.index.size() + 2);
-    presorted_ = fastPath_ && kernels_.presortedScore[0][0] && !d.orderedRows.empty() &&
+    presorted_ = fastPath_ && kernels_.presortedScore[0][0][0] && !d.orderedRows.empty() &&
                  drawn <= uint32_t(detail::kPresortedTreeRows) &&
                  drawBits <= detail::kTinyNodeMaxDraws;
-    ws_.stack[0] = {0, drawn, 0, 0, presorted_ ? presortTree(drawn) : 0};
+    wide_ = drawn > 64;
+    ws_.stack[0] = {0, drawn, 0, 0,
+                    presorted_
+                        ? detail::presortTree(d, ws_.index.data(), drawn, ctx_.labels->data(),
+                                              ws_.multiplicity.data(), ws_.presorted)
+                        : detail::LocalRows{}};
     ws_.stackTop = 1;
     ws_.featurePerm.resize(size_t(d.features));
     std::iota(ws_.featurePerm.begin(), ws_.featurePerm.end(), 0);
@@ -277,38 +282,12 @@ class TreeGrower {
   }
 
  private:
-  // The presorted tables of the tree's `drawn` rows (ws_.index); returns the root's local rows.
-  uint64_t presortTree(uint32_t drawn) {
-    const detail::BinnedData& d = *ctx_.data;
-    detail::PresortedTree& tree = ws_.presorted;
-    std::fill(std::begin(tree.localOf), std::end(tree.localOf), uint8_t(detail::kNotDrawn));
-    std::fill(std::begin(tree.classRows), std::end(tree.classRows), 0);
-    std::fill(std::begin(tree.drawBitRows), std::end(tree.drawBitRows), 0);
-    for (uint32_t j = 0; j < drawn; ++j) {
-      const uint32_t row = ws_.index[j], cls = uint32_t((*ctx_.labels)[row]);
-      const uint32_t draws = ws_.multiplicity[row];
-      const uint64_t bit = uint64_t(1) << j;
-      tree.localOf[row] = uint8_t(j);
-      tree.row[j] = uint8_t(row);
-      tree.cls[j] = uint8_t(cls);
-      tree.draws[j] = uint8_t(draws);
-      tree.classRows[cls] |= bit;
-      for (int b = 0; b < 3; ++b)
-        tree.drawBitRows[b] |= (draws >> b & 1) ? bit : 0;
-    }
-    const size_t bytes = size_t(d.features) * detail::kPresortedTreeRows;
-    tree.order.resize(bytes);
-    tree.codes.resize(bytes);
-    detail::presortTree(d.orderedRows.data(), d.orderedCodes.data(), d.features, tree);
-    return drawn >= 64 ? ~uint64_t(0) : (uint64_t(1) << drawn) - 1;
-  }
-
   // processNode for a presorted tree: the node is its mask of local rows; its class counts and its
   // children's rows are a few mask operations, without a pass over its rows.
   void processPresortedNode(const Workspace::Pending& job, Rng& rng, double* importance) {
     const detail::PresortedTree& tree = ws_.presorted;
     int32_t* nodeCount = ws_.nodeCount32.data();  // lanes_ lanes: zero past the classes
-    const detail::PresortedNode n = kernels_.presortedCounts(tree, job.localRows, nodeCount);
+    const detail::PresortedNode n = kernels_.presortedCounts[wide_](tree, job.localRows, nodeCount);
     const bool oneClass = (n.classes & (n.classes - 1)) == 0;
     const bool stop = oneClass || n.total <= ctx_.minNodeSize ||
                       (ctx_.maxDepth > 0 && job.depth >= ctx_.maxDepth);
@@ -316,15 +295,30 @@ class TreeGrower {
     if (!stop) {
       const detail::NodeClasses node{nodeCount, n.total, n.sumSq};
       const uint32_t m = uint32_t(n.rows);
-      if (m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0]) {
-        // The segmented kernels read the node's rows and their class and draws.
-        uint32_t idx[detail::kSegmentedTinyNode], classDraws[detail::kSegmentedTinyNode];
+      // The segmented kernels and the histogram read the node's rows, and their class and
+      // draws, listed here.
+      const auto listRows = [&](uint32_t* idx, uint32_t* classDraws) {
         uint32_t q = 0;
-        for (uint64_t rows = job.localRows; rows != 0; rows &= rows - 1, ++q) {
-          const int j = __builtin_ctzll(rows);
-          idx[q] = tree.row[j];
-          classDraws[q] = uint32_t(tree.cls[j]) << detail::kKeyClassShift | tree.draws[j];
-        }
+        for (int w = 0; w < 2; ++w)
+          for (uint64_t rows = job.localRows.word[w]; rows != 0; rows &= rows - 1, ++q) {
+            const int j = 64 * w + __builtin_ctzll(rows);
+            idx[q] = tree.row[j];
+            classDraws[q] = uint32_t(tree.cls[j]) << detail::kKeyClassShift | tree.draws[j];
+          }
+      };
+      if (m > uint32_t(detail::kTinyNode)) {
+        listRows(ws_.index.data(), ws_.classDraws.data());
+        int64_t* counts = ws_.nodeCountInt.data();
+        for (int k = 0; k < ctx_.classes; ++k)
+          counts[k] = nodeCount[k];
+        const Workspace::Pending listed{0, m, job.node, job.depth, job.localRows};
+        best = lanes_ == 16 ? unweightedSplit<16>(listed, rng, counts, n.total, n.sumSq,
+                                                  detail::kTinyNodeMaxDraws)
+                            : unweightedSplit<32>(listed, rng, counts, n.total, n.sumSq,
+                                                  detail::kTinyNodeMaxDraws);
+      } else if (m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0]) {
+        uint32_t idx[detail::kSegmentedTinyNode], classDraws[detail::kSegmentedTinyNode];
+        listRows(idx, classDraws);
         best = segmentedTinySplit(rng, idx, classDraws, m, node);
       } else {
         best = tinyNodeSplit(rng, nullptr, nullptr, m, job.localRows, node);
@@ -345,9 +339,12 @@ class TreeGrower {
     }
     const int64_t total = n.total, sumSq = n.sumSq;
     const detail::BinnedData& d = *ctx_.data;
-    const uint64_t leftRows =
-        job.localRows & detail::nodeRowsAtMost(d.column(best.feature), tree, best.bin);
-    const uint64_t rightRows = job.localRows & ~leftRows;
+    const detail::LocalRows atMost = detail::nodeRowsAtMost(d.column(best.feature), tree, best.bin);
+    detail::LocalRows leftRows, rightRows;
+    for (int w = 0; w < 2; ++w) {
+      leftRows.word[w] = job.localRows.word[w] & atMost.word[w];
+      rightRows.word[w] = job.localRows.word[w] & ~atMost.word[w];
+    }
     Node& node = ws_.nodes[size_t(job.node)];
     node.feature = uint16_t(best.feature);
     node.bin = uint8_t(best.bin);
@@ -470,11 +467,6 @@ class TreeGrower {
     const int32_t child = int32_t(ws_.nodes.size());
     node.left = child;
     importance[size_t(best.feature)] += best.score - double(sumSq) / double(total);
-    uint64_t leftRows = 0, rightRows = 0;
-    if (presorted_) {
-      leftRows = job.localRows & detail::nodeRowsAtMost(col, ws_.presorted, best.bin);
-      rightRows = job.localRows & ~leftRows;
-    }
     ws_.nodes.emplace_back();
     ws_.nodes.emplace_back();
     // A pure leaf draws no random number (no tie to break), so growing it here instead of from
@@ -487,11 +479,11 @@ class TreeGrower {
     if (rightPure)
       ws_.nodes[size_t(child) + 1].left = int32_t(anyRight >> detail::kKeyClassShift);
     else
-      ws_.stack[ws_.stackTop++] = {lo, job.end, child + 1, job.depth + 1, rightRows};
+      ws_.stack[ws_.stackTop++] = {lo, job.end, child + 1, job.depth + 1, {}};
     if (leftPure)
       ws_.nodes[size_t(child)].left = int32_t(anyLeft >> detail::kKeyClassShift);
     else
-      ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1, leftRows};
+      ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1, {}};
   }
 
   template <typename W>
@@ -588,7 +580,7 @@ class TreeGrower {
   static constexpr int kTinyBatch = 6;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
   static constexpr int kWideTinyBatch = 3;  // 33-64 rows: four registers a candidate
   Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
-                      uint64_t localRows, const detail::NodeClasses& node) {
+                      const detail::LocalRows& localRows, const detail::NodeClasses& node) {
     const detail::BinnedData& d = *ctx_.data;
     const int mtry = std::min(ctx_.mtry, d.features);
     Split best;
@@ -605,7 +597,7 @@ class TreeGrower {
         feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
         // A constant column has no boundary: nothing beats.
         if (presorted_) {
-          const size_t at = size_t(feature[b]) * detail::kPresortedTreeRows;
+          const size_t at = size_t(feature[b]) * detail::kPresortedStride;
           cols[b] = ws_.presorted.order.data() + at;
           presortedCodes[b] = ws_.presorted.codes.data() + at;
         } else {
@@ -613,7 +605,7 @@ class TreeGrower {
         }
       }
       if (presorted_)
-        kernels_.presortedScore[registers][batch - 1](
+        kernels_.presortedScore[wide_][registers][batch - 1](
             cols, presortedCodes, localRows, ws_.presorted, int(m), node, best.score, scores);
       else
         kernels_.tinyScore[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score,
@@ -908,26 +900,40 @@ class TreeGrower {
     return nullptr;
   }
 
-  using PresortedKernel = void (*)(const uint8_t* const*, const uint8_t* const*, uint64_t,
-                                   const detail::PresortedTree&, int, const detail::NodeClasses&,
-                                   double, detail::TinyNodeScores*);
-  template <int Batch, int Rows>
+  using PresortedKernel = void (*)(const uint8_t* const*, const uint8_t* const*,
+                                   const detail::LocalRows&, const detail::PresortedTree&, int,
+                                   const detail::NodeClasses&, double, detail::TinyNodeScores*);
+  template <int Batch, int Rows, int Words>
   static PresortedKernel presortedKernel(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     if (detail::cpuHasAvx512Presorted() && lanes > 0)
-      return lanes == 16 ? &detail::scorePresortedTinyNodeAvx512<16, Batch, Rows>
-                         : &detail::scorePresortedTinyNodeAvx512<32, Batch, Rows>;
+      return lanes == 16 ? &detail::scorePresortedTinyNodeAvx512<16, Batch, Rows, Words>
+                         : &detail::scorePresortedTinyNodeAvx512<32, Batch, Rows, Words>;
 #endif
     (void)lanes;
     return nullptr;
   }
 
-  using PresortedCounts = detail::PresortedNode (*)(const detail::PresortedTree&, uint64_t,
-                                                    int32_t*);
+  template <int Words>
+  static std::array<std::array<PresortedKernel, kTinyBatch>, 3> presortedKernels(int l) {
+    return {{{presortedKernel<1, 16, Words>(l), presortedKernel<2, 16, Words>(l),
+              presortedKernel<3, 16, Words>(l), presortedKernel<4, 16, Words>(l),
+              presortedKernel<5, 16, Words>(l), presortedKernel<6, 16, Words>(l)},
+             {presortedKernel<1, 32, Words>(l), presortedKernel<2, 32, Words>(l),
+              presortedKernel<3, 32, Words>(l), presortedKernel<4, 32, Words>(l),
+              presortedKernel<5, 32, Words>(l), presortedKernel<6, 32, Words>(l)},
+             {presortedKernel<1, 64, Words>(l), presortedKernel<2, 64, Words>(l),
+              presortedKernel<3, 64, Words>(l)}}};
+  }
+
+  using PresortedCounts = detail::PresortedNode (*)(const detail::PresortedTree&,
+                                                    const detail::LocalRows&, int32_t*);
+  template <int Words>
   static PresortedCounts presortedCounts(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     if (detail::cpuHasAvx512Presorted() && lanes > 0)
-      return lanes == 16 ? &detail::presortedNodeCounts<16> : &detail::presortedNodeCounts<32>;
+      return lanes == 16 ? &detail::presortedNodeCounts<16, Words>
+                         : &detail::presortedNodeCounts<32, Words>;
 #endif
     (void)lanes;
     return nullptr;
@@ -966,8 +972,9 @@ class TreeGrower {
     // to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or histogram.
     TinyNodeKernel tinyScore[3][kTinyBatch];
     // The same for presorted trees; null: not this CPU (cpuHasAvx512Presorted).
-    PresortedKernel presortedScore[3][kTinyBatch];
-    PresortedCounts presortedCounts;
+    // [narrow, wide tree][as tinyScore]
+    std::array<std::array<std::array<PresortedKernel, kTinyBatch>, 3>, 2> presortedScore;
+    PresortedCounts presortedCounts[2];
     // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
     std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2][2];
   };
@@ -975,7 +982,8 @@ class TreeGrower {
  private:
   const bool fastPath_;
   const int lanes_;
-  bool presorted_ = false;  // this tree's tiny nodes take the presorted kernels  // 0 off the fast
+  bool presorted_ = false;  // this tree's nodes are masks (processPresortedNode)
+  bool wide_ = false;       // and it has more than 64 rows: two words a mask  // 0 off the fast
                             // path, where no kernel of kernels_ is used
   const Kernels& kernels_;
 };
@@ -989,12 +997,8 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
            {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
             tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
            {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
-          {{presortedKernel<1, 16>(l), presortedKernel<2, 16>(l), presortedKernel<3, 16>(l),
-            presortedKernel<4, 16>(l), presortedKernel<5, 16>(l), presortedKernel<6, 16>(l)},
-           {presortedKernel<1, 32>(l), presortedKernel<2, 32>(l), presortedKernel<3, 32>(l),
-            presortedKernel<4, 32>(l), presortedKernel<5, 32>(l), presortedKernel<6, 32>(l)},
-           {presortedKernel<1, 64>(l), presortedKernel<2, 64>(l), presortedKernel<3, 64>(l)}},
-          presortedCounts(l),
+          {presortedKernels<1>(l), presortedKernels<2>(l)},
+          {presortedCounts<1>(l), presortedCounts<2>(l)},
           {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
            {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};
 }

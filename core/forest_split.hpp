@@ -17,6 +17,7 @@
 // - scoreTinyNodeAvx512: with AVX-512, nodes of at most 64 rows (no row drawn more than 7
 //   times), sorted in 1, 2 or 4 registers; every boundary scored at once from lane-parallel prefix
 //   sums, several candidate columns per call.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -827,31 +828,38 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
   scoreTinyNodeRows<L, B, R>(rowsOf, m, node, floor, out);
 }
 
-// Trees of at most kPresortedTreeRows drawn rows of a forest of at most kPresortedRows rows (every
-// per-participant forest), with AVX-512 VBMI2 and BITALG: the tiny-node kernels read each
-// candidate's rows already in order of code instead of gathering and sorting them.
+// Trees of a forest of at most kPresortedRows rows (every per-participant forest; at most 127
+// distinct rows drawn), with AVX-512 VBMI2 and BITALG: the nodes are bit masks, and the tiny-node
+// kernels read each candidate's rows already in order of code instead of gathering and sorting.
 // - Per forest (binRows): each column's rows in order of code, and those codes.
 // - Per tree (presortTree): the tree's drawn rows numbered 0..u-1 ("local rows", ascending);
-//   each column's local rows in order of code, and their codes, 64 bytes a column: a byte
-//   lookup (vpermi2b) of the forest's order through the local numbers, compressed (vpcompressb).
-// - Per node: the bit mask of its local rows. A candidate's node rows in order are its tree
-//   order compressed by the mask (vpshufbitqmb tests each row's bit); their class and draws are
-//   byte lookups (vpermb) by local row; the children's masks are one compare of the split
-//   column's codes of the local rows (nodeRowsAtMost).
+//   each column's local rows in order of code, and their codes: a byte lookup (vpermi2b) of the
+//   forest's order through the local numbers, compressed (vpcompressb).
+// - Per node: the bit mask of its local rows (two words; the second one is 0 in a "narrow"
+//   tree of at most 64 rows, whose kernels read one register a column). A candidate's node rows
+//   in order are its tree order compressed by the mask (vpshufbitqmb tests each row's bit);
+//   their class and draws are byte lookups by local row; the class counts are popcounts of the
+//   mask and the classes' masks (presortedNodeCounts); the children's masks are one compare of
+//   the split column's codes of the local rows (nodeRowsAtMost).
 // Rows with equal codes come in another order than the sort's, which changes no score at a
 // boundary (a prefix sum over the same rows), so the scores are those of scoreTinyNodeAvx512.
-constexpr int kPresortedTreeRows = 64;
-constexpr int kNotDrawn = 0xFF;  // local number of a row the tree did not draw
+constexpr int kPresortedTreeRows = 127;
+constexpr int kPresortedStride = 128;  // bytes a column of a tree's order and codes
+constexpr int kNotDrawn = 0xFF;        // local number of a row the tree did not draw
+
+struct LocalRows {
+  uint64_t word[2];  // bit j of word j / 64: local row j
+};
 
 struct PresortedTree {
-  alignas(64) uint8_t cls[kPresortedTreeRows];    // class of each local row
-  alignas(64) uint8_t draws[kPresortedTreeRows];  // and its draws
-  alignas(64) uint8_t row[kPresortedTreeRows];    // and its row of the forest's data
-  alignas(64) uint8_t localOf[kPresortedRows];    // per row of the data: its local row, kNotDrawn
-  alignas(64) uint64_t classRows[32];             // per class (<= 32): its local rows
-  uint64_t drawBitRows[3];                        // per bit of the draws: the local rows with it
-  // order[f * 64 + k]: the local row with the k-th smallest code of column f; codes: that code.
-  // Past the tree's rows: local row 63 (never in a node of fewer rows) and code 0xFF.
+  alignas(64) uint8_t cls[kPresortedStride];    // class of each local row
+  alignas(64) uint8_t draws[kPresortedStride];  // and its draws
+  alignas(64) uint8_t row[kPresortedStride];    // and its row of the forest's data
+  alignas(64) uint8_t localOf[kPresortedRows];  // per row of the data: its local row, kNotDrawn
+  alignas(64) uint64_t classRows[2][32];        // per word, per class (<= 32): its local rows
+  uint64_t drawBitRows[2][3];                   // per word, per bit of the draws: rows with it
+  // order[f * kPresortedStride + k]: the local row with the k-th smallest code of column f;
+  // codes: that code. Past the tree's rows: local row 127 (never drawn) and code 0xFF.
   std::vector<uint8_t> order, codes;
 };
 
@@ -859,6 +867,27 @@ struct PresortedTree {
   target(                                                                                   \
       "avx512f,avx512cd,avx512bw,avx512dq,avx512vl,avx512vpopcntdq,avx512vbmi,avx512vbmi2," \
       "avx512bitalg")
+
+__attribute__((TA_PRESORTED_TARGET, always_inline)) inline __m512i byteLanes() {
+  return _mm512_set_epi8(63, 62, 61, 60, 59, 58, 57, 56, 55, 54, 53, 52, 51, 50, 49, 48, 47, 46, 45,
+                         44, 43, 42, 41, 40, 39, 38, 37, 36, 35, 34, 33, 32, 31, 30, 29, 28, 27, 26,
+                         25, 24, 23, 22, 21, 20, 19, 18, 17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6,
+                         5, 4, 3, 2, 1, 0);
+}
+
+// The bytes of `low` (count of them) followed by those of `high`, in two registers: out[1] takes
+// `fill` where `high` runs out.
+__attribute__((TA_PRESORTED_TARGET, always_inline)) inline void concatenate(__m512i low, int count,
+                                                                            __m512i high,
+                                                                            __m512i fill,
+                                                                            __m512i* out) {
+  const __m512i lane = byteLanes();
+  const __mmask64 behind = count >= 64 ? 0 : ~uint64_t(0) << count;
+  out[0] = _mm512_mask_permutexvar_epi8(low, behind,
+                                        _mm512_sub_epi8(lane, _mm512_set1_epi8(char(count))), high);
+  out[1] = _mm512_mask_permutexvar_epi8(
+      fill, ~behind, _mm512_add_epi8(lane, _mm512_set1_epi8(char(64 - count))), high);
+}
 
 // tree.order and tree.codes of every column, from the forest's per-column order (orderedRows,
 // orderedCodes: kPresortedRows bytes a column) and tree.localOf.
@@ -868,44 +897,121 @@ __attribute__((TA_PRESORTED_TARGET)) inline void presortTree(const uint8_t* orde
   const __m512i localLo = _mm512_load_si512(tree.localOf);
   const __m512i localHi = _mm512_load_si512(tree.localOf + 64);
   const __m512i notDrawn = _mm512_set1_epi8(char(kNotDrawn));
-  const __m512i lastLocal = _mm512_set1_epi8(kPresortedTreeRows - 1);
-  const __m512i lane = _mm512_set_epi8(
-      63, 62, 61, 60, 59, 58, 57, 56, 55, 54, 53, 52, 51, 50, 49, 48, 47, 46, 45, 44, 43, 42, 41,
-      40, 39, 38, 37, 36, 35, 34, 33, 32, 31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18,
-      17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+  const __m512i lastLocal = _mm512_set1_epi8(kPresortedStride - 1);
   for (int f = 0; f < features; ++f) {
     const uint8_t* rows = orderedRows + size_t(f) * kPresortedRows;
     const uint8_t* codes = orderedCodes + size_t(f) * kPresortedRows;
-    // The two halves of the column's order, each compressed to its drawn rows...
+    // The two halves of the column's order, each compressed to its drawn rows, then one after
+    // the other.
     const __m512i local0 = _mm512_permutex2var_epi8(localLo, _mm512_loadu_si512(rows), localHi);
     const __m512i local1 =
         _mm512_permutex2var_epi8(localLo, _mm512_loadu_si512(rows + 64), localHi);
     const __mmask64 drawn0 = _mm512_cmpneq_epi8_mask(local0, notDrawn);
     const __mmask64 drawn1 = _mm512_cmpneq_epi8_mask(local1, notDrawn);
-    const __m512i order0 = _mm512_maskz_compress_epi8(drawn0, local0);
-    const __m512i order1 = _mm512_mask_compress_epi8(lastLocal, drawn1, local1);
-    const __m512i codes0 = _mm512_mask_compress_epi8(notDrawn, drawn0, _mm512_loadu_si512(codes));
-    const __m512i codes1 =
-        _mm512_mask_compress_epi8(notDrawn, drawn1, _mm512_loadu_si512(codes + 64));
-    // ... the second one's moved up behind the first one's (at most 64 drawn rows in all).
     const int first = int(_mm_popcnt_u64(drawn0));
-    const __mmask64 behind = first >= 64 ? 0 : ~uint64_t(0) << first;
-    const __m512i from = _mm512_sub_epi8(lane, _mm512_set1_epi8(char(first)));
-    _mm512_storeu_si512(tree.order.data() + size_t(f) * kPresortedTreeRows,
-                        _mm512_mask_permutexvar_epi8(order0, behind, from, order1));
-    _mm512_storeu_si512(tree.codes.data() + size_t(f) * kPresortedTreeRows,
-                        _mm512_mask_permutexvar_epi8(codes0, behind, from, codes1));
+    __m512i order[2], ordered[2];
+    concatenate(_mm512_maskz_compress_epi8(drawn0, local0), first,
+                _mm512_mask_compress_epi8(lastLocal, drawn1, local1), lastLocal, order);
+    concatenate(_mm512_mask_compress_epi8(notDrawn, drawn0, _mm512_loadu_si512(codes)), first,
+                _mm512_mask_compress_epi8(notDrawn, drawn1, _mm512_loadu_si512(codes + 64)),
+                notDrawn, ordered);
+    uint8_t* orderOut = tree.order.data() + size_t(f) * kPresortedStride;
+    uint8_t* codesOut = tree.codes.data() + size_t(f) * kPresortedStride;
+    _mm512_storeu_si512(orderOut, order[0]);
+    _mm512_storeu_si512(orderOut + 64, order[1]);
+    _mm512_storeu_si512(codesOut, ordered[0]);
+    _mm512_storeu_si512(codesOut + 64, ordered[1]);
   }
 }
 
+// The tree of the drawn rows rows[0..u) (ascending; 0 < u <= kPresortedTreeRows) of `data` (at
+// most kPresortedRows rows), with their classes and draws (<= kTinyNodeMaxDraws) indexed by row:
+// its tables, and the root's local rows.
+inline LocalRows presortTree(const BinnedData& data, const uint32_t* rows, uint32_t u,
+                             const int* labels, const uint32_t* draws, PresortedTree& tree) {
+  std::fill(std::begin(tree.localOf), std::end(tree.localOf), uint8_t(kNotDrawn));
+  std::fill(&tree.classRows[0][0], &tree.classRows[0][0] + 64, 0);
+  std::fill(&tree.drawBitRows[0][0], &tree.drawBitRows[0][0] + 6, 0);
+  for (uint32_t j = 0; j < u; ++j) {
+    const uint32_t row = rows[j], cls = uint32_t(labels[row]), drawn = draws[row];
+    const uint64_t bit = uint64_t(1) << (j & 63);
+    const uint32_t word = j >> 6;
+    tree.localOf[row] = uint8_t(j);
+    tree.row[j] = uint8_t(row);
+    tree.cls[j] = uint8_t(cls);
+    tree.draws[j] = uint8_t(drawn);
+    tree.classRows[word][cls] |= bit;
+    for (int b = 0; b < 3; ++b)
+      tree.drawBitRows[word][b] |= (drawn >> b & 1) ? bit : 0;
+  }
+  const size_t bytes = size_t(data.features) * kPresortedStride;
+  tree.order.resize(bytes);
+  tree.codes.resize(bytes);
+  presortTree(data.orderedRows.data(), data.orderedCodes.data(), data.features, tree);
+  const auto lowest = [](uint32_t bits) {
+    return bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << bits) - 1;
+  };
+  return {{lowest(u), lowest(u > 64 ? u - 64 : 0)}};
+}
+
 // The local rows whose code in `column` (the forest's data, readable 128 bytes from its start)
-// is at most `bin` (lanes past the tree's rows: any).
-__attribute__((TA_PRESORTED_TARGET)) inline uint64_t nodeRowsAtMost(const uint8_t* column,
-                                                                    const PresortedTree& tree,
-                                                                    int bin) {
-  const __m512i codes = _mm512_permutex2var_epi8(
-      _mm512_loadu_si512(column), _mm512_load_si512(tree.row), _mm512_loadu_si512(column + 64));
-  return _mm512_cmple_epu8_mask(codes, _mm512_set1_epi8(char(bin)));
+// is at most `bin` (bits past the tree's rows: any).
+__attribute__((TA_PRESORTED_TARGET)) inline LocalRows nodeRowsAtMost(const uint8_t* column,
+                                                                     const PresortedTree& tree,
+                                                                     int bin) {
+  const __m512i lo = _mm512_loadu_si512(column), hi = _mm512_loadu_si512(column + 64);
+  const __m512i limit = _mm512_set1_epi8(char(bin));
+  LocalRows out;
+  for (int w = 0; w < 2; ++w)
+    out.word[w] = _mm512_cmple_epu8_mask(
+        _mm512_permutex2var_epi8(lo, _mm512_load_si512(tree.row + 64 * w), hi), limit);
+  return out;
+}
+
+// What the split search needs of a presorted tree's node: its draws per class (count[0..L), the
+// caller's), their sum and sum of squares, the classes it has (a bit each) and its rows.
+struct PresortedNode {
+  int64_t total, sumSq;
+  uint32_t classes;
+  int rows;
+};
+// From the bit masks of the classes and of the draws' bits (Words: 1 in a narrow tree).
+template <int L, int Words>
+__attribute__((TA_PRESORTED_TARGET)) PresortedNode presortedNodeCounts(const PresortedTree& tree,
+                                                                       const LocalRows& rows,
+                                                                       int32_t* count) {
+  __m512i node[Words], plane[Words][3];
+#pragma GCC unroll 2
+  for (int w = 0; w < Words; ++w) {
+    node[w] = _mm512_set1_epi64(int64_t(rows.word[w]));
+#pragma GCC unroll 3
+    for (int bit = 0; bit < 3; ++bit)
+      plane[w][bit] = _mm512_set1_epi64(int64_t(tree.drawBitRows[w][bit]));
+  }
+  __m512i sum = _mm512_setzero_si512(), sumSq = _mm512_setzero_si512();
+  uint32_t classes = 0;
+#pragma GCC unroll 4
+  for (int v = 0; v < L / 8; ++v) {
+    __m512i draws = _mm512_setzero_si512();
+#pragma GCC unroll 2
+    for (int w = 0; w < Words; ++w) {
+      const __m512i inNode =
+          _mm512_and_si512(_mm512_load_si512(tree.classRows[w] + 8 * v), node[w]);
+#pragma GCC unroll 3
+      for (int bit = 0; bit < 3; ++bit)
+        draws = _mm512_add_epi64(
+            draws,
+            _mm512_slli_epi64(_mm512_popcnt_epi64(_mm512_and_si512(inNode, plane[w][bit])), bit));
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(count + 8 * v), _mm512_cvtepi64_epi32(draws));
+    sum = _mm512_add_epi64(sum, draws);
+    sumSq = _mm512_add_epi64(sumSq, _mm512_mul_epu32(draws, draws));
+    classes |= uint32_t(_mm512_test_epi64_mask(draws, draws)) << (8 * v);
+  }
+  int nodeRows = 0;
+  for (int w = 0; w < Words; ++w)
+    nodeRows += int(_mm_popcnt_u64(rows.word[w]));
+  return {_mm512_reduce_add_epi64(sum), _mm512_reduce_add_epi64(sumSq), classes, nodeRows};
 }
 
 // The r-th 128 bits of v (r a constant once unrolled: every case has its immediate).
@@ -922,63 +1028,57 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m128i quarterOf(__m512
   }
 }
 
-// What the split search needs of a presorted tree's node: its draws per class (count[0..L), the
-// caller's), their sum and sum of squares, the classes it has (a bit each) and its rows.
-struct PresortedNode {
-  int64_t total, sumSq;
-  uint32_t classes;
-  int rows;
-};
-// From the bit masks of the classes and of the draws' bits (`rows`: the node's local rows).
-template <int L>
-__attribute__((TA_PRESORTED_TARGET)) PresortedNode presortedNodeCounts(const PresortedTree& tree,
-                                                                       uint64_t rows,
-                                                                       int32_t* count) {
-  const __m512i node = _mm512_set1_epi64(int64_t(rows));
-  __m512i plane[3];
-#pragma GCC unroll 3
-  for (int bit = 0; bit < 3; ++bit)
-    plane[bit] = _mm512_set1_epi64(int64_t(tree.drawBitRows[bit]));
-  __m512i sum = _mm512_setzero_si512(), sumSq = _mm512_setzero_si512();
-  uint32_t classes = 0;
-#pragma GCC unroll 4
-  for (int v = 0; v < L / 8; ++v) {
-    const __m512i inNode = _mm512_and_si512(_mm512_load_si512(tree.classRows + 8 * v), node);
-    __m512i draws = _mm512_setzero_si512();
-#pragma GCC unroll 3
-    for (int bit = 0; bit < 3; ++bit)
-      draws = _mm512_add_epi64(
-          draws, _mm512_slli_epi64(_mm512_popcnt_epi64(_mm512_and_si512(inNode, plane[bit])), bit));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(count + 8 * v), _mm512_cvtepi64_epi32(draws));
-    sum = _mm512_add_epi64(sum, draws);
-    sumSq = _mm512_add_epi64(sumSq, _mm512_mul_epu32(draws, draws));
-    classes |= uint32_t(_mm512_test_epi64_mask(draws, draws)) << (8 * v);
-  }
-  return {_mm512_reduce_add_epi64(sum), _mm512_reduce_add_epi64(sumSq), classes,
-          int(_mm_popcnt_u64(rows))};
-}
-
-// scoreTinyNodeAvx512 for a node of a presorted tree: `rows` its local rows (m of them),
-// order[b] and codes[b] candidate b's tree order and codes.
-template <int L, int B, int Rows>
+// scoreTinyNodeAvx512 for a node of at most 64 rows of a presorted tree: `rows` its local rows
+// (m of them), order[b] and codes[b] candidate b's tree order and codes. Words: 1 in a narrow
+// tree (its order in one register a column), else 2.
+template <int L, int B, int Rows, int Words>
 __attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
-    const uint8_t* const* order, const uint8_t* const* codes, uint64_t rows,
+    const uint8_t* const* order, const uint8_t* const* codes, const LocalRows& rows,
     const PresortedTree& tree, int m, const NodeClasses& node, double floor, TinyNodeScores* out) {
   static_assert(L == 16 || L == 32);
   static_assert(Rows == 16 || Rows == 32 || Rows == 64);
+  static_assert(Words == 1 || Words == 2);
   constexpr int R = Rows / 16;
-  const __m512i rowBits = _mm512_set1_epi64(int64_t(rows));
-  const __m512i classOf = _mm512_load_si512(tree.cls);
-  const __m512i drawsOf = _mm512_load_si512(tree.draws);
+  const __m512i rowBits0 = _mm512_set1_epi64(int64_t(rows.word[0]));
+  const __m512i rowBits1 = _mm512_set1_epi64(int64_t(rows.word[1]));
+  const __m512i lane = byteLanes();
+  __m512i classOf[Words], drawsOf[Words];
+#pragma GCC unroll 2
+  for (int w = 0; w < Words; ++w) {
+    classOf[w] = _mm512_load_si512(tree.cls + 64 * w);
+    drawsOf[w] = _mm512_load_si512(tree.draws + 64 * w);
+  }
+  // The node's local rows of a register of a column's order: the bit of its word.
+  const auto inNode = [&](__m512i local) __attribute__((TA_PRESORTED_TARGET, always_inline)) {
+    if constexpr (Words == 1) return _mm512_bitshuffle_epi64_mask(rowBits0, local);
+    const __mmask64 second = _mm512_test_epi8_mask(local, _mm512_set1_epi8(64));
+    return (_mm512_bitshuffle_epi64_mask(rowBits0, local) & ~second) |
+           (_mm512_bitshuffle_epi64_mask(rowBits1, local) & second);
+  };
   __m512i code8[B], cls8[B], draws8[B];  // byte lane k: the node's k-th row in order of code
 #pragma GCC unroll 8
   for (int b = 0; b < B; ++b) {
-    const __m512i local = _mm512_loadu_si512(order[b]);
-    const __mmask64 inNode = _mm512_bitshuffle_epi64_mask(rowBits, local);
-    const __m512i nodeLocal = _mm512_maskz_compress_epi8(inNode, local);
-    code8[b] = _mm512_maskz_compress_epi8(inNode, _mm512_loadu_si512(codes[b]));
-    cls8[b] = _mm512_permutexvar_epi8(nodeLocal, classOf);
-    draws8[b] = _mm512_permutexvar_epi8(nodeLocal, drawsOf);
+    const __m512i local0 = _mm512_loadu_si512(order[b]);
+    const __mmask64 in0 = inNode(local0);
+    __m512i nodeLocal = _mm512_maskz_compress_epi8(in0, local0);
+    code8[b] = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes[b]));
+    if constexpr (Words == 2) {  // the node's rows in the second register, behind (m <= 64)
+      const __m512i local1 = _mm512_loadu_si512(order[b] + 64);
+      const __mmask64 in1 = inNode(local1);
+      const int first = int(_mm_popcnt_u64(in0));
+      const __mmask64 behind = first >= 64 ? 0 : ~uint64_t(0) << first;
+      const __m512i from = _mm512_sub_epi8(lane, _mm512_set1_epi8(char(first)));
+      nodeLocal = _mm512_mask_permutexvar_epi8(nodeLocal, behind, from,
+                                               _mm512_maskz_compress_epi8(in1, local1));
+      code8[b] = _mm512_mask_permutexvar_epi8(
+          code8[b], behind, from,
+          _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes[b] + 64)));
+      cls8[b] = _mm512_permutex2var_epi8(classOf[0], nodeLocal, classOf[Words - 1]);
+      draws8[b] = _mm512_permutex2var_epi8(drawsOf[0], nodeLocal, drawsOf[Words - 1]);
+    } else {
+      cls8[b] = _mm512_permutexvar_epi8(nodeLocal, classOf[0]);
+      draws8[b] = _mm512_permutexvar_epi8(nodeLocal, drawsOf[0]);
+    }
   }
   // Bytes 16 r .. 16 r + 15 of a candidate's, one to an int32 lane.
   const auto rowsOf = [&](int i) __attribute__((TA_AVX512_TARGET, always_inline)) {

@@ -322,62 +322,76 @@ TEST(ForestSplit, SegmentedTinyNodesAreTheSequentialSearch) {
   }
 }
 
-// A presorted tree (ta::detail::PresortedTree): `rows` data rows of random codes in `features`
-// columns, a bootstrap of at most 64 distinct rows. Its nodes, scored by the presorted kernel,
-// give what the sorted keys give, and nodeRowsAtMost the rows at or below a code.
-template <int L>
+// A presorted tree (ta::detail::PresortedTree) of `rows` data rows of random codes, drawing up to
+// 64 (Words 1) or 127 distinct rows. For a random node of at most 64 of them, the presorted
+// kernels give what the sorted keys give, presortedNodeCounts its class counts, and
+// nodeRowsAtMost the rows at or below a code.
+template <int L, int Words>
 void expectPresortedIsSorted(ta::Rng& rng, int trial) {
-  if (!ta::detail::cpuHasAvx512Presorted()) return;
   constexpr int kFeatures = 6, kBatch = 6;
-  const int rows = 1 + int(rng.below(ta::detail::kPresortedRows));
+  const int most = Words == 1 ? 64 : ta::detail::kPresortedTreeRows;
+  const int rows = (Words == 1 ? 1 : 66) +
+                   int(rng.below(uint32_t(ta::detail::kPresortedRows - (Words == 1 ? 0 : 65))));
   const int classes = 2 + int(rng.below(uint32_t(L - 1)));
   const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
-  std::vector<uint8_t> data(size_t(rows * kFeatures) + ta::detail::kCodePadding, 0);
-  std::vector<int> cls(static_cast<size_t>(rows)), draws(static_cast<size_t>(rows), 0);
-  for (int i = 0; i < rows; ++i)
-    cls[size_t(i)] = int(rng.below(uint32_t(classes)));
-  for (uint8_t& c : data)
-    c = uint8_t(rng.below(uint32_t(codes)));
-  std::fill(data.end() - ta::detail::kCodePadding, data.end(), uint8_t(0));
+  ta::detail::BinnedData data;
+  data.rows = rows;
+  data.features = kFeatures;
+  data.codes.assign(size_t(rows * kFeatures) + ta::detail::kCodePadding, 0);
+  for (size_t i = 0; i < size_t(rows * kFeatures); ++i)
+    data.codes[i] = uint8_t(rng.below(uint32_t(codes)));
+  std::vector<int> cls(static_cast<size_t>(rows));
+  std::vector<uint32_t> draws(static_cast<size_t>(rows), 0);
+  for (int& c : cls)
+    c = int(rng.below(uint32_t(classes)));
   // The forest's order of each column (by code, ties by row), padded as binRows pads it.
   const size_t stride = ta::detail::kPresortedRows;
-  std::vector<uint8_t> orderedRows(stride * kFeatures, stride - 1),
-      orderedCodes(stride * kFeatures, 0xFF);
+  data.orderedRows.assign(stride * kFeatures, stride - 1);
+  data.orderedCodes.assign(stride * kFeatures, 0xFF);
+  const auto code = [&](int f, int row) { return data.codes[size_t(f * rows + row)]; };
   for (int f = 0; f < kFeatures; ++f) {
     std::vector<int> order(static_cast<size_t>(rows));
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return data[size_t(f * rows + a)] < data[size_t(f * rows + b)];
-    });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return code(f, a) < code(f, b); });
     for (int k = 0; k < rows; ++k) {
-      orderedRows[size_t(f) * stride + size_t(k)] = uint8_t(order[size_t(k)]);
-      orderedCodes[size_t(f) * stride + size_t(k)] = data[size_t(f * rows + order[size_t(k)])];
+      data.orderedRows[size_t(f) * stride + size_t(k)] = uint8_t(order[size_t(k)]);
+      data.orderedCodes[size_t(f) * stride + size_t(k)] = code(f, order[size_t(k)]);
     }
   }
-  // The tree: at most 64 distinct rows, each drawn 1..7 times.
-  ta::detail::PresortedTree tree;
-  std::fill(std::begin(tree.localOf), std::end(tree.localOf), uint8_t(ta::detail::kNotDrawn));
-  std::vector<int> local;  // data row of each local row
-  for (int i = 0; i < rows && local.size() < 64; ++i)
-    if (rng.below(3) != 0) {
-      tree.localOf[i] = uint8_t(local.size());
-      tree.row[local.size()] = uint8_t(i);
-      tree.cls[local.size()] = uint8_t(cls[size_t(i)]);
-      draws[size_t(i)] = 1 + int(rng.below(ta::detail::kTinyNodeMaxDraws));
-      tree.draws[local.size()] = uint8_t(draws[size_t(i)]);
-      local.push_back(i);
+  // The tree: distinct rows (more than 64 of them when wide), each drawn 1..7 times.
+  std::vector<uint32_t> drawn;
+  for (int i = 0; i < rows && int(drawn.size()) < most; ++i)
+    if (Words == 2 || rng.below(3) != 0) {
+      draws[size_t(i)] = 1 + rng.below(ta::detail::kTinyNodeMaxDraws);
+      drawn.push_back(uint32_t(i));
     }
-  if (local.empty()) return;
-  tree.order.resize(size_t(kFeatures) * 64);
-  tree.codes.resize(size_t(kFeatures) * 64);
-  ta::detail::presortTree(orderedRows.data(), orderedCodes.data(), kFeatures, tree);
-  // A node: some of the tree's rows.
-  uint64_t member = 0;
+  ta::detail::PresortedTree tree;
+  const ta::detail::LocalRows all = ta::detail::presortTree(
+      data, drawn.data(), uint32_t(drawn.size()), cls.data(), draws.data(), tree);
+  const size_t u = drawn.size();
+  ASSERT_EQ(__builtin_popcountll(all.word[0]) + __builtin_popcountll(all.word[1]), int(u));
+  // Each column's tree order: its drawn rows, by code.
+  for (int f = 0; f < kFeatures; ++f) {
+    std::vector<int> want;
+    for (size_t k = 0; k < size_t(rows); ++k) {
+      const uint8_t row = data.orderedRows[size_t(f) * stride + k];
+      if (draws[row] > 0) want.push_back(int(tree.localOf[row]));
+    }
+    for (size_t k = 0; k < ta::detail::kPresortedStride; ++k) {
+      const uint8_t* at = tree.order.data() + size_t(f) * ta::detail::kPresortedStride;
+      ASSERT_EQ(int(at[k]), k < u ? want[k] : 127) << "trial " << trial << " column " << f;
+      ASSERT_EQ(int(tree.codes[size_t(f) * ta::detail::kPresortedStride + k]),
+                k < u ? int(code(f, drawn[size_t(want[k])])) : 0xFF);
+    }
+  }
+  // A node: at most 64 of the tree's rows.
+  ta::detail::LocalRows member{{0, 0}};
   std::vector<int> nodeRows;
-  for (size_t j = 0; j < local.size(); ++j)
+  for (size_t j = 0; j < u && nodeRows.size() < 64; ++j)
     if (trial % 4 == 0 || rng.below(2) == 0) {
-      member |= uint64_t(1) << j;
-      nodeRows.push_back(local[j]);
+      member.word[j / 64] |= uint64_t(1) << (j % 64);
+      nodeRows.push_back(int(drawn[j]));
     }
   if (nodeRows.empty()) return;
   const int m = int(nodeRows.size());
@@ -387,19 +401,26 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   for (int b = 0; b < kBatch; ++b) {
     const int f = int(rng.below(kFeatures));
     for (int i : nodeRows)
-      candidates[size_t(b)].push_back(
-          {data[size_t(f * rows + i)], cls[size_t(i)], draws[size_t(i)]});
-    order[b] = tree.order.data() + size_t(f) * 64;
-    orderCodes[b] = tree.codes.data() + size_t(f) * 64;
+      candidates[size_t(b)].push_back({int(code(f, i)), cls[size_t(i)], int(draws[size_t(i)])});
+    order[b] = tree.order.data() + size_t(f) * ta::detail::kPresortedStride;
+    orderCodes[b] = tree.codes.data() + size_t(f) * ta::detail::kPresortedStride;
     const int bin = int(rng.below(uint32_t(codes)));
-    uint64_t atMost = 0;
-    for (size_t j = 0; j < local.size(); ++j)
-      if (data[size_t(f * rows + local[j])] <= bin) atMost |= uint64_t(1) << j;
-    const uint64_t used = local.size() == 64 ? ~uint64_t(0) : (uint64_t(1) << local.size()) - 1;
-    ASSERT_EQ(ta::detail::nodeRowsAtMost(data.data() + size_t(f * rows), tree, bin) & used, atMost)
-        << "trial " << trial << " column " << f << " bin " << bin;
+    const ta::detail::LocalRows atMost =
+        ta::detail::nodeRowsAtMost(data.codes.data() + size_t(f * rows), tree, bin);
+    for (size_t j = 0; j < u; ++j)
+      ASSERT_EQ((atMost.word[j / 64] >> (j % 64)) & 1, uint64_t(code(f, int(drawn[j])) <= bin))
+          << "trial " << trial << " column " << f << " bin " << bin << " local row " << j;
   }
   const Node counts = nodeOf(candidates[0], L);
+  std::vector<int32_t> nodeCount(static_cast<size_t>(L), -1);
+  const ta::detail::PresortedNode n =
+      ta::detail::presortedNodeCounts<L, Words>(tree, member, nodeCount.data());
+  EXPECT_EQ(nodeCount, counts.count) << "trial " << trial;
+  EXPECT_EQ(n.total, counts.classes.total);
+  EXPECT_EQ(n.sumSq, counts.classes.sumSq);
+  EXPECT_EQ(n.rows, m);
+  for (int k = 0; k < L; ++k)
+    EXPECT_EQ((n.classes >> k) & 1, uint32_t(counts.count[size_t(k)] > 0));
   const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
   // The first candidate alone (quotients kept), then all of them at once (64 rows: 3).
   ta::detail::TinyNodeScores first, batch[kBatch];
@@ -410,11 +431,14 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   };
   using ta::detail::scorePresortedTinyNodeAvx512;
   if (m <= 16)
-    score(scorePresortedTinyNodeAvx512<L, 1, 16>, scorePresortedTinyNodeAvx512<L, kBatch, 16>);
+    score(scorePresortedTinyNodeAvx512<L, 1, 16, Words>,
+          scorePresortedTinyNodeAvx512<L, kBatch, 16, Words>);
   else if (m <= 32)
-    score(scorePresortedTinyNodeAvx512<L, 1, 32>, scorePresortedTinyNodeAvx512<L, kBatch, 32>);
+    score(scorePresortedTinyNodeAvx512<L, 1, 32, Words>,
+          scorePresortedTinyNodeAvx512<L, kBatch, 32, Words>);
   else
-    score(scorePresortedTinyNodeAvx512<L, 1, 64>, scorePresortedTinyNodeAvx512<L, 3, 64>);
+    score(scorePresortedTinyNodeAvx512<L, 1, 64, Words>,
+          scorePresortedTinyNodeAvx512<L, 3, 64, Words>);
   const Boundary alone = runSorted(candidates[0], classes, start);
   Boundary got{start, -1};
   for (uint64_t lanes = first.beatsFloor; lanes != 0; lanes &= lanes - 1) {
@@ -436,13 +460,15 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   }
 }
 
-TEST(ForestSplit, PresortedTinyNodesScoreAsTheSortedKeys) {
+TEST(ForestSplit, PresortedTreesScoreAsTheSortedKeys) {
   if (!ta::detail::cpuHasAvx512Presorted())
     GTEST_SKIP() << "this CPU has no AVX-512 VBMI2 and BITALG";
   ta::Rng rng(37);
-  for (int trial = 0; trial < 400; ++trial) {
-    expectPresortedIsSorted<16>(rng, trial);
-    expectPresortedIsSorted<32>(rng, trial);
+  for (int trial = 0; trial < 300; ++trial) {
+    expectPresortedIsSorted<16, 1>(rng, trial);
+    expectPresortedIsSorted<32, 1>(rng, trial);
+    expectPresortedIsSorted<16, 2>(rng, trial);
+    expectPresortedIsSorted<32, 2>(rng, trial);
   }
 }
 
