@@ -432,14 +432,16 @@ class TreeGrower {
     if (!Weighted && fastPath_) {
       uint32_t* cd = ws_.classDraws.data();
       uint32_t* cdRight = ws_.partitionRightClassDraws.data();
+      // The left side's bits in the low word, the right side's in the high one: two accumulators
+      // instead of four keep the loop in registers.
+      uint64_t all = ~uint64_t(0), any = 0;
       for (uint32_t j = job.start; j < job.end; ++j) {
         const uint32_t row = ix[j], e = cd[j];
         const bool goesLeft = col[row] <= best.bin;
-        const uint32_t leftMask = 0u - uint32_t(goesLeft);
-        allLeft &= e | ~leftMask;
-        anyLeft |= e & leftMask;
-        allRight &= e | leftMask;
-        anyRight |= e & ~leftMask;
+        const unsigned side = goesLeft ? 0 : 32;
+        const uint64_t placed = uint64_t(e) << side;
+        any |= placed;
+        all &= placed | (~uint64_t(0) << 32 >> side);
         ix[lo] = row;
         cd[lo] = e;
         right[r] = row;
@@ -447,6 +449,10 @@ class TreeGrower {
         lo += goesLeft;
         r += !goesLeft;
       }
+      allLeft = uint32_t(all);
+      anyLeft = uint32_t(any);
+      allRight = uint32_t(all >> 32);
+      anyRight = uint32_t(any >> 32);
       copyWords(cdRight, r, cd + lo);
     } else {
       for (uint32_t j = job.start; j < job.end; ++j) {
