@@ -316,10 +316,8 @@ class TreeGrower {
                                                   detail::kTinyNodeMaxDraws)
                             : unweightedSplit<32>(listed, rng, counts, n.total, n.sumSq,
                                                   detail::kTinyNodeMaxDraws);
-      } else if (m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0]) {
-        uint32_t idx[detail::kSegmentedTinyNode], classDraws[detail::kSegmentedTinyNode];
-        listRows(idx, classDraws);
-        best = segmentedTinySplit(rng, idx, classDraws, m, node);
+      } else if (m <= uint32_t(detail::kSegmentedTinyNode)) {
+        best = segmentedTinySplit(rng, nullptr, nullptr, m, job.localRows, node);
       } else {
         best = tinyNodeSplit(rng, nullptr, nullptr, m, job.localRows, node);
       }
@@ -539,7 +537,7 @@ class TreeGrower {
   // call all the others (up to 4 registers).
   static constexpr int kMostSegmentRegisters = 4;
   Split segmentedTinySplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
-                           const detail::NodeClasses& node) {
+                           const detail::LocalRows& localRows, const detail::NodeClasses& node) {
     const detail::BinnedData& d = *ctx_.data;
     const int mtry = std::min(ctx_.mtry, d.features);
     const int wide = m > 4;  // segments of 8 lanes, else 4
@@ -553,14 +551,27 @@ class TreeGrower {
       const Rng before = rng;
       int feature[16], swappedWith[16];
       int32_t offset[16];
+      const uint8_t* order[16];
+      const uint8_t* codes[16];
       for (int b = 0; b < batch; ++b) {
         feature[b] = drawCandidate(k + b, rng, &swappedWith[b]);
-        offset[b] = int32_t(int64_t(feature[b]) * d.rows);
+        if (presorted_) {
+          const size_t at = size_t(feature[b]) * detail::kPresortedStride;
+          order[b] = ws_.presorted.order.data() + at;
+          codes[b] = ws_.presorted.codes.data() + at;
+        } else {
+          offset[b] = int32_t(int64_t(feature[b]) * d.rows);
+        }
       }
-      for (int b = batch; b < registers * perRegister; ++b)
-        offset[b] = offset[0];  // unused slots: any column
-      kernels_.segmentScore[wide][k == 0 ? 0 : 1][registers - 1](
-          d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
+      if (presorted_) {
+        kernels_.presortedSegments[wide_][wide][k == 0 ? 0 : 1][registers - 1](
+            order, codes, batch, localRows, ws_.presorted, int(m), node, best.score, &scores);
+      } else {
+        for (int b = batch; b < registers * perRegister; ++b)
+          offset[b] = offset[0];  // unused slots: any column
+        kernels_.segmentScore[wide][k == 0 ? 0 : 1][registers - 1](
+            d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
+      }
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
         const int i = __builtin_ctzll(lanes), b = i >> segmentBits;
         const bool taken = k == 0 ? detail::beatsScore(scores.num[i], scores.den[i],
@@ -678,7 +689,7 @@ class TreeGrower {
       }
     }
     if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0])
-      return segmentedTinySplit(rng, idx, classDraws, m, node);
+      return segmentedTinySplit(rng, idx, classDraws, m, job.localRows, node);
     if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, job.localRows, node);
     uint32_t* keys = ws_.keys32.data();
     for (int k = 0; k < mtry; ++k) {
@@ -945,6 +956,34 @@ class TreeGrower {
     return nullptr;
   }
 
+  using PresortedSegments = void (*)(const uint8_t* const*, const uint8_t* const*, int,
+                                     const detail::LocalRows&, const detail::PresortedTree&, int,
+                                     const detail::NodeClasses&, double,
+                                     detail::TinySegmentScores*);
+  template <int S, int G, bool First, int Words>
+  static PresortedSegments presortedSegment(int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx512Presorted() && lanes > 0)
+      return lanes == 16 ? &detail::scorePresortedSegmentsAvx512<16, S, G, First, Words>
+                         : &detail::scorePresortedSegmentsAvx512<32, S, G, First, Words>;
+#endif
+    (void)lanes;
+    return nullptr;
+  }
+  template <int S, bool First, int Words>
+  static std::array<PresortedSegments, kMostSegmentRegisters> presortedSegments(int lanes) {
+    return {
+        presortedSegment<S, 1, First, Words>(lanes), presortedSegment<S, 2, First, Words>(lanes),
+        presortedSegment<S, 3, First, Words>(lanes), presortedSegment<S, 4, First, Words>(lanes)};
+  }
+  template <int Words>
+  static std::array<std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2>, 2>
+  presortedSegmentsOf(int lanes) {
+    return {
+        {{presortedSegments<4, true, Words>(lanes), presortedSegments<4, false, Words>(lanes)},
+         {presortedSegments<8, true, Words>(lanes), presortedSegments<8, false, Words>(lanes)}}};
+  }
+
   using SegmentKernel = void (*)(const uint8_t*, const int32_t*, int, const uint32_t*,
                                  const uint32_t*, int, const detail::NodeClasses&, double,
                                  detail::TinySegmentScores*);
@@ -981,6 +1020,10 @@ class TreeGrower {
     // [narrow, wide tree][as tinyScore]
     std::array<std::array<std::array<PresortedKernel, kTinyBatch>, 3>, 2> presortedScore;
     PresortedCounts presortedCounts[2];
+    // [narrow, wide tree][as segmentScore]
+    std::array<std::array<std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2>, 2>,
+               2>
+        presortedSegments;
     // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
     std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2][2];
   };
@@ -1005,6 +1048,7 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
            {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
           {presortedKernels<1>(l), presortedKernels<2>(l)},
           {presortedCounts<1>(l), presortedCounts<2>(l)},
+          {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
           {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
            {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};
 }

@@ -1139,6 +1139,55 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i segmentedPrefixS
   return x;
 }
 
+// The scoring steps of the segmented kernels, from each register's segments of rows in ascending
+// code order: rowsOf(g) takes register g apart (lane l: candidate g * 16 / S + l / S, its row
+// l % S; lanes past the node's m rows of a segment may hold anything, as in scoreTinyNodeRows).
+template <int L, int S, int G, bool First, typename RowsOf>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreSegments(RowsOf rowsOf,
+                                                                           int candidates, int m,
+                                                                           const NodeClasses& node,
+                                                                           double floor,
+                                                                           TinySegmentScores* out) {
+  static_assert(L == 16 || L == 32);
+  static_assert(S == 4 || S == 8);
+  static_assert(G >= 1 && G <= 4);
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i rowOfLane = _mm512_and_si512(lane, _mm512_set1_epi32(S - 1));
+  static constexpr std::array<uint32_t, 16> earlier = earlierLanesOfSegment<S>();
+  const __m512i earlierInSegment = _mm512_loadu_si512(earlier.data());
+  const __m512i count0 = _mm512_loadu_si512(node.count);
+  const __m512i count1 = L == 32 ? _mm512_loadu_si512(node.count + 16) : count0;
+  const __m512i sumSq = _mm512_set1_epi32(int32_t(node.sumSq));
+  const __m512d total = _mm512_set1_pd(double(node.total));
+  const __m512d floorV = _mm512_set1_pd(floor);
+  const __mmask16 beforeLastRow = _mm512_cmplt_epi32_mask(rowOfLane, _mm512_set1_epi32(m - 1));
+  const uint64_t used = candidates * S >= 64 ? ~uint64_t(0) : (uint64_t(1) << (candidates * S)) - 1;
+  uint64_t boundary = 0, beaten = 0;
+  ScoreParts parts[2 * G];
+#pragma GCC unroll 4
+  for (int g = 0; g < G; ++g) {
+    const UnpackedKeys k = rowsOf(g);
+    const __m512i sameClassBefore =
+        drawsOf(_mm512_and_si512(_mm512_conflict_epi32(k.cls), earlierInSegment), k.plane);
+    const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(k.cls, count0)
+                                       : _mm512_permutex2var_epi32(count0, k.cls, count1);
+    const __m512i nLeft = segmentedPrefixSum<S>(k.draws);
+    const __m512i sumLeftSq = segmentedPrefixSum<S>(sumSqIncrement(k.draws, sameClassBefore));
+    const __m512i dot = segmentedPrefixSum<S>(_mm512_mullo_epi32(k.draws, classCount));
+    boundary |= uint64_t(_mm512_mask_cmpneq_epi32_mask(
+                    beforeLastRow, k.code, _mm512_alignr_epi32(_mm512_setzero_si512(), k.code, 1)))
+                << (16 * g);
+    beaten |=
+        uint64_t(scoreRegister(nLeft, sumLeftSq, dot, k.code, sumSq, total, floorV, parts + 2 * g,
+                               out->num + 16 * g, out->den + 16 * g, out->code + 16 * g))
+        << (16 * g);
+  }
+  boundary &= used;
+  out->beatsFloor = boundary & beaten;
+  if constexpr (First)
+    out->beatsFloor &= possibleRecords<2 * G>(parts, boundary, floor, out->quotient);
+}
+
 // Scores `candidates` (<= 16 G / S) candidate columns of a node of m <= S rows in G registers:
 // column b starts at codes + offset[b] (offset has 16 G / S entries; unused ones any column's).
 // First: the node's first call, every boundary above the floor (see possibleRecords).
@@ -1147,9 +1196,6 @@ __attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
     const uint8_t* codes, const int32_t* offset, int candidates, const uint32_t* idx,
     const uint32_t* classDraws, int m, const NodeClasses& node, double floor,
     TinySegmentScores* out) {
-  static_assert(L == 16 || L == 32);
-  static_assert(S == 4 || S == 8);
-  static_assert(G >= 1 && G <= 4);
   constexpr int C = 16 / S;  // candidates a register
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const __m512i rowOfLane = _mm512_and_si512(lane, _mm512_set1_epi32(S - 1));
@@ -1175,39 +1221,92 @@ __attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
     sorted[g] = _mm512_mask_or_epi32(padding, rows, _mm512_slli_epi32(codesOf, 24), payload);
   }
   sortKeys<G, 1, S>(sorted);
-  static constexpr std::array<uint32_t, 16> earlier = earlierLanesOfSegment<S>();
-  const __m512i earlierInSegment = _mm512_loadu_si512(earlier.data());
-  const __m512i count0 = _mm512_loadu_si512(node.count);
-  const __m512i count1 = L == 32 ? _mm512_loadu_si512(node.count + 16) : count0;
-  const __m512i sumSq = _mm512_set1_epi32(int32_t(node.sumSq));
-  const __m512d total = _mm512_set1_pd(double(node.total));
-  const __m512d floorV = _mm512_set1_pd(floor);
-  const __mmask16 beforeLastRow = _mm512_cmplt_epi32_mask(rowOfLane, _mm512_set1_epi32(m - 1));
-  const uint64_t used = candidates * S >= 64 ? ~uint64_t(0) : (uint64_t(1) << (candidates * S)) - 1;
-  uint64_t boundary = 0, beaten = 0;
-  ScoreParts parts[2 * G];
+  const auto rowsOf = [&](int g) __attribute__((TA_AVX512_TARGET, always_inline)) {
+    return unpackKeys(sorted[g]);
+  };
+  scoreSegments<L, S, G, First>(rowsOf, candidates, m, node, floor, out);
+}
+
+// scoreSegmentedTinyNodeAvx512 for a node of a presorted tree (as scorePresortedTinyNodeAvx512):
+// each candidate's node rows in order, compressed from its tree order, to its segment.
+template <int L, int S, int G, bool First, int Words>
+__attribute__((TA_PRESORTED_TARGET)) void scorePresortedSegmentsAvx512(
+    const uint8_t* const* order, const uint8_t* const* codes, int candidates, const LocalRows& rows,
+    const PresortedTree& tree, int m, const NodeClasses& node, double floor,
+    TinySegmentScores* out) {
+  constexpr int C = 16 / S;  // candidates a register
+  const __m512i rowBits0 = _mm512_set1_epi64(int64_t(rows.word[0]));
+  const __m512i rowBits1 = _mm512_set1_epi64(int64_t(rows.word[1]));
+  const __m512i lane = byteLanes();
+  const auto inNode = [&](__m512i local) __attribute__((TA_PRESORTED_TARGET, always_inline)) {
+    if constexpr (Words == 1) return _mm512_bitshuffle_epi64_mask(rowBits0, local);
+    const __mmask64 second = _mm512_test_epi8_mask(local, _mm512_set1_epi8(64));
+    return (_mm512_bitshuffle_epi64_mask(rowBits0, local) & ~second) |
+           (_mm512_bitshuffle_epi64_mask(rowBits1, local) & second);
+  };
+  // Candidate b's node rows (local numbers, codes) in order, in the low bytes.
+  const auto nodeRowsOf = [&](int b, __m128i& local, __m128i& code)
+      __attribute__((TA_PRESORTED_TARGET, always_inline)) {
+    const __m512i local0 = _mm512_loadu_si512(order[b]);
+    const __mmask64 in0 = inNode(local0);
+    __m512i l = _mm512_maskz_compress_epi8(in0, local0);
+    __m512i c = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes[b]));
+    if constexpr (Words == 2) {
+      const __m512i local1 = _mm512_loadu_si512(order[b] + 64);
+      const __mmask64 in1 = inNode(local1);
+      const int first = int(_mm_popcnt_u64(in0));
+      const __mmask64 behind = first >= 64 ? 0 : ~uint64_t(0) << first;
+      const __m512i from = _mm512_sub_epi8(lane, _mm512_set1_epi8(char(first)));
+      l = _mm512_mask_permutexvar_epi8(l, behind, from, _mm512_maskz_compress_epi8(in1, local1));
+      c = _mm512_mask_permutexvar_epi8(
+          c, behind, from, _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes[b] + 64)));
+    }
+    local = _mm512_castsi512_si128(l);
+    code = _mm512_castsi512_si128(c);
+  };
+  const __m512i classOf0 = _mm512_load_si512(tree.cls), classOf1 = _mm512_load_si512(tree.cls + 64);
+  const __m512i drawsOf0 = _mm512_load_si512(tree.draws),
+                drawsOf1 = _mm512_load_si512(tree.draws + 64);
+  __m128i code8[G], cls8[G], draws8[G];  // per register, byte lane l as the segments' int32 lanes
 #pragma GCC unroll 4
   for (int g = 0; g < G; ++g) {
-    const UnpackedKeys k = unpackKeys(sorted[g]);
-    const __m512i sameClassBefore =
-        drawsOf(_mm512_and_si512(_mm512_conflict_epi32(k.cls), earlierInSegment), k.plane);
-    const __m512i classCount = L == 16 ? _mm512_permutexvar_epi32(k.cls, count0)
-                                       : _mm512_permutex2var_epi32(count0, k.cls, count1);
-    const __m512i nLeft = segmentedPrefixSum<S>(k.draws);
-    const __m512i sumLeftSq = segmentedPrefixSum<S>(sumSqIncrement(k.draws, sameClassBefore));
-    const __m512i dot = segmentedPrefixSum<S>(_mm512_mullo_epi32(k.draws, classCount));
-    boundary |= uint64_t(_mm512_mask_cmpneq_epi32_mask(
-                    beforeLastRow, k.code, _mm512_alignr_epi32(_mm512_setzero_si512(), k.code, 1)))
-                << (16 * g);
-    beaten |=
-        uint64_t(scoreRegister(nLeft, sumLeftSq, dot, k.code, sumSq, total, floorV, parts + 2 * g,
-                               out->num + 16 * g, out->den + 16 * g, out->code + 16 * g))
-        << (16 * g);
+    __m128i local[C], code[C];
+#pragma GCC unroll 4
+    for (int c = 0; c < C; ++c) {
+      const int b = g * C + c;
+      nodeRowsOf(b < candidates ? b : 0, local[c], code[c]);  // unused slots: any candidate's
+    }
+    __m128i locals, codesOf;
+    if constexpr (S == 8) {
+      locals = _mm_unpacklo_epi64(local[0], local[1]);
+      codesOf = _mm_unpacklo_epi64(code[0], code[1]);
+    } else {
+      locals = _mm_unpacklo_epi64(_mm_unpacklo_epi32(local[0], local[1]),
+                                  _mm_unpacklo_epi32(local[2], local[3]));
+      codesOf = _mm_unpacklo_epi64(_mm_unpacklo_epi32(code[0], code[1]),
+                                   _mm_unpacklo_epi32(code[2], code[3]));
+    }
+    const __m512i ids = _mm512_castsi128_si512(locals);
+    code8[g] = codesOf;
+    if constexpr (Words == 2) {
+      cls8[g] = _mm512_castsi512_si128(_mm512_permutex2var_epi8(classOf0, ids, classOf1));
+      draws8[g] = _mm512_castsi512_si128(_mm512_permutex2var_epi8(drawsOf0, ids, drawsOf1));
+    } else {
+      cls8[g] = _mm512_castsi512_si128(_mm512_permutexvar_epi8(ids, classOf0));
+      draws8[g] = _mm512_castsi512_si128(_mm512_permutexvar_epi8(ids, drawsOf0));
+    }
   }
-  boundary &= used;
-  out->beatsFloor = boundary & beaten;
-  if constexpr (First)
-    out->beatsFloor &= possibleRecords<2 * G>(parts, boundary, floor, out->quotient);
+  const auto rowsOf = [&](int g) __attribute__((TA_AVX512_TARGET, always_inline)) {
+    UnpackedKeys k;
+    k.code = _mm512_cvtepu8_epi32(code8[g]);
+    k.cls = _mm512_cvtepu8_epi32(cls8[g]);
+    k.draws = _mm512_cvtepu8_epi32(draws8[g]);
+#pragma GCC unroll 3
+    for (int bit = 0; bit < 3; ++bit)
+      k.plane[bit] = _mm512_test_epi32_mask(k.draws, _mm512_set1_epi32(1 << bit));
+    return k;
+  };
+  scoreSegments<L, S, G, First>(rowsOf, candidates, m, node, floor, out);
 }
 #undef TA_AVX512_TARGET
 #undef TA_PRESORTED_TARGET

@@ -322,93 +322,127 @@ TEST(ForestSplit, SegmentedTinyNodesAreTheSequentialSearch) {
   }
 }
 
-// A presorted tree (ta::detail::PresortedTree) of `rows` data rows of random codes, drawing up to
-// 64 (Words 1) or 127 distinct rows. For a random node of at most 64 of them, the presorted
-// kernels give what the sorted keys give, presortedNodeCounts its class counts, and
-// nodeRowsAtMost the rows at or below a code.
-template <int L, int Words>
-void expectPresortedIsSorted(ta::Rng& rng, int trial) {
-  constexpr int kFeatures = 6, kBatch = 6;
-  const int most = Words == 1 ? 64 : ta::detail::kPresortedTreeRows;
-  const int rows = (Words == 1 ? 1 : 66) +
-                   int(rng.below(uint32_t(ta::detail::kPresortedRows - (Words == 1 ? 0 : 65))));
-  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
-  const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
+// A presorted tree (ta::detail::PresortedTree) of random codes in kFeatures columns, drawing up to
+// 64 (Words 1) or 127 distinct rows of at most 128, and a node of some of them.
+constexpr int kPresortedFeatures = 6;
+struct PresortedCase {
+  int rows = 0;
   ta::detail::BinnedData data;
+  std::vector<int> cls;
+  std::vector<uint32_t> draws;  // per data row, 0: not drawn
+  std::vector<uint32_t> drawn;  // the data row of each local row
+  ta::detail::PresortedTree tree;
+  ta::detail::LocalRows node{{0, 0}};
+  std::vector<int> nodeRows;  // data rows
+  uint8_t code(int f, int row) const { return data.codes[size_t(f * rows + row)]; }
+  // Candidate column f of the node, and its tree order and codes.
+  std::vector<Row> column(int f) const {
+    std::vector<Row> out;
+    for (int i : nodeRows)
+      out.push_back({int(code(f, i)), cls[size_t(i)], int(draws[size_t(i)])});
+    return out;
+  }
+  const uint8_t* order(int f) const {
+    return tree.order.data() + size_t(f) * ta::detail::kPresortedStride;
+  }
+  const uint8_t* orderCodes(int f) const {
+    return tree.codes.data() + size_t(f) * ta::detail::kPresortedStride;
+  }
+};
+
+template <int Words>
+void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int mostNodeRows,
+                       PresortedCase& t) {
+  const int most = Words == 1 ? 64 : ta::detail::kPresortedTreeRows;
+  t.rows = (Words == 1 ? 1 : 66) +
+           int(rng.below(uint32_t(ta::detail::kPresortedRows - (Words == 1 ? 0 : 65))));
+  const int rows = t.rows;
+  ta::detail::BinnedData& data = t.data;
   data.rows = rows;
-  data.features = kFeatures;
-  data.codes.assign(size_t(rows * kFeatures) + ta::detail::kCodePadding, 0);
-  for (size_t i = 0; i < size_t(rows * kFeatures); ++i)
+  data.features = kPresortedFeatures;
+  data.codes.assign(size_t(rows * kPresortedFeatures) + ta::detail::kCodePadding, 0);
+  for (size_t i = 0; i < size_t(rows * kPresortedFeatures); ++i)
     data.codes[i] = uint8_t(rng.below(uint32_t(codes)));
-  std::vector<int> cls(static_cast<size_t>(rows));
-  std::vector<uint32_t> draws(static_cast<size_t>(rows), 0);
-  for (int& c : cls)
+  t.cls.assign(size_t(rows), 0);
+  t.draws.assign(size_t(rows), 0);
+  for (int& c : t.cls)
     c = int(rng.below(uint32_t(classes)));
   // The forest's order of each column (by code, ties by row), padded as binRows pads it.
   const size_t stride = ta::detail::kPresortedRows;
-  data.orderedRows.assign(stride * kFeatures, stride - 1);
-  data.orderedCodes.assign(stride * kFeatures, 0xFF);
-  const auto code = [&](int f, int row) { return data.codes[size_t(f * rows + row)]; };
-  for (int f = 0; f < kFeatures; ++f) {
+  data.orderedRows.assign(stride * kPresortedFeatures, stride - 1);
+  data.orderedCodes.assign(stride * kPresortedFeatures, 0xFF);
+  for (int f = 0; f < kPresortedFeatures; ++f) {
     std::vector<int> order(static_cast<size_t>(rows));
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return code(f, a) < code(f, b); });
+                     [&](int a, int b) { return t.code(f, a) < t.code(f, b); });
     for (int k = 0; k < rows; ++k) {
       data.orderedRows[size_t(f) * stride + size_t(k)] = uint8_t(order[size_t(k)]);
-      data.orderedCodes[size_t(f) * stride + size_t(k)] = code(f, order[size_t(k)]);
+      data.orderedCodes[size_t(f) * stride + size_t(k)] = t.code(f, order[size_t(k)]);
     }
   }
   // The tree: distinct rows (more than 64 of them when wide), each drawn 1..7 times.
-  std::vector<uint32_t> drawn;
-  for (int i = 0; i < rows && int(drawn.size()) < most; ++i)
+  for (int i = 0; i < rows && int(t.drawn.size()) < most; ++i)
     if (Words == 2 || rng.below(3) != 0) {
-      draws[size_t(i)] = 1 + rng.below(ta::detail::kTinyNodeMaxDraws);
-      drawn.push_back(uint32_t(i));
+      t.draws[size_t(i)] = 1 + rng.below(ta::detail::kTinyNodeMaxDraws);
+      t.drawn.push_back(uint32_t(i));
     }
-  ta::detail::PresortedTree tree;
+  if (t.drawn.empty()) return;
   const ta::detail::LocalRows all = ta::detail::presortTree(
-      data, drawn.data(), uint32_t(drawn.size()), cls.data(), draws.data(), tree);
-  const size_t u = drawn.size();
-  ASSERT_EQ(__builtin_popcountll(all.word[0]) + __builtin_popcountll(all.word[1]), int(u));
+      data, t.drawn.data(), uint32_t(t.drawn.size()), t.cls.data(), t.draws.data(), t.tree);
+  ASSERT_EQ(__builtin_popcountll(all.word[0]) + __builtin_popcountll(all.word[1]),
+            int(t.drawn.size()));
+  // A node: at most mostNodeRows of the tree's rows.
+  const bool dense = trial % 4 == 0 || mostNodeRows < 16;
+  for (size_t j = 0; j < t.drawn.size() && int(t.nodeRows.size()) < mostNodeRows; ++j)
+    if (dense ? rng.below(4) == 0 || mostNodeRows >= 16 : rng.below(2) == 0) {
+      t.node.word[j / 64] |= uint64_t(1) << (j % 64);
+      t.nodeRows.push_back(int(t.drawn[j]));
+    }
+}
+
+// For a random node of at most 64 rows, the presorted kernels give what the sorted keys give,
+// presortedNodeCounts its class counts, and nodeRowsAtMost the rows at or below a code; the tree
+// order of a column lists its drawn rows by code.
+template <int L, int Words>
+void expectPresortedIsSorted(ta::Rng& rng, int trial) {
+  constexpr int kFeatures = kPresortedFeatures, kBatch = 6;
+  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
+  const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
+  PresortedCase t;
+  makePresortedCase<Words>(rng, trial, classes, codes, 64, t);
+  if (t.nodeRows.empty()) return;
+  const size_t stride = ta::detail::kPresortedRows;
+  const size_t u = t.drawn.size();
   // Each column's tree order: its drawn rows, by code.
   for (int f = 0; f < kFeatures; ++f) {
     std::vector<int> want;
-    for (size_t k = 0; k < size_t(rows); ++k) {
-      const uint8_t row = data.orderedRows[size_t(f) * stride + k];
-      if (draws[row] > 0) want.push_back(int(tree.localOf[row]));
+    for (size_t k = 0; k < size_t(t.rows); ++k) {
+      const uint8_t row = t.data.orderedRows[size_t(f) * stride + k];
+      if (t.draws[row] > 0) want.push_back(int(t.tree.localOf[row]));
     }
     for (size_t k = 0; k < ta::detail::kPresortedStride; ++k) {
-      const uint8_t* at = tree.order.data() + size_t(f) * ta::detail::kPresortedStride;
-      ASSERT_EQ(int(at[k]), k < u ? want[k] : 127) << "trial " << trial << " column " << f;
-      ASSERT_EQ(int(tree.codes[size_t(f) * ta::detail::kPresortedStride + k]),
-                k < u ? int(code(f, drawn[size_t(want[k])])) : 0xFF);
+      ASSERT_EQ(int(t.order(f)[k]), k < u ? want[k] : 127) << "trial " << trial << " column " << f;
+      ASSERT_EQ(int(t.orderCodes(f)[k]),
+                k < u ? int(t.code(f, int(t.drawn[size_t(want[k])]))) : 0xFF);
     }
   }
-  // A node: at most 64 of the tree's rows.
-  ta::detail::LocalRows member{{0, 0}};
-  std::vector<int> nodeRows;
-  for (size_t j = 0; j < u && nodeRows.size() < 64; ++j)
-    if (trial % 4 == 0 || rng.below(2) == 0) {
-      member.word[j / 64] |= uint64_t(1) << (j % 64);
-      nodeRows.push_back(int(drawn[j]));
-    }
-  if (nodeRows.empty()) return;
-  const int m = int(nodeRows.size());
+  const ta::detail::PresortedTree& tree = t.tree;
+  const ta::detail::LocalRows& member = t.node;
+  const int m = int(t.nodeRows.size());
   std::vector<std::vector<Row>> candidates(kBatch);
   const uint8_t* order[kBatch];
   const uint8_t* orderCodes[kBatch];
   for (int b = 0; b < kBatch; ++b) {
     const int f = int(rng.below(kFeatures));
-    for (int i : nodeRows)
-      candidates[size_t(b)].push_back({int(code(f, i)), cls[size_t(i)], int(draws[size_t(i)])});
-    order[b] = tree.order.data() + size_t(f) * ta::detail::kPresortedStride;
-    orderCodes[b] = tree.codes.data() + size_t(f) * ta::detail::kPresortedStride;
+    candidates[size_t(b)] = t.column(f);
+    order[b] = t.order(f);
+    orderCodes[b] = t.orderCodes(f);
     const int bin = int(rng.below(uint32_t(codes)));
     const ta::detail::LocalRows atMost =
-        ta::detail::nodeRowsAtMost(data.codes.data() + size_t(f * rows), tree, bin);
+        ta::detail::nodeRowsAtMost(t.data.codes.data() + size_t(f * t.rows), tree, bin);
     for (size_t j = 0; j < u; ++j)
-      ASSERT_EQ((atMost.word[j / 64] >> (j % 64)) & 1, uint64_t(code(f, int(drawn[j])) <= bin))
+      ASSERT_EQ((atMost.word[j / 64] >> (j % 64)) & 1, uint64_t(t.code(f, int(t.drawn[j])) <= bin))
           << "trial " << trial << " column " << f << " bin " << bin << " local row " << j;
   }
   const Node counts = nodeOf(candidates[0], L);
@@ -460,6 +494,54 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   }
 }
 
+// Nodes of up to 8 rows of a presorted tree (scorePresortedSegmentsAvx512): as
+// expectSegmentsAreSequential, each candidate's boundaries those of the sequential search.
+template <int L, int S, int G, bool First, int Words>
+void expectPresortedSegmentsAreSequential(ta::Rng& rng, int trial) {
+  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
+  const int codes = 1 + int(rng.below(trial % 3 == 0 ? 3 : 256));
+  PresortedCase t;
+  makePresortedCase<Words>(rng, trial, classes, codes, 2 + int(rng.below(S - 1)), t);
+  const int m = int(t.nodeRows.size());
+  if (m < 2) return;
+  constexpr int kSlots = 16 / S * G;
+  const int candidates = 1 + int(rng.below(kSlots));
+  std::vector<std::vector<Row>> columns;
+  const uint8_t* order[kSlots];
+  const uint8_t* orderCodes[kSlots];
+  for (int b = 0; b < candidates; ++b) {
+    const int f = int(rng.below(kPresortedFeatures));
+    columns.push_back(t.column(f));
+    order[b] = t.order(f);
+    orderCodes[b] = t.orderCodes(f);
+  }
+  const Node counts = nodeOf(columns[0], L);
+  const double start =
+      First || trial % 2 == 0 ? -1.0 : double(counts.classes.total) * (0.5 + 0.1 * (trial % 5));
+  ta::detail::TinySegmentScores scores;
+  ta::detail::scorePresortedSegmentsAvx512<L, S, G, First, Words>(
+      order, orderCodes, candidates, t.node, t.tree, m, counts.classes, start, &scores);
+  double floorWanted = start, floorGot = start;
+  for (int b = 0; b < candidates; ++b) {
+    const Boundary want = runSorted(columns[size_t(b)], classes, floorWanted);
+    Boundary got{floorGot, -1};
+    for (int i = b * S; i < (b + 1) * S; ++i)
+      if ((scores.beatsFloor >> i & 1) &&
+          (First
+               ? ta::detail::beatsScore(scores.num[i], scores.den[i], scores.quotient[i], got.score)
+               : ta::detail::beatsScore(scores.num[i], scores.den[i], got.score)))
+        got.bin = scores.code[i];
+    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b << " of " << candidates
+                                 << ", " << m << " rows";
+    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
+    floorWanted = want.score;
+    floorGot = got.score;
+  }
+  if (candidates * S < 64) {
+    EXPECT_EQ(scores.beatsFloor >> (candidates * S), 0u) << "an unused slot beat the floor";
+  }
+}
+
 TEST(ForestSplit, PresortedTreesScoreAsTheSortedKeys) {
   if (!ta::detail::cpuHasAvx512Presorted())
     GTEST_SKIP() << "this CPU has no AVX-512 VBMI2 and BITALG";
@@ -469,6 +551,11 @@ TEST(ForestSplit, PresortedTreesScoreAsTheSortedKeys) {
     expectPresortedIsSorted<32, 1>(rng, trial);
     expectPresortedIsSorted<16, 2>(rng, trial);
     expectPresortedIsSorted<32, 2>(rng, trial);
+    expectPresortedSegmentsAreSequential<16, 4, 1, true, 1>(rng, trial);
+    expectPresortedSegmentsAreSequential<32, 8, 1, true, 2>(rng, trial);
+    expectPresortedSegmentsAreSequential<16, 8, 3, false, 1>(rng, trial);
+    expectPresortedSegmentsAreSequential<32, 4, 4, false, 2>(rng, trial);
+    expectPresortedSegmentsAreSequential<16, 8, 2, true, 2>(rng, trial);
   }
 }
 
