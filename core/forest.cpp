@@ -231,7 +231,7 @@ class TreeGrower {
     ws_.stack[0] = {0, drawn, 0, 0,
                     presorted_
                         ? detail::presortTree(d, ws_.index.data(), drawn, ctx_.labels->data(),
-                                              ws_.multiplicity.data(), ws_.presorted)
+                                              ctx_.classes, ws_.multiplicity.data(), ws_.presorted)
                         : detail::LocalRows{}};
     ws_.stackTop = 1;
     ws_.featurePerm.resize(size_t(d.features));
@@ -245,7 +245,7 @@ class TreeGrower {
       const size_t rows = ws_.index.size();
       ws_.classDraws.resize(rows);
       ws_.partitionRightClassDraws.resize(rows);
-      for (size_t j = 0; j < rows; ++j) {
+      for (size_t j = 0; j < (presorted_ ? 0 : rows); ++j) {  // presorted: listed per node
         const uint32_t row = ws_.index[j];
         ws_.classDraws[j] =
             uint32_t((*ctx_.labels)[row]) << detail::kKeyClassShift | ws_.multiplicity[row];

@@ -889,11 +889,25 @@ __attribute__((TA_PRESORTED_TARGET, always_inline)) inline void concatenate(__m5
       fill, ~behind, _mm512_add_epi8(lane, _mm512_set1_epi8(char(64 - count))), high);
 }
 
-// tree.order and tree.codes of every column, from the forest's per-column order (orderedRows,
-// orderedCodes: kPresortedRows bytes a column) and tree.localOf.
+// tree.classRows and tree.drawBitRows from tree.cls and tree.draws (u local rows, `classes`
+// classes); tree.order and tree.codes of every column, from the forest's per-column order
+// (orderedRows, orderedCodes: kPresortedRows bytes a column) and tree.localOf.
 __attribute__((TA_PRESORTED_TARGET)) inline void presortTree(const uint8_t* orderedRows,
                                                              const uint8_t* orderedCodes,
-                                                             int features, PresortedTree& tree) {
+                                                             int features, uint32_t u, int classes,
+                                                             PresortedTree& tree) {
+  for (int w = 0; w < 2; ++w) {
+    const uint32_t inWord = u > 64u * w ? std::min(u - 64 * w, 64u) : 0;
+    const uint64_t local = inWord >= 64 ? ~uint64_t(0) : (uint64_t(1) << inWord) - 1;
+    const __m512i cls = _mm512_load_si512(tree.cls + 64 * w);
+    const __m512i draws = _mm512_load_si512(tree.draws + 64 * w);
+    for (int k = 0; k < 32; ++k)
+      tree.classRows[w][k] =
+          k < classes ? _mm512_cmpeq_epi8_mask(cls, _mm512_set1_epi8(char(k))) & local : 0;
+    for (int bit = 0; bit < 3; ++bit)
+      tree.drawBitRows[w][bit] =
+          _mm512_test_epi8_mask(draws, _mm512_set1_epi8(char(1 << bit))) & local;
+  }
   const __m512i localLo = _mm512_load_si512(tree.localOf);
   const __m512i localHi = _mm512_load_si512(tree.localOf + 64);
   const __m512i notDrawn = _mm512_set1_epi8(char(kNotDrawn));
@@ -928,26 +942,20 @@ __attribute__((TA_PRESORTED_TARGET)) inline void presortTree(const uint8_t* orde
 // most kPresortedRows rows), with their classes and draws (<= kTinyNodeMaxDraws) indexed by row:
 // its tables, and the root's local rows.
 inline LocalRows presortTree(const BinnedData& data, const uint32_t* rows, uint32_t u,
-                             const int* labels, const uint32_t* draws, PresortedTree& tree) {
+                             const int* labels, int classes, const uint32_t* draws,
+                             PresortedTree& tree) {
   std::fill(std::begin(tree.localOf), std::end(tree.localOf), uint8_t(kNotDrawn));
-  std::fill(&tree.classRows[0][0], &tree.classRows[0][0] + 64, 0);
-  std::fill(&tree.drawBitRows[0][0], &tree.drawBitRows[0][0] + 6, 0);
   for (uint32_t j = 0; j < u; ++j) {
-    const uint32_t row = rows[j], cls = uint32_t(labels[row]), drawn = draws[row];
-    const uint64_t bit = uint64_t(1) << (j & 63);
-    const uint32_t word = j >> 6;
+    const uint32_t row = rows[j];
     tree.localOf[row] = uint8_t(j);
     tree.row[j] = uint8_t(row);
-    tree.cls[j] = uint8_t(cls);
-    tree.draws[j] = uint8_t(drawn);
-    tree.classRows[word][cls] |= bit;
-    for (int b = 0; b < 3; ++b)
-      tree.drawBitRows[word][b] |= (drawn >> b & 1) ? bit : 0;
+    tree.cls[j] = uint8_t(labels[row]);
+    tree.draws[j] = uint8_t(draws[row]);
   }
   const size_t bytes = size_t(data.features) * kPresortedStride;
   tree.order.resize(bytes);
   tree.codes.resize(bytes);
-  presortTree(data.orderedRows.data(), data.orderedCodes.data(), data.features, tree);
+  presortTree(data.orderedRows.data(), data.orderedCodes.data(), data.features, u, classes, tree);
   const auto lowest = [](uint32_t bits) {
     return bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << bits) - 1;
   };

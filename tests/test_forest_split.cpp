@@ -388,8 +388,9 @@ void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int most
       t.drawn.push_back(uint32_t(i));
     }
   if (t.drawn.empty()) return;
-  const ta::detail::LocalRows all = ta::detail::presortTree(
-      data, t.drawn.data(), uint32_t(t.drawn.size()), t.cls.data(), t.draws.data(), t.tree);
+  const ta::detail::LocalRows all =
+      ta::detail::presortTree(data, t.drawn.data(), uint32_t(t.drawn.size()), t.cls.data(), classes,
+                              t.draws.data(), t.tree);
   ASSERT_EQ(__builtin_popcountll(all.word[0]) + __builtin_popcountll(all.word[1]),
             int(t.drawn.size()));
   // A node: at most mostNodeRows of the tree's rows.
