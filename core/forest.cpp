@@ -291,6 +291,13 @@ class TreeGrower {
     const bool oneClass = (n.classes & (n.classes - 1)) == 0;
     const bool stop = oneClass || n.total <= ctx_.minNodeSize ||
                       (ctx_.maxDepth > 0 && job.depth >= ctx_.maxDepth);
+    // The counts as the histogram and makeLeaf take them.
+    const auto wideCounts = [&] {
+      int64_t* counts = ws_.nodeCountInt.data();
+      for (int k = 0; k < ctx_.classes; ++k)
+        counts[k] = nodeCount[k];
+      return counts;
+    };
     Split best;
     if (!stop) {
       const detail::NodeClasses node{nodeCount, n.total, n.sumSq};
@@ -308,9 +315,7 @@ class TreeGrower {
       };
       if (m > uint32_t(detail::kTinyNode)) {
         listRows(ws_.index.data(), ws_.classDraws.data());
-        int64_t* counts = ws_.nodeCountInt.data();
-        for (int k = 0; k < ctx_.classes; ++k)
-          counts[k] = nodeCount[k];
+        const int64_t* counts = wideCounts();
         const Workspace::Pending listed{0, m, job.node, job.depth, job.localRows};
         best = lanes_ == 16 ? unweightedSplit<16>(listed, rng, counts, n.total, n.sumSq,
                                                   detail::kTinyNodeMaxDraws)
@@ -328,10 +333,7 @@ class TreeGrower {
         leaf.feature = kLeaf;
         leaf.left = __builtin_ctz(n.classes);
       } else {
-        int64_t* counts = ws_.nodeCountInt.data();
-        for (int k = 0; k < ctx_.classes; ++k)
-          counts[k] = nodeCount[k];
-        makeLeaf(job.node, counts, rng);
+        makeLeaf(job.node, wideCounts(), rng);
       }
       return;
     }
@@ -540,8 +542,8 @@ class TreeGrower {
                            const detail::LocalRows& localRows, const detail::NodeClasses& node) {
     const detail::BinnedData& d = *ctx_.data;
     const int mtry = std::min(ctx_.mtry, d.features);
-    const int wide = m > 4;  // segments of 8 lanes, else 4
-    const int segmentBits = wide ? 3 : 2, perRegister = 16 >> segmentBits;  // 8 or 4 lanes
+    const int eightLanes = m > 4;  // segments of 8 lanes, else 4
+    const int segmentBits = eightLanes ? 3 : 2, perRegister = 16 >> segmentBits;
     Split best;
     detail::TinySegmentScores scores;
     for (int k = 0; k < mtry;) {
@@ -564,12 +566,12 @@ class TreeGrower {
         }
       }
       if (presorted_) {
-        kernels_.presortedSegments[wide_][wide][k == 0 ? 0 : 1][registers - 1](
+        kernels_.presortedSegments[wide_][eightLanes][k == 0 ? 0 : 1][registers - 1](
             order, codes, batch, localRows, ws_.presorted, int(m), node, best.score, &scores);
       } else {
         for (int b = batch; b < registers * perRegister; ++b)
           offset[b] = offset[0];  // unused slots: any column
-        kernels_.segmentScore[wide][k == 0 ? 0 : 1][registers - 1](
+        kernels_.segmentScore[eightLanes][k == 0 ? 0 : 1][registers - 1](
             d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
       }
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {

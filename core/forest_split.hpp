@@ -16,7 +16,10 @@
 // - sweepSmallNodeAvx2: nodes of at most 32 rows, ranked by code and swept row by row.
 // - scoreTinyNodeAvx512: with AVX-512, nodes of at most 64 rows (no row drawn more than 7
 //   times), sorted in 1, 2 or 4 registers; every boundary scored at once from lane-parallel prefix
-//   sums, several candidate columns per call.
+//   sums, several candidate columns per call. scoreSegmentedTinyNodeAvx512: the same for nodes of
+//   at most 8 rows, 2 or 4 candidates a register.
+// - scorePresortedTinyNodeAvx512, scorePresortedSegmentsAvx512: the same two for the trees of
+//   forests of at most 128 rows (PresortedTree), whose columns come sorted: no gather, no sort.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -857,10 +860,9 @@ struct PresortedTree {
   alignas(64) uint8_t cls[kPresortedStride] = {};    // class of each local row
   alignas(64) uint8_t draws[kPresortedStride] = {};  // and its draws
   alignas(64) uint8_t row[kPresortedStride] = {};    // and its row of the forest's data
-  alignas(
-      64) uint8_t localOf[kPresortedRows] = {};  // per row of the data: its local row, kNotDrawn
-  alignas(64) uint64_t classRows[2][32] = {};    // per word, per class (<= 32): its local rows
-  uint64_t drawBitRows[2][3] = {};               // per word, per bit of the draws: rows with it
+  alignas(64) uint8_t localOf[kPresortedRows] = {};  // per data row: its local row, kNotDrawn
+  alignas(64) uint64_t classRows[2][32] = {};        // per word, per class (<= 32): its local rows
+  uint64_t drawBitRows[2][3] = {};                   // per word, per bit of the draws: rows with it
   // order[f * kPresortedStride + k]: the local row with the k-th smallest code of column f;
   // codes: that code. Past the tree's rows: local row 127 (never drawn) and code 0xFF.
   std::vector<uint8_t> order, codes;
