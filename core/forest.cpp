@@ -337,7 +337,6 @@ class TreeGrower {
       }
       return;
     }
-    const int64_t total = n.total, sumSq = n.sumSq;
     const detail::BinnedData& d = *ctx_.data;
     const detail::LocalRows atMost = detail::nodeRowsAtMost(d.column(best.feature), tree, best.bin);
     detail::LocalRows leftRows, rightRows;
@@ -345,15 +344,7 @@ class TreeGrower {
       leftRows.word[w] = job.localRows.word[w] & atMost.word[w];
       rightRows.word[w] = job.localRows.word[w] & ~atMost.word[w];
     }
-    Node& node = ws_.nodes[size_t(job.node)];
-    node.feature = uint16_t(best.feature);
-    node.bin = uint8_t(best.bin);
-    node.threshold = d.splitValue[d.binOffset[size_t(best.feature)] + uint32_t(best.bin)];
-    const int32_t child = int32_t(ws_.nodes.size());
-    node.left = child;
-    importance[size_t(best.feature)] += best.score - double(sumSq) / double(total);
-    ws_.nodes.emplace_back();
-    ws_.nodes.emplace_back();
+    const int32_t child = writeSplit(job.node, best, double(n.sumSq) / double(n.total), importance);
     // A pure child becomes a leaf when it is taken from the stack, drawing no random number (no
     // tie to break): the tree is the one processNode grows.
     ws_.stack[ws_.stackTop++] = {0, 0, child + 1, job.depth + 1, rightRows};
@@ -465,16 +456,7 @@ class TreeGrower {
       }
     }
     copyWords(right, r, ix + lo);
-    const detail::BinnedData& d = *ctx_.data;
-    Node& node = ws_.nodes[size_t(job.node)];
-    node.feature = uint16_t(best.feature);
-    node.bin = uint8_t(best.bin);
-    node.threshold = d.splitValue[d.binOffset[size_t(best.feature)] + uint32_t(best.bin)];
-    const int32_t child = int32_t(ws_.nodes.size());
-    node.left = child;
-    importance[size_t(best.feature)] += best.score - double(sumSq) / double(total);
-    ws_.nodes.emplace_back();
-    ws_.nodes.emplace_back();
+    const int32_t child = writeSplit(job.node, best, double(sumSq) / double(total), importance);
     // A pure leaf draws no random number (no tie to break), so growing it here instead of from
     // the stack leaves the random stream, and the tree, as they were.
     const bool leftPure =
@@ -490,6 +472,22 @@ class TreeGrower {
       ws_.nodes[size_t(child)].left = int32_t(anyLeft >> detail::kKeyClassShift);
     else
       ws_.stack[ws_.stackTop++] = {job.start, lo, child, job.depth + 1, {}};
+  }
+
+  // Node nodeIndex splits as `best`, its children appended (returns the left one's index); the
+  // decrease from the node's own score (sum n_k^2 / n) goes to the feature's importance.
+  int32_t writeSplit(int32_t nodeIndex, const Split& best, double nodeScore, double* importance) {
+    const detail::BinnedData& d = *ctx_.data;
+    Node& node = ws_.nodes[size_t(nodeIndex)];
+    node.feature = uint16_t(best.feature);
+    node.bin = uint8_t(best.bin);
+    node.threshold = d.splitValue[d.binOffset[size_t(best.feature)] + uint32_t(best.bin)];
+    const int32_t child = int32_t(ws_.nodes.size());
+    node.left = child;
+    importance[size_t(best.feature)] += best.score - nodeScore;
+    ws_.nodes.emplace_back();
+    ws_.nodes.emplace_back();
+    return child;
   }
 
   template <typename W>

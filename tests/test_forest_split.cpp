@@ -258,6 +258,34 @@ void expectBatchIsSequential(ta::Rng& rng, int trial) {
   }
 }
 
+// A segmented call's boundaries, resolved candidate by candidate (segment b: candidate b), are
+// those of one sequential search from `start` over `columns`; unused slots beat nothing.
+template <int S, bool First>
+void expectSegmentsResolveAsTheSequentialSearch(const ta::detail::TinySegmentScores& scores,
+                                                const std::vector<std::vector<Row>>& columns,
+                                                int classes, double start, int trial) {
+  const int candidates = int(columns.size());
+  double floorWanted = start, floorGot = start;
+  for (int b = 0; b < candidates; ++b) {
+    const Boundary want = runSorted(columns[size_t(b)], classes, floorWanted);
+    Boundary got{floorGot, -1};
+    for (int i = b * S; i < (b + 1) * S; ++i)
+      if ((scores.beatsFloor >> i & 1) &&
+          (First
+               ? ta::detail::beatsScore(scores.num[i], scores.den[i], scores.quotient[i], got.score)
+               : ta::detail::beatsScore(scores.num[i], scores.den[i], got.score)))
+        got.bin = scores.code[i];
+    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b << " of " << candidates
+                                 << ", " << columns[0].size() << " rows";
+    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
+    floorWanted = want.score;
+    floorGot = got.score;
+  }
+  if (candidates * S < 64) {
+    EXPECT_EQ(scores.beatsFloor >> (candidates * S), 0u) << "an unused slot beat the floor";
+  }
+}
+
 // Nodes of up to 8 rows score 2 or 4 candidates a register (scoreSegmentedTinyNodeAvx512):
 // resolved candidate by candidate, the same boundaries and scores as one sequential search, for
 // any number of candidates and registers, in a node's first call (every boundary above the floor,
@@ -290,23 +318,7 @@ void expectSegmentsAreSequential(ta::Rng& rng, int trial) {
   ta::detail::scoreSegmentedTinyNodeAvx512<L, S, G, First>(codesOf.data(), offset, candidates,
                                                            t.idx.data(), t.classDraws.data(), m,
                                                            counts.classes, start, &scores);
-  double floorWanted = start, floorGot = start;
-  for (int b = 0; b < candidates; ++b) {
-    const Boundary want = runSorted(columns[size_t(b)], classes, floorWanted);
-    Boundary got{floorGot, -1};
-    for (int i = b * S; i < (b + 1) * S; ++i)
-      if ((scores.beatsFloor >> i & 1) &&
-          ta::detail::beatsScore(scores.num[i], scores.den[i], got.score))
-        got.bin = scores.code[i];
-    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b << " of " << candidates
-                                 << ", " << m << " rows";
-    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
-    floorWanted = want.score;
-    floorGot = got.score;
-  }
-  if (candidates * S < 64) {
-    EXPECT_EQ(scores.beatsFloor >> (candidates * S), 0u) << "an unused slot beat the floor";
-  }
+  expectSegmentsResolveAsTheSequentialSearch<S, First>(scores, columns, classes, start, trial);
 }
 
 TEST(ForestSplit, SegmentedTinyNodesAreTheSequentialSearch) {
@@ -522,25 +534,7 @@ void expectPresortedSegmentsAreSequential(ta::Rng& rng, int trial) {
   ta::detail::TinySegmentScores scores;
   ta::detail::scorePresortedSegmentsAvx512<L, S, G, First, Words>(
       order, orderCodes, candidates, t.node, t.tree, m, counts.classes, start, &scores);
-  double floorWanted = start, floorGot = start;
-  for (int b = 0; b < candidates; ++b) {
-    const Boundary want = runSorted(columns[size_t(b)], classes, floorWanted);
-    Boundary got{floorGot, -1};
-    for (int i = b * S; i < (b + 1) * S; ++i)
-      if ((scores.beatsFloor >> i & 1) &&
-          (First
-               ? ta::detail::beatsScore(scores.num[i], scores.den[i], scores.quotient[i], got.score)
-               : ta::detail::beatsScore(scores.num[i], scores.den[i], got.score)))
-        got.bin = scores.code[i];
-    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b << " of " << candidates
-                                 << ", " << m << " rows";
-    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
-    floorWanted = want.score;
-    floorGot = got.score;
-  }
-  if (candidates * S < 64) {
-    EXPECT_EQ(scores.beatsFloor >> (candidates * S), 0u) << "an unused slot beat the floor";
-  }
+  expectSegmentsResolveAsTheSequentialSearch<S, First>(scores, columns, classes, start, trial);
 }
 
 TEST(ForestSplit, PresortedTreesScoreAsTheSortedKeys) {
