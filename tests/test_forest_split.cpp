@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "core/forest.hpp"
@@ -564,6 +565,16 @@ TEST(ForestSplit, TinyNodeBatchIsTheSequentialSearch) {
 }
 #endif
 
+// The unweighted forest of (x, y) is the general weighted search's with class weights of 1.
+void expectTheGeneralSearchsForest(const ta::FeatureMatrix& x, const std::vector<int>& y,
+                                   int classes, ta::ForestOptions o, const std::string& what) {
+  ta::Forest fast, general;
+  fast.train(x, y, classes, o);
+  o.classWeights.assign(size_t(classes), 1.0);
+  general.train(x, y, classes, o);
+  EXPECT_EQ(fast.serialize(), general.serialize()) << what;
+}
+
 // Unweighted forests take the histogram kernel (<= 32 classes) or the sorted-key kernel (more
 // classes); class weights of 1 take the general weighted search. All must grow the same trees.
 TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
@@ -581,16 +592,12 @@ TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
     ta::ForestOptions o;
     o.trees = 20;
     o.threads = 1;
-    ta::Forest fast, general;
-    fast.train(x, y, classes, o);
-    o.classWeights.assign(size_t(classes), 1.0);
-    general.train(x, y, classes, o);
-    EXPECT_EQ(fast.serialize(), general.serialize()) << classes << " classes";
+    expectTheGeneralSearchsForest(x, y, classes, o, std::to_string(classes) + " classes");
   }
 }
 
-// Forests of at most 128 rows grow the trees of at most 64 distinct rows on the presorted kernels
-// (core/forest_split.hpp): the same trees as the general search.
+// Forests of at most 128 rows grow their trees (of at most 64 distinct rows, and of more: 128
+// rows draw ~81) as presorted trees (core/forest_split.hpp): the same trees as the general search.
 TEST(ForestSplit, PresortedTreesAreTheTreesOfTheGeneralSearch) {
   for (int classes : {9, 26}) {
     for (int n : {20, 75, 100, 128}) {
@@ -606,11 +613,8 @@ TEST(ForestSplit, PresortedTreesAreTheTreesOfTheGeneralSearch) {
       ta::ForestOptions o;
       o.trees = 60;
       o.threads = 1;
-      ta::Forest fast, general;
-      fast.train(x, y, classes, o);
-      o.classWeights.assign(size_t(classes), 1.0);
-      general.train(x, y, classes, o);
-      EXPECT_EQ(fast.serialize(), general.serialize()) << classes << " classes, " << n << " rows";
+      expectTheGeneralSearchsForest(
+          x, y, classes, o, std::to_string(classes) + " classes, " + std::to_string(n) + " rows");
     }
   }
 }
@@ -631,11 +635,7 @@ TEST(ForestSplit, MoreThan65535RowsGrowTheSameTreesOnEveryPath) {
   o.trees = 2;
   o.threads = 1;
   o.maxDepth = 6;
-  ta::Forest fast, general;
-  fast.train(x, y, 4, o);
-  o.classWeights.assign(4, 1.0);
-  general.train(x, y, 4, o);
-  EXPECT_EQ(fast.serialize(), general.serialize());
+  expectTheGeneralSearchsForest(x, y, 4, o, "70,000 rows");
 }
 
 }  // namespace
