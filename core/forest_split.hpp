@@ -880,27 +880,34 @@ __attribute__((TA_PRESORTED_TARGET, always_inline)) inline __m512i byteLanes() {
                          5, 4, 3, 2, 1, 0);
 }
 
-// The bytes of `low` (count of them) followed by those of `high`, in two registers: out[1] takes
-// `fill` where `high` runs out.
+// The first `count` bytes of `low` followed by those of `high`, the first 64 of them.
+__attribute__((TA_PRESORTED_TARGET, always_inline)) inline __m512i appendBytes(__m512i low,
+                                                                               int count,
+                                                                               __m512i high) {
+  const __mmask64 behind = count >= 64 ? 0 : ~uint64_t(0) << count;
+  return _mm512_mask_permutexvar_epi8(
+      low, behind, _mm512_sub_epi8(byteLanes(), _mm512_set1_epi8(char(count))), high);
+}
+
+// All of them, in two registers: out[1] takes `fill` where `high` runs out.
 __attribute__((TA_PRESORTED_TARGET, always_inline)) inline void concatenate(__m512i low, int count,
                                                                             __m512i high,
                                                                             __m512i fill,
                                                                             __m512i* out) {
-  const __m512i lane = byteLanes();
   const __mmask64 behind = count >= 64 ? 0 : ~uint64_t(0) << count;
-  out[0] = _mm512_mask_permutexvar_epi8(low, behind,
-                                        _mm512_sub_epi8(lane, _mm512_set1_epi8(char(count))), high);
+  out[0] = appendBytes(low, count, high);
   out[1] = _mm512_mask_permutexvar_epi8(
-      fill, ~behind, _mm512_add_epi8(lane, _mm512_set1_epi8(char(64 - count))), high);
+      fill, ~behind, _mm512_add_epi8(byteLanes(), _mm512_set1_epi8(char(64 - count))), high);
 }
 
 // tree.classRows and tree.drawBitRows from tree.cls and tree.draws (u local rows, `classes`
 // classes); tree.order and tree.codes of every column, from the forest's per-column order
 // (orderedRows, orderedCodes: kPresortedRows bytes a column) and tree.localOf.
-__attribute__((TA_PRESORTED_TARGET)) inline void presortTree(const uint8_t* orderedRows,
-                                                             const uint8_t* orderedCodes,
-                                                             int features, uint32_t u, int classes,
-                                                             PresortedTree& tree) {
+__attribute__((TA_PRESORTED_TARGET)) inline void orderTreeColumns(const uint8_t* orderedRows,
+                                                                  const uint8_t* orderedCodes,
+                                                                  int features, uint32_t u,
+                                                                  int classes,
+                                                                  PresortedTree& tree) {
   for (int w = 0; w < 2; ++w) {
     const uint32_t inWord = u > 64u * w ? std::min(u - 64 * w, 64u) : 0;
     const uint64_t local = inWord >= 64 ? ~uint64_t(0) : (uint64_t(1) << inWord) - 1;
@@ -960,7 +967,8 @@ inline LocalRows presortTree(const BinnedData& data, const uint32_t* rows, uint3
   const size_t bytes = size_t(data.features) * kPresortedStride;
   tree.order.resize(bytes);
   tree.codes.resize(bytes);
-  presortTree(data.orderedRows.data(), data.orderedCodes.data(), data.features, u, classes, tree);
+  orderTreeColumns(data.orderedRows.data(), data.orderedCodes.data(), data.features, u, classes,
+                   tree);
   const auto lowest = [](uint32_t bits) {
     return bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << bits) - 1;
   };
@@ -1041,6 +1049,35 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m128i quarterOf(__m512
   }
 }
 
+// A candidate's rows of a node of at most 64 rows, in order of code: its tree order (`order`) and
+// codes compressed to the node's local rows (`rows`; Words: 1 in a narrow tree, whose order is one
+// register). local and code: from lane 0, the rows' local numbers and codes.
+template <int Words>
+__attribute__((TA_PRESORTED_TARGET, always_inline)) inline void nodeRowsInOrder(
+    const uint8_t* order, const uint8_t* codes, const LocalRows& rows, __m512i& local,
+    __m512i& code) {
+  const auto inNode = [&](__m512i ids) __attribute__((TA_PRESORTED_TARGET, always_inline)) {
+    const __mmask64 first =
+        _mm512_bitshuffle_epi64_mask(_mm512_set1_epi64(int64_t(rows.word[0])), ids);
+    if constexpr (Words == 1) return first;
+    const __mmask64 second = _mm512_test_epi8_mask(ids, _mm512_set1_epi8(64));
+    return (first & ~second) |
+           (_mm512_bitshuffle_epi64_mask(_mm512_set1_epi64(int64_t(rows.word[1])), ids) & second);
+  };
+  const __m512i local0 = _mm512_loadu_si512(order);
+  const __mmask64 in0 = inNode(local0);
+  local = _mm512_maskz_compress_epi8(in0, local0);
+  code = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes));
+  if constexpr (Words == 2) {  // the node's rows in the second register, behind
+    const __m512i local1 = _mm512_loadu_si512(order + 64);
+    const __mmask64 in1 = inNode(local1);
+    const int before = int(_mm_popcnt_u64(in0));
+    local = appendBytes(local, before, _mm512_maskz_compress_epi8(in1, local1));
+    code =
+        appendBytes(code, before, _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes + 64)));
+  }
+}
+
 // scoreTinyNodeAvx512 for a node of at most 64 rows of a presorted tree: `rows` its local rows
 // (m of them), order[b] and codes[b] candidate b's tree order and codes. Words: 1 in a narrow
 // tree (its order in one register a column), else 2.
@@ -1052,42 +1089,20 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
   static_assert(Rows == 16 || Rows == 32 || Rows == 64);
   static_assert(Words == 1 || Words == 2);
   constexpr int R = Rows / 16;
-  const __m512i rowBits0 = _mm512_set1_epi64(int64_t(rows.word[0]));
-  const __m512i rowBits1 = _mm512_set1_epi64(int64_t(rows.word[1]));
-  const __m512i lane = byteLanes();
   __m512i classOf[Words], drawsOf[Words];
 #pragma GCC unroll 2
   for (int w = 0; w < Words; ++w) {
     classOf[w] = _mm512_load_si512(tree.cls + 64 * w);
     drawsOf[w] = _mm512_load_si512(tree.draws + 64 * w);
   }
-  // The node's local rows of a register of a column's order: the bit of its word.
-  const auto inNode = [&](__m512i local) __attribute__((TA_PRESORTED_TARGET, always_inline)) {
-    if constexpr (Words == 1) return _mm512_bitshuffle_epi64_mask(rowBits0, local);
-    const __mmask64 second = _mm512_test_epi8_mask(local, _mm512_set1_epi8(64));
-    return (_mm512_bitshuffle_epi64_mask(rowBits0, local) & ~second) |
-           (_mm512_bitshuffle_epi64_mask(rowBits1, local) & second);
-  };
   __m512i code8[B], cls8[B], draws8[B];  // byte lane k: the node's k-th row in order of code
 #pragma GCC unroll 8
   for (int b = 0; b < B; ++b) {
-    const __m512i local0 = _mm512_loadu_si512(order[b]);
-    const __mmask64 in0 = inNode(local0);
-    __m512i nodeLocal = _mm512_maskz_compress_epi8(in0, local0);
-    code8[b] = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes[b]));
-    if constexpr (Words == 2) {  // the node's rows in the second register, behind (m <= 64)
-      const __m512i local1 = _mm512_loadu_si512(order[b] + 64);
-      const __mmask64 in1 = inNode(local1);
-      const int first = int(_mm_popcnt_u64(in0));
-      const __mmask64 behind = first >= 64 ? 0 : ~uint64_t(0) << first;
-      const __m512i from = _mm512_sub_epi8(lane, _mm512_set1_epi8(char(first)));
-      nodeLocal = _mm512_mask_permutexvar_epi8(nodeLocal, behind, from,
-                                               _mm512_maskz_compress_epi8(in1, local1));
-      code8[b] = _mm512_mask_permutexvar_epi8(
-          code8[b], behind, from,
-          _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes[b] + 64)));
-      cls8[b] = _mm512_permutex2var_epi8(classOf[0], nodeLocal, classOf[Words - 1]);
-      draws8[b] = _mm512_permutex2var_epi8(drawsOf[0], nodeLocal, drawsOf[Words - 1]);
+    __m512i nodeLocal;
+    nodeRowsInOrder<Words>(order[b], codes[b], rows, nodeLocal, code8[b]);
+    if constexpr (Words == 2) {
+      cls8[b] = _mm512_permutex2var_epi8(classOf[0], nodeLocal, classOf[1]);
+      draws8[b] = _mm512_permutex2var_epi8(drawsOf[0], nodeLocal, drawsOf[1]);
     } else {
       cls8[b] = _mm512_permutexvar_epi8(nodeLocal, classOf[0]);
       draws8[b] = _mm512_permutexvar_epi8(nodeLocal, drawsOf[0]);
@@ -1248,32 +1263,11 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedSegmentsAvx512(
     const PresortedTree& tree, int m, const NodeClasses& node, double floor,
     TinySegmentScores* out) {
   constexpr int C = 16 / S;  // candidates a register
-  const __m512i rowBits0 = _mm512_set1_epi64(int64_t(rows.word[0]));
-  const __m512i rowBits1 = _mm512_set1_epi64(int64_t(rows.word[1]));
-  const __m512i lane = byteLanes();
-  const auto inNode = [&](__m512i local) __attribute__((TA_PRESORTED_TARGET, always_inline)) {
-    if constexpr (Words == 1) return _mm512_bitshuffle_epi64_mask(rowBits0, local);
-    const __mmask64 second = _mm512_test_epi8_mask(local, _mm512_set1_epi8(64));
-    return (_mm512_bitshuffle_epi64_mask(rowBits0, local) & ~second) |
-           (_mm512_bitshuffle_epi64_mask(rowBits1, local) & second);
-  };
   // Candidate b's node rows (local numbers, codes) in order, in the low bytes.
   const auto nodeRowsOf = [&](int b, __m128i& local, __m128i& code)
       __attribute__((TA_PRESORTED_TARGET, always_inline)) {
-    const __m512i local0 = _mm512_loadu_si512(order[b]);
-    const __mmask64 in0 = inNode(local0);
-    __m512i l = _mm512_maskz_compress_epi8(in0, local0);
-    __m512i c = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes[b]));
-    if constexpr (Words == 2) {
-      const __m512i local1 = _mm512_loadu_si512(order[b] + 64);
-      const __mmask64 in1 = inNode(local1);
-      const int first = int(_mm_popcnt_u64(in0));
-      const __mmask64 behind = first >= 64 ? 0 : ~uint64_t(0) << first;
-      const __m512i from = _mm512_sub_epi8(lane, _mm512_set1_epi8(char(first)));
-      l = _mm512_mask_permutexvar_epi8(l, behind, from, _mm512_maskz_compress_epi8(in1, local1));
-      c = _mm512_mask_permutexvar_epi8(
-          c, behind, from, _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes[b] + 64)));
-    }
+    __m512i l, c;
+    nodeRowsInOrder<Words>(order[b], codes[b], rows, l, c);
     local = _mm512_castsi512_si128(l);
     code = _mm512_castsi512_si128(c);
   };

@@ -575,20 +575,28 @@ void expectTheGeneralSearchsForest(const ta::FeatureMatrix& x, const std::vector
   EXPECT_EQ(fast.serialize(), general.serialize()) << what;
 }
 
+// n rows of random classes; column j carries the class when j == class (mod `period`), plus
+// noise; the last column has `distinct` values only (many rows per code).
+void classSignal(ta::Rng& rng, int n, int columns, int classes, int period, int distinct,
+                 ta::FeatureMatrix& x, std::vector<int>& y) {
+  x.resize(n, columns);
+  y.assign(size_t(n), 0);
+  for (int i = 0; i < n; ++i) {
+    y[size_t(i)] = int(rng.below(uint32_t(classes)));
+    for (int j = 0; j < columns; ++j)
+      x(i, j) = float((j % period == y[size_t(i)] % period ? 1.0 : 0.0) + rng.normal());
+    x(i, columns - 1) = float(rng.below(uint32_t(distinct)));
+  }
+}
+
 // Unweighted forests take the histogram kernel (<= 32 classes) or the sorted-key kernel (more
 // classes); class weights of 1 take the general weighted search. All must grow the same trees.
 TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
   for (int classes : {9, 26, 40}) {
     ta::Rng rng(static_cast<uint64_t>(classes));
-    const int n = 900;
-    ta::FeatureMatrix x(n, 12);
-    std::vector<int> y(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      y[size_t(i)] = int(rng.below(uint32_t(classes)));
-      for (int j = 0; j < 12; ++j)
-        x(i, j) = float((j % 5 == y[size_t(i)] % 5 ? 1.0 : 0.0) + rng.normal());
-      x(i, 11) = float(rng.below(6));  // a few distinct values: many rows per code
-    }
+    ta::FeatureMatrix x;
+    std::vector<int> y;
+    classSignal(rng, 900, 12, classes, 5, 6, x, y);
     ta::ForestOptions o;
     o.trees = 20;
     o.threads = 1;
@@ -602,14 +610,9 @@ TEST(ForestSplit, PresortedTreesAreTheTreesOfTheGeneralSearch) {
   for (int classes : {9, 26}) {
     for (int n : {20, 75, 100, 128}) {
       ta::Rng rng(static_cast<uint64_t>(classes * 1000 + n));
-      ta::FeatureMatrix x(n, 10);
-      std::vector<int> y(static_cast<size_t>(n));
-      for (int i = 0; i < n; ++i) {
-        y[size_t(i)] = int(rng.below(uint32_t(classes)));
-        for (int j = 0; j < 10; ++j)
-          x(i, j) = float((j % 4 == y[size_t(i)] % 4 ? 1.0 : 0.0) + rng.normal());
-        x(i, 9) = float(rng.below(3));
-      }
+      ta::FeatureMatrix x;
+      std::vector<int> y;
+      classSignal(rng, n, 10, classes, 4, 3, x, y);
       ta::ForestOptions o;
       o.trees = 60;
       o.threads = 1;
