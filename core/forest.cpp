@@ -269,10 +269,13 @@ class TreeGrower {
     ws_.sortedKeys.resize(ws_.index.size());
     ws_.radixTemp.resize(ws_.index.size());
     while (ws_.stackTop > 0) {
+      // Read in place: a copy would load the entry in wider pieces than it was stored in.
+      if (presorted_) {
+        processPresortedNode(ws_.stack[--ws_.stackTop], rng, importance);
+        continue;
+      }
       const Workspace::Pending job = ws_.stack[--ws_.stackTop];
-      if (presorted_)
-        processPresortedNode(job, rng, importance);
-      else if (ctx_.weighted)
+      if (ctx_.weighted)
         processNode<true>(job, rng, importance);
       else
         processNode<false>(job, rng, importance);
@@ -284,13 +287,16 @@ class TreeGrower {
  private:
   // processNode for a presorted tree: the node is its mask of local rows; its class counts and its
   // children's rows are a few mask operations, without a pass over its rows.
+  // `job` is the stack's top entry, which the children's entries overwrite: read before.
   void processPresortedNode(const Workspace::Pending& job, Rng& rng, double* importance) {
+    const int32_t nodeIndex = job.node, depth = job.depth;
+    const detail::LocalRows rows = job.localRows;
     const detail::PresortedTree& tree = ws_.presorted;
     int32_t* nodeCount = ws_.nodeCount32.data();  // lanes_ lanes: zero past the classes
-    const detail::PresortedNode n = kernels_.presortedCounts[wide_](tree, job.localRows, nodeCount);
+    const detail::PresortedNode n = kernels_.presortedCounts[wide_](tree, rows, nodeCount);
     const bool oneClass = (n.classes & (n.classes - 1)) == 0;
-    const bool stop = oneClass || n.total <= ctx_.minNodeSize ||
-                      (ctx_.maxDepth > 0 && job.depth >= ctx_.maxDepth);
+    const bool stop =
+        oneClass || n.total <= ctx_.minNodeSize || (ctx_.maxDepth > 0 && depth >= ctx_.maxDepth);
     // The counts as the histogram and makeLeaf take them.
     const auto wideCounts = [&] {
       int64_t* counts = ws_.nodeCountInt.data();
@@ -307,8 +313,8 @@ class TreeGrower {
       const auto listRows = [&](uint32_t* idx, uint32_t* classDraws) {
         uint32_t q = 0;
         for (int w = 0; w < 2; ++w)
-          for (uint64_t rows = job.localRows.word[w]; rows != 0; rows &= rows - 1, ++q) {
-            const int j = 64 * w + __builtin_ctzll(rows);
+          for (uint64_t bits = rows.word[w]; bits != 0; bits &= bits - 1, ++q) {
+            const int j = 64 * w + __builtin_ctzll(bits);
             idx[q] = tree.row[j];
             classDraws[q] = uint32_t(tree.cls[j]) << detail::kKeyClassShift | tree.draws[j];
           }
@@ -316,39 +322,51 @@ class TreeGrower {
       if (m > uint32_t(detail::kTinyNode)) {
         listRows(ws_.index.data(), ws_.classDraws.data());
         const int64_t* counts = wideCounts();
-        const Workspace::Pending listed{0, m, job.node, job.depth, job.localRows};
-        best = lanes_ == 16 ? unweightedSplit<16>(listed, rng, counts, n.total, n.sumSq,
+        best = lanes_ == 16 ? unweightedSplit<16>(0, m, rng, counts, n.total, n.sumSq,
                                                   detail::kTinyNodeMaxDraws)
-                            : unweightedSplit<32>(listed, rng, counts, n.total, n.sumSq,
+                            : unweightedSplit<32>(0, m, rng, counts, n.total, n.sumSq,
                                                   detail::kTinyNodeMaxDraws);
       } else if (m <= uint32_t(detail::kSegmentedTinyNode)) {
-        best = segmentedTinySplit(rng, nullptr, nullptr, m, job.localRows, node);
+        best = segmentedTinySplit(rng, nullptr, nullptr, m, rows, node);
       } else {
-        best = tinyNodeSplit(rng, nullptr, nullptr, m, job.localRows, node);
+        best = tinyNodeSplit(rng, nullptr, nullptr, m, rows, node);
       }
     }
     if (best.feature < 0) {
       if (oneClass) {  // makeLeaf's result, without its loop: no tie to break
-        Node& leaf = ws_.nodes[size_t(job.node)];
+        Node& leaf = ws_.nodes[size_t(nodeIndex)];
         leaf.feature = kLeaf;
         leaf.left = __builtin_ctz(n.classes);
       } else {
-        makeLeaf(job.node, wideCounts(), rng);
+        makeLeaf(nodeIndex, wideCounts(), rng);
       }
       return;
     }
     const detail::BinnedData& d = *ctx_.data;
-    const detail::LocalRows atMost = detail::nodeRowsAtMost(d.column(best.feature), tree, best.bin);
     detail::LocalRows leftRows, rightRows;
-    for (int w = 0; w < 2; ++w) {
-      leftRows.word[w] = job.localRows.word[w] & atMost.word[w];
-      rightRows.word[w] = job.localRows.word[w] & ~atMost.word[w];
-    }
-    const int32_t child = writeSplit(job.node, best, double(n.sumSq) / double(n.total), importance);
-    // A pure child becomes a leaf when it is taken from the stack, drawing no random number (no
-    // tie to break): the tree is the one processNode grows.
-    ws_.stack[ws_.stackTop++] = {0, 0, child + 1, job.depth + 1, rightRows};
-    ws_.stack[ws_.stackTop++] = {0, 0, child, job.depth + 1, leftRows};
+    detail::splitNodeRows(d.column(best.feature), tree, best.bin, rows, &leftRows, &rightRows);
+    const int32_t child =
+        writeSplit(nodeIndex, best, double(n.sumSq) / double(n.total), importance);
+    // A pure child is a leaf at once: growing it would draw no random number (no tie to break),
+    // so the tree is the one processNode grows, without the child's trip through the stack.
+    if (!makePureLeaf(child + 1, rightRows))
+      ws_.stack[ws_.stackTop++] = {0, 0, child + 1, depth + 1, rightRows};
+    if (!makePureLeaf(child, leftRows))
+      ws_.stack[ws_.stackTop++] = {0, 0, child, depth + 1, leftRows};
+  }
+
+  // If all of a presorted tree's `rows` are of one class, makes node `nodeIndex` its leaf.
+  bool makePureLeaf(int32_t nodeIndex, const detail::LocalRows& rows) {
+    const detail::PresortedTree& tree = ws_.presorted;
+    const int first =
+        rows.word[0] != 0 ? __builtin_ctzll(rows.word[0]) : 64 + __builtin_ctzll(rows.word[1]);
+    const int cls = tree.cls[first];
+    if (((rows.word[0] & ~tree.classRows[0][cls]) | (rows.word[1] & ~tree.classRows[1][cls])) != 0)
+      return false;
+    Node& leaf = ws_.nodes[size_t(nodeIndex)];
+    leaf.feature = kLeaf;
+    leaf.left = cls;
+    return true;
   }
 
   template <bool Weighted>
@@ -397,9 +415,11 @@ class TreeGrower {
     if (!stop) {
       if constexpr (!Weighted) {
         if (fastPath_)
-          best = lanes_ == 16   ? unweightedSplit<16>(job, rng, counts, total, sumSq, drawBits)
-                 : lanes_ == 32 ? unweightedSplit<32>(job, rng, counts, total, sumSq, drawBits)
-                                : unweightedSplit<0>(job, rng, counts, total, sumSq, drawBits);
+          best = lanes_ == 16
+                     ? unweightedSplit<16>(job.start, job.end, rng, counts, total, sumSq, drawBits)
+                 : lanes_ == 32
+                     ? unweightedSplit<32>(job.start, job.end, rng, counts, total, sumSq, drawBits)
+                     : unweightedSplit<0>(job.start, job.end, rng, counts, total, sumSq, drawBits);
         else
           best = findSplit<Weighted>(job, rng, counts, left, total, sumSq);
       } else {
@@ -658,18 +678,19 @@ class TreeGrower {
     return best;
   }
 
-  // The unweighted split search (core/forest_split.hpp): with <= 32 classes the small-node sweep
-  // (<= 32 rows, AVX2) or the histogram kernel, else a sort of 32-bit keys and one sweep.
+  // The unweighted split search (core/forest_split.hpp) of the node of ws_.index[start, end):
+  // with <= 32 classes the small-node sweep (<= 32 rows, AVX2) or the histogram kernel, else a
+  // sort of 32-bit keys and one sweep. (A presorted tree's nodes come here above kTinyNode rows.)
   template <int L>
-  Split unweightedSplit(const Workspace::Pending& job, Rng& rng, const int64_t* counts,
+  Split unweightedSplit(uint32_t start, uint32_t end, Rng& rng, const int64_t* counts,
                         int64_t total, int64_t sumSq, uint32_t drawBits) {
     const detail::BinnedData& d = *ctx_.data;
     const int p = d.features;
     const int mtry = std::min(ctx_.mtry, p);
     Split best;
-    const uint32_t m = job.end - job.start;
-    const uint32_t* idx = ws_.index.data() + job.start;
-    const uint32_t* classDraws = ws_.classDraws.data() + job.start;
+    const uint32_t m = end - start;
+    const uint32_t* idx = ws_.index.data() + start;
+    const uint32_t* classDraws = ws_.classDraws.data() + start;
     int32_t* nodeCount = ws_.nodeCount32.data();
     for (int k = 0; k < ctx_.classes; ++k)
       nodeCount[k] = int32_t(counts[k]);
@@ -689,8 +710,8 @@ class TreeGrower {
       }
     }
     if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0])
-      return segmentedTinySplit(rng, idx, classDraws, m, job.localRows, node);
-    if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, job.localRows, node);
+      return segmentedTinySplit(rng, idx, classDraws, m, detail::LocalRows{}, node);
+    if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, detail::LocalRows{}, node);
     uint32_t* keys = ws_.keys32.data();
     for (int k = 0; k < mtry; ++k) {
       const int f = drawCandidate(k, rng);

@@ -11,7 +11,7 @@
 namespace ta::detail {
 
 // Zero bytes after the last column: a kernel may load 4 bytes at any row's code (a gather), and
-// 128 bytes from a column's start (nodeRowsAtMost).
+// 128 bytes from a column's start (splitNodeRows).
 constexpr size_t kCodePadding = 128;
 // Forests of at most this many rows also keep each column's order (the presorted tiny-node
 // kernels, core/forest_split.hpp).

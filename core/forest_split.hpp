@@ -843,7 +843,7 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
 //   in order are its tree order compressed by the mask (vpshufbitqmb tests each row's bit);
 //   their class and draws are byte lookups by local row; the class counts are popcounts of the
 //   mask and the classes' masks (presortedNodeCounts); the children's masks are one compare of
-//   the split column's codes of the local rows (nodeRowsAtMost).
+//   the split column's codes of the local rows (splitNodeRows).
 // Rows with equal codes come in another order than the sort's, which changes no score at a
 // boundary (a prefix sum over the same rows), so the scores are those of scoreTinyNodeAvx512.
 constexpr int kPresortedTreeRows = 127;
@@ -975,18 +975,23 @@ inline LocalRows presortTree(const BinnedData& data, const uint32_t* rows, uint3
   return {{lowest(u), lowest(u > 64 ? u - 64 : 0)}};
 }
 
-// The local rows whose code in `column` (the forest's data, readable 128 bytes from its start)
-// is at most `bin` (bits past the tree's rows: any).
-__attribute__((TA_PRESORTED_TARGET)) inline LocalRows nodeRowsAtMost(const uint8_t* column,
-                                                                     const PresortedTree& tree,
-                                                                     int bin) {
+// A split node's children: its local rows whose code in `column` (the forest's data, readable
+// 128 bytes from its start) is at most `bin`, and the others. Each is written in one 16-byte
+// store, so the node loop's loads of them (a stack entry, a word) are forwarded from it.
+__attribute__((TA_PRESORTED_TARGET)) inline void splitNodeRows(const uint8_t* column,
+                                                               const PresortedTree& tree, int bin,
+                                                               const LocalRows& node,
+                                                               LocalRows* left, LocalRows* right) {
   const __m512i lo = _mm512_loadu_si512(column), hi = _mm512_loadu_si512(column + 64);
   const __m512i limit = _mm512_set1_epi8(char(bin));
-  LocalRows out;
+  uint64_t atMost[2];
   for (int w = 0; w < 2; ++w)
-    out.word[w] = _mm512_cmple_epu8_mask(
+    atMost[w] = _mm512_cmple_epu8_mask(
         _mm512_permutex2var_epi8(lo, _mm512_load_si512(tree.row + 64 * w), hi), limit);
-  return out;
+  const __m128i rows = _mm_loadu_si128(reinterpret_cast<const __m128i*>(node.word));
+  const __m128i low = _mm_set_epi64x(int64_t(atMost[1]), int64_t(atMost[0]));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(left->word), _mm_and_si128(rows, low));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(right->word), _mm_andnot_si128(low, rows));
 }
 
 // What the split search needs of a presorted tree's node: its draws per class (count[0..L), the

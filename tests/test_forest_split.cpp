@@ -416,8 +416,8 @@ void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int most
 }
 
 // For a random node of at most 64 rows, the presorted kernels give what the sorted keys give,
-// presortedNodeCounts its class counts, and nodeRowsAtMost the rows at or below a code; the tree
-// order of a column lists its drawn rows by code.
+// presortedNodeCounts its class counts, and splitNodeRows the node's rows at or below a code and
+// above it; the tree order of a column lists its drawn rows by code.
 template <int L, int Words>
 void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   constexpr int kFeatures = kPresortedFeatures, kBatch = 6;
@@ -453,11 +453,17 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
     order[b] = t.order(f);
     orderCodes[b] = t.orderCodes(f);
     const int bin = int(rng.below(uint32_t(codes)));
-    const ta::detail::LocalRows atMost =
-        ta::detail::nodeRowsAtMost(t.data.codes.data() + size_t(f * t.rows), tree, bin);
-    for (size_t j = 0; j < u; ++j)
-      ASSERT_EQ((atMost.word[j / 64] >> (j % 64)) & 1, uint64_t(t.code(f, int(t.drawn[j])) <= bin))
+    ta::detail::LocalRows left, right;
+    ta::detail::splitNodeRows(t.data.codes.data() + size_t(f * t.rows), tree, bin, member, &left,
+                              &right);
+    for (size_t j = 0; j < u; ++j) {
+      const uint64_t inNode = (member.word[j / 64] >> (j % 64)) & 1;
+      const uint64_t atMost = t.code(f, int(t.drawn[j])) <= bin;
+      ASSERT_EQ((left.word[j / 64] >> (j % 64)) & 1, inNode & atMost)
           << "trial " << trial << " column " << f << " bin " << bin << " local row " << j;
+      ASSERT_EQ((right.word[j / 64] >> (j % 64)) & 1, inNode & (1 - atMost))
+          << "trial " << trial << " column " << f << " bin " << bin << " local row " << j;
+    }
   }
   const Node counts = nodeOf(candidates[0], L);
   std::vector<int32_t> nodeCount(static_cast<size_t>(L), -1);
