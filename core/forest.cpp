@@ -118,6 +118,8 @@ __attribute__((optimize("no-tree-loop-distribute-patterns"))) inline void copyWo
     to[i] = from[i];
 }
 
+constexpr int64_t kTreesPerProgressReport = 16;
+
 // Scratch of one worker thread, reused for every tree it grows.
 struct alignas(64) Workspace {           // one cache-line-aligned slot per worker: no false sharing
   std::vector<uint32_t> multiplicity;    // bootstrap count per row
@@ -154,6 +156,7 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
   size_t stackTop = 0;
   std::vector<uint32_t> oob;
   std::vector<uint8_t> permutedCodes;
+  int64_t treesUnreported = 0;  // grown since this worker last advanced the progress
   detail::PresortedTree presorted;  // the tree's tables when it is presorted (TreeGrower::grow)
 };
 
@@ -1305,8 +1308,16 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
         }
       }
     }
-    if (progress) progress->advance();
+    // Reported a few trees at a time: the counter's cache line, shared with the watcher and
+    // the other workers, is not passed around for every tree of a few microseconds.
+    if (progress && ++ws.treesUnreported == kTreesPerProgressReport) {
+      progress->advance(ws.treesUnreported);
+      ws.treesUnreported = 0;
+    }
   });
+  if (progress)
+    for (const Workspace& ws : workspaces)
+      progress->advance(ws.treesUnreported);
 
   if (heldOut)
     for (const Eigen::MatrixXi& v : workerVotes)

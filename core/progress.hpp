@@ -6,9 +6,10 @@
 namespace ta {
 
 struct Progress {
-  std::atomic<int64_t> done{0};
+  // Workers write `done` and read `cancelRequested` all the time: on cache lines of their own.
+  alignas(64) std::atomic<int64_t> done{0};
   std::atomic<int64_t> total{0};
-  std::atomic<bool> cancelRequested{false};
+  alignas(64) std::atomic<bool> cancelRequested{false};
 
   void addTotal(int64_t n) { total.fetch_add(n, std::memory_order_relaxed); }
   void advance(int64_t n = 1) { done.fetch_add(n, std::memory_order_relaxed); }
