@@ -156,7 +156,7 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
   size_t stackTop = 0;
   std::vector<uint32_t> oob;
   std::vector<uint8_t> permutedCodes;
-  int64_t treesUnreported = 0;  // grown since this worker last advanced the progress
+  int64_t treesUnreported = 0;      // grown since this worker last advanced the progress
   detail::PresortedTree presorted;  // the tree's tables when it is presorted (TreeGrower::grow)
 };
 
@@ -329,6 +329,8 @@ class TreeGrower {
                                                   detail::kTinyNodeMaxDraws)
                             : unweightedSplit<32>(0, m, rng, counts, n.total, n.sumSq,
                                                   detail::kTinyNodeMaxDraws);
+      } else if (m == 2) {
+        best = twoRowSplit(rng, rows, n.total);
       } else if (m <= uint32_t(detail::kSegmentedTinyNode)) {
         best = segmentedTinySplit(rng, nullptr, nullptr, m, rows, node);
       } else {
@@ -358,11 +360,33 @@ class TreeGrower {
       ws_.stack[ws_.stackTop++] = {0, 0, child, depth + 1, leftRows};
   }
 
+  static int firstLocalRow(const detail::LocalRows& rows) {
+    return rows.word[0] != 0 ? __builtin_ctzll(rows.word[0]) : 64 + __builtin_ctzll(rows.word[1]);
+  }
+
+  // A presorted tree's node of two rows, of two classes (else it is a leaf): the first candidate
+  // whose codes of them differ splits it into two pure children, which ends the search, as in
+  // segmentedTinySplit (between the codes, the lower goes left).
+  Split twoRowSplit(Rng& rng, const detail::LocalRows& rows, int64_t total) {
+    const detail::BinnedData& d = *ctx_.data;
+    const int first = firstLocalRow(rows);
+    detail::LocalRows others = rows;
+    others.word[first / 64] &= others.word[first / 64] - 1;
+    const uint32_t rowA = ws_.presorted.row[first], rowB = ws_.presorted.row[firstLocalRow(others)];
+    const int mtry = std::min(ctx_.mtry, d.features);
+    for (int k = 0; k < mtry; ++k) {
+      const int feature = drawCandidate(k, rng);
+      const uint8_t* column = d.column(feature);
+      if (column[rowA] != column[rowB])
+        return {double(total), feature, std::min(column[rowA], column[rowB])};
+    }
+    return {};
+  }
+
   // If all of a presorted tree's `rows` are of one class, makes node `nodeIndex` its leaf.
   bool makePureLeaf(int32_t nodeIndex, const detail::LocalRows& rows) {
     const detail::PresortedTree& tree = ws_.presorted;
-    const int first =
-        rows.word[0] != 0 ? __builtin_ctzll(rows.word[0]) : 64 + __builtin_ctzll(rows.word[1]);
+    const int first = firstLocalRow(rows);
     const int cls = tree.cls[first];
     if (((rows.word[0] & ~tree.classRows[0][cls]) | (rows.word[1] & ~tree.classRows[1][cls])) != 0)
       return false;
