@@ -322,7 +322,9 @@ class TreeGrower {
             classDraws[q] = uint32_t(tree.cls[j]) << detail::kKeyClassShift | tree.draws[j];
           }
       };
-      if (m > uint32_t(detail::kTinyNode)) {
+      if (m > uint32_t(detail::kTinyNode) && kernels_.presortedWide[0]) {
+        best = wideNodeSplit(rng, m, rows, node);
+      } else if (m > uint32_t(detail::kTinyNode)) {
         listRows(ws_.index.data(), ws_.classDraws.data());
         const int64_t* counts = wideCounts();
         best = lanes_ == 16 ? unweightedSplit<16>(0, m, rng, counts, n.total, n.sumSq,
@@ -705,6 +707,35 @@ class TreeGrower {
     return best;
   }
 
+  // A presorted tree's node of 65 to 127 rows (scorePresortedWideNodeAvx512): one candidate a
+  // call, the first with its boundaries filtered to the possible records, as in tinyNodeSplit.
+  Split wideNodeSplit(Rng& rng, uint32_t m, const detail::LocalRows& localRows,
+                      const detail::NodeClasses& node) {
+    const int mtry = std::min(ctx_.mtry, ctx_.data->features);
+    Split best;
+    detail::WideNodeScores scores;
+    for (int k = 0; k < mtry; ++k) {
+      const int feature = drawCandidate(k, rng);
+      const size_t at = size_t(feature) * detail::kPresortedStride;
+      kernels_.presortedWide[k == 0](ws_.presorted.order.data() + at,
+                                     ws_.presorted.codes.data() + at, localRows, ws_.presorted,
+                                     int(m), node, best.score, &scores);
+      for (int w = 0; w < 2; ++w)
+        for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
+             lanes &= lanes - 1) {
+          const int i = 64 * w + __builtin_ctzll(lanes);
+          const bool taken = k == 0 ? detail::beatsScore(scores.num[i], scores.den[i],
+                                                         scores.quotient[i], best.score)
+                                    : detail::beatsScore(scores.num[i], scores.den[i], best.score);
+          if (!taken) continue;
+          best.feature = feature;
+          best.bin = scores.code[i];
+          if (best.score >= double(node.total)) return best;  // see tinyNodeSplit
+        }
+    }
+    return best;
+  }
+
   // The unweighted split search (core/forest_split.hpp) of the node of ws_.index[start, end):
   // with <= 32 classes the small-node sweep (<= 32 rows, AVX2) or the histogram kernel, else a
   // sort of 32-bit keys and one sweep. (A presorted tree's nodes come here above kTinyNode rows.)
@@ -991,6 +1022,20 @@ class TreeGrower {
               presortedKernel<3, 64, Words>(l)}}};
   }
 
+  using WideKernel = void (*)(const uint8_t*, const uint8_t*, const detail::LocalRows&,
+                              const detail::PresortedTree&, int, const detail::NodeClasses&, double,
+                              detail::WideNodeScores*);
+  template <bool First>
+  static WideKernel presortedWideKernel(int lanes) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx512Presorted() && lanes > 0)
+      return lanes == 16 ? &detail::scorePresortedWideNodeAvx512<16, First>
+                         : &detail::scorePresortedWideNodeAvx512<32, First>;
+#endif
+    (void)lanes;
+    return nullptr;
+  }
+
   using PresortedCounts = detail::PresortedNode (*)(const detail::PresortedTree&,
                                                     const detail::LocalRows&, int32_t*);
   template <int Words>
@@ -1068,6 +1113,8 @@ class TreeGrower {
     // [narrow, wide tree][as tinyScore]
     std::array<std::array<std::array<PresortedKernel, kTinyBatch>, 3>, 2> presortedScore;
     PresortedCounts presortedCounts[2];
+    // Nodes of 65 to 127 rows of a wide presorted tree [a later candidate, a node's first].
+    WideKernel presortedWide[2];
     // [narrow, wide tree][as segmentScore]
     std::array<std::array<std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2>, 2>,
                2>
@@ -1080,8 +1127,7 @@ class TreeGrower {
   const bool fastPath_;
   const int lanes_;
   bool presorted_ = false;  // this tree's nodes are masks (processPresortedNode)
-  bool wide_ = false;       // and it has more than 64 rows: two words a mask  // 0 off the fast
-                            // path, where no kernel of kernels_ is used
+  bool wide_ = false;       // and it has more than 64 rows: two words a mask
   const Kernels& kernels_;
 };
 
@@ -1096,6 +1142,7 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
            {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
           {presortedKernels<1>(l), presortedKernels<2>(l)},
           {presortedCounts<1>(l), presortedCounts<2>(l)},
+          {presortedWideKernel<false>(l), presortedWideKernel<true>(l)},
           {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
           {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
            {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};

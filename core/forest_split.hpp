@@ -24,6 +24,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "core/forest_binning.hpp"
@@ -472,15 +473,23 @@ inline bool cpuHasAvx2() {
 constexpr int kTinyNode = 64;
 constexpr uint32_t kTinyNodeMaxDraws = 7;
 
-// One candidate column's boundaries, in ascending code order (lane i: codes <= code[i] go left).
-struct TinyNodeScores {
-  alignas(64) double num[kTinyNode];  // improves()'s numerator and denominator, as it rounds them
-  alignas(64) double den[kTinyNode];
-  alignas(64) int32_t code[kTinyNode];
-  alignas(64) double quotient[kTinyNode];  // num / den at boundaries: a node's first call only
-  uint64_t beatsFloor;  // the boundary lanes that beat the floor they were scored with (and
-                        // that can improve on the best at all, see possibleRecords)
+// One candidate column's boundaries, in ascending code order (lane i: codes <= code[i] go left),
+// in a node of at most Lanes rows.
+__extension__ using Uint128 = unsigned __int128;
+template <int Lanes>
+struct BoundaryScores {
+  using Mask = std::conditional_t<(Lanes > 64), Uint128, uint64_t>;  // a bit per lane
+  alignas(64) double num[Lanes];  // improves()'s numerator and denominator, as it rounds them
+  alignas(64) double den[Lanes];
+  alignas(64) int32_t code[Lanes];
+  alignas(64) double quotient[Lanes];  // num / den at boundaries: a node's first call only
+  Mask beatsFloor;  // the boundary lanes that beat the floor they were scored with (and that can
+                    // improve on the best at all, see possibleRecords)
 };
+using TinyNodeScores = BoundaryScores<kTinyNode>;
+// Nodes of 65 to 127 rows of a presorted tree (scorePresortedWideNodeAvx512).
+constexpr int kWideNode = 128;
+using WideNodeScores = BoundaryScores<kWideNode>;
 
 inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses& node,
                                      double floor) {
@@ -700,21 +709,20 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__
 // the floor) is never taken, and need not be re-scored: in the first candidate of a node,
 // where every boundary beats the floor, this leaves about ln(rows) of them. parts[h]: lanes
 // 8h..8h+7. Stores q at the boundaries (quotient[8h..8h+7]).
-template <int Halves>
-__attribute__((TA_AVX512_TARGET, always_inline)) inline uint64_t possibleRecords(
-    const ScoreParts* parts, uint64_t boundary, double floor, double* quotient) {
+template <int Halves, typename Mask>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline Mask possibleRecords(
+    const ScoreParts* parts, Mask boundary, double floor, double* quotient) {
   const __m512d none = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
   const __m512d margin = _mm512_set1_pd(1 - 1e-12);
   __m512d before = _mm512_set1_pd(floor);
-  uint64_t possible = 0;
+  Mask possible = 0;
 #pragma GCC unroll 4
   for (int h = 0; h < Halves; ++h) {
     const __m512d q = _mm512_mask_div_round_pd(none, __mmask8(boundary >> (8 * h)), parts[h].num,
                                                parts[h].den, kNearest);
     _mm512_store_pd(quotient + 8 * h, q);
     const __m512d largest = largestBefore(q, before);
-    possible |= uint64_t(_mm512_cmp_pd_mask(q, _mm512_mul_pd(largest, margin), _CMP_GE_OQ))
-                << (8 * h);
+    possible |= Mask(_mm512_cmp_pd_mask(q, _mm512_mul_pd(largest, margin), _CMP_GE_OQ)) << (8 * h);
     before = _mm512_permutexvar_pd(_mm512_set1_epi64(7), _mm512_max_pd(largest, q));
   }
   return possible;
@@ -725,16 +733,20 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline uint64_t possibleRecords
 // rows may hold anything: no boundary is scored there, and the prefix sums and class masks of a
 // lane only reach back. Called in the loop over candidates, so that only one candidate's rows
 // are taken apart at a time (few registers live).
-template <int L, int B, int R, typename RowsOf>
+// First: also filters the boundaries to the possible records (possibleRecords), as for a node's
+// first candidate, alone in its call.
+template <int L, int B, int R, bool First = B == 1, typename RowsOf, typename Scores>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
-    RowsOf rowsOf, int m, const NodeClasses& node, double floor, TinyNodeScores* out) {
+    RowsOf rowsOf, int m, const NodeClasses& node, double floor, Scores* out) {
+  using Mask = typename Scores::Mask;
+  static_assert(16 * R <= 8 * int(sizeof(Mask)));
   const __m512i count0 = _mm512_loadu_si512(node.count);
   const __m512i count1 = L == 32 ? _mm512_loadu_si512(node.count + 16) : count0;
   const __m512i sumSq = _mm512_set1_epi32(int32_t(node.sumSq));
   const __m512d total = _mm512_set1_pd(double(node.total));
   const __m512d floorV = _mm512_set1_pd(floor);
   // A boundary after lane i: lane i + 1 is a row and its code differs.
-  const uint64_t beforeLastRow = (uint64_t(1) << (m - 1)) - 1;
+  const Mask beforeLastRow = (Mask(1) << (m - 1)) - 1;
 #pragma GCC unroll 8
   for (int b = 0; b < B; ++b) {
     __m512i code[R], cls[R], draws[R], sameClassBefore[R], inc[R], weighted[R];
@@ -769,25 +781,22 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
     prefixSums<R>(draws, nLeft);
     prefixSums<R>(inc, sumLeftSq);
     prefixSums<R>(weighted, dot);
-    TinyNodeScores& o = out[b];
-    uint64_t boundary = 0, beaten = 0;
+    Scores& o = out[b];
+    Mask boundary = 0, beaten = 0;
     ScoreParts parts[2 * R];
 #pragma GCC unroll 8
     for (int r = 0; r < R; ++r) {
       const __m512i following = r + 1 < R ? code[r + 1] : _mm512_setzero_si512();
-      boundary |=
-          uint64_t(_mm512_mask_cmpneq_epi32_mask(__mmask16(beforeLastRow >> (16 * r)), code[r],
-                                                 _mm512_alignr_epi32(following, code[r], 1)))
-          << (16 * r);
-      beaten |=
-          uint64_t(scoreRegister(nLeft[r], sumLeftSq[r], dot[r], code[r], sumSq, total, floorV,
-                                 parts + 2 * r, o.num + 16 * r, o.den + 16 * r, o.code + 16 * r))
-          << (16 * r);
+      boundary |= Mask(_mm512_mask_cmpneq_epi32_mask(__mmask16(beforeLastRow >> (16 * r)), code[r],
+                                                     _mm512_alignr_epi32(following, code[r], 1)))
+                  << (16 * r);
+      beaten |= Mask(scoreRegister(nLeft[r], sumLeftSq[r], dot[r], code[r], sumSq, total, floorV,
+                                   parts + 2 * r, o.num + 16 * r, o.den + 16 * r, o.code + 16 * r))
+                << (16 * r);
     }
     o.beatsFloor = boundary & beaten;
     // A node's first candidate, alone in its call, has every boundary above the floor.
-    if constexpr (B == 1)
-      o.beatsFloor &= possibleRecords<2 * R>(parts, boundary, floor, o.quotient);
+    if constexpr (First) o.beatsFloor &= possibleRecords<2 * R>(parts, boundary, floor, o.quotient);
   }
 }
 
@@ -1054,6 +1063,18 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m128i quarterOf(__m512
   }
 }
 
+// The lanes of `ids` (local rows) that are among a node's `rows` (Words: 1 in a narrow tree).
+template <int Words>
+__attribute__((TA_PRESORTED_TARGET, always_inline)) inline __mmask64 inNode(__m512i ids,
+                                                                            const LocalRows& rows) {
+  const __mmask64 first =
+      _mm512_bitshuffle_epi64_mask(_mm512_set1_epi64(int64_t(rows.word[0])), ids);
+  if constexpr (Words == 1) return first;
+  const __mmask64 second = _mm512_test_epi8_mask(ids, _mm512_set1_epi8(64));
+  return (first & ~second) |
+         (_mm512_bitshuffle_epi64_mask(_mm512_set1_epi64(int64_t(rows.word[1])), ids) & second);
+}
+
 // A candidate's rows of a node of at most 64 rows, in order of code: its tree order (`order`) and
 // codes compressed to the node's local rows (`rows`; Words: 1 in a narrow tree, whose order is one
 // register). local and code: from lane 0, the rows' local numbers and codes.
@@ -1061,26 +1082,33 @@ template <int Words>
 __attribute__((TA_PRESORTED_TARGET, always_inline)) inline void nodeRowsInOrder(
     const uint8_t* order, const uint8_t* codes, const LocalRows& rows, __m512i& local,
     __m512i& code) {
-  const auto inNode = [&](__m512i ids) __attribute__((TA_PRESORTED_TARGET, always_inline)) {
-    const __mmask64 first =
-        _mm512_bitshuffle_epi64_mask(_mm512_set1_epi64(int64_t(rows.word[0])), ids);
-    if constexpr (Words == 1) return first;
-    const __mmask64 second = _mm512_test_epi8_mask(ids, _mm512_set1_epi8(64));
-    return (first & ~second) |
-           (_mm512_bitshuffle_epi64_mask(_mm512_set1_epi64(int64_t(rows.word[1])), ids) & second);
-  };
   const __m512i local0 = _mm512_loadu_si512(order);
-  const __mmask64 in0 = inNode(local0);
+  const __mmask64 in0 = inNode<Words>(local0, rows);
   local = _mm512_maskz_compress_epi8(in0, local0);
   code = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes));
   if constexpr (Words == 2) {  // the node's rows in the second register, behind
     const __m512i local1 = _mm512_loadu_si512(order + 64);
-    const __mmask64 in1 = inNode(local1);
+    const __mmask64 in1 = inNode<Words>(local1, rows);
     const int before = int(_mm_popcnt_u64(in0));
     local = appendBytes(local, before, _mm512_maskz_compress_epi8(in1, local1));
     code =
         appendBytes(code, before, _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes + 64)));
   }
+}
+
+// The same for a node of up to 127 rows of a wide tree, in two registers each (lanes past the
+// node's rows: zero).
+__attribute__((TA_PRESORTED_TARGET, always_inline)) inline void wideNodeRowsInOrder(
+    const uint8_t* order, const uint8_t* codes, const LocalRows& rows, __m512i* local,
+    __m512i* code) {
+  const __m512i local0 = _mm512_loadu_si512(order), local1 = _mm512_loadu_si512(order + 64);
+  const __mmask64 in0 = inNode<2>(local0, rows), in1 = inNode<2>(local1, rows);
+  const int before = int(_mm_popcnt_u64(in0));
+  const __m512i zero = _mm512_setzero_si512();
+  concatenate(_mm512_maskz_compress_epi8(in0, local0), before,
+              _mm512_maskz_compress_epi8(in1, local1), zero, local);
+  concatenate(_mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes)), before,
+              _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes + 64)), zero, code);
 }
 
 // scoreTinyNodeAvx512 for a node of at most 64 rows of a presorted tree: `rows` its local rows
@@ -1126,6 +1154,38 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
     return k;
   };
   scoreTinyNodeRows<L, B, R>(rowsOf, m, node, floor, out);
+}
+
+// scorePresortedTinyNodeAvx512 for a node of 65 to 127 rows of a (wide) presorted tree: a
+// candidate's rows in order of code take two byte registers, eight registers of keys. First: a
+// node's first candidate (possibleRecords).
+template <int L, bool First>
+__attribute__((TA_PRESORTED_TARGET)) void scorePresortedWideNodeAvx512(
+    const uint8_t* order, const uint8_t* codes, const LocalRows& rows, const PresortedTree& tree,
+    int m, const NodeClasses& node, double floor, WideNodeScores* out) {
+  static_assert(L == 16 || L == 32);
+  constexpr int R = kWideNode / 16;
+  const __m512i classOf0 = _mm512_load_si512(tree.cls), classOf1 = _mm512_load_si512(tree.cls + 64);
+  const __m512i drawsOf0 = _mm512_load_si512(tree.draws);
+  const __m512i drawsOf1 = _mm512_load_si512(tree.draws + 64);
+  __m512i nodeLocal[2], code8[2], cls8[2], draws8[2];  // byte k of the pair: the k-th row by code
+  wideNodeRowsInOrder(order, codes, rows, nodeLocal, code8);
+#pragma GCC unroll 2
+  for (int h = 0; h < 2; ++h) {
+    cls8[h] = _mm512_permutex2var_epi8(classOf0, nodeLocal[h], classOf1);
+    draws8[h] = _mm512_permutex2var_epi8(drawsOf0, nodeLocal[h], drawsOf1);
+  }
+  const auto rowsOf = [&](int r) __attribute__((TA_AVX512_TARGET, always_inline)) {
+    UnpackedKeys k;
+    k.code = _mm512_cvtepu8_epi32(quarterOf(code8[r / 4], r % 4));
+    k.cls = _mm512_cvtepu8_epi32(quarterOf(cls8[r / 4], r % 4));
+    k.draws = _mm512_cvtepu8_epi32(quarterOf(draws8[r / 4], r % 4));
+#pragma GCC unroll 3
+    for (int bit = 0; bit < 3; ++bit)
+      k.plane[bit] = _mm512_test_epi32_mask(k.draws, _mm512_set1_epi32(1 << bit));
+    return k;
+  };
+  scoreTinyNodeRows<L, 1, R, First>(rowsOf, m, node, floor, out);
 }
 
 // Nodes of at most S = 8 or 4 rows: 16 / S candidates share a register, one per segment of S

@@ -544,6 +544,45 @@ void expectPresortedSegmentsAreSequential(ta::Rng& rng, int trial) {
   expectSegmentsResolveAsTheSequentialSearch<S, First>(scores, columns, classes, start, trial);
 }
 
+// For a random node of 65 to 127 rows of a wide presorted tree, scorePresortedWideNodeAvx512
+// gives what the sorted keys give: a node's first candidate (quotients kept, boundaries filtered to
+// the possible records), then the others against the best so far.
+template <int L>
+void expectWidePresortedIsSorted(ta::Rng& rng, int trial) {
+  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
+  const int codes = 1 + int(rng.below(trial % 3 == 0 ? 8 : 256));
+  PresortedCase t;
+  makePresortedCase<2>(rng, trial, classes, codes, ta::detail::kPresortedTreeRows, t);
+  const int m = int(t.nodeRows.size());
+  if (m <= ta::detail::kTinyNode) return;
+  const Node counts = nodeOf(t.column(0), L);
+  double floorWanted = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
+  double floorGot = floorWanted;
+  ta::detail::WideNodeScores scores;
+  for (int k = 0; k < 4; ++k) {
+    const int f = int(rng.below(kPresortedFeatures));
+    const Boundary want = runSorted(t.column(f), classes, floorWanted);
+    (k == 0 ? ta::detail::scorePresortedWideNodeAvx512<L, true>
+            : ta::detail::scorePresortedWideNodeAvx512<L, false>)(t.order(f), t.orderCodes(f),
+                                                                  t.node, t.tree, m, counts.classes,
+                                                                  floorGot, &scores);
+    Boundary got{floorGot, -1};
+    for (int w = 0; w < 2; ++w)
+      for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
+           lanes &= lanes - 1) {
+        const int i = 64 * w + __builtin_ctzll(lanes);
+        const bool taken = k == 0 ? ta::detail::beatsScore(scores.num[i], scores.den[i],
+                                                           scores.quotient[i], got.score)
+                                  : ta::detail::beatsScore(scores.num[i], scores.den[i], got.score);
+        if (taken) got.bin = scores.code[i];
+      }
+    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << k << ", " << m << " rows";
+    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << k;
+    floorWanted = want.score;
+    floorGot = got.score;
+  }
+}
+
 TEST(ForestSplit, PresortedTreesScoreAsTheSortedKeys) {
   if (!ta::detail::cpuHasAvx512Presorted())
     GTEST_SKIP() << "this CPU has no AVX-512 VBMI2 and BITALG";
@@ -558,6 +597,8 @@ TEST(ForestSplit, PresortedTreesScoreAsTheSortedKeys) {
     expectPresortedSegmentsAreSequential<16, 8, 3, false, 1>(rng, trial);
     expectPresortedSegmentsAreSequential<32, 4, 4, false, 2>(rng, trial);
     expectPresortedSegmentsAreSequential<16, 8, 2, true, 2>(rng, trial);
+    expectWidePresortedIsSorted<16>(rng, trial);
+    expectWidePresortedIsSorted<32>(rng, trial);
   }
 }
 
