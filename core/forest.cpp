@@ -300,37 +300,13 @@ class TreeGrower {
     const bool oneClass = (n.classes & (n.classes - 1)) == 0;
     const bool stop =
         oneClass || n.total <= ctx_.minNodeSize || (ctx_.maxDepth > 0 && depth >= ctx_.maxDepth);
-    // The counts as the histogram and makeLeaf take them.
-    const auto wideCounts = [&] {
-      int64_t* counts = ws_.nodeCountInt.data();
-      for (int k = 0; k < ctx_.classes; ++k)
-        counts[k] = nodeCount[k];
-      return counts;
-    };
     Split best;
     if (!stop) {
       const detail::NodeClasses node{nodeCount, n.total, n.sumSq};
       const uint32_t m = uint32_t(n.rows);
-      // The segmented kernels and the histogram read the node's rows, and their class and
-      // draws, listed here.
-      const auto listRows = [&](uint32_t* idx, uint32_t* classDraws) {
-        uint32_t q = 0;
-        for (int w = 0; w < 2; ++w)
-          for (uint64_t bits = rows.word[w]; bits != 0; bits &= bits - 1, ++q) {
-            const int j = 64 * w + __builtin_ctzll(bits);
-            idx[q] = tree.row[j];
-            classDraws[q] = uint32_t(tree.cls[j]) << detail::kKeyClassShift | tree.draws[j];
-          }
-      };
-      if (m > uint32_t(detail::kTinyNode) && kernels_.presortedWide[0]) {
+      // Presorted trees are grown only where every presorted kernel is there (presorted_).
+      if (m > uint32_t(detail::kTinyNode)) {
         best = wideNodeSplit(rng, m, rows, node);
-      } else if (m > uint32_t(detail::kTinyNode)) {
-        listRows(ws_.index.data(), ws_.classDraws.data());
-        const int64_t* counts = wideCounts();
-        best = lanes_ == 16 ? unweightedSplit<16>(0, m, rng, counts, n.total, n.sumSq,
-                                                  detail::kTinyNodeMaxDraws)
-                            : unweightedSplit<32>(0, m, rng, counts, n.total, n.sumSq,
-                                                  detail::kTinyNodeMaxDraws);
       } else if (m == 2) {
         best = twoRowSplit(rng, rows, n.total);
       } else if (m <= uint32_t(detail::kSegmentedTinyNode)) {
@@ -344,8 +320,11 @@ class TreeGrower {
         Node& leaf = ws_.nodes[size_t(nodeIndex)];
         leaf.feature = kLeaf;
         leaf.left = __builtin_ctz(n.classes);
-      } else {
-        makeLeaf(nodeIndex, wideCounts(), rng);
+      } else {  // with the counts as makeLeaf takes them
+        int64_t* counts = ws_.nodeCountInt.data();
+        for (int k = 0; k < ctx_.classes; ++k)
+          counts[k] = nodeCount[k];
+        makeLeaf(nodeIndex, counts, rng);
       }
       return;
     }
@@ -738,7 +717,7 @@ class TreeGrower {
 
   // The unweighted split search (core/forest_split.hpp) of the node of ws_.index[start, end):
   // with <= 32 classes the small-node sweep (<= 32 rows, AVX2) or the histogram kernel, else a
-  // sort of 32-bit keys and one sweep. (A presorted tree's nodes come here above kTinyNode rows.)
+  // sort of 32-bit keys and one sweep.
   template <int L>
   Split unweightedSplit(uint32_t start, uint32_t end, Rng& rng, const int64_t* counts,
                         int64_t total, int64_t sumSq, uint32_t drawBits) {
