@@ -560,6 +560,14 @@ class TreeGrower {
       rng.below(uint32_t(ctx_.data->features - (k + drawn)));
   }
 
+  // Whether boundary lane i of a kernel's scores beats the best so far (and then makes it the
+  // best). A node's first call keeps the quotients it computed for its filter (possibleRecords).
+  template <typename Scores>
+  static bool beatsBest(const Scores& scores, int i, bool firstCall, double& best) {
+    return firstCall ? detail::beatsScore(scores.num[i], scores.den[i], scores.quotient[i], best)
+                     : detail::beatsScore(scores.num[i], scores.den[i], best);
+  }
+
   // Nodes of up to 8 rows (scoreSegmentedTinyNodeAvx512): one register holds 4 candidates (up to
   // 4 rows) or 2 (up to 8), so the first call scores that many at the cost of one, and the next
   // call all the others (up to 4 registers).
@@ -602,10 +610,7 @@ class TreeGrower {
       }
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
         const int i = __builtin_ctzll(lanes), b = i >> segmentBits;
-        const bool taken = k == 0 ? detail::beatsScore(scores.num[i], scores.den[i],
-                                                       scores.quotient[i], best.score)
-                                  : detail::beatsScore(scores.num[i], scores.den[i], best.score);
-        if (!taken) continue;
+        if (!beatsBest(scores, i, k == 0, best.score)) continue;
         best.feature = feature[b];
         best.bin = scores.code[i];
         if (best.score >= double(node.total)) {  // see tinyNodeSplit
@@ -667,10 +672,7 @@ class TreeGrower {
           const int bit = __builtin_ctzll(lanes);
           const int b = first + (bit >> (4 + registers)), i = bit & (lanesPerCandidate - 1);
           const detail::TinyNodeScores& s = scores[b];
-          const bool taken = k == 0
-                                 ? detail::beatsScore(s.num[i], s.den[i], s.quotient[i], best.score)
-                                 : detail::beatsScore(s.num[i], s.den[i], best.score);
-          if (!taken) continue;
+          if (!beatsBest(s, i, k == 0, best.score)) continue;
           best.feature = feature[b];
           best.bin = s.code[i];
           // Both children pure: nothing later can beat it (its score is the node's total, and
@@ -703,10 +705,7 @@ class TreeGrower {
         for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
              lanes &= lanes - 1) {
           const int i = 64 * w + __builtin_ctzll(lanes);
-          const bool taken = k == 0 ? detail::beatsScore(scores.num[i], scores.den[i],
-                                                         scores.quotient[i], best.score)
-                                    : detail::beatsScore(scores.num[i], scores.den[i], best.score);
-          if (!taken) continue;
+          if (!beatsBest(scores, i, k == 0, best.score)) continue;
           best.feature = feature;
           best.bin = scores.code[i];
           if (best.score >= double(node.total)) return best;  // see tinyNodeSplit

@@ -1075,29 +1075,9 @@ __attribute__((TA_PRESORTED_TARGET, always_inline)) inline __mmask64 inNode(__m5
          (_mm512_bitshuffle_epi64_mask(_mm512_set1_epi64(int64_t(rows.word[1])), ids) & second);
 }
 
-// A candidate's rows of a node of at most 64 rows, in order of code: its tree order (`order`) and
-// codes compressed to the node's local rows (`rows`; Words: 1 in a narrow tree, whose order is one
-// register). local and code: from lane 0, the rows' local numbers and codes.
-template <int Words>
-__attribute__((TA_PRESORTED_TARGET, always_inline)) inline void nodeRowsInOrder(
-    const uint8_t* order, const uint8_t* codes, const LocalRows& rows, __m512i& local,
-    __m512i& code) {
-  const __m512i local0 = _mm512_loadu_si512(order);
-  const __mmask64 in0 = inNode<Words>(local0, rows);
-  local = _mm512_maskz_compress_epi8(in0, local0);
-  code = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes));
-  if constexpr (Words == 2) {  // the node's rows in the second register, behind
-    const __m512i local1 = _mm512_loadu_si512(order + 64);
-    const __mmask64 in1 = inNode<Words>(local1, rows);
-    const int before = int(_mm_popcnt_u64(in0));
-    local = appendBytes(local, before, _mm512_maskz_compress_epi8(in1, local1));
-    code =
-        appendBytes(code, before, _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes + 64)));
-  }
-}
-
-// The same for a node of up to 127 rows of a wide tree, in two registers each (lanes past the
-// node's rows: zero).
+// A candidate's rows of a node of up to 127 rows of a wide tree, in order of code, in two
+// registers each (lanes past the node's rows: zero): its tree order (`order`) and codes
+// compressed to the node's local rows (`rows`).
 __attribute__((TA_PRESORTED_TARGET, always_inline)) inline void wideNodeRowsInOrder(
     const uint8_t* order, const uint8_t* codes, const LocalRows& rows, __m512i* local,
     __m512i* code) {
@@ -1109,6 +1089,25 @@ __attribute__((TA_PRESORTED_TARGET, always_inline)) inline void wideNodeRowsInOr
               _mm512_maskz_compress_epi8(in1, local1), zero, local);
   concatenate(_mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes)), before,
               _mm512_maskz_compress_epi8(in1, _mm512_loadu_si512(codes + 64)), zero, code);
+}
+
+// The same for a node of at most 64 rows: one register each (Words: 1 in a narrow tree, whose
+// order is one register; in a wide tree the first register of wideNodeRowsInOrder's pair).
+template <int Words>
+__attribute__((TA_PRESORTED_TARGET, always_inline)) inline void nodeRowsInOrder(
+    const uint8_t* order, const uint8_t* codes, const LocalRows& rows, __m512i& local,
+    __m512i& code) {
+  if constexpr (Words == 2) {
+    __m512i localPair[2], codePair[2];
+    wideNodeRowsInOrder(order, codes, rows, localPair, codePair);
+    local = localPair[0];
+    code = codePair[0];
+  } else {
+    const __m512i local0 = _mm512_loadu_si512(order);
+    const __mmask64 in0 = inNode<1>(local0, rows);
+    local = _mm512_maskz_compress_epi8(in0, local0);
+    code = _mm512_maskz_compress_epi8(in0, _mm512_loadu_si512(codes));
+  }
 }
 
 // scoreTinyNodeAvx512 for a node of at most 64 rows of a presorted tree: `rows` its local rows
