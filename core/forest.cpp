@@ -635,8 +635,10 @@ class TreeGrower {
     const int mtry = std::min(ctx_.mtry, d.features);
     Split best;
     detail::TinyNodeScores scores[kTinyBatch];
-    const int registers = m > 32 ? 2 : m > 16 ? 1 : 0;  // index of 1, 2 or 4 registers a candidate
-    const int largestBatch = registers == 2 ? kWideTinyBatch : kTinyBatch;
+    // Registers of 16 rows a candidate: a presorted tree has kernels of 3 as well.
+    const int registers = m > 48 || (m > 32 && !presorted_) ? 4 : m > 32 ? 3 : m > 16 ? 2 : 1;
+    const int kernel = registers == 4 ? 2 : registers == 3 ? 3 : registers - 1;  // tinyScore's
+    const int largestBatch = registers > 2 ? kWideTinyBatch : kTinyBatch;
     for (int k = 0; k < mtry;) {
       const int batch = k == 0 ? 1 : std::min(largestBatch, mtry - k);
       const Rng before = rng;
@@ -655,22 +657,24 @@ class TreeGrower {
         }
       }
       if (presorted_)
-        kernels_.presortedScore[wide_][registers][batch - 1](
+        kernels_.presortedScore[wide_][kernel][batch - 1](
             cols, presortedCodes, localRows, ws_.presorted, int(m), node, best.score, scores);
       else
-        kernels_.tinyScore[registers][batch - 1](cols, idx, classDraws, int(m), node, best.score,
-                                                 scores);
+        kernels_.tinyScore[kernel][batch - 1](cols, idx, classDraws, int(m), node, best.score,
+                                              scores);
       // The boundaries that beat the floor, in the one-at-a-time search's order (candidate by
       // candidate, codes ascending), packed into words of `perWord` candidates: one loop over all
       // of them rather than one per candidate (each loop's exit is a mispredicted branch).
-      const int lanesPerCandidate = 16 << registers, perWord = 64 / lanesPerCandidate;
+      const int lanesPerCandidate = 16 * registers, perWord = 64 / lanesPerCandidate;
+      const int candidateShift = __builtin_ctz(uint32_t(lanesPerCandidate));  // if perWord > 1
       for (int first = 0; first < batch; first += perWord) {
         uint64_t lanes = 0;
         for (int b = first; b < std::min(batch, first + perWord); ++b)
           lanes |= scores[b].beatsFloor << ((b - first) * lanesPerCandidate);
         for (; lanes != 0; lanes &= lanes - 1) {
           const int bit = __builtin_ctzll(lanes);
-          const int b = first + (bit >> (4 + registers)), i = bit & (lanesPerCandidate - 1);
+          const int b = perWord == 1 ? first : first + (bit >> candidateShift);
+          const int i = perWord == 1 ? bit : bit & (lanesPerCandidate - 1);
           const detail::TinyNodeScores& s = scores[b];
           if (!beatsBest(s, i, k == 0, best.score)) continue;
           best.feature = feature[b];
@@ -695,12 +699,15 @@ class TreeGrower {
     const int mtry = std::min(ctx_.mtry, ctx_.data->features);
     Split best;
     detail::WideNodeScores scores;
+    const int size = m <= uint32_t(kWideKernelRows[0])   ? 0
+                     : m <= uint32_t(kWideKernelRows[1]) ? 1
+                                                         : 2;
     for (int k = 0; k < mtry; ++k) {
       const int feature = drawCandidate(k, rng);
       const size_t at = size_t(feature) * detail::kPresortedStride;
-      kernels_.presortedWide[k == 0](ws_.presorted.order.data() + at,
-                                     ws_.presorted.codes.data() + at, localRows, ws_.presorted,
-                                     int(m), node, best.score, &scores);
+      kernels_.presortedWide[k == 0][size](ws_.presorted.order.data() + at,
+                                           ws_.presorted.codes.data() + at, localRows,
+                                           ws_.presorted, int(m), node, best.score, &scores);
       for (int w = 0; w < 2; ++w)
         for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
              lanes &= lanes - 1) {
@@ -988,8 +995,9 @@ class TreeGrower {
     return nullptr;
   }
 
+  // [nodes of up to 16, 32, 64, 48 rows][1 to kTinyBatch candidates (48, 64 rows: kWideTinyBatch)]
   template <int Words>
-  static std::array<std::array<PresortedKernel, kTinyBatch>, 3> presortedKernels(int l) {
+  static std::array<std::array<PresortedKernel, kTinyBatch>, 4> presortedKernels(int l) {
     return {{{presortedKernel<1, 16, Words>(l), presortedKernel<2, 16, Words>(l),
               presortedKernel<3, 16, Words>(l), presortedKernel<4, 16, Words>(l),
               presortedKernel<5, 16, Words>(l), presortedKernel<6, 16, Words>(l)},
@@ -997,21 +1005,31 @@ class TreeGrower {
               presortedKernel<3, 32, Words>(l), presortedKernel<4, 32, Words>(l),
               presortedKernel<5, 32, Words>(l), presortedKernel<6, 32, Words>(l)},
              {presortedKernel<1, 64, Words>(l), presortedKernel<2, 64, Words>(l),
-              presortedKernel<3, 64, Words>(l)}}};
+              presortedKernel<3, 64, Words>(l)},
+             {presortedKernel<1, 48, Words>(l), presortedKernel<2, 48, Words>(l),
+              presortedKernel<3, 48, Words>(l)}}};
   }
 
   using WideKernel = void (*)(const uint8_t*, const uint8_t*, const detail::LocalRows&,
                               const detail::PresortedTree&, int, const detail::NodeClasses&, double,
                               detail::WideNodeScores*);
-  template <bool First>
+  template <bool First, int Rows>
   static WideKernel presortedWideKernel(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     if (detail::cpuHasAvx512Presorted() && lanes > 0)
-      return lanes == 16 ? &detail::scorePresortedWideNodeAvx512<16, First>
-                         : &detail::scorePresortedWideNodeAvx512<32, First>;
+      return lanes == 16 ? &detail::scorePresortedWideNodeAvx512<16, First, Rows>
+                         : &detail::scorePresortedWideNodeAvx512<32, First, Rows>;
 #endif
     (void)lanes;
     return nullptr;
+  }
+  // The wide kernels by the most rows they take: a node takes the first that fits it.
+  static constexpr int kWideKernelRows[3] = {80, 96, detail::kWideNode};
+  template <bool First>
+  static std::array<WideKernel, 3> presortedWideKernels(int lanes) {
+    return {presortedWideKernel<First, kWideKernelRows[0]>(lanes),
+            presortedWideKernel<First, kWideKernelRows[1]>(lanes),
+            presortedWideKernel<First, kWideKernelRows[2]>(lanes)};
   }
 
   using PresortedCounts = detail::PresortedNode (*)(const detail::PresortedTree&,
@@ -1089,10 +1107,11 @@ class TreeGrower {
     TinyNodeKernel tinyScore[3][kTinyBatch];
     // The same for presorted trees; null: not this CPU (cpuHasAvx512Presorted).
     // [narrow, wide tree][as tinyScore]
-    std::array<std::array<std::array<PresortedKernel, kTinyBatch>, 3>, 2> presortedScore;
+    std::array<std::array<std::array<PresortedKernel, kTinyBatch>, 4>, 2> presortedScore;
     PresortedCounts presortedCounts[2];
-    // Nodes of 65 to 127 rows of a wide presorted tree [a later candidate, a node's first].
-    WideKernel presortedWide[2];
+    // Nodes of 65 to 127 rows of a wide presorted tree [a later candidate, a node's first][up to
+    // kWideKernelRows rows].
+    std::array<WideKernel, 3> presortedWide[2];
     // [narrow, wide tree][as segmentScore]
     std::array<std::array<std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2>, 2>,
                2>
@@ -1120,7 +1139,7 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
            {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
           {presortedKernels<1>(l), presortedKernels<2>(l)},
           {presortedCounts<1>(l), presortedCounts<2>(l)},
-          {presortedWideKernel<false>(l), presortedWideKernel<true>(l)},
+          {presortedWideKernels<false>(l), presortedWideKernels<true>(l)},
           {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
           {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
            {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};

@@ -1118,7 +1118,7 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
     const uint8_t* const* order, const uint8_t* const* codes, const LocalRows& rows,
     const PresortedTree& tree, int m, const NodeClasses& node, double floor, TinyNodeScores* out) {
   static_assert(L == 16 || L == 32);
-  static_assert(Rows == 16 || Rows == 32 || Rows == 64);
+  static_assert(Rows == 16 || Rows == 32 || Rows == 48 || Rows == 64);
   static_assert(Words == 1 || Words == 2);
   constexpr int R = Rows / 16;
   __m512i classOf[Words], drawsOf[Words];
@@ -1155,15 +1155,17 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
   scoreTinyNodeRows<L, B, R>(rowsOf, m, node, floor, out);
 }
 
-// scorePresortedTinyNodeAvx512 for a node of 65 to 127 rows of a (wide) presorted tree: a
-// candidate's rows in order of code take two byte registers, eight registers of keys. First: a
-// node's first candidate (possibleRecords).
-template <int L, bool First>
+// scorePresortedTinyNodeAvx512 for a node of 65 to Rows (80, 96 or 127) rows of a (wide)
+// presorted tree: a candidate's rows in order of code take two byte registers, Rows / 16 registers
+// of keys (fewer registers cost less than the pairs of registers, R^2, that sameClassIn takes
+// apart). First: a node's first candidate (possibleRecords).
+template <int L, bool First, int Rows = kWideNode>
 __attribute__((TA_PRESORTED_TARGET)) void scorePresortedWideNodeAvx512(
     const uint8_t* order, const uint8_t* codes, const LocalRows& rows, const PresortedTree& tree,
     int m, const NodeClasses& node, double floor, WideNodeScores* out) {
   static_assert(L == 16 || L == 32);
-  constexpr int R = kWideNode / 16;
+  static_assert(Rows > 64 && Rows <= kWideNode);
+  constexpr int R = (Rows + 15) / 16;
   const __m512i classOf0 = _mm512_load_si512(tree.cls), classOf1 = _mm512_load_si512(tree.cls + 64);
   const __m512i drawsOf0 = _mm512_load_si512(tree.draws);
   const __m512i drawsOf1 = _mm512_load_si512(tree.draws + 64);

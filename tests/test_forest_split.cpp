@@ -490,6 +490,9 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   else if (m <= 32)
     score(scorePresortedTinyNodeAvx512<L, 1, 32, Words>,
           scorePresortedTinyNodeAvx512<L, kBatch, 32, Words>);
+  else if (m <= 48 && trial % 4 != 0)  // and 1 in 4 take the kernel of 64 rows
+    score(scorePresortedTinyNodeAvx512<L, 1, 48, Words>,
+          scorePresortedTinyNodeAvx512<L, 3, 48, Words>);
   else
     score(scorePresortedTinyNodeAvx512<L, 1, 64, Words>,
           scorePresortedTinyNodeAvx512<L, 3, 64, Words>);
@@ -546,7 +549,14 @@ void expectPresortedSegmentsAreSequential(ta::Rng& rng, int trial) {
 
 // For a random node of 65 to 127 rows of a wide presorted tree, scorePresortedWideNodeAvx512
 // gives what the sorted keys give: a node's first candidate (quotients kept, boundaries filtered to
-// the possible records), then the others against the best so far.
+// the possible records), then the others against the best so far. The kernel is the smallest that
+// fits the node (or, every other trial, the one of 127 rows).
+template <int L, int Rows, bool First>
+void scoreWide(const PresortedCase& t, int f, int m, const ta::detail::NodeClasses& node,
+               double floor, ta::detail::WideNodeScores* scores) {
+  ta::detail::scorePresortedWideNodeAvx512<L, First, Rows>(t.order(f), t.orderCodes(f), t.node,
+                                                           t.tree, m, node, floor, scores);
+}
 template <int L>
 void expectWidePresortedIsSorted(ta::Rng& rng, int trial) {
   const int classes = 2 + int(rng.below(uint32_t(L - 1)));
@@ -562,10 +572,11 @@ void expectWidePresortedIsSorted(ta::Rng& rng, int trial) {
   for (int k = 0; k < 4; ++k) {
     const int f = int(rng.below(kPresortedFeatures));
     const Boundary want = runSorted(t.column(f), classes, floorWanted);
-    (k == 0 ? ta::detail::scorePresortedWideNodeAvx512<L, true>
-            : ta::detail::scorePresortedWideNodeAvx512<L, false>)(t.order(f), t.orderCodes(f),
-                                                                  t.node, t.tree, m, counts.classes,
-                                                                  floorGot, &scores);
+    const int rows = trial % 2 == 0 ? 128 : m <= 80 ? 80 : m <= 96 ? 96 : 128;
+    const auto score = rows == 80   ? (k == 0 ? scoreWide<L, 80, true> : scoreWide<L, 80, false>)
+                       : rows == 96 ? (k == 0 ? scoreWide<L, 96, true> : scoreWide<L, 96, false>)
+                                    : (k == 0 ? scoreWide<L, 128, true> : scoreWide<L, 128, false>);
+    score(t, f, m, counts.classes, floorGot, &scores);
     Boundary got{floorGot, -1};
     for (int w = 0; w < 2; ++w)
       for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
