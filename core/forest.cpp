@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -560,12 +561,22 @@ class TreeGrower {
       rng.below(uint32_t(ctx_.data->features - (k + drawn)));
   }
 
-  // Whether boundary lane i of a kernel's scores beats the best so far (and then makes it the
-  // best). A node's first call keeps the quotients it computed for its filter (possibleRecords).
+  // One step of a resolve loop, which takes a kernel's boundary lanes in the one-at-a-time
+  // search's order: whether lane i beats the best so far (as beatsScore), which it then becomes.
+  // Without a branch: about half the lanes are records, in no pattern a predictor learns, so the
+  // loops keep the last record in a conditional move and act on it once, after the loop. The
+  // quotient is taken before the comparison, off the chain from one lane to the next (a node's
+  // first call kept those it computed for its filter, possibleRecords).
   template <typename Scores>
-  static bool beatsBest(const Scores& scores, int i, bool firstCall, double& best) {
-    return firstCall ? detail::beatsScore(scores.num[i], scores.den[i], scores.quotient[i], best)
-                     : detail::beatsScore(scores.num[i], scores.den[i], best);
+  static bool raiseBest(const Scores& scores, int i, bool firstCall, double& best) {
+    const double num = scores.num[i], den = scores.den[i];
+    const double quotient = firstCall ? scores.quotient[i] : num / den;
+    const bool beats = num > best * den;
+    uint64_t bestBits = std::bit_cast<uint64_t>(best);
+    const uint64_t quotientBits = std::bit_cast<uint64_t>(quotient);
+    bestBits = beats ? quotientBits : bestBits;  // integers: a cmov, where a double may branch
+    best = std::bit_cast<double>(bestBits);
+    return beats;
   }
 
   // Nodes of up to 8 rows (scoreSegmentedTinyNodeAvx512): one register holds 4 candidates (up to
@@ -608,11 +619,15 @@ class TreeGrower {
         kernels_.segmentScore[eightLanes][k == 0 ? 0 : 1][registers - 1](
             d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
       }
+      int record = -1;
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
-        const int i = __builtin_ctzll(lanes), b = i >> segmentBits;
-        if (!beatsBest(scores, i, k == 0, best.score)) continue;
+        const int i = __builtin_ctzll(lanes);
+        record = raiseBest(scores, i, k == 0, best.score) ? i : record;
+      }
+      if (record >= 0) {
+        const int b = record >> segmentBits;
         best.feature = feature[b];
-        best.bin = scores.code[i];
+        best.bin = scores.code[record];
         if (best.score >= double(node.total)) {  // see tinyNodeSplit
           takeBackDrawsAfter(b, k, batch, swappedWith, before, rng);
           return best;
@@ -667,6 +682,7 @@ class TreeGrower {
       // of them rather than one per candidate (each loop's exit is a mispredicted branch).
       const int lanesPerCandidate = 16 * registers, perWord = 64 / lanesPerCandidate;
       const int candidateShift = __builtin_ctz(uint32_t(lanesPerCandidate));  // if perWord > 1
+      int recordCandidate = -1, recordLane = 0;
       for (int first = 0; first < batch; first += perWord) {
         uint64_t lanes = 0;
         for (int b = first; b < std::min(batch, first + perWord); ++b)
@@ -675,16 +691,20 @@ class TreeGrower {
           const int bit = __builtin_ctzll(lanes);
           const int b = perWord == 1 ? first : first + (bit >> candidateShift);
           const int i = perWord == 1 ? bit : bit & (lanesPerCandidate - 1);
-          const detail::TinyNodeScores& s = scores[b];
-          if (!beatsBest(s, i, k == 0, best.score)) continue;
-          best.feature = feature[b];
-          best.bin = s.code[i];
-          // Both children pure: nothing later can beat it (its score is the node's total, and
-          // improves() is strict), so the search ends at candidate b.
-          if (best.score >= double(node.total)) {
-            takeBackDrawsAfter(b, k, batch, swappedWith, before, rng);
-            return best;
-          }
+          const bool record = raiseBest(scores[b], i, k == 0, best.score);
+          recordCandidate = record ? b : recordCandidate;
+          recordLane = record ? i : recordLane;
+        }
+      }
+      if (recordCandidate >= 0) {
+        const int b = recordCandidate;
+        best.feature = feature[b];
+        best.bin = scores[b].code[recordLane];
+        // Both children pure: nothing later can beat it (its score is the node's total, and
+        // improves() is strict), so the search ends at candidate b, the first to reach it.
+        if (best.score >= double(node.total)) {
+          takeBackDrawsAfter(b, k, batch, swappedWith, before, rng);
+          return best;
         }
       }
       k += batch;
@@ -708,15 +728,18 @@ class TreeGrower {
       kernels_.presortedWide[k == 0][size](ws_.presorted.order.data() + at,
                                            ws_.presorted.codes.data() + at, localRows,
                                            ws_.presorted, int(m), node, best.score, &scores);
+      int record = -1;
       for (int w = 0; w < 2; ++w)
         for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
              lanes &= lanes - 1) {
           const int i = 64 * w + __builtin_ctzll(lanes);
-          if (!beatsBest(scores, i, k == 0, best.score)) continue;
-          best.feature = feature;
-          best.bin = scores.code[i];
-          if (best.score >= double(node.total)) return best;  // see tinyNodeSplit
+          record = raiseBest(scores, i, k == 0, best.score) ? i : record;
         }
+      if (record >= 0) {
+        best.feature = feature;
+        best.bin = scores.code[record];
+        if (best.score >= double(node.total)) return best;  // see tinyNodeSplit
+      }
     }
     return best;
   }
