@@ -563,14 +563,13 @@ class TreeGrower {
 
   // One step of a resolve loop, which takes a kernel's boundary lanes in the one-at-a-time
   // search's order: whether lane i beats the best so far (as beatsScore), which it then becomes.
-  // Without a branch: about half the lanes are records, in no pattern a predictor learns, so the
-  // loops keep the last record in a conditional move and act on it once, after the loop. The
-  // quotient is taken before the comparison, off the chain from one lane to the next (a node's
-  // first call kept those it computed for its filter, possibleRecords).
+  // Without a branch: records are unpredictable, so the loops keep the last one in a conditional
+  // move and act on it once, after the loop. The quotient is taken before the comparison, off the
+  // chain from one lane to the next.
   template <typename Scores>
-  static bool raiseBest(const Scores& scores, int i, bool firstCall, double& best) {
+  static bool raiseBest(const Scores& scores, int i, double& best) {
     const double num = scores.num[i], den = scores.den[i];
-    const double quotient = firstCall ? scores.quotient[i] : num / den;
+    const double quotient = num / den;
     const bool beats = num > best * den;
     uint64_t bestBits = std::bit_cast<uint64_t>(best);
     const uint64_t quotientBits = std::bit_cast<uint64_t>(quotient);
@@ -611,18 +610,18 @@ class TreeGrower {
         }
       }
       if (presorted_) {
-        kernels_.presortedSegments[wide_][eightLanes][k == 0 ? 0 : 1][registers - 1](
+        kernels_.presortedSegments[wide_][eightLanes][registers - 1](
             order, codes, batch, localRows, ws_.presorted, int(m), node, best.score, &scores);
       } else {
         for (int b = batch; b < registers * perRegister; ++b)
           offset[b] = offset[0];  // unused slots: any column
-        kernels_.segmentScore[eightLanes][k == 0 ? 0 : 1][registers - 1](
+        kernels_.segmentScore[eightLanes][registers - 1](
             d.codes.data(), offset, batch, idx, classDraws, int(m), node, best.score, &scores);
       }
       int record = -1;
       for (uint64_t lanes = scores.beatsFloor; lanes != 0; lanes &= lanes - 1) {
         const int i = __builtin_ctzll(lanes);
-        record = raiseBest(scores, i, k == 0, best.score) ? i : record;
+        record = raiseBest(scores, i, best.score) ? i : record;
       }
       if (record >= 0) {
         const int b = record >> segmentBits;
@@ -691,7 +690,7 @@ class TreeGrower {
           const int bit = __builtin_ctzll(lanes);
           const int b = perWord == 1 ? first : first + (bit >> candidateShift);
           const int i = perWord == 1 ? bit : bit & (lanesPerCandidate - 1);
-          const bool record = raiseBest(scores[b], i, k == 0, best.score);
+          const bool record = raiseBest(scores[b], i, best.score);
           recordCandidate = record ? b : recordCandidate;
           recordLane = record ? i : recordLane;
         }
@@ -713,7 +712,7 @@ class TreeGrower {
   }
 
   // A presorted tree's node of 65 to 127 rows (scorePresortedWideNodeAvx512): one candidate a
-  // call, the first with its boundaries filtered to the possible records, as in tinyNodeSplit.
+  // call, by the smallest kernel that fits the node.
   Split wideNodeSplit(Rng& rng, uint32_t m, const detail::LocalRows& localRows,
                       const detail::NodeClasses& node) {
     const int mtry = std::min(ctx_.mtry, ctx_.data->features);
@@ -725,15 +724,14 @@ class TreeGrower {
     for (int k = 0; k < mtry; ++k) {
       const int feature = drawCandidate(k, rng);
       const size_t at = size_t(feature) * detail::kPresortedStride;
-      kernels_.presortedWide[k == 0][size](ws_.presorted.order.data() + at,
-                                           ws_.presorted.codes.data() + at, localRows,
-                                           ws_.presorted, int(m), node, best.score, &scores);
+      kernels_.presortedWide[size](ws_.presorted.order.data() + at, ws_.presorted.codes.data() + at,
+                                   localRows, ws_.presorted, int(m), node, best.score, &scores);
       int record = -1;
       for (int w = 0; w < 2; ++w)
         for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
              lanes &= lanes - 1) {
           const int i = 64 * w + __builtin_ctzll(lanes);
-          record = raiseBest(scores, i, k == 0, best.score) ? i : record;
+          record = raiseBest(scores, i, best.score) ? i : record;
         }
       if (record >= 0) {
         best.feature = feature;
@@ -775,7 +773,7 @@ class TreeGrower {
         rows[q * uint32_t(L) + (e >> detail::kKeyClassShift)] = int16_t(e & detail::kKeyDrawsMask);
       }
     }
-    if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0][0])
+    if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0])
       return segmentedTinySplit(rng, idx, classDraws, m, detail::LocalRows{}, node);
     if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, detail::LocalRows{}, node);
     uint32_t* keys = ws_.keys32.data();
@@ -1036,23 +1034,22 @@ class TreeGrower {
   using WideKernel = void (*)(const uint8_t*, const uint8_t*, const detail::LocalRows&,
                               const detail::PresortedTree&, int, const detail::NodeClasses&, double,
                               detail::WideNodeScores*);
-  template <bool First, int Rows>
+  template <int Rows>
   static WideKernel presortedWideKernel(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     if (detail::cpuHasAvx512Presorted() && lanes > 0)
-      return lanes == 16 ? &detail::scorePresortedWideNodeAvx512<16, First, Rows>
-                         : &detail::scorePresortedWideNodeAvx512<32, First, Rows>;
+      return lanes == 16 ? &detail::scorePresortedWideNodeAvx512<16, Rows>
+                         : &detail::scorePresortedWideNodeAvx512<32, Rows>;
 #endif
     (void)lanes;
     return nullptr;
   }
   // The wide kernels by the most rows they take: a node takes the first that fits it.
   static constexpr int kWideKernelRows[3] = {80, 96, detail::kWideNode};
-  template <bool First>
   static std::array<WideKernel, 3> presortedWideKernels(int lanes) {
-    return {presortedWideKernel<First, kWideKernelRows[0]>(lanes),
-            presortedWideKernel<First, kWideKernelRows[1]>(lanes),
-            presortedWideKernel<First, kWideKernelRows[2]>(lanes)};
+    return {presortedWideKernel<kWideKernelRows[0]>(lanes),
+            presortedWideKernel<kWideKernelRows[1]>(lanes),
+            presortedWideKernel<kWideKernelRows[2]>(lanes)};
   }
 
   using PresortedCounts = detail::PresortedNode (*)(const detail::PresortedTree&,
@@ -1072,53 +1069,50 @@ class TreeGrower {
                                      const detail::LocalRows&, const detail::PresortedTree&, int,
                                      const detail::NodeClasses&, double,
                                      detail::TinySegmentScores*);
-  template <int S, int G, bool First, int Words>
+  template <int S, int G, int Words>
   static PresortedSegments presortedSegment(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     if (detail::cpuHasAvx512Presorted() && lanes > 0)
-      return lanes == 16 ? &detail::scorePresortedSegmentsAvx512<16, S, G, First, Words>
-                         : &detail::scorePresortedSegmentsAvx512<32, S, G, First, Words>;
+      return lanes == 16 ? &detail::scorePresortedSegmentsAvx512<16, S, G, Words>
+                         : &detail::scorePresortedSegmentsAvx512<32, S, G, Words>;
 #endif
     (void)lanes;
     return nullptr;
   }
-  template <int S, bool First, int Words>
+  template <int S, int Words>
   static std::array<PresortedSegments, kMostSegmentRegisters> presortedSegments(int lanes) {
-    return {
-        presortedSegment<S, 1, First, Words>(lanes), presortedSegment<S, 2, First, Words>(lanes),
-        presortedSegment<S, 3, First, Words>(lanes), presortedSegment<S, 4, First, Words>(lanes)};
+    return {presortedSegment<S, 1, Words>(lanes), presortedSegment<S, 2, Words>(lanes),
+            presortedSegment<S, 3, Words>(lanes), presortedSegment<S, 4, Words>(lanes)};
   }
   template <int Words>
-  static std::array<std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2>, 2>
-  presortedSegmentsOf(int lanes) {
-    return {
-        {{presortedSegments<4, true, Words>(lanes), presortedSegments<4, false, Words>(lanes)},
-         {presortedSegments<8, true, Words>(lanes), presortedSegments<8, false, Words>(lanes)}}};
+  static std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2> presortedSegmentsOf(
+      int lanes) {
+    return {presortedSegments<4, Words>(lanes), presortedSegments<8, Words>(lanes)};
   }
 
   using SegmentKernel = void (*)(const uint8_t*, const int32_t*, int, const uint32_t*,
                                  const uint32_t*, int, const detail::NodeClasses&, double,
                                  detail::TinySegmentScores*);
   // Null without AVX-512, or when a column's start does not fit the gather's 32-bit offsets.
-  template <int S, int G, bool First>
+  template <int S, int G>
   static SegmentKernel segmentKernel(const TrainContext& ctx, int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     const bool offsetsFit =
         int64_t(ctx.data->rows) * ctx.data->features <= std::numeric_limits<int32_t>::max();
     if (detail::cpuHasAvx512() && lanes > 0 && offsetsFit)
-      return lanes == 16 ? &detail::scoreSegmentedTinyNodeAvx512<16, S, G, First>
-                         : &detail::scoreSegmentedTinyNodeAvx512<32, S, G, First>;
+      return lanes == 16 ? &detail::scoreSegmentedTinyNodeAvx512<16, S, G>
+                         : &detail::scoreSegmentedTinyNodeAvx512<32, S, G>;
 #endif
     (void)ctx;
     (void)lanes;
     return nullptr;
   }
 
-  template <int S, bool First>
+  template <int S>
   static std::array<SegmentKernel, kMostSegmentRegisters> segmentKernels(const TrainContext& ctx,
                                                                          int lanes) {
-    return {segmentKernel<S, 1, First>(ctx, lanes), segmentKernel<S, 2, First>(ctx, lanes),
-            segmentKernel<S, 3, First>(ctx, lanes), segmentKernel<S, 4, First>(ctx, lanes)};
+    return {segmentKernel<S, 1>(ctx, lanes), segmentKernel<S, 2>(ctx, lanes),
+            segmentKernel<S, 3>(ctx, lanes), segmentKernel<S, 4>(ctx, lanes)};
   }
 
  public:
@@ -1129,18 +1123,16 @@ class TreeGrower {
     // to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or histogram.
     TinyNodeKernel tinyScore[3][kTinyBatch];
     // The same for presorted trees; null: not this CPU (cpuHasAvx512Presorted).
-    // [narrow, wide tree][as tinyScore]
+    // [narrow, wide tree][as tinyScore, and nodes of up to 48 rows][as tinyScore]
     std::array<std::array<std::array<PresortedKernel, kTinyBatch>, 4>, 2> presortedScore;
     PresortedCounts presortedCounts[2];
-    // Nodes of 65 to 127 rows of a wide presorted tree [a later candidate, a node's first][up to
-    // kWideKernelRows rows].
-    std::array<WideKernel, 3> presortedWide[2];
+    // Nodes of 65 to 127 rows of a wide presorted tree [up to kWideKernelRows rows].
+    std::array<WideKernel, 3> presortedWide;
     // [narrow, wide tree][as segmentScore]
-    std::array<std::array<std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2>, 2>,
-               2>
+    std::array<std::array<std::array<PresortedSegments, kMostSegmentRegisters>, 2>, 2>
         presortedSegments;
-    // [segments of 4, 8 lanes][a node's first call, a later one][registers - 1]
-    std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2][2];
+    // [segments of 4, 8 lanes][registers - 1]
+    std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2];
   };
 
  private:
@@ -1162,10 +1154,9 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
            {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
           {presortedKernels<1>(l), presortedKernels<2>(l)},
           {presortedCounts<1>(l), presortedCounts<2>(l)},
-          {presortedWideKernels<false>(l), presortedWideKernels<true>(l)},
+          presortedWideKernels(l),
           {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
-          {{segmentKernels<4, true>(ctx, l), segmentKernels<4, false>(ctx, l)},
-           {segmentKernels<8, true>(ctx, l), segmentKernels<8, false>(ctx, l)}}};
+          {segmentKernels<4>(ctx, l), segmentKernels<8>(ctx, l)}};
 }
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

@@ -62,13 +62,6 @@ inline bool beatsScore(double num, double den, double& bestScore) {
   bestScore = num / den;
   return true;
 }
-// The same with num / den computed beforehand (by a kernel): no division in the chain from one
-// boundary's comparison to the next.
-inline bool beatsScore(double num, double den, double quotient, double& bestScore) {
-  if (!(num > bestScore * den)) return false;
-  bestScore = quotient;
-  return true;
-}
 
 // One boundary's score, in the one order every kernel uses.
 inline bool improves(int64_t sumLeftSq, int64_t dot, int64_t nLeft, const NodeClasses& node,
@@ -468,7 +461,8 @@ inline bool cpuHasAvx2() {
 //   and kept as improves() rounds them; bestTinyNodeBoundary() (or the forest's loop over a
 //   batch) then takes, in order, only the boundaries that beat it, as improves() would. A
 //   boundary that does not beat a lower floor cannot beat a higher best, so the result is the
-//   sequential one, also for candidates scored against an earlier floor.
+//   sequential one, also for candidates scored against an earlier floor. Of those, a call keeps
+//   only the near ties of its best (estimateScores): the same last record, in a few lanes.
 // Each column must be readable 3 bytes past every row (BinnedData pads its codes).
 constexpr int kTinyNode = 64;
 constexpr uint32_t kTinyNodeMaxDraws = 7;
@@ -482,9 +476,9 @@ struct BoundaryScores {
   alignas(64) double num[Lanes];  // improves()'s numerator and denominator, as it rounds them
   alignas(64) double den[Lanes];
   alignas(64) int32_t code[Lanes];
-  alignas(64) double quotient[Lanes];  // num / den at boundaries: a node's first call only
-  Mask beatsFloor;  // the boundary lanes that beat the floor they were scored with (and that can
-                    // improve on the best at all, see possibleRecords)
+  alignas(64) double estimate[Lanes];  // of num / den (estimateScores)
+  Mask beatsFloor;  // the boundary lanes that beat the floor they were scored with and can be the
+                    // call's last record (estimateScores)
 };
 using TinyNodeScores = BoundaryScores<kTinyNode>;
 // Nodes of 65 to 127 rows of a presorted tree (scorePresortedWideNodeAvx512).
@@ -692,40 +686,51 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline uint32_t scoreRegister(
   return uint32_t(beats(parts[0], floor)) | uint32_t(beats(parts[1], floor)) << 8;
 }
 
-// The largest q of the lanes before each lane (lane 0: `before`'s): a prefix maximum, shifted up.
-__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d largestBefore(__m512d q,
-                                                                              __m512d before) {
-  const __m512i fill = _mm512_castpd_si512(before);
-  __m512d m = _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(q), fill, 7));
-  m = _mm512_max_pd(m, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(m), fill, 7)));
-  m = _mm512_max_pd(m, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(m), fill, 6)));
-  return _mm512_max_pd(m,
-                       _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(m), fill, 4)));
-}
-
-// The boundary lanes that can improve on the sequential search's best at all. A position whose
-// score q = num / den was not taken left the best at >= q (1 - 2^-52); one that is taken has
-// q >= the best before it. So a lane whose q is below (1 - 1e-12) x the largest q before it (or
-// the floor) is never taken, and need not be re-scored: in the first candidate of a node,
-// where every boundary beats the floor, this leaves about ln(rows) of them. parts[h]: lanes
-// 8h..8h+7. Stores q at the boundaries (quotient[8h..8h+7]).
+// The boundary lanes of a call that can be its last record, found from estimates of the scores.
+// The forest's loop takes a call's lanes in order and keeps, as the best, each one's q = num /
+// den that beats it (a record). Let Q be the largest q of the lanes that beat the floor. If no
+// such lane's q is in [Q (1 - 2^-11), Q (1 - 2^-12)), the lanes below that band can be left out:
+// before the first lane above it, every record is below it, so that lane is a record whether or
+// not they were there (it beats them by 2^-13, far more than a rounding); after it, the best is
+// above the band and they cannot beat it. That leaves only the near ties of the best, about one
+// lane a call, instead of about half the boundaries. The estimates num x rcp14(den) are within
+// 2^-14 of q, which the band's two margins take up. If a lane is in the band, all stay.
 template <int Halves, typename Mask>
-__attribute__((TA_AVX512_TARGET, always_inline)) inline Mask possibleRecords(
-    const ScoreParts* parts, Mask boundary, double floor, double* quotient) {
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d estimateScores(
+    const ScoreParts* parts, Mask lanes, double* estimate, __m512d largest) {
   const __m512d none = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
-  const __m512d margin = _mm512_set1_pd(1 - 1e-12);
-  __m512d before = _mm512_set1_pd(floor);
-  Mask possible = 0;
-#pragma GCC unroll 4
+#pragma GCC unroll 8
   for (int h = 0; h < Halves; ++h) {
-    const __m512d q = _mm512_mask_div_round_pd(none, __mmask8(boundary >> (8 * h)), parts[h].num,
-                                               parts[h].den, kNearest);
-    _mm512_store_pd(quotient + 8 * h, q);
-    const __m512d largest = largestBefore(q, before);
-    possible |= Mask(_mm512_cmp_pd_mask(q, _mm512_mul_pd(largest, margin), _CMP_GE_OQ)) << (8 * h);
-    before = _mm512_permutexvar_pd(_mm512_set1_epi64(7), _mm512_max_pd(largest, q));
+    const __m512d q = _mm512_mask_mul_pd(none, __mmask8(lanes >> (8 * h)), parts[h].num,
+                                         _mm512_rcp14_pd(parts[h].den));
+    _mm512_store_pd(estimate + 8 * h, q);
+    largest = _mm512_max_pd(largest, q);
   }
-  return possible;
+  return largest;
+}
+// Of the lanes estimateScores stored, those near the largest estimate (`lanes` if none is);
+// `inBand` is set if one is in the band below them.
+template <int Halves, typename Mask>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline Mask nearLargest(const double* estimate,
+                                                                         double largest,
+                                                                         bool& inBand) {
+  const __m512d nearLimit = _mm512_set1_pd(largest * (1 - 0x1p-12));
+  const __m512d bandLimit = _mm512_set1_pd(largest * (1 - 0x1p-11));
+  Mask near = 0;
+  uint32_t band = 0;
+#pragma GCC unroll 8
+  for (int h = 0; h < Halves; ++h) {
+    const __m512d q = _mm512_load_pd(estimate + 8 * h);
+    const __mmask8 isNear = _mm512_cmp_pd_mask(q, nearLimit, _CMP_GE_OQ);
+    near |= Mask(isNear) << (8 * h);
+    band |= _mm512_cmp_pd_mask(q, bandLimit, _CMP_GE_OQ) & ~isNear;
+  }
+  inBand |= band != 0;
+  return near;
+}
+// The largest of a call's estimates (lanes of `largest`).
+__attribute__((TA_AVX512_TARGET, always_inline)) inline double largestOf(__m512d largest) {
+  return _mm512_reduce_max_pd(largest);
 }
 
 // The scoring steps of the tiny-node kernels, from each candidate's rows in ascending code order:
@@ -733,9 +738,8 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline Mask possibleRecords(
 // rows may hold anything: no boundary is scored there, and the prefix sums and class masks of a
 // lane only reach back. Called in the loop over candidates, so that only one candidate's rows
 // are taken apart at a time (few registers live).
-// First: also filters the boundaries to the possible records (possibleRecords), as for a node's
-// first candidate, alone in its call.
-template <int L, int B, int R, bool First = B == 1, typename RowsOf, typename Scores>
+// The boundaries are filtered to the near ties of the call's best (estimateScores).
+template <int L, int B, int R, typename RowsOf, typename Scores>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
     RowsOf rowsOf, int m, const NodeClasses& node, double floor, Scores* out) {
   using Mask = typename Scores::Mask;
@@ -747,6 +751,7 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
   const __m512d floorV = _mm512_set1_pd(floor);
   // A boundary after lane i: lane i + 1 is a row and its code differs.
   const Mask beforeLastRow = (Mask(1) << (m - 1)) - 1;
+  __m512d largest = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
 #pragma GCC unroll 8
   for (int b = 0; b < B; ++b) {
     __m512i code[R], cls[R], draws[R], sameClassBefore[R], inc[R], weighted[R];
@@ -795,9 +800,19 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
                 << (16 * r);
     }
     o.beatsFloor = boundary & beaten;
-    // A node's first candidate, alone in its call, has every boundary above the floor.
-    if constexpr (First) o.beatsFloor &= possibleRecords<2 * R>(parts, boundary, floor, o.quotient);
+    largest = estimateScores<2 * R>(parts, o.beatsFloor, o.estimate, largest);
   }
+  const double best = largestOf(largest);
+  if (best == -std::numeric_limits<double>::infinity()) return;  // no lane beats the floor
+  bool inBand = false;
+  Mask near[B];
+#pragma GCC unroll 8
+  for (int b = 0; b < B; ++b)
+    near[b] = nearLargest<2 * R, Mask>(out[b].estimate, best, inBand);
+  if (!inBand)
+#pragma GCC unroll 8
+    for (int b = 0; b < B; ++b)
+      out[b].beatsFloor = near[b];
 }
 
 // Scores B candidate columns of one node of m <= Rows (16, 32 or 64) rows: cols[b]; idx[0..m): the
@@ -1158,8 +1173,8 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
 // scorePresortedTinyNodeAvx512 for a node of 65 to Rows (80, 96 or 127) rows of a (wide)
 // presorted tree: a candidate's rows in order of code take two byte registers, Rows / 16 registers
 // of keys (fewer registers cost less than the pairs of registers, R^2, that sameClassIn takes
-// apart). First: a node's first candidate (possibleRecords).
-template <int L, bool First, int Rows = kWideNode>
+// apart).
+template <int L, int Rows = kWideNode>
 __attribute__((TA_PRESORTED_TARGET)) void scorePresortedWideNodeAvx512(
     const uint8_t* order, const uint8_t* codes, const LocalRows& rows, const PresortedTree& tree,
     int m, const NodeClasses& node, double floor, WideNodeScores* out) {
@@ -1186,7 +1201,7 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedWideNodeAvx512(
       k.plane[bit] = _mm512_test_epi32_mask(k.draws, _mm512_set1_epi32(1 << bit));
     return k;
   };
-  scoreTinyNodeRows<L, 1, R, First>(rowsOf, m, node, floor, out);
+  scoreTinyNodeRows<L, 1, R>(rowsOf, m, node, floor, out);
 }
 
 // Nodes of at most S = 8 or 4 rows: 16 / S candidates share a register, one per segment of S
@@ -1200,7 +1215,7 @@ struct TinySegmentScores {
   alignas(64) double num[64];
   alignas(64) double den[64];
   alignas(64) int32_t code[64];
-  alignas(64) double quotient[64];  // as in TinyNodeScores
+  alignas(64) double estimate[64];  // as in TinyNodeScores
   uint64_t beatsFloor;              // as in TinyNodeScores, one bit per lane
 };
 
@@ -1236,7 +1251,7 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i segmentedPrefixS
 // The scoring steps of the segmented kernels, from each register's segments of rows in ascending
 // code order: rowsOf(g) takes register g apart (lane l: candidate g * 16 / S + l / S, its row
 // l % S; lanes past the node's m rows of a segment may hold anything, as in scoreTinyNodeRows).
-template <int L, int S, int G, bool First, typename RowsOf>
+template <int L, int S, int G, typename RowsOf>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreSegments(RowsOf rowsOf,
                                                                            int candidates, int m,
                                                                            const NodeClasses& node,
@@ -1278,14 +1293,18 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreSegments(RowsO
   }
   boundary &= used;
   out->beatsFloor = boundary & beaten;
-  if constexpr (First)
-    out->beatsFloor &= possibleRecords<2 * G>(parts, boundary, floor, out->quotient);
+  const double best =
+      largestOf(estimateScores<2 * G>(parts, out->beatsFloor, out->estimate,
+                                      _mm512_set1_pd(-std::numeric_limits<double>::infinity())));
+  if (best == -std::numeric_limits<double>::infinity()) return;
+  bool inBand = false;
+  const uint64_t near = nearLargest<2 * G, uint64_t>(out->estimate, best, inBand);
+  if (!inBand) out->beatsFloor = near;
 }
 
 // Scores `candidates` (<= 16 G / S) candidate columns of a node of m <= S rows in G registers:
 // column b starts at codes + offset[b] (offset has 16 G / S entries; unused ones any column's).
-// First: the node's first call, every boundary above the floor (see possibleRecords).
-template <int L, int S, int G, bool First>
+template <int L, int S, int G>
 __attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
     const uint8_t* codes, const int32_t* offset, int candidates, const uint32_t* idx,
     const uint32_t* classDraws, int m, const NodeClasses& node, double floor,
@@ -1318,12 +1337,12 @@ __attribute__((TA_AVX512_TARGET)) void scoreSegmentedTinyNodeAvx512(
   const auto rowsOf = [&](int g) __attribute__((TA_AVX512_TARGET, always_inline)) {
     return unpackKeys(sorted[g]);
   };
-  scoreSegments<L, S, G, First>(rowsOf, candidates, m, node, floor, out);
+  scoreSegments<L, S, G>(rowsOf, candidates, m, node, floor, out);
 }
 
 // scoreSegmentedTinyNodeAvx512 for a node of a presorted tree (as scorePresortedTinyNodeAvx512):
 // each candidate's node rows in order, compressed from its tree order, to its segment.
-template <int L, int S, int G, bool First, int Words>
+template <int L, int S, int G, int Words>
 __attribute__((TA_PRESORTED_TARGET)) void scorePresortedSegmentsAvx512(
     const uint8_t* const* order, const uint8_t* const* codes, int candidates, const LocalRows& rows,
     const PresortedTree& tree, int m, const NodeClasses& node, double floor,
@@ -1379,7 +1398,7 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedSegmentsAvx512(
       k.plane[bit] = _mm512_test_epi32_mask(k.draws, _mm512_set1_epi32(1 << bit));
     return k;
   };
-  scoreSegments<L, S, G, First>(rowsOf, candidates, m, node, floor, out);
+  scoreSegments<L, S, G>(rowsOf, candidates, m, node, floor, out);
 }
 #undef TA_AVX512_TARGET
 #undef TA_PRESORTED_TARGET

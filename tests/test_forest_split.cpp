@@ -170,6 +170,36 @@ void expectSame(const Boundary& got, const Boundary& want, const char* kernel, i
   }
 }
 
+// A call's result as the forest takes it: the last record of its boundary lanes in order
+// (candidate by candidate, codes ascending), from the best before the call.
+struct Record {
+  int candidate = -1, bin = -1;
+  double score;
+};
+// The one-at-a-time search over the call's candidate columns.
+Record sequentialSearch(const std::vector<std::vector<Row>>& columns, int classes, double start) {
+  Record r{-1, -1, start};
+  for (size_t b = 0; b < columns.size(); ++b) {
+    const Boundary found = runSorted(columns[b], classes, r.score);
+    if (found.bin >= 0) r = {int(b), found.bin, found.score};
+  }
+  return r;
+}
+// Takes candidate b's lanes first..first+count-1 of a kernel's scores, as the forest's loops do.
+template <typename Scores>
+void takeLanes(const Scores& s, int first, int count, int b, Record& r) {
+  for (int i = first; i < first + count; ++i)
+    if ((s.beatsFloor >> i & 1) && ta::detail::beatsScore(s.num[i], s.den[i], r.score)) {
+      r.candidate = b;
+      r.bin = s.code[i];
+    }
+}
+void expectSameRecord(const Record& got, const Record& want, int trial, int m) {
+  ASSERT_EQ(got.candidate, want.candidate) << "trial " << trial << ", " << m << " rows";
+  ASSERT_EQ(got.bin, want.bin) << "trial " << trial << ", " << m << " rows";
+  ASSERT_EQ(got.score, want.score) << "trial " << trial;
+}
+
 TEST(ForestSplit, KernelsFindTheBruteForceBoundary) {
   ta::Rng rng(11);
   for (int trial = 0; trial < 400; ++trial) {
@@ -248,49 +278,31 @@ void expectBatchIsSequential(ta::Rng& rng, int trial) {
     score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 32>);
   else
     score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 64>);
-  double floorWanted = start, floorGot = start;
-  for (int b = 0; b < kBatch; ++b) {
-    const Boundary want = runSorted(candidates[size_t(b)], classes, floorWanted);
-    const Boundary got = ta::detail::bestTinyNodeBoundary(scores[b], counts.classes, floorGot);
-    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b;
-    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
-    floorWanted = want.score;
-    floorGot = got.score;
-  }
+  Record got{-1, -1, start};
+  for (int b = 0; b < kBatch; ++b)
+    takeLanes(scores[b], 0, ta::detail::kTinyNode, b, got);
+  expectSameRecord(got, sequentialSearch(candidates, classes, start), trial, m);
 }
 
-// A segmented call's boundaries, resolved candidate by candidate (segment b: candidate b), are
-// those of one sequential search from `start` over `columns`; unused slots beat nothing.
-template <int S, bool First>
+// A segmented call's boundaries, resolved in order (segment b: candidate b), give the last
+// record of one sequential search from `start` over `columns`; unused slots beat nothing.
+template <int S>
 void expectSegmentsResolveAsTheSequentialSearch(const ta::detail::TinySegmentScores& scores,
                                                 const std::vector<std::vector<Row>>& columns,
                                                 int classes, double start, int trial) {
   const int candidates = int(columns.size());
-  double floorWanted = start, floorGot = start;
-  for (int b = 0; b < candidates; ++b) {
-    const Boundary want = runSorted(columns[size_t(b)], classes, floorWanted);
-    Boundary got{floorGot, -1};
-    for (int i = b * S; i < (b + 1) * S; ++i)
-      if ((scores.beatsFloor >> i & 1) &&
-          (First
-               ? ta::detail::beatsScore(scores.num[i], scores.den[i], scores.quotient[i], got.score)
-               : ta::detail::beatsScore(scores.num[i], scores.den[i], got.score)))
-        got.bin = scores.code[i];
-    ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << b << " of " << candidates
-                                 << ", " << columns[0].size() << " rows";
-    ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << b;
-    floorWanted = want.score;
-    floorGot = got.score;
-  }
+  Record got{-1, -1, start};
+  for (int b = 0; b < candidates; ++b)
+    takeLanes(scores, b * S, S, b, got);
+  expectSameRecord(got, sequentialSearch(columns, classes, start), trial, int(columns[0].size()));
   if (candidates * S < 64) {
     EXPECT_EQ(scores.beatsFloor >> (candidates * S), 0u) << "an unused slot beat the floor";
   }
 }
 
 // Nodes of up to 8 rows score 2 or 4 candidates a register (scoreSegmentedTinyNodeAvx512):
-// resolved candidate by candidate, the same boundaries and scores as one sequential search, for
-// any number of candidates and registers, in a node's first call (every boundary above the floor,
-// filtered by possibleRecords) and in later ones.
+// resolved in order, the same last record as one sequential search, for any number of candidates
+// and registers, in a node's first call (every boundary above the floor) and in later ones.
 template <int L, int S, int G, bool First>
 void expectSegmentsAreSequential(ta::Rng& rng, int trial) {
   const int classes = 2 + int(rng.below(uint32_t(L - 1)));
@@ -316,10 +328,10 @@ void expectSegmentsAreSequential(ta::Rng& rng, int trial) {
   const double start =
       First || trial % 2 == 0 ? -1.0 : double(counts.classes.total) * (0.5 + 0.1 * (trial % 5));
   ta::detail::TinySegmentScores scores;
-  ta::detail::scoreSegmentedTinyNodeAvx512<L, S, G, First>(codesOf.data(), offset, candidates,
-                                                           t.idx.data(), t.classDraws.data(), m,
-                                                           counts.classes, start, &scores);
-  expectSegmentsResolveAsTheSequentialSearch<S, First>(scores, columns, classes, start, trial);
+  ta::detail::scoreSegmentedTinyNodeAvx512<L, S, G>(codesOf.data(), offset, candidates,
+                                                    t.idx.data(), t.classDraws.data(), m,
+                                                    counts.classes, start, &scores);
+  expectSegmentsResolveAsTheSequentialSearch<S>(scores, columns, classes, start, trial);
 }
 
 TEST(ForestSplit, SegmentedTinyNodesAreTheSequentialSearch) {
@@ -476,7 +488,7 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   for (int k = 0; k < L; ++k)
     EXPECT_EQ((n.classes >> k) & 1, uint32_t(counts.count[size_t(k)] > 0));
   const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
-  // The first candidate alone (quotients kept), then all of them at once (64 rows: 3).
+  // The first candidate alone, then all of them at once (48 and 64 rows: 3).
   ta::detail::TinyNodeScores first, batch[kBatch];
   const int batched = m > 32 ? 3 : kBatch;
   const auto score = [&](auto one, auto many) {
@@ -497,28 +509,18 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
     score(scorePresortedTinyNodeAvx512<L, 1, 64, Words>,
           scorePresortedTinyNodeAvx512<L, 3, 64, Words>);
   const Boundary alone = runSorted(candidates[0], classes, start);
-  Boundary got{start, -1};
-  for (uint64_t lanes = first.beatsFloor; lanes != 0; lanes &= lanes - 1) {
-    const int i = __builtin_ctzll(lanes);
-    if (ta::detail::beatsScore(first.num[i], first.den[i], first.quotient[i], got.score))
-      got.bin = first.code[i];
-  }
+  const Boundary got = ta::detail::bestTinyNodeBoundary(first, counts.classes, start);
   ASSERT_EQ(got.bin, alone.bin) << "trial " << trial << ", first candidate of " << m << " rows";
   ASSERT_EQ(got.score, alone.score) << "trial " << trial;
-  double floorWanted = start, floorGot = start;
-  for (int b = 0; b < batched; ++b) {
-    const Boundary want = runSorted(candidates[size_t(b)], classes, floorWanted);
-    const Boundary found = ta::detail::bestTinyNodeBoundary(batch[b], counts.classes, floorGot);
-    ASSERT_EQ(found.bin, want.bin)
-        << "trial " << trial << " candidate " << b << ", " << m << " rows";
-    ASSERT_EQ(found.score, want.score) << "trial " << trial << " candidate " << b;
-    floorWanted = want.score;
-    floorGot = found.score;
-  }
+  Record all{-1, -1, start};
+  for (int b = 0; b < batched; ++b)
+    takeLanes(batch[b], 0, ta::detail::kTinyNode, b, all);
+  candidates.resize(size_t(batched));
+  expectSameRecord(all, sequentialSearch(candidates, classes, start), trial, m);
 }
 
 // Nodes of up to 8 rows of a presorted tree (scorePresortedSegmentsAvx512): as
-// expectSegmentsAreSequential, each candidate's boundaries those of the sequential search.
+// expectSegmentsAreSequential, the last record of the sequential search.
 template <int L, int S, int G, bool First, int Words>
 void expectPresortedSegmentsAreSequential(ta::Rng& rng, int trial) {
   const int classes = 2 + int(rng.below(uint32_t(L - 1)));
@@ -542,20 +544,20 @@ void expectPresortedSegmentsAreSequential(ta::Rng& rng, int trial) {
   const double start =
       First || trial % 2 == 0 ? -1.0 : double(counts.classes.total) * (0.5 + 0.1 * (trial % 5));
   ta::detail::TinySegmentScores scores;
-  ta::detail::scorePresortedSegmentsAvx512<L, S, G, First, Words>(
+  ta::detail::scorePresortedSegmentsAvx512<L, S, G, Words>(
       order, orderCodes, candidates, t.node, t.tree, m, counts.classes, start, &scores);
-  expectSegmentsResolveAsTheSequentialSearch<S, First>(scores, columns, classes, start, trial);
+  expectSegmentsResolveAsTheSequentialSearch<S>(scores, columns, classes, start, trial);
 }
 
 // For a random node of 65 to 127 rows of a wide presorted tree, scorePresortedWideNodeAvx512
-// gives what the sorted keys give: a node's first candidate (quotients kept, boundaries filtered to
-// the possible records), then the others against the best so far. The kernel is the smallest that
-// fits the node (or, every other trial, the one of 127 rows).
-template <int L, int Rows, bool First>
+// gives what the sorted keys give: a node's first candidate, then the others against the best so
+// far, one a call. The kernel is the smallest that fits the node (or, every other trial, the one
+// of 127 rows).
+template <int L, int Rows>
 void scoreWide(const PresortedCase& t, int f, int m, const ta::detail::NodeClasses& node,
                double floor, ta::detail::WideNodeScores* scores) {
-  ta::detail::scorePresortedWideNodeAvx512<L, First, Rows>(t.order(f), t.orderCodes(f), t.node,
-                                                           t.tree, m, node, floor, scores);
+  ta::detail::scorePresortedWideNodeAvx512<L, Rows>(t.order(f), t.orderCodes(f), t.node, t.tree, m,
+                                                    node, floor, scores);
 }
 template <int L>
 void expectWidePresortedIsSorted(ta::Rng& rng, int trial) {
@@ -573,20 +575,12 @@ void expectWidePresortedIsSorted(ta::Rng& rng, int trial) {
     const int f = int(rng.below(kPresortedFeatures));
     const Boundary want = runSorted(t.column(f), classes, floorWanted);
     const int rows = trial % 2 == 0 ? 128 : m <= 80 ? 80 : m <= 96 ? 96 : 128;
-    const auto score = rows == 80   ? (k == 0 ? scoreWide<L, 80, true> : scoreWide<L, 80, false>)
-                       : rows == 96 ? (k == 0 ? scoreWide<L, 96, true> : scoreWide<L, 96, false>)
-                                    : (k == 0 ? scoreWide<L, 128, true> : scoreWide<L, 128, false>);
+    const auto score = rows == 80   ? scoreWide<L, 80>
+                       : rows == 96 ? scoreWide<L, 96>
+                                    : scoreWide<L, 128>;
     score(t, f, m, counts.classes, floorGot, &scores);
-    Boundary got{floorGot, -1};
-    for (int w = 0; w < 2; ++w)
-      for (uint64_t lanes = uint64_t(scores.beatsFloor >> (64 * w)); lanes != 0;
-           lanes &= lanes - 1) {
-        const int i = 64 * w + __builtin_ctzll(lanes);
-        const bool taken = k == 0 ? ta::detail::beatsScore(scores.num[i], scores.den[i],
-                                                           scores.quotient[i], got.score)
-                                  : ta::detail::beatsScore(scores.num[i], scores.den[i], got.score);
-        if (taken) got.bin = scores.code[i];
-      }
+    Record got{-1, -1, floorGot};
+    takeLanes(scores, 0, ta::detail::kWideNode, 0, got);
     ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << k << ", " << m << " rows";
     ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << k;
     floorWanted = want.score;
