@@ -708,8 +708,8 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline __m512d estimateScores(
   }
   return largest;
 }
-// Of the lanes estimateScores stored, those near the largest estimate (`lanes` if none is);
-// `inBand` is set if one is in the band below them.
+// Of the lanes estimateScores stored, those near the largest estimate; `inBand` is set if one is
+// in the band below them.
 template <int Halves, typename Mask>
 __attribute__((TA_AVX512_TARGET, always_inline)) inline Mask nearLargest(const double* estimate,
                                                                          double largest,
@@ -728,9 +728,23 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline Mask nearLargest(const d
   inBand |= band != 0;
   return near;
 }
-// The largest of a call's estimates (lanes of `largest`).
-__attribute__((TA_AVX512_TARGET, always_inline)) inline double largestOf(__m512d largest) {
-  return _mm512_reduce_max_pd(largest);
+// The call's filter: each of its Outputs (of Halves halves) keeps only the near ties of the
+// largest estimate (lanes of `largest`), unless a lane of any of them is in the band.
+template <int Halves, int Outputs, typename Scores>
+__attribute__((TA_AVX512_TARGET, always_inline)) inline void keepNearTies(__m512d largest,
+                                                                          Scores* out) {
+  using Mask = decltype(out->beatsFloor);
+  const double best = _mm512_reduce_max_pd(largest);
+  if (best == -std::numeric_limits<double>::infinity()) return;  // no lane beats the floor
+  bool inBand = false;
+  Mask near[Outputs];
+#pragma GCC unroll 8
+  for (int b = 0; b < Outputs; ++b)
+    near[b] = nearLargest<Halves, Mask>(out[b].estimate, best, inBand);
+  if (inBand) return;
+#pragma GCC unroll 8
+  for (int b = 0; b < Outputs; ++b)
+    out[b].beatsFloor = near[b];
 }
 
 // The scoring steps of the tiny-node kernels, from each candidate's rows in ascending code order:
@@ -802,17 +816,7 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
     o.beatsFloor = boundary & beaten;
     largest = estimateScores<2 * R>(parts, o.beatsFloor, o.estimate, largest);
   }
-  const double best = largestOf(largest);
-  if (best == -std::numeric_limits<double>::infinity()) return;  // no lane beats the floor
-  bool inBand = false;
-  Mask near[B];
-#pragma GCC unroll 8
-  for (int b = 0; b < B; ++b)
-    near[b] = nearLargest<2 * R, Mask>(out[b].estimate, best, inBand);
-  if (!inBand)
-#pragma GCC unroll 8
-    for (int b = 0; b < B; ++b)
-      out[b].beatsFloor = near[b];
+  keepNearTies<2 * R, B>(largest, out);
 }
 
 // Scores B candidate columns of one node of m <= Rows (16, 32 or 64) rows: cols[b]; idx[0..m): the
@@ -1293,13 +1297,8 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreSegments(RowsO
   }
   boundary &= used;
   out->beatsFloor = boundary & beaten;
-  const double best =
-      largestOf(estimateScores<2 * G>(parts, out->beatsFloor, out->estimate,
-                                      _mm512_set1_pd(-std::numeric_limits<double>::infinity())));
-  if (best == -std::numeric_limits<double>::infinity()) return;
-  bool inBand = false;
-  const uint64_t near = nearLargest<2 * G, uint64_t>(out->estimate, best, inBand);
-  if (!inBand) out->beatsFloor = near;
+  const __m512d none = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  keepNearTies<2 * G, 1>(estimateScores<2 * G>(parts, out->beatsFloor, out->estimate, none), out);
 }
 
 // Scores `candidates` (<= 16 G / S) candidate columns of a node of m <= S rows in G registers:
