@@ -22,6 +22,7 @@
 //   forests of at most 128 rows (PresortedTree), whose columns come sorted: no gather, no sort.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -274,19 +275,61 @@ __attribute__((target("avx2"), always_inline)) inline int32_t addCodeAvx2(
   return nLeft;
 }
 
-// The same sweep with 16 int16 lanes per AVX2 register (chosen at run time, see cpuHasAvx2),
-// four occupied codes at a time (scoreFourAvx2), without a data-dependent branch but the rare
-// improvement. The codes come padded to a multiple of 4 with the always-empty code kEmptyCode.
-// hist and binDraws need kHistogramRows rows (the last one zero).
+// The near-ties of a sweep's largest score (sweepHistogramAvx2's second pass): the boundaries
+// i < n, in order, whose quotient[i] = num[i] / den[i] is within 2^-40 of the largest (none when
+// the largest is 2^-40 below the floor: no boundary can beat it). Why the
+// others cannot change the sweep's result, as long as none falls in the guard band 2^-39 to 2^-40
+// below the largest (then it returns -1, and every boundary has to be taken):
+// - num and den are exact integers (< 2^53), the quotient and best * den are correctly rounded,
+//   so a boundary whose quotient is 2^-40 above the best beats it, and one 2^-40 below does not;
+// - every boundary left out is 2^-39 below the largest, every one kept within 2^-40 of it;
+// - so before the first kept boundary the best is below every kept one by more than a rounding,
+//   and the first kept boundary that beats the floor raises the best into the kept range, which no
+//   boundary left out can beat afterwards.
+struct SweepScores {
+  alignas(32) double num[256 + 4], den[256 + 4], quotient[256 + 4];
+};
+__attribute__((target("avx2"))) inline int nearLargestScores(const SweepScores& s, int n,
+                                                             __m256d largest4, double floor,
+                                                             int* kept) {
+  largest4 = _mm256_max_pd(largest4, _mm256_permute4x64_pd(largest4, 0x4E));
+  largest4 = _mm256_max_pd(largest4, _mm256_permute_pd(largest4, 0x5));
+  const double largest = _mm256_cvtsd_f64(largest4);  // NaN lanes (den 0) were never taken
+  if (largest < floor - std::abs(floor) * 0x1p-40) return 0;
+  const __m256d near = _mm256_set1_pd(largest - largest * 0x1p-40);
+  const __m256d band = _mm256_set1_pd(largest - largest * 0x1p-39);
+  int count = 0, inBand = 0;
+  for (int i = 0; i < n; i += 4) {
+    const __m256d q = _mm256_load_pd(s.quotient + i);
+    const int nearLanes = _mm256_movemask_pd(_mm256_cmp_pd(q, near, _CMP_GE_OQ));
+    inBand |= _mm256_movemask_pd(_mm256_cmp_pd(q, band, _CMP_GE_OQ)) & ~nearLanes;
+    for (int lanes = nearLanes; lanes != 0; lanes &= lanes - 1)
+      kept[count++] = i + __builtin_ctz(unsigned(lanes));
+  }
+  return inBand != 0 ? -1 : count;
+}
+
+// The same sweep with 16 int16 lanes per AVX2 register (chosen at run time, see cpuHasAvx2), in
+// two passes without a data-dependent branch. The first scores the occupied codes' boundaries four
+// at a time (the same double operations as improves(), no FMA in this target: the same rounding)
+// and keeps their largest quotient; the second takes, in order, only the boundaries near it
+// (nearLargestScores), so the result is exactly the sequential one. (Taking each record as the
+// sweep met it cost a mispredicted branch and a division on the chain: on a node's first
+// candidate, about every other group of four held one.) The codes come padded to a multiple of
+// 4 with the always-empty code kEmptyCode. hist and binDraws need kHistogramRows rows (the last
+// one zero).
 template <int L>
 __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32_t* binDraws,
                                                             const uint16_t* codes, int n,
                                                             const NodeClasses& node, double floor) {
   static_assert(L % 16 == 0);
   constexpr int V = L / 16;
-  Boundary best{floor, -1};
   __m256i left[V], count[V];
   const ScoreConstants k = startSweepAvx2<V>(node, left, count);
+  SweepScores s;
+  // With nLeft == total (the last code and the padding) num = den = 0: a NaN quotient, which
+  // max_pd (it returns its second operand) and the >= compares pass over.
+  __m256d largest = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
   int32_t nLeft = 0;
   for (int i = 0; i < n; i += 4) {
     __m256i sq[4], dt[4];
@@ -297,11 +340,42 @@ __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32
         addCodeAvx2<L>(codes[i + 2], hist, binDraws, left, count, nLeft, sq[2], dt[2]);
     const int32_t n3 =
         addCodeAvx2<L>(codes[i + 3], hist, binDraws, left, count, nLeft, sq[3], dt[3]);
-    // Every code is a boundary but the last; it and the padding after it have nLeft == total.
-    scoreFourAvx2(
-        sq, dt, _mm_setr_epi32(n0, n1, n2, n3), 15, [&](int j) { return int(codes[i + j]); }, node,
-        k, best);
+    const __m256i sq4 =
+        _mm256_hadd_epi32(_mm256_hadd_epi32(sq[0], sq[1]), _mm256_hadd_epi32(sq[2], sq[3]));
+    const __m256i dt4 =
+        _mm256_hadd_epi32(_mm256_hadd_epi32(dt[0], dt[1]), _mm256_hadd_epi32(dt[2], dt[3]));
+    const __m256d sumLeft = _mm256_cvtepi32_pd(
+        _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1)));
+    const __m256d dot = _mm256_cvtepi32_pd(
+        _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1)));
+    const __m256d leftN = _mm256_cvtepi32_pd(_mm_setr_epi32(n0, n1, n2, n3));
+    const __m256d sumRight =
+        _mm256_add_pd(_mm256_sub_pd(k.sumSq, _mm256_add_pd(dot, dot)), sumLeft);
+    const __m256d rightN = _mm256_sub_pd(k.total, leftN);
+    const __m256d num =
+        _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
+    const __m256d den = _mm256_mul_pd(leftN, rightN);
+    const __m256d quotient = _mm256_div_pd(num, den);
+    _mm256_store_pd(s.num + i, num);
+    _mm256_store_pd(s.den + i, den);
+    _mm256_store_pd(s.quotient + i, quotient);
+    largest = _mm256_max_pd(quotient, largest);
   }
+  Boundary best{floor, -1};
+  int kept[256 + 4];
+  const int nKept = nearLargestScores(s, n, largest, floor, kept);
+  const auto take = [&](int i) {
+    if (s.num[i] > best.score * s.den[i]) {
+      best.score = s.quotient[i];
+      best.bin = codes[i];
+    }
+  };
+  if (nKept >= 0)
+    for (int j = 0; j < nKept; ++j)
+      take(kept[j]);
+  else
+    for (int i = 0; i < n; ++i)
+      take(i);
   return best;
 }
 

@@ -74,7 +74,7 @@ Node nodeOf(const std::vector<Row>& rows, int lanes) {
 }
 
 template <int L, typename Kernel>
-Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel) {
+Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel, double floor = -1.0) {
   std::vector<int16_t> hist(ta::detail::kHistogramRows * L, 0);
   std::vector<int32_t> binDraws(ta::detail::kHistogramRows, 0);
   uint64_t occupied[4] = {0, 0, 0, 0};
@@ -91,7 +91,7 @@ Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel) {
   EXPECT_TRUE(std::equal(codes, codes + n + 4, codesOfDraws));
   EXPECT_EQ(ta::detail::listOccupiedOfDraws(binDraws.data(), 256, codesOfDraws), n);
   EXPECT_TRUE(std::equal(codes, codes + n + 4, codesOfDraws));
-  const Boundary b = kernel(hist.data(), binDraws.data(), codes, n, node.classes, -1.0);
+  const Boundary b = kernel(hist.data(), binDraws.data(), codes, n, node.classes, floor);
   for (int16_t h : hist)
     EXPECT_EQ(h, 0) << "the histogram must be all zero again";
   for (int32_t w : binDraws)
@@ -247,6 +247,80 @@ TEST(ForestSplit, FloorKeepsTheEarlierCandidate) {
   std::vector<int64_t> left(2, 0);
   EXPECT_EQ(ta::detail::sweepSortedKeys(keys.data(), 2, node.classes, left.data(), 5.0).bin, -1);
 }
+
+// Whether a node's best boundary score is reached by more than one boundary (exactly, as the
+// kernels score them).
+bool bestScoreTies(const std::vector<Row>& rows, int classes) {
+  const Node node = nodeOf(rows, classes);
+  std::vector<double> scores;
+  for (int cut = 0; cut < 255; ++cut) {
+    if (std::none_of(rows.begin(), rows.end(), [&](const Row& r) { return r.code == cut; }))
+      continue;  // the same boundary as the cut below it
+    std::vector<int64_t> left(size_t(classes), 0);
+    int64_t nLeft = 0;
+    for (const Row& r : rows)
+      if (r.code <= cut) {
+        left[size_t(r.cls)] += r.draws;
+        nLeft += r.draws;
+      }
+    if (nLeft == 0 || nLeft == node.classes.total) continue;
+    int64_t sumLeftSq = 0, dot = 0;
+    for (int k = 0; k < classes; ++k) {
+      sumLeftSq += left[size_t(k)] * left[size_t(k)];
+      dot += left[size_t(k)] * node.count[size_t(k)];
+    }
+    double score = -1;
+    ta::detail::improves(sumLeftSq, dot, nLeft, node.classes, score);
+    scores.push_back(score);
+  }
+  if (scores.empty()) return false;
+  const double best = *std::max_element(scores.begin(), scores.end());
+  return std::count(scores.begin(), scores.end(), best) > 1;
+}
+
+#if defined(TA_HAVE_AVX2_KERNEL)
+// The AVX2 histogram sweep scores every boundary first and takes only those near the largest
+// score: the same boundary and the same score bits as the sequential sweep, with exact ties
+// (few codes, two or three classes: mirrored boundaries score alike) and floors at, just
+// below and just above a score the node reaches.
+TEST(ForestSplit, HistogramSweepTakesTheSequentialRecord) {
+  if (!ta::detail::cpuHasAvx2()) GTEST_SKIP() << "no AVX2";
+  ta::Rng rng(29);
+  int ties = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int classes = 2 + int(rng.below(trial % 2 == 0 ? 2 : 15));
+    const int m = 2 + int(rng.below(trial % 5 == 0 ? 500 : 90));
+    const int codes = 2 + int(rng.below(trial % 3 == 0 ? 6 : 255));
+    const int half = codes / 2;  // codes of the mirror image: < 2 * half <= 256
+    std::vector<Row> rows = randomNode(rng, m, half, classes);
+    if (trial % 3 != 0) {  // the node and its mirror image: every boundary has a twin
+      const int lowest = std::min_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+                           return a.code < b.code;
+                         })->code;
+      for (Row& r : rows)
+        r.code -= lowest;  // now < half
+      for (size_t i = 0, n = rows.size(); i < n; ++i)
+        rows.push_back({2 * half - 1 - rows[i].code, rows[i].cls, rows[i].draws});
+    }
+    const Boundary free = runSorted(rows, classes);
+    std::vector<double> floors = {-1.0};
+    if (free.bin >= 0)
+      floors.insert(floors.end(), {free.score, std::nextafter(free.score, 0.0),
+                                   std::nextafter(free.score, 1e300), free.score * 0.999});
+    for (double floor : floors) {
+      const Boundary want = runSorted(rows, classes, floor);
+      const Boundary got16 = runHistogram<16>(rows, ta::detail::sweepHistogramAvx2<16>, floor);
+      const Boundary got32 = runHistogram<32>(rows, ta::detail::sweepHistogramAvx2<32>, floor);
+      ASSERT_EQ(got16.bin, want.bin) << "trial " << trial << ", floor " << floor;
+      ASSERT_EQ(got16.score, want.score) << "trial " << trial << ", floor " << floor;
+      ASSERT_EQ(got32.bin, want.bin) << "trial " << trial;
+      ASSERT_EQ(got32.score, want.score) << "trial " << trial;
+    }
+    ties += bestScoreTies(rows, classes);
+  }
+  EXPECT_GT(ties, 50) << "the nodes must hold exact ties of the best score";
+}
+#endif
 
 #if defined(TA_HAVE_AVX2_KERNEL)
 // The forest scores up to six candidate columns of a tiny node at once against the floor it had
