@@ -1,11 +1,13 @@
 #include "core/cv.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <set>
 #include <stdexcept>
@@ -172,26 +174,36 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   }
 
   // Each split's forest has its own seed stream, so splits are independent of one another and
-  // the result is the same however they are scheduled. With at least 4 splits per thread, each
-  // worker grows whole forests on one thread, one split after another: the per-participant
-  // mode's 310 forests of ~70 rows have trees of microseconds, too little to share out, and a
-  // pooled 10-fold CV is ~3.5% faster than with each forest's trees shared out (no forest is
-  // kept, so two at once cost only their binned rows). Otherwise the trees of one forest are
-  // shared out.
+  // the result is the same however they are scheduled. The work is shared out in blocks of one
+  // forest's trees, split after split: enough blocks that the threads finish together (a pooled
+  // 10-fold CV on 2 threads, by whole forests, left one thread idle for most of the last one,
+  // ~8% of the run), and no more, since a block costs a workspace of its own. The per-participant
+  // mode's 310 forests of ~70 rows are a block each. A split's rows are binned by the first of
+  // its blocks to start, and dropped when its last block is done, so only about one forest per
+  // thread is held at a time.
   const int threads = ThreadPool::resolveThreads(options.forest.threads);
-  const bool forestPerWorker = threads > 1 && splits.size() >= size_t(4 * threads);
   ThreadPool pool(threads);
-  std::vector<std::unique_ptr<ThreadPool>> serial;
-  if (forestPerWorker)
-    for (int w = 0; w < threads; ++w)
-      serial.push_back(std::make_unique<ThreadPool>(1));
-  if (progress) progress->addTotal(int64_t(splits.size()) * options.forest.trees);
+  const int trees = options.forest.trees;
+  constexpr int kBlocksPerThread = 48;
+  const int blocks =
+      std::clamp(int((int64_t(kBlocksPerThread) * threads + int64_t(splits.size()) - 1) /
+                     std::max<int64_t>(1, int64_t(splits.size()))),
+                 1, std::max(1, trees));
+  if (progress) progress->addTotal(int64_t(splits.size()) * trees);
   // Each group's columns are sorted once: every split's forest bins its rows in one pass.
   std::vector<std::unique_ptr<SortedColumns>> sorted(groups.size());
   pool.parallelFor(int64_t(groups.size()), [&](int64_t g, int) {
     sorted[size_t(g)] = std::make_unique<SortedColumns>(x, groups[size_t(g)]);
   });
-  auto runSplit = [&](size_t si, ThreadPool& treePool) {
+  struct SplitForest {
+    std::once_flag built;
+    std::unique_ptr<HeldOutForest> forest;
+    std::atomic<int> blocksLeft{0};
+  };
+  std::vector<SplitForest> forests(splits.size());
+  for (SplitForest& f : forests)
+    f.blocksLeft = blocks;
+  const auto build = [&](size_t si) {
     const Split& s = splits[si];
     FeatureMatrix xs(int64_t(s.test.size()), x.cols());
     std::vector<int> yt(s.train.size());
@@ -201,29 +213,33 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
       xs.row(int64_t(i)) = x.row(s.test[i]);
     ForestOptions fo = options.forest;
     fo.seed = deriveSeed(options.forest.seed, si);
-    Forest forest;
-    HeldOutVotes test{&xs, {}, false};
-    forest.train(*sorted[size_t(s.group)], s.train, yt, c, fo, progress, treePool, &test);
-    const Eigen::MatrixXi& votes = test.counts;
-    const float trees = float(fo.trees);
-    for (size_t i = 0; i < s.test.size(); ++i) {  // test rows are the split's own
+    forests[si].forest = std::make_unique<HeldOutForest>(*sorted[size_t(s.group)], s.train,
+                                                         std::move(yt), c, fo, std::move(xs));
+  };
+  const auto record = [&](size_t si) {  // the split's test rows are its own
+    const Split& s = splits[si];
+    const Eigen::MatrixXi& votes = forests[si].forest->counts();
+    for (size_t i = 0; i < s.test.size(); ++i) {
       const int row = s.test[i];
       int best = 0;
       for (int k = 0; k < c; ++k) {
-        result.probabilities(row, k) = float(votes(int64_t(i), k)) / trees;
+        result.probabilities(row, k) = float(votes(int64_t(i), k)) / float(trees);
         if (votes(int64_t(i), k) > votes(int64_t(i), best)) best = k;
       }
       result.decided[size_t(row)] = best;
       result.fold[size_t(row)] = s.fold;
     }
+    forests[si].forest.reset();
   };
-  if (forestPerWorker)
-    pool.parallelFor(int64_t(splits.size()), [&](int64_t si, int worker) {
-      runSplit(size_t(si), *serial[size_t(worker)]);
-    });
-  else
-    for (size_t si = 0; si < splits.size(); ++si)
-      runSplit(si, pool);
+  pool.parallelFor(int64_t(splits.size()) * blocks, [&](int64_t item, int) {
+    const size_t si = size_t(item / blocks);
+    const int block = int(item % blocks);
+    SplitForest& f = forests[si];
+    std::call_once(f.built, build, si);
+    f.forest->growTrees(int(int64_t(trees) * block / blocks),
+                        int(int64_t(trees) * (block + 1) / blocks), progress);
+    if (f.blocksLeft.fetch_sub(1) == 1) record(si);
+  });
 
   // Metrics over the tested samples.
   result.confusion = Eigen::MatrixXd::Zero(c, c);

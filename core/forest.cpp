@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 
@@ -1295,10 +1296,9 @@ void Forest::train(const SortedColumns& sorted, const std::vector<int>& rows,
               options, progress, pool, heldOut);
 }
 
-void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>& labels,
-                         int classCount, const ForestOptions& options, Progress* progress,
-                         ThreadPool& pool, HeldOutVotes* heldOut) {
-  const int64_t n = data.rows;
+namespace {
+TrainContext trainContext(const detail::BinnedData& data, const std::vector<int>& labels,
+                          int classCount, const ForestOptions& options) {
   const int p = data.features;
   TrainContext ctx;
   ctx.data = &data;
@@ -1310,6 +1310,27 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
   ctx.minNodeSize = std::max(1, options.minNodeSize);
   ctx.weighted = !options.classWeights.empty();
   ctx.classWeight = options.classWeights;
+  return ctx;
+}
+
+// Tree t of the forest seeded `seed`: its bootstrap (left in ws.multiplicity) and its nodes, grown
+// from the random stream rng = Rng(deriveSeed(seed, t)), which goes on to the OOB permutations.
+const Node* growTree(const TrainContext& ctx, const TreeGrower::Kernels& kernels, Workspace& ws,
+                     Rng& rng, Tree* tree, double* importance) {
+  const int64_t n = ctx.data->rows;
+  ws.multiplicity.assign(size_t(n), 0);
+  for (int64_t i = 0; i < n; ++i)
+    ++ws.multiplicity[rng.below(uint32_t(n))];
+  return TreeGrower(ctx, kernels, ws).grow(rng, tree, importance);
+}
+}  // namespace
+
+void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>& labels,
+                         int classCount, const ForestOptions& options, Progress* progress,
+                         ThreadPool& pool, HeldOutVotes* heldOut) {
+  const int64_t n = data.rows;
+  const int p = data.features;
+  const TrainContext ctx = trainContext(data, labels, classCount, options);
 
   // Only the held-out votes are wanted: the trees are voted on and dropped, and this forest
   // stays as it was.
@@ -1344,12 +1365,9 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
     if (progress && progress->cancelled()) throw Cancelled();
     Workspace& ws = workspaces[size_t(worker)];
     Rng rng(deriveSeed(options.seed, uint64_t(t)));
-    ws.multiplicity.assign(size_t(n), 0);
-    for (int64_t i = 0; i < n; ++i)
-      ++ws.multiplicity[rng.below(uint32_t(n))];
     double* importance = treeImportance.data() + size_t(keep ? t : worker) * size_t(p);
-    const Node* nodes = TreeGrower(ctx, kernels, ws)
-                            .grow(rng, keep ? &impl->trees[size_t(t)] : nullptr, importance);
+    const Node* nodes =
+        growTree(ctx, kernels, ws, rng, keep ? &impl->trees[size_t(t)] : nullptr, importance);
     if (heldOut)
       addVotes(nodes, *heldOut->rows, 0, heldOut->rows->rows(), workerVotes[size_t(worker)]);
     if (computeOob) {
@@ -1431,6 +1449,61 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
         impl->permutation[size_t(f)] += drop[size_t(f)] / double(trees);
   }
   impl_ = std::move(impl);
+}
+
+struct HeldOutForest::State {
+  detail::BinnedData data;
+  std::vector<int> labels;
+  FeatureMatrix heldOut;
+  ForestOptions options;
+  TrainContext ctx;
+  TreeGrower::Kernels kernels;
+  std::mutex mutex;  // guards counts
+  Eigen::MatrixXi counts;
+};
+
+HeldOutForest::HeldOutForest(const SortedColumns& sorted, const std::vector<int>& rows,
+                             std::vector<int> labels, int classCount, const ForestOptions& options,
+                             FeatureMatrix heldOut) {
+  checkTrainingInput(int64_t(rows.size()), int(sorted.matrix().cols()), labels, classCount,
+                     options);
+  if (heldOut.cols() != sorted.matrix().cols())
+    throw std::invalid_argument("HeldOutForest: held-out rows of " +
+                                std::to_string(sorted.matrix().cols()) + " features expected");
+  auto state = std::make_unique<State>();
+  state->data = detail::binRows(sorted.matrix(), sorted.order(), rows, 256);
+  state->labels = std::move(labels);
+  state->heldOut = std::move(heldOut);
+  state->options = options;
+  state->ctx = trainContext(state->data, state->labels, classCount, options);
+  state->kernels = TreeGrower::kernelsFor(state->ctx);
+  state->counts = Eigen::MatrixXi::Zero(state->heldOut.rows(), classCount);
+  state_ = std::move(state);
+}
+HeldOutForest::~HeldOutForest() = default;
+
+void HeldOutForest::growTrees(int first, int last, Progress* progress) {
+  State& s = *state_;
+  auto ws = std::make_unique<Workspace>();
+  std::vector<double> importance(size_t(s.data.features), 0.0);  // scratch: not kept
+  Eigen::MatrixXi votes = Eigen::MatrixXi::Zero(s.heldOut.rows(), s.ctx.classes);
+  for (int t = first; t < last; ++t) {
+    if (progress && progress->cancelled()) throw Cancelled();
+    Rng rng(deriveSeed(s.options.seed, uint64_t(t)));
+    const Node* nodes = growTree(s.ctx, s.kernels, *ws, rng, nullptr, importance.data());
+    addVotes(nodes, s.heldOut, 0, s.heldOut.rows(), votes);
+    if (progress && ++ws->treesUnreported == kTreesPerProgressReport) {
+      progress->advance(ws->treesUnreported);
+      ws->treesUnreported = 0;
+    }
+  }
+  if (progress) progress->advance(ws->treesUnreported);
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  s.counts += votes;
+}
+
+const Eigen::MatrixXi& HeldOutForest::counts() const {
+  return state_->counts;
 }
 
 Eigen::MatrixXi Forest::voteCounts(const FeatureMatrix& x, ThreadPool* pool) const {

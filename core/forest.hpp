@@ -12,6 +12,7 @@
 namespace ta {
 
 class ThreadPool;
+class HeldOutForest;
 namespace detail {
 struct BinnedData;
 struct ColumnOrder;
@@ -57,6 +58,32 @@ struct HeldOutVotes {
   // false: only the votes are wanted. The trees are dropped once they have voted (no copies, no
   // importance, no OOB) and the forest is left as it was.
   bool keepForest = true;
+};
+
+// A forest grown only for its votes on held-out rows, and dropped (a cross-validation fold's):
+// the trees of Forest::train with the same options, grown in blocks that several threads may
+// grow at once, each tree voting as soon as it is grown. The votes are integers, so the counts
+// are the same however the blocks are shared out.
+class HeldOutForest {
+ public:
+  // Bins the columns of the rows `rows` of sorted.matrix() once, in sorted's order (as
+  // Forest::train does); labels[i] is row rows[i]'s. Throws std::invalid_argument as train does.
+  HeldOutForest(const SortedColumns& sorted, const std::vector<int>& rows, std::vector<int> labels,
+                int classCount, const ForestOptions& options, FeatureMatrix heldOut);
+  ~HeldOutForest();
+  HeldOutForest(const HeldOutForest&) = delete;
+  HeldOutForest& operator=(const HeldOutForest&) = delete;
+
+  // Grows trees [first, last) of the forest on the calling thread and adds their votes; safe to
+  // call from several threads at once. Advances `progress` per tree and throws Cancelled when
+  // progress->cancelled() between trees.
+  void growTrees(int first, int last, Progress* progress);
+  // The votes of the trees grown so far: held-out rows x classes.
+  const Eigen::MatrixXi& counts() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 class Forest {

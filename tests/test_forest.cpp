@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "core/error.hpp"
 #include "core/forest.hpp"
@@ -215,6 +216,13 @@ TEST(Forest, TrainingOnSortedColumnsIsTrainingOnTheRowsCopiedOut) {
     untouched.train(sorted, rows, labels, 3, o, nullptr, two, &votesOnly);
     EXPECT_EQ(votesOnly.counts, heldOut.counts) << "fold " << fold;
     EXPECT_EQ(untouched.treeCount(), 0);
+    // The same trees grown in blocks, on two threads at once and out of order: the same votes.
+    ta::HeldOutForest blocks(sorted, rows, labels, 3, o, d.x);
+    std::thread late([&] { blocks.growTrees(13, 20, nullptr); });
+    blocks.growTrees(5, 13, nullptr);
+    blocks.growTrees(0, 5, nullptr);
+    late.join();
+    EXPECT_EQ(blocks.counts(), heldOut.counts) << "fold " << fold;
   }
   // Rows outside the sorted ones, or repeated, are refused.
   std::vector<int> labels(2, 0);
