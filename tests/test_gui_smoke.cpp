@@ -96,7 +96,14 @@ TEST(GuiSmoke, WindowRetrainAlphaQuit) {
     waitFor([&] { return app.trainer()->status().running; }, 5s);
     sawTraining = app.trainer()->status().running;
     app.commands().push(views::RetrainCommand{smallOptions(12)});
-    waitFor([&] { return app.trainer()->latest() != nullptr && !app.trainer()->busy(); }, 60s);
+    // The slow request may still finish first (its result shown until the fast one's arrives):
+    // wait for the fast one's, then check below, after more frames, that it is still the one.
+    waitFor(
+        [&] {
+          const auto latest = app.trainer()->latest();
+          return latest != nullptr && latest->options.forest.trees == 12 && !app.trainer()->busy();
+        },
+        60s);
     app.commands().push(views::SetAlphaCommand{0.25});
     app.commands().push(views::SelectTrialCommand{5});
     app.commands().push(views::SetPlayingCommand{true});
