@@ -130,7 +130,8 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
   std::vector<uint64_t> keys;            // (code << 48 | class << 32 | weight) for the sort path
   std::vector<uint64_t> sortedKeys;
   std::vector<uint64_t> radixTemp;
-  // The unweighted kernels (core/forest_split.hpp). hist16 and binDraws are all zero between uses.
+  // The unweighted kernels (core/forest_split.hpp). hist16, binDraws and seenCodes are all zero
+  // between uses.
   // Beside index, partitioned with it (fast path): each row's class << 16 | draws, so a node's
   // rows are one contiguous read instead of two random ones per row.
   std::vector<uint32_t> classDraws, partitionRightClassDraws;
@@ -141,6 +142,7 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
   std::vector<int16_t> rowClasses;  // small nodes: per row, its draws in its class's lane
   std::vector<int32_t> rowDraws;
   std::vector<int32_t> binDraws;
+  std::vector<uint8_t> seenCodes;  // for sweeps that do not take binDraws: 0xFF per occupied code
   std::vector<int64_t> classLeftInt, nodeCountInt;
   std::vector<double> classLeftW, nodeCountW;
   std::vector<int> featurePerm;
@@ -267,6 +269,7 @@ class TreeGrower {
       if (ws_.hist16.size() != histogramSize) {
         ws_.hist16.assign(histogramSize, 0);
         ws_.binDraws.assign(detail::kHistogramRows, 0);
+        ws_.seenCodes.assign(256 + 32, 0);
       }
     }
     ws_.partitionRight.resize(ws_.index.size());
@@ -793,7 +796,7 @@ class TreeGrower {
       } else if (histogramFits) {
         int16_t* hist = ws_.hist16.data();
         int32_t* binDraws = ws_.binDraws.data();
-        uint16_t codes[256 + 4];
+        uint16_t codes[256 + detail::kOccupiedPadding];
         int occupiedCodes;
         const auto scatter = [&](auto&& mark) {
 #pragma GCC unroll 4
@@ -802,19 +805,36 @@ class TreeGrower {
             const uint32_t e = classDraws[q];
             const int32_t w = int32_t(e & detail::kKeyDrawsMask);
             hist[code * uint32_t(L) + (e >> detail::kKeyClassShift)] += int16_t(w);
-            binDraws[code] += w;
-            mark(code);
+            mark(code, w);
           }
         };
         // A node with few rows per bin marks its occupied codes in a bitmap while scattering;
-        // otherwise a vectorised scan of the draws per code is cheaper (measured with callgrind).
+        // otherwise a vectorised scan of the draws per code is cheaper (measured with callgrind),
+        // or, for a sweep that does not take the draws per code, of a byte per code (a store
+        // where the draws were a read-modify-write).
+        const bool takesDraws = kernels_.sweepTakesDraws;
         if (m * 8 < uint32_t(bins)) {
           uint64_t occupied[4] = {0, 0, 0, 0};
-          scatter([&](uint32_t code) { occupied[code >> 6] |= uint64_t(1) << (code & 63); });
+          const auto mark = [&](uint32_t code) {
+            occupied[code >> 6] |= uint64_t(1) << (code & 63);
+          };
+          if (takesDraws)
+            scatter([&](uint32_t code, int32_t w) {
+              binDraws[code] += w;
+              mark(code);
+            });
+          else
+            scatter([&](uint32_t code, int32_t) { mark(code); });
           occupiedCodes = detail::listOccupied(occupied, codes);
-        } else {
-          scatter([](uint32_t) {});
+        } else if (takesDraws) {
+          scatter([&](uint32_t code, int32_t w) { binDraws[code] += w; });
           occupiedCodes = detail::listOccupiedOfDraws(binDraws, bins, codes);
+        } else {
+#if defined(TA_HAVE_AVX2_KERNEL)
+          uint8_t* seen = ws_.seenCodes.data();
+          scatter([&](uint32_t code, int32_t) { seen[code] = 0xFF; });
+          occupiedCodes = detail::listOccupiedOfSeen(seen, bins, codes);
+#endif
         }
         found = kernels_.sweep(hist, binDraws, codes, occupiedCodes, node, best.score);
       } else {
@@ -973,6 +993,7 @@ class TreeGrower {
                                                const detail::NodeClasses&, double);
   static HistogramKernel histogramKernel(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx512() && lanes == 16) return &detail::sweepHistogramAvx512<16>;
     if (detail::cpuHasAvx2())
       return lanes == 16 ? &detail::sweepHistogramAvx2<16> : &detail::sweepHistogramAvx2<32>;
 #endif
@@ -1119,6 +1140,7 @@ class TreeGrower {
  public:
   struct Kernels {
     HistogramKernel sweep;
+    bool sweepTakesDraws;        // the sweep reads binDraws (all but sweepHistogramAvx512)
     SmallNodeKernel smallSweep;  // null: no AVX2, small nodes take the histogram
     // [nodes of up to 16, 32, 64 rows][scoring 1 to kTinyBatch candidates at once (64 rows: up
     // to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or histogram.
@@ -1146,7 +1168,14 @@ class TreeGrower {
 
 TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
   const int l = lanes(ctx);
-  return {histogramKernel(l),
+  const HistogramKernel sweep = histogramKernel(l);
+#if defined(TA_HAVE_AVX2_KERNEL)
+  const bool sweepTakesDraws = sweep != &detail::sweepHistogramAvx512<16>;
+#else
+  const bool sweepTakesDraws = true;
+#endif
+  return {sweep,
+          sweepTakesDraws,
           smallNodeKernel(l),
           {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
             tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l)},

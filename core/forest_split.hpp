@@ -45,6 +45,9 @@ constexpr uint32_t kKeyDrawsMask = 0xFFFF;
 // Histogram rows: one per 8-bit code plus kEmptyCode, a row that is always zero.
 constexpr int kEmptyCode = 256;
 constexpr int kHistogramRows = 257;
+// The occupied codes' lists end in this many kEmptyCode entries (the sweeps take codes in
+// groups of 4 or 8): a list needs 256 + kOccupiedPadding slots.
+constexpr int kOccupiedPadding = 8;
 
 struct NodeClasses {
   const int32_t* count;  // per class, zero padded to the kernel's lane count
@@ -97,14 +100,14 @@ inline Boundary sweepSortedKeys(const uint32_t* keys, uint32_t m, const NodeClas
 }
 
 // The occupied codes of a node's candidate column, ascending, padded with kEmptyCode to a
-// multiple of 4 (codes needs 256 + 4 slots); returns how many are real.
+// multiple of 8 (codes needs 256 + kOccupiedPadding slots); returns how many are real.
 // From a bitmap of the occupied codes (built while scattering; for few rows per bin):
 inline int listOccupied(const uint64_t occupied[4], uint16_t* codes) {
   int n = 0;
   for (int word = 0; word < 4; ++word)
     for (uint64_t bits = occupied[word]; bits != 0; bits &= bits - 1)
       codes[n++] = uint16_t(word * 64 + __builtin_ctzll(bits));
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < kOccupiedPadding; ++i)
     codes[n + i] = kEmptyCode;
   return n;
 }
@@ -117,7 +120,7 @@ inline int listOccupied(const int32_t* binDraws, int bins, uint16_t* codes) {
     codes[n] = uint16_t(b);
     n += binDraws[b] != 0;
   }
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < kOccupiedPadding; ++i)
     codes[n + i] = kEmptyCode;
   return n;
 }
@@ -287,7 +290,8 @@ __attribute__((target("avx2"), always_inline)) inline int32_t addCodeAvx2(
 //   and the first kept boundary that beats the floor raises the best into the kept range, which no
 //   boundary left out can beat afterwards.
 struct SweepScores {
-  alignas(32) double num[256 + 4], den[256 + 4], quotient[256 + 4];
+  alignas(64) double num[256 + kOccupiedPadding], den[256 + kOccupiedPadding],
+      quotient[256 + kOccupiedPadding];
 };
 __attribute__((target("avx2"))) inline int nearLargestScores(const SweepScores& s, int n,
                                                              __m256d largest4, double floor,
@@ -307,6 +311,29 @@ __attribute__((target("avx2"))) inline int nearLargestScores(const SweepScores& 
       kept[count++] = i + __builtin_ctz(unsigned(lanes));
   }
   return inBand != 0 ? -1 : count;
+}
+
+// A sweep's second pass: its boundaries near the largest quotient (nearLargestScores, or all of
+// them), taken in order against the floor.
+__attribute__((target("avx2"))) inline Boundary takeNearLargest(const SweepScores& s,
+                                                                const uint16_t* codes, int n,
+                                                                __m256d largest, double floor) {
+  Boundary best{floor, -1};
+  int kept[256 + kOccupiedPadding];
+  const int nKept = nearLargestScores(s, n, largest, floor, kept);
+  const auto take = [&](int i) {
+    if (s.num[i] > best.score * s.den[i]) {
+      best.score = s.quotient[i];
+      best.bin = codes[i];
+    }
+  };
+  if (nKept >= 0)
+    for (int j = 0; j < nKept; ++j)
+      take(kept[j]);
+  else
+    for (int i = 0; i < n; ++i)
+      take(i);
+  return best;
 }
 
 // The same sweep with 16 int16 lanes per AVX2 register (chosen at run time, see cpuHasAvx2), in
@@ -361,22 +388,7 @@ __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32
     _mm256_store_pd(s.quotient + i, quotient);
     largest = _mm256_max_pd(quotient, largest);
   }
-  Boundary best{floor, -1};
-  int kept[256 + 4];
-  const int nKept = nearLargestScores(s, n, largest, floor, kept);
-  const auto take = [&](int i) {
-    if (s.num[i] > best.score * s.den[i]) {
-      best.score = s.quotient[i];
-      best.bin = codes[i];
-    }
-  };
-  if (nKept >= 0)
-    for (int j = 0; j < nKept; ++j)
-      take(kept[j]);
-  else
-    for (int i = 0; i < n; ++i)
-      take(i);
-  return best;
+  return takeNearLargest(s, codes, n, largest, floor);
 }
 
 // listOccupied(binDraws, bins, codes) with 8 codes per step: a compare gives an 8-bit mask of
@@ -409,7 +421,31 @@ __attribute__((target("avx2"))) inline int listOccupiedAvx2(const int32_t* binDr
                      _mm_add_epi16(at, _mm_set1_epi16(int16_t(b))));
     n += kPackedPositions.count[mask];
   }
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < kOccupiedPadding; ++i)
+    codes[n + i] = kEmptyCode;
+  return n;
+}
+
+// The occupied codes from a byte per code (0xFF: occupied, else 0), 32 codes a step, for the
+// sweeps that do not take binDraws; zeroes the bytes (seen has 256 + 32 of them).
+__attribute__((target("avx2"))) inline int listOccupiedOfSeen(uint8_t* seen, int bins,
+                                                              uint16_t* codes) {
+  int n = 0;
+  for (int b = 0; b < bins; b += 32) {
+    __m256i* at = reinterpret_cast<__m256i*>(seen + b);
+    uint32_t mask = uint32_t(_mm256_movemask_epi8(_mm256_loadu_si256(at)));
+    _mm256_storeu_si256(at, _mm256_setzero_si256());
+    if (bins - b < 32) mask &= (1u << (bins - b)) - 1;
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t part = mask >> (8 * k) & 0xFF;
+      const __m128i positions = _mm_cvtepu8_epi16(
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(kPackedPositions.at[part])));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(codes + n),
+                       _mm_add_epi16(positions, _mm_set1_epi16(int16_t(b + 8 * k))));
+      n += kPackedPositions.count[part];
+    }
+  }
+  for (int i = 0; i < kOccupiedPadding; ++i)
     codes[n + i] = kEmptyCode;
   return n;
 }
@@ -716,6 +752,75 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void storeScores(const S
   _mm512_store_pd(num + 8, parts[1].num);
   _mm512_store_pd(den, parts[0].den);
   _mm512_store_pd(den + 8, parts[1].den);
+}
+
+// Sums of the 8 int32 lanes of each of four codes' vectors, two codes a register (lanes 0-7 and
+// 8-15 of a and of b): a register of 4 partial sums a code, codes in the order a's, b's.
+__attribute__((TA_AVX512_TARGET, always_inline)) inline __m512i pairSums(__m512i a, __m512i b) {
+  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+  return _mm512_add_epi32(_mm512_permutex2var_epi32(a, even, b),
+                          _mm512_permutex2var_epi32(a, odd, b));
+}
+
+// sweepHistogramAvx2's two passes with AVX-512, 16 classes, 8 codes a group: two codes' left
+// counts in one register for the pmaddwd, the sums reduced by lane permutes (no phaddd), the
+// scores in 8 double lanes (scoreParts: the same operations as improves()). The left draws are
+// the sum of the left counts' lanes, so binDraws is not read: the caller leaves it zero, and
+// lists the occupied codes another way (listOccupiedOfSeen). The codes come padded to a multiple
+// of 8 with kEmptyCode.
+template <int L>
+__attribute__((TA_AVX512_TARGET)) Boundary sweepHistogramAvx512(int16_t* hist, int32_t*,
+                                                                const uint16_t* codes, int n,
+                                                                const NodeClasses& node,
+                                                                double floor) {
+  static_assert(L == 16, "one register of int16 lanes a code");
+  const __m256i count = countsAvx2(node.count);
+  const __m512i countPair = _mm512_broadcast_i64x4(count);
+  const __m512d total = _mm512_set1_pd(double(node.total));
+  const __m256i sumSq = _mm256_set1_epi32(int32_t(node.sumSq));  // < 2^30: int32 is exact
+  SweepScores s;
+  __m512d largest = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  __m256i left = _mm256_setzero_si256();
+  const __m512i ones = _mm512_set1_epi16(1);
+  for (int i = 0; i < n; i += 8) {
+    __m512i nl[4], sq[4], dt[4];
+#pragma GCC unroll 4
+    for (int pair = 0; pair < 4; ++pair) {
+      __m256i both[2];
+      for (int j = 0; j < 2; ++j) {
+        const int b = codes[i + 2 * pair + j];
+        __m256i* row = reinterpret_cast<__m256i*>(hist + b * L);
+        left = _mm256_add_epi16(left, _mm256_loadu_si256(row));
+        _mm256_storeu_si256(row, _mm256_setzero_si256());
+        both[j] = left;
+      }
+      const __m512i lefts = _mm512_inserti64x4(_mm512_castsi256_si512(both[0]), both[1], 1);
+      nl[pair] = _mm512_madd_epi16(lefts, ones);
+      sq[pair] = _mm512_madd_epi16(lefts, lefts);
+      dt[pair] = _mm512_madd_epi16(lefts, countPair);
+    }
+    // Four partial sums a code, then two, then sum l^2 of the 8 codes in lanes 0-7 and
+    // sum l*n in lanes 8-15 (and sum l in both halves of the other).
+    const __m512i nlTwo = pairSums(pairSums(nl[0], nl[1]), pairSums(nl[2], nl[3]));
+    const __m512i sqTwo = pairSums(pairSums(sq[0], sq[1]), pairSums(sq[2], sq[3]));
+    const __m512i dtTwo = pairSums(pairSums(dt[0], dt[1]), pairSums(dt[2], dt[3]));
+    const __m512i sums = pairSums(sqTwo, dtTwo);
+    const __m256i sumLeftSq = _mm512_castsi512_si256(sums);
+    const __m256i dot = _mm512_extracti64x4_epi64(sums, 1);
+    const __m256i sumRight =
+        _mm256_add_epi32(_mm256_sub_epi32(sumSq, _mm256_add_epi32(dot, dot)), sumLeftSq);
+    const __m256i nLefts = _mm512_castsi512_si256(pairSums(nlTwo, nlTwo));
+    const ScoreParts parts = scoreParts(nLefts, sumLeftSq, sumRight, total);
+    const __m512d quotient = _mm512_div_round_pd(parts.num, parts.den, kNearest);
+    _mm512_store_pd(s.num + i, parts.num);
+    _mm512_store_pd(s.den + i, parts.den);
+    _mm512_store_pd(s.quotient + i, quotient);
+    largest = _mm512_max_pd(quotient, largest);
+  }
+  const __m256d largest4 =
+      _mm256_max_pd(_mm512_castpd512_pd256(largest), _mm512_extractf64x4_pd(largest, 1));
+  return takeNearLargest(s, codes, n, largest4, floor);
 }
 
 // A register of sorted keys code << 24 | class << 16 | draws, taken apart; plane[bit]: the lanes

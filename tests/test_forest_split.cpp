@@ -85,12 +85,28 @@ Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel, double floor 
   }
   const Node node = nodeOf(rows, L);
   // Both ways of listing the occupied codes give the same list.
-  uint16_t codes[256 + 4], codesOfDraws[256 + 4];
+  uint16_t codes[256 + ta::detail::kOccupiedPadding],
+      codesOfDraws[256 + ta::detail::kOccupiedPadding];
   const int n = ta::detail::listOccupied(occupied, codes);
   EXPECT_EQ(ta::detail::listOccupied(binDraws.data(), 256, codesOfDraws), n);
-  EXPECT_TRUE(std::equal(codes, codes + n + 4, codesOfDraws));
+  EXPECT_TRUE(std::equal(codes, codes + n + ta::detail::kOccupiedPadding, codesOfDraws));
   EXPECT_EQ(ta::detail::listOccupiedOfDraws(binDraws.data(), 256, codesOfDraws), n);
-  EXPECT_TRUE(std::equal(codes, codes + n + 4, codesOfDraws));
+  EXPECT_TRUE(std::equal(codes, codes + n + ta::detail::kOccupiedPadding, codesOfDraws));
+#if defined(TA_HAVE_AVX2_KERNEL)
+  if (ta::detail::cpuHasAvx2()) {
+    std::vector<uint8_t> seen(256 + 32, 0);
+    for (const Row& r : rows)
+      seen[size_t(r.code)] = 0xFF;
+    EXPECT_EQ(ta::detail::listOccupiedOfSeen(seen.data(), 256, codesOfDraws), n);
+    EXPECT_TRUE(std::equal(codes, codes + n + ta::detail::kOccupiedPadding, codesOfDraws));
+    EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](uint8_t v) { return v == 0; }));
+  }
+  // The AVX-512 sweep takes the left draws from the histogram's lanes: its caller leaves binDraws
+  // zero.
+  if (reinterpret_cast<const void*>(kernel) ==
+      reinterpret_cast<const void*>(&ta::detail::sweepHistogramAvx512<16>))
+    std::fill(binDraws.begin(), binDraws.end(), 0);
+#endif
   const Boundary b = kernel(hist.data(), binDraws.data(), codes, n, node.classes, floor);
   for (int16_t h : hist)
     EXPECT_EQ(h, 0) << "the histogram must be all zero again";
@@ -127,7 +143,7 @@ struct TinyColumns {
 TinyColumns tinyColumns(const std::vector<std::vector<Row>>& candidates) {
   TinyColumns t;
   for (const std::vector<Row>& rows : candidates) {
-    std::vector<uint8_t> col(rows.size() + ta::detail::kCodePadding, 0);
+    std::vector<uint8_t> col(rows.size() + ta::detail::kOccupiedPadding, 0);
     for (size_t q = 0; q < rows.size(); ++q)
       col[q] = uint8_t(rows[q].code);
     t.columns.push_back(std::move(col));
@@ -225,6 +241,9 @@ TEST(ForestSplit, KernelsFindTheBruteForceBoundary) {
       if (ta::detail::cpuHasAvx2())
         expectSame(runHistogram<16>(rows, ta::detail::sweepHistogramAvx2<16>), want, "avx2 16",
                    trial);
+      if (ta::detail::cpuHasAvx512())
+        expectSame(runHistogram<16>(rows, ta::detail::sweepHistogramAvx512<16>), want, "avx512 16",
+                   trial);
 #endif
     }
     expectSame(runHistogram<32>(rows, ta::detail::sweepHistogram<32>), want, "sse2 32", trial);
@@ -311,6 +330,11 @@ TEST(ForestSplit, HistogramSweepTakesTheSequentialRecord) {
       const Boundary want = runSorted(rows, classes, floor);
       const Boundary got16 = runHistogram<16>(rows, ta::detail::sweepHistogramAvx2<16>, floor);
       const Boundary got32 = runHistogram<32>(rows, ta::detail::sweepHistogramAvx2<32>, floor);
+      if (ta::detail::cpuHasAvx512()) {
+        const Boundary got = runHistogram<16>(rows, ta::detail::sweepHistogramAvx512<16>, floor);
+        ASSERT_EQ(got.bin, want.bin) << "avx512, trial " << trial << ", floor " << floor;
+        ASSERT_EQ(got.score, want.score) << "avx512, trial " << trial << ", floor " << floor;
+      }
       ASSERT_EQ(got16.bin, want.bin) << "trial " << trial << ", floor " << floor;
       ASSERT_EQ(got16.score, want.score) << "trial " << trial << ", floor " << floor;
       ASSERT_EQ(got32.bin, want.bin) << "trial " << trial;
@@ -388,7 +412,7 @@ void expectSegmentsAreSequential(ta::Rng& rng, int trial) {
   constexpr int kSlots = 16 / S * G;
   const int candidates = 1 + int(rng.below(kSlots));
   std::vector<std::vector<Row>> columns(size_t(candidates), node);
-  std::vector<uint8_t> codesOf(size_t(candidates * m) + ta::detail::kCodePadding, 0);
+  std::vector<uint8_t> codesOf(size_t(candidates * m) + ta::detail::kOccupiedPadding, 0);
   int32_t offset[kSlots] = {};
   for (int b = 0; b < candidates; ++b) {
     offset[b] = b * m;
@@ -459,7 +483,7 @@ void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int most
   ta::detail::BinnedData& data = t.data;
   data.rows = rows;
   data.features = kPresortedFeatures;
-  data.codes.assign(size_t(rows * kPresortedFeatures) + ta::detail::kCodePadding, 0);
+  data.codes.assign(size_t(rows * kPresortedFeatures) + ta::detail::kOccupiedPadding, 0);
   for (size_t i = 0; i < size_t(rows * kPresortedFeatures); ++i)
     data.codes[i] = uint8_t(rng.below(uint32_t(codes)));
   t.cls.assign(size_t(rows), 0);
