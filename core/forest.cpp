@@ -797,7 +797,7 @@ class TreeGrower {
         int16_t* hist = ws_.hist16.data();
         int32_t* binDraws = ws_.binDraws.data();
         uint16_t codes[256 + detail::kOccupiedPadding];
-        int occupiedCodes;
+        int occupiedCodes = 0;
         const auto scatter = [&](auto&& mark) {
 #pragma GCC unroll 4
           for (uint32_t q = 0; q < m; ++q) {
