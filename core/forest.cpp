@@ -1342,8 +1342,8 @@ TrainContext trainContext(const detail::BinnedData& data, const std::vector<int>
   return ctx;
 }
 
-// Tree t of the forest seeded `seed`: its bootstrap (left in ws.multiplicity) and its nodes, grown
-// from the random stream rng = Rng(deriveSeed(seed, t)), which goes on to the OOB permutations.
+// A tree's bootstrap (left in ws.multiplicity) and its nodes, from its random stream (tree t of a
+// forest seeded s: Rng(deriveSeed(s, t))), which goes on to the OOB permutations.
 const Node* growTree(const TrainContext& ctx, const TreeGrower::Kernels& kernels, Workspace& ws,
                      Rng& rng, Tree* tree, double* importance) {
   const int64_t n = ctx.data->rows;

@@ -12,7 +12,6 @@
 namespace ta {
 
 class ThreadPool;
-class HeldOutForest;
 namespace detail {
 struct BinnedData;
 struct ColumnOrder;
