@@ -143,7 +143,7 @@ struct TinyColumns {
 TinyColumns tinyColumns(const std::vector<std::vector<Row>>& candidates) {
   TinyColumns t;
   for (const std::vector<Row>& rows : candidates) {
-    std::vector<uint8_t> col(rows.size() + ta::detail::kOccupiedPadding, 0);
+    std::vector<uint8_t> col(rows.size() + ta::detail::kCodePadding, 0);
     for (size_t q = 0; q < rows.size(); ++q)
       col[q] = uint8_t(rows[q].code);
     t.columns.push_back(std::move(col));
@@ -412,7 +412,7 @@ void expectSegmentsAreSequential(ta::Rng& rng, int trial) {
   constexpr int kSlots = 16 / S * G;
   const int candidates = 1 + int(rng.below(kSlots));
   std::vector<std::vector<Row>> columns(size_t(candidates), node);
-  std::vector<uint8_t> codesOf(size_t(candidates * m) + ta::detail::kOccupiedPadding, 0);
+  std::vector<uint8_t> codesOf(size_t(candidates * m) + ta::detail::kCodePadding, 0);
   int32_t offset[kSlots] = {};
   for (int b = 0; b < candidates; ++b) {
     offset[b] = b * m;
@@ -483,7 +483,7 @@ void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int most
   ta::detail::BinnedData& data = t.data;
   data.rows = rows;
   data.features = kPresortedFeatures;
-  data.codes.assign(size_t(rows * kPresortedFeatures) + ta::detail::kOccupiedPadding, 0);
+  data.codes.assign(size_t(rows * kPresortedFeatures) + ta::detail::kCodePadding, 0);
   for (size_t i = 0; i < size_t(rows * kPresortedFeatures); ++i)
     data.codes[i] = uint8_t(rng.below(uint32_t(codes)));
   t.cls.assign(size_t(rows), 0);
