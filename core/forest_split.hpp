@@ -224,25 +224,39 @@ __attribute__((target("avx2"), always_inline)) inline ScoreConstants startSweepA
 // operations as improves(), no FMA in this target: the same rounding), and only when a lane beats
 // the best are the four re-scored one by one with improves(), so the result is exactly the
 // sequential one (a lane that does not beat the older, lower best cannot beat a later one).
-template <typename BinOf>
-__attribute__((target("avx2"), always_inline)) inline void scoreFourAvx2(
-    const __m256i* sq, const __m256i* dt, __m128i nLeftI, uint32_t lanes, BinOf binOf,
-    const NodeClasses& node, const ScoreConstants& k, Boundary& best) {
+struct FourScores {
+  __m128i sumLeftSqI, dotI;
+  __m256d num, den;
+};
+// The scores of four boundaries: sq[j], dt[j] hold boundary j's sum l^2 and sum l*n in 8 int32
+// lanes, nLeftI its left draws. As improves(): every integer here is below 2^53, so exact in a
+// double, and the double operations are improves()'s.
+__attribute__((target("avx2"), always_inline)) inline FourScores fourScoresAvx2(
+    const __m256i* sq, const __m256i* dt, __m128i nLeftI, const ScoreConstants& k) {
   const __m256i sq4 =
       _mm256_hadd_epi32(_mm256_hadd_epi32(sq[0], sq[1]), _mm256_hadd_epi32(sq[2], sq[3]));
   const __m256i dt4 =
       _mm256_hadd_epi32(_mm256_hadd_epi32(dt[0], dt[1]), _mm256_hadd_epi32(dt[2], dt[3]));
-  const __m128i sumLeftSqI =
-      _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1));
-  const __m128i dotI = _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1));
-  // As improves(): every integer here is below 2^53, so exact in a double.
-  const __m256d sumLeft = _mm256_cvtepi32_pd(sumLeftSqI);
-  const __m256d dot = _mm256_cvtepi32_pd(dotI);
+  FourScores f;
+  f.sumLeftSqI = _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1));
+  f.dotI = _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1));
+  const __m256d sumLeft = _mm256_cvtepi32_pd(f.sumLeftSqI);
+  const __m256d dot = _mm256_cvtepi32_pd(f.dotI);
   const __m256d leftN = _mm256_cvtepi32_pd(nLeftI);
   const __m256d sumRight = _mm256_add_pd(_mm256_sub_pd(k.sumSq, _mm256_add_pd(dot, dot)), sumLeft);
   const __m256d rightN = _mm256_sub_pd(k.total, leftN);
-  const __m256d num = _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
-  const __m256d den = _mm256_mul_pd(leftN, rightN);
+  f.num = _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
+  f.den = _mm256_mul_pd(leftN, rightN);
+  return f;
+}
+
+template <typename BinOf>
+__attribute__((target("avx2"), always_inline)) inline void scoreFourAvx2(
+    const __m256i* sq, const __m256i* dt, __m128i nLeftI, uint32_t lanes, BinOf binOf,
+    const NodeClasses& node, const ScoreConstants& k, Boundary& best) {
+  const FourScores f = fourScoresAvx2(sq, dt, nLeftI, k);
+  const __m128i sumLeftSqI = f.sumLeftSqI, dotI = f.dotI;
+  const __m256d num = f.num, den = f.den;
   // With nLeft == total (after the last code) num = den = 0: never greater than best * 0.
   const __m256d better =
       _mm256_and_pd(_mm256_load_pd(reinterpret_cast<const double*>(kLaneMasks.of[lanes])),
@@ -367,24 +381,10 @@ __attribute__((target("avx2"))) Boundary sweepHistogramAvx2(int16_t* hist, int32
         addCodeAvx2<L>(codes[i + 2], hist, binDraws, left, count, nLeft, sq[2], dt[2]);
     const int32_t n3 =
         addCodeAvx2<L>(codes[i + 3], hist, binDraws, left, count, nLeft, sq[3], dt[3]);
-    const __m256i sq4 =
-        _mm256_hadd_epi32(_mm256_hadd_epi32(sq[0], sq[1]), _mm256_hadd_epi32(sq[2], sq[3]));
-    const __m256i dt4 =
-        _mm256_hadd_epi32(_mm256_hadd_epi32(dt[0], dt[1]), _mm256_hadd_epi32(dt[2], dt[3]));
-    const __m256d sumLeft = _mm256_cvtepi32_pd(
-        _mm_add_epi32(_mm256_castsi256_si128(sq4), _mm256_extracti128_si256(sq4, 1)));
-    const __m256d dot = _mm256_cvtepi32_pd(
-        _mm_add_epi32(_mm256_castsi256_si128(dt4), _mm256_extracti128_si256(dt4, 1)));
-    const __m256d leftN = _mm256_cvtepi32_pd(_mm_setr_epi32(n0, n1, n2, n3));
-    const __m256d sumRight =
-        _mm256_add_pd(_mm256_sub_pd(k.sumSq, _mm256_add_pd(dot, dot)), sumLeft);
-    const __m256d rightN = _mm256_sub_pd(k.total, leftN);
-    const __m256d num =
-        _mm256_add_pd(_mm256_mul_pd(sumLeft, rightN), _mm256_mul_pd(sumRight, leftN));
-    const __m256d den = _mm256_mul_pd(leftN, rightN);
-    const __m256d quotient = _mm256_div_pd(num, den);
-    _mm256_store_pd(s.num + i, num);
-    _mm256_store_pd(s.den + i, den);
+    const FourScores f = fourScoresAvx2(sq, dt, _mm_setr_epi32(n0, n1, n2, n3), k);
+    const __m256d quotient = _mm256_div_pd(f.num, f.den);
+    _mm256_store_pd(s.num + i, f.num);
+    _mm256_store_pd(s.den + i, f.den);
     _mm256_store_pd(s.quotient + i, quotient);
     largest = _mm256_max_pd(quotient, largest);
   }
