@@ -453,7 +453,16 @@ class TreeGrower {
     // Fast path: the bits every row of a side has (all) and any row has (any). A side whose rows
     // agree on the class bits is pure: it becomes a leaf here, without a pass of its own.
     uint32_t allLeft = ~0u, anyLeft = 0, allRight = ~0u, anyRight = 0;
-    if (!Weighted && fastPath_) {
+    if (!Weighted && fastPath_ && kernels_.partition) {
+      const detail::PartitionedNode sides =
+          kernels_.partition(col, best.bin, ix + job.start, ws_.classDraws.data() + job.start,
+                             job.end - job.start, right, ws_.partitionRightClassDraws.data());
+      lo = job.start + sides.left;
+      allLeft = sides.allLeft;
+      anyLeft = sides.anyLeft;
+      allRight = sides.allRight;
+      anyRight = sides.anyRight;
+    } else if (!Weighted && fastPath_) {
       uint32_t* cd = ws_.classDraws.data();
       uint32_t* cdRight = ws_.partitionRightClassDraws.data();
       // The left side's bits in the low word, the right side's in the high one: two accumulators
@@ -478,6 +487,7 @@ class TreeGrower {
       allRight = uint32_t(all >> 32);
       anyRight = uint32_t(any >> 32);
       copyWords(cdRight, r, cd + lo);
+      copyWords(right, r, ix + lo);
     } else {
       for (uint32_t j = job.start; j < job.end; ++j) {
         const uint32_t row = ix[j];
@@ -487,8 +497,8 @@ class TreeGrower {
         lo += goesLeft;
         r += !goesLeft;
       }
+      copyWords(right, r, ix + lo);
     }
-    copyWords(right, r, ix + lo);
     const int32_t child = writeSplit(job.node, best, double(sumSq) / double(total), importance);
     // A pure leaf draws no random number (no tie to break), so growing it here instead of from
     // the stack leaves the random stream, and the tree, as they were.
@@ -1130,6 +1140,18 @@ class TreeGrower {
     return nullptr;
   }
 
+  using PartitionKernel = detail::PartitionedNode (*)(const uint8_t*, int, uint32_t*, uint32_t*,
+                                                      uint32_t, uint32_t*, uint32_t*);
+  // Null without AVX-512, or when a row number does not fit the gather's 32-bit offsets.
+  static PartitionKernel partitionKernel(const TrainContext& ctx) {
+#if defined(TA_HAVE_AVX2_KERNEL)
+    if (detail::cpuHasAvx512() && ctx.data->rows <= std::numeric_limits<int32_t>::max())
+      return &detail::partitionNodeAvx512;
+#endif
+    (void)ctx;
+    return nullptr;
+  }
+
   template <int S>
   static std::array<SegmentKernel, kMostSegmentRegisters> segmentKernels(const TrainContext& ctx,
                                                                          int lanes) {
@@ -1156,6 +1178,7 @@ class TreeGrower {
         presortedSegments;
     // [segments of 4, 8 lanes][registers - 1]
     std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2];
+    PartitionKernel partition;  // null: no AVX-512, the scalar loop
   };
 
  private:
@@ -1186,7 +1209,8 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
           {presortedCounts<1>(l), presortedCounts<2>(l)},
           presortedWideKernels(l),
           {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
-          {segmentKernels<4>(ctx, l), segmentKernels<8>(ctx, l)}};
+          {segmentKernels<4>(ctx, l), segmentKernels<8>(ctx, l)},
+          partitionKernel(ctx)};
 }
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

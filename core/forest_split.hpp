@@ -1578,6 +1578,57 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedSegmentsAvx512(
   };
   scoreSegments<L, S, G>(rowsOf, candidates, m, node, floor, out);
 }
+// A split node's rows, partitioned stably in place: of rows[0..m) (and classDraws beside them),
+// those whose code in `column` is at most `bin` first, then the others, 16 rows a step (a code
+// gathered per row, the two sides compressed out of the register) where the scalar loop takes a
+// row at a time. right and rightClassDraws take m words of scratch. Returns the left side's size
+// and, per side, the classDraws bits every row has (all) and any row has (any): a side whose
+// rows agree on the class bits is pure.
+struct PartitionedNode {
+  uint32_t left;
+  uint32_t allLeft, anyLeft, allRight, anyRight;
+};
+__attribute__((TA_AVX512_TARGET)) inline PartitionedNode partitionNodeAvx512(
+    const uint8_t* column, int bin, uint32_t* rows, uint32_t* classDraws, uint32_t m,
+    uint32_t* right, uint32_t* rightClassDraws) {
+  const __m512i limit = _mm512_set1_epi32(bin), byteMask = _mm512_set1_epi32(0xFF);
+  const __m512i none = _mm512_setzero_si512(), every = _mm512_set1_epi32(-1);
+  __m512i allLeft = every, anyLeft = none, allRight = every, anyRight = none;
+  uint32_t lo = 0, r = 0;
+  for (uint32_t j = 0; j < m; j += 16) {
+    const __mmask16 valid = m - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (m - j)) - 1);
+    const __m512i row = _mm512_maskz_loadu_epi32(valid, rows + j);
+    const __m512i e = _mm512_maskz_loadu_epi32(valid, classDraws + j);
+    const __m512i code =
+        _mm512_and_si512(_mm512_mask_i32gather_epi32(none, valid, row, column, 1), byteMask);
+    const __mmask16 goesLeft = _mm512_mask_cmple_epu32_mask(valid, code, limit);
+    const __mmask16 goesRight = valid & ~goesLeft;
+    anyLeft = _mm512_mask_or_epi32(anyLeft, goesLeft, anyLeft, e);
+    allLeft = _mm512_mask_and_epi32(allLeft, goesLeft, allLeft, e);
+    anyRight = _mm512_mask_or_epi32(anyRight, goesRight, anyRight, e);
+    allRight = _mm512_mask_and_epi32(allRight, goesRight, allRight, e);
+    // The left rows go back in place: [lo, lo + nLeft) lies within the rows this step has read.
+    const uint32_t nLeft = uint32_t(__builtin_popcount(goesLeft));
+    const uint32_t nRight = uint32_t(__builtin_popcount(goesRight));
+    const __mmask16 leftLanes = __mmask16((1u << nLeft) - 1);
+    const __mmask16 rightLanes = __mmask16((1u << nRight) - 1);
+    _mm512_mask_storeu_epi32(rows + lo, leftLanes, _mm512_maskz_compress_epi32(goesLeft, row));
+    _mm512_mask_storeu_epi32(classDraws + lo, leftLanes, _mm512_maskz_compress_epi32(goesLeft, e));
+    _mm512_mask_storeu_epi32(right + r, rightLanes, _mm512_maskz_compress_epi32(goesRight, row));
+    _mm512_mask_storeu_epi32(rightClassDraws + r, rightLanes,
+                             _mm512_maskz_compress_epi32(goesRight, e));
+    lo += nLeft;
+    r += nRight;
+  }
+  for (uint32_t j = 0; j < r; j += 16) {
+    const __mmask16 valid = r - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (r - j)) - 1);
+    _mm512_mask_storeu_epi32(rows + lo + j, valid, _mm512_maskz_loadu_epi32(valid, right + j));
+    _mm512_mask_storeu_epi32(classDraws + lo + j, valid,
+                             _mm512_maskz_loadu_epi32(valid, rightClassDraws + j));
+  }
+  return {lo, uint32_t(_mm512_reduce_and_epi32(allLeft)), uint32_t(_mm512_reduce_or_epi32(anyLeft)),
+          uint32_t(_mm512_reduce_and_epi32(allRight)), uint32_t(_mm512_reduce_or_epi32(anyRight))};
+}
 #undef TA_AVX512_TARGET
 #undef TA_PRESORTED_TARGET
 #pragma GCC diagnostic pop

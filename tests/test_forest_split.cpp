@@ -739,6 +739,57 @@ void classSignal(ta::Rng& rng, int n, int columns, int classes, int period, int 
   }
 }
 
+// The vectorised partition of a split node: the stable partition, and the class-draw bits every
+// row and any row of each side has, for nodes of 1 to 100 rows (whole and partial registers).
+TEST(ForestSplit, PartitionIsTheStablePartition) {
+  if (!ta::detail::cpuHasAvx512()) GTEST_SKIP() << "this CPU has no AVX-512";
+  ta::Rng rng(11);
+  std::vector<uint8_t> column(300 + ta::detail::kCodePadding);
+  for (uint8_t& code : column)
+    code = uint8_t(rng.below(40));
+  for (uint32_t m = 1; m <= 100; ++m) {
+    for (int trial = 0; trial < 5; ++trial) {
+      std::vector<uint32_t> rows(m), classDraws(m);
+      for (uint32_t j = 0; j < m; ++j) {
+        rows[j] = uint32_t(rng.below(300));
+        classDraws[j] = uint32_t(rng.below(trial == 0 ? 1 : 9)) << ta::detail::kKeyClassShift |
+                        (1 + uint32_t(rng.below(3)));
+      }
+      const int bin = int(rng.below(40));
+      std::vector<uint32_t> wantRows, wantClassDraws;
+      uint32_t all[2] = {~0u, ~0u}, any[2] = {0, 0};
+      for (int side = 0; side < 2; ++side)
+        for (uint32_t j = 0; j < m; ++j)
+          if ((column[rows[j]] <= bin) == (side == 0)) {
+            wantRows.push_back(rows[j]);
+            wantClassDraws.push_back(classDraws[j]);
+            all[side] &= classDraws[j];
+            any[side] |= classDraws[j];
+          }
+      const uint32_t wantLeft = uint32_t(
+          std::count_if(rows.begin(), rows.end(), [&](uint32_t r) { return column[r] <= bin; }));
+      // One guard word past the node: the kernel must not write it.
+      rows.push_back(0xDEADBEEF);
+      classDraws.push_back(0xDEADBEEF);
+      std::vector<uint32_t> right(m), rightClassDraws(m);
+      const ta::detail::PartitionedNode got =
+          ta::detail::partitionNodeAvx512(column.data(), bin, rows.data(), classDraws.data(), m,
+                                          right.data(), rightClassDraws.data());
+      const std::string where = "m " + std::to_string(m) + " trial " + std::to_string(trial);
+      EXPECT_EQ(got.left, wantLeft) << where;
+      EXPECT_EQ(std::vector<uint32_t>(rows.begin(), rows.end() - 1), wantRows) << where;
+      EXPECT_EQ(std::vector<uint32_t>(classDraws.begin(), classDraws.end() - 1), wantClassDraws)
+          << where;
+      EXPECT_EQ(rows.back(), 0xDEADBEEF) << where;
+      EXPECT_EQ(classDraws.back(), 0xDEADBEEF) << where;
+      EXPECT_EQ(got.allLeft, all[0]) << where;
+      EXPECT_EQ(got.anyLeft, any[0]) << where;
+      EXPECT_EQ(got.allRight, all[1]) << where;
+      EXPECT_EQ(got.anyRight, any[1]) << where;
+    }
+  }
+}
+
 // Unweighted forests take the histogram kernel (<= 32 classes) or the sorted-key kernel (more
 // classes); class weights of 1 take the general weighted search. All must grow the same trees.
 TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
