@@ -651,9 +651,9 @@ class TreeGrower {
     return best;
   }
 
-  // Tiny nodes (scoreTinyNodeAvx512): the first candidate alone, since in a node of a few rows
-  // it often splits perfectly, which ends the search; then the others kTinyBatch at a time,
-  // scored together. If a perfect split ends the search inside a batch, the draws after it are
+  // Tiny nodes (scoreTinyNodeAvx512): a first call of one or two candidates, since in a node of
+  // a few rows one often splits perfectly, which ends the search; then the others kTinyBatch at
+  // a time, scored together. If a perfect split ends the search inside a batch, the draws after it are
   // taken back, so the random stream is exactly that of the one-at-a-time search.
   static constexpr int kTinyBatch = 6;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
   static constexpr int kWideTinyBatch = 3;  // 33-64 rows: four registers a candidate
@@ -667,8 +667,11 @@ class TreeGrower {
     const int registers = m > 48 || (m > 32 && !presorted_) ? 4 : m > 32 ? 3 : m > 16 ? 2 : 1;
     const int kernel = registers == 4 ? 2 : registers == 3 ? 3 : registers - 1;  // tinyScore's
     const int largestBatch = registers > 2 ? kWideTinyBatch : kTinyBatch;
+    // Two in the first call, but for four registers a candidate: a second candidate costs little
+    // more than the first there (measured: -1% per participant, -0.4% pooled).
+    const int firstBatch = registers == 4 ? 1 : 2;
     for (int k = 0; k < mtry;) {
-      const int batch = k == 0 ? 1 : std::min(largestBatch, mtry - k);
+      const int batch = std::min(k == 0 ? firstBatch : largestBatch, mtry - k);
       const Rng before = rng;
       int feature[kTinyBatch], swappedWith[kTinyBatch];
       const uint8_t* cols[kTinyBatch];  // or the presorted order
