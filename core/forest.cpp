@@ -653,8 +653,8 @@ class TreeGrower {
 
   // Tiny nodes (scoreTinyNodeAvx512): a first call of one or two candidates, since in a node of
   // a few rows one often splits perfectly, which ends the search; then the others kTinyBatch at
-  // a time, scored together. If a perfect split ends the search inside a batch, the draws after it are
-  // taken back, so the random stream is exactly that of the one-at-a-time search.
+  // a time, scored together. If a perfect split ends the search inside a batch, the draws after it
+  // are taken back, so the random stream is exactly that of the one-at-a-time search.
   static constexpr int kTinyBatch = 6;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
   static constexpr int kWideTinyBatch = 3;  // 33-64 rows: four registers a candidate
   Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
@@ -1340,16 +1340,16 @@ SortedColumns::~SortedColumns() = default;
 void Forest::train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
                    const ForestOptions& options, Progress* progress, ThreadPool& pool) {
   checkTrainingInput(x.rows(), int(x.cols()), labels, classCount, options);
-  trainBinned(detail::binColumns(x, 256), labels, classCount, options, progress, pool, nullptr);
+  trainBinned(detail::binColumns(x, 256), labels, classCount, options, progress, pool);
 }
 
 void Forest::train(const SortedColumns& sorted, const std::vector<int>& rows,
                    const std::vector<int>& labels, int classCount, const ForestOptions& options,
-                   Progress* progress, ThreadPool& pool, HeldOutVotes* heldOut) {
+                   Progress* progress, ThreadPool& pool) {
   checkTrainingInput(int64_t(rows.size()), int(sorted.matrix().cols()), labels, classCount,
                      options);
   trainBinned(detail::binRows(sorted.matrix(), sorted.order(), rows, 256), labels, classCount,
-              options, progress, pool, heldOut);
+              options, progress, pool);
 }
 
 namespace {
@@ -1383,23 +1383,19 @@ const Node* growTree(const TrainContext& ctx, const TreeGrower::Kernels& kernels
 
 void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>& labels,
                          int classCount, const ForestOptions& options, Progress* progress,
-                         ThreadPool& pool, HeldOutVotes* heldOut) {
+                         ThreadPool& pool) {
   const int64_t n = data.rows;
   const int p = data.features;
   const TrainContext ctx = trainContext(data, labels, classCount, options);
 
-  // Only the held-out votes are wanted: the trees are voted on and dropped, and this forest
-  // stays as it was.
-  const bool keep = !heldOut || heldOut->keepForest;
-  const bool computeOob = keep && options.computeOob;
+  const bool computeOob = options.computeOob;
   auto impl = std::make_unique<Impl>();
   impl->classes = classCount;
   impl->features = p;
   const int trees = options.trees;
-  if (keep) impl->trees.resize(size_t(trees));
-  // Row t: tree t's impurity decrease per feature (one allocation, not one per tree); without
-  // keeping the forest, one scratch row per worker.
-  std::vector<double> treeImportance(size_t(keep ? trees : pool.threadCount()) * size_t(p), 0.0);
+  impl->trees.resize(size_t(trees));
+  // Row t: tree t's impurity decrease per feature (one allocation, not one per tree).
+  std::vector<double> treeImportance(size_t(trees) * size_t(p), 0.0);
   // OOB: per tree, the (row, predicted class) of its out-of-bag rows, and the accuracy drop per
   // permuted feature; reduced in tree order afterwards.
   std::vector<std::vector<std::pair<uint32_t, int32_t>>> treeOob(computeOob ? trees : 0);
@@ -1407,25 +1403,12 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
 
   const TreeGrower::Kernels kernels = TreeGrower::kernelsFor(ctx);
   std::vector<Workspace> workspaces(size_t(pool.threadCount()));
-  if (heldOut) {
-    if (!heldOut->rows || heldOut->rows->cols() != p)
-      throw std::invalid_argument("Forest::train: held-out rows of " + std::to_string(p) +
-                                  " features expected");
-    heldOut->counts = Eigen::MatrixXi::Zero(heldOut->rows->rows(), classCount);
-  }
-  // Integer votes per worker, summed afterwards: the same for any thread count.
-  std::vector<Eigen::MatrixXi> workerVotes(
-      heldOut ? size_t(pool.threadCount()) : 0,
-      Eigen::MatrixXi::Zero(heldOut ? heldOut->rows->rows() : 0, classCount));
   pool.parallelFor(trees, [&](int64_t t, int worker) {
     if (progress && progress->cancelled()) throw Cancelled();
     Workspace& ws = workspaces[size_t(worker)];
     Rng rng(deriveSeed(options.seed, uint64_t(t)));
-    double* importance = treeImportance.data() + size_t(keep ? t : worker) * size_t(p);
-    const Node* nodes =
-        growTree(ctx, kernels, ws, rng, keep ? &impl->trees[size_t(t)] : nullptr, importance);
-    if (heldOut)
-      addVotes(nodes, *heldOut->rows, 0, heldOut->rows->rows(), workerVotes[size_t(worker)]);
+    double* importance = treeImportance.data() + size_t(t) * size_t(p);
+    const Node* nodes = growTree(ctx, kernels, ws, rng, &impl->trees[size_t(t)], importance);
     if (computeOob) {
       ws.oob.clear();
       for (int64_t i = 0; i < n; ++i)
@@ -1475,10 +1458,6 @@ void Forest::trainBinned(const detail::BinnedData& data, const std::vector<int>&
     for (const Workspace& ws : workspaces)
       progress->advance(ws.treesUnreported);
 
-  if (heldOut)
-    for (const Eigen::MatrixXi& v : workerVotes)
-      heldOut->counts += v;
-  if (!keep) return;
   impl->impurity.assign(size_t(p), 0.0);
   for (int t = 0; t < trees; ++t)  // in tree order: the same sums for any thread count
     for (int f = 0; f < p; ++f)

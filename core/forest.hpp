@@ -49,16 +49,6 @@ class SortedColumns {
   std::unique_ptr<const detail::ColumnOrder> order_;
 };
 
-// Rows that each tree votes on as soon as it is grown, while its nodes are still in cache (the
-// test rows of a cross-validation fold): counts = voteCounts(*rows) of the trained forest.
-struct HeldOutVotes {
-  const FeatureMatrix* rows = nullptr;
-  Eigen::MatrixXi counts;  // rows x classes, filled by train
-  // false: only the votes are wanted. The trees are dropped once they have voted (no copies, no
-  // importance, no OOB) and the forest is left as it was.
-  bool keepForest = true;
-};
-
 // A forest grown only for its votes on held-out rows, and dropped (a cross-validation fold's):
 // the trees of Forest::train with the same options, grown in blocks that several threads may
 // grow at once, each tree voting as soon as it is grown. The votes are integers, so the counts
@@ -102,11 +92,10 @@ class Forest {
   void train(const FeatureMatrix& x, const std::vector<int>& labels, int classCount,
              const ForestOptions& options, Progress* progress, ThreadPool& pool);
   // The same forest as the above on the rows `rows` of sorted.matrix() copied out (distinct, each
-  // among the rows sorted), without the copy and the sorts; labels[i] is row rows[i]'s. With
-  // `heldOut`, also counts the trees' votes on its rows.
+  // among the rows sorted), without the copy and the sorts; labels[i] is row rows[i]'s.
   void train(const SortedColumns& sorted, const std::vector<int>& rows,
              const std::vector<int>& labels, int classCount, const ForestOptions& options,
-             Progress* progress, ThreadPool& pool, HeldOutVotes* heldOut = nullptr);
+             Progress* progress, ThreadPool& pool);
 
   // Rows of x -> rows of vote fractions (n x classCount).
   Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const;
@@ -130,8 +119,7 @@ class Forest {
 
  private:
   void trainBinned(const detail::BinnedData& data, const std::vector<int>& labels, int classCount,
-                   const ForestOptions& options, Progress* progress, ThreadPool& pool,
-                   HeldOutVotes* heldOut);
+                   const ForestOptions& options, Progress* progress, ThreadPool& pool);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

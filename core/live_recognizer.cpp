@@ -381,11 +381,15 @@ EarlyRecognitionResult earlyRecognition(const Study& study, const EarlyRecogniti
       for (int f = 0; f < nf; ++f)
         for (Eigen::Index r2 = 0; r2 < m; ++r2)
           xs.row(f * m + r2) = prefix[size_t(f)].row(testRows[size_t(r2)]);
-      Forest forest;
       const int classes = isGesture ? int(study.gestures.size()) : int(study.emotions.size());
-      HeldOutVotes test{&xs, {}, false};
-      forest.train(sorted, trainRows, trainLabels, classes, options.forest, progress, pool, &test);
-      const Eigen::MatrixXi& votes = test.counts;
+      HeldOutForest forest(sorted, trainRows, trainLabels, classes, options.forest, std::move(xs));
+      // A few blocks of trees a thread, so that the threads finish together.
+      const int trees = options.forest.trees;
+      const int blocks = std::clamp(4 * pool.threadCount(), 1, std::max(1, trees));
+      pool.parallelFor(blocks, [&](int64_t b, int) {
+        forest.growTrees(int(b * trees / blocks), int((b + 1) * trees / blocks), progress);
+      });
+      const Eigen::MatrixXi& votes = forest.counts();
       for (int f = 0; f < nf; ++f)
         for (Eigen::Index r2 = 0; r2 < m; ++r2) {
           int best = 0;  // Forest::predict's argmax: ties go to the lowest class

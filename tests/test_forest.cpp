@@ -178,7 +178,7 @@ TEST(Forest, RejectsBadTrainingInput) {
 
 // Training on rows of presorted columns (cross-validation) is training on those rows copied out:
 // the same trees, for values with ties, signed zeros and more distinct values than bins; the
-// held-out votes counted while training are the trained forest's votes.
+// held-out votes of its trees grown in blocks, on two threads, are the trained forest's votes.
 TEST(Forest, TrainingOnSortedColumnsIsTrainingOnTheRowsCopiedOut) {
   Data d = blobs(700, 5, 3, 1.0, 21);
   for (int i = 0; i < 700; ++i) {
@@ -206,23 +206,17 @@ TEST(Forest, TrainingOnSortedColumnsIsTrainingOnTheRowsCopiedOut) {
       copied.row(Eigen::Index(k)) = d.x.row(rows[k]);
     ta::Forest fromCopy, fromSorted;
     fromCopy.train(copied, labels, 3, o, nullptr, pool);
-    ta::HeldOutVotes heldOut{&d.x, {}};  // votes on every row, counted as each tree is grown
     ta::ThreadPool two(2);
-    fromSorted.train(sorted, rows, labels, 3, o, nullptr, two, &heldOut);
+    fromSorted.train(sorted, rows, labels, 3, o, nullptr, two);
     EXPECT_EQ(fromSorted.serialize(), fromCopy.serialize()) << "fold " << fold;
-    EXPECT_EQ(heldOut.counts, fromCopy.voteCounts(d.x)) << "fold " << fold;
-    ta::HeldOutVotes votesOnly{&d.x, {}, false};  // the trees vote and are dropped
-    ta::Forest untouched;
-    untouched.train(sorted, rows, labels, 3, o, nullptr, two, &votesOnly);
-    EXPECT_EQ(votesOnly.counts, heldOut.counts) << "fold " << fold;
-    EXPECT_EQ(untouched.treeCount(), 0);
-    // The same trees grown in blocks, on two threads at once and out of order: the same votes.
+    // The same trees grown in blocks for their votes on every row, on two threads at once and
+    // out of order: the votes of the trained forest.
     ta::HeldOutForest blocks(sorted, rows, labels, 3, o, d.x);
     std::thread late([&] { blocks.growTrees(13, 20, nullptr); });
     blocks.growTrees(5, 13, nullptr);
     blocks.growTrees(0, 5, nullptr);
     late.join();
-    EXPECT_EQ(blocks.counts(), heldOut.counts) << "fold " << fold;
+    EXPECT_EQ(blocks.counts(), fromCopy.voteCounts(d.x)) << "fold " << fold;
   }
   // Rows outside the sorted ones, or repeated, are refused.
   std::vector<int> labels(2, 0);
