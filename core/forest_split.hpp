@@ -1578,6 +1578,7 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedSegmentsAvx512(
   };
   scoreSegments<L, S, G>(rowsOf, candidates, m, node, floor, out);
 }
+
 // A split node's rows, partitioned stably in place: of rows[0..m) (and classDraws beside them),
 // those whose code in `column` is at most `bin` first, then the others, 16 rows a step (a code
 // gathered per row, the two sides compressed out of the register) where the scalar loop takes a
