@@ -1595,9 +1595,12 @@ __attribute__((TA_AVX512_TARGET)) inline PartitionedNode partitionNodeAvx512(
   const __m512i limit = _mm512_set1_epi32(bin), byteMask = _mm512_set1_epi32(0xFF);
   const __m512i none = _mm512_setzero_si512(), every = _mm512_set1_epi32(-1);
   __m512i allLeft = every, anyLeft = none, allRight = every, anyRight = none;
+  const auto firstLanes = [](uint32_t n) {  // the lowest min(n, 16) lanes
+    return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1);
+  };
   uint32_t lo = 0, r = 0;
   for (uint32_t j = 0; j < m; j += 16) {
-    const __mmask16 valid = m - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (m - j)) - 1);
+    const __mmask16 valid = firstLanes(m - j);
     const __m512i row = _mm512_maskz_loadu_epi32(valid, rows + j);
     const __m512i e = _mm512_maskz_loadu_epi32(valid, classDraws + j);
     const __m512i code =
@@ -1611,8 +1614,7 @@ __attribute__((TA_AVX512_TARGET)) inline PartitionedNode partitionNodeAvx512(
     // The left rows go back in place: [lo, lo + nLeft) lies within the rows this step has read.
     const uint32_t nLeft = uint32_t(__builtin_popcount(goesLeft));
     const uint32_t nRight = uint32_t(__builtin_popcount(goesRight));
-    const __mmask16 leftLanes = __mmask16((1u << nLeft) - 1);
-    const __mmask16 rightLanes = __mmask16((1u << nRight) - 1);
+    const __mmask16 leftLanes = firstLanes(nLeft), rightLanes = firstLanes(nRight);
     _mm512_mask_storeu_epi32(rows + lo, leftLanes, _mm512_maskz_compress_epi32(goesLeft, row));
     _mm512_mask_storeu_epi32(classDraws + lo, leftLanes, _mm512_maskz_compress_epi32(goesLeft, e));
     _mm512_mask_storeu_epi32(right + r, rightLanes, _mm512_maskz_compress_epi32(goesRight, row));
@@ -1622,7 +1624,7 @@ __attribute__((TA_AVX512_TARGET)) inline PartitionedNode partitionNodeAvx512(
     r += nRight;
   }
   for (uint32_t j = 0; j < r; j += 16) {
-    const __mmask16 valid = r - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (r - j)) - 1);
+    const __mmask16 valid = firstLanes(r - j);
     _mm512_mask_storeu_epi32(rows + lo + j, valid, _mm512_maskz_loadu_epi32(valid, right + j));
     _mm512_mask_storeu_epi32(classDraws + lo + j, valid,
                              _mm512_maskz_loadu_epi32(valid, rightClassDraws + j));
