@@ -283,6 +283,7 @@ class TreeGrower {
         continue;
       }
       const Workspace::Pending job = ws_.stack[--ws_.stackTop];
+      if (fastPath_ && job.end - job.start == 2 && splitTwoRows(job, rng, importance)) continue;
       if (ctx_.weighted)
         processNode<true>(job, rng, importance);
       else
@@ -379,6 +380,42 @@ class TreeGrower {
     Node& leaf = ws_.nodes[size_t(nodeIndex)];
     leaf.feature = kLeaf;
     leaf.left = cls;
+    return true;
+  }
+
+  // A node of two rows of two classes, the most common node that splits: the first candidate
+  // whose codes of them differ splits it into two pure leaves, the lower code going left, which
+  // is what processNode finds (its score is the node's total: nothing can beat it), without the
+  // node's passes over its rows. False, having drawn nothing, if processNode has more to do:
+  // a pure node, or one that a limit stops.
+  bool splitTwoRows(const Workspace::Pending& job, Rng& rng, double* importance) {
+    const uint32_t rowA = ws_.index[job.start], rowB = ws_.index[job.start + 1];
+    const uint32_t a = ws_.classDraws[job.start], b = ws_.classDraws[job.start + 1];
+    const int classA = int(a >> detail::kKeyClassShift), classB = int(b >> detail::kKeyClassShift);
+    const int64_t drawsA = a & detail::kKeyDrawsMask, drawsB = b & detail::kKeyDrawsMask;
+    if (classA == classB || drawsA + drawsB <= ctx_.minNodeSize ||
+        (ctx_.maxDepth > 0 && job.depth >= ctx_.maxDepth))
+      return false;
+    const detail::BinnedData& d = *ctx_.data;
+    const int mtry = std::min(ctx_.mtry, d.features);
+    for (int k = 0; k < mtry; ++k) {
+      const int feature = drawCandidate(k, rng);
+      const uint8_t* column = d.column(feature);
+      const uint8_t codeA = column[rowA], codeB = column[rowB];
+      if (codeA == codeB) continue;
+      const int64_t total = drawsA + drawsB, sumSq = drawsA * drawsA + drawsB * drawsB;
+      const int32_t child = writeSplit(job.node, {double(total), feature, std::min(codeA, codeB)},
+                                       double(sumSq) / double(total), importance);
+      const bool aGoesLeft = codeA < codeB;
+      ws_.nodes[size_t(child)].left = aGoesLeft ? classA : classB;
+      ws_.nodes[size_t(child) + 1].left = aGoesLeft ? classB : classA;
+      return true;
+    }
+    int64_t* counts = ws_.nodeCountInt.data();  // no candidate separates them
+    std::fill(counts, counts + ctx_.classes, 0);
+    counts[classA] = drawsA;
+    counts[classB] = drawsB;
+    makeLeaf(job.node, counts, rng);
     return true;
   }
 
