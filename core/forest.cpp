@@ -631,10 +631,11 @@ class TreeGrower {
 
   // Nodes of up to 8 rows (scoreSegmentedTinyNodeAvx512): one register holds 4 candidates (up to
   // 4 rows) or 2 (up to 8), so the first call scores that many at the cost of one, and the next
-  // call all the others (up to 4 registers). A pooled tree's node scores all its candidates in
-  // one call (mtry 7: two registers of four, or four of two): with 9 classes half the nodes of 4
-  // rows and most of 8 need a second call, which costs more than the registers (measured, pooled
-  // emotions: -2.1% for 4 rows, -2.1% more for 8; per participant, whose kernels differ, +0.9%).
+  // call all the others (up to 4 registers). But a node of 5 to 8 rows, and a pooled tree's of up
+  // to 4, scores all its candidates in one call (mtry 7: four registers of two, two of four):
+  // with 9 classes most nodes of 8 rows and half of 4 need a second call, which costs more than
+  // the registers (measured, emotions: 8 rows -2.1% pooled and per participant; 4 rows -2.1%
+  // pooled, +1.2% per participant, whose kernels differ).
   static constexpr int kMostSegmentRegisters = 4;
   Split segmentedTinySplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
                            const detail::LocalRows& localRows, const detail::NodeClasses& node) {
@@ -642,7 +643,7 @@ class TreeGrower {
     const int mtry = std::min(ctx_.mtry, d.features);
     const int eightLanes = m > 4;  // segments of 8 lanes, else 4
     const int segmentBits = eightLanes ? 3 : 2, perRegister = 16 >> segmentBits;
-    const int firstRegisters = presorted_ ? 1 : eightLanes ? 4 : 2;
+    const int firstRegisters = eightLanes ? 4 : presorted_ ? 1 : 2;
     Split best;
     detail::TinySegmentScores scores;
     for (int k = 0; k < mtry;) {
