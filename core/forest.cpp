@@ -647,9 +647,8 @@ class TreeGrower {
     Split best;
     detail::TinySegmentScores scores;
     for (int k = 0; k < mtry;) {
-      const int registers =
-          k == 0 ? firstRegisters
-                 : std::min(kMostSegmentRegisters, (mtry - k + perRegister - 1) / perRegister);
+      const int registers = std::min(k == 0 ? firstRegisters : kMostSegmentRegisters,
+                                     (mtry - k + perRegister - 1) / perRegister);
       const int batch = std::min(registers * perRegister, mtry - k);
       const Rng before = rng;
       int feature[16], swappedWith[16];
