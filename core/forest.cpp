@@ -697,7 +697,7 @@ class TreeGrower {
   // a few rows one often splits perfectly, which ends the search; then the others kTinyBatch at
   // a time, scored together. If a perfect split ends the search inside a batch, the draws after it
   // are taken back, so the random stream is exactly that of the one-at-a-time search.
-  static constexpr int kTinyBatch = 6;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
+  static constexpr int kTinyBatch = 7;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
   static constexpr int kWideTinyBatch = 3;  // 33-64 rows: four registers a candidate
   Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
                       const detail::LocalRows& localRows, const detail::NodeClasses& node) {
@@ -708,10 +708,10 @@ class TreeGrower {
     // Registers of 16 rows a candidate: a presorted tree has kernels of 3 as well.
     const int registers = m > 48 || (m > 32 && !presorted_) ? 4 : m > 32 ? 3 : m > 16 ? 2 : 1;
     const int kernel = registers == 4 ? 2 : registers == 3 ? 3 : registers - 1;  // tinyScore's
-    const int largestBatch = registers > 2 ? kWideTinyBatch : kTinyBatch;
+    const int largestBatch = registers > 2 ? kWideTinyBatch : 6;
     // Two in the first call, but for four registers a candidate: a second candidate costs little
     // more than the first there (measured: -1% per participant, -0.4% pooled).
-    const int firstBatch = registers == 4 ? 1 : 2;
+    const int firstBatch = registers == 1 ? 7 : registers == 4 ? 1 : 2;
     for (int k = 0; k < mtry;) {
       const int batch = std::min(k == 0 ? firstBatch : largestBatch, mtry - k);
       const Rng before = rng;
@@ -1098,7 +1098,8 @@ class TreeGrower {
   static std::array<std::array<PresortedKernel, kTinyBatch>, 4> presortedKernels(int l) {
     return {{{presortedKernel<1, 16, Words>(l), presortedKernel<2, 16, Words>(l),
               presortedKernel<3, 16, Words>(l), presortedKernel<4, 16, Words>(l),
-              presortedKernel<5, 16, Words>(l), presortedKernel<6, 16, Words>(l)},
+              presortedKernel<5, 16, Words>(l), presortedKernel<6, 16, Words>(l),
+              presortedKernel<7, 16, Words>(l)},
              {presortedKernel<1, 32, Words>(l), presortedKernel<2, 32, Words>(l),
               presortedKernel<3, 32, Words>(l), presortedKernel<4, 32, Words>(l),
               presortedKernel<5, 32, Words>(l), presortedKernel<6, 32, Words>(l)},
@@ -1246,7 +1247,8 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
           sweepTakesDraws,
           smallNodeKernel(l),
           {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
-            tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l)},
+            tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l),
+            tinyNodeKernel<7, 16>(l)},
            {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
             tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
            {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
