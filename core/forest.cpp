@@ -693,25 +693,30 @@ class TreeGrower {
     return best;
   }
 
-  // Tiny nodes (scoreTinyNodeAvx512): a first call of one or two candidates, since in a node of
-  // a few rows one often splits perfectly, which ends the search; then the others kTinyBatch at
-  // a time, scored together. If a perfect split ends the search inside a batch, the draws after it
-  // are taken back, so the random stream is exactly that of the one-at-a-time search.
-  static constexpr int kTinyBatch = 7;      // mtry 7: 1 + 6 (20 ns a candidate at 6, 45 alone)
-  static constexpr int kWideTinyBatch = 3;  // 33-64 rows: four registers a candidate
+  // Tiny nodes (scoreTinyNodeAvx512). A perfect split ends the search, but with 9 classes a node
+  // of more than 8 rows rarely has one (3% of those of 9-16 rows), so a node of up to 16 rows
+  // scores up to kTinyBatch candidates, all of mtry 7, in its first call (measured: -1% pooled,
+  // -2.7% per participant). Larger nodes take a first call of one or two candidates, then the
+  // others kTinyBatch - 1 (17-32 rows) or kWideTinyBatch at a time. If a perfect split ends the
+  // search inside a batch, the draws after it are taken back, so the random stream is exactly
+  // that of the one-at-a-time search.
+  static constexpr int kTinyBatch = 7;      // 20 ns a candidate at 6, 45 alone
+  static constexpr int kWideTinyBatch = 3;  // 33-64 rows: three or four registers a candidate
   Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
                       const detail::LocalRows& localRows, const detail::NodeClasses& node) {
     const detail::BinnedData& d = *ctx_.data;
     const int mtry = std::min(ctx_.mtry, d.features);
     Split best;
     detail::TinyNodeScores scores[kTinyBatch];
-    // Registers of 16 rows a candidate: a presorted tree has kernels of 3 as well.
-    const int registers = m > 48 || (m > 32 && !presorted_) ? 4 : m > 32 ? 3 : m > 16 ? 2 : 1;
+    // Registers of 16 rows a candidate (33-48 rows: three; measured -1.2% pooled against four).
+    const int registers = m > 48 ? 4 : m > 32 ? 3 : m > 16 ? 2 : 1;
     const int kernel = registers == 4 ? 2 : registers == 3 ? 3 : registers - 1;  // tinyScore's
-    const int largestBatch = registers > 2 ? kWideTinyBatch : 6;
-    // Two in the first call, but for four registers a candidate: a second candidate costs little
-    // more than the first there (measured: -1% per participant, -0.4% pooled).
-    const int firstBatch = registers == 1 ? 7 : registers == 4 ? 1 : 2;
+    const int largestBatch = registers == 1   ? kTinyBatch
+                             : registers == 2 ? kTinyBatch - 1
+                                              : kWideTinyBatch;
+    // Two in the first call of 17-48 rows, where a second candidate costs little more than the
+    // first (measured: -1% per participant, -0.4% pooled); one of 49-64.
+    const int firstBatch = registers == 1 ? largestBatch : registers == 4 ? 1 : 2;
     for (int k = 0; k < mtry;) {
       const int batch = std::min(k == 0 ? firstBatch : largestBatch, mtry - k);
       const Rng before = rng;
@@ -1210,9 +1215,10 @@ class TreeGrower {
     HistogramKernel sweep;
     bool sweepTakesDraws;        // the sweep reads binDraws (all but sweepHistogramAvx512)
     SmallNodeKernel smallSweep;  // null: no AVX2, small nodes take the histogram
-    // [nodes of up to 16, 32, 64 rows][scoring 1 to kTinyBatch candidates at once (64 rows: up
-    // to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or histogram.
-    TinyNodeKernel tinyScore[3][kTinyBatch];
+    // [nodes of up to 16, 32, 64, 48 rows][scoring 1 to kTinyBatch candidates at once (48, 64
+    // rows: up to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or
+    // histogram.
+    TinyNodeKernel tinyScore[4][kTinyBatch];
     // The same for presorted trees; null: not this CPU (cpuHasAvx512Presorted).
     // [narrow, wide tree][as tinyScore, and nodes of up to 48 rows][as tinyScore]
     std::array<std::array<std::array<PresortedKernel, kTinyBatch>, 4>, 2> presortedScore;
@@ -1251,7 +1257,8 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
             tinyNodeKernel<7, 16>(l)},
            {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
             tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
-           {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)}},
+           {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)},
+           {tinyNodeKernel<1, 48>(l), tinyNodeKernel<2, 48>(l), tinyNodeKernel<3, 48>(l)}},
           {presortedKernels<1>(l), presortedKernels<2>(l)},
           {presortedCounts<1>(l), presortedCounts<2>(l)},
           presortedWideKernels(l),

@@ -998,9 +998,10 @@ __attribute__((TA_AVX512_TARGET, always_inline)) inline void scoreTinyNodeRows(
   keepNearTies<2 * R, B>(largest, out);
 }
 
-// Scores B candidate columns of one node of m <= Rows (16, 32 or 64) rows: cols[b]; idx[0..m): the
-// node's rows; classDraws[q] = class << 16 | draws of row idx[q]; node.count has L (16 or 32)
-// zero-padded lanes.
+// Scores B candidate columns of one node of m <= Rows (16, 32, 48 or 64) rows: cols[b]; idx[0..m):
+// the node's rows; classDraws[q] = class << 16 | draws of row idx[q]; node.count has L (16 or 32)
+// zero-padded lanes. 48 rows sort in four registers (the network's width is a power of two), the
+// fourth all padding, and score in three.
 template <int L, int B, int Rows>
 __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const* cols,
                                                            const uint32_t* idx,
@@ -1008,8 +1009,8 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
                                                            const NodeClasses& node, double floor,
                                                            TinyNodeScores* out) {
   static_assert(L == 16 || L == 32);
-  static_assert(Rows == 16 || Rows == 32 || Rows == 64);
-  constexpr int R = Rows / 16;
+  static_assert(Rows == 16 || Rows == 32 || Rows == 48 || Rows == 64);
+  constexpr int R = Rows == 48 ? 4 : Rows / 16, Scored = Rows / 16;
   const uint64_t rowMask = m >= 64 ? ~uint64_t(0) : (uint64_t(1) << m) - 1;
   const __m512i byteMask = _mm512_set1_epi32(0xFF);
   // Lanes past m sort last (above any real key: their class is 0xFF) and carry no draws.
@@ -1017,7 +1018,7 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
   __mmask16 rows[R];
   __m512i index[R], payload[R];
 #pragma GCC unroll 8
-  for (int r = 0; r < R; ++r) {
+  for (int r = 0; r < Scored; ++r) {
     rows[r] = __mmask16(rowMask >> (16 * r));
     index[r] = _mm512_maskz_loadu_epi32(rows[r], idx + 16 * r);
     payload[r] = _mm512_maskz_loadu_epi32(rows[r], classDraws + 16 * r);
@@ -1026,6 +1027,10 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
 #pragma GCC unroll 16
   for (int i = 0; i < B * R; ++i) {
     const int b = i / R, r = i % R;
+    if (r >= Scored) {
+      sorted[i] = padding;
+      continue;
+    }
     const __m512i codes = _mm512_and_si512(
         _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), rows[r], index[r], cols[b], 1),
         byteMask);
@@ -1033,9 +1038,9 @@ __attribute__((TA_AVX512_TARGET)) void scoreTinyNodeAvx512(const uint8_t* const*
   }
   sortKeys<B, R>(sorted);
   const auto rowsOf = [&](int i) __attribute__((TA_AVX512_TARGET, always_inline)) {
-    return unpackKeys(sorted[i]);
+    return unpackKeys(sorted[i / Scored * R + i % Scored]);
   };
-  scoreTinyNodeRows<L, B, R>(rowsOf, m, node, floor, out);
+  scoreTinyNodeRows<L, B, Scored>(rowsOf, m, node, floor, out);
 }
 
 // Trees of a forest of at most kPresortedRows rows (every per-participant forest; at most 127
@@ -1645,6 +1650,8 @@ Boundary sweepTinyNodeAvx512(const uint8_t* col, const uint32_t* idx, const uint
     scoreTinyNodeAvx512<L, 1, 16>(&col, idx, classDraws, m, node, floor, &scores);
   else if (m <= 32)
     scoreTinyNodeAvx512<L, 1, 32>(&col, idx, classDraws, m, node, floor, &scores);
+  else if (m <= 48)
+    scoreTinyNodeAvx512<L, 1, 48>(&col, idx, classDraws, m, node, floor, &scores);
   else
     scoreTinyNodeAvx512<L, 1, 64>(&col, idx, classDraws, m, node, floor, &scores);
   return bestTinyNodeBoundary(scores, node, floor);

@@ -347,37 +347,39 @@ TEST(ForestSplit, HistogramSweepTakesTheSequentialRecord) {
 #endif
 
 #if defined(TA_HAVE_AVX2_KERNEL)
-// The forest scores up to six candidate columns of a tiny node at once against the floor it had
+// The forest scores up to seven candidate columns of a tiny node at once against the floor it had
 // before them, then resolves them in order: the same boundaries and scores as one sequential
 // search, whose floor rises from candidate to candidate.
 template <int L>
 void expectBatchIsSequential(ta::Rng& rng, int trial) {
-  constexpr int kBatch = 6;
-  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
   const int m = 1 + int(rng.below(uint32_t(ta::detail::kTinyNode)));
+  const int batch = m <= 16 ? 7 : 6;
+  const int classes = 2 + int(rng.below(uint32_t(L - 1)));
   const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
   std::vector<Row> node = randomNode(rng, m, codes, classes);
   for (Row& r : node)
     r.draws = 1 + int(rng.below(ta::detail::kTinyNodeMaxDraws));
-  std::vector<std::vector<Row>> candidates(kBatch, node);
+  std::vector<std::vector<Row>> candidates(batch, node);
   for (auto& rows : candidates)
     for (Row& r : rows)
       r.code = int(rng.below(uint32_t(codes)));
   const TinyColumns t = tinyColumns(candidates);
   const Node counts = nodeOf(node, L);
   const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
-  ta::detail::TinyNodeScores scores[kBatch];
+  ta::detail::TinyNodeScores scores[7];
   const auto score = [&](auto kernel) {
     kernel(t.pointers.data(), t.idx.data(), t.classDraws.data(), m, counts.classes, start, scores);
   };
   if (m <= 16)
-    score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 16>);
+    score(ta::detail::scoreTinyNodeAvx512<L, 7, 16>);
   else if (m <= 32)
-    score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 32>);
+    score(ta::detail::scoreTinyNodeAvx512<L, 6, 32>);
+  else if (m <= 48)
+    score(ta::detail::scoreTinyNodeAvx512<L, 6, 48>);
   else
-    score(ta::detail::scoreTinyNodeAvx512<L, kBatch, 64>);
+    score(ta::detail::scoreTinyNodeAvx512<L, 6, 64>);
   Record got{-1, -1, start};
-  for (int b = 0; b < kBatch; ++b)
+  for (int b = 0; b < batch; ++b)
     takeLanes(scores[b], 0, ta::detail::kTinyNode, b, got);
   expectSameRecord(got, sequentialSearch(candidates, classes, start), trial, m);
 }
@@ -530,7 +532,7 @@ void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int most
 // above it; the tree order of a column lists its drawn rows by code.
 template <int L, int Words>
 void expectPresortedIsSorted(ta::Rng& rng, int trial) {
-  constexpr int kFeatures = kPresortedFeatures, kBatch = 6;
+  constexpr int kFeatures = kPresortedFeatures, kBatch = 7;
   const int classes = 2 + int(rng.below(uint32_t(L - 1)));
   const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
   PresortedCase t;
@@ -586,9 +588,9 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   for (int k = 0; k < L; ++k)
     EXPECT_EQ((n.classes >> k) & 1, uint32_t(counts.count[size_t(k)] > 0));
   const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
-  // The first candidate alone, then all of them at once (48 and 64 rows: 3).
+  // The first candidate alone, then as many as the forest scores at once (7, 6, 3 and 3).
   ta::detail::TinyNodeScores first, batch[kBatch];
-  const int batched = m > 32 ? 3 : kBatch;
+  const int batched = m > 32 ? 3 : m > 16 ? 6 : kBatch;
   const auto score = [&](auto one, auto many) {
     one(order, orderCodes, member, tree, m, counts.classes, start, &first);
     many(order, orderCodes, member, tree, m, counts.classes, start, batch);
@@ -599,7 +601,7 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
           scorePresortedTinyNodeAvx512<L, kBatch, 16, Words>);
   else if (m <= 32)
     score(scorePresortedTinyNodeAvx512<L, 1, 32, Words>,
-          scorePresortedTinyNodeAvx512<L, kBatch, 32, Words>);
+          scorePresortedTinyNodeAvx512<L, 6, 32, Words>);
   else if (m <= 48 && trial % 4 != 0)  // and 1 in 4 take the kernel of 64 rows
     score(scorePresortedTinyNodeAvx512<L, 1, 48, Words>,
           scorePresortedTinyNodeAvx512<L, 3, 48, Words>);
