@@ -856,7 +856,7 @@ class TreeGrower {
       } else if (histogramFits) {
         int16_t* hist = ws_.hist16.data();
         int32_t* binDraws = ws_.binDraws.data();
-        uint16_t codes[256 + detail::kOccupiedPadding];
+        uint16_t codes[detail::kOccupiedListSize];
         int occupiedCodes = 0;
         const auto scatter = [&](auto&& mark) {
 #pragma GCC unroll 4
@@ -893,7 +893,7 @@ class TreeGrower {
 #if defined(TA_HAVE_AVX2_KERNEL)
           uint8_t* seen = ws_.seenCodes.data();
           scatter([&](uint32_t code, int32_t) { seen[code] = 0xFF; });
-          occupiedCodes = detail::listOccupiedOfSeen(seen, bins, codes);
+          occupiedCodes = kernels_.listSeen(seen, bins, codes);
 #endif
         }
         found = kernels_.sweep(hist, binDraws, codes, occupiedCodes, node, best.score);
@@ -1230,7 +1230,8 @@ class TreeGrower {
         presortedSegments;
     // [segments of 4, 8 lanes][registers - 1]
     std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2];
-    PartitionKernel partition;  // null: no AVX-512, the scalar loop
+    PartitionKernel partition;                                  // null: no AVX-512, the scalar loop
+    int (*listSeen)(uint8_t* seen, int bins, uint16_t* codes);  // listOccupiedOfSeen's fastest
   };
 
  private:
@@ -1249,22 +1250,26 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
 #else
   const bool sweepTakesDraws = true;
 #endif
-  return {sweep,
-          sweepTakesDraws,
-          smallNodeKernel(l),
-          {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
-            tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l),
-            tinyNodeKernel<7, 16>(l)},
-           {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
-            tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
-           {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)},
-           {tinyNodeKernel<1, 48>(l), tinyNodeKernel<2, 48>(l), tinyNodeKernel<3, 48>(l)}},
-          {presortedKernels<1>(l), presortedKernels<2>(l)},
-          {presortedCounts<1>(l), presortedCounts<2>(l)},
-          presortedWideKernels(l),
-          {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
-          {segmentKernels<4>(ctx, l), segmentKernels<8>(ctx, l)},
-          partitionKernel(ctx)};
+  return {
+    sweep, sweepTakesDraws, smallNodeKernel(l),
+        {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
+          tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l),
+          tinyNodeKernel<7, 16>(l)},
+         {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
+          tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
+         {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)},
+         {tinyNodeKernel<1, 48>(l), tinyNodeKernel<2, 48>(l), tinyNodeKernel<3, 48>(l)}},
+        {presortedKernels<1>(l), presortedKernels<2>(l)},
+        {presortedCounts<1>(l), presortedCounts<2>(l)}, presortedWideKernels(l),
+        {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
+        {segmentKernels<4>(ctx, l), segmentKernels<8>(ctx, l)}, partitionKernel(ctx),
+#if defined(TA_HAVE_AVX2_KERNEL)
+        detail::cpuHasAvx512Presorted() ? &detail::listOccupiedOfSeenAvx512
+                                        : &detail::listOccupiedOfSeen
+#else
+        nullptr
+#endif
+  };
 }
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};

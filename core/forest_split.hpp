@@ -46,8 +46,10 @@ constexpr uint32_t kKeyDrawsMask = 0xFFFF;
 constexpr int kEmptyCode = 256;
 constexpr int kHistogramRows = 257;
 // The occupied codes' lists end in this many kEmptyCode entries (the sweeps take codes in
-// groups of 4 or 8): a list needs 256 + kOccupiedPadding slots.
+// groups of 4 or 8). A list takes kOccupiedListSize slots: listOccupiedOfSeenAvx512 stores 32
+// codes at a time.
 constexpr int kOccupiedPadding = 8;
+constexpr int kOccupiedListSize = 256 + 32;
 
 struct NodeClasses {
   const int32_t* count;  // per class, zero padded to the kernel's lane count
@@ -1090,6 +1092,31 @@ __attribute__((TA_PRESORTED_TARGET, always_inline)) inline __m512i byteLanes() {
                          44, 43, 42, 41, 40, 39, 38, 37, 36, 35, 34, 33, 32, 31, 30, 29, 28, 27, 26,
                          25, 24, 23, 22, 21, 20, 19, 18, 17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6,
                          5, 4, 3, 2, 1, 0);
+}
+
+// listOccupiedOfSeen with AVX-512 VBMI2: 64 codes a step, the occupied ones' numbers compressed
+// out of registers of 32 words (no table of positions, no loop over bytes of the mask).
+__attribute__((TA_PRESORTED_TARGET)) inline int listOccupiedOfSeenAvx512(uint8_t* seen, int bins,
+                                                                         uint16_t* codes) {
+  const __m512i wordLanes = _mm512_cvtepu8_epi16(_mm512_castsi512_si256(byteLanes()));
+  int n = 0;
+  for (int b = 0; b < bins; b += 64) {
+    void* at = seen + b;
+    const __m512i bytes = _mm512_loadu_si512(at);
+    uint64_t occupied = _mm512_test_epi8_mask(bytes, bytes);
+    _mm512_storeu_si512(at, _mm512_setzero_si512());
+    if (bins - b < 64) occupied &= (uint64_t(1) << (bins - b)) - 1;
+#pragma GCC unroll 2
+    for (int h = 0; h < 2; ++h) {
+      const __mmask32 half = __mmask32(occupied >> (32 * h));
+      const __m512i numbers = _mm512_add_epi16(wordLanes, _mm512_set1_epi16(int16_t(b + 32 * h)));
+      _mm512_storeu_si512(codes + n, _mm512_maskz_compress_epi16(half, numbers));
+      n += __builtin_popcount(half);
+    }
+  }
+  for (int i = 0; i < kOccupiedPadding; ++i)
+    codes[n + i] = kEmptyCode;
+  return n;
 }
 
 // The first `count` bytes of `low` followed by those of `high`, the first 64 of them.

@@ -85,8 +85,7 @@ Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel, double floor 
   }
   const Node node = nodeOf(rows, L);
   // Both ways of listing the occupied codes give the same list.
-  uint16_t codes[256 + ta::detail::kOccupiedPadding],
-      codesOfDraws[256 + ta::detail::kOccupiedPadding];
+  uint16_t codes[ta::detail::kOccupiedListSize], codesOfDraws[ta::detail::kOccupiedListSize];
   const int n = ta::detail::listOccupied(occupied, codes);
   EXPECT_EQ(ta::detail::listOccupied(binDraws.data(), 256, codesOfDraws), n);
   EXPECT_TRUE(std::equal(codes, codes + n + ta::detail::kOccupiedPadding, codesOfDraws));
@@ -100,6 +99,21 @@ Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel, double floor 
     EXPECT_EQ(ta::detail::listOccupiedOfSeen(seen.data(), 256, codesOfDraws), n);
     EXPECT_TRUE(std::equal(codes, codes + n + ta::detail::kOccupiedPadding, codesOfDraws));
     EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](uint8_t v) { return v == 0; }));
+    if (ta::detail::cpuHasAvx512Presorted()) {
+      // Every count of bins from the largest code on: a last step of 1 to 64 codes.
+      const int bins =
+          1 + std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+                return a.code < b.code;
+              })->code;
+      for (int b = bins; b <= 256; b += 1 + b % 7) {
+        for (const Row& r : rows)
+          seen[size_t(r.code)] = 0xFF;
+        std::fill(codesOfDraws, codesOfDraws + ta::detail::kOccupiedListSize, uint16_t(0xABCD));
+        EXPECT_EQ(ta::detail::listOccupiedOfSeenAvx512(seen.data(), b, codesOfDraws), n) << b;
+        EXPECT_TRUE(std::equal(codes, codes + n + ta::detail::kOccupiedPadding, codesOfDraws));
+        EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](uint8_t v) { return v == 0; }));
+      }
+    }
   }
   // The AVX-512 sweep takes the left draws from the histogram's lanes: its caller leaves binDraws
   // zero.
