@@ -383,7 +383,7 @@ class TreeGrower {
     return true;
   }
 
-  // A node of two rows of two classes, the most common node that splits: the first candidate
+  // A node of two rows of two classes, the commonest size of node that splits: the first candidate
   // whose codes of them differ splits it into two pure leaves, the lower code going left, which
   // is what processNode finds (its score is the node's total: nothing can beat it), without the
   // node's passes over its rows. False, having drawn nothing, if processNode has more to do:
@@ -1193,6 +1193,7 @@ class TreeGrower {
 
   using PartitionKernel = detail::PartitionedNode (*)(const uint8_t*, int, uint32_t*, uint32_t*,
                                                       uint32_t, uint32_t*, uint32_t*);
+  using ListSeenKernel = int (*)(uint8_t* seen, int bins, uint16_t* codes);
   // Null without AVX-512, or when a row number does not fit the gather's 32-bit offsets.
   static PartitionKernel partitionKernel(const TrainContext& ctx) {
 #if defined(TA_HAVE_AVX2_KERNEL)
@@ -1230,8 +1231,8 @@ class TreeGrower {
         presortedSegments;
     // [segments of 4, 8 lanes][registers - 1]
     std::array<SegmentKernel, kMostSegmentRegisters> segmentScore[2];
-    PartitionKernel partition;                                  // null: no AVX-512, the scalar loop
-    int (*listSeen)(uint8_t* seen, int bins, uint16_t* codes);  // listOccupiedOfSeen's fastest
+    PartitionKernel partition;  // null: no AVX-512, the scalar loop
+    ListSeenKernel listSeen;    // the fastest listOccupiedOfSeen; null: no AVX2
   };
 
  private:
@@ -1250,26 +1251,30 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
 #else
   const bool sweepTakesDraws = true;
 #endif
-  return {
-    sweep, sweepTakesDraws, smallNodeKernel(l),
-        {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
-          tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l),
-          tinyNodeKernel<7, 16>(l)},
-         {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
-          tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
-         {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)},
-         {tinyNodeKernel<1, 48>(l), tinyNodeKernel<2, 48>(l), tinyNodeKernel<3, 48>(l)}},
-        {presortedKernels<1>(l), presortedKernels<2>(l)},
-        {presortedCounts<1>(l), presortedCounts<2>(l)}, presortedWideKernels(l),
-        {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
-        {segmentKernels<4>(ctx, l), segmentKernels<8>(ctx, l)}, partitionKernel(ctx),
 #if defined(TA_HAVE_AVX2_KERNEL)
-        detail::cpuHasAvx512Presorted() ? &detail::listOccupiedOfSeenAvx512
-                                        : &detail::listOccupiedOfSeen
+  const ListSeenKernel listSeen = detail::cpuHasAvx512Presorted()
+                                      ? &detail::listOccupiedOfSeenAvx512
+                                      : &detail::listOccupiedOfSeen;
 #else
-        nullptr
+  const ListSeenKernel listSeen = nullptr;  // the sweeps here take binDraws
 #endif
-  };
+  return {sweep,
+          sweepTakesDraws,
+          smallNodeKernel(l),
+          {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
+            tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l),
+            tinyNodeKernel<7, 16>(l)},
+           {tinyNodeKernel<1, 32>(l), tinyNodeKernel<2, 32>(l), tinyNodeKernel<3, 32>(l),
+            tinyNodeKernel<4, 32>(l), tinyNodeKernel<5, 32>(l), tinyNodeKernel<6, 32>(l)},
+           {tinyNodeKernel<1, 64>(l), tinyNodeKernel<2, 64>(l), tinyNodeKernel<3, 64>(l)},
+           {tinyNodeKernel<1, 48>(l), tinyNodeKernel<2, 48>(l), tinyNodeKernel<3, 48>(l)}},
+          {presortedKernels<1>(l), presortedKernels<2>(l)},
+          {presortedCounts<1>(l), presortedCounts<2>(l)},
+          presortedWideKernels(l),
+          {presortedSegmentsOf<1>(l), presortedSegmentsOf<2>(l)},
+          {segmentKernels<4>(ctx, l), segmentKernels<8>(ctx, l)},
+          partitionKernel(ctx),
+          listSeen};
 }
 
 constexpr char kMagic[8] = {'T', 'A', 'F', 'O', 'R', 'E', 'S', 'T'};
