@@ -366,8 +366,9 @@ TEST(ForestSplit, HistogramSweepTakesTheSequentialRecord) {
 // search, whose floor rises from candidate to candidate.
 template <int L>
 void expectBatchIsSequential(ta::Rng& rng, int trial) {
+  constexpr int kMostBatch = 7;  // the forest's, for nodes of up to 16 rows; 6 for more
   const int m = 1 + int(rng.below(uint32_t(ta::detail::kTinyNode)));
-  const int batch = m <= 16 ? 7 : 6;
+  const int batch = m <= 16 ? kMostBatch : kMostBatch - 1;
   const int classes = 2 + int(rng.below(uint32_t(L - 1)));
   const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
   std::vector<Row> node = randomNode(rng, m, codes, classes);
@@ -380,18 +381,18 @@ void expectBatchIsSequential(ta::Rng& rng, int trial) {
   const TinyColumns t = tinyColumns(candidates);
   const Node counts = nodeOf(node, L);
   const double start = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
-  ta::detail::TinyNodeScores scores[7];
+  ta::detail::TinyNodeScores scores[kMostBatch];
   const auto score = [&](auto kernel) {
     kernel(t.pointers.data(), t.idx.data(), t.classDraws.data(), m, counts.classes, start, scores);
   };
   if (m <= 16)
-    score(ta::detail::scoreTinyNodeAvx512<L, 7, 16>);
+    score(ta::detail::scoreTinyNodeAvx512<L, kMostBatch, 16>);
   else if (m <= 32)
-    score(ta::detail::scoreTinyNodeAvx512<L, 6, 32>);
+    score(ta::detail::scoreTinyNodeAvx512<L, kMostBatch - 1, 32>);
   else if (m <= 48)
-    score(ta::detail::scoreTinyNodeAvx512<L, 6, 48>);
+    score(ta::detail::scoreTinyNodeAvx512<L, kMostBatch - 1, 48>);
   else
-    score(ta::detail::scoreTinyNodeAvx512<L, 6, 64>);
+    score(ta::detail::scoreTinyNodeAvx512<L, kMostBatch - 1, 64>);
   Record got{-1, -1, start};
   for (int b = 0; b < batch; ++b)
     takeLanes(scores[b], 0, ta::detail::kTinyNode, b, got);
