@@ -127,6 +127,25 @@ if(TOUCHAFFECT_BUILD_TESTS)
       TOUCHAFFECT_BINARY="${TOUCHAFFECT_BINARY_PATH}")
     gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
   endforeach()
+
+  # tests/system/: the built binary run as a user would, on broken inputs and faults. Only
+  # the binary and the harness: no library of ours is linked.
+  file(GLOB SYSTEM_TEST_SOURCES CONFIGURE_DEPENDS tests/system/test_*.cpp)
+  foreach(src ${SYSTEM_TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main Threads::Threads)
+    target_compile_options(${name} PRIVATE ${TOUCHAFFECT_WARNINGS})
+    target_compile_definitions(${name} PRIVATE
+      TOUCHAFFECT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      TOUCHAFFECT_BINARY="${TOUCHAFFECT_BINARY_PATH}")
+    if(TARGET touchaffect)
+      add_dependencies(${name} touchaffect)
+    endif()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS system)
+  endforeach()
 endif()
 
 if(TOUCHAFFECT_BUILD_BENCH)
