@@ -140,6 +140,9 @@ if(TOUCHAFFECT_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE
       TOUCHAFFECT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       TOUCHAFFECT_BINARY="${TOUCHAFFECT_BINARY_PATH}")
+    if(TOUCHAFFECT_SANITIZE)
+      target_compile_definitions(${name} PRIVATE TOUCHAFFECT_SANITIZED)
+    endif()
     if(TARGET touchaffect)
       add_dependencies(${name} touchaffect)
     endif()

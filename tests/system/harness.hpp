@@ -89,8 +89,10 @@ inline Outcome runTouchaffect(const std::vector<std::string>& args, const fs::pa
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::setpgid(0, 0);
+#ifndef TOUCHAFFECT_SANITIZED  // ASan and TSan reserve terabytes of address space for shadow memory
     rlimit as{limits.addressSpaceMb << 20, limits.addressSpaceMb << 20};
     ::setrlimit(RLIMIT_AS, &as);
+#endif
     const int in = ::open(limits.stdinPath.c_str(), O_RDONLY);
     const int out = ::open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
