@@ -1,7 +1,7 @@
 // `touchaffect cv [STUDY] --label emotion|gesture --mode pooled|individual|lopo`: cross-validated
-// accuracy of the Random Forest on the paper's features (METHOD.md section 5), with a progress
-// bar on stderr. Hidden: `--features-csv FILE [--fold-col COL]` runs on a feature table (the one
-// `touchaffect features` writes, or make_synth.py's) with its stored folds, for
+// accuracy of the Random Forest on the paper's features (docs/method.md#cross-validation), with a
+// progress bar on stderr. Hidden: `--features-csv FILE [--fold-col COL]` runs on a feature table
+// (the one `touchaffect features` writes, or make_synth.py's) with its stored folds, for
 // bench/compare_peers.sh.
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // `touchaffect evaluate --confusion FILE.csv [--loss-matrix L.csv] [--json]`: the expected-loss
-// tables and baselines of METHOD.md section 6 for an external 9x9 confusion matrix of counts, so a
-// published matrix can be analysed without the data.
+// tables and baselines of docs/method.md#losses for an external 9x9 confusion matrix of counts, so
+// a published matrix can be analysed without the data.
 #include <iostream>
 
 #include "app/command.hpp"

@@ -285,8 +285,8 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
         result.participantAccuracy[size_t(p)] = double(ok[size_t(p)]) / double(all[size_t(p)]);
   }
   if (options.mode == CvMode::Individual) {
-    // METHOD.md section 5: average of the row-normalised per-participant matrices, each row
-    // averaged over the participants that have samples of that class.
+    // docs/method.md#cross-validation: average of the row-normalised per-participant matrices, each
+    // row averaged over the participants that have samples of that class.
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(c, c);
     Eigen::VectorXd rows = Eigen::VectorXd::Zero(c);
     for (const Eigen::MatrixXd& m : perParticipant) {

@@ -1,6 +1,6 @@
 #pragma once
-// Cross-validation protocols of METHOD.md section 5: pooled, individual, leave-one-participant-out,
-// and train-on-the-rest/test-on-these. Every probability is out-of-fold.
+// Cross-validation protocols of docs/method.md#cross-validation: pooled, individual,
+// leave-one-participant-out, and train-on-the-rest/test-on-these. Every probability is out-of-fold.
 #include <Eigen/Core>
 #include <string>
 #include <vector>

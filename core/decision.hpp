@@ -1,6 +1,7 @@
 #pragma once
-// Decision rules on out-of-fold probabilities (argmax and minimum expected loss, METHOD.md
-// section 8) and emotion subsets (positive valence only, high arousal only, arbitrary lists).
+// Decision rules on out-of-fold probabilities (argmax and minimum expected loss,
+// docs/method.md#decision-rules) and emotion subsets (positive valence only, high arousal only,
+// arbitrary lists).
 #include <Eigen/Core>
 #include <string>
 #include <vector>

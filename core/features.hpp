@@ -1,5 +1,6 @@
 #pragma once
-// METHOD.md section 3: 8 features per signal, top-3 pressure channels by variance, 3 accel axes.
+// docs/method.md#features: 8 features per signal, top-3 pressure channels by variance, 3 accel
+// axes.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -38,7 +39,7 @@ struct FeatureOptions {
   }
 };
 
-// The 8 features of one signal, in METHOD.md order:
+// The 8 features of one signal, in docs/method.md#features order:
 // mean, median, variance, min, max, total variation, FFT peak, FFT peak frequency (Hz).
 std::array<float, 8> signalFeatures(const float* signal, int64_t length, int64_t stride,
                                     double sampleRate, const FeatureOptions& options);

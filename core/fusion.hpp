@@ -1,5 +1,5 @@
 #pragma once
-// METHOD.md section 7: fusing gesture information into affect recognition.
+// docs/method.md#fusion: fusing gesture information into affect recognition.
 //   Eq. 1  P_E(G)(e_i | x) = sum_j P_{E|G}(e_i | g_j) P_G(g_j | x)
 //   Eq. 2  P_E(e_i | x) = alpha P_E(RF)(e_i | x) + (1 - alpha) P_E(G)(e_i | x)
 // The cache holds out-of-fold distributions from the same folds, so re-fusing at a new alpha

@@ -1,8 +1,8 @@
 #pragma once
 // Features for dense pressure grids (HAART's 10x10), in the spirit of Cang et al. (ICMI 2015):
 // per-frame series (frame sum, contact area, max taxel, pressure centroid x/y and its motion, ...)
-// each summarised with the 8 METHOD.md signal features, plus contact-rhythm, spectral, footprint
-// and location features. docs/haart.md lists every column and why it is there.
+// each summarised with the 8 signal features of docs/method.md#features, plus contact-rhythm,
+// spectral, footprint and location features. docs/haart.md lists every column and why it is there.
 //
 // FeatureSet::Grid and FeatureSet::PaperAndGrid in core/features.hpp dispatch here. The functions
 // also work on a study without a grid layout (a single row of channels is taken as a 1 x N grid).

@@ -60,7 +60,7 @@ struct LiveOptions {
   double windowSeconds = 0;      // features over the last this many seconds; 0 = the whole touch
   double minTouchSeconds = 0.2;  // no probabilities before the touch is this long
   int updateEvery = 1;           // recompute every N frames of a touch (1 = every frame)
-  double alpha = 1.0;            // METHOD.md Eq. 2 weight of direct affect; < 1 needs canFuse()
+  double alpha = 1.0;            // alpha of docs/method.md#fusion; < 1 needs canFuse()
   int64_t maxTouchFrames = 0;    // memory bound for very long touches; 0 = 120 s at the model rate
 };
 

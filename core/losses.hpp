@@ -1,5 +1,5 @@
 #pragma once
-// METHOD.md section 6: losses on the affect grid, expected loss per emotion, the class-frequency,
+// docs/method.md#losses: losses on the affect grid, expected loss per emotion, the class-frequency,
 // chance and worst-case baselines, the near-miss analysis and the confusion-grid layout.
 //
 // Convention used everywhere in this header: a loss matrix has rows = TRUE class i and

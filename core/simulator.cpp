@@ -22,7 +22,7 @@ using namespace ta::sim;
 using sim::deriveSeed;
 using sim::Rng;  // the model's distributions, not the bare stream ta::Rng
 
-// METHOD.md section 1: recorded instances per emotion e1..e9 over 31 participants.
+// docs/method.md#study: recorded instances per emotion e1..e9 over 31 participants.
 constexpr double kPaperEmotionCounts[9] = {223, 308, 337, 210, 275, 353, 237, 233, 298};
 constexpr int kPaperParticipants = 31;
 

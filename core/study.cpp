@@ -41,7 +41,8 @@ int Study::participantIndex(const std::string& id) const {
 }
 
 std::vector<Emotion> affectGridEmotions() {
-  // METHOD.md section 2: rows high/medium/low arousal, columns negative/neutral/positive valence.
+  // docs/method.md#affect-grid: rows high/medium/low arousal, columns negative/neutral/positive
+  // valence.
   return {
       {"distressed", "e1", -1, 1}, {"aroused", "e2", 0, 1}, {"excited", "e3", 1, 1},
       {"miserable", "e4", -1, 0},  {"neutral", "e5", 0, 0}, {"pleased", "e6", 1, 0},

@@ -35,7 +35,8 @@ struct SensorLayout {
 struct Emotion {
   std::string name;  // e.g. "distressed"
   std::string code;  // e.g. "e1"
-  // Affect-grid coordinates (METHOD.md section 2): valence -1/0/+1 (column), arousal +1/0/-1 (row).
+  // Affect-grid coordinates (docs/method.md#affect-grid): valence -1/0/+1 (column), arousal
+  // +1/0/-1 (row).
   int valence = 0;
   int arousal = 0;
 };
@@ -83,7 +84,7 @@ struct Study {
   std::string description;  // provenance: where it came from, which generator/settings
   SensorLayout layout;
   std::vector<Emotion> emotions;      // may be empty (HAART has no emotion labels)
-  bool emotionsOnAffectGrid = false;  // the 9 emotions of METHOD.md, in e1..e9 order
+  bool emotionsOnAffectGrid = false;  // the 9 emotions of docs/method.md, in e1..e9 order
   std::vector<std::string> gestures;
   std::vector<std::string> participants;  // ids, e.g. "P01"
   std::vector<Trial> trials;
@@ -95,7 +96,7 @@ struct Study {
   int participantIndex(const std::string& id) const;      // -1 if unknown
 };
 
-// The vocabularies of METHOD.md.
+// The vocabularies of docs/method.md (affect grid, gestures).
 std::vector<Emotion> affectGridEmotions();         // e1..e9 with grid coordinates
 const std::vector<std::string>& paperGestures();   // the 26 recorded gestures, upper case
 const std::vector<std::string>& surveyGestures();  // the 30 surveyed: the 26 plus 4 dropped

@@ -26,7 +26,7 @@ Eigen::MatrixXd readMatrixCsv(const std::string& path, const MatrixCsvOptions& o
 
 struct LossCsvOptions {
   int size = 9;
-  bool normalise = true;  // scale so the largest entry is 1 (METHOD.md: every loss has max 1)
+  bool normalise = true;  // scale so the largest entry is 1 (docs/method.md#losses: max 1)
   std::string key;        // the loss's key in reports; empty = "custom"
 };
 // A user loss: loss(i, j) = cost of deciding j when the truth is i. Rejects an all-zero matrix

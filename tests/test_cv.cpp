@@ -1,4 +1,4 @@
-// Cross-validation protocols (METHOD.md section 5) and fold stratification.
+// Cross-validation protocols (docs/method.md#cross-validation) and fold stratification.
 #include <gtest/gtest.h>
 
 #include <cmath>

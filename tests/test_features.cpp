@@ -1,4 +1,4 @@
-// Features of METHOD.md section 3, checked against values computed by hand.
+// Features of docs/method.md#features, checked against values computed by hand.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -222,7 +222,7 @@ TEST(ExtractFeatures, DeterministicForAnyThreadCount) {
 
 // ---------------------------------------------------------------------------------------------
 // The fast paths (integer channel sums, counting and radix medians, interleaved moments, the
-// magnitude prefilter) against a plain reference written as METHOD.md section 3 reads.
+// magnitude prefilter) against a plain reference written as docs/method.md#features reads.
 namespace reference {
 
 struct Peak {

@@ -1,4 +1,4 @@
-// Fusion (METHOD.md section 7), the minimum-expected-loss decision rule and emotion subsets,
+// Fusion (docs/method.md#fusion), the minimum-expected-loss decision rule and emotion subsets,
 // checked against hand computations.
 #include <gtest/gtest.h>
 

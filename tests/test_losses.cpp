@@ -1,5 +1,5 @@
 // Loss tables, baselines, near misses and the confusion grid against hand-computed values
-// (METHOD.md section 6 check values), and the user loss-matrix CSV reader.
+// (docs/method.md#losses check values), and the user loss-matrix CSV reader.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
