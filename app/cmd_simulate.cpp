@@ -22,7 +22,7 @@ struct SimulateArgs {
   std::string output;
   int compression = 0;
   bool quiet = false;
-  StreamPlayOptions stream;  // --stream ADDRESS: play the trials live (issue 9, docs/live.md)
+  StreamPlayOptions stream;  // --stream ADDRESS: play the trials live (docs/live.md)
 };
 
 void runSimulate(const SimulateArgs& args) {

@@ -334,7 +334,7 @@ void App::drawInteractive(const views::ViewContext& ctx) {
       }
       ImGui::EndTabItem();
     }
-    // Live mode (issue 9): stream frames in, recognise while the touch happens.
+    // Live mode (docs/live.md): stream frames in, recognise while the touch happens.
     if (ImGui::BeginTabItem("Live", nullptr, flags("live"))) {
       ImGui::BeginChild("live", ImVec2(0, 0), true);
       drawView(ctx, "live");

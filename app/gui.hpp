@@ -96,7 +96,7 @@ class App {
   views::LossView losses_;
   views::FusionView fusion_;
   views::TrainingView training_;
-  LivePanel live_;            // Live mode (issue 9): app/live_panel.hpp
+  LivePanel live_;            // Live mode: app/live_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)
   std::shared_ptr<const views::LiveSnapshot> injectedLive_;
   std::shared_ptr<const EarlyRecognitionResult> injectedEarly_;

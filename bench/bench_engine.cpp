@@ -1,5 +1,5 @@
 // Engine benchmarks: feature extraction of a default-size study, forest training, CV.
-// Issue 4 targets: features of the full default study <= 0.1 s on 2 threads (BM_ExtractFeatures
+// Targets: features of the full default study <= 0.1 s on 2 threads (BM_ExtractFeatures
 // with threads 2); forest/CV speed is compared against the peers by bench/compare_peers.sh.
 #include <benchmark/benchmark.h>
 

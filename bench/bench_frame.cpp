@@ -1,5 +1,5 @@
-// Frame time of the app at 1280x800, headless on Mesa llvmpipe (EGL), issue 6: "<= 16 ms a frame
-// while a forest trains". One app on the simulated default study renders every tab of the
+// Frame time of the app at 1280x800, headless on Mesa llvmpipe (EGL); the target is <= 16 ms a
+// frame while a forest trains. One app on the simulated default study renders every tab of the
 // interactive layout (and the dashboard) with the background trainer idle, then the same while
 // the trainer runs the default analysis (500 trees, 10-fold, pooled + individual + gestures).
 // A frame = beginFrame + App::frame + endFrame + glFinish (the rasteriser's work included).
@@ -161,8 +161,8 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
 // The heat map alone: the FSR map's own request at 1280x800 (captured from the app) rendered
 // with new readings every iteration, + glFinish. "coarse" is what the view uses (the field on
 // a grid every sigma/6, then the colour pass at the on-screen size); "per_pixel_half" is the
-// view's previous configuration, the peer: the Gaussians evaluated at every pixel of a texture
-// of half the on-screen size (magnified by ImGui).
+// peer: the Gaussians evaluated at every pixel of a texture of half the on-screen size
+// (magnified by ImGui).
 views::HeatmapRequest heatmapTemplate;
 
 void heatmapBench(benchmark::State& state, bool perPixel) {
@@ -170,7 +170,7 @@ void heatmapBench(benchmark::State& state, bool perPixel) {
   p.beginFrame(0);  // a current context and a frame to render inside, as in the app
   views::HeatmapRenderer renderer;
   views::HeatmapRequest r = heatmapTemplate;
-  if (perPixel) {  // the previous single pass: Gaussians at every pixel of a half-size texture
+  if (perPixel) {  // the peer: Gaussians at every pixel of a half-size texture
     r.fieldPitch = 0;
     r.width = std::max(8, r.width / 2);
     r.height = std::max(8, r.height / 2);

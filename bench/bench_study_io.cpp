@@ -1,7 +1,7 @@
 // Study file I/O at the paper's full size: 2,474 trials, durations of mean 8.8 s / sd 4.8 s at
 // 50 Hz, 56 FSRs + a 3-axis accelerometer (about 1.1 M samples, 260 MB of float32). The study is
 // random (this benchmark does not depend on the simulator), generated once and saved to /tmp.
-// Target (issue 2): loadStudy under 1 s. Also: saving, gzip-compressed files, and CSV import
+// Target: loadStudy under 1 s. Also: saving, gzip-compressed files, and CSV import
 // throughput on a 100-trial subset.
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Helper of compare_peers.sh: `record` turns one run into a JSON line, `table` prints the table."""
+"""For compare_peers.sh: `record` turns one run into a JSON line, `table` prints the table."""
 import json
 import re
 import sys

@@ -2,7 +2,7 @@
 # The whole headless export, timed: simulate the default study, train and evaluate (affect pooled,
 # affect per participant, gestures; 10-fold CV), the live view's demo (a 100-tree live model, the
 # virtual robot's replay, 5-fold early recognition), render every view + the dashboard, write PNGs.
-# Targets (issue 6): whole export <= 5 s on 2 cores, rendering alone <= 0.5 s.
+# Targets: whole export <= 5 s on 2 cores, rendering alone <= 0.5 s.
 # Usage: bench/headless_export.sh [BUILD_DIR] [TREES...]   (default trees: 500 100 50)
 # The command prints its own breakdown (study / training+evaluation / live demo / rendering /
 # total), in wall seconds and in process CPU seconds (all threads); /usr/bin/time gives the process

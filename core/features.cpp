@@ -23,8 +23,8 @@
 
 #include "core/thread_pool.hpp"
 
-// The HAART helper's grid features: used once both its header and its source exist (checking the
-// .cpp too keeps the link working while only the header is committed).
+// The pressure-grid features (docs/haart.md): used when both their header and their source exist
+// (checking the .cpp too keeps the link working with the header alone).
 #if __has_include("core/grid_features.hpp") && __has_include("core/grid_features.cpp")
 #include "core/grid_features.hpp"
 #define TA_HAVE_GRID_FEATURES 1
@@ -442,8 +442,8 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
 // Spectral features.
 
 // Peak magnitude and its frequency over the one-sided spectrum, bins k = first..n/2 with
-// bin k = (re[k], im[k]) given by `bin`. Ties: lowest k. The magnitude is std::abs (hypotf) as
-// it always was, but only evaluated on the bins whose squared magnitude is within 1e-4 of the
+// bin k = (re[k], im[k]) given by `bin`. Ties: lowest k. The magnitude is std::abs (hypotf),
+// evaluated only on the bins whose squared magnitude is within 1e-4 of the
 // largest: every bin that could hold the largest hypotf (1 ulp ~ 1.2e-7) is among them.
 template <typename Bin>
 void spectralPeak(int64_t n, double sampleRate, const FeatureOptions& options, Workspace& ws,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer and fuzzing jobs of CI (issue 8). Three steps, each timed:
+# The sanitizer and fuzzing jobs of CI (docs/reliability.md). Three steps, each timed:
 #   1. ASan+UBSan: build the test executables into build-asan (-DTOUCHAFFECT_SANITIZE=address) and
 #      run the whole suite (ctest), including the fuzz-regression replay.
 #   2. TSan: build the concurrency, determinism, GUI-trainer and live (loopback streaming) tests

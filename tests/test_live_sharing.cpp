@@ -1,4 +1,4 @@
-// The live demo's shared work (issue 6): features computed once and handed to the live model's
+// The live demo's shared work (docs/app.md): features computed once and handed to the live model's
 // training and the early-recognition CV, and the prefixes' features computed trial by trial, give
 // exactly what the straightforward computations give; the CV stays out-of-fold.
 #include <gtest/gtest.h>

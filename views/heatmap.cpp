@@ -81,8 +81,8 @@ ImTextureID textureId(unsigned texture) {
 FieldGrid fieldGridFor(const HeatmapRequest& r) {
   // Bilinear interpolation of a Gaussian of radius s sampled every h is off by up to about
   // h^2 / (8 s^2) of its height along each axis: at h = s/6 the colours stay within 7/255 of a
-  // per-pixel evaluation (tests/test_gui_heatmap.cpp), as close as the previous half-resolution
-  // per-pixel rendering magnified by ImGui was.
+  // per-pixel evaluation (tests/test_gui_heatmap.cpp), as close as a half-resolution per-pixel
+  // rendering magnified by ImGui.
   if (r.fieldPitch <= 0) return {r.width, r.height};
   const double pitch = std::max(1e-9, double(r.sigma) * double(r.fieldPitch));
   auto cells = [&](double extent, int limit) {

@@ -7,7 +7,7 @@
 // magnifies it bilinearly at the requested (on-screen) resolution and applies the colour map and
 // the body mask per pixel. The field is smooth at that scale, so the picture matches a per-pixel
 // evaluation (within 7/255, tests/test_gui_heatmap.cpp) for ~1/8 of its Gaussian evaluations
-// (half those of the previous per-pixel pass at half resolution; bench/bench_frame BM_Heatmap).
+// (half those of a per-pixel pass at half resolution; bench/bench_frame BM_Heatmap).
 #include <imgui.h>
 
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// The Live view (issue 9): the FSR map showing the incoming frames, the decided emotion on the
+// The Live view (docs/live.md): the FSR map showing the incoming frames, the decided emotion on the
 // affect grid with its near-miss neighbourhood, emotion and gesture probability bars, the
 // probability history of the current touch, recent decisions, stream health and latency, and the
 // "how early can it tell?" chart. Draws only from an immutable LiveSnapshot.
