@@ -16,17 +16,11 @@
 //   identical for any thread count.
 #include "core/forest.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -1766,51 +1760,6 @@ Forest Forest::deserialize(const std::string& bytes, const std::string& source) 
   if (r.remaining() != 0)
     throw InputError(source, std::to_string(r.remaining()) + " unexpected bytes after the trees");
   return forest;
-}
-
-void Forest::save(const std::string& path) const {
-  const std::string bytes = serialize();
-  // core has no io dependency: write beside the target, fsync, then rename over it (atomic on
-  // POSIX; the fsyncs make it survive a power cut, not only a killed process).
-  const std::string temp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(uint64_t(this) & 0xFFFFFF);
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + temp + ": " + std::strerror(errno));
-  size_t written = 0;
-  bool ok = true;
-  while (ok && written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    ok = n > 0;
-    if (ok) written += size_t(n);
-  }
-  const int error = ok ? 0 : errno;
-  ok = ok && ::fsync(fd) == 0;
-  ok = (::close(fd) == 0) && ok;
-  if (!ok) {
-    ::unlink(temp.c_str());
-    throw std::runtime_error("cannot write " + temp + ": " + std::strerror(error ? error : errno));
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int renameError = errno;
-    ::unlink(temp.c_str());
-    throw std::runtime_error("cannot rename " + temp + " to " + path + ": " +
-                             std::strerror(renameError));
-  }
-  const std::string dir = std::filesystem::path(path).parent_path().string();
-  const int dirFd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dirFd >= 0) {
-    ::fsync(dirFd);
-    ::close(dirFd);
-  }
-}
-
-Forest Forest::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the forest file");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path, "cannot read the forest file");
-  return deserialize(bytes, path);
 }
 
 }  // namespace ta

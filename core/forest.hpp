@@ -111,9 +111,8 @@ class Forest {
   std::vector<double> impurityImportance() const;     // mean decrease in Gini, per feature
   std::vector<double> permutationImportance() const;  // OOB accuracy drop; empty unless computeOob
 
-  // Versioned binary file; load rejects corrupt, truncated or foreign files with InputError.
-  void save(const std::string& path) const;  // atomic
-  static Forest load(const std::string& path);
+  // Versioned binary form (io/forest_file.hpp writes and reads it as a file); deserialize rejects
+  // corrupt, truncated or foreign bytes with InputError naming `source`.
   std::string serialize() const;
   static Forest deserialize(const std::string& bytes, const std::string& source);
 

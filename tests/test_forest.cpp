@@ -13,6 +13,7 @@
 #include "core/forest.hpp"
 #include "core/random.hpp"
 #include "core/thread_pool.hpp"
+#include "io/forest_file.hpp"
 
 namespace {
 
@@ -272,8 +273,8 @@ class ForestFile : public ::testing::Test {
 
 TEST_F(ForestFile, RoundTripGivesIdenticalPredictions) {
   const std::string path = (dir_ / "model.taf").string();
-  forest_.save(path);
-  const ta::Forest loaded = ta::Forest::load(path);
+  ta::io::saveForest(forest_, path);
+  const ta::Forest loaded = ta::io::loadForest(path);
   EXPECT_TRUE(
       (loaded.predictProbabilities(x_).array() == forest_.predictProbabilities(x_).array()).all());
   EXPECT_EQ(loaded.serialize(), bytes_);
@@ -300,7 +301,7 @@ TEST_F(ForestFile, CorruptFilesAreRejected) {
   // First tree's node count (after header 8+4*4+8+4 and 2 x 4 doubles of importances).
   const size_t firstTree = 8 + 4 + 4 + 4 + 4 + 8 + 4 + 4 * 8 * 2;
   expectRejected(patched(firstTree, 0x7FFFFFFF), "node count");
-  EXPECT_THROW(ta::Forest::load((dir_ / "missing.taf").string()), ta::InputError);
+  EXPECT_THROW(ta::io::loadForest((dir_ / "missing.taf").string()), ta::InputError);
 }
 
 // The same CSV and folds as ../shared/bench: our pooled 10-fold accuracy must agree with the
