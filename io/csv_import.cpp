@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 
 namespace ta::io {
@@ -145,7 +146,7 @@ void parallelFor(size_t count, int threads, Fn&& fn) {
 }  // namespace
 
 TrialCsv readTrialCsv(const std::string& path, double tolerance) {
-  CsvReader r = CsvReader::open(path);
+  CsvReader r = CsvReader::open(path, kMaxInputBytes, "trial recording (CSV)");
   if (!r.next())
     throw InputError(
         path + ":1",
@@ -268,7 +269,7 @@ void assignDefaultPositions(SensorLayout& layout) {
 }
 
 void readLayoutCsv(const std::string& path, SensorLayout& layout) {
-  CsvReader r = CsvReader::open(path);
+  CsvReader r = CsvReader::open(path, kMaxTableBytes, "layout (CSV)");
   if (!r.next())
     throw InputError(path + ":1", "empty layout file; expected a header 'channel,region,x,y,z'");
   const CsvHeader h(r);
@@ -305,7 +306,7 @@ void readLayoutCsv(const std::string& path, SensorLayout& layout) {
 Study importManifest(const std::string& manifestPath, const ImportOptions& options) {
   if (!(options.sampleRateTolerance >= 0))
     throw std::invalid_argument("importManifest: negative sample rate tolerance");
-  CsvReader r = CsvReader::open(manifestPath);
+  CsvReader r = CsvReader::open(manifestPath, kMaxInputBytes, "manifest (CSV)");
   if (!r.next())
     throw InputError(
         manifestPath + ":1",
@@ -462,7 +463,7 @@ Study importManifest(const std::string& manifestPath, const ImportOptions& optio
   if (!options.deriveVocabulary) extraGestures = options.surveyOnlyGestures;
   if (options.surveyPath) {
     const std::string& sp = *options.surveyPath;
-    CsvReader s = CsvReader::open(sp);
+    CsvReader s = CsvReader::open(sp, kMaxTableBytes, "survey (CSV)");
     if (!s.next())
       throw InputError(sp + ":1",
                        "empty survey; expected a header 'participant,emotion,gesture,rating'");

@@ -44,8 +44,9 @@ CsvReader::CsvReader(std::string path, std::string text)
   if (text_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;  // UTF-8 byte-order mark
 }
 
-CsvReader CsvReader::open(const std::string& path) {
-  return CsvReader(path, readFile(path));
+CsvReader CsvReader::open(const std::string& path, std::uint64_t maxBytes,
+                          const std::string& what) {
+  return CsvReader(path, readFile(path, maxBytes, what));
 }
 
 std::string CsvReader::where() const {

@@ -11,14 +11,18 @@
 #include <string_view>
 #include <vector>
 
+#include "io/atomic_file.hpp"
+
 namespace ta::io {
 
 class CsvReader {
  public:
   // `path` is only used in error messages; `text` is the whole file.
   CsvReader(std::string path, std::string text);
-  // Reads the file at `path` (InputError when it cannot be read).
-  static CsvReader open(const std::string& path);
+  // Reads the file at `path`, a regular file of at most `maxBytes` (InputError naming it, as a
+  // `what`, when it cannot be read, is not a regular file or is larger).
+  static CsvReader open(const std::string& path, std::uint64_t maxBytes = kMaxInputBytes,
+                        const std::string& what = "CSV file");
 
   // Advances to the next record; false at the end of the file. Throws InputError on a blank line
   // in the middle of the file or an unterminated quoted field.

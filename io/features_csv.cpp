@@ -67,7 +67,7 @@ bool isFeatureColumn(const std::string& name, int& index) {
 }  // namespace
 
 FeatureTable readFeaturesCsv(const std::string& path) {
-  CsvReader reader = CsvReader::open(path);
+  CsvReader reader = CsvReader::open(path, kMaxInputBytes, "feature table (CSV)");
   if (!reader.next()) throw InputError(path, "empty file: expected a header row");
   const CsvHeader header(reader);
   const int cParticipant = header.require("participant", reader);

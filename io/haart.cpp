@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 
 namespace ta::io {
@@ -85,6 +86,7 @@ bool isHaartFolder(const std::string& dir) {
 }
 
 std::string readGzipFile(const std::string& path) {
+  requireRegularFile(path, "HAART recording (.csv.gz)");
   gzFile file = gzopen(path.c_str(), "rb");
   if (!file) throw InputError(path, "cannot open the file");
   gzbuffer(file, 1 << 17);
@@ -100,6 +102,11 @@ std::string readGzipFile(const std::string& path) {
       throw InputError(path, "corrupt gzip data (" + message + ")");
     }
     if (n == 0) break;
+    if (out.size() + size_t(n) > kMaxInputBytes) {
+      gzclose(file);
+      throw InputError(path, "decompresses to more than " + std::to_string(kMaxInputBytes >> 20) +
+                                 " MiB, the limit for a HAART recording");
+    }
     out.append(buffer, size_t(n));
   }
   // gzread reports a stream cut short only through gzerror once it reaches the end.
@@ -208,7 +215,7 @@ Study loadHaart(const std::string& dir, const HaartOptions& options) {
   if (!fs::is_regular_file(manifestPath, ec))
     throw InputError(manifestPath, "missing: a HAART folder has a manifest.csv");
 
-  CsvReader reader = CsvReader::open(manifestPath);
+  CsvReader reader = CsvReader::open(manifestPath, kMaxInputBytes, "HAART manifest (CSV)");
   if (!reader.next()) throw InputError(manifestPath, "empty file; expected a header row");
   const CsvHeader header(reader);
   int col[7];

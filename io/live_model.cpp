@@ -200,7 +200,7 @@ void saveLiveModel(const LiveModel& model, const std::string& path) {
 }
 
 LiveModel loadLiveModel(const std::string& path) {
-  return deserializeLiveModel(readFile(path), path);
+  return deserializeLiveModel(readFile(path, kMaxInputBytes, "model bundle"), path);
 }
 
 }  // namespace ta::io

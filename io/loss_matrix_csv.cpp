@@ -116,7 +116,11 @@ Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
 }
 
 Eigen::MatrixXd readMatrixCsv(const std::string& path, const MatrixCsvOptions& options) {
-  return parseMatrixCsv(path, readFile(path), options);
+  return parseMatrixCsv(
+      path,
+      readFile(path, kMaxTableBytes,
+               options.what == "count" ? "confusion matrix (CSV)" : options.what + " matrix (CSV)"),
+      options);
 }
 
 Loss readLossMatrixCsv(const std::string& path, const LossCsvOptions& options) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_import.hpp"
 #include "io/csv_reader.hpp"
 #include "io/haart.hpp"
@@ -31,7 +32,36 @@ Study importManifestFolder(const fs::path& manifest) {
   return importManifest(manifest.string(), options);
 }
 
+// The recordings a manifest lists in its `file` column (relative to the manifest's folder).
+void addListedFiles(const fs::path& manifest, std::vector<std::string>& files) {
+  try {
+    CsvReader r = CsvReader::open(manifest.string(), kMaxInputBytes, "manifest (CSV)");
+    if (!r.next()) return;
+    const int column = CsvHeader(r).find("file");
+    if (column < 0) return;
+    while (r.next())
+      if (size_t(column) < r.size() && !r[size_t(column)].empty())
+        files.push_back(
+            (manifest.parent_path() / fs::path(std::string(r[size_t(column)]))).string());
+  } catch (const std::exception&) {
+    // openStudy reports what is wrong with the manifest.
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> studyFiles(const std::string& path) {
+  if (path.empty()) return {};
+  std::error_code ec;
+  const bool folder = fs::is_directory(path, ec);
+  if (!folder && !hasExtension(path, {".csv"})) return {path};
+  const fs::path manifest = folder ? fs::path(path) / "manifest.csv" : fs::path(path);
+  const fs::path dir = manifest.parent_path();
+  std::vector<std::string> files = {manifest.string(), (dir / "survey.csv").string(),
+                                    (dir / "layout.csv").string()};
+  addListedFiles(manifest, files);
+  return files;
+}
 
 Study openStudy(const std::string& path) {
   const fs::path p(path);
@@ -45,6 +75,7 @@ Study openStudy(const std::string& path) {
                      "directory without manifest.csv; expected a study folder with "
                      "manifest.csv (see docs/formats.md), a .csv manifest or a .h5 study file");
   }
+  requireRegularFile(path, "study (.h5 file, manifest .csv or folder)");
   if (hasExtension(p, {".h5", ".hdf5", ".he5"}) || looksLikeHdf5(path)) return loadStudy(path);
   if (hasExtension(p, {".csv"})) {
     if (p.filename() == "manifest.csv" && isHaartFolder(p.parent_path().string()))

@@ -65,7 +65,7 @@ void writePng(const std::string& path, const Image& image, const PngOptions& opt
 Image readPng(const std::string& path) {
   png_image img{};
   img.version = PNG_IMAGE_VERSION;
-  const std::string bytes = readFile(path);
+  const std::string bytes = readFile(path, kMaxInputBytes, "PNG image");
   if (!png_image_begin_read_from_memory(&img, bytes.data(), bytes.size()))
     throw InputError(path, std::string("not a readable PNG file (") + img.message + ")");
   img.format = PNG_FORMAT_RGBA;

@@ -80,15 +80,10 @@ std::string lossTableCsv(const LossTable& pooled, const LossTable* individual,
   return out;
 }
 
-std::vector<std::string> writeReportCsv(const Analysis& a, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create the directory: " + ec.message());
-  std::vector<std::string> written;
-  auto put = [&](const std::string& name, const std::string& body) {
-    const std::string path = (std::filesystem::path(dir) / name).string();
-    writeFileAtomically(path, body);
-    written.push_back(path);
+std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis& a) {
+  std::vector<std::pair<std::string, std::string>> tables;
+  auto put = [&](const std::string& name, std::string body) {
+    tables.emplace_back(name, std::move(body));
   };
   const std::vector<std::string> emotionCodes = codes(a.emotions);
 
@@ -153,6 +148,26 @@ std::vector<std::string> writeReportCsv(const Analysis& a, const std::string& di
     put("fusion_sweep.csv", sw);
     put("fusion_priors.csv",
         matrixCsv(a.priors->emotionGivenGesture, a.gestureLabels, emotionCodes, "gesture"));
+  }
+  return tables;
+}
+
+std::vector<std::string> writeReportCsv(const Analysis& a, const std::string& dir) {
+  std::error_code ec;
+  const bool created = !std::filesystem::exists(dir, ec);
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create the directory: " + ec.message());
+  std::vector<std::pair<std::string, std::string>> files = reportCsvTables(a);
+  std::vector<std::string> written;
+  for (auto& [name, body] : files) {
+    name = (std::filesystem::path(dir) / name).string();
+    written.push_back(name);
+  }
+  try {
+    writeFilesAtomically(files);  // all tables or none
+  } catch (...) {
+    if (created) std::filesystem::remove(dir, ec);  // only when left empty
+    throw;
   }
   return written;
 }

@@ -1,15 +1,19 @@
 #pragma once
-// `touchaffect report --csv DIR`: one CSV file per table of the report, each written atomically
+// `touchaffect report --csv DIR`: one CSV file per table of the report, written all or none
 // (io/atomic_file.hpp). Layouts are described in docs/report.md.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/analysis.hpp"
 
 namespace ta::io {
 
-// Creates `dir` if needed; returns the paths written, in a fixed order. Undefined values are
-// empty cells.
+// Every table as (file name, CSV text), in a fixed order. Undefined values are empty cells.
+std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis& analysis);
+
+// Creates `dir` if needed and writes every table into it, all or none (a failure leaves no table
+// and removes the directory it created); returns the paths written, in a fixed order.
 std::vector<std::string> writeReportCsv(const Analysis& analysis, const std::string& dir);
 
 // The CSV text of single tables (also used by tests).
