@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -97,8 +98,16 @@ struct Writer {
     if (status < 0) fail(std::string(what) + " " + name);
   }
 
+  // Creation properties without object time stamps: the same study gives the same bytes.
+  static Id untimed(hid_t propertyClass) {
+    Id p(H5Pcreate(propertyClass), H5Pclose);
+    H5Pset_obj_track_times(p, 0);
+    return p;
+  }
+
   Id group(hid_t loc, const std::string& name) const {
-    return Id(check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    Id gcpl = untimed(H5P_GROUP_CREATE);
+    return Id(check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT),
                     "cannot create group " + name),
               H5Gclose);
   }
@@ -142,7 +151,8 @@ struct Writer {
     Id type = stringType(longest);
     const size_t width = H5Tget_size(type);
     Id space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose);
-    Id d(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    Id dcpl = untimed(H5P_DATASET_CREATE);
+    Id d(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
                "cannot create dataset " + name),
          H5Dclose);
     if (values.empty()) return;
@@ -156,10 +166,10 @@ struct Writer {
   void array(hid_t loc, const std::string& name, hid_t fileType, hid_t memType,
              const std::vector<hsize_t>& dims, const T* data) const {
     Id space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose);
-    Id d(
-        check(H5Dcreate2(loc, name.c_str(), fileType, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-              "cannot create dataset " + name),
-        H5Dclose);
+    Id dcpl = untimed(H5P_DATASET_CREATE);
+    Id d(check(H5Dcreate2(loc, name.c_str(), fileType, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+               "cannot create dataset " + name),
+         H5Dclose);
     hsize_t n = 1;
     for (hsize_t x : dims)
       n *= x;
@@ -173,7 +183,7 @@ struct Writer {
               const std::vector<Trial>& trials, GetMatrix get) const {
     const hsize_t dims[2] = {rows, cols};
     Id space(H5Screate_simple(2, dims, nullptr), H5Sclose);
-    Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    Id dcpl = untimed(H5P_DATASET_CREATE);
     // Uncompressed: contiguous, so each trial is one direct read into its matrix (no chunk
     // cache copy). Compressed: chunks of about 1 MiB.
     if (compression > 0 && rows > 0 && cols > 0) {
@@ -204,10 +214,22 @@ struct Writer {
   }
 };
 
-void writeStudyFile(const Study& study, const std::string& tempPath, const Writer& w) {
+// The bytes of the study's HDF5 file. HDF5 builds the file in memory (its core driver, no
+// backing store) and never touches the disk: the bytes go through writeFileAtomically like every
+// other file, so a full disk, a device or a FIFO is handled in one place, and a failed write never
+// leaves an HDF5 file open (which crashed the library's shutdown at exit).
+std::string studyFileImage(const Study& study, const Writer& w) {
+  // One allocation of about the final size (the signals dominate) instead of repeated growth.
+  size_t signalBytes = 0;
+  for (const Trial& t : study.trials)
+    signalBytes += size_t(t.pressure.size() + t.accel.size()) * sizeof(float);
+  const size_t increment = std::max<size_t>(size_t(1) << 20, signalBytes + (size_t(1) << 20));
+  static std::atomic<unsigned> images{0};
+  const std::string name = "touchaffect-study-image-" + std::to_string(images++);
   Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  Id file(w.check(H5Fcreate(tempPath.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl),
-                  "cannot create the file"),
+  H5Pset_fapl_core(fapl, increment, 0);
+  Id fcpl = Writer::untimed(H5P_FILE_CREATE);  // the root group, too, without a time stamp
+  Id file(w.check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl), "cannot create the file"),
           H5Fclose);
   w.attrString(file, "format", kStudyFormatName);
   w.attrScalar<int32_t>(file, "version", H5T_STD_I32LE, H5T_NATIVE_INT32, kStudyFormatVersion);
@@ -319,7 +341,13 @@ void writeStudyFile(const Study& study, const std::string& tempPath, const Write
     w.strings(g, "gestures", s.gestures);
   }
   if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("flush failed");
+  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+  if (size < 0) w.fail("cannot take the file's image");
+  std::string image(size_t(size), '\0');
+  if (H5Fget_file_image(file, image.data(), image.size()) != size)
+    w.fail("cannot take the file's image");
   if (H5Fclose(file.release()) < 0) w.fail("close failed");
+  return image;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -581,8 +609,7 @@ Study readStudyFile(const std::string& path) {
     if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
     if (std::filesystem::is_directory(path, ec))
       throw InputError(path, "is a directory; expected a study file (.h5)");
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw InputError(path, "cannot open file for reading");
+    requireRegularFile(path, "study file (.h5)");
   }
   const htri_t isHdf5 = H5Fis_hdf5(path.c_str());
   H5Eclear2(H5E_DEFAULT);
@@ -777,10 +804,13 @@ Study readStudyFile(const std::string& path) {
 
 void saveStudy(const Study& study, const std::string& path, const SaveOptions& options) {
   validateStudy(study, "study to save as " + path);
-  std::lock_guard lock(hdf5Mutex());
-  silenceHdf5();
-  Writer w{path, options.compression};
-  writeViaTemporary(path, [&](const std::string& temp) { writeStudyFile(study, temp, w); });
+  std::string image;
+  {
+    std::lock_guard lock(hdf5Mutex());
+    silenceHdf5();
+    image = studyFileImage(study, Writer{path, options.compression});
+  }
+  writeFileAtomically(path, image);
 }
 
 Study loadStudy(const std::string& path) {
@@ -795,6 +825,8 @@ Study loadStudy(const std::string& path) {
 }
 
 bool looksLikeHdf5(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   static const char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
