@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/features.hpp"
 #include "io/features_csv.hpp"
+#include "io/open_study.hpp"
 
 namespace ta::app {
 namespace {
@@ -35,7 +36,7 @@ CommandRegistration featuresReg{
        sub.add_flag("--names", a->names, "Print the feature names (f0 = first) and exit");
        sub.callback([a] {
          if (a->folds < 2) throw InputError("--folds", "expected at least 2 folds");
-         if (!a->names) checkOutputFile(a->out, "-o");
+         if (!a->names) checkOutputFile(a->out, "-o", io::studyFiles(a->study));
          const Study study = openStudyOrDefault(a->study);
          FeatureOptions fo;
          fo.threads = a->threads;

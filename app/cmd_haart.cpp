@@ -143,9 +143,9 @@ nlohmann::json evaluationJson(const Evaluation& e) {
 }
 
 void run(const HaartCommandOptions& a) {
-  checkOutputFile(a.jsonOut, "--json-out");  // before the cross-validation
-  const auto start = std::chrono::steady_clock::now();
   const std::string dir = a.dir.empty() ? defaultDir() : a.dir;
+  checkOutputFile(a.jsonOut, "--json-out", io::studyFiles(dir));  // before the cross-validation
+  const auto start = std::chrono::steady_clock::now();
   const Study study = io::openStudy(dir);
   const double loadSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -8,6 +8,7 @@
 #include "app/command.hpp"
 #include "app/output_check.hpp"
 #include "io/csv_import.hpp"
+#include "io/open_study.hpp"
 #include "io/study_h5.hpp"
 
 namespace ta::app {
@@ -52,7 +53,9 @@ CommandRegistration reg{
            ->check(CLI::Range(0, 9));
        sub.add_option("-o,--output", o->output, "Study file to write (.h5)")->required();
        sub.callback([o] {
-         checkOutputFile(o->output, "-o");  // before reading every trial
+         std::vector<std::string> inputs = io::studyFiles(o->manifest);  // with those beside it
+         inputs.insert(inputs.end(), {o->survey, o->layout});
+         checkOutputFile(o->output, "-o", inputs);  // before reading every trial
          io::ImportOptions options;
          if (!o->survey.empty())
            options.surveyPath = o->survey;

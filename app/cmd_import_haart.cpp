@@ -7,6 +7,7 @@
 #include "app/command.hpp"
 #include "app/output_check.hpp"
 #include "io/haart.hpp"
+#include "io/open_study.hpp"
 #include "io/study_h5.hpp"
 
 namespace ta::app {
@@ -34,7 +35,8 @@ CommandRegistration reg{
        sub.add_option("--compress", o->compression, "gzip level 0..9 for the signals in the .h5")
            ->check(CLI::Range(0, 9));
        sub.callback([o] {
-         checkOutputFile(o->output, "-o");  // before decompressing the data set
+         checkOutputFile(o->output, "-o",
+                         io::studyFiles(o->dir));  // before decompressing the data set
          const auto start = std::chrono::steady_clock::now();
          io::HaartOptions options;
          options.maxFrames = o->maxFrames;

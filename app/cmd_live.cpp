@@ -96,7 +96,8 @@ void printEstimate(const LiveModel& m, const LiveEstimate& e, bool json) {
 }
 
 void runLive(const LiveArgs& a) {
-  checkOutputFile(a.statsJson, "--stats-json");  // before the session, which may run for hours
+  checkOutputFile(a.statsJson, "--stats-json",
+                  {a.model});  // before the session, which may run for hours
   auto model = std::make_shared<const LiveModel>(io::loadLiveModel(a.model));
   if (a.alpha < 1 && !model->canFuse())
     throw InputError(a.model,

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <future>
 #include <iostream>
 #include <thread>
@@ -16,6 +17,7 @@
 #include "core/analysis.hpp"
 #include "core/error.hpp"
 #include "io/loss_matrix_csv.hpp"
+#include "io/open_study.hpp"
 #include "io/report_csv.hpp"
 #include "io/report_json.hpp"
 
@@ -64,7 +66,8 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
 }
 
 void runReport(const ReportOptions& o) {
-  checkOutputDirectory(o.csvDir, "--csv");  // before the analysis
+  checkOutputDirectory(o.csvDir, "--csv");                    // before the analysis
+  std::vector<std::string> inputs = io::studyFiles(o.study);  // none of them is written over
   const Study study = openStudyOrDefault(o.study);
   AnalysisOptions a;
   a.forest.trees = o.trees;
@@ -88,6 +91,7 @@ void runReport(const ReportOptions& o) {
       key = path.substr(0, eq);
       path = path.substr(eq + 1);
     }
+    inputs.push_back(path);
     a.extraLosses.push_back(io::readLossMatrixCsv(path, {int(study.emotions.size()), true, key}));
   }
   Progress progress;
@@ -98,6 +102,8 @@ void runReport(const ReportOptions& o) {
   if (o.json) {
     std::cout << io::toText(io::analysisJson(analysis));
   } else if (!o.csvDir.empty()) {
+    for (const auto& table : io::reportCsvTables(analysis))
+      checkNotAnInput((std::filesystem::path(o.csvDir) / table.first).string(), "--csv", inputs);
     for (const std::string& path : io::writeReportCsv(analysis, o.csvDir))
       std::cout << path << "\n";
   } else {

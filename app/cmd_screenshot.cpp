@@ -1,5 +1,6 @@
 // `touchaffect screenshot [STUDY] --out DIR [--size WxH] [--view NAME...]`: headless (EGL)
 // rendering of every view to PNG, plus a dashboard of all views. No display needed.
+#include <filesystem>
 #include <iostream>
 
 #include "app/command.hpp"
@@ -7,6 +8,7 @@
 #include "app/gui_options.hpp"
 #include "app/output_check.hpp"
 #include "core/error.hpp"
+#include "io/open_study.hpp"
 
 namespace ta::app {
 namespace {
@@ -36,6 +38,11 @@ CommandRegistration reg{
          ScreenshotOptions o = *shots;
          if (o.earlyFolds == 1) throw InputError("--early-folds", "0 or at least 2 folds");
          checkOutputDirectory(o.outDir, "--out");  // before the study, the training, the live demo
+         std::vector<std::string> images = viewNames();  // VIEW.png each, and the dashboard
+         images.push_back("dashboard");
+         for (const std::string& image : images)
+           checkNotAnInput((std::filesystem::path(o.outDir) / (image + ".png")).string(), "--out",
+                           io::studyFiles(gui->studyPath));
          o.studyPath = gui->studyPath;
          o.width = gui->width;
          o.height = gui->height;

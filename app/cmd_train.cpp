@@ -11,6 +11,7 @@
 #include "core/live_recognizer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
+#include "io/open_study.hpp"
 
 namespace ta::app {
 namespace {
@@ -48,7 +49,7 @@ CommandRegistration trainReg{
        sub.add_option("--sim-seed", a->simSeed, "Seed of the simulated study");
        sub.add_option("--participants", a->participants, "Simulated participants (0 = default)");
        sub.callback([a] {
-         checkOutputFile(a->out, "-o");  // before the training
+         checkOutputFile(a->out, "-o", io::studyFiles(a->study));  // before the training
          const Study study = loadStudy(a->study, a->simSeed, a->participants);
          LiveTrainOptions o;
          o.forest.trees = a->trees;
@@ -92,7 +93,7 @@ CommandRegistration earlyReg{
        sub.add_option("--participants", a->participants, "Simulated participants (0 = default)");
        sub.add_option("--json", a->json, "Also write the table as JSON to FILE");
        sub.callback([a] {
-         checkOutputFile(a->json, "--json");
+         checkOutputFile(a->json, "--json", io::studyFiles(a->study));
          const Study study = loadStudy(a->study, a->simSeed, a->participants);
          EarlyRecognitionOptions o;
          o.fractions = a->fractions;

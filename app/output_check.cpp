@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace ta::app {
 namespace {
@@ -45,12 +46,38 @@ void checkWritableDirectory(const std::string& target, const fs::path& dir,
 
 }  // namespace
 
-void checkOutputFile(const std::string& path, const std::string& option) {
+void checkOutputFile(const std::string& path, const std::string& option,
+                     const std::vector<std::string>& inputs) {
   if (path.empty() || path == "-") return;
+  checkNotAnInput(path, option, inputs);
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw InputError(path, "is a directory; expected a file to write (" + option + ")");
-  checkWritableDirectory(path, fs::path(path).parent_path(), option);
+  const std::string target = io::writeTarget(path);
+  const fs::file_status status = fs::status(target, ec);
+  if (fs::is_character_file(status) || fs::is_block_file(status) || fs::is_fifo(status)) {
+    if (::access(target.c_str(), W_OK) != 0)
+      throw InputError(path,
+                       std::string("cannot write: ") + std::strerror(errno) + " (" + option + ")");
+    return;  // written through, nothing is created beside it
+  }
+  if (fs::exists(status) && !fs::is_regular_file(status))
+    throw InputError(path, "is not a regular file, a device or a FIFO; expected a file to write (" +
+                               option + ")");
+  checkWritableDirectory(path, fs::path(target).parent_path(), option);
+}
+
+void checkNotAnInput(const std::string& path, const std::string& option,
+                     const std::vector<std::string>& inputs) {
+  if (path.empty() || path == "-") return;
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (input.empty() || input == "-" || !fs::is_regular_file(input, ec)) continue;
+    if (fs::equivalent(path, input, ec))
+      throw InputError(path, "is the input file '" + input +
+                                 "'; writing it would destroy the input, choose another path (" +
+                                 option + ")");
+  }
 }
 
 void checkOutputDirectory(const std::string& dir, const std::string& option) {
