@@ -47,6 +47,7 @@ std::string hdf5Message() {
   if (descs.empty()) return "";
   std::string s = descs.back();
   if (descs.size() > 1 && descs.front() != s) s = descs.front() + ": " + s;
+  std::replace(s.begin(), s.end(), '\n', ' ');  // its I/O messages embed a ctime() line end
   return " (HDF5: " + s + ")";
 }
 
