@@ -67,6 +67,10 @@ void checkOutputFile(const std::string& path, const std::string& option,
   checkWritableDirectory(path, fs::path(target).parent_path(), option);
 }
 
+void checkOutputFile(const std::string& path, const std::string& option) {
+  checkOutputFile(path, option, {});
+}
+
 void checkNotAnInput(const std::string& path, const std::string& option,
                      const std::vector<std::string>& inputs) {
   if (path.empty() || path == "-") return;

@@ -14,7 +14,8 @@ namespace ta::app {
 // FIFO (written through, never replaced) must be writable. `option` (e.g. "-o") is named in the
 // message. An empty path or "-" (stdout) passes. With `inputs`, also checkNotAnInput.
 void checkOutputFile(const std::string& path, const std::string& option,
-                     const std::vector<std::string>& inputs = {});
+                     const std::vector<std::string>& inputs);
+void checkOutputFile(const std::string& path, const std::string& option);
 
 // Writing `path` must not replace one of the command's `inputs`: refused when it is the same file
 // (same device and inode: through symlinks and hard links, however the path is spelled).
