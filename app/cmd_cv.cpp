@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/progress_bar.hpp"
 #include "app/study_source.hpp"
 #include "core/cv.hpp"
@@ -19,6 +20,9 @@
 
 namespace ta::app {
 namespace {
+
+constexpr int kMaxTreeDepth = 10000;
+constexpr int kMaxMinNodeSize = 1000000;
 
 struct CvArgs {
   std::string study;
@@ -257,16 +261,18 @@ CommandRegistration cvReg{
     {"cv", "Cross-validated Random Forest accuracy (pooled, individual, leave-one-participant-out)",
      [](CLI::App& sub) {
        auto a = std::make_shared<CvArgs>();
-       sub.add_option("study", a->study, "Study file (default: the simulated study)");
+       addStudyArgument(sub, a->study);
        sub.add_option("--label", a->label, "emotion or gesture")->capture_default_str();
        sub.add_option("--mode", a->mode, "pooled, individual or lopo")->capture_default_str();
-       sub.add_option("--trees", a->trees, "Trees per forest")->capture_default_str();
-       sub.add_option("--mtry", a->mtry, "Features tried per split (0 = floor(sqrt p))");
-       sub.add_option("--folds", a->folds, "Folds (pooled, individual)")->capture_default_str();
-       sub.add_option("--seed", a->seed, "Fold and forest seed")->capture_default_str();
-       sub.add_option("--threads", a->threads, "Threads (0 = all cores)");
-       sub.add_option("--max-depth", a->maxDepth, "Tree depth limit (0 = grow to purity)");
-       sub.add_option("--min-node-size", a->minNodeSize, "Nodes this small become leaves");
+       addTreesOption(sub, a->trees);
+       addMtryOption(sub, a->mtry);
+       addFoldsOption(sub, a->folds);
+       addSeedOption(sub, a->seed);
+       addThreadsOption(sub, a->threads);
+       sub.add_option("--max-depth", a->maxDepth, "Tree depth limit (0 = grow to purity)")
+           ->transform(integerIn(0, kMaxTreeDepth));
+       sub.add_option("--min-node-size", a->minNodeSize, "Nodes this small become leaves")
+           ->transform(integerIn(1, kMaxMinNodeSize));
        sub.add_option("--test-participants", a->testParticipants,
                       "Train on the others, test once on these (comma-separated ids)");
        sub.add_flag("--json", a->json, "Print one JSON object instead of the tables");

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "app/study_source.hpp"
 #include "core/error.hpp"
@@ -27,11 +28,11 @@ CommandRegistration featuresReg{
     {"features", "Export the paper's features and the cv folds as CSV (the peers' input)",
      [](CLI::App& sub) {
        auto a = std::make_shared<FeaturesArgs>();
-       sub.add_option("study", a->study, "Study file (default: the simulated study)");
+       addStudyArgument(sub, a->study);
        sub.add_option("-o,--output", a->out, "CSV file to write (default: stdout)");
-       sub.add_option("--folds", a->folds, "Folds of the fold columns")->capture_default_str();
-       sub.add_option("--seed", a->seed, "Fold seed (as `cv --seed`)")->capture_default_str();
-       sub.add_option("--threads", a->threads, "Threads (0 = all cores)");
+       addFoldsOption(sub, a->folds);
+       addSeedOption(sub, a->seed);
+       addThreadsOption(sub, a->threads);
        sub.add_flag("--names", a->names, "Print the feature names (f0 = first) and exit");
        sub.callback([a] {
          if (a->folds < 2) throw InputError("--folds", "expected at least 2 folds");

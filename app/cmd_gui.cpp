@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/gui.hpp"
 #include "app/gui_options.hpp"
 #include "app/study_source.hpp"
@@ -66,8 +67,7 @@ CommandRegistration reg{
     {"gui", "Open the interactive app (needs a display)",
      [](CLI::App& sub) {
        auto options = std::make_shared<GuiCommandOptions>();
-       sub.add_option("study", options->studyPath,
-                      "Study file or folder (default: the simulated study)");
+       addStudyArgument(sub, options->studyPath);
        addAnalysisOptions(sub, options->analysis);
        addDisplayOptions(sub, *options);
        sub.add_flag("--verbose", options->verbose, "Print frame-time statistics on exit");
@@ -79,10 +79,10 @@ CommandRegistration reg{
                       "First a quick analysis with this many trees, then "
                       "--trees (0: no preview)")
            ->default_val(options->previewTrees)
-           ->check(CLI::NonNegativeNumber);
+           ->transform(integerIn(0, kMaxTrees));
        sub.add_option("--quit-after", options->quitAfter,
                       "Close the window after this many seconds")
-           ->check(CLI::NonNegativeNumber);
+           ->transform(numberIn(0, 1e7, "s"));
        sub.callback([options] {
          const int rc = runGui(*options);
          if (rc != 0) throw std::runtime_error("no display; see above");

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "app/progress_bar.hpp"
 #include "core/error.hpp"
@@ -36,6 +37,9 @@ struct HaartCommandOptions {
   std::vector<double> windows, mtry;
   std::vector<int> trees;
 };
+
+constexpr double kMaxWindowSeconds = 3600;
+constexpr double kMinMtryFactor = 0.01, kMaxMtryFactor = 100;
 
 struct Published {
   const char* who;
@@ -335,13 +339,16 @@ CommandRegistration reg{
        sub.add_flag("--quiet", o->quiet, "No progress bar");
        sub.add_flag("--skip-lopo", o->skipLopo, "Skip (b) leave-one-participant-out");
        sub.add_flag("--skip-pooled", o->skipPooled, "Skip (c) pooled k-fold CV");
-       sub.add_option("--folds", o->folds, "Folds for (c)")->check(CLI::Range(2, 1000));
-       sub.add_option("--seed", o->seed, "Seed for forests and folds");
-       sub.add_option("--threads", o->threads, "Threads (0 = all cores)");
+       addFoldsOption(sub, o->folds);
+       addSeedOption(sub, o->seed);
+       addThreadsOption(sub, o->threads);
        sub.add_option("--sets", o->sets, "Candidate feature sets: paper grid paper+grid");
-       sub.add_option("--windows", o->windows, "Candidate window lengths in s (0 = whole trial)");
-       sub.add_option("--trees", o->trees, "Candidate tree counts");
-       sub.add_option("--mtry", o->mtry, "Candidate mtry factors (x sqrt(p))");
+       sub.add_option("--windows", o->windows, "Candidate window lengths in s (0 = whole trial)")
+           ->transform(numberIn(0, kMaxWindowSeconds, "s"));
+       sub.add_option("--trees", o->trees, "Candidate tree counts")
+           ->transform(integerIn(1, kMaxTrees));
+       sub.add_option("--mtry", o->mtry, "Candidate mtry factors (x sqrt(p))")
+           ->transform(numberIn(kMinMtryFactor, kMaxMtryFactor));
        sub.callback([o] { run(*o); });
      },
      60}};

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "io/csv_import.hpp"
 #include "io/study_h5.hpp"
@@ -49,7 +50,7 @@ CommandRegistration reg{
        sub.add_option("--name", o->name, "Study name (default: the manifest's folder name)");
        sub.add_option("--compress", o->compression,
                       "gzip level 0..9 for the signals (0 = none, loads fastest)")
-           ->check(CLI::Range(0, 9));
+           ->transform(integerIn(0, 9));
        sub.add_option("-o,--output", o->output, "Study file to write (.h5)")->required();
        sub.callback([o] {
          checkOutputFile(o->output, "-o");  // before reading every trial

@@ -5,12 +5,15 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "io/haart.hpp"
 #include "io/study_h5.hpp"
 
 namespace ta::app {
 namespace {
+
+constexpr int kMaxFramesPerRecording = 100000000;
 
 struct ImportHaartOptions {
   std::string dir, output;
@@ -29,10 +32,10 @@ CommandRegistration reg{
        sub.add_option("--max-frames", o->maxFrames,
                       "Frames kept per recording (0 = all; default 540 = 10 s, as the creator's "
                       "scripts read the three longer files)")
-           ->check(CLI::NonNegativeNumber);
-       sub.add_option("--threads", o->threads, "Decompression threads (0 = all cores)");
+           ->transform(integerIn(0, kMaxFramesPerRecording));
+       addThreadsOption(sub, o->threads);
        sub.add_option("--compress", o->compression, "gzip level 0..9 for the signals in the .h5")
-           ->check(CLI::Range(0, 9));
+           ->transform(integerIn(0, 9));
        sub.callback([o] {
          checkOutputFile(o->output, "-o");  // before decompressing the data set
          const auto start = std::chrono::steady_clock::now();

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/live_session.hpp"
 #include "app/output_check.hpp"
 #include "app/stream_player.hpp"
@@ -18,6 +19,10 @@
 
 namespace ta::app {
 namespace {
+
+constexpr double kMaxSessionSeconds = 1e7;  // about 115 days
+constexpr double kMaxRestSeconds = 3600;
+constexpr int kMaxTrialIndex = 1000000000;
 
 std::atomic<bool> gStop{false};
 extern "C" void onSignal(int) {
@@ -181,21 +186,31 @@ CommandRegistration liveReg{
        sub.add_option("--listen", a->listen, "udp://HOST:PORT, tcp://HOST:PORT or stdio")
            ->capture_default_str();
        sub.add_option("--alpha", a->alpha, "Fusion weight of direct affect (1 = direct)")
-           ->check(CLI::Range(0.0, 1.0))
+           ->transform(numberIn(0, 1))
            ->capture_default_str();
-       sub.add_option("--window", a->window, "Feature window in s (0 = the whole touch so far)");
+       sub.add_option("--window", a->window, "Feature window in s (0 = the whole touch so far)")
+           ->transform(numberIn(0, LiveLimits::maxWindowSeconds, "s"));
        sub.add_option("--update-every", a->updateEvery, "Recompute every N frames")
-           ->check(CLI::PositiveNumber);
-       sub.add_option("--min-touch", a->minTouch, "No decision before a touch is this long (s)");
+           ->transform(integerIn(1, LiveLimits::maxUpdateEvery));
+       sub.add_option("--min-touch", a->minTouch, "No decision before a touch is this long (s)")
+           ->transform(numberIn(0, LiveLimits::maxMinTouchSeconds, "s"))
+           ->capture_default_str();
        sub.add_option("--offset", a->offset, "Quiet time (s) that ends a touch")
+           ->transform(numberIn(LiveLimits::minOffsetSeconds, LiveLimits::maxOffsetSeconds, "s"))
            ->capture_default_str();
        sub.add_option("--pressure-threshold", a->pressureThreshold,
                       "Readings above baseline that start a touch")
+           ->transform(numberIn(LiveLimits::minThreshold, LiveLimits::maxPressureThreshold))
            ->capture_default_str();
        sub.add_option("--accel-threshold", a->accelThreshold, "Motion in g that starts a touch")
+           ->transform(numberIn(LiveLimits::minThreshold, LiveLimits::maxAccelThreshold, "g"))
            ->capture_default_str();
-       sub.add_option("--duration", a->duration, "Stop after this many seconds (0 = no limit)");
-       sub.add_option("--idle-exit", a->idleExit, "Stop after this many seconds without frames");
+       sub.add_option("--duration", a->duration, "Stop after this many seconds (0 = no limit)")
+           ->transform(numberIn(0, kMaxSessionSeconds, "s"));
+       sub.add_option("--idle-exit", a->idleExit,
+                      "Stop after this many seconds without frames, counted from the start or the "
+                      "last frame (0 = never)")
+           ->transform(numberIn(0, kMaxSessionSeconds, "s"));
        sub.add_flag("--ignore-end", a->ignoreEnd, "Keep listening after an end-of-stream frame");
        sub.add_flag("--updates", a->updates, "Print every update, not only each touch's decision");
        sub.add_flag("--json", a->json, "JSON lines on stdout");
@@ -205,36 +220,29 @@ CommandRegistration liveReg{
      60}};
 
 struct StreamArgs {
-  std::string study;
-  std::string address;
+  StudyChoice study;
   StreamPlayOptions play;
-  uint64_t simSeed = 1;
-  int participants = 0;
 };
 
 CommandRegistration streamReg{
     {"stream", "Virtual robot: play a study's trials as a live frame stream",
      [](CLI::App& sub) {
        auto a = std::make_shared<StreamArgs>();
-       sub.add_option("study", a->study, "Study file (default: the simulated study)");
+       addStudyArgument(sub, a->study.path);
        sub.add_option("--to,--stream", a->play.address, "udp://HOST:PORT, tcp://HOST:PORT or stdio")
            ->required();
-       sub.add_option("--speed", a->play.speed, "1 = real time, 0 = as fast as possible")
-           ->capture_default_str();
+       addStreamPlayOptions(sub, a->play);
        sub.add_option("--rest", a->play.restSeconds, "Rest between trials (s)")
+           ->transform(numberIn(0, kMaxRestSeconds, "s"))
            ->capture_default_str();
-       sub.add_option("--first", a->play.first, "First trial index");
-       sub.add_option("--count", a->play.count, "Number of trials (0 = all)");
+       sub.add_option("--first", a->play.first, "First trial index")
+           ->transform(integerIn(0, kMaxTrialIndex));
        sub.add_flag("--shuffle", a->play.shuffle, "Random order (seeded by --seed)");
-       sub.add_option("--seed", a->simSeed, "Simulator seed (and shuffle seed)");
-       sub.add_option("--participants", a->participants, "Simulated participants (0 = default)");
+       addSimulatedStudyOptions(sub, a->study, "--seed");
        sub.add_flag("--quiet", a->play.quiet, "No per-trial lines on stderr");
        sub.callback([a] {
-         SimulatorOptions so;
-         so.seed = a->simSeed;
-         if (a->participants > 0) so.participants = a->participants;
-         a->play.seed = a->simSeed;
-         const Study study = openStudyOrDefault(a->study, so);
+         a->play.seed = a->study.simSeed;  // the shuffle's seed too
+         const Study study = openChosenStudy(a->study);
          playStudy(study, a->play);
        });
      },

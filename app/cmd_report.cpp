@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "app/report_text.hpp"
 #include "app/study_source.hpp"
@@ -111,18 +112,12 @@ CommandRegistration reg{
      "near misses, gesture confusions, fusion",
      [](CLI::App& sub) {
        auto o = std::make_shared<ReportOptions>();
-       sub.add_option("STUDY", o->study, "study file or directory (default: the simulated study)");
-       sub.add_option("--trees", o->trees, "trees per forest")
-           ->capture_default_str()
-           ->check(CLI::Range(1, 100000));
-       sub.add_option("--mtry", o->mtry, "features tried per split (0 = sqrt(p))")
-           ->capture_default_str();
-       sub.add_option("--folds", o->folds, "cross-validation folds")
-           ->capture_default_str()
-           ->check(CLI::Range(2, 1000));
-       sub.add_option("--seed", o->seed, "fold and forest seed")->capture_default_str();
-       sub.add_option("--threads", o->threads, "worker threads (0 = all cores)")
-           ->capture_default_str();
+       addStudyArgument(sub, o->study);
+       addTreesOption(sub, o->trees);
+       addMtryOption(sub, o->mtry);
+       addFoldsOption(sub, o->folds);
+       addSeedOption(sub, o->seed);
+       addThreadsOption(sub, o->threads);
        auto* json =
            sub.add_flag("--json", o->json, "JSON (schema: docs/report.md) instead of text");
        sub.add_option("--csv", o->csvDir, "write one CSV per table into this directory")

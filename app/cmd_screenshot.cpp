@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/gui.hpp"
 #include "app/gui_options.hpp"
 #include "app/output_check.hpp"
@@ -16,7 +17,7 @@ CommandRegistration reg{
      [](CLI::App& sub) {
        auto gui = std::make_shared<GuiCommandOptions>();
        auto shots = std::make_shared<ScreenshotOptions>();
-       sub.add_option("study", gui->studyPath, "Study file or folder (default: simulated study)");
+       addStudyArgument(sub, gui->studyPath);
        sub.add_option("--out,-o", shots->outDir, "Output directory for the PNG files")->required();
        sub.add_option("--view", shots->views,
                       "Views to render: fsr_map, confusion, losses, fusion, training, live, "
@@ -25,11 +26,11 @@ CommandRegistration reg{
                       "Trees of the live view's replayed session and its early-recognition CV "
                       "(0: no live demo)")
            ->default_val(shots->liveTrees)
-           ->check(CLI::NonNegativeNumber);
+           ->transform(integerIn(0, kMaxTrees));
        sub.add_option("--early-folds", shots->earlyFolds,
                       "Folds of the live view's early-recognition chart (0: no chart)")
            ->default_val(shots->earlyFolds)
-           ->check(CLI::NonNegativeNumber);
+           ->transform(integerIn(0, kMaxFolds));
        addAnalysisOptions(sub, gui->analysis);
        addDisplayOptions(sub, *gui);
        sub.callback([gui, shots] {

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "app/progress_bar.hpp"
 #include "app/stream_player.hpp"
@@ -73,11 +74,10 @@ CommandRegistration reg{
        sub.add_option("-o,--output", args->output, "Study file to write (.h5)");
        sub.add_option("--stream", args->stream.address,
                       "Virtual robot: play the trials to udp://HOST:PORT, tcp://... or stdio");
-       sub.add_option("--speed", args->stream.speed, "Stream speed (1 = real time, 0 = max)");
-       sub.add_option("--count", args->stream.count, "Trials to stream (0 = all)");
+       addStreamPlayOptions(sub, args->stream);
        addSimulatorOptions(sub, args->sim);
        sub.add_option("--compression", args->compression, "gzip level 0..9 for the signal datasets")
-           ->check(CLI::Range(0, 9));
+           ->transform(integerIn(0, 9));
        sub.add_flag("-q,--quiet", args->quiet, "No summary on stderr");
        sub.callback([args] { runSimulate(*args); });
      },

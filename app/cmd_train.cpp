@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "app/study_source.hpp"
 #include "core/error.hpp"
@@ -16,40 +17,30 @@ namespace ta::app {
 namespace {
 
 struct TrainArgs {
-  std::string study;
+  StudyChoice study;
   std::string out;
   int trees = 500;
   int mtry = 0;
   uint64_t seed = 1;
   int threads = 0;
   bool noGesture = false;
-  uint64_t simSeed = 1;
-  int participants = 0;
 };
-
-Study loadStudy(const std::string& path, uint64_t simSeed, int participants) {
-  SimulatorOptions so;
-  so.seed = simSeed;
-  if (participants > 0) so.participants = participants;
-  return openStudyOrDefault(path, so);
-}
 
 CommandRegistration trainReg{
     {"train", "Train the emotion + gesture forests on a whole study for `live`",
      [](CLI::App& sub) {
        auto a = std::make_shared<TrainArgs>();
-       sub.add_option("study", a->study, "Study file (default: the simulated study)");
+       addStudyArgument(sub, a->study.path);
        sub.add_option("-o,--output", a->out, "Model bundle to write")->required();
-       sub.add_option("--trees", a->trees, "Trees per forest")->capture_default_str();
-       sub.add_option("--mtry", a->mtry, "Features tried per split (0 = sqrt(p))");
-       sub.add_option("--seed", a->seed, "Forest seed");
-       sub.add_option("--threads", a->threads, "Threads (0 = all cores)");
+       addTreesOption(sub, a->trees);
+       addMtryOption(sub, a->mtry);
+       addSeedOption(sub, a->seed);
+       addThreadsOption(sub, a->threads);
        sub.add_flag("--no-gesture", a->noGesture, "Emotion recogniser only");
-       sub.add_option("--sim-seed", a->simSeed, "Seed of the simulated study");
-       sub.add_option("--participants", a->participants, "Simulated participants (0 = default)");
+       addSimulatedStudyOptions(sub, a->study);
        sub.callback([a] {
          checkOutputFile(a->out, "-o");  // before the training
-         const Study study = loadStudy(a->study, a->simSeed, a->participants);
+         const Study study = openChosenStudy(a->study);
          LiveTrainOptions o;
          o.forest.trees = a->trees;
          o.forest.mtry = a->mtry;
@@ -66,13 +57,11 @@ CommandRegistration trainReg{
      59}};
 
 struct EarlyArgs {
-  std::string study;
+  StudyChoice study;
   int trees = 100;
   int folds = 10;
   uint64_t seed = 1;
   int threads = 0;
-  uint64_t simSeed = 1;
-  int participants = 0;
   std::vector<double> fractions = {0.1, 0.25, 0.5, 0.75, 1.0};
   std::string json;
 };
@@ -81,19 +70,18 @@ CommandRegistration earlyReg{
     {"early", "Accuracy after 10/25/50/75/100% of each gesture (how early can it tell?)",
      [](CLI::App& sub) {
        auto a = std::make_shared<EarlyArgs>();
-       sub.add_option("study", a->study, "Study file (default: the simulated study)");
-       sub.add_option("--trees", a->trees, "Trees per forest")->capture_default_str();
-       sub.add_option("--folds", a->folds, "Cross-validation folds")->capture_default_str();
-       sub.add_option("--seed", a->seed, "Fold and forest seed");
-       sub.add_option("--threads", a->threads, "Threads (0 = all cores)");
+       addStudyArgument(sub, a->study.path);
+       addTreesOption(sub, a->trees);
+       addFoldsOption(sub, a->folds);
+       addSeedOption(sub, a->seed);
+       addThreadsOption(sub, a->threads);
        sub.add_option("--fractions", a->fractions, "Fractions of each trial seen")
-           ->check(CLI::Range(0.0, 1.0));
-       sub.add_option("--sim-seed", a->simSeed, "Seed of the simulated study");
-       sub.add_option("--participants", a->participants, "Simulated participants (0 = default)");
+           ->transform(numberIn(0.0, 1.0));
+       addSimulatedStudyOptions(sub, a->study);
        sub.add_option("--json", a->json, "Also write the table as JSON to FILE");
        sub.callback([a] {
          checkOutputFile(a->json, "--json");
-         const Study study = loadStudy(a->study, a->simSeed, a->participants);
+         const Study study = openChosenStudy(a->study);
          EarlyRecognitionOptions o;
          o.fractions = a->fractions;
          o.folds = a->folds;

@@ -2,18 +2,17 @@
 
 #include <charconv>
 
+#include "app/common_options.hpp"
 #include "core/error.hpp"
 
 namespace ta::app {
 
 void addAnalysisOptions(CLI::App& sub, AnalysisOptions& o) {
-  sub.add_option("--trees", o.forest.trees, "Trees per forest")->check(CLI::Range(1, 100000));
-  sub.add_option("--mtry", o.forest.mtry, "Features tried per split (0 = sqrt p)");
-  sub.add_option("--seed", o.forest.seed, "Forest and fold seed")->each([&o](const std::string&) {
-    o.seed = o.forest.seed;
-  });
-  sub.add_option("--folds", o.folds, "Cross-validation folds")->check(CLI::Range(2, 100));
-  sub.add_option("--threads", o.forest.threads, "Training threads (0 = all cores)");
+  addTreesOption(sub, o.forest.trees);
+  addMtryOption(sub, o.forest.mtry);
+  addSeedOption(sub, o.forest.seed)->each([&o](const std::string&) { o.seed = o.forest.seed; });
+  addFoldsOption(sub, o.folds);
+  addThreadsOption(sub, o.forest.threads);
   sub.add_flag("!--no-individual", o.individual, "Skip the per-participant cross-validation");
 }
 
@@ -35,7 +34,7 @@ void addDisplayOptions(CLI::App& sub, GuiCommandOptions& options) {
       "--size", [&options](const std::string& s) { parseSize(s, options.width, options.height); },
       "Window or image size, WIDTHxHEIGHT (default 1280x800)");
   sub.add_option("--scale", options.scale, "UI scale (default: the monitor's content scale)")
-      ->check(CLI::Range(0.5, 4.0));
+      ->transform(numberIn(0.5, 4.0));
 }
 
 }  // namespace ta::app

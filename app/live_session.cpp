@@ -26,6 +26,15 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
   Clock::time_point first{}, lastArrival{}, lastData = begin;
   bool started = false;
   int lastTouch = 0;
+  const auto updated = [&](Clock::time_point arrival) {
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - arrival).count();
+    ++result.updates;
+    result.latency.microseconds.push_back(float(us));
+    if (onUpdate) onUpdate(recognizer, true, us);
+  };
+  const auto finishTouch = [&](Clock::time_point arrival) {
+    if (recognizer.finish()) updated(arrival);
+  };
   while (!stop.load(std::memory_order_relaxed)) {
     batch.clear();
     const bool more = receiver.receive(batch, options.pollMs);
@@ -41,18 +50,14 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
       lastArrival = rf.arrival;
       if (rf.frame.type == FrameType::EndOfStream) {
         result.endOfStream = true;
+        finishTouch(rf.arrival);  // the sender's stream ended: so did its touch
         continue;
       }
       ++result.framesProcessed;
-      if (recognizer.push(rf.frame)) {
-        const double us =
-            std::chrono::duration<double, std::micro>(Clock::now() - rf.arrival).count();
-        ++result.updates;
-        result.latency.microseconds.push_back(float(us));
-        if (onUpdate) onUpdate(recognizer, true, us);
-      } else if (onUpdate) {
+      if (recognizer.push(rf.frame))
+        updated(rf.arrival);
+      else if (onUpdate)
         onUpdate(recognizer, false, -1);
-      }
       lastTouch = recognizer.estimate().touchNumber;
     }
     const auto now = Clock::now();
@@ -61,10 +66,12 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
     if (options.durationSeconds > 0 &&
         std::chrono::duration<double>(now - begin).count() >= options.durationSeconds)
       break;
-    if (started && options.idleExitSeconds > 0 &&
+    // Counted from the start until the first frame arrives, then from the last one.
+    if (options.idleExitSeconds > 0 &&
         std::chrono::duration<double>(now - lastData).count() >= options.idleExitSeconds)
       break;
   }
+  finishTouch(Clock::now());  // no frame follows: a touch still open is decided now
   result.touches = lastTouch;
   result.stream = receiver.stats();
   result.mismatchedFrames = recognizer.mismatchedFrames();

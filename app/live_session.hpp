@@ -17,7 +17,8 @@ namespace ta::app {
 
 struct LiveLoopOptions {
   double durationSeconds = 0;  // stop after this long; 0 = no limit
-  double idleExitSeconds = 0;  // stop when nothing arrived for this long after the first frame
+  double idleExitSeconds = 0;  // stop when nothing arrived for this long (from the start, or
+                               // from the last frame); 0 = never
   bool stopAtEndOfStream = true;
   int pollMs = 20;
   // Called after a poll that brought no frame (the stream paused or ended): a caller that
@@ -48,6 +49,8 @@ using LiveUpdateCallback =
     std::function<void(const LiveRecognizer&, bool updated, double latencyMicroseconds)>;
 
 // Runs until `stop` is set, the stream ends (EndOfStream frame / stdin EOF) or a limit is hit.
+// A touch open when the stream ends (or at an EndOfStream frame the loop keeps listening past)
+// is decided then, as if its offset had followed: no counted touch goes undecided.
 LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recognizer,
                            const LiveLoopOptions& options, const LiveUpdateCallback& onUpdate,
                            const std::atomic<bool>& stop);

@@ -1386,6 +1386,10 @@ void checkTrainingInput(int64_t n, int p, const std::vector<int>& labels, int cl
       throw std::invalid_argument("Forest::train: label " + std::to_string(label) + " outside 0.." +
                                   std::to_string(classCount - 1));
   if (options.trees < 1) throw std::invalid_argument("Forest::train: trees must be >= 1");
+  if (options.mtry < 0) throw std::invalid_argument("Forest::train: mtry must be >= 0");
+  if (options.maxDepth < 0) throw std::invalid_argument("Forest::train: maxDepth must be >= 0");
+  if (options.minNodeSize < 1)
+    throw std::invalid_argument("Forest::train: minNodeSize must be >= 1");
   if (!options.classWeights.empty() && int(options.classWeights.size()) != classCount)
     throw std::invalid_argument("Forest::train: need one class weight per class");
   for (double w : options.classWeights)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/cv.hpp"
@@ -95,15 +96,59 @@ LiveModel trainLiveModel(const Study& study, const FeatureMatrix& features,
   return model;
 }
 
+namespace {
+
+std::string number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+// `value` must be finite and in [lo, hi].
+void requireIn(const char* option, double value, double lo, double hi, const char* unit = "") {
+  if (std::isfinite(value) && value >= lo && value <= hi) return;
+  throw InputError(option, "expected a number in " + number(lo) + ".." + number(hi) + unit +
+                               ", got " + number(value));
+}
+
+}  // namespace
+
+void validateLiveOptions(const LiveOptions& o) {
+  using L = LiveLimits;
+  requireIn("--offset", o.segmenter.offsetSeconds, L::minOffsetSeconds, L::maxOffsetSeconds, " s");
+  requireIn("--pressure-threshold", o.segmenter.pressureThreshold, L::minThreshold,
+            L::maxPressureThreshold);
+  requireIn("--accel-threshold", o.segmenter.accelThreshold, L::minThreshold, L::maxAccelThreshold,
+            " g");
+  requireIn("--window", o.windowSeconds, 0, L::maxWindowSeconds, " s");
+  requireIn("--min-touch", o.minTouchSeconds, 0, L::maxMinTouchSeconds, " s");
+  requireIn("--alpha", o.alpha, 0, 1);
+  requireIn("--update-every", o.updateEvery, 1, L::maxUpdateEvery);
+  requireIn("maxTouchFrames", double(o.maxTouchFrames), 0, double(L::maxTouchFrames));
+  const SegmenterOptions& s = o.segmenter;
+  for (const double v :
+       {s.onLevel, s.offLevel, s.onsetSeconds, s.baselineSeconds, s.accelBaselineSeconds})
+    if (!std::isfinite(v) || v < 0)
+      throw InputError("segmenter", "expected finite, non-negative levels and times");
+}
+
 LiveRecognizer::LiveRecognizer(std::shared_ptr<const LiveModel> model, LiveOptions options)
     : model_(std::move(model)), options_(options), segmenter_(options.segmenter) {
   if (!model_) throw std::invalid_argument("LiveRecognizer: no model");
+  validateLiveOptions(options_);
   const double rate = model_->sampleRate;
+  if (!std::isfinite(rate) || rate <= 0 || rate > 1e6)
+    throw InputError(model_->description,
+                     "expected a sample rate in (0, 1e6] Hz, got " + number(rate));
   const int64_t maxTouch =
       options_.maxTouchFrames > 0 ? options_.maxTouchFrames : int64_t(std::ceil(120 * rate));
   // Room for the quiet tail the segmenter waits through before it reports the offset.
   capacity_ = maxTouch + int64_t(std::ceil(options_.segmenter.offsetSeconds * rate)) + 16;
   const int np = model_->layout.channelCount();
+  if (capacity_ * (np + 3) > LiveLimits::maxBufferValues)
+    throw InputError("live", "a touch buffer of " + std::to_string(capacity_) + " frames of " +
+                                 std::to_string(np) + " channels is too large (at most " +
+                                 std::to_string(LiveLimits::maxBufferValues) + " values)");
   pressureRing_.setZero(capacity_, np);
   accelRing_.setZero(capacity_, 3);
   scratch_.layout = model_->layout;
@@ -193,14 +238,7 @@ bool LiveRecognizer::push(const Frame& frame) {
     e.gestureProbabilities.clear();
     sinceUpdate_ = 0;
   }
-  if (ev.kind == SegmenterEvent::Offset) {
-    e.touching = false;
-    e.final = true;
-    e.touchFrames = ev.endFrame - ev.startFrame + 1;
-    e.touchSeconds = double(e.touchFrames) / rate;
-    if (e.touchSeconds >= options_.minTouchSeconds) recompute(ev.startFrame, ev.endFrame + 1);
-    return true;
-  }
+  if (ev.kind == SegmenterEvent::Offset) return decideTouch(ev);
   e.touching = segmenter_.touching();
   if (!e.touching) return false;
   const int64_t start = segmenter_.touchStart();
@@ -211,6 +249,22 @@ bool LiveRecognizer::push(const Frame& frame) {
   sinceUpdate_ = 0;
   recompute(start, index + 1);
   return true;
+}
+
+bool LiveRecognizer::decideTouch(const SegmenterEvent& offset) {
+  LiveEstimate& e = estimate_;
+  e.touching = false;
+  e.final = true;
+  e.touchFrames = offset.endFrame - offset.startFrame + 1;
+  e.touchSeconds = double(e.touchFrames) / model_->sampleRate;
+  if (e.touchSeconds >= options_.minTouchSeconds) recompute(offset.startFrame, offset.endFrame + 1);
+  return true;
+}
+
+bool LiveRecognizer::finish() {
+  const SegmenterEvent ev = segmenter_.finish();
+  if (ev.kind != SegmenterEvent::Offset) return false;
+  return decideTouch(ev);
 }
 
 Trial trialPrefix(const Trial& trial, int64_t samples) {

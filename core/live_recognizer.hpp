@@ -64,6 +64,22 @@ struct LiveOptions {
   int64_t maxTouchFrames = 0;    // memory bound for very long touches; 0 = 120 s at the model rate
 };
 
+// The ranges LiveRecognizer accepts (the command line checks the same): values outside them, nan
+// or inf, are refused with an InputError naming the option.
+struct LiveLimits {
+  static constexpr double minOffsetSeconds = 0.01, maxOffsetSeconds = 60;
+  static constexpr double maxWindowSeconds = 3600;
+  static constexpr double maxMinTouchSeconds = 3600;
+  static constexpr int maxUpdateEvery = 1000000;
+  static constexpr double minThreshold = 1e-6;
+  static constexpr double maxPressureThreshold = 1e9, maxAccelThreshold = 1000;
+  // The touch buffer, in frames and in values (frames x channels): about 1 GB of float32 at most.
+  static constexpr int64_t maxTouchFrames = int64_t(1) << 26;
+  static constexpr int64_t maxBufferValues = int64_t(1) << 28;
+};
+// Throws InputError naming the first option out of its range (as --offset, --window, ...).
+void validateLiveOptions(const LiveOptions& options);
+
 // The latest state, replaced as a whole on every update (so a GUI can copy it as a snapshot).
 struct LiveEstimate {
   uint64_t frames = 0;  // frames pushed
@@ -89,6 +105,10 @@ class LiveRecognizer {
   // recomputed (during a touch, or its final decision when it ends). Frames whose channel counts
   // do not match the model are counted in mismatchedFrames() and ignored.
   bool push(const Frame& frame);
+  // The stream ended (EOF, an end-of-stream frame, or the session stopped): a touch still open
+  // gets the decision an offset would have given it now. Returns true when it did (the estimate
+  // is then final), false when no touch was open.
+  bool finish();
 
   const LiveEstimate& estimate() const { return estimate_; }
   const LiveModel& model() const { return *model_; }
@@ -103,6 +123,7 @@ class LiveRecognizer {
 
  private:
   void appendFrame(const Frame& frame);
+  bool decideTouch(const SegmenterEvent& offset);
 
   std::shared_ptr<const LiveModel> model_;
   LiveOptions options_;

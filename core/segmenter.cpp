@@ -106,4 +106,12 @@ SegmenterEvent Segmenter::push(const float* pressure, int pressureCount, const f
   return event;
 }
 
+SegmenterEvent Segmenter::finish() {
+  SegmenterEvent event;
+  if (state_ == State::Touch) event = {SegmenterEvent::Offset, start_, lastActive_};
+  state_ = State::Idle;
+  start_ = -1;
+  return event;
+}
+
 }  // namespace ta

@@ -43,6 +43,10 @@ class Segmenter {
   SegmenterEvent push(const float* pressure, int pressureCount, const float* accel, int accelCount,
                       double timeSeconds);
 
+  // The stream ended: an open touch ends at its last active frame (the Offset event it would
+  // have got had quiet frames followed); a pending run is dropped. Returns None when idle.
+  SegmenterEvent finish();
+
   bool touching() const { return state_ == State::Touch; }
   double activity() const { return activity_; }  // of the last frame
   int64_t frames() const { return frames_; }

@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "core/simulator_model.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ta {
 namespace {
@@ -371,8 +372,8 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
     synthesize(perf, body, sensorModel, o, rng, t);
   };
 
-  int threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min<int>(threads, int(plan.size())));
+  const int threads =
+      std::max(1, std::min<int>(ThreadPool::resolveThreads(o.threads), int(plan.size())));
   std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;

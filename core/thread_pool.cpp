@@ -1,17 +1,22 @@
 #include "core/thread_pool.hpp"
 
+#include <algorithm>
+
 namespace ta {
 
 int ThreadPool::resolveThreads(int threads) {
-  if (threads > 0) return threads;
   const unsigned hw = std::thread::hardware_concurrency();
-  return hw > 0 ? int(hw) : 1;
+  const int cores = hw > 0 ? int(hw) : 1;
+  return threads > 0 ? std::min(threads, cores) : cores;
 }
 
-ThreadPool::ThreadPool(int threads) {
-  const int n = resolveThreads(threads);
-  for (int w = 1; w < n; ++w)
-    workers_.emplace_back([this, w] { workerLoop(w); });
+ThreadPool::ThreadPool(int threads) : threads_(resolveThreads(threads)) {}
+
+void ThreadPool::startWorkers(int64_t items) {
+  const int wanted = int(std::min<int64_t>(threads_, items)) - 1;
+  // A new worker waits for the generation after this one: the loop being set up.
+  for (int w = int(workers_.size()) + 1; w <= wanted; ++w)
+    workers_.emplace_back([this, w, seen = generation_] { workerLoop(w, seen); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -39,8 +44,7 @@ void ThreadPool::runItems(int worker) {
   }
 }
 
-void ThreadPool::workerLoop(int worker) {
-  uint64_t seen = 0;
+void ThreadPool::workerLoop(int worker, uint64_t seen) {
   for (;;) {
     {
       std::unique_lock lock(mutex_);
@@ -58,13 +62,14 @@ void ThreadPool::workerLoop(int worker) {
 
 void ThreadPool::parallelFor(int64_t count, const std::function<void(int64_t, int)>& fn) {
   if (count <= 0) return;
-  if (workers_.empty() || count == 1) {
+  if (threads_ == 1 || count == 1) {
     for (int64_t i = 0; i < count; ++i)
       fn(i, 0);
     return;
   }
   {
     std::lock_guard lock(mutex_);
+    startWorkers(count);
     job_ = &fn;
     count_ = count;
     next_.store(0);

@@ -14,25 +14,30 @@ namespace ta {
 
 class ThreadPool {
  public:
-  // threads <= 0: hardware concurrency. The calling thread works too, so `threads` - 1
-  // workers are started.
+  // threads <= 0: hardware concurrency; more than the cores run as many as the cores. The
+  // calling thread works too, so at most threadCount() - 1 workers are started, each when a loop
+  // first has an item for it: never more threads than a loop has items.
   explicit ThreadPool(int threads = 0);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
-  int threadCount() const { return int(workers_.size()) + 1; }
+  // The most threads a loop uses (the worker indices fn sees are below it).
+  int threadCount() const { return threads_; }
 
   // Calls fn(item, worker) for item in [0, count), worker in [0, threadCount()).
   // Blocks until all are done; rethrows the first exception (remaining items are skipped).
   void parallelFor(int64_t count, const std::function<void(int64_t item, int worker)>& fn);
 
+  // The threads a pool asked for `threads` runs: 1..hardware concurrency.
   static int resolveThreads(int threads);
 
  private:
-  void workerLoop(int worker);
+  void workerLoop(int worker, uint64_t seen);
   void runItems(int worker);
+  void startWorkers(int64_t items);  // under mutex_, before a new generation
 
+  int threads_ = 1;
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, finished_;

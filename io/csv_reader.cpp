@@ -2,6 +2,9 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -173,10 +176,16 @@ double parseDouble(std::string_view cell, const std::string& where) {
   if (cell.empty() || ptr != cell.data() + cell.size() ||
       (ec != std::errc() && ec != std::errc::result_out_of_range))
     throw InputError(where, "expected a number, got " + quoteCell(original));
-  if (ec == std::errc::result_out_of_range || !std::isfinite(v))
-    throw InputError(
-        where, "expected a finite number, got " + quoteCell(original) +
-                   (ec == std::errc() ? " (NaN and Inf are not allowed)" : " (out of range)"));
+  if (ec == std::errc::result_out_of_range) {
+    // Below the smallest subnormal: rounds to 0 (as a float32 cell does); beyond ±1.8e308: out.
+    v = std::strtod(std::string(cell).c_str(), nullptr);
+    if (std::isfinite(v)) return v;
+    throw InputError(where, "expected a finite number, got " + quoteCell(original) +
+                                " (beyond the largest double, ±1.8e308)");
+  }
+  if (!std::isfinite(v))
+    throw InputError(where, "expected a finite number, got " + quoteCell(original) +
+                                " (NaN and Inf are not allowed)");
   return v;
 }
 
@@ -190,9 +199,17 @@ float parseFloat(std::string_view cell, const std::string& where) {
   if (cell.empty() || ptr != cell.data() + cell.size() ||
       (ec != std::errc() && ec != std::errc::result_out_of_range))
     throw InputError(where, "expected a number, got " + quoteCell(original));
+  if (ec == std::errc::result_out_of_range) {
+    // Too small for float32 (below its smallest subnormal): it rounds, to a subnormal or to 0, as
+    // any float32 conversion does. Only magnitudes beyond float32's largest are out of range.
+    const double d = std::strtod(std::string(cell).c_str(), nullptr);
+    if (std::isfinite(d) && std::fabs(d) <= double(std::numeric_limits<float>::max()))
+      return float(d);
+    throw InputError(where, "expected a finite number, got " + quoteCell(original) +
+                                " (beyond float32's largest, ±3.4e38)");
+  }
   throw InputError(where, "expected a finite number, got " + quoteCell(original) +
-                              (ec == std::errc() ? " (NaN and Inf are not allowed)"
-                                                 : " (out of range for float32)"));
+                              " (NaN and Inf are not allowed)");
 }
 
 int64_t parseInteger(std::string_view cell, const std::string& where) {

@@ -116,9 +116,9 @@ FeatureTable readFeaturesCsv(const std::string& path) {
     integer(cPfoldG, t.pfoldGesture);
     for (const auto& [index, column] : features) {
       float v;
-      if (!tryParseFloat(reader[size_t(column)], v))
-        throw InputError(reader.where(size_t(column), header.names()[size_t(column)]),
-                         "expected a finite number");
+      if (!tryParseFloat(reader[size_t(column)], v))  // else parseFloat explains (or rounds)
+        v = parseFloat(reader[size_t(column)],
+                       reader.where(size_t(column), header.names()[size_t(column)]));
       values.push_back(v);
     }
   }

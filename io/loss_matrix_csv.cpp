@@ -16,6 +16,11 @@ struct Cell {
   int column = 1;  // 1-based character column where the cell starts
 };
 
+// "loss" -> "losses", "count" -> "counts".
+std::string plural(const std::string& noun) {
+  return noun + (!noun.empty() && noun.back() == 's' ? "es" : "s");
+}
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return {};
@@ -86,12 +91,12 @@ Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
     if (row == 0) labelColumn = int(cells.size()) == n + 1 && !isNumber(cells[0].text);
     if (labelColumn) cells.erase(cells.begin());
     if (row >= n)
-      throw InputError(at(lineNo, 1), "expected " + std::to_string(n) + " rows of " + options.what +
-                                          "s (rows = true e1..e" + std::to_string(n) +
-                                          "), found more");
+      throw InputError(at(lineNo, 1), "expected " + std::to_string(n) + " rows of " +
+                                          plural(options.what) + " (rows = true e1..e" +
+                                          std::to_string(n) + "), found more");
     if (int(cells.size()) != n)
       throw InputError(at(lineNo, 1), "expected " + std::to_string(n) + " comma-separated " +
-                                          options.what + "s, found " +
+                                          plural(options.what) + ", found " +
                                           std::to_string(cells.size()));
     for (int c = 0; c < n; ++c) {
       const Cell& cell = cells[size_t(c)];
@@ -110,8 +115,8 @@ Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
     ++row;
   }
   if (row < n)
-    throw InputError(path, "expected " + std::to_string(n) + " rows of " + options.what +
-                               "s, found " + std::to_string(row));
+    throw InputError(path, "expected " + std::to_string(n) + " rows of " + plural(options.what) +
+                               ", found " + std::to_string(row));
   return m;
 }
 
