@@ -82,6 +82,7 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
 LiveSession::LiveSession(std::shared_ptr<const LiveModel> model, const std::string& address,
                          LiveOptions options)
     : model_(std::move(model)), options_(options), address_(address) {
+  validateLiveOptions(options_);  // here, not on the worker, so the caller gets the error
   receiver_ = io::FrameReceiver::open(io::StreamAddress::parse(address));
   port_ = receiver_->port();
   auto first = std::make_shared<LiveSnapshot>();

@@ -16,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -383,6 +384,29 @@ TEST(Concurrency, ThreadPoolPropagatesTheFirstExceptionAndStaysUsable) {
   pool.parallelFor(50, [&](int64_t i, int) { out[size_t(i)] = int(i) * 2; });
   for (int i = 0; i < 50; ++i)
     EXPECT_EQ(out[size_t(i)], i * 2);
+}
+
+// A pool asked for far more threads than the machine has runs as many as the cores, and starts
+// a worker only when a loop has an item for it.
+TEST(Concurrency, ThreadPoolNeverRunsMoreThreadsThanCoresOrItems) {
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  EXPECT_EQ(ThreadPool::resolveThreads(100000), cores);
+  EXPECT_EQ(ThreadPool::resolveThreads(-1), cores);
+  ThreadPool pool(100000);
+  EXPECT_EQ(pool.threadCount(), cores);
+  std::mutex m;
+  std::set<std::thread::id> seen;
+  std::atomic<int> maxWorker{0};
+  auto record = [&](int64_t, int worker) {
+    std::lock_guard lock(m);
+    seen.insert(std::this_thread::get_id());
+    maxWorker = std::max(maxWorker.load(), worker);
+  };
+  pool.parallelFor(1, record);
+  EXPECT_EQ(seen.size(), 1u);  // one item: the calling thread alone
+  pool.parallelFor(1000, record);
+  EXPECT_LE(int(seen.size()), cores);
+  EXPECT_LT(maxWorker.load(), cores);
 }
 
 }  // namespace

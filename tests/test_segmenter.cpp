@@ -54,6 +54,24 @@ TEST(Segmenter, FindsOnsetAndOffsetOfOneTouch) {
   EXPECT_FALSE(d.seg.touching());
 }
 
+// The stream ends during a touch: finish() gives the Offset that quiet frames would have given.
+TEST(Segmenter, FinishEndsAnOpenTouchAsQuietFramesWould) {
+  Driver open, quiet;
+  for (Driver* d : {&open, &quiet}) {
+    d->frames(100, 0);
+    d->frames(150, 300);  // frames 100..249
+    d->frames(10, 0);     // 0.2 s of quiet: shorter than the offset time
+  }
+  quiet.frames(100, 0);
+  ASSERT_EQ(quiet.events.size(), 2u);
+  const SegmenterEvent end = open.seg.finish();
+  EXPECT_EQ(end.kind, SegmenterEvent::Offset);
+  EXPECT_EQ(end.startFrame, quiet.events[1].startFrame);
+  EXPECT_EQ(end.endFrame, quiet.events[1].endFrame);
+  EXPECT_FALSE(open.seg.touching());
+  EXPECT_EQ(open.seg.finish().kind, SegmenterEvent::None);  // nothing open any more
+}
+
 TEST(Segmenter, OnsetWaitsForTheDebounceTime) {
   SegmenterOptions o = Driver::testOptions();
   o.onsetSeconds = 0.1;  // 5 frames
