@@ -173,7 +173,8 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
   Scratch s;
   int cases = 0;
   std::set<std::string> commands;
-  for (const OptionRange& r : everyNumericOption(c, s / "out")) {
+  const std::vector<OptionRange> table = everyNumericOption(c, s / "out");
+  for (const OptionRange& r : table) {
     commands.insert(r.command);
     for (const std::string& value : badValues(r)) {
       std::vector<std::string> args = {r.command};
@@ -187,7 +188,8 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
   }
   EXPECT_EQ(commands.size(), 13u);
   RecordProperty("cases", cases);
-  std::printf("[ options ] %d out-of-range values refused\n", cases);
+  std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
+              table.size(), commands.size());
 }
 
 // The table above is every numeric option: `--help` of every command shows a range beside each
