@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "app/common_options.hpp"
 #include "app/output_check.hpp"
 #include "io/haart.hpp"
 #include "io/open_study.hpp"
@@ -12,6 +13,8 @@
 
 namespace ta::app {
 namespace {
+
+constexpr int kMaxFramesPerRecording = 100000000;
 
 struct ImportHaartOptions {
   std::string dir, output;
@@ -30,10 +33,10 @@ CommandRegistration reg{
        sub.add_option("--max-frames", o->maxFrames,
                       "Frames kept per recording (0 = all; default 540 = 10 s, as the creator's "
                       "scripts read the three longer files)")
-           ->check(CLI::NonNegativeNumber);
-       sub.add_option("--threads", o->threads, "Decompression threads (0 = all cores)");
+           ->transform(integerIn(0, kMaxFramesPerRecording));
+       addThreadsOption(sub, o->threads);
        sub.add_option("--compress", o->compression, "gzip level 0..9 for the signals in the .h5")
-           ->check(CLI::Range(0, 9));
+           ->transform(integerIn(0, 9));
        sub.callback([o] {
          checkOutputFile(o->output, "-o",
                          io::studyFiles(o->dir));  // before decompressing the data set
