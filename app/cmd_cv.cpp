@@ -181,6 +181,9 @@ void run(const CvArgs& a) {
   o.forest.threads = a.threads;
   o.forest.maxDepth = a.maxDepth;
   o.forest.minNodeSize = a.minNodeSize;
+  if (const std::string why = protocolUnavailable(p.participants, o, p.participantIds);
+      !why.empty())
+    throw InputError(p.source, why);
 
   Progress progress;
   CvResult r;

@@ -79,6 +79,8 @@ std::string accuracySection(const Analysis& a) {
     out += fmt("Individual participants (mean of %d): %5.1f%% (sd %.1f)%s\n", int(people),
                100 * ind.accuracy, 100 * stddev(ind.participantAccuracy),
                paperSet ? "   [paper 47.8%]" : "");
+  } else if (!a.affectIndividualAbsentReason.empty()) {
+    out += "Individual participants: not available: " + a.affectIndividualAbsentReason + "\n";
   }
   out += fmt("Chance: %.1f%%\n\n", 100 * chance);
   out += "emotion            samples   pooled  individual\n";

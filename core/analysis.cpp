@@ -78,7 +78,7 @@ struct Plan {
   SubsetSelection selection;
   bool affect = false, gestures = false, individual = false;
   int participantsWithSamples = 0;
-  std::string affectAbsent, gestureAbsent;
+  std::string affectAbsent, gestureAbsent, individualAbsent;
 };
 
 Plan makePlan(const Study& study, const AnalysisOptions& options) {
@@ -107,6 +107,14 @@ Plan makePlan(const Study& study, const AnalysisOptions& options) {
   else
     plan.gestures = true;
   plan.individual = plan.affect && options.individual;
+  if (plan.individual) {
+    CvOptions cv;
+    cv.mode = CvMode::Individual;
+    cv.folds = options.folds;
+    plan.individualAbsent =
+        protocolUnavailable(plan.selection.participants, cv, study.participants);
+    plan.individual = plan.individualAbsent.empty();
+  }
   std::vector<bool> seen(study.participants.size(), false);
   for (int p : plan.selection.participants)
     if (p >= 0 && size_t(p) < seen.size()) seen[size_t(p)] = true;
@@ -174,6 +182,17 @@ AffectGridResults gridResults(const Analysis& a, const AnalysisOptions& options,
   return g;
 }
 
+// Every part of the analysis stands on the pooled cross-validation (affect, or gestures in a
+// gesture-only study): a study too small for it cannot be analysed.
+void checkPooledProtocol(const Study& study, const AnalysisOptions& options, const Plan& plan) {
+  if (!plan.affect && !plan.gestures) return;
+  CvOptions cv;
+  cv.mode = CvMode::Pooled;
+  cv.folds = options.folds;
+  if (const std::string why = protocolUnavailable(plan.selection.participants, cv); !why.empty())
+    throw InputError(study.name, why);
+}
+
 }  // namespace
 
 int64_t plannedTrees(const Study& study, const AnalysisOptions& options) {
@@ -207,6 +226,8 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   a.subsetName = options.subset.all() ? "all emotions" : options.subset.name;
   a.affectAbsentReason = plan.affectAbsent;
   a.gestureAbsentReason = plan.gestureAbsent;
+  a.affectIndividualAbsentReason = plan.individualAbsent;
+  checkPooledProtocol(study, options, plan);
 
   const int64_t perCv = int64_t(options.folds) * options.forest.trees;
   if (progress) progress->addTotal(plannedTrees(study, options));

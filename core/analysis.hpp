@@ -73,6 +73,9 @@ struct Analysis {
   // Affect recognition; absent (with a reason) when the study has no emotion labels.
   std::optional<CvResult> affectPooled, affectIndividual;
   std::string affectAbsentReason;
+  // Why the per-participant cross-validation could not run (e.g. a participant with fewer
+  // trials than folds); empty when it ran or was not requested.
+  std::string affectIndividualAbsentReason;
   // Gesture recognition, same samples and same folds as affectPooled (or stratified on gestures
   // when there is no affect). Absent when the study has no gesture labels.
   std::optional<CvResult> gesturePooled;

@@ -76,7 +76,92 @@ Eigen::MatrixXd rowNormalise(const Eigen::MatrixXd& m) {
   return out;
 }
 
+std::string participantName(int p, const std::vector<std::string>& ids) {
+  return p >= 0 && size_t(p) < ids.size() ? ids[size_t(p)] : "participant " + std::to_string(p);
+}
+
+std::string trials(int64_t n) {
+  return std::to_string(n) + (n == 1 ? " labelled trial" : " labelled trials");
+}
+
+// Explicit folds: the protocol tests fold f on the others, so it needs 2 of them.
+std::string explicitFoldsUnavailable(const std::vector<int>& folds, const std::string& protocol) {
+  const std::set<int> distinct(folds.begin(), folds.end());
+  if (distinct.size() >= 2) return "";
+  return protocol + " needs at least 2 folds; all " + trials(int64_t(folds.size())) +
+         " are in fold " + std::to_string(folds.empty() ? 0 : *distinct.begin());
+}
+
 }  // namespace
+
+std::string protocolName(const CvOptions& options) {
+  const std::string k =
+      options.foldOverride.empty() ? std::to_string(options.folds) + "-fold " : "";
+  switch (options.mode) {
+    case CvMode::Pooled:
+      return "pooled " + k + "cross-validation";
+    case CvMode::Individual:
+      return "per-participant " + k + "cross-validation";
+    case CvMode::LeaveOneParticipantOut:
+      return "leave-one-participant-out";
+    case CvMode::HeldOutParticipants:
+      return "held-out-participant testing";
+  }
+  return "cross-validation";
+}
+
+std::string protocolUnavailable(const std::vector<int>& participants, const CvOptions& options,
+                                const std::vector<std::string>& participantIds) {
+  const std::string protocol = protocolName(options);
+  const int64_t n = int64_t(participants.size());
+  std::map<int, int64_t> perParticipant;
+  for (int p : participants)
+    ++perParticipant[p];
+  switch (options.mode) {
+    case CvMode::Pooled:
+      if (!options.foldOverride.empty())
+        return explicitFoldsUnavailable(options.foldOverride, protocol);
+      if (n < options.folds)
+        return protocol + " needs at least " + trials(options.folds) + " (one per fold); there " +
+               (n == 1 ? "is " : "are ") + std::to_string(n);
+      return "";
+    case CvMode::Individual:
+      for (const auto& [p, count] : perParticipant) {
+        if (!options.foldOverride.empty()) {
+          std::vector<int> folds;
+          for (int64_t i = 0; i < n; ++i)
+            if (participants[size_t(i)] == p) folds.push_back(options.foldOverride[size_t(i)]);
+          const std::string why = explicitFoldsUnavailable(folds, protocol);
+          if (!why.empty()) return why + " (" + participantName(p, participantIds) + ")";
+        } else if (count < options.folds) {
+          return protocol + " needs at least " + trials(options.folds) +
+                 " of every participant (one per fold); " + participantName(p, participantIds) +
+                 " has " + std::to_string(count);
+        }
+      }
+      if (perParticipant.empty()) return protocol + " needs labelled trials; there are none";
+      return "";
+    case CvMode::LeaveOneParticipantOut:
+      if (perParticipant.size() < 2)
+        return protocol + " needs labelled trials of at least 2 participants; there " +
+               (perParticipant.size() == 1 ? "is 1" : "are 0");
+      return "";
+    case CvMode::HeldOutParticipants: {
+      if (options.testParticipants.empty()) return protocol + " needs test participants";
+      const std::set<int> test(options.testParticipants.begin(), options.testParticipants.end());
+      int64_t tested = 0;
+      for (int p : participants)
+        tested += test.count(p) > 0;
+      if (tested == 0)
+        return protocol + " needs labelled trials of the test participants; they have none";
+      if (tested == n)
+        return protocol +
+               " needs labelled trials of a participant outside the test set; there are none";
+      return "";
+    }
+  }
+  return "";
+}
 
 CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
                        const std::vector<std::string>& classes,
@@ -95,6 +180,8 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   if (options.folds < 2 && options.foldOverride.empty() &&
       (options.mode == CvMode::Pooled || options.mode == CvMode::Individual))
     throw std::invalid_argument("crossValidate: need at least 2 folds");
+  if (const std::string why = protocolUnavailable(participants, options); !why.empty())
+    throw std::invalid_argument("crossValidate: " + why);
 
   CvResult result;
   result.classes = classes;
@@ -159,15 +246,10 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
       }
       break;
     case CvMode::HeldOutParticipants: {
-      if (options.testParticipants.empty())
-        throw std::invalid_argument("crossValidate: no test participants given");
       const std::set<int> test(options.testParticipants.begin(), options.testParticipants.end());
       Split s;
       for (int64_t i = 0; i < n; ++i)
         (test.count(participants[size_t(i)]) ? s.test : s.train).push_back(int(i));
-      if (s.test.empty())
-        throw std::invalid_argument("crossValidate: the test participants have no samples");
-      if (s.train.empty()) throw std::invalid_argument("crossValidate: no training samples left");
       splits.push_back(std::move(s));
       break;
     }

@@ -48,6 +48,21 @@ std::vector<int> stratifiedFoldsWithinGroups(const std::vector<int>& strata,
                                              const std::vector<int>& groups, int folds,
                                              uint64_t seed);
 
+// The protocol, for messages: "pooled 10-fold cross-validation", "leave-one-participant-out", ...
+std::string protocolName(const CvOptions& options);
+
+// Why the protocol cannot run on these samples (a fold with nothing to train on or nothing to
+// test, so some sample would never be tested), or "" when it can. The minimums: pooled k-fold,
+// k labelled trials (one per fold); per-participant k-fold, k labelled trials of every participant
+// that has any; leave-one-participant-out, 2 participants; held-out, a trial of a test participant
+// and one of another participant. With explicit folds (foldOverride), 2 folds (per participant for
+// the per-participant protocol). `participantIds` name the participants in the reason (their
+// indices when empty).
+std::string protocolUnavailable(const std::vector<int>& participants, const CvOptions& options,
+                                const std::vector<std::string>& participantIds = {});
+
+// Throws std::invalid_argument when protocolUnavailable(...) is not empty: callers check first
+// and report the reason against their input.
 CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
                        const std::vector<std::string>& classes,
                        const std::vector<int>& participants, const CvOptions& options,

@@ -170,6 +170,7 @@ json analysisJson(const Analysis& a) {
   j["affect"] = {
       {"pooled", a.affectPooled ? cvJson(*a.affectPooled, false) : json(nullptr)},
       {"individual", a.affectIndividual ? cvJson(*a.affectIndividual, true) : json(nullptr)},
+      {"individual_absent_reason", reason(a.affectIndividualAbsentReason)},
       {"absent_reason", reason(a.affectAbsentReason)}};
   json gesture = {{"pooled", a.gesturePooled ? cvJson(*a.gesturePooled, false) : json(nullptr)},
                   {"absent_reason", reason(a.gestureAbsentReason)}};

@@ -177,6 +177,8 @@ void TrainingView::draw(const ViewContext& ctx) {
     ImGui::EndTable();
   }
   if (!a->affectPooled) ImGui::TextWrapped("Affect: %s", a->affectAbsentReason.c_str());
+  if (!a->affectIndividualAbsentReason.empty())
+    ImGui::TextWrapped("Affect, individual: %s", a->affectIndividualAbsentReason.c_str());
   if (!a->topGestureConfusions.empty()) {
     ImGui::PushFont(fonts().bold);
     ImGui::TextUnformatted("Most confused gestures");
