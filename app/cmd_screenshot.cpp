@@ -30,6 +30,7 @@ CommandRegistration reg{
                       "Folds of the live view's early-recognition chart (0: no chart)")
            ->default_val(shots->earlyFolds)
            ->check(CLI::NonNegativeNumber);
+       sub.add_flag("-q,--quiet", shots->quiet, "No progress or timings on stderr");
        addAnalysisOptions(sub, gui->analysis);
        addDisplayOptions(sub, *gui);
        sub.callback([gui, shots] {
@@ -44,12 +45,13 @@ CommandRegistration reg{
          const ScreenshotReport r = renderScreenshots(o);
          for (const std::string& f : r.files)
            std::cout << f << "\n";
-         std::fprintf(stderr,
-                      "screenshot: study %.2f s, training+evaluation %.2f s, live demo %.2f s, "
-                      "rendering %.2f s (%zu images, beside the live demo; renderer start-up "
-                      "%.2f s, beside the study), total %.2f s\n",
-                      r.studySeconds, r.trainSeconds, r.liveSeconds, r.renderSeconds,
-                      r.files.size(), r.rendererStartSeconds, r.totalSeconds);
+         if (!o.quiet)
+           std::fprintf(stderr,
+                        "screenshot: study %.2f s, training+evaluation %.2f s, live demo %.2f s, "
+                        "rendering %.2f s (%zu images, beside the live demo; renderer start-up "
+                        "%.2f s, beside the study), total %.2f s\n",
+                        r.studySeconds, r.trainSeconds, r.liveSeconds, r.renderSeconds,
+                        r.files.size(), r.rendererStartSeconds, r.totalSeconds);
        });
      },
      40}};

@@ -234,6 +234,11 @@ bool App::frame(const std::string& only) {
     ctx.training = trainer_->status();
     if (auto latest = trainer_->latest()) ctx.analysis = latest;
   }
+  if (!ctx.analysis && !injectedError_.empty() && !ctx.training.running &&
+      ctx.training.message.empty()) {
+    ctx.training.failed = true;
+    ctx.training.message = injectedError_;
+  }
   ctx.ui = &ui_;
   ctx.commands = &commands_;
   ctx.heatmap = heatmap_.get();
@@ -455,6 +460,7 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
   App app(platform, request.study, request.studyError,
           request.analysis ? request.analysis->options : AnalysisOptions{});
   app.setAnalysis(request.analysis);
+  app.setAnalysisError(request.analysisError);
   app.setLive(request.live, request.early);
   app.commands().push(views::SetAlphaCommand{request.alpha});
   if (request.study && !request.study->trials.empty()) {
@@ -567,6 +573,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   const auto t1 = Clock::now();
   std::shared_ptr<const Analysis> analysis;
   std::string error;
+  std::exception_ptr failure;  // rethrown once the views have shown it
   try {
     Progress progress;
     if (!options.quiet)
@@ -575,9 +582,9 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   } catch (const Cancelled&) {
     throw;
   } catch (const std::exception& e) {
-    // Render anyway: the views show the reason, and the caller still gets pictures.
+    // Render anyway: the views show the reason; then the command fails with it.
     error = e.what();
-    std::cerr << "touchaffect: analysis failed: " << error << "\n";
+    failure = std::current_exception();
   }
   report.trainSeconds = secondsSince(t1);
   const double c2 = processCpuSeconds();
@@ -586,6 +593,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   RenderRequest rr;
   rr.study = study;
   rr.analysis = analysis;
+  rr.analysisError = error;
   rr.width = options.width;
   rr.height = options.height;
   rr.scale = options.scale;
@@ -649,8 +657,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
                  "demo+rendering+PNG %.2f s, total %.2f s\n",
                  c1 - c0, c2 - c1, c3 - c2, c3 - c0);
   }
-  if (!error.empty() && !analysis)
-    std::cerr << "touchaffect: the screenshots show the failure message\n";
+  if (failure) std::rethrow_exception(failure);
   return report;
 }
 

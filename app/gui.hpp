@@ -49,6 +49,8 @@ class App {
   const views::UiState& ui() const { return ui_; }
   // Shows a precomputed analysis (headless rendering) until the trainer publishes one.
   void setAnalysis(std::shared_ptr<const Analysis> analysis);
+  // Headless rendering of a failed analysis: the views show this failure while there is none.
+  void setAnalysisError(std::string error) { injectedError_ = std::move(error); }
   // Shows a fixed live snapshot (headless export: a replayed session) in the "live" view instead
   // of the Live panel's own session.
   void setLive(std::shared_ptr<const views::LiveSnapshot> snapshot,
@@ -89,6 +91,7 @@ class App {
   views::UiState ui_;
   std::unique_ptr<Trainer> trainer_;
   std::shared_ptr<const Analysis> injected_;
+  std::string injectedError_;
   std::unique_ptr<views::HeatmapRenderer> heatmap_;
   std::string heatmapError_;
   views::FsrMapView fsrMap_;
@@ -156,6 +159,7 @@ struct RenderRequest {
   std::shared_future<LiveInputs> liveLater;
   RenderStats* stats = nullptr;
   std::string studyError;
+  std::string analysisError;  // why `analysis` is null (the analysis failed), shown by the views
   int width = 1280, height = 800;
   float scale = 1;
   std::vector<std::string> views;  // names, "dashboard" allowed

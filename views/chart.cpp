@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "views/context.hpp"
 #include "views/style.hpp"
 
 namespace ta::views {
@@ -255,6 +256,15 @@ void drawMessage(const char* title, const std::string& body) {
   ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
   ImGui::TextWrapped("%s", body.c_str());
   ImGui::PopStyleColor();
+}
+
+void drawNoAnalysis(const char* title, const TrainingStatus& training, const char* whileTraining) {
+  if (training.running)
+    drawMessage(title, whileTraining);
+  else if (training.failed)
+    drawMessage("Analysis failed", training.message);
+  else
+    drawMessage(title, "No analysis yet: press Retrain in the training panel.");
 }
 
 }  // namespace ta::views

@@ -75,6 +75,11 @@ void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), 
 // Text in a bordered box filling the area: "no data because ..." messages of the views.
 void drawMessage(const char* title, const std::string& body);
 
+struct TrainingStatus;
+// What a view shows while it has no analysis: the training under way (`whileTraining`), the
+// failure of the last one, or how to start one.
+void drawNoAnalysis(const char* title, const TrainingStatus& training, const char* whileTraining);
+
 // The messages (drawMessage titles and bodies, outcome lines, "n/a" cells) shown since the last
 // clear, each once: the app clears it every frame, tests read which UI state was shown.
 void noteMessage(const std::string& text);

@@ -170,9 +170,8 @@ void drawConfusionMatrix(const char* id, const Eigen::MatrixXd& probabilities,
 void ConfusionView::draw(const ViewContext& ctx) {
   const Analysis* a = ctx.analysis.get();
   if (!a) {
-    drawMessage("Confusion grid", ctx.training.running
-                                      ? "Training... the matrices appear when it finishes."
-                                      : "No analysis yet: press Retrain in the training panel.");
+    drawNoAnalysis("Confusion grid", ctx.training,
+                   "Training... the matrices appear when it finishes.");
     return;
   }
   const bool haveGrid = a->grid.has_value();
@@ -228,7 +227,9 @@ void ConfusionView::draw(const ViewContext& ctx) {
                       nullptr, t2, ctx.scale, tooltips);
       else
         drawTextCentred(dl, ImVec2(o.x + 2 * gap + 1.5f * side, o.y + side / 2), palette::muted,
-                        "individual CV was not run");
+                        a->affectIndividualAbsentReason.empty()
+                            ? "individual CV was not run"
+                            : a->affectIndividualAbsentReason.c_str());
       drawGridPanel(dl, ImVec2(o.x + 3 * gap + 2 * side, o.y), side, g.gridPerfect, a->emotions,
                     nullptr, "Perfect classifier", ctx.scale, tooltips);
     }

@@ -12,9 +12,8 @@ namespace ta::views {
 void FusionView::draw(const ViewContext& ctx) {
   const Analysis* a = ctx.analysis.get();
   if (!a) {
-    drawMessage("Fusion", ctx.training.running
-                              ? "Training... the fusion curves appear when it finishes."
-                              : "No analysis yet: press Retrain in the training panel.");
+    drawNoAnalysis("Fusion", ctx.training,
+                   "Training... the fusion curves appear when it finishes.");
     return;
   }
   if (a->fusion.empty() || !a->sweep) {

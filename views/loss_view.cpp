@@ -83,9 +83,7 @@ void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<Nea
 void LossView::draw(const ViewContext& ctx) {
   const Analysis* a = ctx.analysis.get();
   if (!a) {
-    drawMessage("Loss charts", ctx.training.running
-                                   ? "Training... the charts appear when it finishes."
-                                   : "No analysis yet: press Retrain in the training panel.");
+    drawNoAnalysis("Loss charts", ctx.training, "Training... the charts appear when it finishes.");
     return;
   }
   if (!a->grid) {
