@@ -12,6 +12,7 @@
 #include <bit>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -21,6 +22,7 @@
 #include <unordered_map>
 #include <unsupported/Eigen/FFT>
 
+#include "core/error.hpp"
 #include "core/thread_pool.hpp"
 
 // The HAART helper's grid features: used once both its header and its source exist (checking the
@@ -826,6 +828,28 @@ std::vector<int> topVarianceChannels(const Trial& trial, int count) {
   return topChannels(trial, count, ws);
 }
 
+namespace {
+
+// A feature that overflowed float32 (samples beyond kMaxSampleMagnitude, which loaders refuse,
+// in a study built some other way) is named with its trial rather than passed on.
+void requireFiniteFeatures(const Study& study, const FeatureOptions& options,
+                           const FeatureMatrix& x) {
+  if (x.allFinite()) return;
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    for (Eigen::Index k = 0; k < x.cols(); ++k)
+      if (!std::isfinite(x(i, k))) {
+        char bound[32];
+        std::snprintf(bound, sizeof bound, "%g", double(kMaxSampleMagnitude));
+        throw InputError(study.name + ", trial '" + study.trials[size_t(i)].id + "'",
+                         "feature '" + featureNames(study, options)[size_t(k)] + "' is " +
+                             (std::isnan(x(i, k)) ? "NaN" : "infinite") +
+                             "; expected samples within +-" + bound +
+                             ", where every feature is finite");
+      }
+}
+
+}  // namespace
+
 FeatureMatrix extractFeatures(const Study& study, const FeatureOptions& options) {
   if (options.topChannels < 0) throw std::invalid_argument("topChannels must be >= 0");
   const int p = totalFeatureCount(study, options);
@@ -862,6 +886,7 @@ FeatureMatrix extractFeatures(const Study& study, const FeatureOptions& options)
 #endif
     }
   });
+  requireFiniteFeatures(study, options, x);
   return x;
 }
 

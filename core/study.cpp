@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "core/error.hpp"
@@ -69,6 +70,38 @@ const std::vector<std::string>& surveyGestures() {
   return names;
 }
 
+namespace {
+
+// Every sample finite and within +-kMaxSampleMagnitude; otherwise names the first one that is not.
+void checkSampleMagnitudes(const SignalMatrix& m, const SensorLayout& layout, bool accelerometer,
+                           const std::string& where) {
+  if ((m.array().abs() <= kMaxSampleMagnitude).all()) return;  // NaN fails the comparison too
+  static const char* const kAxes[] = {"acc_x", "acc_y", "acc_z"};
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      const std::string problem = sampleProblem(m(r, c));
+      if (problem.empty()) continue;
+      const std::string channel = accelerometer ? (c < 3 ? kAxes[c] : "accelerometer")
+                                  : size_t(c) < layout.pressure.size()
+                                      ? layout.pressure[size_t(c)].name
+                                      : "pressure " + std::to_string(c + 1);
+      throw InputError(where + ", channel '" + channel + "', sample " + std::to_string(r + 1),
+                       problem);
+    }
+}
+
+}  // namespace
+
+std::string sampleProblem(float value) {
+  if (std::abs(value) <= kMaxSampleMagnitude) return "";
+  if (!std::isfinite(value))
+    return std::string(std::isnan(value) ? "NaN" : "Inf") + " sample; expected a finite number";
+  char text[64];
+  std::snprintf(text, sizeof text, "value %g is beyond +-%g", double(value),
+                double(kMaxSampleMagnitude));
+  return std::string(text) + ", the largest sample magnitude whose features stay finite";
+}
+
 void validateStudy(const Study& study, const std::string& source) {
   const int channels = study.layout.channelCount();
   if (channels <= 0) throw InputError(source, "the sensor layout has no pressure channels");
@@ -100,8 +133,8 @@ void validateStudy(const Study& study, const std::string& source) {
     } else if (t.accel.size() != 0) {
       throw InputError(where, "accelerometer samples in a study without an accelerometer");
     }
-    if (!t.pressure.allFinite()) throw InputError(where, "pressure contains NaN or Inf");
-    if (!t.accel.allFinite()) throw InputError(where, "accelerometer contains NaN or Inf");
+    checkSampleMagnitudes(t.pressure, study.layout, false, where);
+    checkSampleMagnitudes(t.accel, study.layout, true, where);
   }
   const Survey& s = study.survey;
   if (!s.empty()) {

@@ -100,9 +100,19 @@ std::vector<Emotion> affectGridEmotions();         // e1..e9 with grid coordinat
 const std::vector<std::string>& paperGestures();   // the 26 recorded gestures, upper case
 const std::vector<std::string>& surveyGestures();  // the 30 surveyed: the 26 plus 4 dropped
 
+// The largest sample magnitude a study may hold: every feature of a trial whose samples are within
+// +-kMaxSampleMagnitude is finite in float32 (FLT_MAX ~ 3.4e38). With B = 1e12 and T samples:
+// mean, median, min, max <= B; variance <= 2 B^2 = 2e24 (divisor T - 1, T >= 2); total variation
+// <= 2 B T; spectral magnitudes <= T B, and the Bluestein transform's intermediates of a length
+// without small factors stay below m^2 T B (m < 4 T) = 1.6e37 for T up to 1e8 samples; the grid
+// features' frame sums <= C B for C channels, their spectra in double.
+inline constexpr float kMaxSampleMagnitude = 1e12f;
+// Why a sample cannot be stored (not finite, or beyond the bound), or "" when it can.
+std::string sampleProblem(float value);
+
 // Structural checks every loader runs before handing a study out (never half-loaded):
-// labels in range, shapes consistent, finite samples, positive rates, unique trial ids.
-// Throws InputError naming `source` and the trial.
+// labels in range, shapes consistent, finite samples within +-kMaxSampleMagnitude, positive
+// rates, unique trial ids. Throws InputError naming `source`, the trial and the channel.
 void validateStudy(const Study& study, const std::string& source);
 
 // A human summary used by `touchaffect info`.

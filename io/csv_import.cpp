@@ -208,6 +208,8 @@ TrialCsv readTrialCsv(const std::string& path, double tolerance) {
       }
       float v;
       if (!tryParseFloat(r[c], v)) v = parseFloat(r[c], r.where(c, header.names()[c]));  // throws
+      if (!(std::abs(v) <= kMaxSampleMagnitude))
+        throw InputError(r.where(c, header.names()[c]), sampleProblem(v));
       if (d >= 0)
         p[d] = v;
       else

@@ -9,6 +9,7 @@
 #include <limits>
 #include <numeric>
 
+#include "core/error.hpp"
 #include "core/features.hpp"
 #include "core/random.hpp"
 
@@ -480,3 +481,65 @@ TEST(FastPath, ExtractFeaturesMatchesPlainReference) {
 }
 
 }  // namespace
+
+// Samples at the bound loaders enforce (kMaxSampleMagnitude): every feature of both sets stays
+// finite, on a long trial of prime length (the Bluestein transform) swinging between the extremes.
+TEST(ExtractFeatures, SamplesAtTheMagnitudeBoundGiveFiniteFeatures) {
+  ta::Study study = smallStudy(true, 4);
+  study.layout.gridRows = 2;
+  study.layout.gridCols = 2;
+  ta::Trial t;
+  t.id = "extreme";
+  t.participant = 0;
+  t.sampleRate = 50;
+  const int64_t T = 4099;  // prime
+  const float b = ta::kMaxSampleMagnitude;
+  t.pressure.resize(T, 4);
+  t.accel.resize(T, 3);
+  for (int64_t k = 0; k < T; ++k) {
+    const float sign = (k / 3) % 2 ? 1.0f : -1.0f;
+    t.pressure.row(k) << b, sign * b, k % 2 ? b : 0.0f, -b;
+    t.accel.row(k) << sign * b, -sign * b, b;
+  }
+  study.trials.push_back(t);
+  ta::validateStudy(study, "extreme");
+  for (ta::FeatureSet set : {ta::FeatureSet::Paper, ta::FeatureSet::PaperAndGrid}) {
+    FeatureOptions o;
+    o.set = set;
+    EXPECT_TRUE(ta::extractFeatures(study, o).allFinite()) << ta::featureSetName(set);
+  }
+}
+
+// Beyond the bound: loaders refuse the sample (trial, channel, sample named), and a study built
+// in code gets the trial and the feature named instead of inf cells.
+TEST(ExtractFeatures, OverflowingSamplesAreNamed) {
+  ta::Study study = smallStudy(true, 4);
+  ta::Trial t;
+  t.id = "loud";
+  t.participant = 0;
+  t.sampleRate = 50;
+  t.pressure.setOnes(40, 4);
+  t.accel.setZero(40, 3);
+  t.accel(7, 1) = 1e30f;
+  study.trials.push_back(t);
+  try {
+    ta::validateStudy(study, "s.h5");
+    ADD_FAILURE() << "accepted";
+  } catch (const ta::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "s.h5, trial 'loud', channel 'acc_y', sample 8: value 1e+30 is beyond +-1e+12, "
+                 "the largest sample magnitude whose features stay finite");
+  }
+  study.name = "built";
+  try {
+    ta::extractFeatures(study);
+    ADD_FAILURE() << "no error";
+  } catch (const ta::InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("built, trial 'loud': feature 'accy_var' is infinite"),
+        std::string::npos)
+        << e.what();
+  }
+  study.trials[0].accel(7, 1) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(ta::validateStudy(study, "s.h5"), ta::InputError);
+}
