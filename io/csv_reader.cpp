@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <map>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -28,6 +30,62 @@ std::string quoteCell(std::string_view cell) {
   return "'" + s + "'";
 }
 
+// The length of the valid UTF-8 sequence at s[i] (1 for ASCII), or 0 when it is not one: overlong
+// forms, surrogates and code points beyond U+10FFFF are invalid (RFC 3629).
+size_t utf8SequenceLength(std::string_view s, size_t i) {
+  const auto byte = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char b = byte(i);
+  if (b < 0x80) return 1;
+  size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+  if (b >= 0xC2 && b <= 0xDF) {
+    n = 2;
+  } else if (b >= 0xE0 && b <= 0xEF) {
+    n = 3;
+    if (b == 0xE0) lo = 0xA0;
+    if (b == 0xED) hi = 0x9F;
+  } else if (b >= 0xF0 && b <= 0xF4) {
+    n = 4;
+    if (b == 0xF0) lo = 0x90;
+    if (b == 0xF4) hi = 0x8F;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size() || byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+  for (size_t k = 2; k < n; ++k)
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
+  return n;
+}
+
+// Why a field is not text (invalid UTF-8, or a control character other than tab and the line
+// ends of a quoted field), or "".
+std::string textProblem(std::string_view field) {
+  for (size_t i = 0; i < field.size();) {
+    const unsigned char c = static_cast<unsigned char>(field[i]);
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", unsigned(c));
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F)
+      return std::string("control character ") + hex + " at byte " + std::to_string(i + 1) +
+             " of the field; expected text without control characters";
+    const size_t n = utf8SequenceLength(field, i);
+    if (n == 0)
+      return std::string("invalid UTF-8 (byte ") + hex + " at byte " + std::to_string(i + 1) +
+             " of the field); expected UTF-8 text";
+    i += n;
+  }
+  return "";
+}
+
+// True when every byte is printable ASCII or a tab, LF or CR: the field needs no closer look.
+bool plainAscii(std::string_view field) {
+  unsigned bad = 0;
+  for (char ch : field) {
+    const auto c = static_cast<unsigned char>(ch);
+    bad |= unsigned(c >= 0x7F) | unsigned(c < 0x20 && c != '\t' && c != '\n' && c != '\r');
+  }
+  return bad == 0;
+}
+
 }  // namespace
 
 bool equalsIgnoreCase(std::string_view a, std::string_view b) {
@@ -42,6 +100,10 @@ bool equalsIgnoreCase(std::string_view a, std::string_view b) {
 CsvReader::CsvReader(std::string path, std::string text)
     : path_(std::move(path)), text_(std::move(text)) {
   if (text_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;  // UTF-8 byte-order mark
+  if (text_.compare(0, 2, "\x1F\x8B") == 0)
+    throw InputError(path_,
+                     "gzip-compressed data (the file starts with the gzip magic bytes 1f 8b); "
+                     "expected a plain-text CSV file: decompress it first");
 }
 
 CsvReader CsvReader::open(const std::string& path) {
@@ -143,13 +205,28 @@ bool CsvReader::next() {
     }
     if (endOfRecord) break;
   }
+  for (size_t c = 0; c < fields_.size(); ++c)
+    if (!plainAscii(fields_[c]))
+      if (const std::string problem = textProblem(fields_[c]); !problem.empty())
+        throw InputError(where(c), problem);
   return true;
 }
 
 CsvHeader::CsvHeader(const CsvReader& reader) {
   names_.reserve(reader.size());
-  for (std::string_view f : reader.fields())
+  std::map<std::string, size_t> firstColumn;  // lower-cased name -> column
+  for (std::string_view f : reader.fields()) {
+    const size_t column = names_.size();
     names_.emplace_back(f);
+    if (f.empty()) continue;  // the readers name what an empty column name should be
+    std::string key(f);
+    for (char& c : key)
+      c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (auto [it, fresh] = firstColumn.emplace(key, column); !fresh)
+      throw InputError(reader.where(column),
+                       "duplicate column '" + std::string(f) + "' (also column " +
+                           std::to_string(it->second + 1) + "); expected each column once");
+  }
 }
 
 int CsvHeader::find(std::string_view name) const {

@@ -15,13 +15,15 @@ namespace ta::io {
 
 class CsvReader {
  public:
-  // `path` is only used in error messages; `text` is the whole file.
+  // `path` is only used in error messages; `text` is the whole file (InputError when it is
+  // gzip-compressed).
   CsvReader(std::string path, std::string text);
   // Reads the file at `path` (InputError when it cannot be read).
   static CsvReader open(const std::string& path);
 
   // Advances to the next record; false at the end of the file. Throws InputError on a blank line
-  // in the middle of the file or an unterminated quoted field.
+  // in the middle of the file, an unterminated quoted field, or a field that is not UTF-8 text
+  // (invalid UTF-8, or a control character other than tab and a quoted field's line ends).
   bool next();
 
   size_t size() const { return fields_.size(); }
@@ -44,7 +46,8 @@ class CsvReader {
   std::deque<std::string> unescaped_;  // storage for quoted fields with "" escapes (rare)
 };
 
-// The header row: column names (compared case-insensitively) and their positions.
+// The header row: column names (compared case-insensitively) and their positions. A name that
+// comes twice is an InputError naming both columns.
 class CsvHeader {
  public:
   CsvHeader() = default;
