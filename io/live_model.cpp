@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +30,35 @@ uint64_t getU64(const std::string& s, size_t at) {
 
 uint32_t crcOf(const std::string& s, size_t n) {
   return crc32({reinterpret_cast<const uint8_t*>(s.data()), n});
+}
+
+std::string formatValue(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// A conditional probability table, one distribution per row: every value finite and in [0, 1],
+// every row summing to 1 (within what its decimal form in the header can lose).
+void requireProbabilityRows(const Eigen::MatrixXd& table, const std::vector<std::string>& rowNames,
+                            const std::vector<Emotion>& columns, const std::string& where) {
+  constexpr double kSumTolerance = 1e-6;
+  for (Eigen::Index r = 0; r < table.rows(); ++r) {
+    const std::string row = where + ", row " + std::to_string(r + 1) +
+                            (size_t(r) < rowNames.size() ? " (" + rowNames[size_t(r)] + ")" : "");
+    for (Eigen::Index c = 0; c < table.cols(); ++c) {
+      const double v = table(r, c);
+      if (!(v >= 0 && v <= 1))
+        throw InputError(
+            row + ", column " + std::to_string(c + 1) +
+                (size_t(c) < columns.size() ? " (" + columns[size_t(c)].name + ")" : ""),
+            "value " + formatValue(v) + " is not a probability; expected 0..1");
+    }
+    const double sum = table.row(r).sum();
+    if (!(std::abs(sum - 1) <= kSumTolerance))
+      throw InputError(row, "the probabilities sum to " + formatValue(sum) +
+                                "; expected a distribution summing to 1");
+  }
 }
 
 }  // namespace
@@ -116,7 +146,8 @@ LiveModel deserializeLiveModel(const std::string& bytes, const std::string& sour
     if (h.at("version").get<int>() != 1) throw InputError(source + ": header.version", "version 1");
     m.description = h.value("description", "");
     m.sampleRate = h.at("sample_rate").get<double>();
-    if (!(m.sampleRate > 0)) throw InputError(source + ": header.sample_rate", "a rate > 0 Hz");
+    if (!(m.sampleRate > 0) || !std::isfinite(m.sampleRate))
+      throw InputError(source + ": header.sample_rate", "a rate > 0 Hz");
     const auto& l = h.at("layout");
     for (const auto& c : l.at("pressure")) {
       PressureChannel pc;
@@ -161,6 +192,13 @@ LiveModel deserializeLiveModel(const std::string& bytes, const std::string& sour
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": header", std::string("a valid model header (") + e.what() + ")");
   }
+  if (m.emotionGivenGesture.size() > 0 &&
+      m.emotionGivenGesture.rows() != Eigen::Index(m.gestures.size()))
+    throw InputError(source + ": header.emotion_given_gesture",
+                     "one row per gesture (" + std::to_string(m.gestures.size()) + "), got " +
+                         std::to_string(m.emotionGivenGesture.rows()));
+  requireProbabilityRows(m.emotionGivenGesture, m.gestures, m.emotions,
+                         source + ": header.emotion_given_gesture");
   // The live recognizer computes features from the header's layout and options for every frame:
   // they must describe a valid layout and exactly the features the forests were trained on.
   Study shape;
