@@ -23,15 +23,15 @@ struct EvaluateOptions {
 
 void runEvaluate(const EvaluateOptions& o) {
   const std::vector<Emotion> emotions = affectGridEmotions();
-  const Eigen::MatrixXd counts = io::readConfusionCsv(o.confusion, int(emotions.size()));
+  const Eigen::MatrixXd counts = io::readConfusionCsv(o.confusion, int(emotions.size()), emotions);
   std::vector<Loss> losses = gridLosses(emotions);
   if (!o.lossMatrix.empty()) {
     for (const Loss& l : losses)
       if (l.key == o.lossKey)
         throw InputError("--loss-key",
                          "'" + o.lossKey + "' is a built-in loss; choose another name");
-    losses.push_back(
-        io::readLossMatrixCsv(o.lossMatrix, {int(emotions.size()), !o.rawLoss, o.lossKey}));
+    losses.push_back(io::readLossMatrixCsv(
+        o.lossMatrix, {int(emotions.size()), !o.rawLoss, o.lossKey}, emotions));
   }
   const ConfusionEvaluation ev = evaluateConfusion(counts, losses, emotions);
   if (o.json)

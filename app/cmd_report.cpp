@@ -3,6 +3,7 @@
 // confusions, the fusion curve), or as JSON (--json) or one CSV per table (--csv DIR).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <future>
@@ -15,6 +16,7 @@
 #include "app/study_source.hpp"
 #include "core/analysis.hpp"
 #include "core/error.hpp"
+#include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
 #include "io/report_csv.hpp"
 #include "io/report_json.hpp"
@@ -80,6 +82,10 @@ void runReport(const ReportOptions& o) {
   if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};
   if (!o.lossMatrices.empty() && !study.emotionsOnAffectGrid)
     throw InputError("--loss-matrix", "the study's emotions are not the 9-emotion affect grid");
+  std::vector<std::string> takenKeys;  // the built-in losses', then the user losses' so far
+  for (const Loss& builtIn : gridLosses(study.emotions))
+    takenKeys.push_back(builtIn.key);
+  const size_t builtIns = takenKeys.size();
   for (size_t k = 0; k < o.lossMatrices.size(); ++k) {
     // Each extra loss: PATH or KEY=PATH.
     std::string key = "custom" + (o.lossMatrices.size() > 1 ? std::to_string(k + 1) : "");
@@ -88,7 +94,19 @@ void runReport(const ReportOptions& o) {
       key = path.substr(0, eq);
       path = path.substr(eq + 1);
     }
-    a.extraLosses.push_back(io::readLossMatrixCsv(path, {int(study.emotions.size()), true, key}));
+    const auto clash = std::find_if(takenKeys.begin(), takenKeys.end(), [&](const std::string& t) {
+      return io::equalsIgnoreCase(t, key);
+    });
+    if (clash != takenKeys.end())
+      throw InputError("--loss-matrix " + o.lossMatrices[k],
+                       "the key '" + key + "' is taken by " +
+                           (clash - takenKeys.begin() < std::ptrdiff_t(builtIns)
+                                ? "a built-in loss (" + *clash + ")"
+                                : "another --loss-matrix") +
+                           "; name the matrix KEY=PATH with a key of its own");
+    takenKeys.push_back(key);
+    a.extraLosses.push_back(
+        io::readLossMatrixCsv(path, {int(study.emotions.size()), true, key}, study.emotions));
   }
   Progress progress;
   std::future<Analysis> result =

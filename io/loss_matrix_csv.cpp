@@ -1,8 +1,10 @@
 #include "io/loss_matrix_csv.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <vector>
 
 #include "core/error.hpp"
@@ -50,6 +52,43 @@ bool isNumber(const std::string& s) {
   return parseNumber(s, v);
 }
 
+bool sameLabel(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+// The class each labelled column (or row) is, from its labels: a permutation of 0..n-1.
+// `labels` are the header's (or label column's) cells; `where` locates cell k.
+std::vector<int> classOrder(const std::vector<Cell>& labels, const std::vector<Emotion>& classes,
+                            const std::function<std::string(size_t)>& where, const char* axis) {
+  std::vector<int> order(labels.size(), -1);
+  std::vector<size_t> seenAt(classes.size(), labels.size());
+  std::string expected;
+  for (const Emotion& e : classes)
+    expected += (expected.empty() ? "" : ", ") + e.code;
+  for (size_t k = 0; k < labels.size(); ++k) {
+    const std::string& label = labels[k].text;
+    for (size_t c = 0; c < classes.size(); ++c)
+      if (sameLabel(label, classes[c].code) || sameLabel(label, classes[c].name)) order[k] = int(c);
+    if (order[k] < 0)
+      throw InputError(where(k), std::string(axis) + " label '" + label +
+                                     "' names no class; expected one of " + expected +
+                                     " (or their names)");
+    size_t& first = seenAt[size_t(order[k])];
+    if (first < labels.size())
+      throw InputError(where(k), std::string(axis) + " label '" + label + "' names " +
+                                     classes[size_t(order[k])].code + " again (as the " + axis +
+                                     " label '" + labels[first].text +
+                                     "' does); expected each class once");
+    first = k;
+  }
+  return order;
+}
+
 }  // namespace
 
 Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
@@ -63,6 +102,8 @@ Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
   int lineNo = 0;
   bool first = true;
   bool labelColumn = false;
+  std::vector<int> columnClass, rowClass;  // from the header and the label column, when checked
+  const bool checked = int(options.classes.size()) == n;
   size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
   while (pos <= text.size()) {
     size_t eol = text.find('\n', pos);
@@ -81,9 +122,35 @@ Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
       for (size_t c = 1; c < cells.size(); ++c)
         header |= !isNumber(cells[c].text);
       if (cells.size() == 1 && !isNumber(cells[0].text)) header = true;
-      if (header) continue;
+      if (header) {
+        if (checked) {
+          // The decided class of each column: the header's last n cells (the first of n + 1 is
+          // the corner above the label column).
+          if (int(cells.size()) != n && int(cells.size()) != n + 1)
+            throw InputError(at(lineNo, 1), "a header of " + std::to_string(cells.size()) +
+                                                " cells; expected the " + std::to_string(n) +
+                                                " column labels (after a corner cell)");
+          const std::vector<Cell> labels(cells.end() - n, cells.end());
+          columnClass = classOrder(
+              labels, options.classes, [&](size_t k) { return at(lineNo, labels[k].column); },
+              "column");
+        }
+        continue;
+      }
     }
     if (row == 0) labelColumn = int(cells.size()) == n + 1 && !isNumber(cells[0].text);
+    if (labelColumn && checked && row < n) {
+      const std::vector<Cell> label(cells.begin(), cells.begin() + 1);
+      const int c = classOrder(
+          label, options.classes, [&](size_t) { return at(lineNo, cells[0].column); }, "row")[0];
+      for (int earlier = 0; earlier < row; ++earlier)
+        if (rowClass[size_t(earlier)] == c)
+          throw InputError(at(lineNo, cells[0].column),
+                           "row label '" + cells[0].text + "' names " +
+                               options.classes[size_t(c)].code + " again (as row " +
+                               std::to_string(earlier + 1) + " does); expected each class once");
+      rowClass.push_back(c);
+    }
     if (labelColumn) cells.erase(cells.begin());
     if (row >= n)
       throw InputError(at(lineNo, 1), "expected " + std::to_string(n) + " rows of " + options.what +
@@ -112,18 +179,26 @@ Eigen::MatrixXd parseMatrixCsv(const std::string& path, const std::string& text,
   if (row < n)
     throw InputError(path, "expected " + std::to_string(n) + " rows of " + options.what +
                                "s, found " + std::to_string(row));
-  return m;
+  if (columnClass.empty() && rowClass.empty()) return m;
+  // Rows and columns to the classes' order.
+  Eigen::MatrixXd ordered(n, n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c)
+      ordered(rowClass.empty() ? r : rowClass[size_t(r)],
+              columnClass.empty() ? c : columnClass[size_t(c)]) = m(r, c);
+  return ordered;
 }
 
 Eigen::MatrixXd readMatrixCsv(const std::string& path, const MatrixCsvOptions& options) {
   return parseMatrixCsv(path, readFile(path), options);
 }
 
-Loss readLossMatrixCsv(const std::string& path, const LossCsvOptions& options) {
+Loss readLossMatrixCsv(const std::string& path, const LossCsvOptions& options,
+                       const std::vector<Emotion>& classes) {
   Loss loss;
   loss.key = options.key.empty() ? "custom" : options.key;
   loss.name = "user loss (" + path + ")";
-  loss.matrix = readMatrixCsv(path, {options.size, "loss"});
+  loss.matrix = readMatrixCsv(path, {options.size, "loss", classes});
   if (options.normalise) {
     if (!(loss.matrix.maxCoeff() > 0))
       throw InputError(path,
@@ -134,8 +209,15 @@ Loss readLossMatrixCsv(const std::string& path, const LossCsvOptions& options) {
   return loss;
 }
 
-Eigen::MatrixXd readConfusionCsv(const std::string& path, int size) {
-  return readMatrixCsv(path, {size, "count"});
+Eigen::MatrixXd readConfusionCsv(const std::string& path, int size,
+                                 const std::vector<Emotion>& classes) {
+  const Eigen::MatrixXd counts = readMatrixCsv(path, {size, "count", classes});
+  // Every total the evaluation forms (row sums, the number of samples) must be a number.
+  if (!std::isfinite(counts.sum()))
+    throw InputError(path,
+                     "the counts add up to more than a double holds (about 1.8e308); "
+                     "expected counts of samples");
+  return counts;
 }
 
 }  // namespace ta::io
