@@ -6,11 +6,13 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 
 namespace ta::io {
@@ -85,6 +87,13 @@ bool isHaartFolder(const std::string& dir) {
 }
 
 std::string readGzipFile(const std::string& path) {
+  // A recording that is not gzip data (no magic bytes 1f 8b: e.g. a plain CSV named .csv.gz) is
+  // the plain text it is.
+  {
+    std::ifstream probe(path, std::ios::binary);
+    char magic[2] = {};
+    if (probe.read(magic, 2) && (magic[0] != '\x1F' || magic[1] != '\x8B')) return readFile(path);
+  }
   gzFile file = gzopen(path.c_str(), "rb");
   if (!file) throw InputError(path, "cannot open the file");
   gzbuffer(file, 1 << 17);

@@ -38,7 +38,8 @@ Study loadHaart(const std::string& dir, const HaartOptions& options = {});
 
 // Pieces, exposed for tests.
 
-// Decompresses a gzip file whole (a plain uncompressed file is returned as is, as zlib does).
+// Decompresses a gzip file whole; a file without the gzip magic bytes (1f 8b) is read as the
+// plain text it is.
 // InputError naming the file on a corrupt or truncated stream.
 std::string readGzipFile(const std::string& path);
 
