@@ -103,6 +103,51 @@ TEST(CsvReader, RejectsBlankLineInTheMiddleAndUnterminatedQuote) {
   EXPECT_THROW(b.next(), InputError);
 }
 
+// Every field is UTF-8 text: the first offending byte is named with the line and column.
+TEST(CsvReader, RefusesInvalidUtf8AndControlCharacters) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {std::string("a,b\nx,y\0z\n", 10), "x.csv:2, column 2: control character 0x00 at byte 2"},
+      {"a,b\nx,\"y\x1b\"\n", "x.csv:2, column 2: control character 0x1B"},
+      {"a,b\nx\x7f,y\n", "x.csv:2, column 1: control character 0x7F"},
+      {"a,b\nx,caf\xC3\n", "x.csv:2, column 2: invalid UTF-8 (byte 0xC3 at byte 4"},
+      {"a,\xC0\xAF\n", "x.csv:1, column 2: invalid UTF-8 (byte 0xC0"},          // overlong '/'
+      {"a,\xED\xA0\x80\n", "x.csv:1, column 2: invalid UTF-8 (byte 0xED"},      // a surrogate
+      {"a,\xF4\x90\x80\x80\n", "x.csv:1, column 2: invalid UTF-8 (byte 0xF4"},  // > U+10FFFF
+      {"a,\x80\n", "x.csv:1, column 2: invalid UTF-8 (byte 0x80"},
+  };
+  for (const auto& [text, message] : bad) {
+    CsvReader r("x.csv", text);
+    try {
+      while (r.next()) {
+      }
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const InputError& e) {
+      EXPECT_HAS(e.what(), message);
+    }
+  }
+  // Tabs, quoted line ends and every valid sequence length are text.
+  CsvReader ok("x.csv", "caf\xC3\xA9,\xE2\x82\xAC,\xF0\x9F\x98\x80,\"a\tb\r\nc\"\n");
+  ASSERT_TRUE(ok.next());
+  EXPECT_EQ(ok.size(), 4u);
+}
+
+TEST(CsvReader, RefusesGzipDataAndDuplicateColumns) {
+  try {
+    CsvReader r("t.csv.gz", std::string("\x1f\x8b\x08\x00", 4));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_HAS(e.what(), "t.csv.gz: gzip-compressed data");
+  }
+  CsvReader r("m.csv", "trial_id,session,x,Session\n");
+  ASSERT_TRUE(r.next());
+  try {
+    const CsvHeader h(r);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_HAS(e.what(), "m.csv:1, column 4: duplicate column 'Session' (also column 2)");
+  }
+}
+
 TEST(CsvReader, ParsesNumbersStrictly) {
   EXPECT_EQ(parseDouble("1.5e2", "w"), 150.0);
   EXPECT_EQ(parseDouble("+3", "w"), 3.0);

@@ -225,3 +225,68 @@ TEST(CrossValidate, CancelStops) {
 }
 
 }  // namespace
+
+namespace {
+
+// What each protocol needs of the study, and the reason named when it does not have it.
+TEST(ProtocolUnavailable, NamesTheProtocolAndWhatIsMissing) {
+  ta::CvOptions o;
+  o.folds = 10;
+  const std::vector<int> nine(9, 0), ten(10, 0);
+  EXPECT_EQ(ta::protocolUnavailable(ten, o), "");
+  EXPECT_EQ(ta::protocolUnavailable(nine, o),
+            "pooled 10-fold cross-validation needs at least 10 labelled trials (one per fold); "
+            "there are 9");
+  EXPECT_EQ(ta::protocolUnavailable({0}, o).substr(0, 31), "pooled 10-fold cross-validation");
+
+  o.mode = ta::CvMode::Individual;
+  std::vector<int> people(20, 0);
+  std::fill(people.begin() + 12, people.end(), 1);  // P2 has 8
+  EXPECT_EQ(ta::protocolUnavailable(people, o, {"P1", "P2"}),
+            "per-participant 10-fold cross-validation needs at least 10 labelled trials of every "
+            "participant (one per fold); P2 has 8");
+  o.folds = 8;
+  EXPECT_EQ(ta::protocolUnavailable(people, o, {"P1", "P2"}), "");
+
+  o.mode = ta::CvMode::LeaveOneParticipantOut;
+  EXPECT_EQ(ta::protocolUnavailable(ten, o),
+            "leave-one-participant-out needs labelled trials of at least 2 participants; there "
+            "is 1");
+  EXPECT_EQ(ta::protocolUnavailable(people, o), "");
+
+  o.mode = ta::CvMode::HeldOutParticipants;
+  o.testParticipants = {0, 1};
+  EXPECT_NE(ta::protocolUnavailable(people, o).find("outside the test set"), std::string::npos);
+  o.testParticipants = {2};
+  EXPECT_NE(ta::protocolUnavailable(people, o).find("test participants; they have none"),
+            std::string::npos);
+  o.testParticipants = {1};
+  EXPECT_EQ(ta::protocolUnavailable(people, o), "");
+
+  // Explicit folds: two of them (per participant, per participant).
+  o.mode = ta::CvMode::Pooled;
+  o.foldOverride.assign(20, 3);
+  EXPECT_EQ(ta::protocolUnavailable(people, o),
+            "pooled cross-validation needs at least 2 folds; all 20 labelled trials are in fold 3");
+  o.foldOverride[0] = 1;
+  EXPECT_EQ(ta::protocolUnavailable(people, o), "");
+  o.mode = ta::CvMode::Individual;
+  EXPECT_NE(ta::protocolUnavailable(people, o, {"P1", "P2"}).find("(P2)"), std::string::npos);
+}
+
+// crossValidate refuses what protocolUnavailable names, instead of an all-untested result.
+TEST(ProtocolUnavailable, CrossValidateRefusesInsteadOfNan) {
+  const Data d = makeData(1, 30, 0.3);
+  EXPECT_THROW(ta::crossValidate(d.x, d.y, d.classes, d.participant,
+                                 quick(ta::CvMode::LeaveOneParticipantOut)),
+               std::invalid_argument);
+  ta::CvOptions o = quick(ta::CvMode::Pooled);
+  o.folds = 31;
+  EXPECT_THROW(ta::crossValidate(d.x, d.y, d.classes, d.participant, o), std::invalid_argument);
+  o.folds = 30;  // one trial per fold: every trial is tested
+  const ta::CvResult r = ta::crossValidate(d.x, d.y, d.classes, d.participant, o);
+  EXPECT_EQ(r.confusion.sum(), 30.0);
+  EXPECT_TRUE(std::isfinite(r.accuracy));
+}
+
+}  // namespace

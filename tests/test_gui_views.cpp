@@ -336,6 +336,22 @@ TEST(GuiMessages, FailedLoadNamesTheError) {
   EXPECT_FALSE(messages[1].empty());  // the confusion view says why it is empty
 }
 
+TEST(GuiMessages, FailedAnalysisNamesTheErrorInEveryView) {
+  app::RenderRequest r;
+  r.study = study();
+  r.analysisError = "s.h5: pooled 10-fold cross-validation needs at least 10 labelled trials";
+  r.width = 640, r.height = 400;
+  r.views = {"confusion", "losses", "fusion", "training"};
+  std::vector<std::vector<std::string>> messages;
+  r.messages = &messages;
+  app::renderViews(r);
+  ASSERT_EQ(messages.size(), 4u);
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_TRUE(shown(messages[i], r.analysisError)) << r.views[i];
+    EXPECT_FALSE(shown(messages[i], "No analysis yet")) << r.views[i];
+  }
+}
+
 TEST(GuiMessages, EmptyStudy) {
   app::RenderRequest r;
   r.study = std::make_shared<const Study>();

@@ -322,6 +322,50 @@ TEST_F(LossCsv, ErrorsNameLineAndColumn) {
   EXPECT_NE(errorOf(write("empty.csv", "")).find("found 0"), std::string::npos);
 }
 
+// With the classes given, the header and the label column say which class each column and row
+// is: the matrix comes back in the classes' order, whatever order the file has.
+TEST_F(LossCsv, LabelsOrderTheRowsAndColumns) {
+  const std::vector<ta::Emotion> emotions = ta::affectGridEmotions();
+  std::string forward = ",e1,e2,e3,e4,e5,e6,e7,e8,e9\n", reversed = ",relaxed,E8";
+  for (int j = 6; j >= 0; --j)
+    reversed += ",e" + std::to_string(j + 1);
+  reversed += "\n";
+  auto cell = [](int i, int j) { return std::to_string(10 * i + j); };
+  for (int i = 0; i < 9; ++i) {
+    forward += "e" + std::to_string(i + 1);
+    for (int j = 0; j < 9; ++j)
+      forward += "," + cell(i, j);
+    forward += "\n";
+  }
+  for (int i = 8; i >= 0; --i) {
+    reversed += emotions[size_t(i)].name;
+    for (int j = 8; j >= 0; --j)
+      reversed += "," + cell(i, j);
+    reversed += "\n";
+  }
+  const Eigen::MatrixXd a = ta::io::readConfusionCsv(write("f.csv", forward), 9, emotions);
+  const Eigen::MatrixXd b = ta::io::readConfusionCsv(write("r.csv", reversed), 9, emotions);
+  EXPECT_EQ(a, b);
+  EXPECT_DOUBLE_EQ(b(8, 0), 80.0);  // true e9, decided e1
+  // Without the classes the labels are not read (the file's order is taken as given).
+  EXPECT_DOUBLE_EQ(ta::io::readConfusionCsv(path("r.csv"))(0, 0), 88.0);
+
+  std::string unknown = forward;
+  unknown.replace(unknown.find("e5"), 2, "e10");
+  EXPECT_THROW(ta::io::readConfusionCsv(write("u.csv", unknown), 9, emotions), ta::InputError);
+  std::string twice = forward;
+  twice.replace(twice.find("e5"), 2, "e4");
+  try {
+    ta::io::readLossMatrixCsv(write("t.csv", twice), {}, emotions);
+    ADD_FAILURE() << "accepted";
+  } catch (const ta::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv:1:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("names e4 again"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ta::io::readConfusionCsv(write("big.csv", rows(9, "1e308")), 9, emotions),
+               ta::InputError);
+}
+
 TEST_F(LossCsv, ConfusionCountsAcceptsBom) {
   const std::string p = write("conf.csv", "\xEF\xBB\xBF" + rows(9, "2"));
   const Eigen::MatrixXd c = ta::io::readConfusionCsv(p);
