@@ -97,7 +97,7 @@ Study randomStudy(bool accel, bool survey) {
     t.pressure.resize(T, 6);
     for (Eigen::Index k = 0; k < t.pressure.size(); ++k)
       t.pressure.data()[k] = u(rng);
-    t.pressure(0, 0) = std::numeric_limits<float>::max();
+    t.pressure(0, 0) = ta::kMaxSampleMagnitude;  // the largest sample a study may hold
     t.pressure(T - 1, 5) = std::numeric_limits<float>::denorm_min();
     if (accel) {
       t.accel.resize(T, 3);
