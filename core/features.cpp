@@ -1,9 +1,6 @@
-// kissfft (Eigen's FFT) is instantiated in this file, so this file's code generation decides its
-// speed: -O3 and limited-range complex multiplication (no NaN re-check and __mulsc3 call after
-// each product; finite results are the same bits) cut the FFT's instructions by ~30%. Before
-// every include, so that the std::complex and Eigen templates are compiled with it.
+// The interleaved time-domain kernels were tuned under -O3 (vectorised chains across signals).
 #if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("O3", "cx-limited-range")
+#pragma GCC optimize("O3")
 #endif
 
 #include "core/features.hpp"
@@ -13,14 +10,10 @@
 #include <cmath>
 #include <complex>
 #include <cstring>
-#include <memory>
-#include <mutex>
 #include <numeric>
-#include <shared_mutex>
 #include <stdexcept>
-#include <unordered_map>
-#include <unsupported/Eigen/FFT>
 
+#include "core/spectrum.hpp"
 #include "core/thread_pool.hpp"
 
 // The HAART helper's grid features: used once both its header and its source exist (checking the
@@ -33,157 +26,8 @@
 namespace ta {
 namespace {
 
-using Complex = std::complex<float>;
-
-// Estimated cost of kissfft's direct transform of length n: its stages (factorize(): 4s first,
-// then 2s, then 3, 5, 7, ...) times instructions per point of each stage, measured with callgrind
-// on this file's build: radix 4: 28, 2: 49, 3: 33, 5: 35, and the generic O(p) butterfly for
-// other primes ~23 p, counted as 30 p for its lower instruction rate.
-double directCost(int64_t n) {
-  double perPoint = 0;
-  int64_t rest = n, p = 4;
-  while (rest > 1) {
-    while (rest % p) {
-      p = p == 4 ? 2 : p == 2 ? 3 : p + 2;
-      if (p * p > rest) p = rest;
-    }
-    rest /= p;
-    perPoint += p == 4 ? 28 : p == 2 ? 49 : p == 3 ? 33 : p == 5 ? 35 : 30.0 * double(p);
-  }
-  return perPoint * double(n);
-}
-
-bool isSmooth235(int64_t n) {
-  for (int64_t p : {2, 3, 5})
-    while (n % p == 0)
-      n /= p;
-  return n == 1;
-}
-
-// Bluestein's FFT length: the smallest 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices).
-int64_t bluesteinLength(int64_t n) {
-  int64_t m = 2 * n - 1;
-  while (!isSmooth235(m))
-    ++m;
-  return m;
-}
-
-// Direct transform or Bluestein, whichever the cost model says is cheaper: Bluestein is 2 FFTs
-// of length m ~ 2n plus 3 pointwise passes, so it pays only for a prime factor above ~20 (or
-// several above 7). Either is the exact DFT up to float rounding.
-bool useBluestein(int64_t n) {
-  if (n <= 2) return false;
-  const int64_t m = bluesteinLength(n);
-  return 2 * directCost(m) + 12.0 * double(m) + 10.0 * double(n) < directCost(n);
-}
-
-// The length-n DFT of arbitrary n via Bluestein's chirp-z algorithm on top of Eigen's FFT of a
-// smooth length: 2 FFTs of length m >= 2n-1 per transform instead of kissfft's O(n p) for a
-// large prime factor p (a 443-point transform: ~340 us with kissfft, ~10 us here).
-struct BluesteinPlan {
-  int64_t n = 0, m = 0;
-  std::vector<Complex> chirp;      // w_k = exp(-i pi k^2 / n), k < n
-  std::vector<Complex> filterFft;  // FFT of conj(w) arranged circularly, length m
-};
-
-// Process-wide cache of Bluestein plans (immutable once built): the threads of every pool share
-// them, so a new pool does not rebuild chirps and filter FFTs for every length.
-class BluesteinCache {
- public:
-  std::shared_ptr<const BluesteinPlan> get(int64_t n, Eigen::FFT<float>& fft) {
-    {
-      std::shared_lock lock(mutex_);
-      auto it = plans_.find(n);
-      if (it != plans_.end()) return it->second;
-    }
-    std::shared_ptr<const BluesteinPlan> plan = build(n, fft);  // outside the lock
-    std::unique_lock lock(mutex_);
-    // Bound the memory for studies of very varied lengths; holders keep their shared_ptr.
-    if (bytes_ > (size_t(64) << 20)) {
-      plans_.clear();
-      bytes_ = 0;
-    }
-    auto [it, inserted] = plans_.emplace(n, plan);
-    if (inserted) bytes_ += sizeof(Complex) * size_t(plan->n + plan->m);
-    return it->second;
-  }
-
- private:
-  static std::shared_ptr<const BluesteinPlan> build(int64_t n, Eigen::FFT<float>& fft) {
-    auto plan = std::make_shared<BluesteinPlan>();
-    plan->n = n;
-    plan->m = bluesteinLength(n);
-    plan->chirp.resize(size_t(n));
-    for (int64_t k = 0; k < n; ++k) {
-      // k^2 mod 2n keeps the angle exact for long signals.
-      const double angle = M_PI * double((k * k) % (2 * n)) / double(n);
-      plan->chirp[k] = Complex(float(std::cos(angle)), float(-std::sin(angle)));
-    }
-    std::vector<Complex> filter(size_t(plan->m), Complex(0, 0));
-    filter[0] = std::conj(plan->chirp[0]);
-    for (int64_t k = 1; k < n; ++k)
-      filter[k] = filter[plan->m - k] = std::conj(plan->chirp[k]);
-    plan->filterFft.resize(size_t(plan->m));
-    fft.fwd(plan->filterFft.data(), filter.data(), plan->m);
-    return plan;
-  }
-
-  std::shared_mutex mutex_;
-  std::unordered_map<int64_t, std::shared_ptr<const BluesteinPlan>> plans_;
-  size_t bytes_ = 0;
-};
-
-BluesteinCache& bluesteinCache() {
-  static BluesteinCache cache;
-  return cache;
-}
-
-// Per-thread transform state: one Eigen::FFT object (it caches twiddles per length) and the
-// Bluestein plan last used (trials arrive sorted by length, so it is usually the one needed).
-class Transformer {
- public:
-  // Full complex DFT of in[0..n) into out[0..n).
-  void dft(const Complex* in, int64_t n, Complex* out) {
-    if (n <= 1) {  // kissfft does not handle length 1
-      if (n == 1) out[0] = in[0];
-      return;
-    }
-    if (n != decidedN_) {
-      decidedN_ = n;
-      bluestein_ = useBluestein(n);
-    }
-    if (!bluestein_) {
-      fft_.fwd(out, in, n);
-      return;
-    }
-    if (!plan_ || plan_->n != n) plan_ = bluesteinCache().get(n, fft_);
-    const BluesteinPlan& plan = *plan_;
-    a_.resize(size_t(plan.m));
-    b_.resize(size_t(plan.m));
-    for (int64_t k = 0; k < n; ++k)
-      a_[k] = in[k] * plan.chirp[k];
-    std::fill(a_.begin() + n, a_.end(), Complex(0, 0));
-    fft_.fwd(b_.data(), a_.data(), plan.m);
-    for (int64_t k = 0; k < plan.m; ++k)
-      b_[k] *= plan.filterFft[k];
-    fft_.inv(a_.data(), b_.data(), plan.m);  // Eigen scales inv by 1/m
-    for (int64_t k = 0; k < n; ++k)
-      out[k] = a_[k] * plan.chirp[k];
-  }
-
- private:
-  Eigen::FFT<float> fft_;
-  int64_t decidedN_ = -1;  // the length last decided on, and the decision
-  bool bluestein_ = false;
-  std::shared_ptr<const BluesteinPlan> plan_;
-  std::vector<Complex> a_, b_;
-};
-
-// One transformer per thread, kept across calls: Eigen's FFT caches twiddles per length.
-Transformer& threadTransformer() {
-  thread_local Transformer transformer;
-  return transformer;
-}
+using Complex = std::complex<double>;
+__extension__ typedef __int128 Int128;  // exact variance scores of integer channels
 
 // GCC/clang vector extensions: SSE2 on x86-64, NEON on ARM, scalar code elsewhere.
 #if defined(__GNUC__)
@@ -197,10 +41,13 @@ struct Workspace {
   std::vector<float> scratch;    // one signal, contiguous (median fallback)
   std::vector<float> signals;    // the trial's chosen signals, interleaved: [t * S + j]
   std::vector<uint32_t> counts;  // median histogram
-  std::vector<Complex> in, out;  // FFT input/output
-  std::vector<double> power;     // squared magnitudes of one spectrum (peak prefilter)
+  std::vector<double> centred;   // one signal minus its mean (the transform's input)
+  std::vector<Complex> bins;     // its one-sided spectrum
+  std::vector<double> magnitudes;
+  std::vector<double> signalSums;  // sum of each chosen signal (its mean and DC bin)
   std::vector<double> sums, sumSquares;
   std::vector<int64_t> isums, isquares;
+  std::vector<Int128> iscores;
   std::vector<int> order;
   std::vector<uint32_t> keys;  // radix-select candidates
 };
@@ -389,13 +236,16 @@ double selectMedian(const float* x, int64_t length, int64_t stride, float lo, fl
 }
 
 // The 8 features except the FFT pair for `count` signals interleaved with `stride` (signal j
-// at x[t * stride + j]); out[j] receives 6 values. Same arithmetic, in the same order, as one
-// signal at a time.
+// at x[t * stride + j]); out[j] receives 6 values and sums[j] the signal's sum. Same arithmetic,
+// in the same order, as one signal at a time.
 void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int count,
-                        const FeatureOptions& options, Workspace& ws, float* const* out) {
+                        const FeatureOptions& options, Workspace& ws, float* const* out,
+                        double* sums) {
   if (length <= 0) {
-    for (int j = 0; j < count; ++j)
+    for (int j = 0; j < count; ++j) {
       std::fill(out[j], out[j] + 6, 0.0f);
+      sums[j] = 0;
+    }
     return;
   }
   constexpr int kMaxWidth = 8;
@@ -428,6 +278,7 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
       const double variance = divisor > 0 ? ss[j] / double(divisor) : 0.0;
       const double median = selectMedian(base + j, length, stride, lo[j], hi[j], ws);
       float* o = out[first + j];
+      sums[first + j] = sum[j];
       o[0] = float(mean[j]);
       o[1] = float(median);
       o[2] = float(variance);
@@ -441,85 +292,46 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
 // ---------------------------------------------------------------------------------------------
 // Spectral features.
 
-// Peak magnitude and its frequency over the one-sided spectrum, bins k = first..n/2 with
-// bin k = (re[k], im[k]) given by `bin`. Ties: lowest k. The magnitude is std::abs (hypotf) as
-// it always was, but only evaluated on the bins whose squared magnitude is within 1e-4 of the
-// largest: every bin that could hold the largest hypotf (1 ulp ~ 1.2e-7) is among them.
-template <typename Bin>
-void spectralPeak(int64_t n, double sampleRate, const FeatureOptions& options, Workspace& ws,
-                  Bin bin, float* out) {
+// Spectral magnitudes within this fraction of the largest are one tie (METHOD.md: ties go to the
+// lowest k): far below float32 resolution (6e-8), far above the rounding of the double-precision
+// transform (~1e-16 log T relative to the signal), so exact ties are decided as ties.
+constexpr double kTieTolerance = 1e-10;
+
+// FFT peak and its frequency (features 7 and 8) of one signal of `n` samples with stride
+// `stride` and sum `sum`. Bins k >= 1 are those of the mean-removed signal, transformed alone in
+// double: a constant signal's are exactly 0 (peak 0 at the lowest bin), and neither a large DC
+// level nor another signal adds rounding to them. The DC bin, when included, is |sum| itself.
+void spectralFeatures(const float* x, int64_t stride, int64_t n, double sum, double sampleRate,
+                      const FeatureOptions& options, Workspace& ws, float* out) {
   const int64_t first = options.excludeDcBin ? 1 : 0;
   const int64_t last = n / 2;
-  if (first > last) {  // T = 1 with the DC bin excluded: no bins at all
-    out[0] = 0;
-    out[1] = 0;
-    return;
+  out[0] = out[1] = 0;
+  if (n <= 0 || first > last) return;  // no bins at all (T = 1 with the DC bin excluded)
+  const double mean = sum / double(n);
+  ws.centred.resize(size_t(n));
+  bool flat = true;
+  for (int64_t t = 0; t < n; ++t) {
+    ws.centred[size_t(t)] = double(x[t * stride]) - mean;
+    flat &= ws.centred[size_t(t)] == 0.0;
   }
-  ws.power.resize(size_t(last + 1));
-  double* power = ws.power.data();  // double: no overflow or underflow for float inputs
-  double top = -1;
-  for (int64_t k = first; k <= last; ++k) {
-    const Complex z = bin(k);
-    power[k] = double(z.real()) * z.real() + double(z.imag()) * z.imag();
-    top = std::max(top, power[k]);
+  ws.magnitudes.assign(size_t(last + 1), 0.0);
+  double* magnitude = ws.magnitudes.data();
+  if (!flat) {
+    ws.bins.resize(size_t(last + 1));
+    threadRealSpectrum().compute(ws.centred.data(), n, ws.bins.data());
+    for (int64_t k = 1; k <= last; ++k)
+      magnitude[k] = std::abs(ws.bins[size_t(k)]);
   }
-  const double threshold = top * (1.0 - 1e-4);
-  float best = -1;
-  int64_t bestK = 0;
-  for (int64_t k = first; k <= last; ++k) {
-    if (!(power[k] >= threshold) && top >= 0) continue;  // NaN powers: check every bin
-    const float mag = std::abs(bin(k));
-    if (mag > best) {
-      best = mag;
-      bestK = k;
-    }
-  }
-  if (best < 0) {  // every magnitude NaN
-    out[0] = 0;
-    out[1] = 0;
-    return;
-  }
-  out[0] = best;
-  out[1] = float(double(bestK) * sampleRate / double(n));
-}
-
-// The FFT pair of two real signals a and b with one complex transform of a + i b:
-// A[k] = (Z[k] + conj(Z[n-k])) / 2, B[k] = (Z[k] - conj(Z[n-k])) / 2i.
-void spectralPairFeatures(const float* a, int64_t aStride, const float* b, int64_t bStride,
-                          int64_t n, double sampleRate, const FeatureOptions& options,
-                          Workspace& ws, float* outA, float* outB) {
-  if (n <= 0) {
-    outA[0] = outA[1] = 0;
-    if (outB) outB[0] = outB[1] = 0;
-    return;
-  }
-  ws.in.resize(size_t(n));
-  ws.out.resize(size_t(n));
-  for (int64_t t = 0; t < n; ++t)
-    ws.in[t] = Complex(a[t * aStride], b ? b[t * bStride] : 0.0f);
-  threadTransformer().dft(ws.in.data(), n, ws.out.data());
-  const Complex* z = ws.out.data();
-  if (!b) {
-    spectralPeak(
-        n, sampleRate, options, ws, [z](int64_t k) { return z[k]; }, outA);
-    return;
-  }
-  // The same float operations as forming 0.5f * (z + zc) and Complex(0, -0.5f) * (z - zc): the
-  // latter is (0.5 d.imag, -0.5 d.real) up to the sign of zero, which |.| ignores.
-  spectralPeak(
-      n, sampleRate, options, ws,
-      [z, n](int64_t k) {
-        const Complex zk = z[k], zc = std::conj(z[k == 0 ? 0 : n - k]);
-        return Complex(0.5f * (zk.real() + zc.real()), 0.5f * (zk.imag() + zc.imag()));
-      },
-      outA);
-  spectralPeak(
-      n, sampleRate, options, ws,
-      [z, n](int64_t k) {
-        const Complex zk = z[k], zc = std::conj(z[k == 0 ? 0 : n - k]);
-        return Complex(0.5f * (zk.imag() - zc.imag()), -0.5f * (zk.real() - zc.real()));
-      },
-      outB);
+  magnitude[0] = std::abs(sum);
+  double peak = -1;
+  for (int64_t k = first; k <= last; ++k)
+    peak = std::max(peak, magnitude[k]);  // NaN magnitudes are skipped
+  if (peak < 0) return;                   // every magnitude NaN
+  int64_t k = first;
+  while (!(magnitude[k] >= peak * (1.0 - kTieTolerance)))
+    ++k;
+  out[0] = float(peak);
+  out[1] = float(double(k) * sampleRate / double(n));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -637,11 +449,12 @@ bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* 
 }
 
 // Variance of every channel and the `count` largest in decreasing order, ties to the lower index.
-// Double sums of d and d^2, d = v - (first value of the channel), over the row-major samples
-// (contiguous per time step): the shift makes a constant channel exactly 0 (so constant
-// channels tie and fall back to the lower index) and keeps the cancellation error tiny. Integer
-// readings take an exact integer path with the same results. Fewer channels than `count`: the
-// list is shorter. Leaves the channel means in ws.sums.
+// Sums of d and d^2, d = v - (first value of the channel), over the row-major samples (contiguous
+// per time step). Integer readings take an exact integer path and are ranked by
+// T sum d^2 - (sum d)^2 = T^2 x population variance, exact in 128 bits: equal variances tie
+// exactly (identical channels, a channel and its time reversal). Other readings use double sums,
+// where the shift makes a constant channel exactly 0 and keeps the cancellation error tiny.
+// Fewer channels than `count`: the list is shorter. Leaves the channel means in ws.sums.
 const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws) {
   const int64_t rows = trial.pressure.rows();
   const int64_t cols = trial.pressure.cols();
@@ -649,13 +462,17 @@ const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws
   ws.sumSquares.assign(size_t(cols), 0.0);
   ws.isums.resize(size_t(cols));
   ws.isquares.resize(size_t(cols));
+  ws.iscores.resize(size_t(cols));
   const float* data = trial.pressure.data();
   double* sums = ws.sums.data();
   double* squares = ws.sumSquares.data();
-  if (rows > 0 && integerChannelSums(data, rows, cols, ws.isums.data(), ws.isquares.data())) {
+  const bool integers =
+      rows > 0 && integerChannelSums(data, rows, cols, ws.isums.data(), ws.isquares.data());
+  if (integers) {
     for (int64_t c = 0; c < cols; ++c) {
       sums[c] = double(ws.isums[c]);
-      squares[c] = double(ws.isquares[c]);
+      ws.iscores[size_t(c)] =
+          Int128(rows) * ws.isquares[size_t(c)] - Int128(ws.isums[c]) * ws.isums[c];
     }
   } else {
     for (int64_t t = 0; t < rows; ++t) {
@@ -676,9 +493,11 @@ const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws
   ws.order.resize(static_cast<size_t>(cols));
   std::iota(ws.order.begin(), ws.order.end(), 0);
   const int k = int(std::min<int64_t>(count, cols));
-  // The divisor is the same for every channel, so comparing sums of squares is enough.
+  // The divisor is the same for every channel, so comparing the scores is enough.
+  const Int128* scores = ws.iscores.data();
   std::partial_sort(ws.order.begin(), ws.order.begin() + k, ws.order.end(), [&](int x, int y) {
-    if (squares[x] != squares[y]) return squares[x] > squares[y];
+    if (integers && scores[x] != scores[y]) return scores[x] > scores[y];
+    if (!integers && squares[x] != squares[y]) return squares[x] > squares[y];
     return x < y;
   });
   ws.order.resize(size_t(k));
@@ -728,14 +547,11 @@ void paperFeatures(const Trial& trial, const Study& study, const FeatureOptions&
         for (int axis = 0; axis < 3; ++axis)
           row[used + axis] = acc[t * 3 + axis];
     }
-    timeDomainFeatures(g, n, count, count, options, ws, outs.data());
-    // FFT pairs: (fsr1, fsr2), (fsr3, accx), (accy, accz) for the paper layout.
-    for (int i = 0; i < count; i += 2) {
-      const bool pair = i + 1 < count;
-      spectralPairFeatures(g + i, count, pair ? g + i + 1 : nullptr, count, n, trial.sampleRate,
-                           options, ws, outs[size_t(i)] + 6,
-                           pair ? outs[size_t(i) + 1] + 6 : nullptr);
-    }
+    ws.signalSums.resize(size_t(count));
+    timeDomainFeatures(g, n, count, count, options, ws, outs.data(), ws.signalSums.data());
+    for (int i = 0; i < count; ++i)
+      spectralFeatures(g + i, count, n, ws.signalSums[size_t(i)], trial.sampleRate, options, ws,
+                       outs[size_t(i)] + 6);
   }
   if (options.locationFeatures) {
     float* loc = accOut + (useAccelerometer(study) ? 24 : 0);
@@ -783,9 +599,9 @@ std::array<float, 8> signalFeatures(const float* signal, int64_t length, int64_t
   std::array<float, 8> out{};
   Workspace ws;
   float* outs[1] = {out.data()};
-  timeDomainFeatures(signal, length, stride, 1, options, ws, outs);
-  spectralPairFeatures(signal, stride, nullptr, 0, length, sampleRate, options, ws, out.data() + 6,
-                       nullptr);
+  double sum = 0;
+  timeDomainFeatures(signal, length, stride, 1, options, ws, outs, &sum);
+  spectralFeatures(signal, stride, length, sum, sampleRate, options, ws, out.data() + 6);
   return out;
 }
 

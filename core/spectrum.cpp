@@ -1,0 +1,218 @@
+// kissfft (Eigen's FFT) is instantiated in this file, so this file's code generation decides its
+// speed: -O3 and limited-range complex multiplication (no NaN re-check and __muldc3 call after
+// each product; finite results are the same bits) cut the FFT's instructions by ~30%. Before
+// every include, so that the std::complex and Eigen templates are compiled with it.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("O3", "cx-limited-range")
+#endif
+
+#include "core/spectrum.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <shared_mutex>
+#include <unordered_map>
+#include <unsupported/Eigen/FFT>
+
+namespace ta {
+namespace {
+
+using Complex = std::complex<double>;
+
+// Estimated cost of kissfft's direct transform of length n: its stages (factorize(): 4s first,
+// then 2s, then 3, 5, 7, ...) times instructions per point of each stage, measured with callgrind
+// on this file's build: radix 4: 28, 2: 49, 3: 33, 5: 35, and the generic O(p) butterfly for
+// other primes ~23 p, counted as 30 p for its lower instruction rate.
+double directCost(int64_t n) {
+  double perPoint = 0;
+  int64_t rest = n, p = 4;
+  while (rest > 1) {
+    while (rest % p) {
+      p = p == 4 ? 2 : p == 2 ? 3 : p + 2;
+      if (p * p > rest) p = rest;
+    }
+    rest /= p;
+    perPoint += p == 4 ? 28 : p == 2 ? 49 : p == 3 ? 33 : p == 5 ? 35 : 30.0 * double(p);
+  }
+  return perPoint * double(n);
+}
+
+bool isSmooth235(int64_t n) {
+  for (int64_t p : {2, 3, 5})
+    while (n % p == 0)
+      n /= p;
+  return n == 1;
+}
+
+// Bluestein's FFT length: the smallest 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices).
+int64_t bluesteinLength(int64_t n) {
+  int64_t m = 2 * n - 1;
+  while (!isSmooth235(m))
+    ++m;
+  return m;
+}
+
+// Direct transform or Bluestein, whichever the cost model says is cheaper: Bluestein is 2 FFTs
+// of length m ~ 2n plus 3 pointwise passes, so it pays only for a prime factor above ~20 (or
+// several above 7). Either is the exact DFT up to double rounding.
+bool useBluestein(int64_t n) {
+  if (n <= 2) return false;
+  const int64_t m = bluesteinLength(n);
+  return 2 * directCost(m) + 12.0 * double(m) + 10.0 * double(n) < directCost(n);
+}
+
+// The length-n DFT of arbitrary n via Bluestein's chirp-z algorithm on top of Eigen's FFT of a
+// smooth length: 2 FFTs of length m >= 2n-1 per transform instead of kissfft's O(n p) for a
+// large prime factor p (a 443-point transform: ~340 us with kissfft, ~10 us here).
+struct BluesteinPlan {
+  int64_t n = 0, m = 0;
+  std::vector<Complex> chirp;      // w_k = exp(-i pi k^2 / n), k < n
+  std::vector<Complex> filterFft;  // FFT of conj(w) arranged circularly, length m
+};
+
+// Process-wide cache of Bluestein plans (immutable once built): the threads of every pool share
+// them, so a new pool does not rebuild chirps and filter FFTs for every length.
+class BluesteinCache {
+ public:
+  std::shared_ptr<const BluesteinPlan> get(int64_t n, Eigen::FFT<double>& fft) {
+    {
+      std::shared_lock lock(mutex_);
+      auto it = plans_.find(n);
+      if (it != plans_.end()) return it->second;
+    }
+    std::shared_ptr<const BluesteinPlan> plan = build(n, fft);  // outside the lock
+    std::unique_lock lock(mutex_);
+    // Bound the memory for studies of very varied lengths; holders keep their shared_ptr.
+    if (bytes_ > (size_t(64) << 20)) {
+      plans_.clear();
+      bytes_ = 0;
+    }
+    auto [it, inserted] = plans_.emplace(n, plan);
+    if (inserted) bytes_ += sizeof(Complex) * size_t(plan->n + plan->m);
+    return it->second;
+  }
+
+ private:
+  static std::shared_ptr<const BluesteinPlan> build(int64_t n, Eigen::FFT<double>& fft) {
+    auto plan = std::make_shared<BluesteinPlan>();
+    plan->n = n;
+    plan->m = bluesteinLength(n);
+    plan->chirp.resize(size_t(n));
+    for (int64_t k = 0; k < n; ++k) {
+      // k^2 mod 2n keeps the angle exact for long signals.
+      const double angle = M_PI * double((k * k) % (2 * n)) / double(n);
+      plan->chirp[k] = Complex(std::cos(angle), -std::sin(angle));
+    }
+    std::vector<Complex> filter(size_t(plan->m), Complex(0, 0));
+    filter[0] = std::conj(plan->chirp[0]);
+    for (int64_t k = 1; k < n; ++k)
+      filter[k] = filter[plan->m - k] = std::conj(plan->chirp[k]);
+    plan->filterFft.resize(size_t(plan->m));
+    fft.fwd(plan->filterFft.data(), filter.data(), plan->m);
+    return plan;
+  }
+
+  std::shared_mutex mutex_;
+  std::unordered_map<int64_t, std::shared_ptr<const BluesteinPlan>> plans_;
+  size_t bytes_ = 0;
+};
+
+BluesteinCache& bluesteinCache() {
+  static BluesteinCache cache;
+  return cache;
+}
+
+}  // namespace
+
+// Per-thread transform state: one Eigen::FFT object (it caches twiddles per length) and the
+// Bluestein plan last used (trials arrive sorted by length, so it is usually the one needed).
+class RealSpectrum::Transformer {
+ public:
+  // Full complex DFT of in[0..n) into out[0..n).
+  void dft(const Complex* in, int64_t n, Complex* out) {
+    if (n <= 1) {  // kissfft does not handle length 1
+      if (n == 1) out[0] = in[0];
+      return;
+    }
+    if (n != decidedN_) {
+      decidedN_ = n;
+      bluestein_ = useBluestein(n);
+    }
+    if (!bluestein_) {
+      fft_.fwd(out, in, n);
+      return;
+    }
+    if (!plan_ || plan_->n != n) plan_ = bluesteinCache().get(n, fft_);
+    const BluesteinPlan& plan = *plan_;
+    a_.resize(size_t(plan.m));
+    b_.resize(size_t(plan.m));
+    for (int64_t k = 0; k < n; ++k)
+      a_[k] = in[k] * plan.chirp[k];
+    std::fill(a_.begin() + n, a_.end(), Complex(0, 0));
+    fft_.fwd(b_.data(), a_.data(), plan.m);
+    for (int64_t k = 0; k < plan.m; ++k)
+      b_[k] *= plan.filterFft[k];
+    fft_.inv(a_.data(), b_.data(), plan.m);  // Eigen scales inv by 1/m
+    for (int64_t k = 0; k < n; ++k)
+      out[k] = a_[k] * plan.chirp[k];
+  }
+
+ private:
+  Eigen::FFT<double> fft_;
+  int64_t decidedN_ = -1;  // the length last decided on, and the decision
+  bool bluestein_ = false;
+  std::shared_ptr<const BluesteinPlan> plan_;
+  std::vector<Complex> a_, b_;
+};
+
+RealSpectrum::RealSpectrum() : transformer_(new Transformer) {}
+
+RealSpectrum::~RealSpectrum() {
+  delete transformer_;
+}
+
+// An even length takes one complex transform of half the length, z[t] = x[2t] + i x[2t+1]:
+// with Z its DFT, the even and odd samples' spectra are E[k] = (Z[k] + conj(Z[m-k])) / 2 and
+// O[k] = (Z[k] - conj(Z[m-k])) / 2i, and X[k] = E[k] + exp(-2 pi i k / n) O[k]. An odd length
+// takes the full complex transform of x + 0i.
+void RealSpectrum::compute(const double* x, int64_t n, Complex* out) {
+  if (n % 2 == 1) {
+    in_.resize(size_t(n));
+    out_.resize(size_t(n));
+    for (int64_t t = 0; t < n; ++t)
+      in_[size_t(t)] = Complex(x[t], 0.0);
+    transformer_->dft(in_.data(), n, out_.data());
+    std::copy(out_.begin(), out_.begin() + n / 2 + 1, out);
+    return;
+  }
+  const int64_t m = n / 2;
+  if (twiddleN_ != n) {
+    twiddleN_ = n;
+    twiddles_.resize(size_t(m + 1));
+    for (int64_t k = 0; k <= m; ++k)
+      twiddles_[size_t(k)] = std::polar(1.0, -2.0 * M_PI * double(k) / double(n));
+  }
+  in_.resize(size_t(m));
+  out_.resize(size_t(m));
+  for (int64_t t = 0; t < m; ++t)
+    in_[size_t(t)] = Complex(x[2 * t], x[2 * t + 1]);
+  transformer_->dft(in_.data(), m, out_.data());
+  const Complex* z = out_.data();
+  for (int64_t k = 0; k <= m; ++k) {
+    const Complex zk = z[k == m ? 0 : k];
+    const Complex zc = std::conj(z[k == 0 ? 0 : m - k]);
+    const Complex even = 0.5 * (zk + zc);
+    const Complex diff = 0.5 * (zk - zc);
+    const Complex odd(diff.imag(), -diff.real());  // diff / i
+    out[k] = even + twiddles_[size_t(k)] * odd;
+  }
+}
+
+RealSpectrum& threadRealSpectrum() {
+  thread_local RealSpectrum spectrum;
+  return spectrum;
+}
+
+}  // namespace ta
