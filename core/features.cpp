@@ -38,12 +38,13 @@ typedef int32_t Int4 __attribute__((vector_size(16)));
 
 // Scratch reused across the trials of one worker (no allocation per trial once warm).
 struct Workspace {
-  std::vector<float> scratch;    // one signal, contiguous (median fallback)
-  std::vector<float> signals;    // the trial's chosen signals, interleaved: [t * S + j]
-  std::vector<uint32_t> counts;  // median histogram
-  std::vector<double> centred;   // one signal minus its mean (the transform's input)
-  std::vector<Complex> bins;     // its one-sided spectrum
-  std::vector<double> magnitudes;
+  std::vector<float> scratch;      // one signal, contiguous (median fallback)
+  std::vector<float> signals;      // the trial's chosen signals, interleaved: [t * S + j]
+  std::vector<uint32_t> counts;    // median histogram
+  std::vector<double> centred;     // the signals minus their means (the transforms' input)
+  std::vector<Complex> bins;       // one-sided spectra of one transform
+  std::vector<double> power;       // squared magnitudes of every signal's spectrum
+  std::vector<int> paired, alone;  // which signals share a transform, which have their own
   std::vector<double> signalSums;  // sum of each chosen signal (its mean and DC bin)
   std::vector<double> sums, sumSquares;
   std::vector<int64_t> isums, isquares;
@@ -297,41 +298,80 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
 // transform (~1e-16 log T relative to the signal), so exact ties are decided as ties.
 constexpr double kTieTolerance = 1e-10;
 
-// FFT peak and its frequency (features 7 and 8) of one signal of `n` samples with stride
-// `stride` and sum `sum`. Bins k >= 1 are those of the mean-removed signal, transformed alone in
-// double: a constant signal's are exactly 0 (peak 0 at the lowest bin), and neither a large DC
-// level nor another signal adds rounding to them. The DC bin, when included, is |sum| itself.
-void spectralFeatures(const float* x, int64_t stride, int64_t n, double sum, double sampleRate,
-                      const FeatureOptions& options, Workspace& ws, float* out) {
-  const int64_t first = options.excludeDcBin ? 1 : 0;
-  const int64_t last = n / 2;
-  out[0] = out[1] = 0;
-  if (n <= 0 || first > last) return;  // no bins at all (T = 1 with the DC bin excluded)
-  const double mean = sum / double(n);
-  ws.centred.resize(size_t(n));
-  bool flat = true;
-  for (int64_t t = 0; t < n; ++t) {
-    ws.centred[size_t(t)] = double(x[t * stride]) - mean;
-    flat &= ws.centred[size_t(t)] == 0.0;
-  }
-  ws.magnitudes.assign(size_t(last + 1), 0.0);
-  double* magnitude = ws.magnitudes.data();
-  if (!flat) {
-    ws.bins.resize(size_t(last + 1));
-    threadRealSpectrum().compute(ws.centred.data(), n, ws.bins.data());
-    for (int64_t k = 1; k <= last; ++k)
-      magnitude[k] = std::abs(ws.bins[size_t(k)]);
-  }
-  magnitude[0] = std::abs(sum);
+// Features 7 and 8 from the squared magnitudes power[first..n/2]: the largest, and the lowest
+// bin within the tie tolerance of it.
+void spectralPeak(const double* power, int64_t first, int64_t n, double sampleRate, float* out) {
   double peak = -1;
-  for (int64_t k = first; k <= last; ++k)
-    peak = std::max(peak, magnitude[k]);  // NaN magnitudes are skipped
-  if (peak < 0) return;                   // every magnitude NaN
+  for (int64_t k = first; k <= n / 2; ++k)
+    peak = std::max(peak, power[k]);  // NaN powers are skipped
+  if (peak < 0) return;               // every power NaN: out stays 0
   int64_t k = first;
-  while (!(magnitude[k] >= peak * (1.0 - kTieTolerance)))
+  while (!(power[k] >= peak * (1.0 - 2 * kTieTolerance)))  // |X|^2 within 2 kTieTolerance
     ++k;
-  out[0] = float(peak);
+  out[0] = float(std::sqrt(peak));
   out[1] = float(double(k) * sampleRate / double(n));
+}
+
+// FFT peak and its frequency (features 7 and 8) of `count` signals of `n` samples interleaved
+// with `stride` (signal j at x[t * stride + j], its sum sums[j]); out[j] receives 2 values.
+// Bins k >= 1 are those of the mean-removed signal, in double: a constant signal's are exactly 0
+// (no transform; peak 0 at the lowest bin) and a large DC level adds no rounding to them. The
+// other signals go through transforms by twos (RealSpectrum::computePair, each rounded to its
+// own size), a NaN one alone. The DC bin, when included, is |sum| itself.
+void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, const double* sums,
+                      double sampleRate, const FeatureOptions& options, Workspace& ws,
+                      float* const* out) {
+  const int64_t first = options.excludeDcBin ? 1 : 0;
+  const int64_t bins = n / 2 + 1;
+  for (int j = 0; j < count; ++j)
+    out[j][0] = out[j][1] = 0;
+  if (n <= 0 || first >= bins) return;  // no bins at all (T = 1 with the DC bin excluded)
+  ws.centred.resize(size_t(count * n));
+  ws.power.assign(size_t(count * bins), 0.0);
+  ws.paired.clear();
+  ws.alone.clear();
+  for (int j = 0; j < count; ++j) {
+    const double mean = sums[j] / double(n);
+    double* c = ws.centred.data() + j * n;
+    bool flat = true, finite = true;
+    for (int64_t t = 0; t < n; ++t) {
+      c[t] = double(x[t * stride + j]) - mean;
+      flat &= c[t] == 0.0;
+      finite &= std::isfinite(c[t]);
+    }
+    if (!finite)
+      ws.alone.push_back(j);
+    else if (!flat)
+      ws.paired.push_back(j);
+  }
+  if (ws.paired.size() % 2) {
+    ws.alone.push_back(ws.paired.back());
+    ws.paired.pop_back();
+  }
+  ws.bins.resize(size_t(2 * bins));
+  Complex* binsA = ws.bins.data();
+  Complex* binsB = binsA + bins;
+  const auto keepPower = [&](int j, const Complex* spectrum) {
+    double* power = ws.power.data() + j * bins;
+    for (int64_t k = 1; k < bins; ++k)
+      power[k] = std::norm(spectrum[k]);  // no overflow in double for float readings
+  };
+  RealSpectrum& spectrum = threadRealSpectrum();
+  for (size_t i = 0; i < ws.paired.size(); i += 2) {
+    const int a = ws.paired[i], b = ws.paired[i + 1];
+    spectrum.computePair(ws.centred.data() + a * n, ws.centred.data() + b * n, n, binsA, binsB);
+    keepPower(a, binsA);
+    keepPower(b, binsB);
+  }
+  for (int j : ws.alone) {
+    spectrum.compute(ws.centred.data() + j * n, n, binsA);
+    keepPower(j, binsA);
+  }
+  for (int j = 0; j < count; ++j) {
+    double* power = ws.power.data() + j * bins;
+    power[0] = sums[j] * sums[j];
+    spectralPeak(power, first, n, sampleRate, out[j]);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -549,9 +589,11 @@ void paperFeatures(const Trial& trial, const Study& study, const FeatureOptions&
     }
     ws.signalSums.resize(size_t(count));
     timeDomainFeatures(g, n, count, count, options, ws, outs.data(), ws.signalSums.data());
-    for (int i = 0; i < count; ++i)
-      spectralFeatures(g + i, count, n, ws.signalSums[size_t(i)], trial.sampleRate, options, ws,
-                       outs[size_t(i)] + 6);
+    std::vector<float*> spectralOuts(outs);
+    for (float*& o : spectralOuts)
+      o += 6;
+    spectralFeatures(g, count, count, n, ws.signalSums.data(), trial.sampleRate, options, ws,
+                     spectralOuts.data());
   }
   if (options.locationFeatures) {
     float* loc = accOut + (useAccelerometer(study) ? 24 : 0);
@@ -601,7 +643,8 @@ std::array<float, 8> signalFeatures(const float* signal, int64_t length, int64_t
   float* outs[1] = {out.data()};
   double sum = 0;
   timeDomainFeatures(signal, length, stride, 1, options, ws, outs, &sum);
-  spectralFeatures(signal, stride, length, sum, sampleRate, options, ws, out.data() + 6);
+  float* spectralOut[1] = {out.data() + 6};
+  spectralFeatures(signal, stride, 1, length, &sum, sampleRate, options, ws, spectralOut);
   return out;
 }
 

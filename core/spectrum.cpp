@@ -210,6 +210,31 @@ void RealSpectrum::compute(const double* x, int64_t n, Complex* out) {
   }
 }
 
+// With Z the DFT of z = a + i s b: A[k] = (Z[k] + conj(Z[n-k])) / 2 and
+// B[k] = (Z[k] - conj(Z[n-k])) / (2 i s).
+void RealSpectrum::computePair(const double* a, const double* b, int64_t n, Complex* outA,
+                               Complex* outB) {
+  double energyA = 0, energyB = 0;
+  for (int64_t t = 0; t < n; ++t) {
+    energyA += a[t] * a[t];
+    energyB += b[t] * b[t];
+  }
+  const int exponent = int(std::lround(0.5 * std::log2(energyA / energyB)));
+  const double scale = std::ldexp(1.0, exponent), inverse = std::ldexp(1.0, -exponent);
+  in_.resize(size_t(n));
+  out_.resize(size_t(n));
+  for (int64_t t = 0; t < n; ++t)
+    in_[size_t(t)] = Complex(a[t], scale * b[t]);
+  transformer_->dft(in_.data(), n, out_.data());
+  const Complex* z = out_.data();
+  for (int64_t k = 0; k <= n / 2; ++k) {
+    const Complex zk = z[k], zc = std::conj(z[k == 0 ? 0 : n - k]);
+    outA[k] = 0.5 * (zk + zc);
+    const Complex diff = (0.5 * inverse) * (zk - zc);
+    outB[k] = Complex(diff.imag(), -diff.real());  // diff / i
+  }
+}
+
 RealSpectrum& threadRealSpectrum() {
   thread_local RealSpectrum spectrum;
   return spectrum;

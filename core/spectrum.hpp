@@ -20,6 +20,13 @@ class RealSpectrum {
   // out[0..n/2] receives the bins; n >= 1.
   void compute(const double* x, int64_t n, std::complex<double>* out);
 
+  // The same for two signals a and b of one length at the cost of one complex transform, of
+  // a + i s b with s the power of two that brings b's energy nearest a's: the rounding each
+  // signal gets from the other is then of its own size (s is exact, so the split B = (.) / s
+  // adds nothing). For finite signals that are not all zero.
+  void computePair(const double* a, const double* b, int64_t n, std::complex<double>* outA,
+                   std::complex<double>* outB);
+
  private:
   class Transformer;
   Transformer* transformer_;
