@@ -300,10 +300,8 @@ std::vector<int> topChannels(const ta::SignalMatrix& p, int count) {
 
 }  // namespace reference
 
-// `partnerScale`: the size of the signal sharing the complex FFT (its rounding leaks across).
 void expectMatchesReference(const std::vector<float>& s, double fs, const FeatureOptions& o,
-                            const std::array<float, 8>& f, const std::string& what,
-                            double partnerScale = 0) {
+                            const std::array<float, 8>& f, const std::string& what) {
   SCOPED_TRACE(what + ", T = " + std::to_string(s.size()));
   const std::array<float, 6> t = reference::timeDomain(s, o.varianceDivisor);
   // Which zero std::sort puts in the middle when -0.0 and +0.0 both occur is unspecified.
@@ -319,7 +317,7 @@ void expectMatchesReference(const std::vector<float>& s, double fs, const Featur
         << "feature " << i << ": " << f[size_t(i)] << " vs " << t[size_t(i)];
   }
   const reference::Peak peak = reference::spectralPeak(s, o.excludeDcBin);
-  double scale = 1 + partnerScale;
+  double scale = 1;
   for (float v : s)
     scale += std::abs(v);
   const double tol = 2e-5 * scale;  // float FFT rounding, relative to the signal's size
@@ -457,13 +455,6 @@ TEST(FastPath, ExtractFeaturesMatchesPlainReference) {
           for (int64_t k = 0; k < t.samples(); ++k)
             signals.back()[size_t(k)] = t.accel(k, axis);
         }
-        double largest = 0;
-        for (const std::vector<float>& sig : signals) {
-          double sum = 0;
-          for (float v : sig)
-            sum += std::abs(v);
-          largest = std::max(largest, sum);
-        }
         for (size_t j = 0; j < signals.size(); ++j) {
           const bool accel = j >= top.size();
           const int64_t column = accel ? 24 + 8 * int64_t(j - top.size()) : 8 * int64_t(j);
@@ -471,8 +462,7 @@ TEST(FastPath, ExtractFeaturesMatchesPlainReference) {
           for (int q = 0; q < 8; ++q)
             f[size_t(q)] = x(int64_t(i), column + q);
           expectMatchesReference(signals[j], 50.0, o, f,
-                                 what + (accel ? ", axis " : ", rank ") + std::to_string(j),
-                                 largest);
+                                 what + (accel ? ", axis " : ", rank ") + std::to_string(j));
         }
       }
     }
