@@ -327,7 +327,7 @@ void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, cons
     out[j][0] = out[j][1] = 0;
   if (n <= 0 || first >= bins) return;  // no bins at all (T = 1 with the DC bin excluded)
   ws.centred.resize(size_t(count * n));
-  ws.power.assign(size_t(count * bins), 0.0);
+  ws.power.resize(size_t(count * bins));
   ws.paired.clear();
   ws.alone.clear();
   for (int j = 0; j < count; ++j) {
@@ -343,6 +343,8 @@ void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, cons
       ws.alone.push_back(j);
     else if (!flat)
       ws.paired.push_back(j);
+    else  // every bin k >= 1 exactly 0
+      std::fill_n(ws.power.data() + j * bins, bins, 0.0);
   }
   if (ws.paired.size() % 2) {
     ws.alone.push_back(ws.paired.back());

@@ -46,12 +46,22 @@ bool isSmooth235(int64_t n) {
   return n == 1;
 }
 
-// Bluestein's FFT length: the smallest 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices).
+// Bluestein's cost for FFT length m: 2 transforms of m and the pointwise passes.
+double bluesteinCost(int64_t n, int64_t m) {
+  return 2 * directCost(m) + 12.0 * double(m) + 10.0 * double(n);
+}
+
+// Bluestein's FFT length: the 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices) of least cost,
+// which is not always the smallest (1024 = 4^5 costs less than 1000 = 8 * 5^3). The power of two
+// at or above 2n - 1 is a candidate, so no longer one can win.
 int64_t bluesteinLength(int64_t n) {
-  int64_t m = 2 * n - 1;
-  while (!isSmooth235(m))
-    ++m;
-  return m;
+  const int64_t low = 2 * n - 1;
+  int64_t best = 1;
+  while (best < low)
+    best *= 2;
+  for (int64_t m = low; m < best; ++m)
+    if (isSmooth235(m) && bluesteinCost(n, m) < bluesteinCost(n, best)) best = m;
+  return best;
 }
 
 // Direct transform or Bluestein, whichever the cost model says is cheaper: Bluestein is 2 FFTs
@@ -59,8 +69,7 @@ int64_t bluesteinLength(int64_t n) {
 // several above 7). Either is the exact DFT up to double rounding.
 bool useBluestein(int64_t n) {
   if (n <= 2) return false;
-  const int64_t m = bluesteinLength(n);
-  return 2 * directCost(m) + 12.0 * double(m) + 10.0 * double(n) < directCost(n);
+  return bluesteinCost(n, bluesteinLength(n)) < directCost(n);
 }
 
 // The length-n DFT of arbitrary n via Bluestein's chirp-z algorithm on top of Eigen's FFT of a
@@ -69,7 +78,7 @@ bool useBluestein(int64_t n) {
 struct BluesteinPlan {
   int64_t n = 0, m = 0;
   std::vector<Complex> chirp;      // w_k = exp(-i pi k^2 / n), k < n
-  std::vector<Complex> filterFft;  // FFT of conj(w) arranged circularly, length m
+  std::vector<Complex> filterFft;  // FFT of conj(w) arranged circularly, length m, over m
 };
 
 // Process-wide cache of Bluestein plans (immutable once built): the threads of every pool share
@@ -111,6 +120,9 @@ class BluesteinCache {
       filter[k] = filter[plan->m - k] = std::conj(plan->chirp[k]);
     plan->filterFft.resize(size_t(plan->m));
     fft.fwd(plan->filterFft.data(), filter.data(), plan->m);
+    // The inverse transform's 1 / m, applied here once instead of after every inverse.
+    for (Complex& f : plan->filterFft)
+      f /= double(plan->m);
     return plan;
   }
 
@@ -146,25 +158,31 @@ class RealSpectrum::Transformer {
     }
     if (!plan_ || plan_->n != n) plan_ = bluesteinCache().get(n, fft_);
     const BluesteinPlan& plan = *plan_;
-    a_.resize(size_t(plan.m));
-    b_.resize(size_t(plan.m));
+    if (paddedN_ != n) {  // a_[n..m) is zero and stays so while n does
+      paddedN_ = n;
+      a_.assign(size_t(plan.m), Complex(0, 0));
+      b_.resize(size_t(plan.m));
+      c_.resize(size_t(plan.m));
+    }
     for (int64_t k = 0; k < n; ++k)
       a_[k] = in[k] * plan.chirp[k];
-    std::fill(a_.begin() + n, a_.end(), Complex(0, 0));
     fft_.fwd(b_.data(), a_.data(), plan.m);
     for (int64_t k = 0; k < plan.m; ++k)
       b_[k] *= plan.filterFft[k];
-    fft_.inv(a_.data(), b_.data(), plan.m);  // Eigen scales inv by 1/m
+    fft_.inv(c_.data(), b_.data(), plan.m);  // unscaled: filterFft holds the 1 / m
     for (int64_t k = 0; k < n; ++k)
-      out[k] = a_[k] * plan.chirp[k];
+      out[k] = c_[k] * plan.chirp[k];
   }
+
+  Transformer() { fft_.SetFlag(Eigen::FFT<double>::Unscaled); }
 
  private:
   Eigen::FFT<double> fft_;
   int64_t decidedN_ = -1;  // the length last decided on, and the decision
   bool bluestein_ = false;
   std::shared_ptr<const BluesteinPlan> plan_;
-  std::vector<Complex> a_, b_;
+  int64_t paddedN_ = -1;
+  std::vector<Complex> a_, b_, c_;
 };
 
 RealSpectrum::RealSpectrum() : transformer_(new Transformer) {}
