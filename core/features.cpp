@@ -38,14 +38,15 @@ typedef int32_t Int4 __attribute__((vector_size(16)));
 
 // Scratch reused across the trials of one worker (no allocation per trial once warm).
 struct Workspace {
-  std::vector<float> scratch;      // one signal, contiguous (median fallback)
-  std::vector<float> signals;      // the trial's chosen signals, interleaved: [t * S + j]
-  std::vector<uint32_t> counts;    // median histogram
-  std::vector<double> centred;     // the signals minus their means (the transforms' input)
-  std::vector<Complex> bins;       // one-sided spectra of one transform
-  std::vector<double> power;       // squared magnitudes of every signal's spectrum
-  std::vector<int> paired, alone;  // which signals share a transform, which have their own
-  std::vector<double> signalSums;  // sum of each chosen signal (its mean and DC bin)
+  std::vector<float> scratch;          // one signal, contiguous (median fallback)
+  std::vector<float> signals;          // the trial's chosen signals, interleaved: [t * S + j]
+  std::vector<uint32_t> counts;        // median histogram
+  std::vector<CentredSignal> centred;  // the signals minus their means (the transforms' input)
+  std::vector<Complex> bins;           // one-sided spectra of one transform
+  std::vector<double> power;           // squared magnitudes of every signal's spectrum
+  std::vector<int> paired, alone;      // which signals share a transform, which have their own
+  std::vector<double> signalSums;      // sum of each chosen signal (its mean and DC bin)
+  std::vector<double> signalSquares;   // its sum of squared deviations (variance, flatness)
   std::vector<double> sums, sumSquares;
   std::vector<int64_t> isums, isquares;
   std::vector<Int128> iscores;
@@ -237,15 +238,16 @@ double selectMedian(const float* x, int64_t length, int64_t stride, float lo, fl
 }
 
 // The 8 features except the FFT pair for `count` signals interleaved with `stride` (signal j
-// at x[t * stride + j]); out[j] receives 6 values and sums[j] the signal's sum. Same arithmetic,
-// in the same order, as one signal at a time.
+// at x[t * stride + j]); out[j] receives 6 values, sums[j] the signal's sum and squares[j] its
+// sum of squared deviations from the mean. Same arithmetic, in the same order, as one signal at
+// a time.
 void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int count,
                         const FeatureOptions& options, Workspace& ws, float* const* out,
-                        double* sums) {
+                        double* sums, double* squares) {
   if (length <= 0) {
     for (int j = 0; j < count; ++j) {
       std::fill(out[j], out[j] + 6, 0.0f);
-      sums[j] = 0;
+      sums[j] = squares[j] = 0;
     }
     return;
   }
@@ -280,6 +282,7 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
       const double median = selectMedian(base + j, length, stride, lo[j], hi[j], ws);
       float* o = out[first + j];
       sums[first + j] = sum[j];
+      squares[first + j] = ss[j];
       o[0] = float(mean[j]);
       o[1] = float(median);
       o[2] = float(variance);
@@ -313,37 +316,31 @@ void spectralPeak(const double* power, int64_t first, int64_t n, double sampleRa
 }
 
 // FFT peak and its frequency (features 7 and 8) of `count` signals of `n` samples interleaved
-// with `stride` (signal j at x[t * stride + j], its sum sums[j]); out[j] receives 2 values.
-// Bins k >= 1 are those of the mean-removed signal, in double: a constant signal's are exactly 0
-// (no transform; peak 0 at the lowest bin) and a large DC level adds no rounding to them. The
-// other signals go through transforms by twos (RealSpectrum::computePair, each rounded to its
-// own size), a NaN one alone. The DC bin, when included, is |sum| itself.
+// with `stride` (signal j at x[t * stride + j], its sum sums[j] and sum of squared deviations
+// squares[j]); out[j] receives 2 values. Bins k >= 1 are those of the mean-removed signal, in
+// double: a constant signal's are exactly 0 (no transform; peak 0 at the lowest bin) and a large
+// DC level adds no rounding to them. The other signals go through transforms by twos
+// (RealSpectrum::computePair, each rounded to its own size), a NaN one alone. The DC bin, when
+// included, is |sum| itself.
 void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, const double* sums,
-                      double sampleRate, const FeatureOptions& options, Workspace& ws,
-                      float* const* out) {
+                      const double* squares, double sampleRate, const FeatureOptions& options,
+                      Workspace& ws, float* const* out) {
   const int64_t first = options.excludeDcBin ? 1 : 0;
   const int64_t bins = n / 2 + 1;
   for (int j = 0; j < count; ++j)
     out[j][0] = out[j][1] = 0;
   if (n <= 0 || first >= bins) return;  // no bins at all (T = 1 with the DC bin excluded)
-  ws.centred.resize(size_t(count * n));
   ws.power.resize(size_t(count * bins));
+  ws.centred.resize(size_t(count));
   ws.paired.clear();
   ws.alone.clear();
   for (int j = 0; j < count; ++j) {
-    const double mean = sums[j] / double(n);
-    double* c = ws.centred.data() + j * n;
-    bool flat = true, finite = true;
-    for (int64_t t = 0; t < n; ++t) {
-      c[t] = double(x[t * stride + j]) - mean;
-      flat &= c[t] == 0.0;
-      finite &= std::isfinite(c[t]);
-    }
-    if (!finite)
+    ws.centred[size_t(j)] = {x + j, stride, sums[j] / double(n), squares[j]};
+    if (!std::isfinite(squares[j]))  // NaN or infinite readings
       ws.alone.push_back(j);
-    else if (!flat)
+    else if (squares[j] > 0)
       ws.paired.push_back(j);
-    else  // every bin k >= 1 exactly 0
+    else  // every reading equals the mean: every bin k >= 1 is exactly 0
       std::fill_n(ws.power.data() + j * bins, bins, 0.0);
   }
   if (ws.paired.size() % 2) {
@@ -361,12 +358,12 @@ void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, cons
   RealSpectrum& spectrum = threadRealSpectrum();
   for (size_t i = 0; i < ws.paired.size(); i += 2) {
     const int a = ws.paired[i], b = ws.paired[i + 1];
-    spectrum.computePair(ws.centred.data() + a * n, ws.centred.data() + b * n, n, binsA, binsB);
+    spectrum.computePair(ws.centred[size_t(a)], ws.centred[size_t(b)], n, binsA, binsB);
     keepPower(a, binsA);
     keepPower(b, binsB);
   }
   for (int j : ws.alone) {
-    spectrum.compute(ws.centred.data() + j * n, n, binsA);
+    spectrum.compute(ws.centred[size_t(j)], n, binsA);
     keepPower(j, binsA);
   }
   for (int j = 0; j < count; ++j) {
@@ -590,12 +587,14 @@ void paperFeatures(const Trial& trial, const Study& study, const FeatureOptions&
           row[used + axis] = acc[t * 3 + axis];
     }
     ws.signalSums.resize(size_t(count));
-    timeDomainFeatures(g, n, count, count, options, ws, outs.data(), ws.signalSums.data());
+    ws.signalSquares.resize(size_t(count));
+    timeDomainFeatures(g, n, count, count, options, ws, outs.data(), ws.signalSums.data(),
+                       ws.signalSquares.data());
     std::vector<float*> spectralOuts(outs);
     for (float*& o : spectralOuts)
       o += 6;
-    spectralFeatures(g, count, count, n, ws.signalSums.data(), trial.sampleRate, options, ws,
-                     spectralOuts.data());
+    spectralFeatures(g, count, count, n, ws.signalSums.data(), ws.signalSquares.data(),
+                     trial.sampleRate, options, ws, spectralOuts.data());
   }
   if (options.locationFeatures) {
     float* loc = accOut + (useAccelerometer(study) ? 24 : 0);
@@ -643,10 +642,10 @@ std::array<float, 8> signalFeatures(const float* signal, int64_t length, int64_t
   std::array<float, 8> out{};
   Workspace ws;
   float* outs[1] = {out.data()};
-  double sum = 0;
-  timeDomainFeatures(signal, length, stride, 1, options, ws, outs, &sum);
+  double sum = 0, squares = 0;
+  timeDomainFeatures(signal, length, stride, 1, options, ws, outs, &sum, &squares);
   float* spectralOut[1] = {out.data() + 6};
-  spectralFeatures(signal, stride, 1, length, &sum, sampleRate, options, ws, spectralOut);
+  spectralFeatures(signal, stride, 1, length, &sum, &squares, sampleRate, options, ws, spectralOut);
   return out;
 }
 

@@ -140,41 +140,48 @@ BluesteinCache& bluesteinCache() {
 
 // Per-thread transform state: one Eigen::FFT object (it caches twiddles per length) and the
 // Bluestein plan last used (trials arrive sorted by length, so it is usually the one needed).
+// The caller fills input(n), then run(n) returns the full complex DFT of it (n values).
 class RealSpectrum::Transformer {
  public:
-  // Full complex DFT of in[0..n) into out[0..n).
-  void dft(const Complex* in, int64_t n, Complex* out) {
-    if (n <= 1) {  // kissfft does not handle length 1
-      if (n == 1) out[0] = in[0];
-      return;
-    }
+  Transformer() { fft_.SetFlag(Eigen::FFT<double>::Unscaled); }
+
+  Complex* input(int64_t n) {
     if (n != decidedN_) {
       decidedN_ = n;
       bluestein_ = useBluestein(n);
     }
     if (!bluestein_) {
-      fft_.fwd(out, in, n);
-      return;
+      in_.resize(size_t(n));
+      return in_.data();
     }
     if (!plan_ || plan_->n != n) plan_ = bluesteinCache().get(n, fft_);
-    const BluesteinPlan& plan = *plan_;
     if (paddedN_ != n) {  // a_[n..m) is zero and stays so while n does
       paddedN_ = n;
-      a_.assign(size_t(plan.m), Complex(0, 0));
-      b_.resize(size_t(plan.m));
-      c_.resize(size_t(plan.m));
+      a_.assign(size_t(plan_->m), Complex(0, 0));
+      b_.resize(size_t(plan_->m));
+      c_.resize(size_t(plan_->m));
     }
+    return a_.data();
+  }
+
+  const Complex* run(int64_t n) {
+    if (n <= 1) return in_.data();  // kissfft does not handle length 1: the DFT is the input
+    if (!bluestein_) {
+      out_.resize(size_t(n));
+      fft_.fwd(out_.data(), in_.data(), n);
+      return out_.data();
+    }
+    const BluesteinPlan& plan = *plan_;
     for (int64_t k = 0; k < n; ++k)
-      a_[k] = in[k] * plan.chirp[k];
+      a_[k] *= plan.chirp[k];
     fft_.fwd(b_.data(), a_.data(), plan.m);
     for (int64_t k = 0; k < plan.m; ++k)
       b_[k] *= plan.filterFft[k];
     fft_.inv(c_.data(), b_.data(), plan.m);  // unscaled: filterFft holds the 1 / m
     for (int64_t k = 0; k < n; ++k)
-      out[k] = c_[k] * plan.chirp[k];
+      c_[k] *= plan.chirp[k];
+    return c_.data();
   }
-
-  Transformer() { fft_.SetFlag(Eigen::FFT<double>::Unscaled); }
 
  private:
   Eigen::FFT<double> fft_;
@@ -182,7 +189,8 @@ class RealSpectrum::Transformer {
   bool bluestein_ = false;
   std::shared_ptr<const BluesteinPlan> plan_;
   int64_t paddedN_ = -1;
-  std::vector<Complex> a_, b_, c_;
+  std::vector<Complex> in_, out_;   // direct transforms
+  std::vector<Complex> a_, b_, c_;  // Bluestein: chirped and padded input, its FFT, the result
 };
 
 RealSpectrum::RealSpectrum() : transformer_(new Transformer) {}
@@ -195,14 +203,13 @@ RealSpectrum::~RealSpectrum() {
 // with Z its DFT, the even and odd samples' spectra are E[k] = (Z[k] + conj(Z[m-k])) / 2 and
 // O[k] = (Z[k] - conj(Z[m-k])) / 2i, and X[k] = E[k] + exp(-2 pi i k / n) O[k]. An odd length
 // takes the full complex transform of x + 0i.
-void RealSpectrum::compute(const double* x, int64_t n, Complex* out) {
+void RealSpectrum::compute(const CentredSignal& x, int64_t n, Complex* out) {
   if (n % 2 == 1) {
-    in_.resize(size_t(n));
-    out_.resize(size_t(n));
+    Complex* in = transformer_->input(n);
     for (int64_t t = 0; t < n; ++t)
-      in_[size_t(t)] = Complex(x[t], 0.0);
-    transformer_->dft(in_.data(), n, out_.data());
-    std::copy(out_.begin(), out_.begin() + n / 2 + 1, out);
+      in[t] = Complex(x[t], 0.0);
+    const Complex* z = transformer_->run(n);
+    std::copy(z, z + n / 2 + 1, out);
     return;
   }
   const int64_t m = n / 2;
@@ -212,12 +219,10 @@ void RealSpectrum::compute(const double* x, int64_t n, Complex* out) {
     for (int64_t k = 0; k <= m; ++k)
       twiddles_[size_t(k)] = std::polar(1.0, -2.0 * M_PI * double(k) / double(n));
   }
-  in_.resize(size_t(m));
-  out_.resize(size_t(m));
+  Complex* in = transformer_->input(m);
   for (int64_t t = 0; t < m; ++t)
-    in_[size_t(t)] = Complex(x[2 * t], x[2 * t + 1]);
-  transformer_->dft(in_.data(), m, out_.data());
-  const Complex* z = out_.data();
+    in[t] = Complex(x[2 * t], x[2 * t + 1]);
+  const Complex* z = transformer_->run(m);
   for (int64_t k = 0; k <= m; ++k) {
     const Complex zk = z[k == m ? 0 : k];
     const Complex zc = std::conj(z[k == 0 ? 0 : m - k]);
@@ -230,21 +235,14 @@ void RealSpectrum::compute(const double* x, int64_t n, Complex* out) {
 
 // With Z the DFT of z = a + i s b: A[k] = (Z[k] + conj(Z[n-k])) / 2 and
 // B[k] = (Z[k] - conj(Z[n-k])) / (2 i s).
-void RealSpectrum::computePair(const double* a, const double* b, int64_t n, Complex* outA,
-                               Complex* outB) {
-  double energyA = 0, energyB = 0;
-  for (int64_t t = 0; t < n; ++t) {
-    energyA += a[t] * a[t];
-    energyB += b[t] * b[t];
-  }
-  const int exponent = int(std::lround(0.5 * std::log2(energyA / energyB)));
+void RealSpectrum::computePair(const CentredSignal& a, const CentredSignal& b, int64_t n,
+                               Complex* outA, Complex* outB) {
+  const int exponent = int(std::lround(0.5 * std::log2(a.energy / b.energy)));
   const double scale = std::ldexp(1.0, exponent), inverse = std::ldexp(1.0, -exponent);
-  in_.resize(size_t(n));
-  out_.resize(size_t(n));
+  Complex* in = transformer_->input(n);
   for (int64_t t = 0; t < n; ++t)
-    in_[size_t(t)] = Complex(a[t], scale * b[t]);
-  transformer_->dft(in_.data(), n, out_.data());
-  const Complex* z = out_.data();
+    in[t] = Complex(a[t], scale * b[t]);
+  const Complex* z = transformer_->run(n);
   for (int64_t k = 0; k <= n / 2; ++k) {
     const Complex zk = z[k], zc = std::conj(z[k == 0 ? 0 : n - k]);
     outA[k] = 0.5 * (zk + zc);
