@@ -38,15 +38,18 @@ typedef int32_t Int4 __attribute__((vector_size(16)));
 
 // Scratch reused across the trials of one worker (no allocation per trial once warm).
 struct Workspace {
-  std::vector<float> scratch;          // one signal, contiguous (median fallback)
-  std::vector<float> signals;          // the trial's chosen signals, interleaved: [t * S + j]
-  std::vector<uint32_t> counts;        // median histogram
-  std::vector<CentredSignal> centred;  // the signals minus their means (the transforms' input)
-  std::vector<Complex> bins;           // one-sided spectra of one transform
-  std::vector<double> power;           // squared magnitudes of every signal's spectrum
-  std::vector<int> paired, alone;      // which signals share a transform, which have their own
-  std::vector<double> signalSums;      // sum of each chosen signal (its mean and DC bin)
-  std::vector<double> signalSquares;   // its sum of squared deviations (variance, flatness)
+  std::vector<float> scratch;                // one signal, contiguous (median fallback)
+  std::vector<float> signals;                // the trial's chosen signals, interleaved: [t * S + j]
+  std::vector<uint32_t> counts;              // median histogram
+  std::vector<CentredSignal> centred;        // the signals minus their means (transform inputs)
+  std::vector<int> paired;                   // the signals that take the float32 transforms
+  std::vector<std::complex<float>> spectra;  // float32 spectra of one transform
+  std::vector<double> approx;                // their squared magnitudes
+  std::vector<std::complex<double>> exact;   // a spectrum in double
+  std::vector<int64_t> candidates;           // bins whose exact value decides the peak
+  std::vector<double> power;                 // their exact squared magnitudes
+  std::vector<double> signalSums;            // sum of each chosen signal (its mean and DC bin)
+  std::vector<double> signalSquares;         // its sum of squared deviations (variance, flatness)
   std::vector<double> sums, sumSquares;
   std::vector<int64_t> isums, isquares;
   std::vector<Int128> iscores;
@@ -298,30 +301,75 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
 
 // Spectral magnitudes within this fraction of the largest are one tie (METHOD.md: ties go to the
 // lowest k): far below float32 resolution (6e-8), far above the rounding of the double-precision
-// transform (~1e-16 log T relative to the signal), so exact ties are decided as ties.
+// values (~1e-16 log T relative to the signal), so exact ties are decided as ties.
 constexpr double kTieTolerance = 1e-10;
+// The float32 spectrum locates the peak: the candidate bins are those whose power is within this
+// fraction of its largest (magnitude within 5e-5, where a float32 transform of a signal rounded
+// to its own size errs by ~1e-7 log T). A lone candidate is the peak, its float32 magnitude
+// within ~1e-6 of the exact one; between several (a tie or a near-tie) their exact values
+// decide. More candidates than kMaxCandidates (a nearly uniform spectrum, such as an
+// impulse's): the whole spectrum in double.
+constexpr double kCandidateMargin = 1e-4;
+constexpr int64_t kMaxCandidates = 16;
 
-// Features 7 and 8 from the squared magnitudes power[first..n/2]: the largest, and the lowest
-// bin within the tie tolerance of it.
-void spectralPeak(const double* power, int64_t first, int64_t n, double sampleRate, float* out) {
+// Features 7 and 8 from exact squared magnitudes power[k] of the bins `bins` (increasing k): the
+// largest, and the lowest bin within the tie tolerance of it.
+void spectralPeak(const double* power, const int64_t* bins, int64_t count, int64_t n,
+                  double sampleRate, float* out) {
   double peak = -1;
-  for (int64_t k = first; k <= n / 2; ++k)
-    peak = std::max(peak, power[k]);  // NaN powers are skipped
+  for (int64_t i = 0; i < count; ++i)
+    peak = std::max(peak, power[i]);  // NaN powers are skipped
   if (peak < 0) return;               // every power NaN: out stays 0
-  int64_t k = first;
-  while (!(power[k] >= peak * (1.0 - 2 * kTieTolerance)))  // |X|^2 within 2 kTieTolerance
-    ++k;
+  int64_t i = 0;
+  while (!(power[i] >= peak * (1.0 - 2 * kTieTolerance)))  // |X|^2 within 2 kTieTolerance
+    ++i;
   out[0] = float(std::sqrt(peak));
-  out[1] = float(double(k) * sampleRate / double(n));
+  out[1] = float(double(bins[i]) * sampleRate / double(n));
+}
+
+// Features 7 and 8 of one signal whose float32 power spectrum is `approx` (bins k >= 1; bin 0
+// is the exact sum^2): the candidate bins from it, then the peak among them (see
+// kCandidateMargin).
+void exactPeak(const CentredSignal& x, int64_t n, double sum, const double* approx, int64_t first,
+               double sampleRate, Workspace& ws, float* out) {
+  const int64_t last = n / 2;
+  double top = first == 0 ? sum * sum : 0;
+  for (int64_t k = 1; k <= last; ++k)
+    top = std::max(top, approx[k]);
+  const double threshold = top * (1.0 - kCandidateMargin);
+  ws.candidates.clear();
+  for (int64_t k = first; k <= last && int64_t(ws.candidates.size()) <= kMaxCandidates; ++k)
+    if ((k == 0 ? sum * sum : approx[k]) >= threshold) ws.candidates.push_back(k);
+  RealSpectrum& spectrum = threadRealSpectrum();
+  // Every bin in double: too many candidates, or float32 overflowed (readings beyond ~1e35).
+  if (int64_t(ws.candidates.size()) > kMaxCandidates || !std::isfinite(top)) {
+    ws.exact.resize(size_t(last + 1));
+    spectrum.compute(x, n, ws.exact.data());
+    ws.candidates.resize(size_t(last - first + 1));
+    std::iota(ws.candidates.begin(), ws.candidates.end(), first);
+    ws.power.resize(ws.candidates.size());
+    for (size_t i = 0; i < ws.candidates.size(); ++i)
+      ws.power[i] = ws.candidates[i] == 0 ? sum * sum : std::norm(ws.exact[ws.candidates[i]]);
+  } else if (ws.candidates.size() == 1) {
+    ws.power.assign(1, ws.candidates[0] == 0 ? sum * sum : approx[ws.candidates[0]]);
+  } else {
+    ws.power.resize(ws.candidates.size());
+    for (size_t i = 0; i < ws.candidates.size(); ++i)
+      ws.power[i] =
+          ws.candidates[i] == 0 ? sum * sum : std::norm(spectrum.bin(x, n, ws.candidates[i]));
+  }
+  spectralPeak(ws.power.data(), ws.candidates.data(), int64_t(ws.candidates.size()), n, sampleRate,
+               out);
 }
 
 // FFT peak and its frequency (features 7 and 8) of `count` signals of `n` samples interleaved
 // with `stride` (signal j at x[t * stride + j], its sum sums[j] and sum of squared deviations
-// squares[j]); out[j] receives 2 values. Bins k >= 1 are those of the mean-removed signal, in
-// double: a constant signal's are exactly 0 (no transform; peak 0 at the lowest bin) and a large
-// DC level adds no rounding to them. The other signals go through transforms by twos
-// (RealSpectrum::computePair, each rounded to its own size), a NaN one alone. The DC bin, when
-// included, is |sum| itself.
+// squares[j]); out[j] receives 2 values. Bins k >= 1 are those of the mean-removed signal: a
+// constant signal's are exactly 0 (no transform; peak 0 at the lowest bin) and a large DC level
+// adds no rounding to them. The others go through float32 transforms by twos
+// (RealSpectrum::computePair, each rounded to its own size) that locate the peak, whose value
+// and bin are then decided on exact (double) bins; a NaN signal takes the double transform
+// alone. The DC bin, when included, is |sum| itself.
 void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, const double* sums,
                       const double* squares, double sampleRate, const FeatureOptions& options,
                       Workspace& ws, float* const* out) {
@@ -330,46 +378,52 @@ void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, cons
   for (int j = 0; j < count; ++j)
     out[j][0] = out[j][1] = 0;
   if (n <= 0 || first >= bins) return;  // no bins at all (T = 1 with the DC bin excluded)
-  ws.power.resize(size_t(count * bins));
   ws.centred.resize(size_t(count));
   ws.paired.clear();
-  ws.alone.clear();
   for (int j = 0; j < count; ++j) {
-    ws.centred[size_t(j)] = {x + j, stride, sums[j] / double(n), squares[j]};
-    if (!std::isfinite(squares[j]))  // NaN or infinite readings
-      ws.alone.push_back(j);
-    else if (squares[j] > 0)
+    const CentredSignal c{x + j, stride, sums[j] / double(n), squares[j]};
+    ws.centred[size_t(j)] = c;
+    if (std::isfinite(squares[j]) && squares[j] > 0) {
       ws.paired.push_back(j);
-    else  // every reading equals the mean: every bin k >= 1 is exactly 0
-      std::fill_n(ws.power.data() + j * bins, bins, 0.0);
+      continue;
+    }
+    // Flat (every reading equals the mean: every bin k >= 1 exactly 0) or not finite.
+    ws.exact.resize(size_t(bins));
+    std::fill(ws.exact.begin(), ws.exact.end(), std::complex<double>(0, 0));
+    if (!std::isfinite(squares[j])) threadRealSpectrum().compute(c, n, ws.exact.data());
+    ws.candidates.resize(size_t(bins - first));
+    std::iota(ws.candidates.begin(), ws.candidates.end(), first);
+    ws.power.resize(ws.candidates.size());
+    for (size_t i = 0; i < ws.candidates.size(); ++i)
+      ws.power[i] =
+          ws.candidates[i] == 0 ? sums[j] * sums[j] : std::norm(ws.exact[ws.candidates[i]]);
+    spectralPeak(ws.power.data(), ws.candidates.data(), int64_t(ws.candidates.size()), n,
+                 sampleRate, out[j]);
   }
-  if (ws.paired.size() % 2) {
-    ws.alone.push_back(ws.paired.back());
-    ws.paired.pop_back();
-  }
-  ws.bins.resize(size_t(2 * bins));
-  Complex* binsA = ws.bins.data();
-  Complex* binsB = binsA + bins;
-  const auto keepPower = [&](int j, const Complex* spectrum) {
-    double* power = ws.power.data() + j * bins;
-    for (int64_t k = 1; k < bins; ++k)
-      power[k] = std::norm(spectrum[k]);  // no overflow in double for float readings
-  };
+  ws.approx.resize(size_t(2 * bins));
+  ws.spectra.resize(size_t(2 * bins));
+  std::complex<float>* spectrumA = ws.spectra.data();
+  std::complex<float>* spectrumB = spectrumA + bins;
+  double* approxA = ws.approx.data();
+  double* approxB = approxA + bins;
   RealSpectrum& spectrum = threadRealSpectrum();
   for (size_t i = 0; i < ws.paired.size(); i += 2) {
-    const int a = ws.paired[i], b = ws.paired[i + 1];
-    spectrum.computePair(ws.centred[size_t(a)], ws.centred[size_t(b)], n, binsA, binsB);
-    keepPower(a, binsA);
-    keepPower(b, binsB);
-  }
-  for (int j : ws.alone) {
-    spectrum.compute(ws.centred[size_t(j)], n, binsA);
-    keepPower(j, binsA);
-  }
-  for (int j = 0; j < count; ++j) {
-    double* power = ws.power.data() + j * bins;
-    power[0] = sums[j] * sums[j];
-    spectralPeak(power, first, n, sampleRate, out[j]);
+    const int a = ws.paired[i];
+    const bool pair = i + 1 < ws.paired.size();
+    const int b = pair ? ws.paired[i + 1] : -1;
+    if (pair)
+      spectrum.computePair(ws.centred[size_t(a)], ws.centred[size_t(b)], n, spectrumA, spectrumB);
+    else
+      spectrum.compute(ws.centred[size_t(a)], n, spectrumA);
+    const auto powerOf = [](std::complex<float> z) {
+      return double(z.real()) * z.real() + double(z.imag()) * z.imag();
+    };
+    for (int64_t k = 1; k < bins; ++k) {
+      approxA[k] = powerOf(spectrumA[k]);
+      if (pair) approxB[k] = powerOf(spectrumB[k]);
+    }
+    exactPeak(ws.centred[size_t(a)], n, sums[a], approxA, first, sampleRate, ws, out[a]);
+    if (pair) exactPeak(ws.centred[size_t(b)], n, sums[b], approxB, first, sampleRate, ws, out[b]);
   }
 }
 
