@@ -26,7 +26,6 @@
 namespace ta {
 namespace {
 
-using Complex = std::complex<double>;
 __extension__ typedef __int128 Int128;  // exact variance scores of integer channels
 
 // GCC/clang vector extensions: SSE2 on x86-64, NEON on ARM, scalar code elsewhere.

@@ -1,7 +1,8 @@
 // The paper features (METHOD.md section 3) against a double-precision reference written here
-// from the spec alone: every feature must be the float32 rounding of the exact value, within
-// |got - ref| <= 1e-5 |ref| or |got - ref| <= 1e-9, on flat, sparse, tied and DC-heavy signals
-// and on the whole default simulated study.
+// from the spec alone: every feature must agree with the exact value within
+// |got - ref| <= 1e-5 |ref| or |got - ref| <= 1e-9 (float32 features: rounding 6e-8), with the
+// same bin for the peak frequency, on flat, sparse, tied and DC-heavy signals and on the whole
+// default simulated study. The worst errors are printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
