@@ -1,9 +1,6 @@
-// kissfft (Eigen's FFT) is instantiated in this file, so this file's code generation decides its
-// speed: -O3 and limited-range complex multiplication (no NaN re-check and __mulsc3 call after
-// each product; finite results are the same bits) cut the FFT's instructions by ~30%. Before
-// every include, so that the std::complex and Eigen templates are compiled with it.
+// The interleaved time-domain kernels were tuned under -O3 (vectorised chains across signals).
 #if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("O3", "cx-limited-range")
+#pragma GCC optimize("O3")
 #endif
 
 #include "core/features.hpp"
@@ -14,15 +11,11 @@
 #include <complex>
 #include <cstdio>
 #include <cstring>
-#include <memory>
-#include <mutex>
 #include <numeric>
-#include <shared_mutex>
 #include <stdexcept>
-#include <unordered_map>
-#include <unsupported/Eigen/FFT>
 
 #include "core/error.hpp"
+#include "core/spectrum.hpp"
 #include "core/thread_pool.hpp"
 
 // The pressure-grid features (docs/haart.md): used when both their header and their source exist
@@ -35,157 +28,7 @@
 namespace ta {
 namespace {
 
-using Complex = std::complex<float>;
-
-// Estimated cost of kissfft's direct transform of length n: its stages (factorize(): 4s first,
-// then 2s, then 3, 5, 7, ...) times instructions per point of each stage, measured with callgrind
-// on this file's build: radix 4: 28, 2: 49, 3: 33, 5: 35, and the generic O(p) butterfly for
-// other primes ~23 p, counted as 30 p for its lower instruction rate.
-double directCost(int64_t n) {
-  double perPoint = 0;
-  int64_t rest = n, p = 4;
-  while (rest > 1) {
-    while (rest % p) {
-      p = p == 4 ? 2 : p == 2 ? 3 : p + 2;
-      if (p * p > rest) p = rest;
-    }
-    rest /= p;
-    perPoint += p == 4 ? 28 : p == 2 ? 49 : p == 3 ? 33 : p == 5 ? 35 : 30.0 * double(p);
-  }
-  return perPoint * double(n);
-}
-
-bool isSmooth235(int64_t n) {
-  for (int64_t p : {2, 3, 5})
-    while (n % p == 0)
-      n /= p;
-  return n == 1;
-}
-
-// Bluestein's FFT length: the smallest 2^a 3^b 5^c >= 2n - 1 (kissfft's fast radices).
-int64_t bluesteinLength(int64_t n) {
-  int64_t m = 2 * n - 1;
-  while (!isSmooth235(m))
-    ++m;
-  return m;
-}
-
-// Direct transform or Bluestein, whichever the cost model says is cheaper: Bluestein is 2 FFTs
-// of length m ~ 2n plus 3 pointwise passes, so it pays only for a prime factor above ~20 (or
-// several above 7). Either is the exact DFT up to float rounding.
-bool useBluestein(int64_t n) {
-  if (n <= 2) return false;
-  const int64_t m = bluesteinLength(n);
-  return 2 * directCost(m) + 12.0 * double(m) + 10.0 * double(n) < directCost(n);
-}
-
-// The length-n DFT of arbitrary n via Bluestein's chirp-z algorithm on top of Eigen's FFT of a
-// smooth length: 2 FFTs of length m >= 2n-1 per transform instead of kissfft's O(n p) for a
-// large prime factor p (a 443-point transform: ~340 us with kissfft, ~10 us here).
-struct BluesteinPlan {
-  int64_t n = 0, m = 0;
-  std::vector<Complex> chirp;      // w_k = exp(-i pi k^2 / n), k < n
-  std::vector<Complex> filterFft;  // FFT of conj(w) arranged circularly, length m
-};
-
-// Process-wide cache of Bluestein plans (immutable once built): the threads of every pool share
-// them, so a new pool does not rebuild chirps and filter FFTs for every length.
-class BluesteinCache {
- public:
-  std::shared_ptr<const BluesteinPlan> get(int64_t n, Eigen::FFT<float>& fft) {
-    {
-      std::shared_lock lock(mutex_);
-      auto it = plans_.find(n);
-      if (it != plans_.end()) return it->second;
-    }
-    std::shared_ptr<const BluesteinPlan> plan = build(n, fft);  // outside the lock
-    std::unique_lock lock(mutex_);
-    // Bound the memory for studies of very varied lengths; holders keep their shared_ptr.
-    if (bytes_ > (size_t(64) << 20)) {
-      plans_.clear();
-      bytes_ = 0;
-    }
-    auto [it, inserted] = plans_.emplace(n, plan);
-    if (inserted) bytes_ += sizeof(Complex) * size_t(plan->n + plan->m);
-    return it->second;
-  }
-
- private:
-  static std::shared_ptr<const BluesteinPlan> build(int64_t n, Eigen::FFT<float>& fft) {
-    auto plan = std::make_shared<BluesteinPlan>();
-    plan->n = n;
-    plan->m = bluesteinLength(n);
-    plan->chirp.resize(size_t(n));
-    for (int64_t k = 0; k < n; ++k) {
-      // k^2 mod 2n keeps the angle exact for long signals.
-      const double angle = M_PI * double((k * k) % (2 * n)) / double(n);
-      plan->chirp[k] = Complex(float(std::cos(angle)), float(-std::sin(angle)));
-    }
-    std::vector<Complex> filter(size_t(plan->m), Complex(0, 0));
-    filter[0] = std::conj(plan->chirp[0]);
-    for (int64_t k = 1; k < n; ++k)
-      filter[k] = filter[plan->m - k] = std::conj(plan->chirp[k]);
-    plan->filterFft.resize(size_t(plan->m));
-    fft.fwd(plan->filterFft.data(), filter.data(), plan->m);
-    return plan;
-  }
-
-  std::shared_mutex mutex_;
-  std::unordered_map<int64_t, std::shared_ptr<const BluesteinPlan>> plans_;
-  size_t bytes_ = 0;
-};
-
-BluesteinCache& bluesteinCache() {
-  static BluesteinCache cache;
-  return cache;
-}
-
-// Per-thread transform state: one Eigen::FFT object (it caches twiddles per length) and the
-// Bluestein plan last used (trials arrive sorted by length, so it is usually the one needed).
-class Transformer {
- public:
-  // Full complex DFT of in[0..n) into out[0..n).
-  void dft(const Complex* in, int64_t n, Complex* out) {
-    if (n <= 1) {  // kissfft does not handle length 1
-      if (n == 1) out[0] = in[0];
-      return;
-    }
-    if (n != decidedN_) {
-      decidedN_ = n;
-      bluestein_ = useBluestein(n);
-    }
-    if (!bluestein_) {
-      fft_.fwd(out, in, n);
-      return;
-    }
-    if (!plan_ || plan_->n != n) plan_ = bluesteinCache().get(n, fft_);
-    const BluesteinPlan& plan = *plan_;
-    a_.resize(size_t(plan.m));
-    b_.resize(size_t(plan.m));
-    for (int64_t k = 0; k < n; ++k)
-      a_[k] = in[k] * plan.chirp[k];
-    std::fill(a_.begin() + n, a_.end(), Complex(0, 0));
-    fft_.fwd(b_.data(), a_.data(), plan.m);
-    for (int64_t k = 0; k < plan.m; ++k)
-      b_[k] *= plan.filterFft[k];
-    fft_.inv(a_.data(), b_.data(), plan.m);  // Eigen scales inv by 1/m
-    for (int64_t k = 0; k < n; ++k)
-      out[k] = a_[k] * plan.chirp[k];
-  }
-
- private:
-  Eigen::FFT<float> fft_;
-  int64_t decidedN_ = -1;  // the length last decided on, and the decision
-  bool bluestein_ = false;
-  std::shared_ptr<const BluesteinPlan> plan_;
-  std::vector<Complex> a_, b_;
-};
-
-// One transformer per thread, kept across calls: Eigen's FFT caches twiddles per length.
-Transformer& threadTransformer() {
-  thread_local Transformer transformer;
-  return transformer;
-}
+__extension__ typedef __int128 Int128;  // exact variance scores of integer channels
 
 // GCC/clang vector extensions: SSE2 on x86-64, NEON on ARM, scalar code elsewhere.
 #if defined(__GNUC__)
@@ -196,13 +39,21 @@ typedef int32_t Int4 __attribute__((vector_size(16)));
 
 // Scratch reused across the trials of one worker (no allocation per trial once warm).
 struct Workspace {
-  std::vector<float> scratch;    // one signal, contiguous (median fallback)
-  std::vector<float> signals;    // the trial's chosen signals, interleaved: [t * S + j]
-  std::vector<uint32_t> counts;  // median histogram
-  std::vector<Complex> in, out;  // FFT input/output
-  std::vector<double> power;     // squared magnitudes of one spectrum (peak prefilter)
+  std::vector<float> scratch;                // one signal, contiguous (median fallback)
+  std::vector<float> signals;                // the trial's chosen signals, interleaved: [t * S + j]
+  std::vector<uint32_t> counts;              // median histogram
+  std::vector<CentredSignal> centred;        // the signals minus their means (transform inputs)
+  std::vector<int> paired;                   // the signals that take the float32 transforms
+  std::vector<std::complex<float>> spectra;  // float32 spectra of one transform
+  std::vector<double> approx;                // their squared magnitudes
+  std::vector<std::complex<double>> exact;   // a spectrum in double
+  std::vector<int64_t> candidates;           // bins whose exact value decides the peak
+  std::vector<double> power;                 // their exact squared magnitudes
+  std::vector<double> signalSums;            // sum of each chosen signal (its mean and DC bin)
+  std::vector<double> signalSquares;         // its sum of squared deviations (variance, flatness)
   std::vector<double> sums, sumSquares;
   std::vector<int64_t> isums, isquares;
+  std::vector<Int128> iscores;
   std::vector<int> order;
   std::vector<uint32_t> keys;  // radix-select candidates
 };
@@ -391,13 +242,17 @@ double selectMedian(const float* x, int64_t length, int64_t stride, float lo, fl
 }
 
 // The 8 features except the FFT pair for `count` signals interleaved with `stride` (signal j
-// at x[t * stride + j]); out[j] receives 6 values. Same arithmetic, in the same order, as one
-// signal at a time.
+// at x[t * stride + j]); out[j] receives 6 values, sums[j] the signal's sum and squares[j] its
+// sum of squared deviations from the mean. Same arithmetic, in the same order, as one signal at
+// a time.
 void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int count,
-                        const FeatureOptions& options, Workspace& ws, float* const* out) {
+                        const FeatureOptions& options, Workspace& ws, float* const* out,
+                        double* sums, double* squares) {
   if (length <= 0) {
-    for (int j = 0; j < count; ++j)
+    for (int j = 0; j < count; ++j) {
       std::fill(out[j], out[j] + 6, 0.0f);
+      sums[j] = squares[j] = 0;
+    }
     return;
   }
   constexpr int kMaxWidth = 8;
@@ -430,6 +285,8 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
       const double variance = divisor > 0 ? ss[j] / double(divisor) : 0.0;
       const double median = selectMedian(base + j, length, stride, lo[j], hi[j], ws);
       float* o = out[first + j];
+      sums[first + j] = sum[j];
+      squares[first + j] = ss[j];
       o[0] = float(mean[j]);
       o[1] = float(median);
       o[2] = float(variance);
@@ -443,85 +300,132 @@ void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int coun
 // ---------------------------------------------------------------------------------------------
 // Spectral features.
 
-// Peak magnitude and its frequency over the one-sided spectrum, bins k = first..n/2 with
-// bin k = (re[k], im[k]) given by `bin`. Ties: lowest k. The magnitude is std::abs (hypotf),
-// evaluated only on the bins whose squared magnitude is within 1e-4 of the
-// largest: every bin that could hold the largest hypotf (1 ulp ~ 1.2e-7) is among them.
-template <typename Bin>
-void spectralPeak(int64_t n, double sampleRate, const FeatureOptions& options, Workspace& ws,
-                  Bin bin, float* out) {
-  const int64_t first = options.excludeDcBin ? 1 : 0;
-  const int64_t last = n / 2;
-  if (first > last) {  // T = 1 with the DC bin excluded: no bins at all
-    out[0] = 0;
-    out[1] = 0;
-    return;
-  }
-  ws.power.resize(size_t(last + 1));
-  double* power = ws.power.data();  // double: no overflow or underflow for float inputs
-  double top = -1;
-  for (int64_t k = first; k <= last; ++k) {
-    const Complex z = bin(k);
-    power[k] = double(z.real()) * z.real() + double(z.imag()) * z.imag();
-    top = std::max(top, power[k]);
-  }
-  const double threshold = top * (1.0 - 1e-4);
-  float best = -1;
-  int64_t bestK = 0;
-  for (int64_t k = first; k <= last; ++k) {
-    if (!(power[k] >= threshold) && top >= 0) continue;  // NaN powers: check every bin
-    const float mag = std::abs(bin(k));
-    if (mag > best) {
-      best = mag;
-      bestK = k;
-    }
-  }
-  if (best < 0) {  // every magnitude NaN
-    out[0] = 0;
-    out[1] = 0;
-    return;
-  }
-  out[0] = best;
-  out[1] = float(double(bestK) * sampleRate / double(n));
+// Spectral magnitudes within this fraction of the largest are one tie (docs/method.md#features:
+// ties go to the lowest k): far below float32 resolution (6e-8), far above the rounding of the
+// double-precision values (~1e-16 log T relative to the signal), so exact ties are decided as ties.
+constexpr double kTieTolerance = 1e-10;
+// The float32 spectrum locates the peak: the candidate bins are those whose power is within this
+// fraction of its largest (magnitude within 5e-5, where a float32 transform of a signal rounded
+// to its own size errs by ~1e-7 log T). A lone candidate is the peak, its float32 magnitude
+// within ~1e-6 of the exact one; between several (a tie or a near-tie) their exact values
+// decide. More candidates than kMaxCandidates (a nearly uniform spectrum, such as an
+// impulse's): the whole spectrum in double.
+constexpr double kCandidateMargin = 1e-4;
+constexpr int64_t kMaxCandidates = 16;
+
+// Features 7 and 8 from exact squared magnitudes power[k] of the bins `bins` (increasing k): the
+// largest, and the lowest bin within the tie tolerance of it.
+void spectralPeak(const double* power, const int64_t* bins, int64_t count, int64_t n,
+                  double sampleRate, float* out) {
+  double peak = -1;
+  for (int64_t i = 0; i < count; ++i)
+    peak = std::max(peak, power[i]);  // NaN powers are skipped
+  if (peak < 0) return;               // every power NaN: out stays 0
+  int64_t i = 0;
+  while (!(power[i] >= peak * (1.0 - 2 * kTieTolerance)))  // |X|^2 within 2 kTieTolerance
+    ++i;
+  out[0] = float(std::sqrt(peak));
+  out[1] = float(double(bins[i]) * sampleRate / double(n));
 }
 
-// The FFT pair of two real signals a and b with one complex transform of a + i b:
-// A[k] = (Z[k] + conj(Z[n-k])) / 2, B[k] = (Z[k] - conj(Z[n-k])) / 2i.
-void spectralPairFeatures(const float* a, int64_t aStride, const float* b, int64_t bStride,
-                          int64_t n, double sampleRate, const FeatureOptions& options,
-                          Workspace& ws, float* outA, float* outB) {
-  if (n <= 0) {
-    outA[0] = outA[1] = 0;
-    if (outB) outB[0] = outB[1] = 0;
-    return;
+// Features 7 and 8 of one signal whose float32 power spectrum is `approx` (bins k >= 1; bin 0
+// is the exact sum^2): the candidate bins from it, then the peak among them (see
+// kCandidateMargin).
+void exactPeak(const CentredSignal& x, int64_t n, double sum, const double* approx, int64_t first,
+               double sampleRate, Workspace& ws, float* out) {
+  const int64_t last = n / 2;
+  double top = first == 0 ? sum * sum : 0;
+  for (int64_t k = 1; k <= last; ++k)
+    top = std::max(top, approx[k]);
+  const double threshold = top * (1.0 - kCandidateMargin);
+  ws.candidates.clear();
+  for (int64_t k = first; k <= last && int64_t(ws.candidates.size()) <= kMaxCandidates; ++k)
+    if ((k == 0 ? sum * sum : approx[k]) >= threshold) ws.candidates.push_back(k);
+  RealSpectrum& spectrum = threadRealSpectrum();
+  // Every bin in double: too many candidates, or float32 overflowed (readings beyond ~1e35).
+  if (int64_t(ws.candidates.size()) > kMaxCandidates || !std::isfinite(top)) {
+    ws.exact.resize(size_t(last + 1));
+    spectrum.compute(x, n, ws.exact.data());
+    ws.candidates.resize(size_t(last - first + 1));
+    std::iota(ws.candidates.begin(), ws.candidates.end(), first);
+    ws.power.resize(ws.candidates.size());
+    for (size_t i = 0; i < ws.candidates.size(); ++i)
+      ws.power[i] = ws.candidates[i] == 0 ? sum * sum : std::norm(ws.exact[ws.candidates[i]]);
+  } else if (ws.candidates.size() == 1) {
+    ws.power.assign(1, ws.candidates[0] == 0 ? sum * sum : approx[ws.candidates[0]]);
+  } else {
+    ws.power.resize(ws.candidates.size());
+    for (size_t i = 0; i < ws.candidates.size(); ++i)
+      ws.power[i] =
+          ws.candidates[i] == 0 ? sum * sum : std::norm(spectrum.bin(x, n, ws.candidates[i]));
   }
-  ws.in.resize(size_t(n));
-  ws.out.resize(size_t(n));
-  for (int64_t t = 0; t < n; ++t)
-    ws.in[t] = Complex(a[t * aStride], b ? b[t * bStride] : 0.0f);
-  threadTransformer().dft(ws.in.data(), n, ws.out.data());
-  const Complex* z = ws.out.data();
-  if (!b) {
-    spectralPeak(
-        n, sampleRate, options, ws, [z](int64_t k) { return z[k]; }, outA);
-    return;
+  spectralPeak(ws.power.data(), ws.candidates.data(), int64_t(ws.candidates.size()), n, sampleRate,
+               out);
+}
+
+// FFT peak and its frequency (features 7 and 8) of `count` signals of `n` samples interleaved
+// with `stride` (signal j at x[t * stride + j], its sum sums[j] and sum of squared deviations
+// squares[j]); out[j] receives 2 values. Bins k >= 1 are those of the mean-removed signal: a
+// constant signal's are exactly 0 (no transform; peak 0 at the lowest bin) and a large DC level
+// adds no rounding to them. The others go through float32 transforms by twos
+// (RealSpectrum::computePair, each rounded to its own size) that locate the peak, whose value
+// and bin are then decided on exact (double) bins; a NaN signal takes the double transform
+// alone. The DC bin, when included, is |sum| itself.
+void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, const double* sums,
+                      const double* squares, double sampleRate, const FeatureOptions& options,
+                      Workspace& ws, float* const* out) {
+  const int64_t first = options.excludeDcBin ? 1 : 0;
+  const int64_t bins = n / 2 + 1;
+  for (int j = 0; j < count; ++j)
+    out[j][0] = out[j][1] = 0;
+  if (n <= 0 || first >= bins) return;  // no bins at all (T = 1 with the DC bin excluded)
+  ws.centred.resize(size_t(count));
+  ws.paired.clear();
+  for (int j = 0; j < count; ++j) {
+    const CentredSignal c{x + j, stride, sums[j] / double(n), squares[j]};
+    ws.centred[size_t(j)] = c;
+    if (std::isfinite(squares[j]) && squares[j] > 0) {
+      ws.paired.push_back(j);
+      continue;
+    }
+    // Flat (every reading equals the mean: every bin k >= 1 exactly 0) or not finite.
+    ws.exact.resize(size_t(bins));
+    std::fill(ws.exact.begin(), ws.exact.end(), std::complex<double>(0, 0));
+    if (!std::isfinite(squares[j])) threadRealSpectrum().compute(c, n, ws.exact.data());
+    ws.candidates.resize(size_t(bins - first));
+    std::iota(ws.candidates.begin(), ws.candidates.end(), first);
+    ws.power.resize(ws.candidates.size());
+    for (size_t i = 0; i < ws.candidates.size(); ++i)
+      ws.power[i] =
+          ws.candidates[i] == 0 ? sums[j] * sums[j] : std::norm(ws.exact[ws.candidates[i]]);
+    spectralPeak(ws.power.data(), ws.candidates.data(), int64_t(ws.candidates.size()), n,
+                 sampleRate, out[j]);
   }
-  // The same float operations as forming 0.5f * (z + zc) and Complex(0, -0.5f) * (z - zc): the
-  // latter is (0.5 d.imag, -0.5 d.real) up to the sign of zero, which |.| ignores.
-  spectralPeak(
-      n, sampleRate, options, ws,
-      [z, n](int64_t k) {
-        const Complex zk = z[k], zc = std::conj(z[k == 0 ? 0 : n - k]);
-        return Complex(0.5f * (zk.real() + zc.real()), 0.5f * (zk.imag() + zc.imag()));
-      },
-      outA);
-  spectralPeak(
-      n, sampleRate, options, ws,
-      [z, n](int64_t k) {
-        const Complex zk = z[k], zc = std::conj(z[k == 0 ? 0 : n - k]);
-        return Complex(0.5f * (zk.imag() - zc.imag()), -0.5f * (zk.real() - zc.real()));
-      },
-      outB);
+  ws.approx.resize(size_t(2 * bins));
+  ws.spectra.resize(size_t(2 * bins));
+  std::complex<float>* spectrumA = ws.spectra.data();
+  std::complex<float>* spectrumB = spectrumA + bins;
+  double* approxA = ws.approx.data();
+  double* approxB = approxA + bins;
+  RealSpectrum& spectrum = threadRealSpectrum();
+  for (size_t i = 0; i < ws.paired.size(); i += 2) {
+    const int a = ws.paired[i];
+    const bool pair = i + 1 < ws.paired.size();
+    const int b = pair ? ws.paired[i + 1] : -1;
+    if (pair)
+      spectrum.computePair(ws.centred[size_t(a)], ws.centred[size_t(b)], n, spectrumA, spectrumB);
+    else
+      spectrum.compute(ws.centred[size_t(a)], n, spectrumA);
+    const auto powerOf = [](std::complex<float> z) {
+      return double(z.real()) * z.real() + double(z.imag()) * z.imag();
+    };
+    for (int64_t k = 1; k < bins; ++k) {
+      approxA[k] = powerOf(spectrumA[k]);
+      if (pair) approxB[k] = powerOf(spectrumB[k]);
+    }
+    exactPeak(ws.centred[size_t(a)], n, sums[a], approxA, first, sampleRate, ws, out[a]);
+    if (pair) exactPeak(ws.centred[size_t(b)], n, sums[b], approxB, first, sampleRate, ws, out[b]);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -639,11 +543,12 @@ bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* 
 }
 
 // Variance of every channel and the `count` largest in decreasing order, ties to the lower index.
-// Double sums of d and d^2, d = v - (first value of the channel), over the row-major samples
-// (contiguous per time step): the shift makes a constant channel exactly 0 (so constant
-// channels tie and fall back to the lower index) and keeps the cancellation error tiny. Integer
-// readings take an exact integer path with the same results. Fewer channels than `count`: the
-// list is shorter. Leaves the channel means in ws.sums.
+// Sums of d and d^2, d = v - (first value of the channel), over the row-major samples (contiguous
+// per time step). Integer readings take an exact integer path and are ranked by
+// T sum d^2 - (sum d)^2 = T^2 x population variance, exact in 128 bits: equal variances tie
+// exactly (identical channels, a channel and its time reversal). Other readings use double sums,
+// where the shift makes a constant channel exactly 0 and keeps the cancellation error tiny.
+// Fewer channels than `count`: the list is shorter. Leaves the channel means in ws.sums.
 const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws) {
   const int64_t rows = trial.pressure.rows();
   const int64_t cols = trial.pressure.cols();
@@ -651,13 +556,17 @@ const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws
   ws.sumSquares.assign(size_t(cols), 0.0);
   ws.isums.resize(size_t(cols));
   ws.isquares.resize(size_t(cols));
+  ws.iscores.resize(size_t(cols));
   const float* data = trial.pressure.data();
   double* sums = ws.sums.data();
   double* squares = ws.sumSquares.data();
-  if (rows > 0 && integerChannelSums(data, rows, cols, ws.isums.data(), ws.isquares.data())) {
+  const bool integers =
+      rows > 0 && integerChannelSums(data, rows, cols, ws.isums.data(), ws.isquares.data());
+  if (integers) {
     for (int64_t c = 0; c < cols; ++c) {
       sums[c] = double(ws.isums[c]);
-      squares[c] = double(ws.isquares[c]);
+      ws.iscores[size_t(c)] =
+          Int128(rows) * ws.isquares[size_t(c)] - Int128(ws.isums[c]) * ws.isums[c];
     }
   } else {
     for (int64_t t = 0; t < rows; ++t) {
@@ -678,9 +587,11 @@ const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws
   ws.order.resize(static_cast<size_t>(cols));
   std::iota(ws.order.begin(), ws.order.end(), 0);
   const int k = int(std::min<int64_t>(count, cols));
-  // The divisor is the same for every channel, so comparing sums of squares is enough.
+  // The divisor is the same for every channel, so comparing the scores is enough.
+  const Int128* scores = ws.iscores.data();
   std::partial_sort(ws.order.begin(), ws.order.begin() + k, ws.order.end(), [&](int x, int y) {
-    if (squares[x] != squares[y]) return squares[x] > squares[y];
+    if (integers && scores[x] != scores[y]) return scores[x] > scores[y];
+    if (!integers && squares[x] != squares[y]) return squares[x] > squares[y];
     return x < y;
   });
   ws.order.resize(size_t(k));
@@ -730,14 +641,15 @@ void paperFeatures(const Trial& trial, const Study& study, const FeatureOptions&
         for (int axis = 0; axis < 3; ++axis)
           row[used + axis] = acc[t * 3 + axis];
     }
-    timeDomainFeatures(g, n, count, count, options, ws, outs.data());
-    // FFT pairs: (fsr1, fsr2), (fsr3, accx), (accy, accz) for the paper layout.
-    for (int i = 0; i < count; i += 2) {
-      const bool pair = i + 1 < count;
-      spectralPairFeatures(g + i, count, pair ? g + i + 1 : nullptr, count, n, trial.sampleRate,
-                           options, ws, outs[size_t(i)] + 6,
-                           pair ? outs[size_t(i) + 1] + 6 : nullptr);
-    }
+    ws.signalSums.resize(size_t(count));
+    ws.signalSquares.resize(size_t(count));
+    timeDomainFeatures(g, n, count, count, options, ws, outs.data(), ws.signalSums.data(),
+                       ws.signalSquares.data());
+    std::vector<float*> spectralOuts(outs);
+    for (float*& o : spectralOuts)
+      o += 6;
+    spectralFeatures(g, count, count, n, ws.signalSums.data(), ws.signalSquares.data(),
+                     trial.sampleRate, options, ws, spectralOuts.data());
   }
   if (options.locationFeatures) {
     float* loc = accOut + (useAccelerometer(study) ? 24 : 0);
@@ -785,9 +697,10 @@ std::array<float, 8> signalFeatures(const float* signal, int64_t length, int64_t
   std::array<float, 8> out{};
   Workspace ws;
   float* outs[1] = {out.data()};
-  timeDomainFeatures(signal, length, stride, 1, options, ws, outs);
-  spectralPairFeatures(signal, stride, nullptr, 0, length, sampleRate, options, ws, out.data() + 6,
-                       nullptr);
+  double sum = 0, squares = 0;
+  timeDomainFeatures(signal, length, stride, 1, options, ws, outs, &sum, &squares);
+  float* spectralOut[1] = {out.data() + 6};
+  spectralFeatures(signal, stride, 1, length, &sum, &squares, sampleRate, options, ws, spectralOut);
   return out;
 }
 
