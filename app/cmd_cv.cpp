@@ -16,6 +16,7 @@
 #include "core/cv.hpp"
 #include "core/error.hpp"
 #include "core/features.hpp"
+#include "core/isa.hpp"
 #include "io/features_csv.hpp"
 
 namespace ta::app {
@@ -224,6 +225,7 @@ void run(const CvArgs& a) {
               r.participantAccuracy[q];
       j["participant_accuracy"] = per;
     }
+    j["isa"] = isaName(isaLevel());
     j["timing"] = {{"features_s", p.featureSeconds}, {"cv_s", r.seconds}};
     std::cout << j.dump() << "\n";
     return;

@@ -17,6 +17,7 @@
 #include "app/output_check.hpp"
 #include "app/progress_bar.hpp"
 #include "core/error.hpp"
+#include "core/isa.hpp"
 #include "core/model_selection.hpp"
 #include "io/atomic_file.hpp"
 #include "io/haart.hpp"
@@ -277,6 +278,7 @@ void run(const HaartCommandOptions& a) {
       pub.push_back(
           {{"who", p.who}, {"method", p.method}, {"accuracy", p.accuracy}, {"note", p.note}});
     j["published_challenge"] = pub;
+    j["isa"] = isaName(isaLevel());
     if (!a.jsonOut.empty()) io::writeFileAtomically(a.jsonOut, j.dump(2) + "\n");
     if (a.json) {
       std::cout << j.dump(2) << "\n";

@@ -14,6 +14,7 @@
 #include "app/stream_player.hpp"
 #include "app/study_source.hpp"
 #include "core/error.hpp"
+#include "core/isa.hpp"
 #include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
 
@@ -175,6 +176,7 @@ void runLive(const LiveArgs& a) {
     j["mismatched_frames"] = r.mismatchedFrames;
     j["garbage_bytes"] = s.garbageBytes;
     j["latency_ms"] = {{"p50", p50}, {"p99", p99}, {"max", pmax}};
+    j["isa"] = isaName(isaLevel());
     io::writeFileAtomically(a.statsJson, j.dump(2) + "\n");
   }
 }

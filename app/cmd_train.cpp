@@ -9,6 +9,7 @@
 #include "app/output_check.hpp"
 #include "app/study_source.hpp"
 #include "core/error.hpp"
+#include "core/isa.hpp"
 #include "core/live_recognizer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
@@ -113,6 +114,7 @@ CommandRegistration earlyReg{
            j["gesture_accuracy"] = r.gestureAccuracy;
            j["emotion_chance"] = r.emotionChance;
            j["gesture_chance"] = r.gestureChance;
+           j["isa"] = isaName(isaLevel());
            io::writeFileAtomically(a->json, j.dump(2) + "\n");
          }
        });

@@ -5,12 +5,18 @@
 
 #include "app/command.hpp"
 #include "core/error.hpp"
+#include "core/isa.hpp"
 
 int main(int argc, char** argv) {
   using namespace ta::app;
   CLI::App cli{"TouchAffect: affect recognition from touch of a robot pet (Altun & MacLean 2015)",
                "touchaffect"};
-  cli.set_version_flag("--version", std::string("touchaffect ") + TOUCHAFFECT_VERSION);
+  cli.set_version_flag("--version", [] {
+    return std::string("touchaffect ") + TOUCHAFFECT_VERSION +
+           " (kernels: " + ta::isaName(ta::isaLevel()) + ", CPU supports " +
+           ta::isaName(ta::isaSupported()) +
+           "; cap with TOUCHAFFECT_ISA=portable|avx2|avx512|avx512vbmi2)";
+  });
   cli.require_subcommand(0, 1);
 
   auto specs = commandRegistry();
@@ -20,6 +26,7 @@ int main(int argc, char** argv) {
     spec.configure(*cli.add_subcommand(spec.name, spec.summary));
 
   try {
+    ta::checkIsaCap();
     cli.parse(argc, argv);
     // No command: the GUI when there is a display (its errors are reported like a command's).
     if (cli.get_subcommands().empty()) {

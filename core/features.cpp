@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/isa.hpp"
 #include "core/spectrum.hpp"
 #include "core/thread_pool.hpp"
 
@@ -525,7 +526,7 @@ bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* 
   std::fill(squares, squares + cols, 0);
 #ifdef TA_VECTOR_EXTENSIONS
 #ifdef TA_HAVE_AVX2_PATH
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = isaLevel() >= Isa::Avx2;
   if (avx2 && cols / 8 <= kMaxLaneGroups)
     return integerChannelSums8(data, rows, cols, sums, squares);
 #endif

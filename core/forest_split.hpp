@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "core/forest_binning.hpp"
+#include "core/isa.hpp"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -553,8 +554,7 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
 }
 
 inline bool cpuHasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
+  return isaLevel() >= Isa::Avx2;
 }
 
 // Nodes of at most kTinyNode rows, none drawn more than kTinyNodeMaxDraws times, with AVX-512
@@ -1685,19 +1685,12 @@ Boundary sweepTinyNodeAvx512(const uint8_t* col, const uint32_t* idx, const uint
 }
 
 inline bool cpuHasAvx512() {
-  static const bool has =
-      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
-      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vpopcntdq");
-  return has;
+  return isaLevel() >= Isa::Avx512;
 }
 
 // What the presorted kernels need besides cpuHasAvx512.
 inline bool cpuHasAvx512Presorted() {
-  static const bool has = cpuHasAvx512() && __builtin_cpu_supports("avx512vbmi") &&
-                          __builtin_cpu_supports("avx512vbmi2") &&
-                          __builtin_cpu_supports("avx512bitalg");
-  return has;
+  return isaLevel() >= Isa::Avx512Vbmi2;
 }
 #endif
 

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv_reader.hpp"
 
 namespace ta::io {
 namespace {
@@ -57,15 +58,6 @@ bool isNumber(const std::string& s) {
   return parseNumber(s, v);
 }
 
-bool sameLabel(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
-
 // The class each labelled column (or row) is, from its labels: a permutation of 0..n-1.
 // `labels` are the header's (or label column's) cells; `where` locates cell k.
 std::vector<int> classOrder(const std::vector<Cell>& labels, const std::vector<Emotion>& classes,
@@ -78,7 +70,8 @@ std::vector<int> classOrder(const std::vector<Cell>& labels, const std::vector<E
   for (size_t k = 0; k < labels.size(); ++k) {
     const std::string& label = labels[k].text;
     for (size_t c = 0; c < classes.size(); ++c)
-      if (sameLabel(label, classes[c].code) || sameLabel(label, classes[c].name)) order[k] = int(c);
+      if (equalsIgnoreCase(label, classes[c].code) || equalsIgnoreCase(label, classes[c].name))
+        order[k] = int(c);
     if (order[k] < 0)
       throw InputError(where(k), std::string(axis) + " label '" + label +
                                      "' names no class; expected one of " + expected +

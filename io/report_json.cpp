@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/isa.hpp"
+
 namespace ta::io {
 namespace {
 
@@ -149,6 +151,7 @@ json analysisJson(const Analysis& a) {
   json j = {
       {"schema", "touchaffect.report"},
       {"schema_version", kReportSchemaVersion},
+      {"isa", isaName(isaLevel())},
       {"study",
        {{"name", a.studyName},
         {"participants", a.summary.participants},
