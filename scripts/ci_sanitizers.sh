@@ -28,10 +28,11 @@ setup_start=$SECONDS
 bash scripts/setup.sh --fuzz  # clang + its runtime (sanitizer and libFuzzer libraries)
 record setup $((SECONDS - setup_start)) ok
 
-# The test executables CMake would build (tests/test_*.cpp), optionally filtered by a regex.
+# The test executables CMake would build (tests/test_*.cpp, tests/system/test_*.cpp), optionally
+# filtered by a regex.
 test_targets() {
   local filter=${1:-.}
-  for src in tests/test_*.cpp; do
+  for src in tests/test_*.cpp tests/system/test_*.cpp; do
     local name
     name=$(basename "$src" .cpp)
     [[ $name =~ $filter ]] && echo "$name"
