@@ -305,166 +305,195 @@ void readLayoutCsv(const std::string& path, SensorLayout& layout) {
                                  "'; expected one row per pressure channel");
 }
 
-Study importManifest(const std::string& manifestPath, const ImportOptions& options) {
-  if (!(options.sampleRateTolerance >= 0))
-    throw std::invalid_argument("importManifest: negative sample rate tolerance");
-  CsvReader r = CsvReader::open(manifestPath, kMaxInputBytes, "manifest (CSV)");
-  if (!r.next())
-    throw InputError(
-        manifestPath + ":1",
-        "empty manifest; expected a header 'trial_id,participant,emotion,gesture,file'");
-  const CsvHeader h(r);
-  const int cId = h.require("trial_id", r), cParticipant = h.require("participant", r),
-            cEmotion = h.require("emotion", r), cGesture = h.require("gesture", r),
-            cFile = h.require("file", r);
-  std::vector<int> conditionCols;
-  for (size_t c = 0; c < h.size(); ++c)
-    if (int(c) != cId && int(c) != cParticipant && int(c) != cEmotion && int(c) != cGesture &&
-        int(c) != cFile) {
-      if (h.names()[c].empty()) throw InputError(r.where(c), "empty column name");
-      conditionCols.push_back(int(c));
-    }
+namespace {
 
-  Vocabulary<Emotion> emotions;
-  emotions.given = options.emotions;
-  emotions.derive = options.deriveVocabulary;
-  emotions.matches = [](const Emotion& e, std::string_view l) {
-    return equalsIgnoreCase(e.name, l) || equalsIgnoreCase(e.code, l);
-  };
-  Vocabulary<std::string> gestures;
-  gestures.given = options.gestures;
-  gestures.derive = options.deriveVocabulary;
-  gestures.matches = [](const std::string& g, std::string_view l) {
-    return equalsIgnoreCase(g, l);
-  };
-
-  const fs::path baseDir = fs::path(manifestPath).parent_path();
-  Study study;
-  std::map<std::string, int> participantIndex;
-  std::map<std::string, int> idLine;
-  std::vector<ManifestRow> rows;
-  std::vector<std::string> emotionNames, gestureNames;
-  for (const Emotion& e : options.emotions)
-    emotionNames.push_back(e.name + " (" + e.code + ")");
-  gestureNames = options.gestures;
-
-  while (r.next()) {
-    requireColumnCount(r, h);
-    ManifestRow row;
-    row.line = r.line();
-    row.id = std::string(r[size_t(cId)]);
-    if (row.id.empty()) throw InputError(r.where(size_t(cId), "trial_id"), "empty trial id");
-    if (auto [it, fresh] = idLine.emplace(row.id, row.line); !fresh)
-      throw InputError(r.where(size_t(cId), "trial_id"),
-                       "duplicate trial id '" + row.id + "' (first on line " +
-                           std::to_string(it->second) + "); expected unique ids");
-    const std::string participant(r[size_t(cParticipant)]);
-    if (participant.empty())
-      throw InputError(r.where(size_t(cParticipant), "participant"), "empty participant id");
-    auto [pit, freshParticipant] =
-        participantIndex.emplace(participant, int(study.participants.size()));
-    if (freshParticipant) study.participants.push_back(participant);
-    row.participant = pit->second;
-
-    const std::string_view emotion = r[size_t(cEmotion)];
-    const auto e = emotion.empty() ? std::nullopt : emotions.resolve(emotion);
-    if (!e)
-      throw InputError(r.where(size_t(cEmotion), "emotion"),
-                       "unknown emotion '" + std::string(emotion) +
-                           "'; expected one of: " + vocabularyHint(emotionNames) +
-                           " (or import with the vocabulary derived from the labels)");
-    row.emotion = *e;
-    const std::string_view gesture = r[size_t(cGesture)];
-    const auto g = gesture.empty() ? std::nullopt : gestures.resolve(gesture);
-    if (!g)
-      throw InputError(r.where(size_t(cGesture), "gesture"),
-                       "unknown gesture '" + std::string(gesture) +
-                           "'; expected one of: " + vocabularyHint(gestureNames) +
-                           " (or import with the vocabulary derived from the labels)");
-    row.gesture = *g;
-
-    const std::string file(r[size_t(cFile)]);
-    if (file.empty()) throw InputError(r.where(size_t(cFile), "file"), "empty trial file path");
-    fs::path resolved = fs::path(file).is_absolute() ? fs::path(file) : baseDir / file;
-    std::error_code ec;
-    if (!fs::is_regular_file(resolved, ec))
-      throw InputError(
-          r.where(size_t(cFile), "file"),
-          "trial file '" + file + "' not found (looked for " + resolved.string() + ")");
-    row.file = resolved.string();
-    for (int c : conditionCols)
-      if (!r[size_t(c)].empty()) row.conditions[h.names()[size_t(c)]] = std::string(r[size_t(c)]);
-    rows.push_back(std::move(row));
+// The state one import builds up step by step: the vocabularies as the labels are read, the
+// participants in first-seen order (manifest, then survey) and the study itself.
+class ManifestImport {
+ public:
+  ManifestImport(const std::string& manifestPath, const ImportOptions& options)
+      : manifestPath_(manifestPath), options_(options) {
+    emotions_.given = options.emotions;
+    emotions_.derive = options.deriveVocabulary;
+    emotions_.matches = [](const Emotion& e, std::string_view l) {
+      return equalsIgnoreCase(e.name, l) || equalsIgnoreCase(e.code, l);
+    };
+    gestures_.given = options.gestures;
+    gestures_.derive = options.deriveVocabulary;
+    gestures_.matches = [](const std::string& g, std::string_view l) {
+      return equalsIgnoreCase(g, l);
+    };
+    for (const Emotion& e : options.emotions)
+      emotionNames_.push_back(e.name + " (" + e.code + ")");
+    gestureNames_ = options.gestures;
   }
-  if (rows.empty()) throw InputError(manifestPath + ":2", "the manifest lists no trials");
+
+  Study run() {
+    std::vector<ManifestRow> rows = readManifest();
+    std::vector<TrialCsv> parsed = parseTrialFiles(rows);
+    adoptFirstTrialChannels(parsed, rows);
+    if (options_.layoutPath)
+      readLayoutCsv(*options_.layoutPath, study_.layout);
+    else
+      assignDefaultPositions(study_.layout);
+    const std::vector<SurveyRow> surveyRows = readSurvey();
+    const FinalOrder eOrder = finalOrder(emotions_);
+    const FinalOrder gOrder = finalOrder(gestures_);
+    setFinalVocabularies(eOrder, gOrder);
+    assembleTrials(rows, parsed, eOrder, gOrder);
+    if (options_.surveyPath) fillSurvey(surveyRows, eOrder, gOrder);
+    describeStudy();
+    validateStudy(study_, manifestPath_);
+    return std::move(study_);
+  }
+
+ private:
+  int participantIndex(const std::string& participant) {
+    auto [pit, fresh] = participantIndex_.emplace(participant, int(study_.participants.size()));
+    if (fresh) study_.participants.push_back(participant);
+    return pit->second;
+  }
+
+  // The manifest: one row per trial, its labels resolved and its file found.
+  std::vector<ManifestRow> readManifest() {
+    CsvReader r = CsvReader::open(manifestPath_, kMaxInputBytes, "manifest (CSV)");
+    if (!r.next())
+      throw InputError(
+          manifestPath_ + ":1",
+          "empty manifest; expected a header 'trial_id,participant,emotion,gesture,file'");
+    const CsvHeader h(r);
+    const int cId = h.require("trial_id", r), cParticipant = h.require("participant", r),
+              cEmotion = h.require("emotion", r), cGesture = h.require("gesture", r),
+              cFile = h.require("file", r);
+    std::vector<int> conditionCols;
+    for (size_t c = 0; c < h.size(); ++c)
+      if (int(c) != cId && int(c) != cParticipant && int(c) != cEmotion && int(c) != cGesture &&
+          int(c) != cFile) {
+        if (h.names()[c].empty()) throw InputError(r.where(c), "empty column name");
+        conditionCols.push_back(int(c));
+      }
+
+    const fs::path baseDir = fs::path(manifestPath_).parent_path();
+    std::map<std::string, int> idLine;
+    std::vector<ManifestRow> rows;
+    while (r.next()) {
+      requireColumnCount(r, h);
+      ManifestRow row;
+      row.line = r.line();
+      row.id = std::string(r[size_t(cId)]);
+      if (row.id.empty()) throw InputError(r.where(size_t(cId), "trial_id"), "empty trial id");
+      if (auto [it, fresh] = idLine.emplace(row.id, row.line); !fresh)
+        throw InputError(r.where(size_t(cId), "trial_id"),
+                         "duplicate trial id '" + row.id + "' (first on line " +
+                             std::to_string(it->second) + "); expected unique ids");
+      const std::string participant(r[size_t(cParticipant)]);
+      if (participant.empty())
+        throw InputError(r.where(size_t(cParticipant), "participant"), "empty participant id");
+      row.participant = participantIndex(participant);
+
+      const std::string_view emotion = r[size_t(cEmotion)];
+      const auto e = emotion.empty() ? std::nullopt : emotions_.resolve(emotion);
+      if (!e)
+        throw InputError(r.where(size_t(cEmotion), "emotion"),
+                         "unknown emotion '" + std::string(emotion) +
+                             "'; expected one of: " + vocabularyHint(emotionNames_) +
+                             " (or import with the vocabulary derived from the labels)");
+      row.emotion = *e;
+      const std::string_view gesture = r[size_t(cGesture)];
+      const auto g = gesture.empty() ? std::nullopt : gestures_.resolve(gesture);
+      if (!g)
+        throw InputError(r.where(size_t(cGesture), "gesture"),
+                         "unknown gesture '" + std::string(gesture) +
+                             "'; expected one of: " + vocabularyHint(gestureNames_) +
+                             " (or import with the vocabulary derived from the labels)");
+      row.gesture = *g;
+
+      const std::string file(r[size_t(cFile)]);
+      if (file.empty()) throw InputError(r.where(size_t(cFile), "file"), "empty trial file path");
+      fs::path resolved = fs::path(file).is_absolute() ? fs::path(file) : baseDir / file;
+      std::error_code ec;
+      if (!fs::is_regular_file(resolved, ec))
+        throw InputError(
+            r.where(size_t(cFile), "file"),
+            "trial file '" + file + "' not found (looked for " + resolved.string() + ")");
+      row.file = resolved.string();
+      for (int c : conditionCols)
+        if (!r[size_t(c)].empty()) row.conditions[h.names()[size_t(c)]] = std::string(r[size_t(c)]);
+      rows.push_back(std::move(row));
+    }
+    if (rows.empty()) throw InputError(manifestPath_ + ":2", "the manifest lists no trials");
+    return rows;
+  }
 
   // Parse the trial files in parallel; report the error of the earliest manifest row.
-  std::vector<TrialCsv> parsed(rows.size());
-  std::vector<std::exception_ptr> errors(rows.size());
-  parallelFor(rows.size(), options.threads, [&](size_t i) {
-    try {
-      parsed[i] = readTrialCsv(rows[i].file, options.sampleRateTolerance);
-    } catch (...) {
-      errors[i] = std::current_exception();
-    }
-  });
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
-
-  // Every trial must have the first trial's channel set (any column order) and accelerometer.
-  const TrialCsv& first = parsed[0];
-  std::map<std::string, int> channelIndex;
-  for (size_t c = 0; c < first.pressureChannels.size(); ++c)
-    channelIndex[lowerCopy(first.pressureChannels[c])] = int(c);
-  for (const std::string& name : first.pressureChannels)
-    study.layout.pressure.push_back(PressureChannel{name, "", Eigen::Vector3f::Zero()});
-  study.layout.hasAccelerometer = first.hasAccelerometer;
-  for (size_t i = 1; i < parsed.size(); ++i) {
-    TrialCsv& t = parsed[i];
-    const std::string where = rows[i].file + ":1";
-    if (t.hasAccelerometer != first.hasAccelerometer)
-      throw InputError(where,
-                       std::string(t.hasAccelerometer ? "has" : "lacks") +
-                           " accelerometer columns acc_x,acc_y,acc_z, unlike the first trial " +
-                           rows[0].file);
-    std::vector<int> perm(t.pressureChannels.size());
-    bool same = t.pressureChannels.size() == first.pressureChannels.size();
-    for (size_t c = 0; c < t.pressureChannels.size(); ++c) {
-      auto it = channelIndex.find(lowerCopy(t.pressureChannels[c]));
-      if (it == channelIndex.end())
-        throw InputError(where, "pressure channel '" + t.pressureChannels[c] +
-                                    "' is not in the first trial " + rows[0].file +
-                                    "; expected the same channels in every trial");
-      perm[c] = it->second;
-      same = same && perm[c] == int(c);
-    }
-    if (t.pressureChannels.size() != first.pressureChannels.size())
-      throw InputError(where, "has " + std::to_string(t.pressureChannels.size()) +
-                                  " pressure channels, the first trial " + rows[0].file + " has " +
-                                  std::to_string(first.pressureChannels.size()));
-    if (!same) {  // same set, other column order: reorder to the first trial's
-      SignalMatrix reordered(t.pressure.rows(), t.pressure.cols());
-      for (size_t c = 0; c < perm.size(); ++c)
-        reordered.col(perm[c]) = t.pressure.col(Eigen::Index(c));
-      t.pressure = std::move(reordered);
-    }
-    if (std::abs(t.sampleRate - first.sampleRate) > options.sampleRateTolerance * first.sampleRate)
-      throw InputError(rows[i].file, "inconsistent sample rate: " + formatNumber(t.sampleRate) +
-                                         " Hz, the first trial " + rows[0].file + " has " +
-                                         formatNumber(first.sampleRate) + " Hz");
+  std::vector<TrialCsv> parseTrialFiles(const std::vector<ManifestRow>& rows) const {
+    std::vector<TrialCsv> parsed(rows.size());
+    std::vector<std::exception_ptr> errors(rows.size());
+    parallelFor(rows.size(), options_.threads, [&](size_t i) {
+      try {
+        parsed[i] = readTrialCsv(rows[i].file, options_.sampleRateTolerance);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    });
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    return parsed;
   }
 
-  if (options.layoutPath)
-    readLayoutCsv(*options.layoutPath, study.layout);
-  else
-    assignDefaultPositions(study.layout);
+  // Every trial must have the first trial's channel set (any column order) and accelerometer.
+  void adoptFirstTrialChannels(std::vector<TrialCsv>& parsed,
+                               const std::vector<ManifestRow>& rows) {
+    const TrialCsv& first = parsed[0];
+    std::map<std::string, int> channelIndex;
+    for (size_t c = 0; c < first.pressureChannels.size(); ++c)
+      channelIndex[lowerCopy(first.pressureChannels[c])] = int(c);
+    for (const std::string& name : first.pressureChannels)
+      study_.layout.pressure.push_back(PressureChannel{name, "", Eigen::Vector3f::Zero()});
+    study_.layout.hasAccelerometer = first.hasAccelerometer;
+    for (size_t i = 1; i < parsed.size(); ++i) {
+      TrialCsv& t = parsed[i];
+      const std::string where = rows[i].file + ":1";
+      if (t.hasAccelerometer != first.hasAccelerometer)
+        throw InputError(where,
+                         std::string(t.hasAccelerometer ? "has" : "lacks") +
+                             " accelerometer columns acc_x,acc_y,acc_z, unlike the first trial " +
+                             rows[0].file);
+      std::vector<int> perm(t.pressureChannels.size());
+      bool same = t.pressureChannels.size() == first.pressureChannels.size();
+      for (size_t c = 0; c < t.pressureChannels.size(); ++c) {
+        auto it = channelIndex.find(lowerCopy(t.pressureChannels[c]));
+        if (it == channelIndex.end())
+          throw InputError(where, "pressure channel '" + t.pressureChannels[c] +
+                                      "' is not in the first trial " + rows[0].file +
+                                      "; expected the same channels in every trial");
+        perm[c] = it->second;
+        same = same && perm[c] == int(c);
+      }
+      if (t.pressureChannels.size() != first.pressureChannels.size())
+        throw InputError(where, "has " + std::to_string(t.pressureChannels.size()) +
+                                    " pressure channels, the first trial " + rows[0].file +
+                                    " has " + std::to_string(first.pressureChannels.size()));
+      if (!same) {  // same set, other column order: reorder to the first trial's
+        SignalMatrix reordered(t.pressure.rows(), t.pressure.cols());
+        for (size_t c = 0; c < perm.size(); ++c)
+          reordered.col(perm[c]) = t.pressure.col(Eigen::Index(c));
+        t.pressure = std::move(reordered);
+      }
+      if (std::abs(t.sampleRate - first.sampleRate) >
+          options_.sampleRateTolerance * first.sampleRate)
+        throw InputError(rows[i].file, "inconsistent sample rate: " + formatNumber(t.sampleRate) +
+                                           " Hz, the first trial " + rows[0].file + " has " +
+                                           formatNumber(first.sampleRate) + " Hz");
+    }
+  }
 
   // Survey: its gestures are the study's, then the survey-only ones.
-  std::vector<SurveyRow> surveyRows;
-  std::vector<std::string> extraGestures;
-  if (!options.deriveVocabulary) extraGestures = options.surveyOnlyGestures;
-  if (options.surveyPath) {
-    const std::string& sp = *options.surveyPath;
+  std::vector<SurveyRow> readSurvey() {
+    std::vector<SurveyRow> surveyRows;
+    if (!options_.deriveVocabulary) extraGestures_ = options_.surveyOnlyGestures;
+    if (!options_.surveyPath) return surveyRows;
+    const std::string& sp = *options_.surveyPath;
     CsvReader s = CsvReader::open(sp, kMaxTableBytes, "survey (CSV)");
     if (!s.next())
       throw InputError(sp + ":1",
@@ -472,8 +501,8 @@ Study importManifest(const std::string& manifestPath, const ImportOptions& optio
     const CsvHeader sh(s);
     const int sP = sh.require("participant", s), sE = sh.require("emotion", s),
               sG = sh.require("gesture", s), sR = sh.require("rating", s);
-    std::vector<std::string> surveyGestureNames = gestureNames;
-    for (const auto& x : extraGestures)
+    std::vector<std::string> surveyGestureNames = gestureNames_;
+    for (const auto& x : extraGestures_)
       surveyGestureNames.push_back(x);
     while (s.next()) {
       requireColumnCount(s, sh);
@@ -482,38 +511,16 @@ Study importManifest(const std::string& manifestPath, const ImportOptions& optio
       const std::string participant(s[size_t(sP)]);
       if (participant.empty())
         throw InputError(s.where(size_t(sP), "participant"), "empty participant id");
-      auto [pit, fresh] = participantIndex.emplace(participant, int(study.participants.size()));
-      if (fresh) study.participants.push_back(participant);  // surveyed, but no recorded trial
-      row.participant = pit->second;
+      row.participant = participantIndex(participant);  // maybe surveyed, but no recorded trial
       const std::string_view emotion = s[size_t(sE)];
-      const auto e = emotion.empty() ? std::nullopt : emotions.resolve(emotion);
+      const auto e = emotion.empty() ? std::nullopt : emotions_.resolve(emotion);
       if (!e)
         throw InputError(s.where(size_t(sE), "emotion"),
                          "unknown emotion '" + std::string(emotion) +
-                             "'; expected one of: " + vocabularyHint(emotionNames));
+                             "'; expected one of: " + vocabularyHint(emotionNames_));
       row.emotion = *e;
       const std::string_view gesture = s[size_t(sG)];
-      std::optional<int> g;
-      if (!gesture.empty()) {
-        // A survey-only gesture first (so deriving does not add them to the recorded classes).
-        for (size_t x = 0; x < extraGestures.size() && !g; ++x)
-          if (equalsIgnoreCase(extraGestures[x], gesture)) {
-            row.extra = true;
-            row.extraIndex = int(x);
-            g = 0;
-          }
-        if (!g) {
-          if (options.deriveVocabulary && !gestures.lookup.count(lowerCopy(gesture))) {
-            // Only rated, never recorded: a survey-only gesture.
-            extraGestures.emplace_back(gesture);
-            row.extra = true;
-            row.extraIndex = int(extraGestures.size() - 1);
-            g = 0;
-          } else {
-            g = gestures.resolve(gesture);
-          }
-        }
-      }
+      const std::optional<int> g = gesture.empty() ? std::nullopt : surveyGesture(gesture, row);
       if (!g)
         throw InputError(s.where(size_t(sG), "gesture"),
                          "unknown gesture '" + std::string(gesture) +
@@ -526,89 +533,132 @@ Study importManifest(const std::string& manifestPath, const ImportOptions& optio
       row.rating = uint8_t(rating);
       surveyRows.push_back(row);
     }
+    return surveyRows;
+  }
+
+  // A rated gesture: survey-only ones first (so deriving does not add them to the recorded
+  // classes), then the study's.
+  std::optional<int> surveyGesture(std::string_view gesture, SurveyRow& row) {
+    for (size_t x = 0; x < extraGestures_.size(); ++x)
+      if (equalsIgnoreCase(extraGestures_[x], gesture)) {
+        row.extra = true;
+        row.extraIndex = int(x);
+        return 0;
+      }
+    if (options_.deriveVocabulary && !gestures_.lookup.count(lowerCopy(gesture))) {
+      // Only rated, never recorded: a survey-only gesture.
+      extraGestures_.emplace_back(gesture);
+      row.extra = true;
+      row.extraIndex = int(extraGestures_.size() - 1);
+      return 0;
+    }
+    return gestures_.resolve(gesture);
   }
 
   // Final vocabularies and indices.
-  const FinalOrder eOrder = finalOrder(emotions);
-  const FinalOrder gOrder = finalOrder(gestures);
-  if (!options.deriveVocabulary) {
-    study.emotions = options.emotions;
-    study.gestures = options.gestures;
-  } else {
-    study.emotions.resize(eOrder.index.size());
-    for (auto [id, idx] : eOrder.index) {
-      if (id >= 0) {
-        study.emotions[size_t(idx)] = emotions.given[size_t(id)];
-      } else {
-        const std::string& label = emotions.unknown[size_t(-id - 1)];
-        study.emotions[size_t(idx)] = Emotion{label, label, 0, 0};
+  void setFinalVocabularies(const FinalOrder& eOrder, const FinalOrder& gOrder) {
+    if (!options_.deriveVocabulary) {
+      study_.emotions = options_.emotions;
+      study_.gestures = options_.gestures;
+    } else {
+      study_.emotions.resize(eOrder.index.size());
+      for (auto [id, idx] : eOrder.index) {
+        if (id >= 0) {
+          study_.emotions[size_t(idx)] = emotions_.given[size_t(id)];
+        } else {
+          const std::string& label = emotions_.unknown[size_t(-id - 1)];
+          study_.emotions[size_t(idx)] = Emotion{label, label, 0, 0};
+        }
       }
+      study_.gestures.resize(gOrder.index.size());
+      for (auto [id, idx] : gOrder.index)
+        study_.gestures[size_t(idx)] =
+            id >= 0 ? gestures_.given[size_t(id)] : gestures_.unknown[size_t(-id - 1)];
     }
-    study.gestures.resize(gOrder.index.size());
-    for (auto [id, idx] : gOrder.index)
-      study.gestures[size_t(idx)] =
-          id >= 0 ? gestures.given[size_t(id)] : gestures.unknown[size_t(-id - 1)];
+    const std::vector<Emotion> grid = affectGridEmotions();
+    study_.emotionsOnAffectGrid = study_.emotions.size() == grid.size() &&
+                                  std::equal(grid.begin(), grid.end(), study_.emotions.begin(),
+                                             [](const Emotion& a, const Emotion& b) {
+                                               return a.name == b.name && a.code == b.code &&
+                                                      a.valence == b.valence &&
+                                                      a.arousal == b.arousal;
+                                             });
   }
-  const std::vector<Emotion> grid = affectGridEmotions();
-  study.emotionsOnAffectGrid = study.emotions.size() == grid.size() &&
-                               std::equal(grid.begin(), grid.end(), study.emotions.begin(),
-                                          [](const Emotion& a, const Emotion& b) {
-                                            return a.name == b.name && a.code == b.code &&
-                                                   a.valence == b.valence && a.arousal == b.arousal;
-                                          });
 
-  double rateSum = 0;
-  study.trials.resize(rows.size());
-  for (size_t i = 0; i < rows.size(); ++i) {
-    Trial& t = study.trials[i];
-    t.id = std::move(rows[i].id);
-    t.participant = rows[i].participant;
-    t.emotion = eOrder.index.at(rows[i].emotion);
-    t.gesture = gOrder.index.at(rows[i].gesture);
-    t.sampleRate = parsed[i].sampleRate;
-    t.pressure = std::move(parsed[i].pressure);
-    t.accel = std::move(parsed[i].accel);
-    t.conditions = std::move(rows[i].conditions);
-    rateSum += t.sampleRate;
+  void assembleTrials(std::vector<ManifestRow>& rows, std::vector<TrialCsv>& parsed,
+                      const FinalOrder& eOrder, const FinalOrder& gOrder) {
+    double rateSum = 0;
+    study_.trials.resize(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      Trial& t = study_.trials[i];
+      t.id = std::move(rows[i].id);
+      t.participant = rows[i].participant;
+      t.emotion = eOrder.index.at(rows[i].emotion);
+      t.gesture = gOrder.index.at(rows[i].gesture);
+      t.sampleRate = parsed[i].sampleRate;
+      t.pressure = std::move(parsed[i].pressure);
+      t.accel = std::move(parsed[i].accel);
+      t.conditions = std::move(rows[i].conditions);
+      rateSum += t.sampleRate;
+    }
+    study_.nominalSampleRate = rateSum / double(rows.size());
   }
-  study.nominalSampleRate = rateSum / double(rows.size());
 
-  if (options.surveyPath) {
-    std::vector<std::string> surveyGestureList = study.gestures;
-    for (const auto& x : extraGestures)
+  void fillSurvey(const std::vector<SurveyRow>& surveyRows, const FinalOrder& eOrder,
+                  const FinalOrder& gOrder) {
+    std::vector<std::string> surveyGestureList = study_.gestures;
+    for (const auto& x : extraGestures_)
       surveyGestureList.push_back(x);
-    const size_t recorded = study.gestures.size();
-    study.survey.resize(int(study.participants.size()), int(study.emotions.size()),
-                        surveyGestureList);
+    const size_t recorded = study_.gestures.size();
+    study_.survey.resize(int(study_.participants.size()), int(study_.emotions.size()),
+                         surveyGestureList);
     std::map<size_t, int> lineOf;
     for (const SurveyRow& row : surveyRows) {
       const int e = eOrder.index.at(row.emotion);
       const int g = row.extra ? int(recorded) + row.extraIndex : gOrder.index.at(row.gesture);
-      const size_t cell =
-          (size_t(row.participant) * study.emotions.size() + size_t(e)) * surveyGestureList.size() +
-          size_t(g);
+      const size_t cell = (size_t(row.participant) * study_.emotions.size() + size_t(e)) *
+                              surveyGestureList.size() +
+                          size_t(g);
       if (auto [it, fresh] = lineOf.emplace(cell, row.line); !fresh)
-        throw InputError(*options.surveyPath + ":" + std::to_string(row.line),
+        throw InputError(*options_.surveyPath + ":" + std::to_string(row.line),
                          "duplicate rating for participant '" +
-                             study.participants[size_t(row.participant)] + "', emotion '" +
-                             study.emotions[size_t(e)].name + "', gesture '" +
+                             study_.participants[size_t(row.participant)] + "', emotion '" +
+                             study_.emotions[size_t(e)].name + "', gesture '" +
                              surveyGestureList[size_t(g)] + "' (first on line " +
                              std::to_string(it->second) + ")");
-      study.survey.ratings[cell] = row.rating;
+      study_.survey.ratings[cell] = row.rating;
     }
   }
 
-  study.name = options.name;
-  if (study.name.empty()) {
-    const fs::path dir = fs::absolute(fs::path(manifestPath)).parent_path();
-    study.name = dir.filename().string();
-    if (study.name.empty()) study.name = fs::path(manifestPath).stem().string();
+  void describeStudy() {
+    study_.name = options_.name;
+    if (study_.name.empty()) {
+      const fs::path dir = fs::absolute(fs::path(manifestPath_)).parent_path();
+      study_.name = dir.filename().string();
+      if (study_.name.empty()) study_.name = fs::path(manifestPath_).stem().string();
+    }
+    study_.description = "imported from " + manifestPath_ + " (" +
+                         std::to_string(study_.trials.size()) + " trials" +
+                         (options_.surveyPath ? ", survey " + *options_.surveyPath : "") +
+                         (options_.layoutPath ? ", layout " + *options_.layoutPath : "") + ")";
   }
-  study.description = "imported from " + manifestPath + " (" + std::to_string(study.trials.size()) +
-                      " trials" + (options.surveyPath ? ", survey " + *options.surveyPath : "") +
-                      (options.layoutPath ? ", layout " + *options.layoutPath : "") + ")";
-  validateStudy(study, manifestPath);
-  return study;
+
+  const std::string& manifestPath_;
+  const ImportOptions& options_;
+  Vocabulary<Emotion> emotions_;
+  Vocabulary<std::string> gestures_;
+  std::vector<std::string> emotionNames_, gestureNames_;  // the given vocabularies, for hints
+  std::vector<std::string> extraGestures_;                // survey-only gestures
+  std::map<std::string, int> participantIndex_;
+  Study study_;
+};
+
+}  // namespace
+
+Study importManifest(const std::string& manifestPath, const ImportOptions& options) {
+  if (!(options.sampleRateTolerance >= 0))
+    throw std::invalid_argument("importManifest: negative sample rate tolerance");
+  return ManifestImport(manifestPath, options).run();
 }
 
 }  // namespace ta::io
