@@ -604,7 +604,8 @@ struct Reader {
   }
 };
 
-Study readStudyFile(const std::string& path) {
+// Before opening: an existing regular file that HDF5 recognises.
+void requireHdf5File(const std::string& path) {
   {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
@@ -616,17 +617,12 @@ Study readStudyFile(const std::string& path) {
   H5Eclear2(H5E_DEFAULT);
   if (isHdf5 <= 0)
     throw InputError(path, "not an HDF5 file; expected a TouchAffect study file (.h5)");
-  Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
-  if (f < 0)
-    throw InputError(path, "cannot open the HDF5 file; it is truncated or damaged" + hdf5Message());
-  Id file(f, H5Fclose);
-  h5::VlenStringReader vlen(file, path);
-  std::error_code sizeError;
-  Reader r{path, file, &vlen, std::filesystem::file_size(path, sizeError)};
+}
 
-  // Identify before reading anything else: foreign files and future versions get a clear message.
-  const auto format = r.attrString(file, "/", "format", false);
+// Identify before reading anything else: foreign files and future versions get a clear message.
+void checkFormat(const Reader& r) {
+  const std::string& path = r.path;
+  const auto format = r.attrString(r.file, "/", "format", false);
   if (!format)
     throw InputError(path + ":/", std::string("no 'format' attribute: not a TouchAffect study file "
                                               "(expected format=\"") +
@@ -634,7 +630,7 @@ Study readStudyFile(const std::string& path) {
   if (*format != kStudyFormatName)
     throw InputError(path + ":/",
                      "format is '" + *format + "', expected '" + kStudyFormatName + "'");
-  const auto version = r.attrNumber<int64_t>(file, "/", "version", H5T_NATIVE_INT64, true);
+  const auto version = r.attrNumber<int64_t>(r.file, "/", "version", H5T_NATIVE_INT64, true);
   if (*version > kStudyFormatVersion)
     throw InputError(path + ":/", "schema version " + std::to_string(*version) +
                                       " is newer than this TouchAffect reads (version " +
@@ -643,6 +639,185 @@ Study readStudyFile(const std::string& path) {
   if (*version < 1)
     throw InputError(path + ":/",
                      "schema version " + std::to_string(*version) + " is invalid; expected 1");
+}
+
+void readLayout(const Reader& r, Study& s) {
+  Id g = r.openGroup("/layout");
+  const auto names = r.strings("/layout/channel_names", {-1});
+  const int64_t C = int64_t(names.size());
+  const auto regions = r.strings("/layout/regions", {C});
+  const auto pos = r.numbers<float>("/layout/positions", H5T_NATIVE_FLOAT, H5T_FLOAT, {C, 3});
+  s.layout.pressure.resize(size_t(C));
+  for (size_t i = 0; i < size_t(C); ++i) {
+    s.layout.pressure[i].name = names[i];
+    s.layout.pressure[i].region = regions[i];
+    s.layout.pressure[i].position = Eigen::Vector3f(pos[i * 3], pos[i * 3 + 1], pos[i * 3 + 2]);
+  }
+  s.layout.hasAccelerometer =
+      r.attrNumber<int32_t>(g, "/layout", "has_accelerometer", H5T_NATIVE_INT32, true).value() != 0;
+  s.layout.gridRows =
+      r.attrNumber<int32_t>(g, "/layout", "grid_rows", H5T_NATIVE_INT32, false).value_or(0);
+  s.layout.gridCols =
+      r.attrNumber<int32_t>(g, "/layout", "grid_cols", H5T_NATIVE_INT32, false).value_or(0);
+  s.layout.pressureFullScale =
+      r.attrNumber<float>(g, "/layout", "pressure_full_scale", H5T_NATIVE_FLOAT, false)
+          .value_or(1023.0f);
+}
+
+void readVocabulariesAndParticipants(const Reader& r, Study& s) {
+  const auto names = r.strings("/vocab/emotions/names", {-1});
+  const int64_t E = int64_t(names.size());
+  const auto codes = r.strings("/vocab/emotions/codes", {E});
+  const auto valence =
+      r.numbers<int32_t>("/vocab/emotions/valence", H5T_NATIVE_INT32, H5T_INTEGER, {E});
+  const auto arousal =
+      r.numbers<int32_t>("/vocab/emotions/arousal", H5T_NATIVE_INT32, H5T_INTEGER, {E});
+  for (size_t i = 0; i < size_t(E); ++i)
+    s.emotions.push_back({names[i], codes[i], valence[i], arousal[i]});
+  Id g = r.openGroup("/vocab/emotions");
+  s.emotionsOnAffectGrid =
+      r.attrNumber<int32_t>(g, "/vocab/emotions", "on_affect_grid", H5T_NATIVE_INT32, false)
+          .value_or(0) != 0;
+  s.gestures = r.strings("/vocab/gestures", {-1});
+  s.participants = r.strings("/participants", {-1});
+}
+
+// The per-trial index arrays (all the same length).
+struct TrialIndex {
+  int64_t count = 0;
+  std::vector<int64_t> offset, length;
+  std::vector<int32_t> participant, emotion, gesture;
+  std::vector<double> rate;
+  std::vector<std::string> ids;
+};
+
+TrialIndex readTrialIndex(const Reader& r) {
+  TrialIndex x;
+  std::vector<hsize_t> ext;
+  x.offset = r.numbers<int64_t>("/trials/offset", H5T_NATIVE_INT64, H5T_INTEGER, {-1}, &ext);
+  const int64_t N = x.count = int64_t(ext[0]);
+  x.length = r.numbers<int64_t>("/trials/length", H5T_NATIVE_INT64, H5T_INTEGER, {N});
+  x.participant = r.numbers<int32_t>("/trials/participant", H5T_NATIVE_INT32, H5T_INTEGER, {N});
+  x.emotion = r.numbers<int32_t>("/trials/emotion", H5T_NATIVE_INT32, H5T_INTEGER, {N});
+  x.gesture = r.numbers<int32_t>("/trials/gesture", H5T_NATIVE_INT32, H5T_INTEGER, {N});
+  x.rate = r.numbers<double>("/trials/sample_rate", H5T_NATIVE_DOUBLE, H5T_FLOAT, {N});
+  x.ids = r.strings("/trials/id", {N});
+  return x;
+}
+
+// Every trial spans rows inside the signal datasets, and all of them fit in memory.
+void checkTrialSpans(const Reader& r, const TrialIndex& x, hsize_t rows, uint64_t rowBytes) {
+  uint64_t total = 0;
+  for (int64_t i = 0; i < x.count; ++i) {
+    const std::string at = "/trials/length[" + std::to_string(i) + "]";
+    if (x.length[size_t(i)] <= 0)
+      throw InputError(r.where(at), "trial '" + x.ids[size_t(i)] + "' has length " +
+                                        std::to_string(x.length[size_t(i)]) + ", expected > 0");
+    if (x.offset[size_t(i)] < 0 || uint64_t(x.offset[size_t(i)]) > rows ||
+        uint64_t(x.length[size_t(i)]) > rows - uint64_t(x.offset[size_t(i)]))
+      throw InputError(r.where("/trials/offset[" + std::to_string(i) + "]"),
+                       "trial '" + x.ids[size_t(i)] + "' spans rows " +
+                           std::to_string(x.offset[size_t(i)]) + "..+" +
+                           std::to_string(x.length[size_t(i)]) + ", beyond the " +
+                           std::to_string(rows) + " rows of /trials/pressure");
+    total += uint64_t(x.length[size_t(i)]);
+  }
+  r.checkAllocation("/trials/length", total, rowBytes);
+}
+
+void readTrialConditions(const Reader& r, Study& s, int64_t N) {
+  const auto keys = r.strings("/trials/condition_names", {-1});
+  const int64_t K = int64_t(keys.size());
+  const auto values = r.strings("/trials/condition_values", {N, K});
+  const auto present =
+      r.numbers<uint8_t>("/trials/condition_present", H5T_NATIVE_UINT8, H5T_INTEGER, {N, K});
+  for (size_t i = 0; i < size_t(N); ++i)
+    for (size_t k = 0; k < size_t(K); ++k)
+      if (present[i * size_t(K) + k]) s.trials[i].conditions[keys[k]] = values[i * size_t(K) + k];
+}
+
+// Trials: index arrays first (all the same length), then the signals, checked before allocating.
+void readTrials(const Reader& r, Study& s) {
+  const TrialIndex x = readTrialIndex(r);
+  const int64_t N = x.count;
+
+  const int64_t C = s.layout.channelCount();
+  Id pressure = r.openDataset("/trials/pressure");
+  r.expectClass(pressure, "/trials/pressure", H5T_FLOAT, "floating point");
+  const hsize_t rows = r.expectShape(pressure, "/trials/pressure", {-1, C})[0];
+  r.expectStoredElements(pressure, "/trials/pressure", rows, uint64_t(C));
+  Id accel;
+  if (s.layout.hasAccelerometer) {
+    accel = r.openDataset("/trials/accel");
+    r.expectClass(accel, "/trials/accel", H5T_FLOAT, "floating point");
+    r.expectShape(accel, "/trials/accel", {int64_t(rows), 3});
+    r.expectStoredElements(accel, "/trials/accel", rows, 3);
+  }
+  checkTrialSpans(r, x, rows, uint64_t(C + (s.layout.hasAccelerometer ? 3 : 0)) * 4);
+
+  s.trials.resize(size_t(N));
+  for (size_t i = 0; i < size_t(N); ++i) {
+    Trial& t = s.trials[i];
+    t.id = x.ids[i];
+    t.participant = x.participant[i];
+    t.emotion = x.emotion[i];
+    t.gesture = x.gesture[i];
+    t.sampleRate = x.rate[i];
+    const hsize_t n = hsize_t(x.length[i]);
+    auto readRows = [&](hid_t d, const char* name, SignalMatrix& m, hsize_t cols) {
+      m.resize(Eigen::Index(n), Eigen::Index(cols));
+      if (cols == 0) return;
+      const hsize_t start[2] = {hsize_t(x.offset[i]), 0}, count[2] = {n, cols};
+      Id fileSpace(H5Dget_space(d), H5Sclose);
+      H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+      Id memSpace(H5Screate_simple(2, count, nullptr), H5Sclose);
+      if (H5Dread(d, H5T_NATIVE_FLOAT, memSpace, fileSpace, H5P_DEFAULT, m.data()) < 0)
+        r.fail(name, "cannot read rows of trial '" + t.id + "'");
+    };
+    readRows(pressure, "/trials/pressure", t.pressure, hsize_t(C));
+    if (s.layout.hasAccelerometer)
+      readRows(accel, "/trials/accel", t.accel, 3);
+    else
+      t.accel.resize(0, 3);
+  }
+  if (r.exists(r.file, "/trials/condition_names")) readTrialConditions(r, s, N);
+}
+
+// Survey (optional).
+void readSurvey(const Reader& r, Study& s) {
+  std::vector<hsize_t> ext;
+  auto ratings =
+      r.numbers<uint8_t>("/survey/ratings", H5T_NATIVE_UINT8, H5T_INTEGER, {-1, -1, -1}, &ext);
+  auto gestures = r.strings("/survey/gestures", {int64_t(ext[2])});
+  if (ext[0] > uint64_t(std::numeric_limits<int>::max()) ||
+      ext[1] > uint64_t(std::numeric_limits<int>::max()))
+    throw InputError(r.where("/survey/ratings"), "implausible dimensions");
+  s.survey.participants = int(ext[0]);
+  s.survey.emotions = int(ext[1]);
+  s.survey.gestures = std::move(gestures);
+  s.survey.ratings = std::move(ratings);
+  if (!s.survey.ratings.empty() && size_t(s.survey.participants) != s.participants.size())
+    throw InputError(r.where("/survey/ratings"), "rates " + std::to_string(s.survey.participants) +
+                                                     " participants, the study has " +
+                                                     std::to_string(s.participants.size()) +
+                                                     " (/participants)");
+  if (!s.survey.ratings.empty() && size_t(s.survey.emotions) != s.emotions.size())
+    throw InputError(r.where("/survey/ratings"),
+                     "rates " + std::to_string(s.survey.emotions) + " emotions, the study has " +
+                         std::to_string(s.emotions.size()) + " (/vocab/emotions)");
+}
+
+Study readStudyFile(const std::string& path) {
+  requireHdf5File(path);
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+  if (f < 0)
+    throw InputError(path, "cannot open the HDF5 file; it is truncated or damaged" + hdf5Message());
+  Id file(f, H5Fclose);
+  h5::VlenStringReader vlen(file, path);
+  std::error_code sizeError;
+  Reader r{path, file, &vlen, std::filesystem::file_size(path, sizeError)};
+  checkFormat(r);
 
   Study s;
   s.name = r.attrString(file, "/", "name", false).value_or("");
@@ -650,153 +825,10 @@ Study readStudyFile(const std::string& path) {
   s.nominalSampleRate =
       r.attrNumber<double>(file, "/", "nominal_sample_rate", H5T_NATIVE_DOUBLE, false)
           .value_or(0.0);
-
-  // Layout.
-  {
-    Id g = r.openGroup("/layout");
-    const auto names = r.strings("/layout/channel_names", {-1});
-    const int64_t C = int64_t(names.size());
-    const auto regions = r.strings("/layout/regions", {C});
-    const auto pos = r.numbers<float>("/layout/positions", H5T_NATIVE_FLOAT, H5T_FLOAT, {C, 3});
-    s.layout.pressure.resize(size_t(C));
-    for (size_t i = 0; i < size_t(C); ++i) {
-      s.layout.pressure[i].name = names[i];
-      s.layout.pressure[i].region = regions[i];
-      s.layout.pressure[i].position = Eigen::Vector3f(pos[i * 3], pos[i * 3 + 1], pos[i * 3 + 2]);
-    }
-    s.layout.hasAccelerometer =
-        r.attrNumber<int32_t>(g, "/layout", "has_accelerometer", H5T_NATIVE_INT32, true).value() !=
-        0;
-    s.layout.gridRows =
-        r.attrNumber<int32_t>(g, "/layout", "grid_rows", H5T_NATIVE_INT32, false).value_or(0);
-    s.layout.gridCols =
-        r.attrNumber<int32_t>(g, "/layout", "grid_cols", H5T_NATIVE_INT32, false).value_or(0);
-    s.layout.pressureFullScale =
-        r.attrNumber<float>(g, "/layout", "pressure_full_scale", H5T_NATIVE_FLOAT, false)
-            .value_or(1023.0f);
-  }
-  // Vocabularies and participants.
-  {
-    const auto names = r.strings("/vocab/emotions/names", {-1});
-    const int64_t E = int64_t(names.size());
-    const auto codes = r.strings("/vocab/emotions/codes", {E});
-    const auto valence =
-        r.numbers<int32_t>("/vocab/emotions/valence", H5T_NATIVE_INT32, H5T_INTEGER, {E});
-    const auto arousal =
-        r.numbers<int32_t>("/vocab/emotions/arousal", H5T_NATIVE_INT32, H5T_INTEGER, {E});
-    for (size_t i = 0; i < size_t(E); ++i)
-      s.emotions.push_back({names[i], codes[i], valence[i], arousal[i]});
-    Id g = r.openGroup("/vocab/emotions");
-    s.emotionsOnAffectGrid =
-        r.attrNumber<int32_t>(g, "/vocab/emotions", "on_affect_grid", H5T_NATIVE_INT32, false)
-            .value_or(0) != 0;
-    s.gestures = r.strings("/vocab/gestures", {-1});
-    s.participants = r.strings("/participants", {-1});
-  }
-  // Trials: index arrays first (all the same length), then the signals, checked before allocating.
-  {
-    std::vector<hsize_t> ext;
-    const auto offset =
-        r.numbers<int64_t>("/trials/offset", H5T_NATIVE_INT64, H5T_INTEGER, {-1}, &ext);
-    const int64_t N = int64_t(ext[0]);
-    const auto length = r.numbers<int64_t>("/trials/length", H5T_NATIVE_INT64, H5T_INTEGER, {N});
-    const auto participant =
-        r.numbers<int32_t>("/trials/participant", H5T_NATIVE_INT32, H5T_INTEGER, {N});
-    const auto emotion = r.numbers<int32_t>("/trials/emotion", H5T_NATIVE_INT32, H5T_INTEGER, {N});
-    const auto gesture = r.numbers<int32_t>("/trials/gesture", H5T_NATIVE_INT32, H5T_INTEGER, {N});
-    const auto rate = r.numbers<double>("/trials/sample_rate", H5T_NATIVE_DOUBLE, H5T_FLOAT, {N});
-    const auto ids = r.strings("/trials/id", {N});
-
-    const int64_t C = s.layout.channelCount();
-    Id pressure = r.openDataset("/trials/pressure");
-    r.expectClass(pressure, "/trials/pressure", H5T_FLOAT, "floating point");
-    const hsize_t rows = r.expectShape(pressure, "/trials/pressure", {-1, C})[0];
-    r.expectStoredElements(pressure, "/trials/pressure", rows, uint64_t(C));
-    Id accel;
-    if (s.layout.hasAccelerometer) {
-      accel = r.openDataset("/trials/accel");
-      r.expectClass(accel, "/trials/accel", H5T_FLOAT, "floating point");
-      r.expectShape(accel, "/trials/accel", {int64_t(rows), 3});
-      r.expectStoredElements(accel, "/trials/accel", rows, 3);
-    }
-    uint64_t total = 0;
-    for (int64_t i = 0; i < N; ++i) {
-      const std::string at = "/trials/length[" + std::to_string(i) + "]";
-      if (length[size_t(i)] <= 0)
-        throw InputError(r.where(at), "trial '" + ids[size_t(i)] + "' has length " +
-                                          std::to_string(length[size_t(i)]) + ", expected > 0");
-      if (offset[size_t(i)] < 0 || uint64_t(offset[size_t(i)]) > rows ||
-          uint64_t(length[size_t(i)]) > rows - uint64_t(offset[size_t(i)]))
-        throw InputError(r.where("/trials/offset[" + std::to_string(i) + "]"),
-                         "trial '" + ids[size_t(i)] + "' spans rows " +
-                             std::to_string(offset[size_t(i)]) + "..+" +
-                             std::to_string(length[size_t(i)]) + ", beyond the " +
-                             std::to_string(rows) + " rows of /trials/pressure");
-      total += uint64_t(length[size_t(i)]);
-    }
-    r.checkAllocation("/trials/length", total,
-                      uint64_t(C + (s.layout.hasAccelerometer ? 3 : 0)) * 4);
-
-    s.trials.resize(size_t(N));
-    for (size_t i = 0; i < size_t(N); ++i) {
-      Trial& t = s.trials[i];
-      t.id = ids[i];
-      t.participant = participant[i];
-      t.emotion = emotion[i];
-      t.gesture = gesture[i];
-      t.sampleRate = rate[i];
-      const hsize_t n = hsize_t(length[i]);
-      auto readRows = [&](hid_t d, const char* name, SignalMatrix& m, hsize_t cols) {
-        m.resize(Eigen::Index(n), Eigen::Index(cols));
-        if (cols == 0) return;
-        const hsize_t start[2] = {hsize_t(offset[i]), 0}, count[2] = {n, cols};
-        Id fileSpace(H5Dget_space(d), H5Sclose);
-        H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, start, nullptr, count, nullptr);
-        Id memSpace(H5Screate_simple(2, count, nullptr), H5Sclose);
-        if (H5Dread(d, H5T_NATIVE_FLOAT, memSpace, fileSpace, H5P_DEFAULT, m.data()) < 0)
-          r.fail(name, "cannot read rows of trial '" + t.id + "'");
-      };
-      readRows(pressure, "/trials/pressure", t.pressure, hsize_t(C));
-      if (s.layout.hasAccelerometer)
-        readRows(accel, "/trials/accel", t.accel, 3);
-      else
-        t.accel.resize(0, 3);
-    }
-    if (r.exists(file, "/trials/condition_names")) {
-      const auto keys = r.strings("/trials/condition_names", {-1});
-      const int64_t K = int64_t(keys.size());
-      const auto values = r.strings("/trials/condition_values", {N, K});
-      const auto present =
-          r.numbers<uint8_t>("/trials/condition_present", H5T_NATIVE_UINT8, H5T_INTEGER, {N, K});
-      for (size_t i = 0; i < size_t(N); ++i)
-        for (size_t k = 0; k < size_t(K); ++k)
-          if (present[i * size_t(K) + k])
-            s.trials[i].conditions[keys[k]] = values[i * size_t(K) + k];
-    }
-  }
-  // Survey (optional).
-  if (r.exists(file, "/survey")) {
-    std::vector<hsize_t> ext;
-    auto ratings =
-        r.numbers<uint8_t>("/survey/ratings", H5T_NATIVE_UINT8, H5T_INTEGER, {-1, -1, -1}, &ext);
-    auto gestures = r.strings("/survey/gestures", {int64_t(ext[2])});
-    if (ext[0] > uint64_t(std::numeric_limits<int>::max()) ||
-        ext[1] > uint64_t(std::numeric_limits<int>::max()))
-      throw InputError(r.where("/survey/ratings"), "implausible dimensions");
-    s.survey.participants = int(ext[0]);
-    s.survey.emotions = int(ext[1]);
-    s.survey.gestures = std::move(gestures);
-    s.survey.ratings = std::move(ratings);
-    if (!s.survey.ratings.empty() && size_t(s.survey.participants) != s.participants.size())
-      throw InputError(r.where("/survey/ratings"),
-                       "rates " + std::to_string(s.survey.participants) +
-                           " participants, the study has " + std::to_string(s.participants.size()) +
-                           " (/participants)");
-    if (!s.survey.ratings.empty() && size_t(s.survey.emotions) != s.emotions.size())
-      throw InputError(r.where("/survey/ratings"),
-                       "rates " + std::to_string(s.survey.emotions) + " emotions, the study has " +
-                           std::to_string(s.emotions.size()) + " (/vocab/emotions)");
-  }
+  readLayout(r, s);
+  readVocabulariesAndParticipants(r, s);
+  readTrials(r, s);
+  if (r.exists(file, "/survey")) readSurvey(r, s);
   validateStudy(s, path);
   return s;
 }
