@@ -163,13 +163,11 @@ std::string protocolUnavailable(const std::vector<int>& participants, const CvOp
   return "";
 }
 
-CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
-                       const std::vector<std::string>& classes,
-                       const std::vector<int>& participants, const CvOptions& options,
-                       Progress* progress) {
-  const auto started = std::chrono::steady_clock::now();
+namespace {
+
+void checkCvInputs(const FeatureMatrix& x, const std::vector<int>& labels, int c,
+                   const std::vector<int>& participants, const CvOptions& options) {
   const int64_t n = x.rows();
-  const int c = int(classes.size());
   if (int64_t(labels.size()) != n || int64_t(participants.size()) != n)
     throw std::invalid_argument("crossValidate: labels/participants do not match the rows");
   if (c < 1) throw std::invalid_argument("crossValidate: no classes");
@@ -182,21 +180,23 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     throw std::invalid_argument("crossValidate: need at least 2 folds");
   if (const std::string why = protocolUnavailable(participants, options); !why.empty())
     throw std::invalid_argument("crossValidate: " + why);
+}
 
-  CvResult result;
-  result.classes = classes;
-  result.truth = labels;
-  result.participant = participants;
-  result.decided.assign(size_t(n), -1);
-  result.fold.assign(size_t(n), -1);
-  result.probabilities = Eigen::MatrixXf::Zero(n, c);
-
-  // The train/test splits of the protocol, in a fixed order, and the groups of rows their
-  // training rows come from (all rows; per participant in the individual mode).
+// The train/test splits of the protocol, in a fixed order, and the groups of rows their
+// training rows come from (all rows; per participant in the individual mode).
+struct SplitPlan {
   std::vector<Split> splits;
-  std::vector<std::vector<int>> groups(1, std::vector<int>(size_t(n)));
+  std::vector<std::vector<int>> groups;
+};
+
+SplitPlan planSplits(int64_t n, const std::vector<int>& labels,
+                     const std::vector<int>& participants, const std::set<int>& people,
+                     const CvOptions& options) {
+  SplitPlan plan;
+  std::vector<Split>& splits = plan.splits;
+  std::vector<std::vector<int>>& groups = plan.groups;
+  groups.assign(1, std::vector<int>(size_t(n)));
   std::iota(groups[0].begin(), groups[0].end(), 0);
-  std::set<int> people(participants.begin(), participants.end());
   auto foldsFor = [&](bool withinParticipants) {
     if (!options.foldOverride.empty()) return options.foldOverride;
     return withinParticipants
@@ -254,15 +254,22 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
       break;
     }
   }
+  return plan;
+}
 
-  // Each split's forest has its own seed stream, so splits are independent of one another and
-  // the result is the same however they are scheduled. The work is shared out in blocks of one
-  // forest's trees, split after split: enough blocks that the threads finish together (a pooled
-  // 10-fold CV on 2 threads, by whole forests, left one thread idle for most of the last one,
-  // ~8% of the run), and no more, since a block costs a workspace of its own. The per-participant
-  // mode's 310 forests of ~70 rows are a block each. A split's rows are binned by the first of
-  // its blocks to start, and dropped when its last block is done, so only about one forest per
-  // thread is held at a time.
+// Each split's forest has its own seed stream, so splits are independent of one another and
+// the result is the same however they are scheduled. The work is shared out in blocks of one
+// forest's trees, split after split: enough blocks that the threads finish together (a pooled
+// 10-fold CV on 2 threads, by whole forests, left one thread idle for most of the last one,
+// ~8% of the run), and no more, since a block costs a workspace of its own. The per-participant
+// mode's 310 forests of ~70 rows are a block each. A split's rows are binned by the first of
+// its blocks to start, and dropped when its last block is done, so only about one forest per
+// thread is held at a time. Each test row's votes, decision and fold go into `result`.
+void growSplitForests(const FeatureMatrix& x, const std::vector<int>& labels, int c,
+                      const SplitPlan& plan, const CvOptions& options, Progress* progress,
+                      CvResult& result) {
+  const std::vector<Split>& splits = plan.splits;
+  const std::vector<std::vector<int>>& groups = plan.groups;
   const int threads = ThreadPool::resolveThreads(options.forest.threads);
   ThreadPool pool(threads);
   const int trees = options.forest.trees;
@@ -322,8 +329,11 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
                         int(int64_t(trees) * (block + 1) / blocks), progress);
     if (f.blocksLeft.fetch_sub(1) == 1) record(si);
   });
+}
 
-  // Metrics over the tested samples.
+// Metrics over the tested samples.
+void scorePooled(const std::vector<int>& labels, int c, CvResult& result) {
+  const int64_t n = int64_t(labels.size());
   result.confusion = Eigen::MatrixXd::Zero(c, c);
   int64_t tested = 0, correct = 0;
   for (int64_t i = 0; i < n; ++i) {
@@ -347,8 +357,14 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     result.recall[size_t(k)] = rc;
     result.f1[size_t(k)] = pr + rc > 0 ? 2 * pr * rc / (pr + rc) : 0.0;
   }
+}
 
-  // Per participant (every mode: useful for LOPO and held-out too).
+// Per participant (every mode: useful for LOPO and held-out too): the accuracies go into
+// `result`; the confusion matrices are returned, indexed by participant.
+std::vector<Eigen::MatrixXd> scorePerParticipant(const std::vector<int>& labels, int c,
+                                                 const std::vector<int>& participants,
+                                                 const std::set<int>& people, CvResult& result) {
+  const int64_t n = int64_t(labels.size());
   const int maxParticipant = people.empty() ? -1 : *people.rbegin();
   std::vector<Eigen::MatrixXd> perParticipant;
   if (maxParticipant >= 0) {
@@ -366,30 +382,64 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
       if (all[size_t(p)] > 0)
         result.participantAccuracy[size_t(p)] = double(ok[size_t(p)]) / double(all[size_t(p)]);
   }
-  if (options.mode == CvMode::Individual) {
-    // docs/method.md#cross-validation: average of the row-normalised per-participant matrices, each
-    // row averaged over the participants that have samples of that class.
-    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(c, c);
-    Eigen::VectorXd rows = Eigen::VectorXd::Zero(c);
-    for (const Eigen::MatrixXd& m : perParticipant) {
-      const Eigen::MatrixXd normalised = rowNormalise(m);
-      for (int r = 0; r < c; ++r)
-        if (m.row(r).sum() > 0) {
-          sum.row(r) += normalised.row(r);
-          rows[r] += 1;
-        }
-    }
-    result.rowNormalised = Eigen::MatrixXd::Zero(c, c);
+  return perParticipant;
+}
+
+// docs/method.md#cross-validation: average of the row-normalised per-participant matrices, each
+// row averaged over the participants that have samples of that class.
+void averageOverParticipants(const std::vector<Eigen::MatrixXd>& perParticipant, int c,
+                             CvResult& result) {
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(c, c);
+  Eigen::VectorXd rows = Eigen::VectorXd::Zero(c);
+  for (const Eigen::MatrixXd& m : perParticipant) {
+    const Eigen::MatrixXd normalised = rowNormalise(m);
     for (int r = 0; r < c; ++r)
-      if (rows[r] > 0) result.rowNormalised.row(r) = sum.row(r) / rows[r];
-    double total = 0;
-    int counted = 0;
-    for (double a : result.participantAccuracy)
-      if (!std::isnan(a)) {
-        total += a;
-        ++counted;
+      if (m.row(r).sum() > 0) {
+        sum.row(r) += normalised.row(r);
+        rows[r] += 1;
       }
-    result.accuracy = counted > 0 ? total / counted : std::nan("");
+  }
+  result.rowNormalised = Eigen::MatrixXd::Zero(c, c);
+  for (int r = 0; r < c; ++r)
+    if (rows[r] > 0) result.rowNormalised.row(r) = sum.row(r) / rows[r];
+  double total = 0;
+  int counted = 0;
+  for (double a : result.participantAccuracy)
+    if (!std::isnan(a)) {
+      total += a;
+      ++counted;
+    }
+  result.accuracy = counted > 0 ? total / counted : std::nan("");
+}
+
+}  // namespace
+
+CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
+                       const std::vector<std::string>& classes,
+                       const std::vector<int>& participants, const CvOptions& options,
+                       Progress* progress) {
+  const auto started = std::chrono::steady_clock::now();
+  const int64_t n = x.rows();
+  const int c = int(classes.size());
+  checkCvInputs(x, labels, c, participants, options);
+
+  CvResult result;
+  result.classes = classes;
+  result.truth = labels;
+  result.participant = participants;
+  result.decided.assign(size_t(n), -1);
+  result.fold.assign(size_t(n), -1);
+  result.probabilities = Eigen::MatrixXf::Zero(n, c);
+
+  const std::set<int> people(participants.begin(), participants.end());
+  const SplitPlan plan = planSplits(n, labels, participants, people, options);
+  growSplitForests(x, labels, c, plan, options, progress, result);
+
+  scorePooled(labels, c, result);
+  const std::vector<Eigen::MatrixXd> perParticipant =
+      scorePerParticipant(labels, c, participants, people, result);
+  if (options.mode == CvMode::Individual) {
+    averageOverParticipants(perParticipant, c, result);
   } else {
     result.rowNormalised = rowNormalise(result.confusion);
     result.accuracy = result.pooledAccuracy;
