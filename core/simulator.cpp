@@ -178,31 +178,9 @@ Study simulateStudy(const SimulatorOptions& o, Progress* progress) {
   return sim::simulateStudyWith(o, sim::Calibration{}, progress);
 }
 
-Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Progress* progress) {
-  checkOptions(o);
-  const Body body = makeBody(o);
-  const SensorModel sensorModel;
-  const auto& specs = gestureSpecs();
-  const std::vector<std::string>& surveyNames = surveyGestures();
-  for (const std::string& n : surveyNames)
-    gestureSpec(n);  // every surveyed gesture is modelled
-  const int G = int(surveyNames.size());
+namespace {
 
-  Study study;
-  study.name = "simulated (seed " + std::to_string(o.seed) + ")";
-  study.description =
-      "Simulated Haptic Creature study (TouchAffect digital twin of Altun & MacLean 2015, "
-      "docs/simulator.md): " +
-      describeOptions(o);
-  study.layout = body.layout;
-  study.emotions = affectGridEmotions();
-  study.emotionsOnAffectGrid = true;
-  study.nominalSampleRate = o.sampleRate;
-  const int E = int(study.emotions.size());
-  const int width = o.participants > 99 ? (o.participants > 999 ? 4 : 3) : 2;
-  for (int p = 0; p < o.participants; ++p)
-    study.participants.push_back("P" + pad(p + 1, width));
-
+std::vector<Participant> makePeople(const SimulatorOptions& o, const Calibration& c, int E, int G) {
   std::vector<Participant> people;
   for (int p = 0; p < o.participants; ++p)
     people.push_back(makeParticipant(o, c, p, E, G));
@@ -222,12 +200,14 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
         q.gesturePref[g] -= pref;
     }
   }
+  return people;
+}
 
-  // ---- the survey: 30 gestures x 9 emotions rated 1..5 by everyone.
-  // specs are in surveyGestures() order; map by name to be safe.
-  std::vector<int> specOf(G);
-  for (int g = 0; g < G; ++g)
-    specOf[g] = int(&gestureSpec(surveyNames[g]) - specs.data());
+// The survey: 30 gestures x 9 emotions rated 1..5 by everyone.
+void rateSurvey(const SimulatorOptions& o, const std::vector<Participant>& people,
+                const std::vector<int>& specOf, const std::vector<std::string>& surveyNames,
+                Study& study) {
+  const int E = int(study.emotions.size()), G = int(surveyNames.size());
   const auto mu = surveyMeans(o, study.emotions);
   study.survey.resize(o.participants, E, surveyNames);
   for (int p = 0; p < o.participants; ++p) {
@@ -239,8 +219,13 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
         study.survey.rating(p, e, g) = uint8_t(std::clamp<long>(std::lround(x), 1, 5));
       }
   }
+}
 
-  // ---- drop the 4 least-performed gestures (ties: the later in the survey order goes).
+// Drop the 4 least-performed gestures (ties: the later in the survey order goes); the kept ones
+// are the study's gestures. Returns each survey gesture's study index, -1 if dropped.
+std::vector<int> keepMostPerformed(const SimulatorOptions& o,
+                                   const std::vector<std::string>& surveyNames, Study& study) {
+  const int E = int(study.emotions.size()), G = int(surveyNames.size());
   std::vector<int> performed(G, 0);
   for (int p = 0; p < o.participants; ++p)
     for (int e = 0; e < E; ++e)
@@ -262,11 +247,18 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
       studyIndex[g] = int(study.gestures.size());
       study.gestures.push_back(surveyNames[g]);
     }
+  return studyIndex;
+}
 
-  // ---- the protocol: each person feels the emotions in a random order and performs every kept
-  // gesture they rated 4-5, in a random order (scale repeats or thins the recordings).
+// The protocol: each person feels the emotions in a random order and performs every kept
+// gesture they rated 4-5, in a random order (scale repeats or thins the recordings).
+// `chosenFor[p * E + e]`: the survey gestures person p performs feeling emotion e.
+std::vector<PlannedTrial> planProtocol(const SimulatorOptions& o, const Study& study,
+                                       const std::vector<int>& studyIndex,
+                                       std::vector<std::vector<int>>& chosenFor) {
+  const int E = int(study.emotions.size()), G = int(studyIndex.size());
   std::vector<PlannedTrial> plan;
-  std::vector<std::vector<int>> chosenFor(size_t(o.participants) * E);  // survey gesture indices
+  chosenFor.assign(size_t(o.participants) * E, {});
   for (int p = 0; p < o.participants; ++p) {
     Rng rng(deriveSeed(o.seed, kProtocolStream, uint64_t(p)));
     std::vector<int> emotionOrder(E);
@@ -277,7 +269,7 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
     for (int e : emotionOrder) {
       std::vector<int> chosen;
       for (int g = 0; g < G; ++g)
-        if (kept[g] && study.survey.rating(p, e, g) >= 4) chosen.push_back(g);
+        if (studyIndex[g] >= 0 && study.survey.rating(p, e, g) >= 4) chosen.push_back(g);
       chosenFor[size_t(p) * E + e] = chosen;
       for (int i = int(chosen.size()) - 1; i > 0; --i)
         std::swap(chosen[i], chosen[rng.below(i + 1)]);
@@ -289,21 +281,48 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
       }
     }
   }
+  return plan;
+}
 
-  // ---- the trials, in parallel; each from its own stream of (seed, participant, emotion,
-  // gesture, repetition), so the result is independent of the thread count and of the order.
-  study.trials.resize(plan.size());
-  if (progress) progress->addTotal(int64_t(plan.size()));
-  const double logSd = std::sqrt(std::log(1 + std::pow(o.sdDuration / o.meanDuration, 2)));
-  const double logMean = std::log(o.meanDuration) - 0.5 * logSd * logSd;
-  auto makeTrial = [&](size_t i) {
+// One planned trial made: how the person performs the gesture feeling the emotion, then the
+// sensors' recording of it. Each trial from its own stream of (seed, participant, emotion,
+// gesture, repetition), so the result is independent of the thread count and of the order.
+struct TrialMaker {
+  const SimulatorOptions& o;
+  const Calibration& c;
+  const Body& body;
+  const SensorModel& sensorModel;
+  const std::vector<GestureSpec>& specs;
+  const std::vector<int>& specOf;
+  const std::vector<Participant>& people;
+  const std::vector<std::vector<int>>& chosenFor;
+  const std::vector<PlannedTrial>& plan;
+  Study& study;
+  double logSd = 0, logMean = 0;
+
+  void make(size_t i) const {
     const PlannedTrial& pt = plan[i];
-    const Participant& q = people[pt.participant];
     const Emotion& em = study.emotions[pt.emotion];
     const GestureSpec& g = specs[specOf[pt.surveyGesture]];
     Rng rng(deriveSeed(
         o.seed, kTrialStream, uint64_t(pt.participant),
         (uint64_t(pt.emotion) * 64 + uint64_t(pt.surveyGesture)) * 4096 + uint64_t(pt.repetition)));
+    const Performance perf = perform(pt, g, em, rng);
+    Trial& t = study.trials[i];
+    t.id = study.participants[pt.participant] + "-" + em.code + "-" + g.name + "-" +
+           std::to_string(pt.repetition + 1);
+    std::replace(t.id.begin(), t.id.end(), ' ', '_');
+    t.participant = pt.participant;
+    t.emotion = pt.emotion;
+    t.gesture = pt.studyGesture;
+    t.sampleRate = o.sampleRate;
+    synthesize(perf, body, sensorModel, o, rng, t);
+  }
+
+  Performance perform(const PlannedTrial& pt, const GestureSpec& g, const Emotion& em,
+                      Rng& rng) const {
+    const int E = int(study.emotions.size());
+    const Participant& q = people[pt.participant];
     Performance perf;
     perf.gesture = &g;
     perf.duration = std::max(o.minDuration, std::exp(logMean + logSd * rng.normal()));
@@ -360,20 +379,14 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
         perf.secondaryRegion = pickRegion(*perf.secondary);
       }
     }
+    return perf;
+  }
+};
 
-    Trial& t = study.trials[i];
-    t.id = study.participants[pt.participant] + "-" + em.code + "-" + g.name + "-" +
-           std::to_string(pt.repetition + 1);
-    std::replace(t.id.begin(), t.id.end(), ' ', '_');
-    t.participant = pt.participant;
-    t.emotion = pt.emotion;
-    t.gesture = pt.studyGesture;
-    t.sampleRate = o.sampleRate;
-    synthesize(perf, body, sensorModel, o, rng, t);
-  };
-
-  const int threads =
-      std::max(1, std::min<int>(ThreadPool::resolveThreads(o.threads), int(plan.size())));
+// Runs make(0..count-1) on up to `threads` threads taking the next index in turn; the first
+// failure (or a cancel) stops every thread and is rethrown.
+template <class Make>
+void makeAll(size_t count, int threads, Progress* progress, const Make& make) {
   std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
@@ -384,8 +397,8 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
         if (stop.load(std::memory_order_relaxed)) return;
         if (progress && progress->cancelled()) throw Cancelled();
         const size_t i = next.fetch_add(1);
-        if (i >= plan.size()) return;
-        makeTrial(i);
+        if (i >= count) return;
+        make(i);
         if (progress) progress->advance();
       }
     } catch (...) {
@@ -404,6 +417,54 @@ Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Pr
       th.join();
   }
   if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+Study sim::simulateStudyWith(const SimulatorOptions& o, const Calibration& c, Progress* progress) {
+  checkOptions(o);
+  const Body body = makeBody(o);
+  const SensorModel sensorModel;
+  const auto& specs = gestureSpecs();
+  const std::vector<std::string>& surveyNames = surveyGestures();
+  for (const std::string& n : surveyNames)
+    gestureSpec(n);  // every surveyed gesture is modelled
+  const int G = int(surveyNames.size());
+
+  Study study;
+  study.name = "simulated (seed " + std::to_string(o.seed) + ")";
+  study.description =
+      "Simulated Haptic Creature study (TouchAffect digital twin of Altun & MacLean 2015, "
+      "docs/simulator.md): " +
+      describeOptions(o);
+  study.layout = body.layout;
+  study.emotions = affectGridEmotions();
+  study.emotionsOnAffectGrid = true;
+  study.nominalSampleRate = o.sampleRate;
+  const int E = int(study.emotions.size());
+  const int width = o.participants > 99 ? (o.participants > 999 ? 4 : 3) : 2;
+  for (int p = 0; p < o.participants; ++p)
+    study.participants.push_back("P" + pad(p + 1, width));
+
+  const std::vector<Participant> people = makePeople(o, c, E, G);
+  // specs are in surveyGestures() order; map by name to be safe.
+  std::vector<int> specOf(G);
+  for (int g = 0; g < G; ++g)
+    specOf[g] = int(&gestureSpec(surveyNames[g]) - specs.data());
+  rateSurvey(o, people, specOf, surveyNames, study);
+  const std::vector<int> studyIndex = keepMostPerformed(o, surveyNames, study);
+  std::vector<std::vector<int>> chosenFor;
+  const std::vector<PlannedTrial> plan = planProtocol(o, study, studyIndex, chosenFor);
+
+  // The trials, in parallel.
+  study.trials.resize(plan.size());
+  if (progress) progress->addTotal(int64_t(plan.size()));
+  TrialMaker maker{o, c, body, sensorModel, specs, specOf, people, chosenFor, plan, study};
+  maker.logSd = std::sqrt(std::log(1 + std::pow(o.sdDuration / o.meanDuration, 2)));
+  maker.logMean = std::log(o.meanDuration) - 0.5 * maker.logSd * maker.logSd;
+  const int threads =
+      std::max(1, std::min<int>(ThreadPool::resolveThreads(o.threads), int(plan.size())));
+  makeAll(plan.size(), threads, progress, [&](size_t i) { maker.make(i); });
   return study;
 }
 
