@@ -319,44 +319,23 @@ void readSensors(const float* force, const float* noise, const float* offset,
   }
 }
 
-}  // namespace
+// The robot's motion over a trial: accelerometer axes (g, body frame, before touch and noise),
+// and whether the hands are on the body (a toss takes them off while it flies).
+struct BodyMotion {
+  std::vector<float> handsOn, ax, ay, az;
+  double phase0 = 0;  // the gesture's phase at the start
+};
 
-void synthesize(const Performance& perf, const Body& body, const SensorModel& sm,
-                const SimulatorOptions& options, Rng& rng, Trial& trial) {
-  const GestureSpec& g = *perf.gesture;
-  const double fs = options.sampleRate;
-  const double dt = 1.0 / fs;
-  const int64_t T = std::max<int64_t>(2, std::llround(perf.duration * fs));
-  const double duration = double(T) * dt;
-  const int nSensors = int(body.sensors.size());
-
-  // ---- whole-body motion first: a toss takes the hands off the body while it flies.
-  std::vector<float> handsOn(T, 1.0f);
-  std::vector<float> ax(T, 0.0f), ay(T, 0.0f), az(T, 0.0f);
-  double pitch0 = rng.normal(0, 0.03), roll0 = rng.normal(0, 0.03);
-  std::vector<float> tiltDrift(T);
-  lowpassNoise(rng, 1.5, dt, tiltDrift);
-  std::vector<float> sway(T);
-  lowpassNoise(rng, 0.4, dt, sway);
-  // The whole-body motion comes from the gesture, or from an incidental second action.
-  const bool borrowed =
-      g.motion == Motion::None && perf.secondary && perf.secondary->motion != Motion::None;
-  const GestureSpec& mg = borrowed ? *perf.secondary : g;
-  const double e = perf.energy * (borrowed ? 0.6 * perf.secondaryScale : 1.0);
-  const double motionTempo = perf.tempo * mg.tempo / g.tempo;
-  const double omega = 2 * kPi * motionTempo;
-  const double phase0 = rng.uniform(0, 2 * kPi);
-  std::vector<float> fidget(T);
-  lowpassNoise(rng, 0.25, dt, fidget);
-  switch (mg.motion) {
+// Off the lap, in the hands: a held orientation. Cradled lies on its side or back.
+void holdOrientation(Motion motion, Rng& rng, double& pitch0, double& roll0) {
+  switch (motion) {
     case Motion::Hold:
     case Motion::Cradle:
     case Motion::Lift:
     case Motion::Swing:
     case Motion::Toss:
     case Motion::Shake:
-      // Off the lap, in the hands: a held orientation. Cradled lies on its side or back.
-      if (mg.motion == Motion::Cradle) {
+      if (motion == Motion::Cradle) {
         roll0 = (rng.chance(0.5) ? 1 : -1) * rng.normal(0.3, 0.3);
         pitch0 = rng.normal(0.15, 0.2);
       } else {
@@ -367,27 +346,16 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     default:
       break;
   }
-  pitch0 += perf.pitch;
-  roll0 += perf.roll;
-  for (int64_t t = 0; t < T; ++t) {
-    const double time = double(t) * dt;
-    double pitch = pitch0, roll = roll0;
-    double lx = 0, ly = 0, lz = 0;  // linear acceleration, g, body frame
-    const bool held = g.motion != Motion::None && g.motion != Motion::Push &&
-                      g.motion != Motion::Pull && g.motion != Motion::Jerk &&
-                      g.motion != Motion::Rock;
-    if (held) {
-      pitch += 0.08 * tiltDrift[t];
-      lx += 0.015 * e * sway[t];
-      lz += 0.015 * e * tiltDrift[t];
-    } else {
-      lz += 0.003 * std::sin(2 * kPi * 0.25 * time + phase0);  // the lap breathing
-    }
-    // Handling fidget: agitation moves the robot a little whatever the gesture.
-    lx += perf.fidget * fidget[t];
-    ly += perf.fidget * sway[t];
-    lz += 0.5 * perf.fidget * tiltDrift[t];
-    switch (mg.motion) {
+}
+
+// The gesture's own whole-body motion at one instant, added to the tilt and linear acceleration.
+struct GestureMotion {
+  Motion motion;
+  double e, omega, phase0, duration, tempo;
+
+  void add(double time, double& pitch, double& roll, double& lx, double& ly, double& lz,
+           float& handsOn) const {
+    switch (motion) {
       case Motion::Cradle:
         roll += 0.10 * e * std::sin(omega * time + phase0);
         break;
@@ -413,14 +381,14 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
       case Motion::Toss: {
         // Throw (hands accelerate it up), flight (free fall: the accelerometer reads ~0),
         // catch (a spike). Hands are off the body during the flight.
-        const double period = 1.0 / motionTempo;
+        const double period = 1.0 / tempo;
         const double c = std::fmod(time + phase0 / omega, period) / period;
         const double flight = std::min(0.45, 0.25 * e);
         if (c < 0.2)
           lz += 1.0 * e * std::sin(kPi * c / 0.2);
         else if (c < 0.2 + flight) {
           lz -= 1.0;
-          handsOn[t] = 0.0f;
+          handsOn = 0.0f;
         } else if (c < 0.2 + flight + 0.1)
           lz += 1.6 * e * std::sin(kPi * (c - 0.2 - flight) / 0.1);
         break;
@@ -431,16 +399,71 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
       default:
         break;
     }
+  }
+};
+
+BodyMotion wholeBodyMotion(const Performance& perf, double dt, int64_t T, double duration,
+                           Rng& rng) {
+  const GestureSpec& g = *perf.gesture;
+  BodyMotion m;
+  m.handsOn.assign(T, 1.0f);
+  m.ax.assign(T, 0.0f);
+  m.ay.assign(T, 0.0f);
+  m.az.assign(T, 0.0f);
+  double pitch0 = rng.normal(0, 0.03), roll0 = rng.normal(0, 0.03);
+  std::vector<float> tiltDrift(T);
+  lowpassNoise(rng, 1.5, dt, tiltDrift);
+  std::vector<float> sway(T);
+  lowpassNoise(rng, 0.4, dt, sway);
+  // The whole-body motion comes from the gesture, or from an incidental second action.
+  const bool borrowed =
+      g.motion == Motion::None && perf.secondary && perf.secondary->motion != Motion::None;
+  const GestureSpec& mg = borrowed ? *perf.secondary : g;
+  const double e = perf.energy * (borrowed ? 0.6 * perf.secondaryScale : 1.0);
+  const double motionTempo = perf.tempo * mg.tempo / g.tempo;
+  const double omega = 2 * kPi * motionTempo;
+  const double phase0 = m.phase0 = rng.uniform(0, 2 * kPi);
+  std::vector<float> fidget(T);
+  lowpassNoise(rng, 0.25, dt, fidget);
+  holdOrientation(mg.motion, rng, pitch0, roll0);
+  pitch0 += perf.pitch;
+  roll0 += perf.roll;
+  const GestureMotion gestureMotion{mg.motion, e, omega, phase0, duration, motionTempo};
+  for (int64_t t = 0; t < T; ++t) {
+    const double time = double(t) * dt;
+    double pitch = pitch0, roll = roll0;
+    double lx = 0, ly = 0, lz = 0;  // linear acceleration, g, body frame
+    const bool held = g.motion != Motion::None && g.motion != Motion::Push &&
+                      g.motion != Motion::Pull && g.motion != Motion::Jerk &&
+                      g.motion != Motion::Rock;
+    if (held) {
+      pitch += 0.08 * tiltDrift[t];
+      lx += 0.015 * e * sway[t];
+      lz += 0.015 * e * tiltDrift[t];
+    } else {
+      lz += 0.003 * std::sin(2 * kPi * 0.25 * time + phase0);  // the lap breathing
+    }
+    // Handling fidget: agitation moves the robot a little whatever the gesture.
+    lx += perf.fidget * fidget[t];
+    ly += perf.fidget * sway[t];
+    lz += 0.5 * perf.fidget * tiltDrift[t];
+    gestureMotion.add(time, pitch, roll, lx, ly, lz, m.handsOn[t]);
     // Gravity in the body frame, tilted by pitch (about y) and roll (about x).
     const double gx = -std::sin(pitch), gy = std::cos(pitch) * std::sin(roll),
                  gz = std::cos(pitch) * std::cos(roll);
     // During free fall gravity is not felt; lz = -1 above cancels gz approximately.
-    ax[t] = float(gx + lx);
-    ay[t] = float(gy + ly);
-    az[t] = float(gz + lz);
+    m.ax[t] = float(gx + lx);
+    m.ay[t] = float(gy + ly);
+    m.az[t] = float(gz + lz);
   }
+  return m;
+}
 
-  // ---- contacts: where the hand(s) are and how hard they press, sample by sample.
+// Contacts: where the hand(s) are and how hard they press, sample by sample.
+std::vector<Contact> touchContacts(const Performance& perf, double phase0, double duration,
+                                   double dt, int64_t T, const std::vector<float>& handsOn,
+                                   Rng& rng) {
+  const GestureSpec& g = *perf.gesture;
   std::vector<Contact> contacts;
   addContacts(g, perf.force, perf.tempo, perf.travel, perf.region, phase0, perf, duration, dt, T,
               handsOn, rng, contacts);
@@ -452,53 +475,63 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
                 g.travel > 0 ? g2.travel * perf.travel / g.travel : g2.travel, perf.secondaryRegion,
                 phase0 + 1.7, perf, duration, dt, T, handsOn, rng, contacts);
   }
+  return contacts;
+}
 
-  // ---- touch shakes the frame: the fast part of each contact force pushes along its normal.
-  if (options.accelerometer) {
-    const double aVib = std::exp(-dt / 0.08), aSlow = std::exp(-dt / 0.5);
-    for (const Contact& c : contacts) {
-      double lpVib = 0, lpSlow = 0;
-      for (int64_t t = 0; t < T; ++t) {
-        const double f = c.f[t];
-        lpVib = aVib * lpVib + (1 - aVib) * f;
-        lpSlow = aSlow * lpSlow + (1 - aSlow) * f;
-        const double v = sm.vibrationGain * (f - lpVib);
-        ax[t] -= float(v * c.nx);
-        ay[t] -= float(v * c.ny);
-        az[t] -= float(v * c.nz);
-        const double slide = 0.02 * (f - lpSlow);  // pushes and pulls slide the body
-        const Motion m = c.gesture->motion;
-        if (m == Motion::Push) ax[t] -= float(slide);
-        if (m == Motion::Pull) {
-          ax[t] += float(1.5 * slide);
-          az[t] += float(0.5 * slide);
-        }
-        if (m == Motion::Jerk) ay[t] += float(0.3 * slide);
-        if (c.gesture->pattern == Pattern::Vibrate)
-          ay[t] += float(
-              0.02 * perf.energy *
-              std::sin(2 * kPi * c.gesture->tempo * perf.tempo / g.tempo * double(t) * dt + 1.3));
-      }
-    }
-    const auto& table = noiseTable();
-    const double sdA = sm.accelNoise * options.noise;
-    trial.accel.resize(T, 3);
-    prefaultForWriting(trial.accel.data(), size_t(trial.accel.size()) * sizeof(float));
-    float* out = trial.accel.data();
+// Touch shakes the frame: the fast part of each contact force pushes along its normal.
+void addTouchShake(const std::vector<Contact>& contacts, const Performance& perf,
+                   const SensorModel& sm, double dt, int64_t T, BodyMotion& m) {
+  const GestureSpec& g = *perf.gesture;
+  const double aVib = std::exp(-dt / 0.08), aSlow = std::exp(-dt / 0.5);
+  for (const Contact& c : contacts) {
+    double lpVib = 0, lpSlow = 0;
     for (int64_t t = 0; t < T; ++t) {
-      const uint64_t r = rng.next();
-      const float v[3] = {ax[t], ay[t], az[t]};
-      for (int k = 0; k < 3; ++k) {
-        const double noisy = v[k] + sdA * table[(r >> (12 * k)) & 4095];
-        out[t * 3 + k] =
-            float(std::clamp(std::round(noisy / sm.accelStep) * sm.accelStep, -2.0, 2.0));
+      const double f = c.f[t];
+      lpVib = aVib * lpVib + (1 - aVib) * f;
+      lpSlow = aSlow * lpSlow + (1 - aSlow) * f;
+      const double v = sm.vibrationGain * (f - lpVib);
+      m.ax[t] -= float(v * c.nx);
+      m.ay[t] -= float(v * c.ny);
+      m.az[t] -= float(v * c.nz);
+      const double slide = 0.02 * (f - lpSlow);  // pushes and pulls slide the body
+      const Motion motion = c.gesture->motion;
+      if (motion == Motion::Push) m.ax[t] -= float(slide);
+      if (motion == Motion::Pull) {
+        m.ax[t] += float(1.5 * slide);
+        m.az[t] += float(0.5 * slide);
       }
+      if (motion == Motion::Jerk) m.ay[t] += float(0.3 * slide);
+      if (c.gesture->pattern == Pattern::Vibrate)
+        m.ay[t] += float(
+            0.02 * perf.energy *
+            std::sin(2 * kPi * c.gesture->tempo * perf.tempo / g.tempo * double(t) * dt + 1.3));
     }
-  } else {
-    trial.accel.resize(0, 3);
   }
+}
 
-  // ---- sensor readings: force on each FSR through the fur, the FSR curve, 10-bit ADC.
+// The accelerometer's noisy, quantised reading of the motion.
+void readAccelerometer(const BodyMotion& m, const SensorModel& sm, const SimulatorOptions& options,
+                       int64_t T, Rng& rng, Trial& trial) {
+  const auto& table = noiseTable();
+  const double sdA = sm.accelNoise * options.noise;
+  trial.accel.resize(T, 3);
+  prefaultForWriting(trial.accel.data(), size_t(trial.accel.size()) * sizeof(float));
+  float* out = trial.accel.data();
+  for (int64_t t = 0; t < T; ++t) {
+    const uint64_t r = rng.next();
+    const float v[3] = {m.ax[t], m.ay[t], m.az[t]};
+    for (int k = 0; k < 3; ++k) {
+      const double noisy = v[k] + sdA * table[(r >> (12 * k)) & 4095];
+      out[t * 3 + k] =
+          float(std::clamp(std::round(noisy / sm.accelStep) * sm.accelStep, -2.0, 2.0));
+    }
+  }
+}
+
+// Sensor readings: force on each FSR through the fur, the FSR curve, 10-bit ADC.
+void readPressure(const std::vector<Contact>& contacts, const Body& body, const SensorModel& sm,
+                  const SimulatorOptions& options, int64_t T, Rng& rng, Trial& trial) {
+  const int nSensors = int(body.sensors.size());
   const double pickup = sm.pickupRadius * options.sensorSize;
   std::vector<float> force(nSensors);
   std::vector<float> sx(nSensors), sy(nSensors);
@@ -548,6 +581,28 @@ void synthesize(const Performance& perf, const Body& body, const SensorModel& sm
     readSensors(force.data(), noise.data(), offset.data(), fullScale.data(), alive.data(), nSensors,
                 noiseSd, thr, half, out + t * nSensors);
   }
+}
+
+}  // namespace
+
+void synthesize(const Performance& perf, const Body& body, const SensorModel& sm,
+                const SimulatorOptions& options, Rng& rng, Trial& trial) {
+  const double fs = options.sampleRate;
+  const double dt = 1.0 / fs;
+  const int64_t T = std::max<int64_t>(2, std::llround(perf.duration * fs));
+  const double duration = double(T) * dt;
+
+  // Whole-body motion first: a toss takes the hands off the body while it flies.
+  BodyMotion motion = wholeBodyMotion(perf, dt, T, duration, rng);
+  const std::vector<Contact> contacts =
+      touchContacts(perf, motion.phase0, duration, dt, T, motion.handsOn, rng);
+  if (options.accelerometer) {
+    addTouchShake(contacts, perf, sm, dt, T, motion);
+    readAccelerometer(motion, sm, options, T, rng, trial);
+  } else {
+    trial.accel.resize(0, 3);
+  }
+  readPressure(contacts, body, sm, options, T, rng, trial);
 }
 
 }  // namespace ta::sim
