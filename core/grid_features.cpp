@@ -148,156 +148,170 @@ std::vector<std::string> gridFeatureNames(const Study&, const FeatureOptions&) {
   return names;
 }
 
-void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOptions& options,
-                        float* out) {
-  thread_local Scratch s;
-  const GridShape shape = gridShapeOf(study);
-  const int64_t T = trial.pressure.rows();
-  const int64_t C = trial.pressure.cols();
-  const double rate = trial.sampleRate > 0 ? trial.sampleRate : 1.0;
-  std::fill(out, out + gridFeatureCount(study, options), 0.0f);
-  if (T == 0 || C == 0) return;
-  const float* p = trial.pressure.data();  // row-major: frame t is p[t * C .. t * C + C)
-  const auto colOf = [&](int64_t c) { return float(c % shape.cols); };
-  const auto rowOf = [&](int64_t c) { return float(c / shape.cols); };
+namespace {
+
+// One trial's grid features, step by step: the steps after `frameSeries` append their
+// features at `o`, in the order of kScalarNames.
+struct GridTrialFeatures {
+  const float* p;  // row-major: frame t is p[t * C .. t * C + C)
+  int64_t T, C;
+  double rate;
+  GridShape shape;
+  const FeatureOptions& options;
+  Scratch& s;
+  float* o;
+  double dmax = 0;  // the largest value of the dynamic sum
+
+  float colOf(int64_t c) const { return float(c % shape.cols); }
+  float rowOf(int64_t c) const { return float(c / shape.cols); }
 
   // Per-taxel baseline: the 10th percentile over time. Subtracting it leaves the part of the
   // pressure that changes (the gesture's dynamics), independent of the cover's resting weight.
-  s.base.resize(size_t(C));
-  s.tmp.resize(size_t(T));
-  for (int64_t c = 0; c < C; ++c) {
+  void removeBaseline() {
+    s.base.resize(size_t(C));
+    s.tmp.resize(size_t(T));
+    for (int64_t c = 0; c < C; ++c) {
+      for (int64_t t = 0; t < T; ++t)
+        s.tmp[size_t(t)] = p[t * C + c];
+      s.base[size_t(c)] = float(percentile(s.tmp, 0.10));
+    }
+    s.dyn.resize(size_t(T * C));
     for (int64_t t = 0; t < T; ++t)
-      s.tmp[size_t(t)] = p[t * C + c];
-    s.base[size_t(c)] = float(percentile(s.tmp, 0.10));
+      for (int64_t c = 0; c < C; ++c)
+        s.dyn[size_t(t * C + c)] = std::max(0.0f, p[t * C + c] - s.base[size_t(c)]);
   }
-  s.dyn.resize(size_t(T * C));
-  for (int64_t t = 0; t < T; ++t)
-    for (int64_t c = 0; c < C; ++c)
-      s.dyn[size_t(t * C + c)] = std::max(0.0f, p[t * C + c] - s.base[size_t(c)]);
 
   // Per-frame series.
-  for (auto& v : s.series)
-    v.assign(size_t(T), 0.0f);
-  s.dsum.assign(size_t(T), 0.0f);
-  s.flux.assign(size_t(T), 0.0f);
-  float lastCx = float(shape.cols - 1) / 2, lastCy = float(shape.rows - 1) / 2;
-  for (int64_t t = 0; t < T; ++t) {
-    const float* f = p + t * C;
-    double sum = 0, wx = 0, wy = 0, maxv = 0, dsum = 0;
-    int area = 0;
-    for (int64_t c = 0; c < C; ++c) {
-      const double w = std::max(0.0f, f[c]);
-      sum += f[c];
-      wx += w * colOf(c);
-      wy += w * rowOf(c);
-      maxv = std::max(maxv, double(f[c]));
-      area += f[c] > kContactThreshold;
-      dsum += s.dyn[size_t(t * C + c)];
-    }
-    double wsum = 0;
-    for (int64_t c = 0; c < C; ++c)
-      wsum += std::max(0.0f, f[c]);
-    // With no pressure the centroid is undefined: hold the last one so motion stays 0.
-    const float cx = wsum > 0 ? float(wx / wsum) : lastCx;
-    const float cy = wsum > 0 ? float(wy / wsum) : lastCy;
-    double spread = 0;
-    if (wsum > 0) {
+  void frameSeries() {
+    for (auto& v : s.series)
+      v.assign(size_t(T), 0.0f);
+    s.dsum.assign(size_t(T), 0.0f);
+    s.flux.assign(size_t(T), 0.0f);
+    float lastCx = float(shape.cols - 1) / 2, lastCy = float(shape.rows - 1) / 2;
+    for (int64_t t = 0; t < T; ++t) {
+      const float* f = p + t * C;
+      double sum = 0, wx = 0, wy = 0, maxv = 0, dsum = 0;
+      int area = 0;
       for (int64_t c = 0; c < C; ++c) {
         const double w = std::max(0.0f, f[c]);
-        spread += w * ((colOf(c) - cx) * (colOf(c) - cx) + (rowOf(c) - cy) * (rowOf(c) - cy));
+        sum += f[c];
+        wx += w * colOf(c);
+        wy += w * rowOf(c);
+        maxv = std::max(maxv, double(f[c]));
+        area += f[c] > kContactThreshold;
+        dsum += s.dyn[size_t(t * C + c)];
       }
-      spread = std::sqrt(spread / wsum);
-    }
-    double flux = 0;
-    if (t > 0)
+      double wsum = 0;
       for (int64_t c = 0; c < C; ++c)
-        flux += std::fabs(f[c] - f[c - C]);
-    const float vx = t > 0 ? float((cx - lastCx) * rate) : 0.0f;
-    const float vy = t > 0 ? float((cy - lastCy) * rate) : 0.0f;
-    const size_t i = size_t(t);
-    s.series[0][i] = float(sum);
-    s.series[1][i] = float(area);
-    s.series[2][i] = float(maxv);
-    s.series[3][i] = cx;
-    s.series[4][i] = cy;
-    s.series[5][i] = std::hypot(vx, vy);
-    s.series[6][i] = float(flux);
-    s.series[7][i] = float(spread);
-    s.series[8][i] = vx;
-    s.series[9][i] = vy;
-    s.dsum[i] = float(dsum);
-    s.flux[i] = float(flux);
-    lastCx = cx;
-    lastCy = cy;
+        wsum += std::max(0.0f, f[c]);
+      // With no pressure the centroid is undefined: hold the last one so motion stays 0.
+      const float cx = wsum > 0 ? float(wx / wsum) : lastCx;
+      const float cy = wsum > 0 ? float(wy / wsum) : lastCy;
+      double spread = 0;
+      if (wsum > 0) {
+        for (int64_t c = 0; c < C; ++c) {
+          const double w = std::max(0.0f, f[c]);
+          spread += w * ((colOf(c) - cx) * (colOf(c) - cx) + (rowOf(c) - cy) * (rowOf(c) - cy));
+        }
+        spread = std::sqrt(spread / wsum);
+      }
+      double flux = 0;
+      if (t > 0)
+        for (int64_t c = 0; c < C; ++c)
+          flux += std::fabs(f[c] - f[c - C]);
+      const float vx = t > 0 ? float((cx - lastCx) * rate) : 0.0f;
+      const float vy = t > 0 ? float((cy - lastCy) * rate) : 0.0f;
+      const size_t i = size_t(t);
+      s.series[0][i] = float(sum);
+      s.series[1][i] = float(area);
+      s.series[2][i] = float(maxv);
+      s.series[3][i] = cx;
+      s.series[4][i] = cy;
+      s.series[5][i] = std::hypot(vx, vy);
+      s.series[6][i] = float(flux);
+      s.series[7][i] = float(spread);
+      s.series[8][i] = vx;
+      s.series[9][i] = vy;
+      s.dsum[i] = float(dsum);
+      s.flux[i] = float(flux);
+      lastCx = cx;
+      lastCy = cy;
+    }
   }
-  float* o = out;
-  for (int k = 0; k < kSeriesCount; ++k) {
-    const auto f = signalFeatures(s.series[k].data(), T, 1, rate, options);
-    o = std::copy(f.begin(), f.end(), o);
+
+  void seriesFeatures() {
+    for (int k = 0; k < kSeriesCount; ++k) {
+      const auto f = signalFeatures(s.series[k].data(), T, 1, rate, options);
+      o = std::copy(f.begin(), f.end(), o);
+    }
   }
 
   // Taxel statistics and location.
-  std::vector<double> var(static_cast<size_t>(C)), tv(var), meanP(var), maxP(var);
-  for (int64_t c = 0; c < C; ++c) {
-    double m = 0, mx = -1e30;
-    for (int64_t t = 0; t < T; ++t) {
-      m += p[t * C + c];
-      mx = std::max(mx, double(p[t * C + c]));
-    }
-    m /= double(T);
-    double v = 0, d = 0;
-    for (int64_t t = 0; t < T; ++t) {
-      v += (p[t * C + c] - m) * (p[t * C + c] - m);
-      if (t > 0) d += std::fabs(p[t * C + c] - p[(t - 1) * C + c]);
-    }
-    var[size_t(c)] = T > 1 ? v / double(T - 1) : 0.0;
-    tv[size_t(c)] = d;
-    meanP[size_t(c)] = m;
-    maxP[size_t(c)] = mx;
-  }
-  std::vector<double> sortedVar = var;
-  std::sort(sortedVar.begin(), sortedVar.end(), std::greater<>());
-  const size_t top3 = std::min<size_t>(3, sortedVar.size());
-  *o++ = safe(sortedVar[0]);
-  *o++ =
-      safe(std::accumulate(sortedVar.begin(), sortedVar.begin() + long(top3), 0.0) / double(top3));
-  *o++ = safe(std::accumulate(var.begin(), var.end(), 0.0) / double(C));
-  *o++ = safe(*std::max_element(tv.begin(), tv.end()));
-  *o++ = safe(std::accumulate(tv.begin(), tv.end(), 0.0) / double(C));
-  *o++ = float(
-      std::count_if(meanP.begin(), meanP.end(), [](double m) { return m > kContactThreshold; }));
-  *o++ = float(
-      std::count_if(maxP.begin(), maxP.end(), [](double m) { return m > kContactThreshold; }));
-  {
-    double w = 0, x = 0, y = 0;
+  void taxelStatistics() {
+    std::vector<double> var(static_cast<size_t>(C)), tv(var), meanP(var), maxP(var);
     for (int64_t c = 0; c < C; ++c) {
-      const double m = std::max(0.0, meanP[size_t(c)]);
-      w += m;
-      x += m * colOf(c);
-      y += m * rowOf(c);
+      double m = 0, mx = -1e30;
+      for (int64_t t = 0; t < T; ++t) {
+        m += p[t * C + c];
+        mx = std::max(mx, double(p[t * C + c]));
+      }
+      m /= double(T);
+      double v = 0, d = 0;
+      for (int64_t t = 0; t < T; ++t) {
+        v += (p[t * C + c] - m) * (p[t * C + c] - m);
+        if (t > 0) d += std::fabs(p[t * C + c] - p[(t - 1) * C + c]);
+      }
+      var[size_t(c)] = T > 1 ? v / double(T - 1) : 0.0;
+      tv[size_t(c)] = d;
+      meanP[size_t(c)] = m;
+      maxP[size_t(c)] = mx;
     }
-    *o++ = w > 0 ? float(x / w) : float(shape.cols - 1) / 2;
-    *o++ = w > 0 ? float(y / w) : float(shape.rows - 1) / 2;
+    std::vector<double> sortedVar = var;
+    std::sort(sortedVar.begin(), sortedVar.end(), std::greater<>());
+    const size_t top3 = std::min<size_t>(3, sortedVar.size());
+    *o++ = safe(sortedVar[0]);
+    *o++ = safe(std::accumulate(sortedVar.begin(), sortedVar.begin() + long(top3), 0.0) /
+                double(top3));
+    *o++ = safe(std::accumulate(var.begin(), var.end(), 0.0) / double(C));
+    *o++ = safe(*std::max_element(tv.begin(), tv.end()));
+    *o++ = safe(std::accumulate(tv.begin(), tv.end(), 0.0) / double(C));
+    *o++ = float(
+        std::count_if(meanP.begin(), meanP.end(), [](double m) { return m > kContactThreshold; }));
+    *o++ = float(
+        std::count_if(maxP.begin(), maxP.end(), [](double m) { return m > kContactThreshold; }));
+    {
+      double w = 0, x = 0, y = 0;
+      for (int64_t c = 0; c < C; ++c) {
+        const double m = std::max(0.0, meanP[size_t(c)]);
+        w += m;
+        x += m * colOf(c);
+        y += m * rowOf(c);
+      }
+      *o++ = w > 0 ? float(x / w) : float(shape.cols - 1) / 2;
+      *o++ = w > 0 ? float(y / w) : float(shape.rows - 1) / 2;
+    }
   }
 
   // Relative band power.
-  for (const std::vector<float>* x : {&s.series[0], &s.flux}) {
-    powerSpectrum(*x, s);
-    double total = 0;
-    for (size_t k = 1; k < s.power.size(); ++k)
-      total += s.power[k];
-    for (int b = 0; b < kBandCount; ++b) {
-      double e = 0;
-      for (size_t k = 1; k < s.power.size(); ++k) {
-        const double hz = double(k) * rate / double(T);
-        if (hz >= kBands[b] && hz < kBands[b + 1]) e += s.power[k];
+  void bandPower() {
+    for (const std::vector<float>* x : {&s.series[0], &s.flux}) {
+      powerSpectrum(*x, s);
+      double total = 0;
+      for (size_t k = 1; k < s.power.size(); ++k)
+        total += s.power[k];
+      for (int b = 0; b < kBandCount; ++b) {
+        double e = 0;
+        for (size_t k = 1; k < s.power.size(); ++k) {
+          const double hz = double(k) * rate / double(T);
+          if (hz >= kBands[b] && hz < kBands[b + 1]) e += s.power[k];
+        }
+        *o++ = total > 0 ? float(e / total) : 0.0f;
       }
-      *o++ = total > 0 ? float(e / total) : 0.0f;
     }
   }
 
   // Level-free shape of the frame sum.
-  {
+  void sumShape() {
     const double m = mean(s.series[0]);
     const double tvSum = std::accumulate(s.series[0].begin(), s.series[0].end(), 0.0,
                                          [prev = s.series[0][0]](double acc, float v) mutable {
@@ -310,33 +324,36 @@ void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOpt
   }
 
   // Contact events: onsets of the dynamic sum above a fraction of its peak.
-  const double dmax = *std::max_element(s.dsum.begin(), s.dsum.end());
-  for (float level : kEventLevels) {
-    const double th = level * dmax;
-    int onsets = 0;
-    int64_t on = 0;
-    for (int64_t t = 0; t < T; ++t) {
-      const bool now = dmax > 0 && s.dsum[size_t(t)] > th;
-      on += now;
-      if (now && t > 0 && !(s.dsum[size_t(t - 1)] > th)) ++onsets;
+  void contactEvents() {
+    for (float level : kEventLevels) {
+      const double th = level * dmax;
+      int onsets = 0;
+      int64_t on = 0;
+      for (int64_t t = 0; t < T; ++t) {
+        const bool now = dmax > 0 && s.dsum[size_t(t)] > th;
+        on += now;
+        if (now && t > 0 && !(s.dsum[size_t(t - 1)] > th)) ++onsets;
+      }
+      const double seconds = double(T) / rate;
+      *o++ = float(onsets / seconds);
+      *o++ = float(double(on) / double(T));
+      *o++ = float(double(on) / rate / std::max(1, onsets));
     }
-    const double seconds = double(T) / rate;
-    *o++ = float(onsets / seconds);
-    *o++ = float(double(on) / double(T));
-    *o++ = float(double(on) / rate / std::max(1, onsets));
   }
 
   // Spectral centroid and autocorrelation rhythm.
-  for (const std::vector<float>* x : {&s.dsum, &s.flux}) {
-    powerSpectrum(*x, s);
-    *o++ = safe(spectralCentroid(s.power, size_t(T), rate));
-    const auto [lag, peak] = firstAcfPeak(*x, rate);
-    *o++ = float(lag);
-    *o++ = float(peak);
+  void spectralRhythm() {
+    for (const std::vector<float>* x : {&s.dsum, &s.flux}) {
+      powerSpectrum(*x, s);
+      *o++ = safe(spectralCentroid(s.power, size_t(T), rate));
+      const auto [lag, peak] = firstAcfPeak(*x, rate);
+      *o++ = float(lag);
+      *o++ = float(peak);
+    }
   }
 
   // Rhythm of the most active taxels (largest variance of the dynamic part).
-  {
+  void activeTaxelRhythm() {
     std::vector<std::pair<double, int64_t>> order;
     for (int64_t c = 0; c < C; ++c) {
       double m = 0, v = 0;
@@ -372,7 +389,7 @@ void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOpt
   }
 
   // Footprint of the moving contact: the dynamic centroid while the dynamic sum is high.
-  {
+  void contactFootprint() {
     std::vector<float> xs, ys;
     for (int64_t t = 0; t < T; ++t) {
       if (!(dmax > 0 && s.dsum[size_t(t)] > kEventLevels[0] * dmax)) continue;
@@ -408,7 +425,9 @@ void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOpt
       o += 6;
     }
   }
-  {
+
+  // Taxels whose dynamic part peaks above 30% of the largest, above 10 and above 30.
+  void dynamicTaxelCounts() {
     std::vector<float> dynMax(static_cast<size_t>(C), 0.0f);
     for (int64_t t = 0; t < T; ++t)
       for (int64_t c = 0; c < C; ++c)
@@ -419,8 +438,9 @@ void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOpt
     *o++ = float(std::count_if(dynMax.begin(), dynMax.end(), [](float v) { return v > 10.0f; }));
     *o++ = float(std::count_if(dynMax.begin(), dynMax.end(), [](float v) { return v > 30.0f; }));
   }
-  {
-    // Dynamic area per frame: taxels above 30% of that frame's largest dynamic value (+1).
+
+  // Dynamic area per frame: taxels above 30% of that frame's largest dynamic value (+1).
+  void dynamicArea() {
     std::vector<float> area(static_cast<size_t>(T)), perTaxel(area);
     for (int64_t t = 0; t < T; ++t) {
       float frameMax = 0;
@@ -439,8 +459,9 @@ void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOpt
     *o++ = float(dmax);
     *o++ = float(percentile(s.dsum, 0.9));
   }
-  {
-    // Stationarity: how much the dynamic sum's spread varies between 2-s windows.
+
+  // Stationarity: how much the dynamic sum's spread varies between 2-s windows.
+  void stationarity() {
     const int64_t w = std::max<int64_t>(2, int64_t(kStationarityWindowSeconds * rate));
     std::vector<float> sds;
     for (int64_t start = 0; start + w <= T; start += w)
@@ -449,6 +470,34 @@ void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOpt
     const double m = mean(sds);
     *o++ = sds.size() > 1 && m > 0 ? safe(sd(sds) / m) : 0.0f;
   }
+};
+
+}  // namespace
+
+void appendGridFeatures(const Trial& trial, const Study& study, const FeatureOptions& options,
+                        float* out) {
+  thread_local Scratch s;
+  const GridShape shape = gridShapeOf(study);
+  const int64_t T = trial.pressure.rows();
+  const int64_t C = trial.pressure.cols();
+  const double rate = trial.sampleRate > 0 ? trial.sampleRate : 1.0;
+  std::fill(out, out + gridFeatureCount(study, options), 0.0f);
+  if (T == 0 || C == 0) return;
+  GridTrialFeatures g{trial.pressure.data(), T, C, rate, shape, options, s, out};
+  g.removeBaseline();
+  g.frameSeries();
+  g.seriesFeatures();
+  g.taxelStatistics();
+  g.bandPower();
+  g.sumShape();
+  g.dmax = *std::max_element(s.dsum.begin(), s.dsum.end());
+  g.contactEvents();
+  g.spectralRhythm();
+  g.activeTaxelRhythm();
+  g.contactFootprint();
+  g.dynamicTaxelCounts();
+  g.dynamicArea();
+  g.stationarity();
 }
 
 }  // namespace ta
