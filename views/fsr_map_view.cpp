@@ -209,18 +209,12 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
   (void)width;
 }
 
-void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
-  const Study& study = *ctx.study;
-  const int trialIndex = std::clamp(ctx.ui->playback.trial, 0, int(study.trials.size()) - 1);
-  const Trial& trial = study.trials[trialIndex];
-  const SensorLayout& layout = study.layout;
-  const int channels = layout.channelCount();
-  const int64_t samples = trial.samples();
-  const double time = ctx.ui->playback.time;
-  const int64_t row =
-      samples > 0 ? std::clamp<int64_t>(int64_t(time * trial.sampleRate), 0, samples - 1) : 0;
+namespace {
 
-  // Header: which trial, what the forest said about it.
+// Header: which trial, what the forest said about it.
+void drawTrialHeader(const ViewContext& ctx, const Trial& trial, int trialIndex,
+                     const std::vector<int>& sampleOfTrial) {
+  const Study& study = *ctx.study;
   ImGui::PushFont(fonts().title);
   ImGui::Text("%s", trial.id.c_str());
   ImGui::PopFont();
@@ -232,7 +226,7 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
               trial.duration(), trial.sampleRate);
   ImGui::PopStyleColor();
   if (const Analysis* a = ctx.analysis.get()) {
-    const int k = sampleOfTrial_.empty() ? -1 : sampleOfTrial_[trialIndex];
+    const int k = sampleOfTrial.empty() ? -1 : sampleOfTrial[trialIndex];
     const bool hasAffect = k >= 0 && a->affectPooled && a->affectPooled->decided[k] >= 0;
     // Gesture-only studies (HAART) have a gesture recogniser and no affect recogniser.
     const bool hasGesture = k >= 0 && a->gesturePooled && a->gesturePooled->decided[k] >= 0;
@@ -253,8 +247,10 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
   } else {
     ImGui::TextDisabled("Predictions appear when training finishes.");
   }
+}
 
-  // Transport: play/pause, scrub, speed, previous/next trial.
+// Transport: play/pause, scrub, speed, previous/next trial.
+void drawTransport(const ViewContext& ctx, int trialIndex, double time, double duration) {
   const PlaybackState& pb = ctx.ui->playback;
   if (ImGui::Button(pb.playing ? "Pause" : "Play", ImVec2(64 * ctx.scale, 0)))
     ctx.commands->push(SetPlayingCommand{!pb.playing});
@@ -262,12 +258,12 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
   if (ImGui::ArrowButton("prev", ImGuiDir_Left) && trialIndex > 0)
     ctx.commands->push(SelectTrialCommand{trialIndex - 1});
   ImGui::SameLine();
-  if (ImGui::ArrowButton("next", ImGuiDir_Right) && trialIndex + 1 < int(study.trials.size()))
+  if (ImGui::ArrowButton("next", ImGuiDir_Right) && trialIndex + 1 < int(ctx.study->trials.size()))
     ctx.commands->push(SelectTrialCommand{trialIndex + 1});
   ImGui::SameLine();
   float t = float(time);
   ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 150 * ctx.scale));
-  if (ImGui::SliderFloat("##time", &t, 0.0f, float(trial.duration()), "%.2f s"))
+  if (ImGui::SliderFloat("##time", &t, 0.0f, float(duration), "%.2f s"))
     ctx.commands->push(SetTimeCommand{double(t)});
   ImGui::SameLine();
   static const float speeds[] = {0.25f, 0.5f, 1.0f, 2.0f, 4.0f};
@@ -282,85 +278,87 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
     }
     ImGui::EndCombo();
   }
+}
 
-  // Map area.
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const float mapHeight = std::max(
-      60.0f, size.y - (origin.y - ImGui::GetWindowPos().y) + ImGui::GetStyle().WindowPadding.y);
-  const ImVec2 area(size.x, std::max(60.0f, mapHeight));
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  float minx = 1e30f, maxx = -1e30f, miny = 1e30f, maxy = -1e30f;
+// Where the body sits on screen: the sensors' extent plus a margin, scaled to fit the area
+// beside the colour bar.
+struct MapFrame {
+  float minx = 1e30f, maxx = -1e30f, miny = 1e30f, maxy = -1e30f;  // the sensors' extent
+  float spacing = 0.03f;  // typical sensor distance -> Gaussian radius and body margin
+  float margin = 0;
+  float bx0 = 0, bx1 = 0, by0 = 0, by1 = 0;  // the body's box, metres
+  float pxPerMetre = 1;
+  int texW = 8, texH = 8;
+  ImVec2 imgMin;
+
+  ImVec2 toScreen(float x, float y) const {
+    return ImVec2(imgMin.x + (x - bx0) * pxPerMetre, imgMin.y + (by1 - y) * pxPerMetre);
+  }
+};
+
+MapFrame mapFrame(const std::vector<float>& xs, const std::vector<float>& ys,
+                  const SensorLayout& layout, ImVec2 origin, ImVec2 area, float scale) {
+  const int channels = layout.channelCount();
+  MapFrame m;
   for (int i = 0; i < channels; ++i) {
-    minx = std::min(minx, layoutX_[i]), maxx = std::max(maxx, layoutX_[i]);
-    miny = std::min(miny, layoutY_[i]), maxy = std::max(maxy, layoutY_[i]);
+    m.minx = std::min(m.minx, xs[i]), m.maxx = std::max(m.maxx, xs[i]);
+    m.miny = std::min(m.miny, ys[i]), m.maxy = std::max(m.maxy, ys[i]);
   }
   const bool grid = layout.isGrid();
-  float spacing = 0.03f;  // typical sensor distance -> Gaussian radius and body margin
   if (grid && layout.gridCols > 1) {
-    spacing = (maxx - minx) / float(layout.gridCols - 1);
+    m.spacing = (m.maxx - m.minx) / float(layout.gridCols - 1);
   } else if (channels > 1) {
     std::vector<float> nearest(channels, 1e30f);
     for (int i = 0; i < channels; ++i)
       for (int j = 0; j < channels; ++j)
-        if (i != j)
-          nearest[i] = std::min(nearest[i],
-                                std::hypot(layoutX_[i] - layoutX_[j], layoutY_[i] - layoutY_[j]));
+        if (i != j) nearest[i] = std::min(nearest[i], std::hypot(xs[i] - xs[j], ys[i] - ys[j]));
     std::nth_element(nearest.begin(), nearest.begin() + channels / 2, nearest.end());
-    spacing = std::max(1e-3f, nearest[channels / 2]);
+    m.spacing = std::max(1e-3f, nearest[channels / 2]);
   }
-  if (maxx - minx < spacing) minx -= spacing, maxx += spacing;
-  if (maxy - miny < spacing) miny -= spacing, maxy += spacing;
-  const float margin = grid ? spacing * 0.5f : spacing * 1.6f;
-  const float bx0 = minx - margin, bx1 = maxx + margin, by0 = miny - margin, by1 = maxy + margin;
-  const float legendWidth = 70 * ctx.scale;
-  const float availW = std::max(40.0f, area.x - legendWidth), availH = area.y - 6 * ctx.scale;
-  const float pxPerMetre = std::min(availW / (bx1 - bx0), availH / (by1 - by0));
-  const int texW = std::max(8, int((bx1 - bx0) * pxPerMetre));
-  const int texH = std::max(8, int((by1 - by0) * pxPerMetre));
-  const ImVec2 imgMin(std::floor(origin.x + (availW - float(texW)) / 2), origin.y);
-  auto toScreen = [&](float x, float y) {
-    return ImVec2(imgMin.x + (x - bx0) * pxPerMetre, imgMin.y + (by1 - y) * pxPerMetre);
-  };
+  if (m.maxx - m.minx < m.spacing) m.minx -= m.spacing, m.maxx += m.spacing;
+  if (m.maxy - m.miny < m.spacing) m.miny -= m.spacing, m.maxy += m.spacing;
+  m.margin = grid ? m.spacing * 0.5f : m.spacing * 1.6f;
+  m.bx0 = m.minx - m.margin, m.bx1 = m.maxx + m.margin, m.by0 = m.miny - m.margin,
+  m.by1 = m.maxy + m.margin;
+  const float legendWidth = 70 * scale;
+  const float availW = std::max(40.0f, area.x - legendWidth), availH = area.y - 6 * scale;
+  m.pxPerMetre = std::min(availW / (m.bx1 - m.bx0), availH / (m.by1 - m.by0));
+  m.texW = std::max(8, int((m.bx1 - m.bx0) * m.pxPerMetre));
+  m.texH = std::max(8, int((m.by1 - m.by0) * m.pxPerMetre));
+  m.imgMin = ImVec2(std::floor(origin.x + (availW - float(m.texW)) / 2), origin.y);
+  return m;
+}
 
-  const float fullScale = layout.pressureFullScale > 0 ? layout.pressureFullScale : 1.0f;
-  const float peak = std::max(trialPeak_, fullScale * 0.05f);
+// At the on-screen resolution: the renderer evaluates the smooth field on a coarse grid and
+// only the colour map and the body mask run per pixel, so the edge is crisp and cheap.
+HeatmapRequest heatmapRequest(const MapFrame& m, bool grid) {
   HeatmapRequest req;
-  // At the on-screen resolution: the renderer evaluates the smooth field on a coarse grid and
-  // only the colour map and the body mask run per pixel, so the edge is crisp and cheap.
-  req.width = texW;
-  req.height = texH;
-  req.xmin = bx0, req.xmax = bx1, req.ymin = by0, req.ymax = by1;
-  req.bodyCentreX = (minx + maxx) / 2, req.bodyCentreY = (miny + maxy) / 2;
-  req.bodyHalfX = (maxx - minx) / 2 + margin * (grid ? 1.0f : 0.8f);
-  req.bodyHalfY = (maxy - miny) / 2 + margin * (grid ? 1.0f : 0.8f);
+  req.width = m.texW;
+  req.height = m.texH;
+  req.xmin = m.bx0, req.xmax = m.bx1, req.ymin = m.by0, req.ymax = m.by1;
+  req.bodyCentreX = (m.minx + m.maxx) / 2, req.bodyCentreY = (m.miny + m.maxy) / 2;
+  req.bodyHalfX = (m.maxx - m.minx) / 2 + m.margin * (grid ? 1.0f : 0.8f);
+  req.bodyHalfY = (m.maxy - m.miny) / 2 + m.margin * (grid ? 1.0f : 0.8f);
   req.bodyExponent = grid ? 40.0f : 2.6f;
-  req.sigma = grid ? spacing * 0.55f : spacing * 0.7f;
-  req.sensors.resize(channels);
-  for (int i = 0; i < channels; ++i) {
-    const float v = samples > 0 ? trial.pressure(row, i) : 0.0f;
-    req.sensors[i] = {layoutX_[i], layoutY_[i], std::clamp(v / peak, 0.0f, 1.0f)};
-  }
-  ImTextureID tex = ctx.heatmap ? ctx.heatmap->render(req) : nullptr;
-  if (tex) {
-    ImGui::SetCursorScreenPos(imgMin);
-    ImGui::Image(tex, ImVec2(float(texW), float(texH)), ImVec2(0, 1), ImVec2(1, 0));
-  } else {
-    ImGui::Dummy(ImVec2(float(texW), float(texH)));
-    dl->AddText(imgMin, palette::muted, "heat-map shader unavailable");
-  }
+  req.sigma = grid ? m.spacing * 0.55f : m.spacing * 0.7f;
+  return req;
+}
 
-  // Body outline (the same superellipse as the shader's mask) and, for grids, the cell lines.
-  if (grid) {
-    const float cx = spacing;
+// Body outline (the same superellipse as the shader's mask) and, for grids, the cell lines.
+void drawBodyOutline(ImDrawList* dl, const MapFrame& m, const HeatmapRequest& req,
+                     const SensorLayout& layout, float scale) {
+  if (layout.isGrid()) {
+    const float cx = m.spacing;
     for (int c = 0; c <= layout.gridCols; ++c) {
-      const float x = minx - cx / 2 + c * cx;
-      dl->AddLine(toScreen(x, by0), toScreen(x, by1), IM_COL32(120, 120, 120, 90));
+      const float x = m.minx - cx / 2 + c * cx;
+      dl->AddLine(m.toScreen(x, m.by0), m.toScreen(x, m.by1), IM_COL32(120, 120, 120, 90));
     }
     for (int r = 0; r <= layout.gridRows; ++r) {
-      const float y = miny - cx / 2 + r * cx;
-      dl->AddLine(toScreen(bx0, y), toScreen(bx1, y), IM_COL32(120, 120, 120, 90));
+      const float y = m.miny - cx / 2 + r * cx;
+      dl->AddLine(m.toScreen(m.bx0, y), m.toScreen(m.bx1, y), IM_COL32(120, 120, 120, 90));
     }
-    dl->AddRect(toScreen(bx0, by1), toScreen(bx1, by0), palette::axis, 0, 0, 1.5f * ctx.scale);
+    dl->AddRect(m.toScreen(m.bx0, m.by1), m.toScreen(m.bx1, m.by0), palette::axis, 0, 0,
+                1.5f * scale);
   } else {
     std::vector<ImVec2> outline;
     for (int k = 0; k < 96; ++k) {
@@ -371,23 +369,28 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
           req.bodyCentreX + req.bodyHalfX * float(std::copysign(std::pow(std::abs(c), e), c));
       const float y =
           req.bodyCentreY + req.bodyHalfY * float(std::copysign(std::pow(std::abs(s), e), s));
-      outline.push_back(toScreen(x, y));
+      outline.push_back(m.toScreen(x, y));
     }
     dl->AddPolyline(outline.data(), int(outline.size()), palette::axis, ImDrawFlags_Closed,
-                    1.6f * ctx.scale);
+                    1.6f * scale);
   }
-  // Sensors: small dots, the top-3 ringed and numbered; hover shows the reading.
-  const float dot = std::clamp(spacing * pxPerMetre * 0.12f, 1.5f, 4.0f * ctx.scale);
+}
+
+// Sensors: small dots, the top-3 ringed and numbered. Returns the sensor under the mouse, or -1.
+int drawSensors(ImDrawList* dl, const ViewContext& ctx, const MapFrame& m,
+                const std::vector<float>& xs, const std::vector<float>& ys,
+                const std::vector<int>& top3, int channels) {
+  const float dot = std::clamp(m.spacing * m.pxPerMetre * 0.12f, 1.5f, 4.0f * ctx.scale);
   int hoveredSensor = -1;
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   for (int i = 0; i < channels; ++i) {
-    const ImVec2 p = toScreen(layoutX_[i], layoutY_[i]);
+    const ImVec2 p = m.toScreen(xs[i], ys[i]);
     dl->AddCircleFilled(p, dot, IM_COL32(40, 40, 48, 200), 10);
     if (!ctx.screenshot && std::hypot(mouse.x - p.x, mouse.y - p.y) < std::max(dot * 2.5f, 6.0f))
       hoveredSensor = i;
   }
-  for (size_t r = 0; r < top3_.size(); ++r) {
-    const ImVec2 p = toScreen(layoutX_[top3_[r]], layoutY_[top3_[r]]);
+  for (size_t r = 0; r < top3.size(); ++r) {
+    const ImVec2 p = m.toScreen(xs[top3[r]], ys[top3[r]]);
     const float ring = std::max(dot * 3.0f, 7.0f * ctx.scale);
     dl->AddCircle(p, ring, IM_COL32(20, 90, 200, 255), 24, 2.2f * ctx.scale);
     char label[24];
@@ -395,18 +398,15 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
     dl->AddText(fonts().bold, fonts().bold->FontSize, ImVec2(p.x + ring * 0.75f, p.y - ring * 1.6f),
                 IM_COL32(20, 90, 200, 255), label);
   }
-  if (hoveredSensor >= 0 && ImGui::IsWindowHovered()) {
-    const PressureChannel& ch = layout.pressure[hoveredSensor];
-    ImGui::BeginTooltip();
-    ImGui::Text("%s (%s)", ch.name.c_str(), ch.region.c_str());
-    ImGui::Text("reading %.0f of %.0f", samples > 0 ? trial.pressure(row, hoveredSensor) : 0.0f,
-                fullScale);
-    ImGui::EndTooltip();
-  }
-  // Colour bar and the top-3 caption.
-  const ImVec2 barMin(imgMin.x + float(texW) + 14 * ctx.scale, origin.y + 10 * ctx.scale);
-  const ImVec2 barMax(barMin.x + 12 * ctx.scale,
-                      origin.y + std::min(float(texH), 200 * ctx.scale) - 4 * ctx.scale);
+  return hoveredSensor;
+}
+
+// Colour bar of the readings, beside the map.
+void drawReadingColourBar(ImDrawList* dl, const MapFrame& m, ImVec2 origin, float peak,
+                          float scale) {
+  const ImVec2 barMin(m.imgMin.x + float(m.texW) + 14 * scale, origin.y + 10 * scale);
+  const ImVec2 barMax(barMin.x + 12 * scale,
+                      origin.y + std::min(float(m.texH), 200 * scale) - 4 * scale);
   char hi[16];
   std::snprintf(hi, sizeof hi, "%.0f", peak);
   ImGui::PushFont(fonts().small);
@@ -426,6 +426,59 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
       },
       "0", hi, "reading");
   ImGui::PopFont();
+}
+
+}  // namespace
+
+void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
+  const Study& study = *ctx.study;
+  const int trialIndex = std::clamp(ctx.ui->playback.trial, 0, int(study.trials.size()) - 1);
+  const Trial& trial = study.trials[trialIndex];
+  const SensorLayout& layout = study.layout;
+  const int channels = layout.channelCount();
+  const int64_t samples = trial.samples();
+  const double time = ctx.ui->playback.time;
+  const int64_t row =
+      samples > 0 ? std::clamp<int64_t>(int64_t(time * trial.sampleRate), 0, samples - 1) : 0;
+
+  drawTrialHeader(ctx, trial, trialIndex, sampleOfTrial_);
+  drawTransport(ctx, trialIndex, time, trial.duration());
+
+  // Map area: the heat map of the current frame.
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const float mapHeight = std::max(
+      60.0f, size.y - (origin.y - ImGui::GetWindowPos().y) + ImGui::GetStyle().WindowPadding.y);
+  const ImVec2 area(size.x, std::max(60.0f, mapHeight));
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const MapFrame m = mapFrame(layoutX_, layoutY_, layout, origin, area, ctx.scale);
+  const float fullScale = layout.pressureFullScale > 0 ? layout.pressureFullScale : 1.0f;
+  const float peak = std::max(trialPeak_, fullScale * 0.05f);
+  HeatmapRequest req = heatmapRequest(m, layout.isGrid());
+  req.sensors.resize(channels);
+  for (int i = 0; i < channels; ++i) {
+    const float v = samples > 0 ? trial.pressure(row, i) : 0.0f;
+    req.sensors[i] = {layoutX_[i], layoutY_[i], std::clamp(v / peak, 0.0f, 1.0f)};
+  }
+  ImTextureID tex = ctx.heatmap ? ctx.heatmap->render(req) : nullptr;
+  if (tex) {
+    ImGui::SetCursorScreenPos(m.imgMin);
+    ImGui::Image(tex, ImVec2(float(m.texW), float(m.texH)), ImVec2(0, 1), ImVec2(1, 0));
+  } else {
+    ImGui::Dummy(ImVec2(float(m.texW), float(m.texH)));
+    dl->AddText(m.imgMin, palette::muted, "heat-map shader unavailable");
+  }
+
+  drawBodyOutline(dl, m, req, layout, ctx.scale);
+  const int hoveredSensor = drawSensors(dl, ctx, m, layoutX_, layoutY_, top3_, channels);
+  if (hoveredSensor >= 0 && ImGui::IsWindowHovered()) {
+    const PressureChannel& ch = layout.pressure[hoveredSensor];
+    ImGui::BeginTooltip();
+    ImGui::Text("%s (%s)", ch.name.c_str(), ch.region.c_str());
+    ImGui::Text("reading %.0f of %.0f", samples > 0 ? trial.pressure(row, hoveredSensor) : 0.0f,
+                fullScale);
+    ImGui::EndTooltip();
+  }
+  drawReadingColourBar(dl, m, origin, peak, ctx.scale);
   ImGui::SetCursorScreenPos(ImVec2(origin.x, origin.y + area.y));
 }
 
