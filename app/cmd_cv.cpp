@@ -18,6 +18,7 @@
 #include "core/features.hpp"
 #include "core/isa.hpp"
 #include "io/features_csv.hpp"
+#include "io/report_json.hpp"
 
 namespace ta::app {
 namespace {
@@ -135,21 +136,6 @@ Problem fromStudy(const CvArgs& a) {
   return p;
 }
 
-nlohmann::json matrixJson(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < m.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < m.cols(); ++c)
-      row.push_back(m(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
 void run(const CvArgs& a) {
   if (a.label != "emotion" && a.label != "gesture")
     throw InputError("--label", "expected emotion or gesture, got '" + a.label + "'");
@@ -208,12 +194,12 @@ void run(const CvArgs& a) {
     j["mtry"] = a.mtry;
     j["folds"] = a.folds;
     j["seed"] = a.seed;
-    j["accuracy"] = number(r.accuracy);
-    j["pooled_accuracy"] = number(r.pooledAccuracy);
+    j["accuracy"] = io::number(r.accuracy);
+    j["pooled_accuracy"] = io::number(r.pooledAccuracy);
     j["labels"] = p.classes;
-    j["confusion"] = matrixJson(r.confusion);
-    j["row_normalised"] = matrixJson(r.rowNormalised);
-    if (o.mode == CvMode::Individual) j["individual_confusion"] = matrixJson(r.rowNormalised);
+    j["confusion"] = io::matrixJson(r.confusion);
+    j["row_normalised"] = io::matrixJson(r.rowNormalised);
+    if (o.mode == CvMode::Individual) j["individual_confusion"] = io::matrixJson(r.rowNormalised);
     j["precision"] = r.precision;
     j["recall"] = r.recall;
     j["f1"] = r.f1;

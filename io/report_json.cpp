@@ -5,7 +5,6 @@
 #include "core/isa.hpp"
 
 namespace ta::io {
-namespace {
 
 using json = nlohmann::ordered_json;
 
@@ -23,6 +22,8 @@ json matrixJson(const Eigen::MatrixXd& m) {
   }
   return rows;
 }
+
+namespace {
 
 json emotionsJson(const std::vector<Emotion>& emotions) {
   json out = json::array();

@@ -12,6 +12,11 @@ namespace ta::io {
 
 inline constexpr int kReportSchemaVersion = 1;
 
+// The building blocks of every JSON result: a number, null when it is not finite (NaN or
+// infinite), and a matrix as an array of rows of such numbers.
+nlohmann::ordered_json number(double v);
+nlohmann::ordered_json matrixJson(const Eigen::MatrixXd& m);
+
 // {"LD": {...}, "LE": {...}, ...}: per-emotion expected loss of the classifier and of each
 // baseline (class_frequency, chance, worst_case) and their averages. `samples` per emotion.
 nlohmann::ordered_json lossTablesJson(const std::vector<LossTable>& tables,
