@@ -133,7 +133,7 @@ struct alignas(64) Workspace {           // one cache-line-aligned slot per work
   std::vector<int64_t> left64;
   std::vector<int32_t> nodeCount32;
   std::vector<int16_t> hist16;
-  std::vector<int16_t> rowClasses;  // small nodes: per row, its draws in its class's lane
+  std::vector<int16_t> rowClasses;  // the ranked sweep: per row, its draws in its class's lane
   std::vector<int32_t> rowDraws;
   std::vector<int32_t> binDraws;
   std::vector<uint8_t> seenCodes;  // for sweeps that do not take binDraws: 0xFF per occupied code
@@ -255,8 +255,9 @@ class TreeGrower {
       ws_.keysTemp32.resize(rows);
       ws_.left64.assign(size_t(c), 0);
       ws_.nodeCount32.assign(size_t(std::max(c, lanes_)), 0);
-      ws_.rowClasses.resize(size_t((detail::kSmallNode + 1) * lanes_));  // the last row stays 0
-      ws_.rowDraws.resize(detail::kSmallNode + 1);
+      ws_.rowClasses.resize(
+          size_t((detail::kRankedSweepMaxRows + 1) * lanes_));  // the last row stays 0
+      ws_.rowDraws.resize(detail::kRankedSweepMaxRows + 1);
       // All zero between uses (every sweep re-zeroes what its scatter wrote): set once per
       // workspace, not per tree (8-16 KB a tree is a tenth of a small per-participant tree).
       const size_t histogramSize = size_t(detail::kHistogramRows * lanes_);
@@ -305,11 +306,11 @@ class TreeGrower {
       const detail::NodeClasses node{nodeCount, n.total, n.sumSq};
       const uint32_t m = uint32_t(n.rows);
       // Presorted trees are grown only where every presorted kernel is there (presorted_).
-      if (m > uint32_t(detail::kTinyNode)) {
+      if (m > uint32_t(detail::kTinyNodeMaxRows)) {
         best = wideNodeSplit(rng, m, rows, node);
       } else if (m == 2) {
         best = twoRowSplit(rng, rows, n.total);
-      } else if (m <= uint32_t(detail::kSegmentedTinyNode)) {
+      } else if (m <= uint32_t(detail::kSegmentedTinyNodeMaxRows)) {
         best = segmentedTinySplit(rng, nullptr, nullptr, m, rows, node);
       } else {
         best = tinyNodeSplit(rng, nullptr, nullptr, m, rows, node);
@@ -801,7 +802,7 @@ class TreeGrower {
   }
 
   // The unweighted split search (core/forest_split.hpp) of the node of ws_.index[start, end):
-  // with <= 32 classes the small-node sweep (<= 32 rows, AVX2) or the histogram kernel, else a
+  // with <= 32 classes the ranked sweep (<= 32 rows, AVX2) or the histogram kernel, else a
   // sort of 32-bit keys and one sweep.
   template <int L>
   Split unweightedSplit(uint32_t start, uint32_t end, Rng& rng, const int64_t* counts,
@@ -819,10 +820,11 @@ class TreeGrower {
     const detail::NodeClasses node{nodeCount, total, sumSq};
     const bool histogramFits = L > 0 && total <= 32767;
     const bool tinyNode = histogramFits && kernels_.tinyScore[0][0] &&
-                          m <= uint32_t(detail::kTinyNode) && drawBits <= detail::kTinyNodeMaxDraws;
-    const bool smallNode =
-        !tinyNode && histogramFits && kernels_.smallSweep && m <= uint32_t(detail::kSmallNode);
-    if (smallNode) {  // each row's draws in its class's lane, for sweepSmallNodeAvx2
+                          m <= uint32_t(detail::kTinyNodeMaxRows) &&
+                          drawBits <= detail::kTinyNodeMaxDraws;
+    const bool rankedNode = !tinyNode && histogramFits && kernels_.rankedSweep &&
+                            m <= uint32_t(detail::kRankedSweepMaxRows);
+    if (rankedNode) {  // each row's draws in its class's lane, for sweepRankedNodeAvx2
       int16_t* rows = ws_.rowClasses.data();
       std::fill(rows, rows + m * uint32_t(L), int16_t(0));
       for (uint32_t q = 0; q < m; ++q) {
@@ -831,7 +833,7 @@ class TreeGrower {
         rows[q * uint32_t(L) + (e >> detail::kKeyClassShift)] = int16_t(e & detail::kKeyDrawsMask);
       }
     }
-    if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNode) && kernels_.segmentScore[0][0])
+    if (tinyNode && m <= uint32_t(detail::kSegmentedTinyNodeMaxRows) && kernels_.segmentScore[0][0])
       return segmentedTinySplit(rng, idx, classDraws, m, detail::LocalRows{}, node);
     if (tinyNode) return tinyNodeSplit(rng, idx, classDraws, m, detail::LocalRows{}, node);
     uint32_t* keys = ws_.keys32.data();
@@ -841,12 +843,12 @@ class TreeGrower {
       const int bins = d.binCount[size_t(f)];
       if (bins < 2) continue;
       detail::Boundary found;
-      if (smallNode) {
-        uint16_t smallKeys[detail::kSmallNode];
+      if (rankedNode) {
+        uint16_t rankedKeys[detail::kRankedSweepMaxRows];
         for (uint32_t q = 0; q < m; ++q)
-          smallKeys[q] = uint16_t(col[idx[q]] << 8 | q);
-        found = kernels_.smallSweep(smallKeys, int(m), ws_.rowClasses.data(), ws_.rowDraws.data(),
-                                    node, best.score);
+          rankedKeys[q] = uint16_t(col[idx[q]] << 8 | q);
+        found = kernels_.rankedSweep(rankedKeys, int(m), ws_.rowClasses.data(), ws_.rowDraws.data(),
+                                     node, best.score);
       } else if (histogramFits) {
         int16_t* hist = ws_.hist16.data();
         int32_t* binDraws = ws_.binDraws.data();
@@ -1054,12 +1056,13 @@ class TreeGrower {
     return lanes == 16 ? &detail::sweepHistogram<16> : &detail::sweepHistogram<32>;
   }
 
-  using SmallNodeKernel = detail::Boundary (*)(const uint16_t*, int, const int16_t*, const int32_t*,
-                                               const detail::NodeClasses&, double);
-  static SmallNodeKernel smallNodeKernel(int lanes) {
+  using RankedSweepKernel = detail::Boundary (*)(const uint16_t*, int, const int16_t*,
+                                                 const int32_t*, const detail::NodeClasses&,
+                                                 double);
+  static RankedSweepKernel rankedSweepKernel(int lanes) {
 #if defined(TA_HAVE_AVX2_KERNEL)
     if (detail::cpuHasAvx2() && lanes > 0)
-      return lanes == 16 ? &detail::sweepSmallNodeAvx2<16> : &detail::sweepSmallNodeAvx2<32>;
+      return lanes == 16 ? &detail::sweepRankedNodeAvx2<16> : &detail::sweepRankedNodeAvx2<32>;
 #endif
     (void)lanes;
     return nullptr;
@@ -1122,7 +1125,7 @@ class TreeGrower {
     return nullptr;
   }
   // The wide kernels by the most rows they take: a node takes the first that fits it.
-  static constexpr int kWideKernelRows[3] = {80, 96, detail::kWideNode};
+  static constexpr int kWideKernelRows[3] = {80, 96, detail::kWideNodeLanes};
   static std::array<WideKernel, 3> presortedWideKernels(int lanes) {
     return {presortedWideKernel<kWideKernelRows[0]>(lanes),
             presortedWideKernel<kWideKernelRows[1]>(lanes),
@@ -1208,10 +1211,10 @@ class TreeGrower {
  public:
   struct Kernels {
     HistogramKernel sweep;
-    bool sweepTakesDraws;        // the sweep reads binDraws (all but sweepHistogramAvx512)
-    SmallNodeKernel smallSweep;  // null: no AVX2, small nodes take the histogram
+    bool sweepTakesDraws;           // the sweep reads binDraws (all but sweepHistogramAvx512)
+    RankedSweepKernel rankedSweep;  // null: no AVX2, those nodes take the histogram
     // [nodes of up to 16, 32, 64, 48 rows][scoring 1 to kTinyBatch candidates at once (48, 64
-    // rows: up to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the small-node sweep or
+    // rows: up to kWideTinyBatch)]; null: no AVX-512, tiny nodes take the ranked sweep or
     // histogram.
     TinyNodeKernel tinyScore[4][kTinyBatch];
     // The same for presorted trees; null: not this CPU (cpuHasAvx512Presorted).
@@ -1254,7 +1257,7 @@ TreeGrower::Kernels TreeGrower::kernelsFor(const TrainContext& ctx) {
 #endif
   return {sweep,
           sweepTakesDraws,
-          smallNodeKernel(l),
+          rankedSweepKernel(l),
           {{tinyNodeKernel<1, 16>(l), tinyNodeKernel<2, 16>(l), tinyNodeKernel<3, 16>(l),
             tinyNodeKernel<4, 16>(l), tinyNodeKernel<5, 16>(l), tinyNodeKernel<6, 16>(l),
             tinyNodeKernel<7, 16>(l)},

@@ -13,7 +13,7 @@
 // - sweepHistogram(Avx2): the node's draws per (code, class) in int16 lanes; one pass over the
 //   occupied codes with the left counts in SIMD registers (two pmaddwd give sum l^2 and
 //   sum l*n). Nodes of more than 32 rows.
-// - sweepSmallNodeAvx2: nodes of at most 32 rows, ranked by code and swept row by row.
+// - sweepRankedNodeAvx2: nodes of at most 32 rows, ranked by code and swept row by row.
 // - scoreTinyNodeAvx512: with AVX-512, nodes of at most 64 rows (no row drawn more than 7
 //   times), sorted in 1, 2 or 4 registers; every boundary scored at once from lane-parallel prefix
 //   sums, several candidate columns per call. scoreSegmentedTinyNodeAvx512: the same for nodes of
@@ -453,21 +453,23 @@ __attribute__((target("avx2"))) inline int listOccupiedOfSeen(uint8_t* seen, int
   return n;
 }
 
-// Nodes of at most kSmallNode rows skip the histogram: the rows are ranked by code (each key
-// compared with all others in two registers, no branch), then swept in that order, each row adding
-// its own class vector (rowClasses[q]: draws in its class's lane) to the left counts; a row is a
-// boundary when the next row's code differs. The same boundaries, integers and improves() order as
-// the histogram sweep, without scattering, listing occupied codes, or their mispredicted loops.
-constexpr int kSmallNode = 32;
+// Nodes of at most kRankedSweepMaxRows rows skip the histogram: the rows are ranked by code (each
+// key compared with all others in two registers, no branch), then swept in that order, each row
+// adding its own class vector (rowClasses[q]: draws in its class's lane) to the left counts; a row
+// is a boundary when the next row's code differs. The same boundaries, integers and improves()
+// order as the histogram sweep, without scattering, listing occupied codes, or their mispredicted
+// loops.
+constexpr int kRankedSweepMaxRows = 32;
 
-// keys[q] = code << 8 | q for q < m (m <= kSmallNode; keys has kSmallNode slots, the rest
-// ignored); rowClasses: kSmallNode + 1 vectors of L int16 lanes, row q's draws in its class's lane,
-// the last row all zero; draws[q]: row q's draws, draws[kSmallNode] = 0.
+// keys[q] = code << 8 | q for q < m (m <= kRankedSweepMaxRows; keys has kRankedSweepMaxRows slots,
+// the rest ignored); rowClasses: kRankedSweepMaxRows + 1 vectors of L int16 lanes, row q's draws in
+// its class's lane, the last row all zero; draws[q]: row q's draws, draws[kRankedSweepMaxRows] = 0.
 template <int L>
-__attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys, int m,
-                                                            const int16_t* rowClasses,
-                                                            const int32_t* draws,
-                                                            const NodeClasses& node, double floor) {
+__attribute__((target("avx2"))) Boundary sweepRankedNodeAvx2(const uint16_t* keys, int m,
+                                                             const int16_t* rowClasses,
+                                                             const int32_t* draws,
+                                                             const NodeClasses& node,
+                                                             double floor) {
   static_assert(L % 16 == 0);
   constexpr int V = L / 16;
   const __m256i lane = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
@@ -477,7 +479,7 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
   // so they never count as smaller than a row's key.
   const __m256i sign = _mm256_set1_epi16(int16_t(0x8000));
   const __m256i largest = _mm256_set1_epi16(0x7FFF);
-  alignas(32) uint16_t flipped[kSmallNode];
+  alignas(32) uint16_t flipped[kRankedSweepMaxRows];
   const __m256i k0 = _mm256_blendv_epi8(
       largest, _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys)), sign),
       _mm256_cmpgt_epi16(rows, lane));
@@ -487,29 +489,29 @@ __attribute__((target("avx2"))) Boundary sweepSmallNodeAvx2(const uint16_t* keys
       _mm256_cmpgt_epi16(rows, lane16));
   _mm256_store_si256(reinterpret_cast<__m256i*>(flipped), k0);
   _mm256_store_si256(reinterpret_cast<__m256i*>(flipped + 16), k1);
-  alignas(32) uint16_t sorted[kSmallNode + 8];
+  alignas(32) uint16_t sorted[kRankedSweepMaxRows + 8];
   // rank[i] = how many keys are smaller than key i: all 16 (or 32) ranks at once, one broadcast
   // key per step. A fixed trip count per size class: few mispredicted loop exits.
   __m256i rank0 = _mm256_setzero_si256(), rank1 = _mm256_setzero_si256();
-  const int ranked = m <= 8 ? 8 : m <= 16 ? 16 : kSmallNode;
+  const int ranked = m <= 8 ? 8 : m <= 16 ? 16 : kRankedSweepMaxRows;
   if (ranked <= 16) {
     for (int j = 0; j < ranked; ++j)
       rank0 =
           _mm256_sub_epi16(rank0, _mm256_cmpgt_epi16(k0, _mm256_set1_epi16(int16_t(flipped[j]))));
   } else {
-    for (int j = 0; j < kSmallNode; ++j) {
+    for (int j = 0; j < kRankedSweepMaxRows; ++j) {
       const __m256i k = _mm256_set1_epi16(int16_t(flipped[j]));
       rank0 = _mm256_sub_epi16(rank0, _mm256_cmpgt_epi16(k0, k));
       rank1 = _mm256_sub_epi16(rank1, _mm256_cmpgt_epi16(k1, k));
     }
   }
-  alignas(32) uint16_t rankOf[kSmallNode];
+  alignas(32) uint16_t rankOf[kRankedSweepMaxRows];
   _mm256_store_si256(reinterpret_cast<__m256i*>(rankOf), rank0);
   _mm256_store_si256(reinterpret_cast<__m256i*>(rankOf + 16), rank1);
   for (int q = 0; q < ranked; ++q)  // past m: the largest key, ranked m, under the sentinel
     sorted[rankOf[q]] = uint16_t(flipped[q] ^ 0x8000);
   for (int i = 0; i < 8; ++i)
-    sorted[m + i] = uint16_t(kSmallNode);  // code 0, the zero row: adds nothing
+    sorted[m + i] = uint16_t(kRankedSweepMaxRows);  // code 0, the zero row: adds nothing
   // Boundary after sorted row r: r + 1 < m and the next row's code differs. Bit r of `boundary`.
   const __m256i before = _mm256_set1_epi16(int16_t(m - 1));
   const __m256i s0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(sorted));
@@ -557,11 +559,11 @@ inline bool cpuHasAvx2() {
   return isaLevel() >= Isa::Avx2;
 }
 
-// Nodes of at most kTinyNode rows, none drawn more than kTinyNodeMaxDraws times, with AVX-512
-// (chosen at run time, see cpuHasAvx512): no histogram and no scattered stores; one register per
-// 16 rows of a candidate column, and B candidate columns of the node at once, their instructions
-// interleaved: one candidate is a single chain of dependent steps, too long for the CPU to
-// overlap with the next one on its own.
+// Nodes of at most kTinyNodeMaxRows rows, none drawn more than kTinyNodeMaxDraws times, with
+// AVX-512 (chosen at run time, see cpuHasAvx512): no histogram and no scattered stores; one
+// register per 16 rows of a candidate column, and B candidate columns of the node at once, their
+// instructions interleaved: one candidate is a single chain of dependent steps, too long for the
+// CPU to overlap with the next one on its own.
 // - The rows' keys code << 24 | class << 16 | draws (the code gathered from the column, the rest
 //   from classDraws) are sorted in one, two or four registers by a bitonic network.
 // - In that order, every position's left draws, sum l^2 and sum l*n are prefix sums over lanes:
@@ -576,7 +578,7 @@ inline bool cpuHasAvx2() {
 //   sequential one, also for candidates scored against an earlier floor. Of those, a call keeps
 //   only the near ties of its best (estimateScores): the same last record, in a few lanes.
 // Each column must be readable 3 bytes past every row (BinnedData pads its codes).
-constexpr int kTinyNode = 64;
+constexpr int kTinyNodeMaxRows = 64;
 constexpr uint32_t kTinyNodeMaxDraws = 7;
 
 // One candidate column's boundaries, in ascending code order (lane i: codes <= code[i] go left),
@@ -592,10 +594,10 @@ struct BoundaryScores {
   Mask beatsFloor;  // the boundary lanes that beat the floor they were scored with and can be the
                     // call's last record (estimateScores)
 };
-using TinyNodeScores = BoundaryScores<kTinyNode>;
+using TinyNodeScores = BoundaryScores<kTinyNodeMaxRows>;
 // Nodes of 65 to 127 rows of a presorted tree (scorePresortedWideNodeAvx512).
-constexpr int kWideNode = 128;
-using WideNodeScores = BoundaryScores<kWideNode>;
+constexpr int kWideNodeLanes = 128;
+using WideNodeScores = BoundaryScores<kWideNodeLanes>;
 
 inline Boundary bestTinyNodeBoundary(const TinyNodeScores& s, const NodeClasses& node,
                                      double floor) {
@@ -1389,12 +1391,12 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedTinyNodeAvx512(
 // presorted tree: a candidate's rows in order of code take two byte registers, Rows / 16 registers
 // of keys (fewer registers cost less than the pairs of registers, R^2, that sameClassIn takes
 // apart).
-template <int L, int Rows = kWideNode>
+template <int L, int Rows = kWideNodeLanes>
 __attribute__((TA_PRESORTED_TARGET)) void scorePresortedWideNodeAvx512(
     const uint8_t* order, const uint8_t* codes, const LocalRows& rows, const PresortedTree& tree,
     int m, const NodeClasses& node, double floor, WideNodeScores* out) {
   static_assert(L == 16 || L == 32);
-  static_assert(Rows > 64 && Rows <= kWideNode);
+  static_assert(Rows > 64 && Rows <= kWideNodeLanes);
   constexpr int R = (Rows + 15) / 16;
   const __m512i classOf0 = _mm512_load_si512(tree.cls), classOf1 = _mm512_load_si512(tree.cls + 64);
   const __m512i drawsOf0 = _mm512_load_si512(tree.draws);
@@ -1423,7 +1425,7 @@ __attribute__((TA_PRESORTED_TARGET)) void scorePresortedWideNodeAvx512(
 // lanes (lane l: candidate l / S, row l % S), so one register scores two or four candidates.
 // The steps of scoreTinyNodeAvx512 within segments: a sorting network of S keys, vpconflictd's
 // masks cut to the lane's segment, prefix sums restarting at each segment.
-constexpr int kSegmentedTinyNode = 8;
+constexpr int kSegmentedTinyNodeMaxRows = 8;
 
 // Boundaries of up to 16 candidates of one node; lane b * S + i: candidate b's boundary i.
 struct TinySegmentScores {

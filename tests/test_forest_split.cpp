@@ -130,21 +130,22 @@ Boundary runHistogram(const std::vector<Row>& rows, Kernel kernel, double floor 
 }
 
 #if defined(TA_HAVE_AVX2_KERNEL)
-// The small-node kernel: rows as (code << 8 | row) keys and per-row class vectors.
+// The ranked-sweep kernel: rows as (code << 8 | row) keys and per-row class vectors.
 template <int L>
-Boundary runSmall(const std::vector<Row>& rows) {
+Boundary runRanked(const std::vector<Row>& rows) {
   const int m = int(rows.size());
-  std::vector<uint16_t> keys(ta::detail::kSmallNode, 0xABCD);  // slots past m must be ignored
-  std::vector<int16_t> rowClasses(size_t((ta::detail::kSmallNode + 1) * L), 0);
-  std::vector<int32_t> draws(ta::detail::kSmallNode + 1, 0);
+  std::vector<uint16_t> keys(ta::detail::kRankedSweepMaxRows,
+                             0xABCD);  // slots past m must be ignored
+  std::vector<int16_t> rowClasses(size_t((ta::detail::kRankedSweepMaxRows + 1) * L), 0);
+  std::vector<int32_t> draws(ta::detail::kRankedSweepMaxRows + 1, 0);
   for (int q = 0; q < m; ++q) {
     keys[size_t(q)] = uint16_t(rows[size_t(q)].code << 8 | q);
     rowClasses[size_t(q * L + rows[size_t(q)].cls)] = int16_t(rows[size_t(q)].draws);
     draws[size_t(q)] = rows[size_t(q)].draws;
   }
   const Node node = nodeOf(rows, L);
-  return ta::detail::sweepSmallNodeAvx2<L>(keys.data(), m, rowClasses.data(), draws.data(),
-                                           node.classes, -1.0);
+  return ta::detail::sweepRankedNodeAvx2<L>(keys.data(), m, rowClasses.data(), draws.data(),
+                                            node.classes, -1.0);
 }
 
 // The tiny-node kernel reads each row's code from a column by row number: row q is row q here.
@@ -240,11 +241,11 @@ TEST(ForestSplit, KernelsFindTheBruteForceBoundary) {
     const Boundary want = bruteForce(rows, classes);
     expectSame(runSorted(rows, classes), want, "sorted keys", trial);
 #if defined(TA_HAVE_AVX2_KERNEL)
-    if (m <= ta::detail::kSmallNode && ta::detail::cpuHasAvx2()) {
-      if (classes <= 16) expectSame(runSmall<16>(rows), want, "small node 16", trial);
-      expectSame(runSmall<32>(rows), want, "small node 32", trial);
+    if (m <= ta::detail::kRankedSweepMaxRows && ta::detail::cpuHasAvx2()) {
+      if (classes <= 16) expectSame(runRanked<16>(rows), want, "ranked sweep 16", trial);
+      expectSame(runRanked<32>(rows), want, "ranked sweep 32", trial);
     }
-    if (m <= ta::detail::kTinyNode && ta::detail::cpuHasAvx512()) {  // draws 1..4: in range
+    if (m <= ta::detail::kTinyNodeMaxRows && ta::detail::cpuHasAvx512()) {  // draws 1..4: in range
       if (classes <= 16) expectSame(runTiny<16>(rows), want, "tiny node 16", trial);
       expectSame(runTiny<32>(rows), want, "tiny node 32", trial);
     }
@@ -367,7 +368,7 @@ TEST(ForestSplit, HistogramSweepTakesTheSequentialRecord) {
 template <int L>
 void expectBatchIsSequential(ta::Rng& rng, int trial) {
   constexpr int kMostBatch = 7;  // the forest's, for nodes of up to 16 rows; 6 for more
-  const int m = 1 + int(rng.below(uint32_t(ta::detail::kTinyNode)));
+  const int m = 1 + int(rng.below(uint32_t(ta::detail::kTinyNodeMaxRows)));
   const int batch = m <= 16 ? kMostBatch : kMostBatch - 1;
   const int classes = 2 + int(rng.below(uint32_t(L - 1)));
   const int codes = 1 + int(rng.below(trial % 3 == 0 ? 4 : 256));
@@ -395,7 +396,7 @@ void expectBatchIsSequential(ta::Rng& rng, int trial) {
     score(ta::detail::scoreTinyNodeAvx512<L, kMostBatch - 1, 64>);
   Record got{-1, -1, start};
   for (int b = 0; b < batch; ++b)
-    takeLanes(scores[b], 0, ta::detail::kTinyNode, b, got);
+    takeLanes(scores[b], 0, ta::detail::kTinyNodeMaxRows, b, got);
   expectSameRecord(got, sequentialSearch(candidates, classes, start), trial, m);
 }
 
@@ -629,7 +630,7 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   ASSERT_EQ(got.score, alone.score) << "trial " << trial;
   Record all{-1, -1, start};
   for (int b = 0; b < batched; ++b)
-    takeLanes(batch[b], 0, ta::detail::kTinyNode, b, all);
+    takeLanes(batch[b], 0, ta::detail::kTinyNodeMaxRows, b, all);
   candidates.resize(size_t(batched));
   expectSameRecord(all, sequentialSearch(candidates, classes, start), trial, m);
 }
@@ -681,7 +682,7 @@ void expectWidePresortedIsSorted(ta::Rng& rng, int trial) {
   PresortedCase t;
   makePresortedCase<2>(rng, trial, classes, codes, ta::detail::kPresortedTreeRows, t);
   const int m = int(t.nodeRows.size());
-  if (m <= ta::detail::kTinyNode) return;
+  if (m <= ta::detail::kTinyNodeMaxRows) return;
   const Node counts = nodeOf(t.column(0), L);
   double floorWanted = trial % 2 == 0 ? -1.0 : double(counts.classes.total) * 0.8;
   double floorGot = floorWanted;
@@ -695,7 +696,7 @@ void expectWidePresortedIsSorted(ta::Rng& rng, int trial) {
                                     : scoreWide<L, 128>;
     score(t, f, m, counts.classes, floorGot, &scores);
     Record got{-1, -1, floorGot};
-    takeLanes(scores, 0, ta::detail::kWideNode, 0, got);
+    takeLanes(scores, 0, ta::detail::kWideNodeLanes, 0, got);
     ASSERT_EQ(got.bin, want.bin) << "trial " << trial << " candidate " << k << ", " << m << " rows";
     ASSERT_EQ(got.score, want.score) << "trial " << trial << " candidate " << k;
     floorWanted = want.score;
