@@ -137,6 +137,121 @@ SurfacePoint anchorIn(Region region, int side, Rng& rng, double* uOut, double* p
   return surfacePoint(u, phi);
 }
 
+// One hand's path and force over the trial, by the gesture's pattern (before the envelope).
+struct HandStroke {
+  const GestureSpec& g;
+  double F, tempo, travel, duration, dt, fs, omega, jitter;
+  SurfacePoint a;     // where the hand is anchored
+  double dx, dy;      // the direction it moves in
+  double wander, ph;  // slow wandering of an oscillation; the hand's phase
+  const std::vector<float>& drift;
+  const std::vector<float>& fast;
+  int64_t T;
+  Rng& rng;
+  Contact& c;
+
+  // Resting (or vibrating) in place.
+  void rest() {
+    for (int64_t t = 0; t < T; ++t) {
+      const double time = double(t) * dt;
+      double p = 1 + g.modulation * (0.5 + 0.5 * jitter) * drift[t];
+      if (g.pattern == Pattern::Vibrate)
+        p += g.modulation * 1.5 * std::sin(omega * time + ph + 0.3 * jitter * drift[t]);
+      c.x[t] = float(a.x + 0.006 * drift[t]);
+      c.y[t] = float(a.y + 0.006 * fast[t] * 0.2);
+      c.f[t] = float(F * std::max(0.0, p));
+    }
+  }
+
+  void impulses() {
+    const double period = 1.0 / tempo;
+    double tk = rng.uniform(0, period);
+    while (tk < duration) {
+      const double width = std::max(2.5 * dt, g.duty * period * rng.lognormalFactor(0.2));
+      const double amp = std::max(0.2, 1 + 0.4 * jitter * rng.normal());
+      const double px = a.x + rng.normal(0, 0.008 + g.travel),
+                   py = a.y + rng.normal(0, 0.008 + g.travel);
+      const int64_t t0 = int64_t(std::ceil(tk * fs)),
+                    t1 = std::min<int64_t>(T, int64_t((tk + width) * fs) + 1);
+      for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
+        const double s = (double(t) * dt - tk) / width;
+        if (s < 0 || s > 1) continue;
+        c.f[t] = float(F * amp * 0.5 * (1 - std::cos(2 * kPi * s)));
+        c.x[t] = float(px);
+        c.y[t] = float(py);
+      }
+      tk += period * std::max(0.35, 1 + 0.5 * jitter * rng.normal());
+    }
+  }
+
+  void strokes() {
+    // Strokes: glide from the head end towards the tail, lift, come back, repeat.
+    const double period = 1.0 / tempo;
+    double tk = rng.uniform(0, period * 0.5);
+    while (tk < duration) {
+      const double len = travel * rng.lognormalFactor(0.2);
+      const double pass = std::max(4 * dt, g.duty * period * rng.lognormalFactor(0.15));
+      const double amp = std::max(0.2, 1 + 0.3 * jitter * rng.normal());
+      const double sx = a.x + len / 2 + rng.normal(0, 0.01), sy = a.y + rng.normal(0, 0.01);
+      const int64_t t0 = int64_t(std::ceil(tk * fs)),
+                    t1 = std::min<int64_t>(T, int64_t((tk + pass) * fs) + 1);
+      for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
+        const double s = (double(t) * dt - tk) / pass;
+        if (s < 0 || s > 1) continue;
+        const double w = 2 * s - 1;
+        c.f[t] = float(F * amp * (1 - w * w * w * w));
+        c.x[t] = float(sx - len * s * dx);
+        c.y[t] = float(sy - len * s * dy);
+      }
+      tk += period * std::max(0.5, 1 + 0.4 * jitter * rng.normal());
+    }
+  }
+
+  void oscillate() {
+    double phase = ph, wx = 0, wy = 0;
+    const double amp = travel;
+    for (int64_t t = 0; t < T; ++t) {
+      phase += omega * dt * std::max(0.2, 1 + 0.6 * jitter * fast[t]);
+      wx += wander * std::sqrt(dt) * rng.normal() - 0.2 * dt * wx;
+      wy += wander * std::sqrt(dt) * rng.normal() - 0.2 * dt * wy;
+      const double s = std::sin(phase);
+      c.x[t] = float(a.x + wx + amp * s * dx);
+      c.y[t] = float(a.y + wy + amp * s * dy);
+      const double p = 1 + g.modulation * std::sin(phase + kPi / 2) + 0.25 * jitter * drift[t];
+      c.f[t] = float(F * std::max(0.0, p));
+    }
+  }
+
+  void ramps() {
+    // Ramp up over duty*period, hold, release, rest; repeat.
+    const double period = 1.0 / tempo;
+    double tk = rng.uniform(0, period * 0.3);
+    while (tk < duration) {
+      const double P = period * std::max(0.4, 1 + 0.4 * jitter * rng.normal());
+      const double rise = std::max(2 * dt, g.duty * P), hold = 0.55 * P * (1 - g.duty),
+                   fall = 0.8 * rise;
+      const double amp = std::max(0.2, 1 + 0.3 * jitter * rng.normal());
+      const double px = a.x + rng.normal(0, 0.006), py = a.y + rng.normal(0, 0.006);
+      const int64_t t0 = int64_t(std::ceil(tk * fs)),
+                    t1 = std::min<int64_t>(T, int64_t((tk + rise + hold + fall) * fs) + 1);
+      for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
+        const double s = double(t) * dt - tk;
+        double v;
+        if (s < rise)
+          v = smoothstep(s / rise);
+        else if (s < rise + hold)
+          v = 1 + 0.1 * drift[t];
+        else
+          v = 1 - smoothstep((s - rise - hold) / fall);
+        c.f[t] = float(F * amp * std::max(0.0, v));
+        c.x[t] = float(px);
+        c.y[t] = float(py);
+      }
+      tk += P;
+    }
+  }
+};
+
 void addContacts(const GestureSpec& g, double F, double tempo, double travel, Region region,
                  double phase0, const Performance& perf, double duration, double dt, int64_t T,
                  const std::vector<float>& handsOn, Rng& rng, std::vector<Contact>& contacts) {
@@ -173,108 +288,25 @@ void addContacts(const GestureSpec& g, double F, double tempo, double travel, Re
     const double dx = std::cos(dirAngle), dy = std::sin(dirAngle);
     const double wander = (g.irregular > 0.6 ? 0.015 : 0.004) * (1 + jitter);
     const double ph = phase0 + h * 0.5;
+    HandStroke stroke{g,  F,  tempo,  travel, duration, dt,   fs, omega, jitter, a,
+                      dx, dy, wander, ph,     drift,    fast, T,  rng,   c};
     switch (g.pattern) {
       case Pattern::Rest:
-      case Pattern::Vibrate: {
-        for (int64_t t = 0; t < T; ++t) {
-          const double time = double(t) * dt;
-          double p = 1 + g.modulation * (0.5 + 0.5 * jitter) * drift[t];
-          if (g.pattern == Pattern::Vibrate)
-            p += g.modulation * 1.5 * std::sin(omega * time + ph + 0.3 * jitter * drift[t]);
-          c.x[t] = float(a.x + 0.006 * drift[t]);
-          c.y[t] = float(a.y + 0.006 * fast[t] * 0.2);
-          c.f[t] = float(F * std::max(0.0, p));
-        }
+      case Pattern::Vibrate:
+        stroke.rest();
         break;
-      }
-      case Pattern::Impulses: {
-        const double period = 1.0 / tempo;
-        double tk = rng.uniform(0, period);
-        while (tk < duration) {
-          const double width = std::max(2.5 * dt, g.duty * period * rng.lognormalFactor(0.2));
-          const double amp = std::max(0.2, 1 + 0.4 * jitter * rng.normal());
-          const double px = a.x + rng.normal(0, 0.008 + g.travel),
-                       py = a.y + rng.normal(0, 0.008 + g.travel);
-          const int64_t t0 = int64_t(std::ceil(tk * fs)),
-                        t1 = std::min<int64_t>(T, int64_t((tk + width) * fs) + 1);
-          for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
-            const double s = (double(t) * dt - tk) / width;
-            if (s < 0 || s > 1) continue;
-            c.f[t] = float(F * amp * 0.5 * (1 - std::cos(2 * kPi * s)));
-            c.x[t] = float(px);
-            c.y[t] = float(py);
-          }
-          tk += period * std::max(0.35, 1 + 0.5 * jitter * rng.normal());
-        }
+      case Pattern::Impulses:
+        stroke.impulses();
         break;
-      }
-      case Pattern::Travel: {
-        // Strokes: glide from the head end towards the tail, lift, come back, repeat.
-        const double period = 1.0 / tempo;
-        double tk = rng.uniform(0, period * 0.5);
-        while (tk < duration) {
-          const double len = travel * rng.lognormalFactor(0.2);
-          const double pass = std::max(4 * dt, g.duty * period * rng.lognormalFactor(0.15));
-          const double amp = std::max(0.2, 1 + 0.3 * jitter * rng.normal());
-          const double sx = a.x + len / 2 + rng.normal(0, 0.01), sy = a.y + rng.normal(0, 0.01);
-          const int64_t t0 = int64_t(std::ceil(tk * fs)),
-                        t1 = std::min<int64_t>(T, int64_t((tk + pass) * fs) + 1);
-          for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
-            const double s = (double(t) * dt - tk) / pass;
-            if (s < 0 || s > 1) continue;
-            const double w = 2 * s - 1;
-            c.f[t] = float(F * amp * (1 - w * w * w * w));
-            c.x[t] = float(sx - len * s * dx);
-            c.y[t] = float(sy - len * s * dy);
-          }
-          tk += period * std::max(0.5, 1 + 0.4 * jitter * rng.normal());
-        }
+      case Pattern::Travel:
+        stroke.strokes();
         break;
-      }
-      case Pattern::Oscillate: {
-        double phase = ph, wx = 0, wy = 0;
-        const double amp = travel;
-        for (int64_t t = 0; t < T; ++t) {
-          phase += omega * dt * std::max(0.2, 1 + 0.6 * jitter * fast[t]);
-          wx += wander * std::sqrt(dt) * rng.normal() - 0.2 * dt * wx;
-          wy += wander * std::sqrt(dt) * rng.normal() - 0.2 * dt * wy;
-          const double s = std::sin(phase);
-          c.x[t] = float(a.x + wx + amp * s * dx);
-          c.y[t] = float(a.y + wy + amp * s * dy);
-          const double p = 1 + g.modulation * std::sin(phase + kPi / 2) + 0.25 * jitter * drift[t];
-          c.f[t] = float(F * std::max(0.0, p));
-        }
+      case Pattern::Oscillate:
+        stroke.oscillate();
         break;
-      }
-      case Pattern::Ramps: {
-        // Ramp up over duty*period, hold, release, rest; repeat.
-        const double period = 1.0 / tempo;
-        double tk = rng.uniform(0, period * 0.3);
-        while (tk < duration) {
-          const double P = period * std::max(0.4, 1 + 0.4 * jitter * rng.normal());
-          const double rise = std::max(2 * dt, g.duty * P), hold = 0.55 * P * (1 - g.duty),
-                       fall = 0.8 * rise;
-          const double amp = std::max(0.2, 1 + 0.3 * jitter * rng.normal());
-          const double px = a.x + rng.normal(0, 0.006), py = a.y + rng.normal(0, 0.006);
-          const int64_t t0 = int64_t(std::ceil(tk * fs)),
-                        t1 = std::min<int64_t>(T, int64_t((tk + rise + hold + fall) * fs) + 1);
-          for (int64_t t = std::max<int64_t>(0, t0); t < t1; ++t) {
-            const double s = double(t) * dt - tk;
-            double v;
-            if (s < rise)
-              v = smoothstep(s / rise);
-            else if (s < rise + hold)
-              v = 1 + 0.1 * drift[t];
-            else
-              v = 1 - smoothstep((s - rise - hold) / fall);
-            c.f[t] = float(F * amp * std::max(0.0, v));
-            c.x[t] = float(px);
-            c.y[t] = float(py);
-          }
-          tk += P;
-        }
+      case Pattern::Ramps:
+        stroke.ramps();
         break;
-      }
     }
     // Hands arrive and leave; roughness (fast fluctuation); hands off during a toss flight.
     for (int64_t t = 0; t < T; ++t) {
