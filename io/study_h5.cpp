@@ -215,6 +215,126 @@ struct Writer {
   }
 };
 
+void writeRootAttributes(const Study& study, const Writer& w, hid_t file) {
+  w.attrString(file, "format", kStudyFormatName);
+  w.attrScalar<int32_t>(file, "version", H5T_STD_I32LE, H5T_NATIVE_INT32, kStudyFormatVersion);
+  w.attrString(file, "name", study.name);
+  w.attrString(file, "description", study.description);
+  w.attrString(file, "created_by", std::string("touchaffect ") + TOUCHAFFECT_VERSION);
+  w.attrScalar<double>(file, "nominal_sample_rate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                       study.nominalSampleRate);
+}
+
+void writeLayout(const Study& study, const Writer& w, hid_t file) {
+  const SensorLayout& L = study.layout;
+  const hsize_t C = hsize_t(L.channelCount());
+  Id g = w.group(file, "layout");
+  std::vector<std::string> names, regions;
+  std::vector<float> pos;
+  for (const PressureChannel& ch : L.pressure) {
+    names.push_back(ch.name);
+    regions.push_back(ch.region);
+    pos.insert(pos.end(), {ch.position.x(), ch.position.y(), ch.position.z()});
+  }
+  w.strings(g, "channel_names", names);
+  w.strings(g, "regions", regions);
+  w.array(g, "positions", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {C, 3}, pos.data());
+  w.attrScalar<int32_t>(g, "has_accelerometer", H5T_STD_I32LE, H5T_NATIVE_INT32,
+                        L.hasAccelerometer ? 1 : 0);
+  w.attrScalar<int32_t>(g, "grid_rows", H5T_STD_I32LE, H5T_NATIVE_INT32, L.gridRows);
+  w.attrScalar<int32_t>(g, "grid_cols", H5T_STD_I32LE, H5T_NATIVE_INT32, L.gridCols);
+  w.attrScalar<float>(g, "pressure_full_scale", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+                      L.pressureFullScale);
+}
+
+void writeVocabularies(const Study& study, const Writer& w, hid_t file) {
+  Id vocab = w.group(file, "vocab");
+  Id g = w.group(vocab, "emotions");
+  std::vector<std::string> names, codes;
+  std::vector<int32_t> valence, arousal;
+  for (const Emotion& e : study.emotions) {
+    names.push_back(e.name);
+    codes.push_back(e.code);
+    valence.push_back(e.valence);
+    arousal.push_back(e.arousal);
+  }
+  const hsize_t E = hsize_t(study.emotions.size());
+  w.strings(g, "names", names);
+  w.strings(g, "codes", codes);
+  w.array(g, "valence", H5T_STD_I32LE, H5T_NATIVE_INT32, {E}, valence.data());
+  w.array(g, "arousal", H5T_STD_I32LE, H5T_NATIVE_INT32, {E}, arousal.data());
+  w.attrScalar<int32_t>(g, "on_affect_grid", H5T_STD_I32LE, H5T_NATIVE_INT32,
+                        study.emotionsOnAffectGrid ? 1 : 0);
+  w.strings(vocab, "gestures", study.gestures);
+}
+
+// The trials' signals, one row per sample, each trial a run of rows (offset, length); their
+// labels and conditions.
+void writeTrials(const Study& study, const Writer& w, hid_t file) {
+  const SensorLayout& L = study.layout;
+  const hsize_t C = hsize_t(L.channelCount());
+  Id g = w.group(file, "trials");
+  const size_t N = study.trials.size();
+  std::vector<int64_t> offset(N), length(N);
+  std::vector<int32_t> participant(N), emotion(N), gesture(N);
+  std::vector<double> rate(N);
+  std::vector<std::string> ids(N);
+  std::set<std::string> keys;
+  hsize_t rows = 0;
+  for (size_t i = 0; i < N; ++i) {
+    const Trial& t = study.trials[i];
+    offset[i] = int64_t(rows);
+    length[i] = t.samples();
+    rows += hsize_t(t.samples());
+    participant[i] = t.participant;
+    emotion[i] = t.emotion;
+    gesture[i] = t.gesture;
+    rate[i] = t.sampleRate;
+    ids[i] = t.id;
+    for (const auto& kv : t.conditions)
+      keys.insert(kv.first);
+  }
+  w.signal(g, "pressure", rows, C, study.trials,
+           [](const Trial& t) -> const SignalMatrix& { return t.pressure; });
+  if (L.hasAccelerometer)
+    w.signal(g, "accel", rows, 3, study.trials,
+             [](const Trial& t) -> const SignalMatrix& { return t.accel; });
+  w.array(g, "offset", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, offset.data());
+  w.array(g, "length", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, length.data());
+  w.array(g, "participant", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, participant.data());
+  w.array(g, "emotion", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, emotion.data());
+  w.array(g, "gesture", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, gesture.data());
+  w.array(g, "sample_rate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {N}, rate.data());
+  w.strings(g, "id", ids);
+  if (!keys.empty()) {
+    const std::vector<std::string> names(keys.begin(), keys.end());
+    const size_t K = names.size();
+    std::vector<std::string> values(N * K);
+    std::vector<uint8_t> present(N * K, 0);
+    for (size_t i = 0; i < N; ++i)
+      for (size_t k = 0; k < K; ++k)
+        if (auto it = study.trials[i].conditions.find(names[k]);
+            it != study.trials[i].conditions.end()) {
+          values[i * K + k] = it->second;
+          present[i * K + k] = 1;
+        }
+    w.strings(g, "condition_names", names);
+    w.strings(g, "condition_values", values, {N, K});
+    w.array(g, "condition_present", H5T_STD_U8LE, H5T_NATIVE_UINT8, {N, K}, present.data());
+  }
+}
+
+void writeSurvey(const Study& study, const Writer& w, hid_t file) {
+  const Survey& s = study.survey;
+  if (!s.ratings.empty() || !s.gestures.empty()) {
+    Id g = w.group(file, "survey");
+    w.array(g, "ratings", H5T_STD_U8LE, H5T_NATIVE_UINT8,
+            {hsize_t(s.participants), hsize_t(s.emotions), hsize_t(s.gestures.size())},
+            s.ratings.data());
+    w.strings(g, "gestures", s.gestures);
+  }
+}
+
 // The bytes of the study's HDF5 file. HDF5 builds the file in memory (its core driver, no
 // backing store) and never touches the disk: the bytes go through writeFileAtomically like every
 // other file, so a full disk, a device or a FIFO is handled in one place, and a failed write never
@@ -232,115 +352,12 @@ std::string studyFileImage(const Study& study, const Writer& w) {
   Id fcpl = Writer::untimed(H5P_FILE_CREATE);  // the root group, too, without a time stamp
   Id file(w.check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl), "cannot create the file"),
           H5Fclose);
-  w.attrString(file, "format", kStudyFormatName);
-  w.attrScalar<int32_t>(file, "version", H5T_STD_I32LE, H5T_NATIVE_INT32, kStudyFormatVersion);
-  w.attrString(file, "name", study.name);
-  w.attrString(file, "description", study.description);
-  w.attrString(file, "created_by", std::string("touchaffect ") + TOUCHAFFECT_VERSION);
-  w.attrScalar<double>(file, "nominal_sample_rate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                       study.nominalSampleRate);
-
-  const SensorLayout& L = study.layout;
-  const hsize_t C = hsize_t(L.channelCount());
-  {
-    Id g = w.group(file, "layout");
-    std::vector<std::string> names, regions;
-    std::vector<float> pos;
-    for (const PressureChannel& ch : L.pressure) {
-      names.push_back(ch.name);
-      regions.push_back(ch.region);
-      pos.insert(pos.end(), {ch.position.x(), ch.position.y(), ch.position.z()});
-    }
-    w.strings(g, "channel_names", names);
-    w.strings(g, "regions", regions);
-    w.array(g, "positions", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {C, 3}, pos.data());
-    w.attrScalar<int32_t>(g, "has_accelerometer", H5T_STD_I32LE, H5T_NATIVE_INT32,
-                          L.hasAccelerometer ? 1 : 0);
-    w.attrScalar<int32_t>(g, "grid_rows", H5T_STD_I32LE, H5T_NATIVE_INT32, L.gridRows);
-    w.attrScalar<int32_t>(g, "grid_cols", H5T_STD_I32LE, H5T_NATIVE_INT32, L.gridCols);
-    w.attrScalar<float>(g, "pressure_full_scale", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
-                        L.pressureFullScale);
-  }
-  {
-    Id vocab = w.group(file, "vocab");
-    Id g = w.group(vocab, "emotions");
-    std::vector<std::string> names, codes;
-    std::vector<int32_t> valence, arousal;
-    for (const Emotion& e : study.emotions) {
-      names.push_back(e.name);
-      codes.push_back(e.code);
-      valence.push_back(e.valence);
-      arousal.push_back(e.arousal);
-    }
-    const hsize_t E = hsize_t(study.emotions.size());
-    w.strings(g, "names", names);
-    w.strings(g, "codes", codes);
-    w.array(g, "valence", H5T_STD_I32LE, H5T_NATIVE_INT32, {E}, valence.data());
-    w.array(g, "arousal", H5T_STD_I32LE, H5T_NATIVE_INT32, {E}, arousal.data());
-    w.attrScalar<int32_t>(g, "on_affect_grid", H5T_STD_I32LE, H5T_NATIVE_INT32,
-                          study.emotionsOnAffectGrid ? 1 : 0);
-    w.strings(vocab, "gestures", study.gestures);
-  }
+  writeRootAttributes(study, w, file);
+  writeLayout(study, w, file);
+  writeVocabularies(study, w, file);
   w.strings(file, "participants", study.participants);
-  {
-    Id g = w.group(file, "trials");
-    const size_t N = study.trials.size();
-    std::vector<int64_t> offset(N), length(N);
-    std::vector<int32_t> participant(N), emotion(N), gesture(N);
-    std::vector<double> rate(N);
-    std::vector<std::string> ids(N);
-    std::set<std::string> keys;
-    hsize_t rows = 0;
-    for (size_t i = 0; i < N; ++i) {
-      const Trial& t = study.trials[i];
-      offset[i] = int64_t(rows);
-      length[i] = t.samples();
-      rows += hsize_t(t.samples());
-      participant[i] = t.participant;
-      emotion[i] = t.emotion;
-      gesture[i] = t.gesture;
-      rate[i] = t.sampleRate;
-      ids[i] = t.id;
-      for (const auto& kv : t.conditions)
-        keys.insert(kv.first);
-    }
-    w.signal(g, "pressure", rows, C, study.trials,
-             [](const Trial& t) -> const SignalMatrix& { return t.pressure; });
-    if (L.hasAccelerometer)
-      w.signal(g, "accel", rows, 3, study.trials,
-               [](const Trial& t) -> const SignalMatrix& { return t.accel; });
-    w.array(g, "offset", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, offset.data());
-    w.array(g, "length", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, length.data());
-    w.array(g, "participant", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, participant.data());
-    w.array(g, "emotion", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, emotion.data());
-    w.array(g, "gesture", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, gesture.data());
-    w.array(g, "sample_rate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {N}, rate.data());
-    w.strings(g, "id", ids);
-    if (!keys.empty()) {
-      const std::vector<std::string> names(keys.begin(), keys.end());
-      const size_t K = names.size();
-      std::vector<std::string> values(N * K);
-      std::vector<uint8_t> present(N * K, 0);
-      for (size_t i = 0; i < N; ++i)
-        for (size_t k = 0; k < K; ++k)
-          if (auto it = study.trials[i].conditions.find(names[k]);
-              it != study.trials[i].conditions.end()) {
-            values[i * K + k] = it->second;
-            present[i * K + k] = 1;
-          }
-      w.strings(g, "condition_names", names);
-      w.strings(g, "condition_values", values, {N, K});
-      w.array(g, "condition_present", H5T_STD_U8LE, H5T_NATIVE_UINT8, {N, K}, present.data());
-    }
-  }
-  const Survey& s = study.survey;
-  if (!s.ratings.empty() || !s.gestures.empty()) {
-    Id g = w.group(file, "survey");
-    w.array(g, "ratings", H5T_STD_U8LE, H5T_NATIVE_UINT8,
-            {hsize_t(s.participants), hsize_t(s.emotions), hsize_t(s.gestures.size())},
-            s.ratings.data());
-    w.strings(g, "gestures", s.gestures);
-  }
+  writeTrials(study, w, file);
+  writeSurvey(study, w, file);
   if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("flush failed");
   const ssize_t size = H5Fget_file_image(file, nullptr, 0);
   if (size < 0) w.fail("cannot take the file's image");
