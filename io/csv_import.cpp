@@ -348,6 +348,20 @@ class ManifestImport {
   }
 
  private:
+  // The vocabulary index of a row's label in `column` ("emotion" or "gesture").
+  template <typename Entry>
+  static int resolveLabel(const CsvReader& r, int column, const std::string& what,
+                          Vocabulary<Entry>& vocabulary, const std::vector<std::string>& names) {
+    const std::string_view label = r[size_t(column)];
+    const auto index = label.empty() ? std::nullopt : vocabulary.resolve(label);
+    if (!index)
+      throw InputError(r.where(size_t(column), what),
+                       "unknown " + what + " '" + std::string(label) +
+                           "'; expected one of: " + vocabularyHint(names) +
+                           " (or import with the vocabulary derived from the labels)");
+    return *index;
+  }
+
   int participantIndex(const std::string& participant) {
     auto [pit, fresh] = participantIndex_.emplace(participant, int(study_.participants.size()));
     if (fresh) study_.participants.push_back(participant);
@@ -391,22 +405,8 @@ class ManifestImport {
         throw InputError(r.where(size_t(cParticipant), "participant"), "empty participant id");
       row.participant = participantIndex(participant);
 
-      const std::string_view emotion = r[size_t(cEmotion)];
-      const auto e = emotion.empty() ? std::nullopt : emotions_.resolve(emotion);
-      if (!e)
-        throw InputError(r.where(size_t(cEmotion), "emotion"),
-                         "unknown emotion '" + std::string(emotion) +
-                             "'; expected one of: " + vocabularyHint(emotionNames_) +
-                             " (or import with the vocabulary derived from the labels)");
-      row.emotion = *e;
-      const std::string_view gesture = r[size_t(cGesture)];
-      const auto g = gesture.empty() ? std::nullopt : gestures_.resolve(gesture);
-      if (!g)
-        throw InputError(r.where(size_t(cGesture), "gesture"),
-                         "unknown gesture '" + std::string(gesture) +
-                             "'; expected one of: " + vocabularyHint(gestureNames_) +
-                             " (or import with the vocabulary derived from the labels)");
-      row.gesture = *g;
+      row.emotion = resolveLabel(r, cEmotion, "emotion", emotions_, emotionNames_);
+      row.gesture = resolveLabel(r, cGesture, "gesture", gestures_, gestureNames_);
 
       const std::string file(r[size_t(cFile)]);
       if (file.empty()) throw InputError(r.where(size_t(cFile), "file"), "empty trial file path");

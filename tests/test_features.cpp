@@ -525,9 +525,8 @@ TEST(ExtractFeatures, OverflowingSamplesAreNamed) {
     ta::extractFeatures(study);
     ADD_FAILURE() << "no error";
   } catch (const ta::InputError& e) {
-    EXPECT_NE(
-        std::string(e.what()).find("built, trial 'loud': feature 'accy_var' is infinite"),
-        std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("built, trial 'loud': feature 'accy_var' is infinite"),
+              std::string::npos)
         << e.what();
   }
   study.trials[0].accel(7, 1) = std::numeric_limits<float>::quiet_NaN();
