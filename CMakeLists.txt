@@ -42,7 +42,7 @@ find_package(PNG REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 
 # core: the engine. Plain C++ and Eigen; no GL, no ImGui, no file formats beyond its own.
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(core STATIC ${CORE_SOURCES})
 target_include_directories(core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(core PUBLIC Eigen3::Eigen Threads::Threads)
@@ -75,7 +75,7 @@ if(TOUCHAFFECT_BUILD_APP)
   target_compile_options(views PRIVATE ${TOUCHAFFECT_WARNINGS})
 
   # app_lib: everything of the app but main(), so the tests can drive it.
-  file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
+  file(GLOB_RECURSE APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
   list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
   add_library(app_lib STATIC ${APP_SOURCES})
   target_link_libraries(app_lib PUBLIC views CLI11::CLI11 OpenGL::EGL)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <iostream>
 
-#include "app/command.hpp"
+#include "app/cli/command.hpp"
 #include "core/error.hpp"
 #include "core/isa.hpp"
 

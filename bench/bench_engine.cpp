@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/cv.hpp"
-#include "core/features.hpp"
-#include "core/forest.hpp"
+#include "core/evaluation/cv.hpp"
+#include "core/features/features.hpp"
+#include "core/forest/forest.hpp"
 #include "core/random.hpp"
-#include "core/simulator.hpp"
+#include "core/simulator/simulator.hpp"
 
 namespace {
 

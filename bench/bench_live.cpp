@@ -6,10 +6,10 @@
 
 #include <memory>
 
-#include "core/live_recognizer.hpp"
-#include "core/simulator.hpp"
-#include "core/stream_protocol.hpp"
-#include "core/virtual_robot.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/simulator/simulator.hpp"
+#include "core/live/stream_protocol.hpp"
+#include "core/live/virtual_robot.hpp"
 
 namespace ta {
 namespace {

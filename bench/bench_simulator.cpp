@@ -4,7 +4,7 @@
 // for how close the generator is to the cost of just writing its output.
 #include <benchmark/benchmark.h>
 
-#include "core/simulator.hpp"
+#include "core/simulator/simulator.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <map>
 
-#include "core/cv.hpp"
+#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"

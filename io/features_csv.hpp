@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/features.hpp"
+#include "core/features/features.hpp"
 #include "core/study.hpp"
 
 namespace ta::io {

@@ -2,7 +2,7 @@
 // A forest as a file: its versioned binary form (Forest::serialize), written atomically.
 #include <string>
 
-#include "core/forest.hpp"
+#include "core/forest/forest.hpp"
 
 namespace ta::io {
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
-#include "core/features.hpp"
+#include "core/features/features.hpp"
 #include "io/atomic_file.hpp"
 
 namespace ta::io {

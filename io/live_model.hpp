@@ -4,7 +4,7 @@
 // the feature options, in one file (format in docs/live.md).
 #include <string>
 
-#include "core/live_recognizer.hpp"
+#include "core/live/recognizer.hpp"
 
 namespace ta::io {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/losses.hpp"
+#include "core/evaluation/losses.hpp"
 
 namespace ta::io {
 

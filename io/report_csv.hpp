@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/analysis.hpp"
+#include "core/evaluation/analysis.hpp"
 
 namespace ta::io {
 

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/analysis.hpp"
-#include "core/losses.hpp"
+#include "core/evaluation/analysis.hpp"
+#include "core/evaluation/losses.hpp"
 
 namespace ta::io {
 

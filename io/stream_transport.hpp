@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/stream_protocol.hpp"
+#include "core/live/stream_protocol.hpp"
 
 namespace ta::io {
 

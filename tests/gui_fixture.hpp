@@ -7,11 +7,11 @@
 #include <cstdint>
 #include <memory>
 
-#include "core/analysis.hpp"
-#include "core/decision.hpp"
-#include "core/fusion.hpp"
-#include "core/live_recognizer.hpp"
-#include "core/losses.hpp"
+#include "core/evaluation/analysis.hpp"
+#include "core/evaluation/decision.hpp"
+#include "core/evaluation/fusion.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/evaluation/losses.hpp"
 #include "core/study.hpp"
 #include "views/live_view.hpp"
 

@@ -5,8 +5,8 @@
 #include <numeric>
 #include <vector>
 
-#include "core/live_recognizer.hpp"
-#include "core/simulator.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/simulator/simulator.hpp"
 
 namespace ta::testing {
 

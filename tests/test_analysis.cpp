@@ -7,7 +7,7 @@
 #include <random>
 #include <thread>
 
-#include "core/analysis.hpp"
+#include "core/evaluation/analysis.hpp"
 #include "core/error.hpp"
 
 namespace {

@@ -5,9 +5,9 @@
 
 #include <stdexcept>
 
-#include "app/gui_live_demo.hpp"
-#include "core/features.hpp"
-#include "core/live_recognizer.hpp"
+#include "app/gui/live_demo.hpp"
+#include "core/features/features.hpp"
+#include "core/live/recognizer.hpp"
 #include "tests/live_fixture.hpp"
 
 namespace ta {

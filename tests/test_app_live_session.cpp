@@ -6,9 +6,9 @@
 #include <chrono>
 #include <thread>
 
-#include "app/live_session.hpp"
-#include "core/live_recognizer.hpp"
-#include "core/virtual_robot.hpp"
+#include "app/live/session.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/live/virtual_robot.hpp"
 #include "io/stream_transport.hpp"
 #include "tests/live_fixture.hpp"
 

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <string>
 
-#include "app/output_check.hpp"
+#include "app/cli/output_check.hpp"
 #include "core/error.hpp"
 #include "tests/command_runner.hpp"
 

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <numeric>
 
-#include "core/cv.hpp"
-#include "core/features.hpp"
-#include "core/simulator.hpp"
+#include "core/evaluation/cv.hpp"
+#include "core/features/features.hpp"
+#include "core/simulator/simulator.hpp"
 
 namespace {
 

@@ -20,13 +20,13 @@
 #include <thread>
 #include <vector>
 
-#include "core/analysis.hpp"
-#include "core/cv.hpp"
+#include "core/evaluation/analysis.hpp"
+#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
-#include "core/features.hpp"
-#include "core/forest.hpp"
+#include "core/features/features.hpp"
+#include "core/forest/forest.hpp"
 #include "core/progress.hpp"
-#include "core/simulator.hpp"
+#include "core/simulator/simulator.hpp"
 #include "core/thread_pool.hpp"
 
 namespace ta {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-#include "core/cv.hpp"
+#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
 #include "core/random.hpp"
 

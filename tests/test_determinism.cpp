@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "core/analysis.hpp"
-#include "core/features.hpp"
-#include "core/simulator.hpp"
+#include "core/evaluation/analysis.hpp"
+#include "core/features/features.hpp"
+#include "core/simulator/simulator.hpp"
 #include "core/study.hpp"
 #include "io/csv_import.hpp"
 #include "io/haart.hpp"

@@ -10,7 +10,7 @@
 #include <numeric>
 
 #include "core/error.hpp"
-#include "core/features.hpp"
+#include "core/features/features.hpp"
 #include "core/random.hpp"
 
 namespace {

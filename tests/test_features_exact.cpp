@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "core/features.hpp"
+#include "core/features/features.hpp"
 #include "core/random.hpp"
-#include "core/simulator.hpp"
+#include "core/simulator/simulator.hpp"
 
 namespace {
 

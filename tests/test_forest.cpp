@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "core/error.hpp"
-#include "core/forest.hpp"
+#include "core/forest/forest.hpp"
 #include "core/random.hpp"
 #include "core/thread_pool.hpp"
 #include "io/forest_file.hpp"

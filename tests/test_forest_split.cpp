@@ -1,4 +1,4 @@
-// The forest's split-search kernels (core/forest_split.hpp) against a brute-force search, and the
+// The forest's split-search kernels (core/forest/split.hpp) against a brute-force search, and the
 // three split paths of Forest::train growing the same trees.
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/forest.hpp"
-#include "core/forest_binning.hpp"
-#include "core/forest_split.hpp"
+#include "core/forest/forest.hpp"
+#include "core/forest/binning.hpp"
+#include "core/forest/split.hpp"
 #include "core/random.hpp"
 
 namespace {
@@ -824,7 +824,7 @@ TEST(ForestSplit, EverySplitPathGrowsTheSameForest) {
 }
 
 // Forests of at most 128 rows grow their trees (of at most 64 distinct rows, and of more: 128
-// rows draw ~81) as presorted trees (core/forest_split.hpp): the same trees as the general search.
+// rows draw ~81) as presorted trees (core/forest/split.hpp): the same trees as the general search.
 TEST(ForestSplit, PresortedTreesAreTheTreesOfTheGeneralSearch) {
   for (int classes : {9, 26}) {
     for (int n : {20, 75, 100, 128}) {

@@ -2,9 +2,9 @@
 // checked against hand computations.
 #include <gtest/gtest.h>
 
-#include "core/decision.hpp"
+#include "core/evaluation/decision.hpp"
 #include "core/error.hpp"
-#include "core/fusion.hpp"
+#include "core/evaluation/fusion.hpp"
 
 namespace {
 

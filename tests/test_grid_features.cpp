@@ -5,8 +5,8 @@
 #include <map>
 #include <set>
 
-#include "core/features.hpp"
-#include "core/grid_features.hpp"
+#include "core/features/features.hpp"
+#include "core/features/grid_features.hpp"
 
 namespace ta {
 namespace {

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "app/platform.hpp"
+#include "app/platform/platform.hpp"
 #include "views/heatmap.hpp"
 
 namespace ta {

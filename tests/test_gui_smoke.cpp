@@ -11,7 +11,7 @@
 #include <memory>
 #include <thread>
 
-#include "app/gui.hpp"
+#include "app/gui/gui.hpp"
 #include "gui_fixture.hpp"
 
 namespace ta {

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <thread>
 
-#include "app/gui_trainer.hpp"
+#include "app/gui/trainer.hpp"
 #include "gui_fixture.hpp"
 
 namespace ta {

@@ -12,7 +12,7 @@
 #include <future>
 #include <thread>
 
-#include "app/gui.hpp"
+#include "app/gui/gui.hpp"
 #include "core/error.hpp"
 #include "gui_fixture.hpp"
 #include "io/png.hpp"

@@ -11,9 +11,9 @@
 #include <thread>
 
 #include "core/error.hpp"
-#include "core/live_recognizer.hpp"
-#include "core/simulator.hpp"
-#include "core/virtual_robot.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/simulator/simulator.hpp"
+#include "core/live/virtual_robot.hpp"
 #include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
 #include "io/stream_transport.hpp"

@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "core/cv.hpp"
+#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
-#include "core/features.hpp"
-#include "core/live_recognizer.hpp"
+#include "core/features/features.hpp"
+#include "core/live/recognizer.hpp"
 #include "core/progress.hpp"
 #include "tests/live_fixture.hpp"
 

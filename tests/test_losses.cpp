@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
-#include "core/losses.hpp"
+#include "core/evaluation/losses.hpp"
 #include "io/atomic_file.hpp"
 #include "io/loss_matrix_csv.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "core/model_selection.hpp"
+#include "core/evaluation/model_selection.hpp"
 
 namespace ta {
 namespace {

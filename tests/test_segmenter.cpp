@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/segmenter.hpp"
+#include "core/live/segmenter.hpp"
 
 namespace ta {
 namespace {

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "core/error.hpp"
-#include "core/simulator.hpp"
+#include "core/simulator/simulator.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "core/stream_protocol.hpp"
+#include "core/live/stream_protocol.hpp"
 
 namespace ta {
 namespace {

@@ -10,7 +10,7 @@
 #include <variant>
 #include <vector>
 
-#include "core/analysis.hpp"
+#include "core/evaluation/analysis.hpp"
 #include "core/study.hpp"
 
 namespace ta::views {

@@ -6,7 +6,7 @@
 #include <numeric>
 #include <string>
 
-#include "core/features.hpp"
+#include "core/features/features.hpp"
 #include "views/chart.hpp"
 #include "views/heatmap.hpp"
 #include "views/style.hpp"

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "core/live_recognizer.hpp"
-#include "core/stream_protocol.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/live/stream_protocol.hpp"
 
 namespace ta::views {
 
-// Published by app/live_session (worker thread); never mutated once published.
+// Published by app/live/session (worker thread); never mutated once published.
 struct LiveSnapshot {
   std::shared_ptr<const LiveModel> model;
   LiveEstimate estimate;

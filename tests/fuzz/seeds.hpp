@@ -8,10 +8,10 @@
 #include <string_view>
 #include <vector>
 
-#include "core/forest.hpp"
-#include "core/live_recognizer.hpp"
-#include "core/simulator.hpp"
-#include "core/stream_protocol.hpp"
+#include "core/forest/forest.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/simulator/simulator.hpp"
+#include "core/live/stream_protocol.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_import.hpp"
 #include "io/live_model.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Fuzz targets for saved models: the Random Forest file (core/forest.hpp) and the live model
+// Fuzz targets for saved models: the Random Forest file (core/forest/forest.hpp) and the live model
 // bundle (io/live_model.hpp). Both carry a checksum, which would stop nearly every mutation at
 // the first check: when bit 0 of the first input byte is set, the target recomputes the checksum
 // over the mutated bytes, so the structural checks behind it get fuzzed too.
@@ -12,9 +12,9 @@
 #include <string>
 #include <string_view>
 
-#include "core/forest.hpp"
-#include "core/live_recognizer.hpp"
-#include "core/stream_protocol.hpp"
+#include "core/forest/forest.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/live/stream_protocol.hpp"
 #include "io/live_model.hpp"
 #include "tests/fuzz/common.hpp"
 

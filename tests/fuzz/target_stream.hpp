@@ -1,5 +1,5 @@
 #pragma once
-// Fuzz targets for the live stream protocol (core/stream_protocol.hpp). The decoders must never
+// Fuzz targets for the live stream protocol (core/live/stream_protocol.hpp). The decoders must never
 // throw, never hold more than one frame's worth of bytes, deliver frames in sequence order, and
 // deliver frames that re-encode to a valid frame decoding to the same values.
 #include <cstring>
@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/stream_protocol.hpp"
+#include "core/live/stream_protocol.hpp"
 #include "tests/fuzz/common.hpp"
 
 namespace ta::fuzz {

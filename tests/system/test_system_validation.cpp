@@ -48,7 +48,7 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-// The model bundle's checksum (CRC-32, as core/stream_protocol computes it), written out here
+// The model bundle's checksum (CRC-32, as core/live/stream_protocol computes it), written out here
 // because the system tests link nothing of the product: a damaged bundle with a valid checksum.
 uint32_t crc32(const std::string& bytes) {
   static const std::array<uint32_t, 256> table = [] {

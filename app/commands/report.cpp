@@ -1,0 +1,172 @@
+// `touchaffect report [STUDY]`: the paper's whole analysis in the terminal (accuracies, the
+// confusion on the affect grid, the six expected-loss tables with baselines, near misses, gesture
+// confusions, the fusion curve), or as JSON (--json) or one CSV per table (--csv DIR).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <iostream>
+#include <thread>
+
+#include "app/cli/command.hpp"
+#include "app/cli/common_options.hpp"
+#include "app/cli/output_check.hpp"
+#include "app/cli/report_text.hpp"
+#include "app/cli/study_source.hpp"
+#include "core/evaluation/analysis.hpp"
+#include "core/error.hpp"
+#include "io/csv_reader.hpp"
+#include "io/loss_matrix_csv.hpp"
+#include "io/open_study.hpp"
+#include "io/report_csv.hpp"
+#include "io/report_json.hpp"
+
+namespace ta::app {
+namespace {
+
+struct ReportOptions {
+  std::string study;
+  int trees = 500;
+  int mtry = 0;
+  int folds = 10;
+  uint64_t seed = 1;
+  int threads = 0;
+  bool json = false;
+  std::string csvDir;
+  std::string subset = "all";
+  std::string decision = "argmax";
+  std::string decisionLoss = "LE";
+  std::vector<std::string> lossMatrices;
+  std::string priorScaling = "shift";
+  bool noIndividual = false;
+  bool quiet = false;
+};
+
+// Progress on stderr: a redrawn line on a terminal, a line per 10% otherwise (logs stay short).
+void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
+  const bool tty = isatty(fileno(stderr));
+  int lastDecile = -1;
+  const auto start = std::chrono::steady_clock::now();
+  while (done.wait_for(std::chrono::milliseconds(200)) != std::future_status::ready) {
+    if (quiet) continue;
+    const double f = progress.fraction();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (tty) {
+      const int width = 30, n = int(f * width);
+      std::fprintf(stderr, "\rtraining [%s%s] %5.1f%%  %lld/%lld trees  %.0f s",
+                   std::string(size_t(n), '#').c_str(), std::string(size_t(width - n), ' ').c_str(),
+                   100 * f, (long long)progress.done.load(), (long long)progress.total.load(), s);
+    } else if (int(f * 10) > lastDecile) {
+      lastDecile = int(f * 10);
+      std::fprintf(stderr, "training: %d%% (%.0f s)\n", lastDecile * 10, s);
+    }
+  }
+  if (tty && !quiet) std::fprintf(stderr, "\r%70s\r", "");
+}
+
+void runReport(const ReportOptions& o) {
+  checkOutputDirectory(o.csvDir, "--csv");                    // before the analysis
+  std::vector<std::string> inputs = io::studyFiles(o.study);  // none of them is written over
+  const Study study = openStudyOrDefault(o.study);
+  AnalysisOptions a;
+  a.forest.trees = o.trees;
+  a.forest.mtry = o.mtry;
+  a.forest.seed = o.seed;
+  a.forest.threads = o.threads;
+  a.features.threads = o.threads;
+  a.folds = o.folds;
+  a.seed = o.seed;
+  a.individual = !o.noIndividual;
+  a.subset = parseEmotionSubset(o.subset, study.emotions);
+  a.priorScaling = o.priorScaling == "raw" ? PriorScaling::Raw : PriorScaling::ShiftToZero;
+  if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};
+  if (!o.lossMatrices.empty() && !study.emotionsOnAffectGrid)
+    throw InputError("--loss-matrix", "the study's emotions are not the 9-emotion affect grid");
+  std::vector<std::string> takenKeys;  // the built-in losses', then the user losses' so far
+  for (const Loss& builtIn : gridLosses(study.emotions))
+    takenKeys.push_back(builtIn.key);
+  const size_t builtIns = takenKeys.size();
+  for (size_t k = 0; k < o.lossMatrices.size(); ++k) {
+    // Each extra loss: PATH or KEY=PATH.
+    std::string key = "custom" + (o.lossMatrices.size() > 1 ? std::to_string(k + 1) : "");
+    std::string path = o.lossMatrices[k];
+    if (const auto eq = path.find('='); eq != std::string::npos && eq > 0) {
+      key = path.substr(0, eq);
+      path = path.substr(eq + 1);
+    }
+    inputs.push_back(path);
+    const auto clash = std::find_if(takenKeys.begin(), takenKeys.end(), [&](const std::string& t) {
+      return io::equalsIgnoreCase(t, key);
+    });
+    if (clash != takenKeys.end())
+      throw InputError("--loss-matrix " + o.lossMatrices[k],
+                       "the key '" + key + "' is taken by " +
+                           (clash - takenKeys.begin() < std::ptrdiff_t(builtIns)
+                                ? "a built-in loss (" + *clash + ")"
+                                : "another --loss-matrix") +
+                           "; name the matrix KEY=PATH with a key of its own");
+    takenKeys.push_back(key);
+    a.extraLosses.push_back(
+        io::readLossMatrixCsv(path, {int(study.emotions.size()), true, key}, study.emotions));
+  }
+  Progress progress;
+  std::future<Analysis> result =
+      std::async(std::launch::async, [&] { return analyzeStudy(study, a, &progress); });
+  watch(progress, result, o.quiet);
+  const Analysis analysis = result.get();
+  if (o.json) {
+    std::cout << io::toText(io::analysisJson(analysis));
+  } else if (!o.csvDir.empty()) {
+    for (const auto& table : io::reportCsvTables(analysis))
+      checkNotAnInput((std::filesystem::path(o.csvDir) / table.first).string(), "--csv", inputs);
+    for (const std::string& path : io::writeReportCsv(analysis, o.csvDir))
+      std::cout << path << "\n";
+  } else {
+    std::cout << renderAnalysis(analysis);
+  }
+}
+
+CommandRegistration reg{
+    {"report",
+     "The paper's whole analysis: accuracies, affect-grid confusion, expected losses, "
+     "near misses, gesture confusions, fusion",
+     [](CLI::App& sub) {
+       auto o = std::make_shared<ReportOptions>();
+       addStudyArgument(sub, o->study);
+       addTreesOption(sub, o->trees);
+       addMtryOption(sub, o->mtry);
+       addFoldsOption(sub, o->folds);
+       addSeedOption(sub, o->seed);
+       addThreadsOption(sub, o->threads);
+       auto* json =
+           sub.add_flag("--json", o->json, "JSON (schema: docs/report.md) instead of text");
+       sub.add_option("--csv", o->csvDir, "write one CSV per table into this directory")
+           ->excludes(json);
+       sub.add_option("--subset", o->subset,
+                      "emotions to analyse: all, positive-valence, negative-valence, high-arousal, "
+                      "low-arousal, or codes like e1,e3,e9 (retrained on the subset)")
+           ->capture_default_str();
+       sub.add_option("--decision", o->decision, "decision rule for the 'chosen' decision")
+           ->check(CLI::IsMember({"argmax", "min-loss"}))
+           ->capture_default_str();
+       sub.add_option("--decision-loss", o->decisionLoss, "loss minimised by --decision min-loss")
+           ->capture_default_str();
+       sub.add_option("--loss-matrix", o->lossMatrices,
+                      "extra loss matrix CSV (9x9, rows true), as PATH or KEY=PATH; repeatable");
+       sub.add_option("--prior-scaling", o->priorScaling,
+                      "survey prior: shift (rating-1, very unlikely = 0) or raw")
+           ->check(CLI::IsMember({"shift", "raw"}))
+           ->capture_default_str();
+       sub.add_flag("--no-individual", o->noIndividual,
+                    "skip the per-participant cross-validation");
+       sub.add_flag("--quiet", o->quiet, "no progress on stderr");
+       sub.callback([o] { runReport(*o); });
+     },
+     50}};
+
+}  // namespace
+}  // namespace ta::app

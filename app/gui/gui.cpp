@@ -1,0 +1,664 @@
+#include "app/gui/gui.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <future>
+#include <iostream>
+#include <numeric>
+
+#include "app/cli/study_source.hpp"
+#include "core/error.hpp"
+#include "core/thread_pool.hpp"
+#include "io/png.hpp"
+#include "views/chart.hpp"
+#include "views/style.hpp"
+
+namespace ta::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct ViewInfo {
+  const char* name;
+  const char* title;
+};
+const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"}, {"confusion", "Confusion grid"},
+                           {"losses", "Loss charts"},   {"fusion", "Gesture fusion"},
+                           {"training", "Training"},    {"live", "Live"}};
+
+const char* titleOf(const std::string& name) {
+  for (const ViewInfo& v : kViews)
+    if (name == v.name) return v.title;
+  return name == "dashboard" ? "Dashboard" : "?";
+}
+
+// The full-screen windows: no background of their own (the platform clears to WindowBg).
+constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                                    ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                    ImGuiWindowFlags_NoBackground;
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
+}
+
+}  // namespace
+
+const std::vector<std::string>& viewNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const ViewInfo& v : kViews)
+      n.push_back(v.name);
+    return n;
+  }();
+  return names;
+}
+
+App::App(Platform& platform, std::shared_ptr<const Study> study, std::string studyError,
+         const AnalysisOptions& initial)
+    : platform_(platform), study_(std::move(study)), studyError_(std::move(studyError)) {
+  ui_.options = initial;
+  views::applyStyle(platform_.scale());
+  try {
+    heatmap_ = std::make_unique<views::HeatmapRenderer>();
+  } catch (const std::exception& e) {
+    heatmapError_ = e.what();  // the map shows the sensors without shading
+    std::cerr << "touchaffect: " << heatmapError_ << "\n";
+  }
+  commands_.setOnPush([this] { platform_.wake(); });
+  adoptStudy();
+  lastFrame_ = Clock::now();
+}
+
+void App::adoptStudy() {
+  if (!study_) return;
+  trainer_ = std::make_unique<Trainer>(study_, [this] { platform_.wake(); });
+  ui_.playback.trial = 0;
+  ui_.playback.time = 0;
+  if (!study_->trials.empty()) {  // open on the first trial's moment of peak total pressure
+    const Trial& t = study_->trials.front();
+    Eigen::Index best = 0;
+    if (t.pressure.rows() > 0 && t.pressure.cols() > 0) t.pressure.rowwise().sum().maxCoeff(&best);
+    if (t.sampleRate > 0) ui_.playback.time = double(best) / t.sampleRate;
+  }
+}
+
+void App::loadStudyAsync(std::function<Study()> load, std::string what, bool retrain) {
+  loadingWhat_ = std::move(what);
+  retrainWhenLoaded_ = retrain;
+  loadingSince_ = Clock::now();
+  loading_ = std::async(std::launch::async, [this, load = std::move(load)] {
+    struct Wake {  // wake the event loop however the load ends
+      Platform& p;
+      ~Wake() { p.wake(); }
+    } wake{platform_};
+    return std::make_shared<const Study>(load());
+  });
+}
+
+void App::pollLoading() {
+  using namespace std::chrono_literals;
+  if (!loading_.valid() || loading_.wait_for(0s) != std::future_status::ready) return;
+  try {
+    study_ = loading_.get();
+    studyError_.clear();
+  } catch (const std::exception& e) {
+    study_ = nullptr;
+    studyError_ = e.what();
+    std::cerr << "touchaffect: " << studyError_ << "\n";
+  }
+  adoptStudy();
+  if (study_ && retrainWhenLoaded_) {
+    if (previewTrees_ > 0 && previewTrees_ < ui_.options.forest.trees) {
+      AnalysisOptions preview = ui_.options;
+      preview.forest.trees = previewTrees_;
+      afterPreview_ = ui_.options;
+      trainer_->request(preview);
+    } else {
+      trainer_->request(ui_.options);
+    }
+  }
+}
+
+void App::drawLoading(const views::ViewContext& ctx) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  ImGui::Begin("TouchAffect", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  const float w = std::min(520 * ctx.scale, display.x * 0.8f);
+  ImGui::SetCursorPos(ImVec2((display.x - w) / 2, display.y * 0.38f));
+  ImGui::BeginGroup();
+  ImGui::PushFont(views::fonts().title);
+  ImGui::TextUnformatted("TouchAffect");
+  ImGui::PopFont();
+  const double t = secondsSince(loadingSince_);
+  ImGui::Text("Opening %s...", loadingWhat_.c_str());
+  // No progress is reported by the loader: a bar sweeping once a second shows it is alive.
+  char overlay[32];
+  std::snprintf(overlay, sizeof overlay, "%.1f s", t);
+  ImGui::ProgressBar(float(std::fmod(t, 1.0)), ImVec2(w, 0), overlay);
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  ImGui::TextWrapped(
+      "The analysis trains in the background once the study is open; the views "
+      "fill in as results arrive.");
+  ImGui::PopStyleColor();
+  ImGui::EndGroup();
+  views::noteMessage("Opening " + loadingWhat_);
+  ImGui::End();
+}
+
+App::~App() {
+  if (loading_.valid()) loading_.wait();  // the loader wakes the platform when done
+  commands_.setOnPush({});
+  trainer_.reset();  // joins the worker before the platform goes away
+}
+
+void App::applyCommands() {
+  for (views::Command& command : commands_.drain()) {
+    std::visit(
+        [&](auto&& c) {
+          using T = std::decay_t<decltype(c)>;
+          if constexpr (std::is_same_v<T, views::RetrainCommand>) {
+            afterPreview_.reset();  // the user's request replaces the staged one
+            ui_.options = c.options;
+            if (trainer_) trainer_->request(c.options);
+          } else if constexpr (std::is_same_v<T, views::CancelTrainingCommand>) {
+            afterPreview_.reset();
+            if (trainer_) trainer_->cancel();
+          } else if constexpr (std::is_same_v<T, views::SetAlphaCommand>) {
+            ui_.alpha = std::clamp(c.alpha, 0.0, 1.0);
+          } else if constexpr (std::is_same_v<T, views::SelectTrialCommand>) {
+            if (study_ && c.trial >= 0 && c.trial < int(study_->trials.size())) {
+              ui_.playback.trial = c.trial;
+              ui_.playback.time = 0;
+            }
+          } else if constexpr (std::is_same_v<T, views::SetTimeCommand>) {
+            ui_.playback.time = std::max(0.0, c.seconds);
+          } else if constexpr (std::is_same_v<T, views::SetPlayingCommand>) {
+            ui_.playback.playing = c.playing;
+          } else if constexpr (std::is_same_v<T, views::SetSpeedCommand>) {
+            ui_.playback.speed = std::clamp(c.speed, 0.05f, 16.0f);
+          } else if constexpr (std::is_same_v<T, views::QuitCommand>) {
+            quit_ = true;
+          } else if constexpr (std::is_same_v<T, views::SelectTabCommand>) {
+            selectTab_ = c.tab;
+          }
+        },
+        command);
+  }
+}
+
+void App::setAnalysis(std::shared_ptr<const Analysis> analysis) {
+  injected_ = std::move(analysis);
+}
+
+void App::setLive(std::shared_ptr<const views::LiveSnapshot> snapshot,
+                  std::shared_ptr<const EarlyRecognitionResult> early) {
+  injectedLive_ = std::move(snapshot);
+  injectedEarly_ = std::move(early);
+}
+
+bool App::frame(const std::string& only) {
+  views::clearMessagesShown();
+  pollLoading();
+  applyCommands();
+  if (quit_) return false;
+  if (afterPreview_ && trainer_ && !trainer_->busy()) {
+    // The preview is on screen (or failed): start the requested analysis.
+    if (trainer_->latest()) trainer_->request(*afterPreview_);
+    afterPreview_.reset();
+  }
+  const double dt = ImGui::GetIO().DeltaTime;
+  if (ui_.playback.playing && study_ && !study_->trials.empty()) {
+    const Trial& t =
+        study_->trials[std::clamp(ui_.playback.trial, 0, int(study_->trials.size()) - 1)];
+    ui_.playback.time += dt * ui_.playback.speed;
+    if (ui_.playback.time > t.duration()) ui_.playback.time = 0;  // loop the trial
+  }
+  views::ViewContext ctx;
+  ctx.study = study_;
+  ctx.studyError = studyError_;
+  ctx.analysis = injected_;
+  if (trainer_) {
+    ctx.training = trainer_->status();
+    if (auto latest = trainer_->latest()) ctx.analysis = latest;
+  }
+  if (!ctx.analysis && !injectedError_.empty() && !ctx.training.running &&
+      ctx.training.message.empty()) {
+    ctx.training.failed = true;
+    ctx.training.message = injectedError_;
+  }
+  ctx.ui = &ui_;
+  ctx.commands = &commands_;
+  ctx.heatmap = heatmap_.get();
+  ctx.scale = platform_.scale();
+  ctx.screenshot = platform_.headless();
+
+  if (loading_.valid())
+    drawLoading(ctx);
+  else if (only.empty())
+    drawInteractive(ctx);
+  else if (only == "dashboard")
+    drawDashboard(ctx);
+  else
+    drawSingle(ctx, only);
+  return !quit_;
+}
+
+void App::drawView(const views::ViewContext& ctx, const std::string& name) {
+  if (name == "fsr_map")
+    fsrMap_.draw(ctx);
+  else if (name == "confusion")
+    confusion_.draw(ctx);
+  else if (name == "losses")
+    losses_.draw(ctx);
+  else if (name == "fusion")
+    fusion_.draw(ctx);
+  else if (name == "training")
+    training_.draw(ctx);
+  else if (name == "live") {
+    if (injectedLive_)
+      liveView_.draw(injectedLive_.get(), injectedEarly_.get(), ctx.scale);
+    else
+      live_.draw(study_, ctx.scale);
+  }
+}
+
+void App::drawStatusBar(const views::ViewContext& ctx) {
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  if (ctx.training.running)
+    ImGui::Text("Training %.0f%%  (%lld / %lld trees)", 100 * ctx.training.fraction,
+                static_cast<long long>(ctx.training.treesDone),
+                static_cast<long long>(ctx.training.treesTotal));
+  else if (ctx.analysis)
+    ImGui::Text("%s  -  %d trees, %d-fold CV", ctx.analysis->studyName.c_str(),
+                ctx.analysis->options.forest.trees, ctx.analysis->options.folds);
+  else
+    ImGui::TextUnformatted(ctx.study ? "no results yet" : "no study");
+  ImGui::SameLine(ImGui::GetWindowWidth() - 260 * ctx.scale);
+  // The time a frame takes to draw (not ImGui's frame rate: an idle window sleeps between
+  // events, which would read as a low rate).
+  if (frameMs_.empty()) {
+    ImGui::Text("TouchAffect %s", TOUCHAFFECT_VERSION);
+  } else {
+    const size_t n = std::min<size_t>(30, frameMs_.size());
+    double sum = 0;
+    for (size_t i = frameMs_.size() - n; i < frameMs_.size(); ++i)
+      sum += frameMs_[i];
+    ImGui::Text("TouchAffect %s  -  frame %.1f ms", TOUCHAFFECT_VERSION, sum / double(n));
+  }
+  ImGui::PopStyleColor();
+}
+
+void App::drawInteractive(const views::ViewContext& ctx) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  ImGui::Begin("TouchAffect", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  const float status = ImGui::GetFrameHeightWithSpacing();
+  const float sidebar = std::min(340 * ctx.scale, display.x * 0.3f);
+  const float h = ImGui::GetContentRegionAvail().y - status;
+  ImGui::BeginChild("sidebar", ImVec2(sidebar, h), true);
+  drawView(ctx, "training");
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("main", ImVec2(0, h), false);
+  if (ImGui::BeginTabBar("views")) {
+    // A SelectTabCommand opens its tab once (ImGui then keeps the user's choice).
+    auto flags = [&](const char* name) {
+      return selectTab_ == name ? ImGuiTabItemFlags_SetSelected : ImGuiTabItemFlags_None;
+    };
+    for (int i = 0; i < 4; ++i) {
+      if (ImGui::BeginTabItem(kViews[i].title, nullptr, flags(kViews[i].name))) {
+        ImGui::BeginChild(kViews[i].name, ImVec2(0, 0), true);
+        drawView(ctx, kViews[i].name);
+        ImGui::EndChild();
+        ImGui::EndTabItem();
+      }
+    }
+    if (ImGui::BeginTabItem("All views", nullptr, flags("all"))) {
+      const ImVec2 avail = ImGui::GetContentRegionAvail();
+      const float spacing = ImGui::GetStyle().ItemSpacing.x;
+      const float w = (avail.x - spacing) / 2, hh = (avail.y - spacing) / 2;
+      for (int i = 0; i < 4; ++i) {
+        if (i % 2) ImGui::SameLine();
+        ImGui::BeginChild(kViews[i].name, ImVec2(w, hh), true);
+        drawView(ctx, kViews[i].name);
+        ImGui::EndChild();
+      }
+      ImGui::EndTabItem();
+    }
+    // Live mode (docs/live.md): stream frames in, recognise while the touch happens.
+    if (ImGui::BeginTabItem("Live", nullptr, flags("live"))) {
+      ImGui::BeginChild("live", ImVec2(0, 0), true);
+      drawView(ctx, "live");
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+    selectTab_.clear();
+  }
+  ImGui::EndChild();
+  drawStatusBar(ctx);
+  ImGui::End();
+}
+
+void App::drawDashboard(const views::ViewContext& ctx) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  ImGui::Begin("TouchAffect dashboard", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  const float sidebar = std::min(300 * ctx.scale, display.x * 0.25f);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  ImGui::BeginChild("training", ImVec2(sidebar, avail.y), true);
+  drawView(ctx, "training");
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginGroup();
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const ImVec2 rest = ImGui::GetContentRegionAvail();
+  const float w = (rest.x - spacing) / 2, h = (avail.y - spacing) / 2;
+  for (int i = 0; i < 4; ++i) {
+    if (i % 2) ImGui::SameLine();
+    ImGui::BeginChild(kViews[i].name, ImVec2(w, h), true, ImGuiWindowFlags_MenuBar);
+    if (ImGui::BeginMenuBar()) {
+      ImGui::PushFont(views::fonts().bold);
+      ImGui::TextUnformatted(kViews[i].title);
+      ImGui::PopFont();
+      ImGui::EndMenuBar();
+    }
+    drawView(ctx, kViews[i].name);
+    ImGui::EndChild();
+  }
+  ImGui::EndGroup();
+  ImGui::End();
+}
+
+void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(display);
+  // (PushFont around Begin would unbalance the draw lists' texture stacks: heading inside.)
+  ImGui::Begin(titleOf(name), nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  ImGui::PushFont(views::fonts().title);
+  ImGui::TextUnformatted(titleOf(name));
+  ImGui::PopFont();
+  ImGui::SameLine();
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  ImGui::TextUnformatted(ctx.study ? ctx.study->name.c_str() : "");
+  ImGui::PopStyleColor();
+  ImGui::Separator();
+  drawView(ctx, name);
+  ImGui::End();
+}
+
+void App::runLoop() {
+  lastFrame_ = Clock::now();
+  frameMs_.clear();
+  trainingFrameMs_.clear();
+  while (true) {
+    // Idle: sleep until an event (input, a command, the trainer) arrives; busy: poll.
+    const bool animating =
+        ui_.playback.playing || loading_.valid() || (trainer_ && trainer_->busy());
+    if (!platform_.beginFrame(animating ? 0.0 : 0.25)) break;
+    const auto start = Clock::now();
+    const bool training = trainer_ && trainer_->busy();
+    const bool keep = frame();
+    platform_.endFrame();
+    const double ms = 1000 * secondsSince(start);
+    frameMs_.push_back(ms);
+    if (training) trainingFrameMs_.push_back(ms);
+    if (!keep) break;
+  }
+}
+
+App::FrameStats App::frameStats() const {
+  FrameStats s;
+  s.frames = int(frameMs_.size());
+  for (double v : frameMs_)
+    s.meanMs += v, s.maxMs = std::max(s.maxMs, v);
+  if (s.frames) s.meanMs /= s.frames;
+  s.p95Ms = percentile(frameMs_, 0.95);
+  s.framesWhileTraining = int(trainingFrameMs_.size());
+  for (double v : trainingFrameMs_)
+    s.meanMsWhileTraining += v;
+  if (s.framesWhileTraining) s.meanMsWhileTraining /= s.framesWhileTraining;
+  s.p95MsWhileTraining = percentile(trainingFrameMs_, 0.95);
+  return s;
+}
+
+PlatformOptions screenshotPlatformOptions(int width, int height, float scale) {
+  PlatformOptions po;
+  po.width = width;
+  po.height = height;
+  po.scale = scale;
+  po.fixedDeltaTime = 1.0f / 60.0f;
+  return po;
+}
+
+std::vector<io::Image> renderViews(const RenderRequest& request) {
+  auto platform = createHeadlessPlatform(
+      screenshotPlatformOptions(request.width, request.height, request.scale));
+  return renderViews(*platform, request);
+}
+
+std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& request) {
+  const size_t count = request.views.size();
+  std::vector<io::Image> images(count);
+  if (request.messages) request.messages->assign(count, {});
+  App app(platform, request.study, request.studyError,
+          request.analysis ? request.analysis->options : AnalysisOptions{});
+  app.setAnalysis(request.analysis);
+  app.setAnalysisError(request.analysisError);
+  app.setLive(request.live, request.early);
+  app.commands().push(views::SetAlphaCommand{request.alpha});
+  if (request.study && !request.study->trials.empty()) {
+    const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
+    app.commands().push(views::SelectTrialCommand{trial});
+    double time = request.time;
+    if (time < 0) {  // the moment of peak total pressure shows the touch best
+      const Trial& t = request.study->trials[trial];
+      Eigen::Index best = 0;
+      if (t.pressure.rows() > 0) t.pressure.rowwise().sum().maxCoeff(&best);
+      time = t.sampleRate > 0 ? double(best) / t.sampleRate : 0.0;
+    }
+    app.commands().push(views::SetTimeCommand{time});
+  }
+  // While the live inputs are still being computed, every other view renders first (no view's
+  // pixels depend on the order).
+  bool liveAwaited = request.liveLater.valid();
+  std::vector<size_t> order(count);
+  std::iota(order.begin(), order.end(), size_t(0));
+  if (liveAwaited)
+    std::stable_partition(order.begin(), order.end(),
+                          [&](size_t i) { return request.views[i] != "live"; });
+  double renderSeconds = 0, waitSeconds = 0;
+  for (size_t i : order) {
+    const std::string& name = request.views[i];
+    if (name == "live" && liveAwaited) {
+      const auto t = Clock::now();
+      const LiveInputs& live = request.liveLater.get();
+      waitSeconds += secondsSince(t);
+      app.setLive(live.live, live.early);
+      liveAwaited = false;
+    }
+    const auto t = Clock::now();
+    // Two frames, only the second one rasterised: the first one's window focus and sizes differ
+    // (ARCHITECTURE.md). A third changed no pixel of any view (goldens, default study).
+    for (int f = 0; f < 2; ++f) {
+      platform.beginFrame(0);
+      app.frame(name);
+      if (f < 1)
+        platform.discardFrame();
+      else
+        platform.endFrame();
+    }
+    images[i] = platform.capture();
+    renderSeconds += secondsSince(t);
+    if (request.messages) (*request.messages)[i] = views::messagesShown();
+  }
+  if (request.stats) *request.stats = {renderSeconds, waitSeconds};
+  return images;
+}
+
+namespace {
+// CPU seconds of the whole process (all threads): what a step costs, whatever else the shared
+// machine runs, unlike its wall time.
+double processCpuSeconds() {
+  return double(std::clock()) / CLOCKS_PER_SEC;
+}
+}  // namespace
+
+ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
+  ScreenshotReport report;
+  const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
+  std::vector<std::string> names = options.views;
+  if (names.empty()) {
+    names = viewNames();
+    names.push_back("dashboard");
+  }
+  for (const std::string& n : names)
+    if (n != "dashboard" &&
+        std::find(viewNames().begin(), viewNames().end(), n) == viewNames().end())
+      throw InputError("--view", "unknown view '" + n +
+                                     "'; expected fsr_map, confusion, losses, fusion, training, "
+                                     "live or dashboard");
+  std::error_code ec;
+  std::filesystem::create_directories(options.outDir, ec);
+  if (!std::filesystem::is_directory(options.outDir))
+    throw std::runtime_error("cannot create the output directory " + options.outDir);
+
+  // The renderer starts at once, on its own thread: loading Mesa and LLVM and creating the EGL
+  // context (one core, ~0.2 s) overlap the study, and the views render while the live demo
+  // computes. The promises are declared after the future, so that if anything below throws they
+  // break first (the renderer stops waiting) and the future's destructor then joins the thread.
+  const PlatformOptions po =
+      screenshotPlatformOptions(options.width, options.height, options.scale);
+  RenderStats renderStats;
+  double platformSeconds = 0;
+  std::future<std::vector<io::Image>> rendering;
+  std::promise<RenderRequest> renderInputs;
+  std::promise<LiveInputs> liveInputs;
+  rendering = std::async(std::launch::async, [po, &renderStats, &platformSeconds,
+                                              inputs = renderInputs.get_future()]() mutable {
+    const auto t = Clock::now();
+    auto platform = createHeadlessPlatform(po);
+    platformSeconds = secondsSince(t);
+    RenderRequest request = inputs.get();
+    request.stats = &renderStats;
+    return renderViews(*platform, request);
+  });
+  // The renderer can only have finished early by failing (no EGL): fail before the training.
+  auto rethrowRendererFailure = [&rendering] {
+    if (rendering.wait_for(std::chrono::seconds(0)) == std::future_status::ready) rendering.get();
+  };
+
+  auto study = std::make_shared<const Study>(openStudyOrDefault(options.studyPath));
+  report.studySeconds = secondsSince(t0);
+  const double c1 = processCpuSeconds();
+  rethrowRendererFailure();
+
+  const auto t1 = Clock::now();
+  std::shared_ptr<const Analysis> analysis;
+  std::string error;
+  std::exception_ptr failure;  // rethrown once the views have shown it
+  try {
+    Progress progress;
+    if (!options.quiet)
+      std::cerr << "training " << plannedTrees(*study, options.analysis) << " trees...\n";
+    analysis = std::make_shared<const Analysis>(analyzeStudy(*study, options.analysis, &progress));
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Render anyway: the views show the reason; then the command fails with it.
+    error = e.what();
+    failure = std::current_exception();
+  }
+  report.trainSeconds = secondsSince(t1);
+  const double c2 = processCpuSeconds();
+  rethrowRendererFailure();
+
+  RenderRequest rr;
+  rr.study = study;
+  rr.analysis = analysis;
+  rr.analysisError = error;
+  rr.width = options.width;
+  rr.height = options.height;
+  rr.scale = options.scale;
+  rr.views = names;
+  // Show a trial the forest got right, of a clear touch: the first correctly classified one.
+  if (analysis && analysis->affectPooled) {
+    const CvResult& cv = *analysis->affectPooled;
+    for (size_t k = 0; k < cv.truth.size(); ++k)
+      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size()) {
+        rr.trial = analysis->sampleTrial[k];
+        break;
+      }
+  }
+  if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+  rr.liveLater = liveInputs.get_future().share();
+  const int liveTrial = rr.trial;
+  renderInputs.set_value(std::move(rr));
+
+  // The Live view: the virtual robot replays touches of a held-out participant through a live
+  // model, ending mid-touch on the trial the FSR map shows. The other views render meanwhile.
+  const auto tl = Clock::now();
+  LiveInputs live;
+  if (options.liveTrees > 0 && std::find(names.begin(), names.end(), "live") != names.end()) {
+    LiveDemoOptions lo;
+    lo.trees = options.liveTrees;
+    lo.earlyTrees = options.liveTrees;
+    lo.earlyFolds = options.earlyFolds;
+    lo.lastTrial = liveTrial;
+    lo.seed = options.analysis.forest.seed;
+    if (analysis && analysis->trialFeatures && options.analysis.features.sameFeaturesAs({}))
+      lo.features = analysis->trialFeatures;  // the live demo's features are the defaults
+    try {
+      if (!options.quiet)
+        std::cerr << "live view: training a live model and replaying touches...\n";
+      LiveDemo demo = makeLiveDemo(*study, lo);
+      live = {demo.snapshot, demo.early};
+      if (!demo.snapshot && !options.quiet)
+        std::cerr << "touchaffect: no live demo: " << demo.why << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
+    }
+  }
+  liveInputs.set_value(std::move(live));
+  report.liveSeconds = secondsSince(tl);
+
+  std::vector<io::Image> images = rendering.get();
+  report.renderSeconds = renderStats.renderSeconds;
+  report.rendererStartSeconds = platformSeconds;
+  for (const std::string& name : names)
+    report.files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
+  // zlib's compression is most of a PNG's time and each image is independent: on every core.
+  ThreadPool(options.analysis.forest.threads)
+      .parallelFor(int64_t(images.size()), [&](int64_t i, int) {
+        io::writePng(report.files[size_t(i)], images[size_t(i)]);
+      });
+  report.totalSeconds = secondsSince(t0);
+  if (!options.quiet) {
+    const double c3 = processCpuSeconds();
+    std::fprintf(stderr,
+                 "screenshot CPU (all threads): study %.2f s, training+evaluation %.2f s, live "
+                 "demo+rendering+PNG %.2f s, total %.2f s\n",
+                 c1 - c0, c2 - c1, c3 - c2, c3 - c0);
+  }
+  if (failure) std::rethrow_exception(failure);
+  return report;
+}
+
+}  // namespace ta::app

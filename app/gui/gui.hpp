@@ -1,0 +1,178 @@
+#pragma once
+// The interactive app: one main loop that applies queued commands, advances playback and draws
+// every view from the latest immutable analysis, windowed (GLFW) or headless (EGL screenshots).
+#include <chrono>
+#include <functional>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/gui/live_demo.hpp"
+#include "app/gui/trainer.hpp"
+#include "app/gui/live_panel.hpp"
+#include "app/platform/platform.hpp"
+#include "views/confusion_view.hpp"
+#include "views/context.hpp"
+#include "views/fsr_map_view.hpp"
+#include "views/fusion_view.hpp"
+#include "views/heatmap.hpp"
+#include "views/live_view.hpp"
+#include "views/loss_view.hpp"
+#include "views/training_view.hpp"
+
+namespace ta::app {
+
+// View names on the command line and in screenshot file names (NAME.png).
+const std::vector<std::string>& viewNames();  // fsr_map, confusion, losses, fusion, training, live
+
+class App {
+ public:
+  // `study` may be null (failed load: `studyError` says why; every view shows a message).
+  App(Platform& platform, std::shared_ptr<const Study> study, std::string studyError,
+      const AnalysisOptions& initial);
+  ~App();
+
+  // Loads the study on a worker thread while the window already draws (a "loading" panel with
+  // elapsed time); then trains it when `retrain`. Load errors show in every view, as at startup.
+  // `what` names the study in the loading panel.
+  void loadStudyAsync(std::function<Study()> load, std::string what, bool retrain);
+  bool loading() const { return loading_.valid(); }
+  // The first analysis after loading uses this many trees (quick results on screen), then the
+  // requested one starts; 0 or >= the requested trees: only the requested one.
+  void setPreviewTrees(int trees) { previewTrees_ = trees; }
+
+  views::CommandQueue& commands() { return commands_; }
+  Trainer* trainer() { return trainer_.get(); }
+  const views::HeatmapRenderer* heatmap() const { return heatmap_.get(); }
+  const views::UiState& ui() const { return ui_; }
+  // Shows a precomputed analysis (headless rendering) until the trainer publishes one.
+  void setAnalysis(std::shared_ptr<const Analysis> analysis);
+  // Headless rendering of a failed analysis: the views show this failure while there is none.
+  void setAnalysisError(std::string error) { injectedError_ = std::move(error); }
+  // Shows a fixed live snapshot (headless export: a replayed session) in the "live" view instead
+  // of the Live panel's own session.
+  void setLive(std::shared_ptr<const views::LiveSnapshot> snapshot,
+               std::shared_ptr<const EarlyRecognitionResult> early);
+
+  // One frame: apply commands, advance playback by the frame's time, draw. `only` = one view
+  // name filling the frame ("" = the interactive layout; "dashboard" = every view at once).
+  // Returns false when the platform asked to close or a QuitCommand arrived.
+  bool frame(const std::string& only = {});
+
+  // Windowed main loop until the window closes. Never blocks on training.
+  void runLoop();
+
+  // Frame-time statistics of the last runLoop, in milliseconds.
+  struct FrameStats {
+    int frames = 0;
+    double meanMs = 0, maxMs = 0, p95Ms = 0;
+    int framesWhileTraining = 0;
+    double meanMsWhileTraining = 0, p95MsWhileTraining = 0;
+  };
+  FrameStats frameStats() const;
+
+ private:
+  void applyCommands();
+  void adoptStudy();
+  void pollLoading();
+  void drawLoading(const views::ViewContext& ctx);
+  void drawInteractive(const views::ViewContext& ctx);
+  void drawDashboard(const views::ViewContext& ctx);
+  void drawSingle(const views::ViewContext& ctx, const std::string& name);
+  void drawView(const views::ViewContext& ctx, const std::string& name);
+  void drawStatusBar(const views::ViewContext& ctx);
+
+  Platform& platform_;
+  std::shared_ptr<const Study> study_;
+  std::string studyError_;
+  views::CommandQueue commands_;
+  views::UiState ui_;
+  std::unique_ptr<Trainer> trainer_;
+  std::shared_ptr<const Analysis> injected_;
+  std::string injectedError_;
+  std::unique_ptr<views::HeatmapRenderer> heatmap_;
+  std::string heatmapError_;
+  views::FsrMapView fsrMap_;
+  views::ConfusionView confusion_;
+  views::LossView losses_;
+  views::FusionView fusion_;
+  views::TrainingView training_;
+  LivePanel live_;            // Live mode: app/gui/live_panel.hpp
+  views::LiveView liveView_;  // draws an injected snapshot (setLive)
+  std::shared_ptr<const views::LiveSnapshot> injectedLive_;
+  std::shared_ptr<const EarlyRecognitionResult> injectedEarly_;
+  bool quit_ = false;
+  std::future<std::shared_ptr<const Study>> loading_;
+  std::string loadingWhat_;
+  bool retrainWhenLoaded_ = false;
+  int previewTrees_ = 0;
+  std::optional<AnalysisOptions> afterPreview_;  // the full analysis, requested after the preview
+  std::chrono::steady_clock::time_point loadingSince_;
+  std::string selectTab_;  // SelectTabCommand, applied in the next interactive frame
+  std::chrono::steady_clock::time_point lastFrame_;
+  std::vector<double> frameMs_, trainingFrameMs_;
+};
+
+struct ScreenshotOptions {
+  std::string studyPath;  // empty = simulated default study
+  std::string outDir;
+  int width = 1280, height = 800;
+  float scale = 1;
+  std::vector<std::string> views;  // empty = every view and the dashboard
+  AnalysisOptions analysis;
+  int liveTrees = 100;  // forests of the live view's replayed session (0: no live demo)
+  int earlyFolds = 5;   // the live view's early-recognition chart (0: none)
+  bool quiet = false;
+};
+struct ScreenshotReport {
+  std::vector<std::string> files;
+  double studySeconds = 0, trainSeconds = 0, liveSeconds = 0, totalSeconds = 0;
+  double renderSeconds = 0;         // drawing the views (beside the live demo)
+  double rendererStartSeconds = 0;  // creating the EGL context (beside the study)
+};
+// Loads or simulates the study, trains synchronously, renders each view headless and writes
+// NAME.png files (and dashboard.png) into outDir atomically. The renderer runs on a thread of its
+// own: it starts beside the study and draws the views beside the live demo.
+ScreenshotReport renderScreenshots(const ScreenshotOptions& options);
+
+// What the "live" view shows headless: a replayed session and its early-recognition chart.
+struct LiveInputs {
+  std::shared_ptr<const views::LiveSnapshot> live;      // may be null
+  std::shared_ptr<const EarlyRecognitionResult> early;  // may be null
+};
+// Where a render's time went (wall seconds), when RenderRequest::stats asks.
+struct RenderStats {
+  double renderSeconds = 0;  // drawing and reading back the frames
+  double waitSeconds = 0;    // waiting for liveLater
+};
+
+// The render part only, for a given study and analysis (golden tests, benchmarks).
+struct RenderRequest {
+  std::shared_ptr<const Study> study;
+  std::shared_ptr<const Analysis> analysis;             // may be null
+  std::shared_ptr<const views::LiveSnapshot> live;      // the "live" view's session (may be null)
+  std::shared_ptr<const EarlyRecognitionResult> early;  // its early-recognition chart (may be null)
+  // When valid, replaces live and early, which are still being computed: the views that do not
+  // show them render first, then the "live" view waits for them.
+  std::shared_future<LiveInputs> liveLater;
+  RenderStats* stats = nullptr;
+  std::string studyError;
+  std::string analysisError;  // why `analysis` is null (the analysis failed), shown by the views
+  int width = 1280, height = 800;
+  float scale = 1;
+  std::vector<std::string> views;  // names, "dashboard" allowed
+  int trial = 0;
+  double time = -1;  // < 0: the moment of peak total pressure of the trial
+  double alpha = 0.7;
+  // When set: per requested view, the messages it showed (views::messagesShown()).
+  std::vector<std::vector<std::string>>* messages = nullptr;
+};
+// The headless platform the screenshots use: that size and scale, a fixed 1/60 s per frame.
+PlatformOptions screenshotPlatformOptions(int width, int height, float scale);
+// Returns one image per requested view, in order. The first form creates a headless platform.
+std::vector<io::Image> renderViews(const RenderRequest& request);
+std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& request);
+
+}  // namespace ta::app

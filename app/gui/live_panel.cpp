@@ -1,0 +1,112 @@
+#include "app/gui/live_panel.hpp"
+
+#include <imgui.h>
+
+#include <chrono>
+
+#include "io/live_model.hpp"
+
+namespace ta::app {
+
+LivePanel::LivePanel() = default;
+LivePanel::~LivePanel() {
+  stop();
+}
+
+void LivePanel::start(std::shared_ptr<const LiveModel> model, const std::string& address) {
+  stop();
+  model_ = std::move(model);
+  session_ = std::make_unique<LiveSession>(model_, address);
+}
+
+void LivePanel::stop() {
+  session_.reset();
+}
+
+std::shared_ptr<const views::LiveSnapshot> LivePanel::snapshot() const {
+  return session_ ? session_->snapshot() : nullptr;
+}
+
+void LivePanel::poll() {
+  using namespace std::chrono_literals;
+  if (training_.valid() && training_.wait_for(0s) == std::future_status::ready) {
+    try {
+      model_ = training_.get();
+      message_ = "trained: " + model_->description;
+    } catch (const std::exception& e) {
+      message_ = std::string("training failed: ") + e.what();
+    }
+  }
+  if (earlyJob_.valid() && earlyJob_.wait_for(0s) == std::future_status::ready) {
+    try {
+      early_ = earlyJob_.get();
+    } catch (const std::exception& e) {
+      message_ = std::string("early recognition failed: ") + e.what();
+    }
+  }
+}
+
+void LivePanel::draw(const std::shared_ptr<const Study>& study, float scale) {
+  poll();
+  const bool busy = training_.valid() || earlyJob_.valid();
+  ImGui::SetNextItemWidth(260 * scale);
+  ImGui::InputText("model", modelPath_, sizeof modelPath_);
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) {
+    try {
+      model_ = std::make_shared<const LiveModel>(io::loadLiveModel(modelPath_));
+      message_ = "loaded: " + model_->description;
+    } catch (const std::exception& e) {
+      message_ = e.what();
+    }
+  }
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!study || busy);
+  if (ImGui::Button("Train on this study")) {
+    std::shared_ptr<const Study> s = study;
+    training_ = std::async(std::launch::async, [s] {
+      LiveTrainOptions o;
+      o.forest.trees = 200;
+      return std::make_shared<const LiveModel>(trainLiveModel(*s, o));
+    });
+    message_ = "training the live model (200 trees)...";
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("How early can it tell?")) {
+    std::shared_ptr<const Study> s = study;
+    earlyJob_ = std::async(std::launch::async, [s] {
+      EarlyRecognitionOptions o;
+      o.forest.trees = 100;
+      o.folds = 5;
+      return std::make_shared<const EarlyRecognitionResult>(earlyRecognition(*s, o));
+    });
+    message_ = "measuring early recognition (5-fold CV, 100 trees)...";
+  }
+  ImGui::EndDisabled();
+  ImGui::SetNextItemWidth(260 * scale);
+  ImGui::InputText("listen", address_, sizeof address_);
+  ImGui::SameLine();
+  if (!session_) {
+    ImGui::BeginDisabled(!model_);
+    if (ImGui::Button("Start")) {
+      try {
+        start(model_, address_);
+        message_.clear();
+      } catch (const std::exception& e) {
+        message_ = e.what();
+      }
+    }
+    ImGui::EndDisabled();
+  } else if (ImGui::Button("Stop")) {
+    stop();
+  }
+  if (!message_.empty()) {
+    ImGui::SameLine();
+    ImGui::TextUnformatted(message_.c_str());
+  }
+  ImGui::Separator();
+  const auto snap = snapshot();
+  view_.draw(snap.get(), early_.get(), scale);
+}
+
+}  // namespace ta::app

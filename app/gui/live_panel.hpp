@@ -1,0 +1,39 @@
+#pragma once
+// The GUI's Live mode: controls (model file or "train on this study", listening address,
+// start/stop, early-recognition chart) around views::LiveView. Hook into the app with a member
+// `LivePanel live_;` and, in a tab: `live_.draw(ctx.study, ctx.scale);` (UI thread only).
+#include <future>
+#include <memory>
+#include <string>
+
+#include "app/live/session.hpp"
+#include "core/study.hpp"
+#include "views/live_view.hpp"
+
+namespace ta::app {
+
+class LivePanel {
+ public:
+  LivePanel();
+  ~LivePanel();
+  void draw(const std::shared_ptr<const Study>& study, float scale);
+  // Starts listening with a model (for scripted use and tests); throws on a bad address.
+  void start(std::shared_ptr<const LiveModel> model, const std::string& address);
+  void stop();
+  std::shared_ptr<const views::LiveSnapshot> snapshot() const;
+
+ private:
+  void poll();
+
+  char modelPath_[512] = "";
+  char address_[128] = "udp://127.0.0.1:9750";
+  std::string message_;
+  std::shared_ptr<const LiveModel> model_;
+  std::unique_ptr<LiveSession> session_;
+  std::future<std::shared_ptr<const LiveModel>> training_;
+  std::future<std::shared_ptr<const EarlyRecognitionResult>> earlyJob_;
+  std::shared_ptr<const EarlyRecognitionResult> early_;
+  views::LiveView view_;
+};
+
+}  // namespace ta::app

@@ -1,0 +1,131 @@
+#include "app/gui/trainer.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include "core/error.hpp"
+
+namespace ta::app {
+
+Trainer::Trainer(std::shared_ptr<const Study> study, std::function<void()> onChange)
+    : study_(std::move(study)), onChange_(std::move(onChange)) {
+  worker_ = std::thread([this] { run(); });
+}
+
+Trainer::~Trainer() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    pending_.reset();
+    if (current_) current_->cancelRequested = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+}
+
+void Trainer::request(const AnalysisOptions& options) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_ = options;
+    if (current_) current_->cancelRequested = true;  // superseded
+  }
+  cv_.notify_all();
+}
+
+void Trainer::cancel() {
+  std::lock_guard lock(mutex_);
+  pending_.reset();
+  if (current_) current_->cancelRequested = true;
+}
+
+std::shared_ptr<const Analysis> Trainer::latest() const {
+  std::lock_guard lock(mutex_);
+  return latest_;
+}
+
+views::TrainingStatus Trainer::status() const {
+  std::lock_guard lock(mutex_);
+  views::TrainingStatus s = status_;
+  s.running = current_ != nullptr || pending_.has_value();
+  if (current_) {
+    s.treesDone = current_->done.load(std::memory_order_relaxed);
+    s.treesTotal = current_->total.load(std::memory_order_relaxed);
+    s.fraction = current_->fraction();
+    s.elapsedSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  }
+  return s;
+}
+
+bool Trainer::busy() const {
+  std::lock_guard lock(mutex_);
+  return current_ != nullptr || pending_.has_value();
+}
+
+bool Trainer::waitIdle(std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  return cv_.wait_for(lock, timeout, [&] { return !current_ && !pending_; });
+}
+
+void Trainer::run() {
+  // Train only on CPU time the UI does not want, so frames keep their rate on 2 cores: Linux's
+  // SCHED_IDLE (per thread, inherited by the threads the forest starts from here), which a
+  // nice +10 thread was not (it still took a share of the CPU from llvmpipe's rasteriser
+  // threads, p95 frames over 16 ms while training). Where SCHED_IDLE is refused: nice +10.
+  sched_param idle{};
+  if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle) != 0)
+    setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 10);
+  std::unique_lock lock(mutex_);
+  while (true) {
+    cv_.wait(lock, [&] { return stop_ || pending_.has_value(); });
+    if (stop_) return;
+    const AnalysisOptions options = *pending_;
+    pending_.reset();
+    auto progress = std::make_shared<Progress>();
+    current_ = progress;
+    started_ = std::chrono::steady_clock::now();
+    lock.unlock();
+
+    std::shared_ptr<const Analysis> result;
+    std::string message;
+    bool failed = false, cancelled = false;
+    try {
+      if (!study_) throw std::runtime_error("no study is loaded");
+      result = std::make_shared<const Analysis>(analyzeStudy(*study_, options, progress.get()));
+    } catch (const Cancelled&) {
+      cancelled = true;
+    } catch (const std::exception& e) {
+      failed = true;
+      message = std::string("Training failed: ") + e.what();
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+
+    lock.lock();
+    current_.reset();
+    const bool superseded = pending_.has_value();
+    if (result) {
+      latest_ = result;
+      ++status_.generation;
+      status_.failed = false;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "Trained in %.1f s.", seconds);
+      status_.message = buf;
+    } else if (cancelled && !superseded) {
+      status_.failed = false;
+      status_.message = "Training cancelled; the previous results stay on screen.";
+    } else if (failed) {
+      status_.failed = true;
+      status_.message = message;
+    }
+    lock.unlock();
+    cv_.notify_all();
+    if (onChange_) onChange_();
+    lock.lock();
+  }
+}
+
+}  // namespace ta::app

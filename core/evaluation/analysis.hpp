@@ -1,0 +1,105 @@
+#pragma once
+// The analysis snapshot: everything the paper's results section shows, computed once and then
+// immutable (the GUI holds std::shared_ptr<const Analysis>; the report command prints it).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/evaluation/cv.hpp"
+#include "core/evaluation/decision.hpp"
+#include "core/features/features.hpp"
+#include "core/forest/forest.hpp"
+#include "core/evaluation/fusion.hpp"
+#include "core/evaluation/losses.hpp"
+#include "core/progress.hpp"
+#include "core/study.hpp"
+
+namespace ta {
+
+struct AnalysisOptions {
+  ForestOptions forest;  // trees, mtry, seed, threads for every forest trained
+  int folds = 10;
+  uint64_t seed = 1;  // fold assignment seed
+  FeatureOptions features;
+  EmotionSubset subset;           // empty = all emotions; otherwise retrained on the subset
+  DecisionOptions decision;       // rule used for the "decision" section (argmax by default)
+  std::vector<Loss> extraLosses;  // user losses (e.g. asymmetric), evaluated beside the six
+  PriorScaling priorScaling = PriorScaling::ShiftToZero;
+  double alphaStep = 0.1;
+  bool individual = true;  // per-participant CV (31 x folds forests)
+  bool gestures = true;    // gesture recogniser (needed for fusion)
+  int topGestureConfusions = 12;
+};
+
+struct GestureConfusion {
+  int truth = -1, decided = -1;  // gesture class indices
+  double count = 0;
+  double fractionOfTruth = 0;  // count / samples of the true gesture
+};
+
+struct AnalysisTimings {  // wall-clock seconds
+  double features = 0, affectPooled = 0, affectIndividual = 0, gesturePooled = 0, evaluation = 0,
+         total = 0;
+};
+
+// The affect-grid parts: present only when the (subset of the) study's emotions are on the grid.
+struct AffectGridResults {
+  std::vector<Loss> losses;  // the six grid losses (restricted to the subset), then extraLosses
+  std::vector<LossTable> pooled, individual;  // one per loss; individual empty if not computed
+  std::vector<NearMiss> nearMissPooled, nearMissIndividual;
+  // Subsets keep their emotions at their grid positions; the other cells are NaN.
+  ConfusionGrid gridPooled, gridIndividual, gridPerfect;
+  // Argmax and minimum expected loss under each loss, each evaluated under every loss (pooled).
+  std::vector<DecisionEvaluation> decisions;
+  DecisionEvaluation chosen;  // options.decision
+};
+
+struct Analysis {
+  AnalysisOptions options;
+  std::string studyName;
+  StudySummary summary;
+  std::vector<std::string> emotionLabels;  // class names of the affect recogniser (codes)
+  std::vector<Emotion> emotions;           // the classes' emotions (subset order)
+  std::vector<std::string> gestureLabels;
+  std::vector<std::string> featureNames;
+  std::vector<int> sampleTrial;  // sample k of every CvResult -> study trial index
+  // The features of every study trial (options.features), one row per trial: what the analysis
+  // trained on (rows sampleTrial), kept for whatever else needs them (the live demo).
+  std::shared_ptr<const FeatureMatrix> trialFeatures;
+  std::string subsetName;
+
+  // Affect recognition; absent (with a reason) when the study has no emotion labels.
+  std::optional<CvResult> affectPooled, affectIndividual;
+  std::string affectAbsentReason;
+  // Why the per-participant cross-validation could not run (e.g. a participant with fewer
+  // trials than folds); empty when it ran or was not requested.
+  std::string affectIndividualAbsentReason;
+  // Gesture recognition, same samples and same folds as affectPooled (or stratified on gestures
+  // when there is no affect). Absent when the study has no gesture labels.
+  std::optional<CvResult> gesturePooled;
+  std::string gestureAbsentReason;
+  std::vector<GestureConfusion> topGestureConfusions;
+
+  std::optional<AffectGridResults> grid;
+  std::string gridAbsentReason;
+
+  // Fusion (needs affect, gestures, a survey): cache + alpha sweeps with the RF and the oracle.
+  std::optional<GesturePriors> priors;
+  FusionCache fusion;
+  std::optional<FusionSweep> sweep;
+  std::string fusionAbsentReason;
+
+  AnalysisTimings timings;
+};
+
+// Progress counts one step per tree over every forest trained (the total is set up front);
+// throws Cancelled when progress->cancelled(). Throws InputError for an unusable study.
+Analysis analyzeStudy(const Study& study, const AnalysisOptions& options,
+                      Progress* progress = nullptr);
+
+// The number of trees analyzeStudy trains for these options (its progress total).
+int64_t plannedTrees(const Study& study, const AnalysisOptions& options);
+
+}  // namespace ta
