@@ -40,6 +40,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+pkg_check_modules(SERIAL REQUIRED IMPORTED_TARGET libserialport)  # serial:// inputs
+pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)           # osc.udp:// inputs
 
 # core: the engine. Plain C++ and Eigen; no GL, no ImGui, no file formats beyond its own.
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
@@ -52,7 +54,8 @@ target_compile_definitions(core PUBLIC TOUCHAFFECT_VERSION="${PROJECT_VERSION}")
 # io: study files (CSV, HDF5, HAART), exports, PNG.
 file(GLOB IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(io STATIC ${IO_SOURCES})
-target_link_libraries(io PUBLIC core PkgConfig::HDF5 ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(io PUBLIC core PkgConfig::HDF5 ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json
+                      PkgConfig::SERIAL PkgConfig::LIBLO util)
 target_compile_options(io PRIVATE ${TOUCHAFFECT_WARNINGS})
 
 if(TOUCHAFFECT_BUILD_APP)

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "io/device_transports.hpp"
 
 namespace ta::io {
 
@@ -302,34 +303,106 @@ class StdoutSender final : public FrameSender {
 
 }  // namespace
 
-StreamAddress StreamAddress::parse(const std::string& text) {
-  StreamAddress a;
-  if (text == "-" || text == "stdio" || text == "stdin" || text == "stdout") return a;
-  const auto scheme = text.find("://");
-  if (scheme == std::string::npos)
-    throw InputError(text, "a stream address: udp://HOST:PORT, tcp://HOST:PORT or stdio");
-  const std::string kind = text.substr(0, scheme);
-  if (kind == "udp")
-    a.kind = Kind::Udp;
-  else if (kind == "tcp")
-    a.kind = Kind::Tcp;
-  else
-    throw InputError(text, "scheme udp:// or tcp:// (or the address stdio)");
-  const std::string rest = text.substr(scheme + 3);
-  const auto colon = rest.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == rest.size())
-    throw InputError(text, "HOST:PORT after " + kind + "://, e.g. 127.0.0.1:9750");
-  a.host = rest.substr(0, colon);
-  const std::string port = rest.substr(colon + 1);
+namespace {
+
+uint16_t parsePort(const std::string& text, const std::string& port) {
   int value = 0;
   for (char c : port) {
     if (c < '0' || c > '9' || value > 65535)
       throw InputError(text, "a port number 0..65535, got '" + port + "'");
     value = value * 10 + (c - '0');
   }
-  if (value > 65535) throw InputError(text, "a port number 0..65535, got '" + port + "'");
-  a.port = uint16_t(value);
+  if (value > 65535 || port.empty())
+    throw InputError(text, "a port number 0..65535, got '" + port + "'");
+  return uint16_t(value);
+}
+
+int parseCount(const std::string& text, const std::string& key, const std::string& value, int lo,
+               int hi) {
+  int64_t v = 0;
+  for (char c : value) {
+    if (c < '0' || c > '9' || v > hi) v = int64_t(hi) + 1;
+    if (v <= hi) v = v * 10 + (c - '0');
+  }
+  if (value.empty() || v < lo || v > hi)
+    throw InputError(text, key + "= an integer " + std::to_string(lo) + ".." + std::to_string(hi) +
+                               ", got '" + value + "'");
+  return int(v);
+}
+
+// serial://DEVICE?baud=N&format=F&accel=K and pty://LINK (the same options).
+void parseDevice(const std::string& text, const std::string& rest, StreamAddress& a) {
+  const auto query = rest.find('?');
+  a.device = rest.substr(0, query);
+  if (a.device.empty() || a.device[0] != '/')
+    throw InputError(text, "an absolute device path after serial:// (serial:///dev/ttyACM0)");
+  if (query == std::string::npos) return;
+  std::string q = rest.substr(query + 1);
+  while (!q.empty()) {
+    const auto amp = q.find('&');
+    const std::string item = q.substr(0, amp);
+    q = amp == std::string::npos ? "" : q.substr(amp + 1);
+    const auto eq = item.find('=');
+    const std::string key = item.substr(0, eq),
+                      value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    if (key == "baud")
+      a.baud = parseCount(text, "baud", value, 50, 4000000);
+    else if (key == "accel")
+      a.accelValues = parseCount(text, "accel", value, 0, 3);
+    else if (key == "format" && (value == "auto" || value == "binary" || value == "text"))
+      a.format = value == "auto"     ? StreamAddress::Format::Auto
+                 : value == "binary" ? StreamAddress::Format::Binary
+                                     : StreamAddress::Format::Text;
+    else
+      throw InputError(text,
+                       "options baud=N, format=auto|binary|text, accel=0..3; got '" + item + "'");
+  }
+}
+
+// osc.udp://HOST:PORT[?accel=K]
+void parseHostPort(const std::string& text, const std::string& kind, std::string rest,
+                   StreamAddress& a) {
+  if (const auto query = rest.find('?'); query != std::string::npos) {
+    const std::string item = rest.substr(query + 1);
+    rest = rest.substr(0, query);
+    if (item.rfind("accel=", 0) != 0 || kind != "osc.udp")
+      throw InputError(text, "the option accel=0..3 (OSC only), got '" + item + "'");
+    a.accelValues = parseCount(text, "accel", item.substr(6), 0, 3);
+  }
+  const auto colon = rest.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == rest.size())
+    throw InputError(text, "HOST:PORT after " + kind + "://, e.g. 127.0.0.1:9750");
+  a.host = rest.substr(0, colon);
+  a.port = parsePort(text, rest.substr(colon + 1));
   toSockaddr(a);  // validates the host now, with the address in the message
+}
+
+}  // namespace
+
+StreamAddress StreamAddress::parse(const std::string& text) {
+  StreamAddress a;
+  if (text == "-" || text == "stdio" || text == "stdin" || text == "stdout") return a;
+  const auto scheme = text.find("://");
+  const std::string expected =
+      "a stream address: udp://HOST:PORT, tcp://HOST:PORT, serial://DEVICE, osc.udp://HOST:PORT, "
+      "pty://LINK or stdio";
+  if (scheme == std::string::npos) throw InputError(text, expected);
+  const std::string kind = text.substr(0, scheme);
+  const std::string rest = text.substr(scheme + 3);
+  if (kind == "udp")
+    a.kind = Kind::Udp;
+  else if (kind == "tcp")
+    a.kind = Kind::Tcp;
+  else if (kind == "osc.udp")
+    a.kind = Kind::Osc;
+  else if (kind == "serial" || kind == "pty")
+    a.kind = kind == "serial" ? Kind::Serial : Kind::Pty;
+  else
+    throw InputError(text, "scheme udp://, tcp://, serial://, osc.udp:// or pty:// (or stdio)");
+  if (a.kind == Kind::Serial || a.kind == Kind::Pty)
+    parseDevice(text, rest, a);
+  else
+    parseHostPort(text, kind, rest, a);
   return a;
 }
 
@@ -339,6 +412,12 @@ std::string StreamAddress::toString() const {
       return "udp://" + host + ":" + std::to_string(port);
     case Kind::Tcp:
       return "tcp://" + host + ":" + std::to_string(port);
+    case Kind::Osc:
+      return "osc.udp://" + host + ":" + std::to_string(port);
+    case Kind::Serial:
+      return "serial://" + device + "?baud=" + std::to_string(baud);
+    case Kind::Pty:
+      return "pty://" + device;
     case Kind::Stdio:
       break;
   }
@@ -351,6 +430,14 @@ std::unique_ptr<FrameReceiver> FrameReceiver::open(const StreamAddress& address)
       return std::make_unique<UdpReceiver>(address);
     case StreamAddress::Kind::Tcp:
       return std::make_unique<TcpReceiver>(address);
+    case StreamAddress::Kind::Serial:
+      return openSerialReceiver(address);
+    case StreamAddress::Kind::Osc:
+      return openOscReceiver(address);
+    case StreamAddress::Kind::Pty:
+      throw InputError(address.toString(),
+                       "a receiving address (pty:// only sends; the "
+                       "recorder reads serial://LINK)");
     case StreamAddress::Kind::Stdio:
       break;
   }
@@ -360,6 +447,9 @@ std::unique_ptr<FrameReceiver> FrameReceiver::open(const StreamAddress& address)
 std::unique_ptr<FrameSender> FrameSender::open(const StreamAddress& address,
                                                std::chrono::milliseconds connectTimeout) {
   if (address.kind == StreamAddress::Kind::Stdio) return std::make_unique<StdoutSender>();
+  if (address.kind == StreamAddress::Kind::Serial || address.kind == StreamAddress::Kind::Pty)
+    return openSerialSender(address);
+  if (address.kind == StreamAddress::Kind::Osc) return openOscSender(address);
   return std::make_unique<SocketSender>(address, connectTimeout);
 }
 

@@ -4,6 +4,10 @@
 //   udp://HOST:PORT   one binary frame per datagram
 //   tcp://HOST:PORT   a byte stream of binary frames (the receiver listens, the sender connects)
 //   stdio  or  -     text lines (receiver reads stdin, sender writes stdout)
+//   serial://DEVICE?baud=N&format=auto|binary|text&accel=K   a serial port (io/serial_transport):
+//                     binary frames, text frames or plain lines of values (docs/recording.md)
+//   pty://LINK        (sender) a new pseudo-terminal, LINK a symlink to it: a virtual serial port
+//   osc.udp://HOST:PORT  OSC over UDP, one message of floats per frame (io/osc_transport)
 // HOST is a dotted IPv4 address or "localhost"; PORT 0 lets a receiver pick a free port (tests).
 #include <chrono>
 #include <cstdint>
@@ -16,10 +20,18 @@
 namespace ta::io {
 
 struct StreamAddress {
-  enum class Kind { Udp, Tcp, Stdio };
+  enum class Kind { Udp, Tcp, Stdio, Serial, Pty, Osc };
   Kind kind = Kind::Stdio;
   std::string host = "127.0.0.1";
   uint16_t port = 0;
+  // Serial and pty: the device (or link) path, the line speed and the framing. Serial and OSC:
+  // how many trailing values of a plain line / message are accelerometer (-1 = not said: the
+  // recorder fills in its layout's 0 or 3).
+  std::string device;
+  int baud = 115200;
+  enum class Format { Auto, Binary, Text };
+  Format format = Format::Auto;
+  int accelValues = -1;
 
   // Throws InputError(text, what was expected) for anything else.
   static StreamAddress parse(const std::string& text);
@@ -49,6 +61,8 @@ class FrameReceiver {
   virtual uint16_t port() const { return 0; }  // the bound port (UDP/TCP)
   virtual std::string describe() const = 0;
   virtual int connections() const { return 0; }  // TCP clients accepted so far
+  // False while a device is gone (a serial port unplugged): the receiver reopens it by itself.
+  virtual bool connected() const { return true; }
 };
 
 class FrameSender {

@@ -31,6 +31,7 @@ using h5::silenceHdf5;
 struct Writer {
   std::string path;  // the final path, for messages
   int compression = 0;
+  const RecordingInfo* recording = nullptr;
 
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("cannot write " + path + ": " + what + hdf5Message());
@@ -279,6 +280,15 @@ void writeSurvey(const Study& study, const Writer& w, hid_t file) {
   }
 }
 
+// A recorded study's protocol, log and journal position (docs/formats.md#recording).
+void writeRecording(const RecordingInfo& rec, const Writer& w, hid_t file) {
+  Id g = w.group(file, "recording");
+  w.attrString(g, "token", rec.token);
+  w.attrScalar<int64_t>(g, "journal_through", H5T_STD_I64LE, H5T_NATIVE_INT64, rec.journalThrough);
+  w.strings(g, "protocol", {rec.protocol});
+  w.strings(g, "events", rec.events);
+}
+
 // The bytes of the study's HDF5 file. HDF5 builds the file in memory (its core driver, no
 // backing store) and never touches the disk: the bytes go through writeFileAtomically like every
 // other file, so a full disk, a device or a FIFO is handled in one place, and a failed write never
@@ -302,6 +312,7 @@ std::string studyFileImage(const Study& study, const Writer& w) {
   w.strings(file, "participants", study.participants);
   writeTrials(study, w, file);
   writeSurvey(study, w, file);
+  if (w.recording && !w.recording->empty()) writeRecording(*w.recording, w, file);
   if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("flush failed");
   const ssize_t size = H5Fget_file_image(file, nullptr, 0);
   if (size < 0) w.fail("cannot take the file's image");
@@ -320,7 +331,7 @@ void saveStudy(const Study& study, const std::string& path, const SaveOptions& o
   {
     std::lock_guard lock(hdf5Mutex());
     silenceHdf5();
-    image = studyFileImage(study, Writer{path, options.compression});
+    image = studyFileImage(study, Writer{path, options.compression, options.recording});
   }
   writeFileAtomically(path, image);
 }

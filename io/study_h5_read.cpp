@@ -16,6 +16,7 @@
 #include "io/h5_common.hpp"
 #include "io/h5_vlen.hpp"
 #include "io/study_h5.hpp"
+#include "io/study_journal.hpp"
 
 namespace ta::io {
 namespace {
@@ -476,7 +477,17 @@ void readSurvey(const Reader& r, Study& s) {
                          std::to_string(s.emotions.size()) + " (/vocab/emotions)");
 }
 
-Study readStudyFile(const std::string& path) {
+void readRecording(const Reader& r, RecordingInfo& rec) {
+  Id g = r.openGroup("/recording");
+  rec.token = r.attrString(g, "/recording", "token", true).value_or("");
+  rec.journalThrough =
+      r.attrNumber<int64_t>(g, "/recording", "journal_through", H5T_NATIVE_INT64, true).value_or(0);
+  rec.protocol = r.strings("/recording/protocol", {1})[0];
+  rec.events = r.strings("/recording/events", {-1});
+  if (rec.token.empty()) throw InputError(r.where("/recording"), "a non-empty token");
+}
+
+Study readStudyFile(const std::string& path, RecordingInfo& rec) {
   requireHdf5File(path);
   Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
@@ -498,6 +509,7 @@ Study readStudyFile(const std::string& path) {
   readVocabulariesAndParticipants(r, s);
   readTrials(r, s);
   if (r.exists(file, "/survey")) readSurvey(r, s);
+  if (r.exists(file, "/recording")) readRecording(r, rec);
   validateStudy(s, path);
   return s;
 }
@@ -505,10 +517,19 @@ Study readStudyFile(const std::string& path) {
 }  // namespace
 
 Study loadStudy(const std::string& path) {
+  RecordingInfo recording;
+  return loadStudy(path, recording);
+}
+
+Study loadStudy(const std::string& path, RecordingInfo& recording) {
   std::lock_guard lock(h5::hdf5Mutex());
   h5::silenceHdf5();
   try {
-    return readStudyFile(path);
+    recording = RecordingInfo{};
+    Study s = readStudyFile(path, recording);
+    // A recording in progress (or killed) keeps its latest trials in the journal beside the file.
+    if (!recording.empty() && foldJournal(s, recording, path)) validateStudy(s, journalPath(path));
+    return s;
   } catch (...) {
     H5Eclear2(H5E_DEFAULT);
     throw;

@@ -9,10 +9,11 @@
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
-#include "app/live/session.hpp"
 #include "app/cli/output_check.hpp"
-#include "app/live/stream_player.hpp"
 #include "app/cli/study_source.hpp"
+#include "app/live/session.hpp"
+#include "app/live/stream_player.hpp"
+#include "app/record/follower.hpp"
 #include "core/error.hpp"
 #include "core/isa.hpp"
 #include "io/atomic_file.hpp"
@@ -225,7 +226,26 @@ CommandRegistration liveReg{
 struct StreamArgs {
   StudyChoice study;
   StreamPlayOptions play;
+  FollowOptions follow;  // --follow-prompts: play the participant of a recording
 };
+
+void runStream(StreamArgs& a) {
+  a.play.seed = a.study.simSeed;  // the shuffle's seed too
+  checkOutputFile(a.follow.sentLog, "--sent-log", {a.study.path});
+  const Study study = openChosenStudy(a.study);
+  if (a.follow.prompts.empty()) return void(playStudy(study, a.play));
+  a.follow.to = a.play.address;
+  a.follow.speed = a.play.speed;
+  a.follow.seed = a.study.simSeed;
+  a.follow.quiet = a.play.quiet;
+  gStop.store(false);
+  auto oldInt = std::signal(SIGINT, onSignal);
+  auto oldTerm = std::signal(SIGTERM, onSignal);
+  const FollowResult r = followPrompts(study, a.follow, gStop);
+  std::signal(SIGINT, oldInt);
+  std::signal(SIGTERM, oldTerm);
+  if (!r.done) throw std::runtime_error("stopped before the recorder said the protocol was done");
+}
 
 CommandRegistration streamReg{
     {"stream", "Virtual robot: play a study's trials as a live frame stream",
@@ -243,11 +263,15 @@ CommandRegistration streamReg{
        sub.add_flag("--shuffle", a->play.shuffle, "Random order (seeded by --seed)");
        addSimulatedStudyOptions(sub, a->study, "--seed");
        sub.add_flag("--quiet", a->play.quiet, "No per-trial lines on stderr");
-       sub.callback([a] {
-         a->play.seed = a->study.simSeed;  // the shuffle's seed too
-         const Study study = openChosenStudy(a->study);
-         playStudy(study, a->play);
-       });
+       sub.add_option("--follow-prompts", a->follow.prompts,
+                      "Play the participant of `record --prompts udp://HOST:PORT`: perform each "
+                      "prompt, answer each survey, until the protocol is done");
+       sub.add_option("--lead", a->follow.leadSeconds, "Rest before each performance (s)")
+           ->transform(numberIn(0, kMaxRestSeconds, "s"))
+           ->capture_default_str();
+       sub.add_option("--sent-log", a->follow.sentLog,
+                      "With --follow-prompts: write every frame sent (binary frames) to FILE");
+       sub.callback([a] { runStream(*a); });
      },
      61}};
 

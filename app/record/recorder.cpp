@@ -1,0 +1,395 @@
+#include "app/record/recorder.hpp"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "app/record/prompt_messages.hpp"
+#include "core/error.hpp"
+#include "io/prompt_channel.hpp"
+#include "io/protocol_file.hpp"
+#include "io/stream_transport.hpp"
+#include "io/study_journal.hpp"
+
+namespace ta::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string randomToken() {
+  std::random_device rd;
+  std::ostringstream o;
+  o << std::hex << std::setfill('0') << std::setw(8) << rd() << std::setw(8) << rd();
+  return o.str();
+}
+
+// A line typed on the terminal, if one is waiting (non-blocking).
+bool readTerminalLine(std::string& line) {
+  pollfd p{0, POLLIN, 0};
+  if (::poll(&p, 1, 0) <= 0 || !(p.revents & POLLIN)) return false;
+  char buffer[4096];
+  const ssize_t n = ::read(0, buffer, sizeof buffer);
+  if (n <= 0) return false;
+  line.assign(buffer, size_t(n));
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
+    line.pop_back();
+  return true;
+}
+
+// Ratings typed as "5 4 3 ..." or "543...": one per gesture.
+std::vector<int> parseTypedRatings(const std::string& line, const Protocol& p) {
+  std::vector<int> out;
+  for (char c : line)
+    if (c >= '0' && c <= '9') out.push_back(c - '0');
+  if (out.size() != p.gestures.size()) return {};
+  for (int r : out)
+    if (r < p.scaleMin || r > p.scaleMax) return {};
+  return out;
+}
+
+class Session {
+ public:
+  explicit Session(const RecordOptions& o) : o_(o), journal_(o.output) {}
+
+  RecordResult run(std::atomic<bool>& stop, const std::function<void(const RecordStatus&)>& cb);
+
+ private:
+  void openStudy();
+  void restoreRunner();
+  void openInput();
+  void pump();
+  void checkHealth(size_t received);
+  bool frameFits(const Frame& f);
+  void onFrame(const Frame& f);
+  void commitTrial(int64_t first, int64_t last);
+  void takeAnswers();
+  void answer(const std::vector<int>& ratings);
+  void enterPrompt();
+  void announce(bool force);
+  void logEvent(json event);
+  void say(const std::string& text) const {
+    if (!o_.quiet) std::cerr << "record: " << o_.participant << ": " << text << "\n";
+  }
+  std::string describePrompt() const;
+
+  RecordOptions o_;
+  io::StudyJournal journal_;
+  Protocol protocol_;
+  std::unique_ptr<ProtocolRunner> runner_;
+  std::unique_ptr<io::FrameReceiver> input_;
+  std::unique_ptr<io::PromptChannel> prompts_;
+  PromptContext ctx_;
+  int participant_ = -1;
+  int layoutChannels_ = 0, layoutAccel_ = 0;
+  Clock::time_point start_ = Clock::now(), lastFrame_ = Clock::now(), lastAnnounce_{};
+  Clock::time_point restUntil_{}, lastProblemCheck_ = Clock::now();
+  bool resting_ = false, stopped_ = false, connected_ = true;
+  uint64_t wrongWidth_ = 0, loggedProblems_ = 0;
+  Segmenter segmenter_;
+  std::vector<Frame> buffer_;  // frames since the Perform prompt
+  double performStartSeconds_ = -1;
+  RecordResult result_;
+  RecordStatus status_;
+};
+
+void Session::openStudy() {
+  const bool exists = std::filesystem::exists(o_.output);
+  if (exists) {
+    journal_.study = io::loadStudy(o_.output, journal_.recording);
+    if (journal_.recording.empty())
+      throw InputError(o_.output, "a study made by `touchaffect record` (this one was not)");
+    protocol_ = io::parseProtocol(journal_.recording.protocol, o_.output + ":/recording/protocol");
+    if (!o_.protocolPath.empty() &&
+        io::protocolToJson(io::loadProtocol(o_.protocolPath)) != journal_.recording.protocol)
+      throw InputError(o_.protocolPath, "the protocol " + o_.output + " was recorded with");
+  } else {
+    if (o_.resume) throw InputError(o_.output, "an existing study to --resume (no such file)");
+    protocol_ = o_.protocolPath.empty() ? io::paperProtocol() : io::loadProtocol(o_.protocolPath);
+    journal_.study = emptyStudyFor(protocol_, io::layoutFor(protocol_.sensors));
+    journal_.recording.protocol = io::protocolToJson(protocol_);
+    journal_.recording.token = randomToken();
+  }
+  participant_ = journal_.study.participantIndex(o_.participant);
+  if (participant_ >= 0 && !o_.resume)
+    throw InputError(o_.output, "already holds participant " + o_.participant +
+                                    "; --resume continues their protocol");
+  if (participant_ < 0 && o_.resume)
+    throw InputError(o_.output, "no participant " + o_.participant + " to --resume");
+  journal_.compact();  // the study file now holds everything recorded so far
+  if (participant_ < 0) {
+    journal_.addParticipant(o_.participant);
+    participant_ = journal_.study.participantIndex(o_.participant);
+  }
+  layoutChannels_ = journal_.study.layout.channelCount();
+  layoutAccel_ = journal_.study.layout.hasAccelerometer ? 3 : 0;
+}
+
+void Session::restoreRunner() {
+  runner_ = std::make_unique<ProtocolRunner>(protocol_, o_.participant);
+  const Study& s = journal_.study;
+  std::vector<std::vector<int>> answers(protocol_.emotions.size());
+  if (!s.survey.empty())
+    for (int e = 0; e < int(protocol_.emotions.size()); ++e) {
+      std::vector<int> row;
+      for (int g = 0; g < int(s.survey.gestures.size()); ++g)
+        row.push_back(s.survey.rating(participant_, e, g));
+      if (std::find(row.begin(), row.end(), 0) == row.end()) answers[size_t(e)] = row;
+    }
+  std::vector<std::string> done;
+  for (const Trial& t : s.trials)
+    if (t.participant == participant_) done.push_back(t.id);
+  runner_->restore(answers, done);
+  if (o_.resume)
+    say("resuming at step " + std::to_string(runner_->current().step) + " with " +
+        std::to_string(done.size()) + " trials recorded");
+}
+
+void Session::openInput() {
+  io::StreamAddress address = io::StreamAddress::parse(o_.input);
+  if (address.accelValues < 0) address.accelValues = layoutAccel_;
+  input_ = io::FrameReceiver::open(address);
+  if (!o_.prompts.empty())
+    prompts_ = io::PromptChannel::announceTo(io::StreamAddress::parse(o_.prompts));
+  say("frames from " + input_->describe() + (prompts_ ? ", prompts to " + o_.prompts : ""));
+}
+
+void Session::logEvent(json event) {
+  event["participant"] = o_.participant;
+  event["session"] = ctx_.session;
+  event["seconds"] = std::round(secondsSince(start_) * 1000) / 1000;
+  const std::string line = event.dump();
+  journal_.addEvent(line);
+  result_.events.push_back(line);
+  status_.lastEvent = line;
+  say(line);
+}
+
+bool Session::frameFits(const Frame& f) {
+  if (int(f.pressure.size()) == layoutChannels_ && int(f.accel.size()) == layoutAccel_) {
+    if (wrongWidth_ > 0) logEvent({{"event", "wrong_width_end"}, {"frames", wrongWidth_}});
+    wrongWidth_ = 0;
+    return true;
+  }
+  if (wrongWidth_++ == 0)
+    logEvent({{"event", "wrong_width"},
+              {"expected", {layoutChannels_, layoutAccel_}},
+              {"got", {f.pressure.size(), f.accel.size()}}});
+  return false;
+}
+
+void Session::checkHealth(size_t received) {
+  if (received > 0) {
+    lastFrame_ = Clock::now();
+    if (stopped_) logEvent({{"event", "input_resumed"}});
+    stopped_ = false;
+  } else if (!stopped_ && secondsSince(lastFrame_) > o_.stallSeconds) {
+    stopped_ = true;
+    logEvent({{"event", "input_stopped"}, {"after_seconds", o_.stallSeconds}});
+  }
+  if (input_->connected() != connected_) {
+    connected_ = input_->connected();
+    logEvent({{"event", connected_ ? "input_reconnected" : "input_disconnected"},
+              {"input", input_->describe()}});
+  }
+  if (secondsSince(lastProblemCheck_) > 2) {
+    lastProblemCheck_ = Clock::now();
+    const StreamStats s = input_->stats();
+    if (s.problems() > loggedProblems_) {
+      logEvent({{"event", "stream_problems"},
+                {"malformed", s.malformed},
+                {"truncated", s.truncated},
+                {"out_of_order", s.outOfOrder},
+                {"missing", s.missing},
+                {"layout_changes", s.layoutChanges}});
+      loggedProblems_ = s.problems();
+    }
+  }
+  status_.inputOk = connected_ && !stopped_ && wrongWidth_ == 0;
+}
+
+void Session::pump() {
+  std::vector<io::ReceivedFrame> frames;
+  input_->receive(frames, 10);
+  size_t good = 0;
+  for (const io::ReceivedFrame& rf : frames) {
+    if (rf.frame.type != FrameType::Samples || !frameFits(rf.frame)) continue;
+    ++good;
+    if (!resting_ && runner_->current().kind == Prompt::Kind::Perform) onFrame(rf.frame);
+  }
+  checkHealth(good);
+}
+
+void Session::onFrame(const Frame& f) {
+  const double t = double(f.timestampUs) * 1e-6;
+  if (performStartSeconds_ < 0) performStartSeconds_ = t;
+  buffer_.push_back(f);
+  const SegmenterEvent ev = segmenter_.push(f.pressure.data(), int(f.pressure.size()),
+                                            f.accel.data(), int(f.accel.size()), t);
+  if (ev.kind == SegmenterEvent::Offset) return commitTrial(ev.startFrame, ev.endFrame);
+  if (!segmenter_.touching() && t - performStartSeconds_ > protocol_.trialSeconds) {
+    logEvent(
+        {{"event", "no_touch"}, {"trial", runner_->current().trialId}, {"attempt", ctx_.attempt}});
+    ++ctx_.attempt;
+    performStartSeconds_ = t;
+    buffer_.clear();
+    segmenter_.reset();
+    announce(true);
+  }
+}
+
+void Session::commitTrial(int64_t first, int64_t last) {
+  const Prompt p = runner_->current();
+  Trial trial;
+  trial.id = p.trialId;
+  trial.participant = participant_;
+  trial.emotion = p.emotion;
+  trial.gesture =
+      p.gesture >= 0 ? journal_.study.gestureIndex(protocol_.gestures[size_t(p.gesture)].name) : -1;
+  trial.sampleRate = protocol_.sensors.sampleRate;
+  const int64_t n = last - first + 1;
+  trial.pressure.resize(n, layoutChannels_);
+  trial.accel.resize(layoutAccel_ ? n : 0, 3);
+  for (int64_t i = 0; i < n; ++i) {
+    const Frame& f = buffer_[size_t(first + i)];
+    std::copy(f.pressure.begin(), f.pressure.end(), trial.pressure.row(i).data());
+    if (layoutAccel_) std::copy(f.accel.begin(), f.accel.end(), trial.accel.row(i).data());
+  }
+  const json info = {{"first_sequence", buffer_[size_t(first)].sequence},
+                     {"last_sequence", buffer_[size_t(last)].sequence},
+                     {"frames", n},
+                     {"session", ctx_.session}};
+  journal_.addTrial(std::move(trial), info.dump());
+  ++result_.trialsRecorded;
+  std::ostringstream o;
+  o << "trial " << p.trialId << " committed (" << n << " frames, commit " << std::fixed
+    << std::setprecision(2) << journal_.lastAppendSeconds() * 1000 << " ms)";
+  say(o.str());
+  runner_->completeTrial(true);
+  resting_ = true;
+  restUntil_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>(protocol_.restSeconds));
+  if (prompts_) prompts_->send(restLine(ctx_, p.step, protocol_.restSeconds));
+}
+
+void Session::answer(const std::vector<int>& ratings) {
+  const Prompt p = runner_->current();
+  journal_.addSurvey(participant_, p.emotion, std::vector<uint8_t>(ratings.begin(), ratings.end()));
+  runner_->answerSurvey(ratings);
+  say("survey of " + protocol_.emotions[size_t(p.emotion)].name + " answered");
+  enterPrompt();
+}
+
+void Session::takeAnswers() {
+  const Prompt& p = runner_->current();
+  std::string line;
+  while (prompts_ && prompts_->receive(line, 0)) {
+    std::string error;
+    const auto a = parseAnswer(line, protocol_, error);
+    if (!a || a->step != p.step || (!a->session.empty() && a->session != ctx_.session)) continue;
+    if (a->kind == PromptAnswer::Kind::Answer && p.kind == Prompt::Kind::Survey)
+      return answer(a->ratings);
+    if (a->kind == PromptAnswer::Kind::Ack && p.kind == Prompt::Kind::Instructions) {
+      runner_->acknowledgeInstructions();
+      return enterPrompt();
+    }
+  }
+  if (o_.autoAdvance || !readTerminalLine(line)) return;
+  if (p.kind == Prompt::Kind::Instructions) {
+    runner_->acknowledgeInstructions();
+    enterPrompt();
+  } else if (p.kind == Prompt::Kind::Survey) {
+    const std::vector<int> ratings = parseTypedRatings(line, protocol_);
+    if (ratings.empty())
+      say("type " + std::to_string(protocol_.gestures.size()) + " ratings " +
+          std::to_string(protocol_.scaleMin) + ".." + std::to_string(protocol_.scaleMax));
+    else
+      answer(ratings);
+  }
+}
+
+std::string Session::describePrompt() const {
+  const Prompt& p = runner_->current();
+  std::string text = promptKindName(p.kind);
+  if (p.emotion >= 0) text += " " + protocol_.emotions[size_t(p.emotion)].name;
+  if (p.gesture >= 0) text += " " + protocol_.gestures[size_t(p.gesture)].name;
+  if (p.kind == Prompt::Kind::Perform && p.gesture < 0) text += " (free touch)";
+  return text;
+}
+
+void Session::enterPrompt() {
+  ctx_.attempt = 1;
+  buffer_.clear();
+  segmenter_.reset();
+  performStartSeconds_ = -1;
+  status_.prompt = describePrompt();
+  say("prompt: " + status_.prompt);
+  announce(true);
+  if (o_.autoAdvance && runner_->current().kind == Prompt::Kind::Instructions) {
+    runner_->acknowledgeInstructions();
+    enterPrompt();
+  }
+}
+
+void Session::announce(bool force) {
+  if (!prompts_ || (!force && secondsSince(lastAnnounce_) < 1.0)) return;
+  lastAnnounce_ = Clock::now();
+  prompts_->send(promptLine(protocol_, runner_->current(), ctx_));
+}
+
+RecordResult Session::run(std::atomic<bool>& stop,
+                          const std::function<void(const RecordStatus&)>& onStatus) {
+  openStudy();
+  ctx_.participant = o_.participant;
+  ctx_.session = randomToken();
+  segmenter_ = Segmenter(o_.segmenter);
+  restoreRunner();
+  openInput();
+  logEvent({{"event", "session_start"}, {"input", o_.input}, {"resume", o_.resume}});
+  enterPrompt();
+  while (!runner_->done() && !stop.load()) {
+    pump();
+    if (resting_ && Clock::now() >= restUntil_) {
+      resting_ = false;
+      enterPrompt();
+    }
+    if (!resting_) {
+      takeAnswers();
+      announce(false);
+    }
+    status_.trialsRecorded = result_.trialsRecorded;
+    if (onStatus) onStatus(status_);
+  }
+  result_.protocolDone = runner_->done();
+  logEvent({{"event", result_.protocolDone ? "protocol_done" : "session_stopped"},
+            {"trials", result_.trialsRecorded}});
+  for (int i = 0; i < 3 && prompts_ && result_.protocolDone; ++i)
+    prompts_->send(promptLine(protocol_, runner_->current(), ctx_));
+  result_.trialsInStudy = int(journal_.study.trials.size());
+  journal_.close();  // one atomic rewrite with everything; the journal is removed
+  say(std::to_string(result_.trialsRecorded) + " trials recorded, " +
+      std::to_string(result_.trialsInStudy) + " in " + o_.output);
+  return result_;
+}
+
+}  // namespace
+
+RecordResult runRecording(const RecordOptions& options, std::atomic<bool>& stop,
+                          const std::function<void(const RecordStatus&)>& onStatus) {
+  if (options.participant.empty()) throw InputError("--participant", "a participant id");
+  Session session(options);
+  return session.run(stop, onStatus);
+}
+
+}  // namespace ta::app

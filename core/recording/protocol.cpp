@@ -1,0 +1,78 @@
+#include "core/recording/protocol.hpp"
+
+#include <cctype>
+
+namespace ta {
+namespace {
+
+bool sameName(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+// True when the emotions are the nine of the affect grid, in e1..e9 order.
+bool onAffectGrid(const std::vector<Emotion>& emotions) {
+  const std::vector<Emotion> grid = affectGridEmotions();
+  if (emotions.size() != grid.size()) return false;
+  for (size_t i = 0; i < grid.size(); ++i)
+    if (emotions[i].code != grid[i].code || emotions[i].valence != grid[i].valence ||
+        emotions[i].arousal != grid[i].arousal)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::string> Protocol::performedGestures() const {
+  std::vector<std::string> names;
+  for (const ProtocolGesture& g : gestures)
+    if (g.performed) names.push_back(g.name);
+  return names;
+}
+
+std::vector<std::string> Protocol::surveyGestureNames() const {
+  std::vector<std::string> names;
+  for (const ProtocolGesture& g : gestures)
+    names.push_back(g.name);
+  return names;
+}
+
+int Protocol::performedIndex(const std::string& name) const {
+  int index = 0;
+  for (const ProtocolGesture& g : gestures) {
+    if (!g.performed) continue;
+    if (sameName(g.name, name)) return index;
+    ++index;
+  }
+  return -1;
+}
+
+Study emptyStudyFor(const Protocol& protocol, const SensorLayout& layout) {
+  Study s;
+  s.name = protocol.name;
+  s.description = "recorded with protocol '" + protocol.name + "'";
+  s.layout = layout;
+  for (const ProtocolEmotion& e : protocol.emotions)
+    s.emotions.push_back({e.name, e.code, e.valence, e.arousal});
+  s.emotionsOnAffectGrid = onAffectGrid(s.emotions);
+  s.gestures = protocol.performedGestures();
+  s.nominalSampleRate = protocol.sensors.sampleRate;
+  if (protocol.survey)
+    s.survey.resize(0, int(protocol.emotions.size()), protocol.surveyGestureNames());
+  return s;
+}
+
+uint64_t participantSeed(const Protocol& protocol, const std::string& participantId) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : participantId) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return protocol.seed ^ h;
+}
+
+}  // namespace ta
