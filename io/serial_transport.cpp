@@ -155,10 +155,11 @@ class SerialReceiver final : public FrameReceiver {
     if (r <= 0) return true;
     for (int k = 0; k < 8; ++k) {
       const ssize_t n = ::read(port_.fd(), buffer_.data(), buffer_.size());
-      if (n < 0 && (errno == EAGAIN || errno == EINTR)) break;
-      if (n <= 0) {  // EIO / ENXIO: the device went away (unplugged, the pty's other side closed)
+      // A raw terminal (VMIN = VTIME = 0) reads 0 bytes when nothing is waiting.
+      if (n == 0 || (n < 0 && (errno == EAGAIN || errno == EINTR))) break;
+      if (n < 0) {  // EIO / ENXIO: the device went away (unplugged, the pty's other side closed)
         disconnect();
-        break;
+        return true;
       }
       feed({buffer_.data(), size_t(n)}, Clock::now(), out);
     }

@@ -45,6 +45,8 @@ void applyStyle(float scale) {
   if (!gFonts.bold) gFonts.bold = gFonts.regular;
   if (!gFonts.small) gFonts.small = gFonts.regular;
   if (!gFonts.title) gFonts.title = gFonts.bold;
+  gFonts.prompt = loadFont("DejaVuSans.ttf", 40.0f * scale);
+  if (!gFonts.prompt) gFonts.prompt = gFonts.title;
   io.FontDefault = gFonts.regular;
 
   ImGuiStyle style;

@@ -10,6 +10,7 @@ struct Fonts {
   ImFont* bold = nullptr;
   ImFont* small = nullptr;
   ImFont* title = nullptr;
+  ImFont* prompt = nullptr;  // the participant's screen: 40 px * scale
 };
 const Fonts& fonts();
 

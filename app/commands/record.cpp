@@ -22,7 +22,8 @@ extern "C" void onRecordSignal(int) {
   gStopRecording.store(true);
 }
 
-void runRecord(const RecordOptions& o) {
+void runRecord(RecordOptions o) {
+  o.terminal = !o.autoAdvance;
   checkOutputFile(o.output, "-o", {o.protocolPath});
   gStopRecording.store(false);
   auto oldInt = std::signal(SIGINT, onRecordSignal);

@@ -346,6 +346,13 @@ void App::drawInteractive(const views::ViewContext& ctx) {
       ImGui::EndChild();
       ImGui::EndTabItem();
     }
+    // Record mode (docs/recording.md): run a protocol with a participant.
+    if (ImGui::BeginTabItem("Record", nullptr, flags("record"))) {
+      ImGui::BeginChild("record", ImVec2(0, 0), true);
+      record_.draw(ctx.scale);
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
     ImGui::EndTabBar();
     selectTab_.clear();
   }

@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "app/gui/live_demo.hpp"
-#include "app/gui/trainer.hpp"
 #include "app/gui/live_panel.hpp"
+#include "app/gui/record_panel.hpp"
+#include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
 #include "views/context.hpp"
@@ -44,6 +45,7 @@ class App {
   void setPreviewTrees(int trees) { previewTrees_ = trees; }
 
   views::CommandQueue& commands() { return commands_; }
+  RecordPanel& recordPanel() { return record_; }  // the Record tab (tests, screenshots)
   Trainer* trainer() { return trainer_.get(); }
   const views::HeatmapRenderer* heatmap() const { return heatmap_.get(); }
   const views::UiState& ui() const { return ui_; }
@@ -100,6 +102,7 @@ class App {
   views::FusionView fusion_;
   views::TrainingView training_;
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
+  RecordPanel record_;        // Record tab: app/gui/record_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)
   std::shared_ptr<const views::LiveSnapshot> injectedLive_;
   std::shared_ptr<const EarlyRecognitionResult> injectedEarly_;

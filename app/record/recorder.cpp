@@ -59,9 +59,41 @@ std::vector<int> parseTypedRatings(const std::string& line, const Protocol& p) {
   return out;
 }
 
+}  // namespace
+
+void RecordControl::answerSurvey(std::vector<int> ratings) {
+  std::lock_guard lock(mutex_);
+  pending_.answers.push_back(std::move(ratings));
+}
+void RecordControl::acknowledge() {
+  std::lock_guard lock(mutex_);
+  ++pending_.acks;
+}
+void RecordControl::setPaused(bool paused) {
+  std::lock_guard lock(mutex_);
+  pending_.paused = paused ? 1 : 0;
+}
+void RecordControl::redoLast() {
+  std::lock_guard lock(mutex_);
+  pending_.redo = true;
+}
+void RecordControl::discard(const std::string& trialId) {
+  std::lock_guard lock(mutex_);
+  pending_.discards.push_back(trialId);
+}
+RecordControl::Pending RecordControl::take() {
+  std::lock_guard lock(mutex_);
+  Pending p = std::move(pending_);
+  pending_ = Pending{};
+  return p;
+}
+
+namespace {
+
 class Session {
  public:
-  explicit Session(const RecordOptions& o) : o_(o), journal_(o.output) {}
+  Session(const RecordOptions& o, RecordControl* control)
+      : o_(o), journal_(o.output), control_(control) {}
 
   RecordResult run(std::atomic<bool>& stop, const std::function<void(const RecordStatus&)>& cb);
 
@@ -79,6 +111,9 @@ class Session {
   void enterPrompt();
   void announce(bool force);
   void logEvent(json event);
+  void applyControl();
+  void discardTrial(const std::string& id);
+  void publish(const std::function<void(const RecordStatus&)>& onStatus);
   void say(const std::string& text) const {
     if (!o_.quiet) std::cerr << "record: " << o_.participant << ": " << text << "\n";
   }
@@ -86,6 +121,11 @@ class Session {
 
   RecordOptions o_;
   io::StudyJournal journal_;
+  RecordControl* control_ = nullptr;
+  bool paused_ = false;
+  double lastFrameSeconds_ = 0;
+  std::vector<float> lastPressure_, lastAccel_;
+  Clock::time_point lastPublish_{};
   Protocol protocol_;
   std::unique_ptr<ProtocolRunner> runner_;
   std::unique_ptr<io::FrameReceiver> input_;
@@ -101,7 +141,10 @@ class Session {
   std::vector<Frame> buffer_;  // frames since the Perform prompt
   double performStartSeconds_ = -1;
   RecordResult result_;
-  RecordStatus status_;
+  struct {
+    bool inputOk = true;
+    std::string lastEvent;
+  } status_;
 };
 
 void Session::openStudy() {
@@ -226,7 +269,10 @@ void Session::pump() {
   for (const io::ReceivedFrame& rf : frames) {
     if (rf.frame.type != FrameType::Samples || !frameFits(rf.frame)) continue;
     ++good;
-    if (!resting_ && runner_->current().kind == Prompt::Kind::Perform) onFrame(rf.frame);
+    lastPressure_ = rf.frame.pressure;
+    lastAccel_ = rf.frame.accel;
+    if (!resting_ && !paused_ && runner_->current().kind == Prompt::Kind::Perform)
+      onFrame(rf.frame);
   }
   checkHealth(good);
 }
@@ -234,6 +280,7 @@ void Session::pump() {
 void Session::onFrame(const Frame& f) {
   const double t = double(f.timestampUs) * 1e-6;
   if (performStartSeconds_ < 0) performStartSeconds_ = t;
+  lastFrameSeconds_ = t;
   buffer_.push_back(f);
   const SegmenterEvent ev = segmenter_.push(f.pressure.data(), int(f.pressure.size()),
                                             f.accel.data(), int(f.accel.size()), t);
@@ -305,7 +352,7 @@ void Session::takeAnswers() {
       return enterPrompt();
     }
   }
-  if (o_.autoAdvance || !readTerminalLine(line)) return;
+  if (o_.autoAdvance || !o_.terminal || !readTerminalLine(line)) return;
   if (p.kind == Prompt::Kind::Instructions) {
     runner_->acknowledgeInstructions();
     enterPrompt();
@@ -333,8 +380,7 @@ void Session::enterPrompt() {
   buffer_.clear();
   segmenter_.reset();
   performStartSeconds_ = -1;
-  status_.prompt = describePrompt();
-  say("prompt: " + status_.prompt);
+  say("prompt: " + describePrompt());
   announce(true);
   if (o_.autoAdvance && runner_->current().kind == Prompt::Kind::Instructions) {
     runner_->acknowledgeInstructions();
@@ -346,6 +392,97 @@ void Session::announce(bool force) {
   if (!prompts_ || (!force && secondsSince(lastAnnounce_) < 1.0)) return;
   lastAnnounce_ = Clock::now();
   prompts_->send(promptLine(protocol_, runner_->current(), ctx_));
+}
+
+void Session::discardTrial(const std::string& id) {
+  const auto& trials = journal_.study.trials;
+  const auto it = std::find_if(trials.begin(), trials.end(), [&](const Trial& t) {
+    return t.id == id && t.participant == participant_;
+  });
+  if (it == trials.end()) return;
+  journal_.discardTrial(id);
+  logEvent({{"event", "discarded"}, {"trial", id}});
+  restoreRunner();  // back to the first prompt not recorded: the discarded trial's
+  resting_ = false;
+  enterPrompt();
+}
+
+void Session::applyControl() {
+  if (!control_) return;
+  RecordControl::Pending p = control_->take();
+  for (const std::vector<int>& ratings : p.answers)
+    if (runner_->current().kind == Prompt::Kind::Survey &&
+        ratings.size() == protocol_.gestures.size())
+      answer(ratings);
+  for (int i = 0; i < p.acks; ++i)
+    if (runner_->current().kind == Prompt::Kind::Instructions) {
+      runner_->acknowledgeInstructions();
+      enterPrompt();
+    }
+  if (p.paused >= 0 && bool(p.paused) != paused_) {
+    paused_ = bool(p.paused);
+    logEvent({{"event", paused_ ? "paused" : "unpaused"}});
+    if (paused_) {
+      buffer_.clear();
+      segmenter_.reset();
+      performStartSeconds_ = -1;
+    }
+  }
+  if (p.redo) {
+    std::string last;
+    for (const Trial& t : journal_.study.trials)
+      if (t.participant == participant_) last = t.id;
+    if (!last.empty()) p.discards.push_back(last);
+  }
+  for (const std::string& id : p.discards)
+    discardTrial(id);
+}
+
+void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) {
+  if (!onStatus || secondsSince(lastPublish_) < 0.03) return;
+  lastPublish_ = Clock::now();
+  RecordStatus s;
+  const Prompt& p = runner_->current();
+  s.prompt = p;
+  s.promptText = describePrompt();
+  s.instructions = protocol_.instructions;
+  if (p.emotion >= 0) {
+    s.emotionName = protocol_.emotions[size_t(p.emotion)].name;
+    s.scenario = protocol_.emotions[size_t(p.emotion)].scenario;
+  }
+  if (p.gesture >= 0) {
+    s.gestureName = protocol_.gestures[size_t(p.gesture)].name;
+    s.gestureDescription = protocol_.gestures[size_t(p.gesture)].description;
+  }
+  s.surveyGestures = protocol_.surveyGestureNames();
+  s.scaleMin = protocol_.scaleMin;
+  s.scaleMax = protocol_.scaleMax;
+  s.scaleLow = protocol_.scaleLowLabel;
+  s.scaleHigh = protocol_.scaleHighLabel;
+  s.performSeconds = protocol_.trialSeconds;
+  s.performElapsed = performStartSeconds_ < 0 ? 0 : lastFrameSeconds_ - performStartSeconds_;
+  s.resting = resting_;
+  s.restLeft = resting_ ? std::max(0.0, -secondsSince(restUntil_)) : 0;
+  s.touching = segmenter_.touching();
+  s.paused = paused_;
+  s.done = runner_->done();
+  s.pressure = lastPressure_;
+  s.accel = lastAccel_;
+  s.layout = journal_.study.layout;
+  s.sampleRate = protocol_.sensors.sampleRate;
+  for (const Trial& t : journal_.study.trials)
+    if (t.participant == participant_)
+      s.trials.push_back(
+          {t.id, t.emotion >= 0 ? journal_.study.emotions[size_t(t.emotion)].name : "",
+           t.gesture >= 0 ? journal_.study.gestures[size_t(t.gesture)] : "free", t.samples()});
+  const size_t from = result_.events.size() > 12 ? result_.events.size() - 12 : 0;
+  s.events.assign(result_.events.begin() + std::ptrdiff_t(from), result_.events.end());
+  s.trialsRecorded = result_.trialsRecorded;
+  s.emotionOrdinal = p.emotionOrdinal;
+  s.emotions = int(protocol_.emotions.size());
+  s.inputOk = status_.inputOk;
+  s.input = input_ ? input_->describe() : o_.input;
+  onStatus(s);
 }
 
 RecordResult Session::run(std::atomic<bool>& stop,
@@ -364,13 +501,15 @@ RecordResult Session::run(std::atomic<bool>& stop,
       resting_ = false;
       enterPrompt();
     }
+    applyControl();
     if (!resting_) {
       takeAnswers();
       announce(false);
     }
-    status_.trialsRecorded = result_.trialsRecorded;
-    if (onStatus) onStatus(status_);
+    publish(onStatus);
   }
+  lastPublish_ = {};
+  publish(onStatus);
   result_.protocolDone = runner_->done();
   logEvent({{"event", result_.protocolDone ? "protocol_done" : "session_stopped"},
             {"trials", result_.trialsRecorded}});
@@ -386,9 +525,10 @@ RecordResult Session::run(std::atomic<bool>& stop,
 }  // namespace
 
 RecordResult runRecording(const RecordOptions& options, std::atomic<bool>& stop,
-                          const std::function<void(const RecordStatus&)>& onStatus) {
+                          const std::function<void(const RecordStatus&)>& onStatus,
+                          RecordControl* control) {
   if (options.participant.empty()) throw InputError("--participant", "a participant id");
-  Session session(options);
+  Session session(options, control);
   return session.run(stop, onStatus);
 }
 

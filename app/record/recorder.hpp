@@ -8,11 +8,14 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/live/segmenter.hpp"
 #include "core/recording/protocol_runner.hpp"
+#include "core/study.hpp"
+#include "views/record_view.hpp"
 
 namespace ta::app {
 
@@ -23,19 +26,37 @@ struct RecordOptions {
   std::string output;  // the study file
   bool resume = false;
   bool autoAdvance = false;   // --auto: no keyboard; prompts advance by themselves
+  bool terminal = false;      // the terminal answers too (Enter, typed ratings); not with --auto
   std::string prompts;        // udp://HOST:PORT, or empty
   double stallSeconds = 1.0;  // no frames this long: the input has stopped
   SegmenterOptions segmenter;
   bool quiet = false;
 };
 
-// What the researcher's side sees (the Record tab, the terminal).
-struct RecordStatus {
-  std::string prompt;  // human text of the current prompt
-  int trialsRecorded = 0;
-  int trialsThisEmotion = 0;
-  bool inputOk = true;
-  std::string lastEvent;
+// What the participant's screen and the researcher's side show (views/record_view).
+using RecordStatus = views::RecordSnapshot;
+
+// What the researcher and the participant do from the GUI, applied by the recording loop.
+// Thread-safe: the GUI thread pushes, the recording thread takes.
+class RecordControl {
+ public:
+  void answerSurvey(std::vector<int> ratings);
+  void acknowledge();                        // instructions read
+  void setPaused(bool paused);               // frames are not recorded while paused
+  void redoLast();                           // discard the last trial and prompt it again
+  void discard(const std::string& trialId);  // remove a trial; its prompt comes again next
+  struct Pending {
+    std::vector<std::vector<int>> answers;
+    int acks = 0;
+    int paused = -1;  // -1 unchanged
+    bool redo = false;
+    std::vector<std::string> discards;
+  };
+  Pending take();
+
+ private:
+  std::mutex mutex_;
+  Pending pending_;
 };
 
 struct RecordResult {
@@ -47,7 +68,9 @@ struct RecordResult {
 
 // Runs until the protocol is done or `stop` is set. Throws InputError (bad protocol, study or
 // participant) and std::runtime_error (input or study cannot be opened).
+// `control` (optional) carries the GUI's answers and commands.
 RecordResult runRecording(const RecordOptions& options, std::atomic<bool>& stop,
-                          const std::function<void(const RecordStatus&)>& onStatus = {});
+                          const std::function<void(const RecordStatus&)>& onStatus = {},
+                          RecordControl* control = nullptr);
 
 }  // namespace ta::app

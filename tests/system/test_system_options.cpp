@@ -91,6 +91,12 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   integer("stream", streamReq, "--count", 0, 1000000000);
   seed("stream", streamReq, "--seed");
   integer("stream", streamReq, "--participants", 0, 10000);
+  number("stream", streamReq, "--lead", 0, 3600);
+  const std::vector<std::string> recordReq = {"--participant", "P01", "--input", "stdio", "-o", o};
+  number("record", recordReq, "--stall", 0.05, 3600);
+  number("record", recordReq, "--offset", 0.01, 60);
+  number("record", recordReq, "--pressure-threshold", 1e-6, 1e9);
+  number("record", recordReq, "--accel-threshold", 1e-6, 1000);
   const std::vector<std::string> simReq = {"-o", o, "--quiet"};
   number("simulate", simReq, "--speed", 0, 10000);
   integer("simulate", simReq, "--count", 0, 1000000000);
@@ -186,7 +192,7 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
       ++cases;
     }
   }
-  EXPECT_EQ(commands.size(), 13u);
+  EXPECT_EQ(commands.size(), 14u);
   RecordProperty("cases", cases);
   std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
               table.size(), commands.size());

@@ -1,0 +1,130 @@
+#include "app/gui/record_panel.hpp"
+
+#include <imgui.h>
+
+#include "views/chart.hpp"
+#include "views/style.hpp"
+
+namespace ta::app {
+
+RecordPanel::~RecordPanel() {
+  stop();
+}
+
+void RecordPanel::start(const RecordOptions& options) {
+  stop();
+  message_.clear();
+  stop_.store(false);
+  running_.store(true);
+  injected_ = false;
+  worker_ = std::thread([this, options] {
+    try {
+      const RecordResult r = runRecording(
+          options, stop_,
+          [this](const RecordStatus& s) {
+            auto copy = std::make_shared<const views::RecordSnapshot>(s);
+            std::lock_guard lock(mutex_);
+            snapshot_ = std::move(copy);
+          },
+          &control_);
+      std::lock_guard lock(mutex_);
+      message_ = std::to_string(r.trialsRecorded) + " trials recorded, " +
+                 std::to_string(r.trialsInStudy) + " in " + options.output;
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mutex_);
+      message_ = e.what();
+    }
+    running_.store(false);
+  });
+}
+
+void RecordPanel::stop() {
+  stop_.store(true);
+  if (worker_.joinable()) worker_.join();
+}
+
+void RecordPanel::show(std::shared_ptr<const views::RecordSnapshot> snapshot,
+                       bool participantOnly) {
+  std::lock_guard lock(mutex_);
+  snapshot_ = std::move(snapshot);
+  injected_ = true;
+  participantOnly_ = participantOnly;
+}
+
+std::shared_ptr<const views::RecordSnapshot> RecordPanel::latest() const {
+  std::lock_guard lock(mutex_);
+  return snapshot_;
+}
+
+void RecordPanel::apply(const views::RecordActions& a) {
+  if (injected_) return;
+  if (a.surveyAnswer) control_.answerSurvey(*a.surveyAnswer);
+  if (a.acknowledge) control_.acknowledge();
+  if (a.pause) control_.setPaused(*a.pause);
+  if (a.redoLast) control_.redoLast();
+  if (!a.discard.empty()) control_.discard(a.discard);
+}
+
+void RecordPanel::drawForm(float scale) {
+  ImGui::PushFont(views::fonts().title);
+  ImGui::TextUnformatted("Record a participant");
+  ImGui::PopFont();
+  ImGui::TextColored(views::toVec4(views::palette::muted),
+                     "Runs the protocol and records each trial as it ends (docs/recording.md).");
+  ImGui::PushItemWidth(420 * scale);
+  ImGui::InputText("protocol file (empty: the paper's)", protocol_, sizeof protocol_);
+  ImGui::InputText("participant", participant_, sizeof participant_);
+  ImGui::InputText("input", input_, sizeof input_);
+  ImGui::InputText("study file", output_, sizeof output_);
+  ImGui::InputText("prompt channel (udp://, optional)", prompts_, sizeof prompts_);
+  ImGui::PopItemWidth();
+  ImGui::Checkbox("resume this participant", &resume_);
+  if (ImGui::Button("Start recording")) {
+    RecordOptions o;
+    o.protocolPath = protocol_;
+    o.participant = participant_;
+    o.input = input_;
+    o.output = output_;
+    o.prompts = prompts_;
+    o.resume = resume_;
+    o.quiet = true;
+    start(o);
+  }
+}
+
+void RecordPanel::draw(float scale) {
+  const auto s = latest();
+  std::string message;
+  {
+    std::lock_guard lock(mutex_);
+    message = message_;
+  }
+  if (!s || (!running() && !injected_)) {
+    drawForm(scale);
+    if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
+    return;
+  }
+  if (!injected_) {
+    ImGui::Checkbox("participant screen only", &participantOnly_);
+    ImGui::SameLine();
+    if (ImGui::Button("Stop")) stop();
+  }
+  if (participantOnly_) {
+    ImGui::BeginChild("participant", ImVec2(0, 0), false);
+    apply(participantScreen_.draw(*s, scale));
+    ImGui::EndChild();
+    return;
+  }
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float side = avail.x * 0.58f;
+  ImGui::BeginChild("researcher", ImVec2(side, 0), true);
+  apply(researcher_.draw(*s, scale));
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("participant", ImVec2(0, 0), true);
+  ImGui::TextColored(views::toVec4(views::palette::muted), "participant's screen");
+  apply(participantScreen_.draw(*s, scale));
+  ImGui::EndChild();
+}
+
+}  // namespace ta::app

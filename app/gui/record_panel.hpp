@@ -1,0 +1,58 @@
+#pragma once
+// The GUI's Record tab (docs/recording.md#gui): a form (protocol, participant, input, study file,
+// prompt channel), then the recording on a worker thread (app/record/recorder) with the
+// researcher's side (views::ResearcherView) beside the participant's screen
+// (views::ParticipantScreen), or the participant's screen alone filling the window. UI thread
+// only; the worker publishes immutable snapshots.
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "app/record/recorder.hpp"
+#include "views/record_view.hpp"
+
+namespace ta::app {
+
+class RecordPanel {
+ public:
+  RecordPanel() = default;
+  ~RecordPanel();
+  RecordPanel(const RecordPanel&) = delete;
+  RecordPanel& operator=(const RecordPanel&) = delete;
+
+  void draw(float scale);
+  // Starts recording (the form's Start button); throws nothing: errors show in the tab.
+  void start(const RecordOptions& options);
+  void stop();
+  bool running() const { return running_.load(); }
+  // Shows this snapshot instead of a recording's (screenshots of a captured moment).
+  void show(std::shared_ptr<const views::RecordSnapshot> snapshot, bool participantOnly);
+  RecordControl& control() { return control_; }
+
+ private:
+  void drawForm(float scale);
+  void apply(const views::RecordActions& actions);
+  std::shared_ptr<const views::RecordSnapshot> latest() const;
+
+  char protocol_[512] = "";
+  char participant_[64] = "P01";
+  char input_[256] = "serial:///dev/ttyACM0?baud=115200";
+  char output_[512] = "study.h5";
+  char prompts_[128] = "";
+  bool resume_ = false;
+  bool participantOnly_ = false;
+  std::string message_;
+
+  std::thread worker_;
+  std::atomic<bool> stop_{false}, running_{false};
+  RecordControl control_;
+  mutable std::mutex mutex_;
+  std::shared_ptr<const views::RecordSnapshot> snapshot_;
+  bool injected_ = false;
+  views::ParticipantScreen participantScreen_;
+  views::ResearcherView researcher_;
+};
+
+}  // namespace ta::app

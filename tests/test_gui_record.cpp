@@ -1,0 +1,206 @@
+// The Record tab and the participant's screen, on a real recording: the recorder runs on a thread
+// (as in the GUI) over a virtual serial port; this test plays the participant through the GUI's
+// own control path (instructions acknowledged, surveys answered) while a virtual participant
+// performs on the port. Captured moments are rendered headless; with TOUCHAFFECT_SCREENSHOT_DIR
+// set, the images are written there (the README's screenshots/record_*.png).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "app/gui/gui.hpp"
+#include "app/gui/record_panel.hpp"
+#include "app/platform/platform.hpp"
+#include "app/record/recorder.hpp"
+#include "core/recording/virtual_participant.hpp"
+#include "core/simulator/simulator.hpp"
+#include "io/png.hpp"
+#include "io/protocol_file.hpp"
+#include "io/stream_transport.hpp"
+#include "io/study_h5.hpp"
+#include "views/record_view.hpp"
+
+namespace fs = std::filesystem;
+using namespace ta;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const char* kProtocol = R"({
+  "name": "two emotions",
+  "instructions": "For each emotion, imagine you feel it. Rate how likely you would be to touch the robot with each gesture, then perform the ones you rated 4 or 5.",
+  "emotions": [{"name": "pleased", "code": "e6", "valence": 1, "arousal": 0},
+               {"name": "distressed", "code": "e1", "valence": -1, "arousal": 1}],
+  "gestures": ["STROKE", "PAT", "HOLD", "POKE", "TAP"],
+  "trial_seconds": 30, "rest_seconds": 0.05, "seed": 3
+})";
+
+struct Captured {
+  std::shared_ptr<const views::RecordSnapshot> instructions, survey, perform;
+};
+
+// Draws `body` in a full-size window for two frames and returns the second one's pixels.
+template <class Body>
+io::Image render(app::Platform& platform, int w, int h, Body body) {
+  for (int f = 0; f < 2; ++f) {
+    platform.beginFrame(0);
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(float(w), float(h)));
+    ImGui::Begin("shot", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoSavedSettings);
+    body();
+    ImGui::End();
+    if (f == 0)
+      platform.discardFrame();
+    else
+      platform.endFrame();
+  }
+  return platform.capture();
+}
+
+bool varied(const io::Image& im) {
+  size_t differing = 0;
+  for (size_t i = 4; i < im.rgba.size(); i += 4)
+    differing += im.rgba[i] != im.rgba[0];
+  return differing > im.rgba.size() / 400;
+}
+
+void save(const io::Image& im, const std::string& name) {
+  if (const char* dir = std::getenv("TOUCHAFFECT_SCREENSHOT_DIR"))
+    io::writePng((fs::path(dir) / name).string(), im);
+}
+
+}  // namespace
+
+TEST(GuiRecord, ARealRecordingThroughTheGuiControls) {
+  const fs::path dir = fs::temp_directory_path() / ("ta-gui-record-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "protocol.json") << kProtocol;
+  const Protocol protocol = io::loadProtocol((dir / "protocol.json").string());
+  SimulatorOptions so;
+  so.participants = 5;
+  const Study sim = simulateStudy(so);
+  VirtualParticipant robot(sim, 4);
+  auto port = io::FrameSender::open(io::StreamAddress::parse("pty://" + (dir / "tty").string()));
+
+  app::RecordOptions o;
+  o.protocolPath = (dir / "protocol.json").string();
+  o.participant = "P01";
+  o.input = "serial://" + (dir / "tty").string();
+  o.output = (dir / "study.h5").string();
+  o.quiet = true;
+  app::RecordControl control;
+  std::atomic<bool> stop{false};
+  std::mutex m;
+  std::shared_ptr<const views::RecordSnapshot> latest;
+  std::thread recorder([&] {
+    app::runRecording(
+        o, stop,
+        [&](const app::RecordStatus& s) {
+          auto copy = std::make_shared<const views::RecordSnapshot>(s);
+          std::lock_guard lock(m);
+          latest = copy;
+        },
+        &control);
+  });
+
+  Captured shots;
+  int handledStep = -1;
+  const auto start = Clock::now(), deadline = start + std::chrono::seconds(60);
+  const double framePeriod = 1.0 / (robot.sampleRate() * 40);  // 40 x real time
+  Frame frame;
+  while (Clock::now() < deadline) {
+    std::shared_ptr<const views::RecordSnapshot> s;
+    {
+      std::lock_guard lock(m);
+      s = latest;
+    }
+    if (s && s->done) break;
+    if (s && !s->resting && s->prompt.step != handledStep) {
+      handledStep = s->prompt.step;
+      if (s->prompt.kind == Prompt::Kind::Instructions) {
+        shots.instructions = s;
+        control.acknowledge();
+      } else if (s->prompt.kind == Prompt::Kind::Survey) {
+        if (!shots.survey) shots.survey = s;
+        control.answerSurvey(
+            robot.answerSurvey(protocol, "P01", protocol.emotions[size_t(s->prompt.emotion)].code));
+      } else if (s->prompt.kind == Prompt::Kind::Perform) {
+        robot.perform(robot.trialFor("P01", protocol.emotions[size_t(s->prompt.emotion)].code,
+                                     s->gestureName, s->prompt.repetition),
+                      0.5);
+      }
+    }
+    if (s && s->touching && s->trials.size() >= 2 && !shots.perform) shots.perform = s;
+    const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    while (double(robot.framesSent()) * framePeriod < t) {
+      robot.next(frame);
+      port->send(frame);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  stop.store(true);
+  recorder.join();
+  ASSERT_TRUE(latest && latest->done) << "the protocol did not finish";
+  ASSERT_TRUE(shots.instructions && shots.survey && shots.perform);
+  const Study recorded = io::loadStudy(o.output);
+  EXPECT_EQ(int(recorded.trials.size()), latest->trialsRecorded);
+  EXPECT_GE(recorded.trials.size(), 2u);
+
+  app::PlatformOptions po;
+  po.width = 1280, po.height = 800;
+  po.fixedDeltaTime = 1.0f / 60;
+  auto platform = app::createHeadlessPlatform(po);
+  views::applyStyle(1.0f);
+
+  // The survey answered with the keys: one digit per gesture, one a frame.
+  views::ParticipantScreen screen;
+  std::optional<std::vector<int>> typed;
+  for (size_t g = 0; g < shots.survey->surveyGestures.size() + 1 && !typed; ++g) {
+    platform->beginFrame(0);
+    if (g > 0) ImGui::GetIO().AddInputCharacter(ImWchar('1' + int(g % 5)));
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(1280, 800));
+    ImGui::Begin("keys", nullptr, ImGuiWindowFlags_NoDecoration);
+    typed = screen.draw(*shots.survey, 1.0f).surveyAnswer;
+    ImGui::End();
+    platform->discardFrame();
+  }
+  ASSERT_TRUE(typed.has_value());
+  EXPECT_EQ(*typed, (std::vector<int>{2, 3, 4, 5, 1}));
+
+  const struct {
+    const char* file;
+    std::shared_ptr<const views::RecordSnapshot> snapshot;
+  } prompts[] = {{"record_instructions.png", shots.instructions},
+                 {"record_survey.png", shots.survey},
+                 {"record_prompt.png", shots.perform}};
+  for (const auto& p : prompts) {
+    views::ParticipantScreen participant;
+    const io::Image im = render(*platform, 1280, 800, [&] { participant.draw(*p.snapshot, 1.0f); });
+    EXPECT_TRUE(varied(im)) << p.file;
+    save(im, p.file);
+  }
+  // The researcher's Record tab, in the app, at the moment of a touch.
+  app::App app(*platform, nullptr, "", AnalysisOptions{});
+  app.recordPanel().show(shots.perform, false);
+  app.commands().push(views::SelectTabCommand{"record"});
+  io::Image tab;
+  for (int f = 0; f < 2; ++f) {
+    platform->beginFrame(0);
+    app.frame();
+    if (f == 0)
+      platform->discardFrame();
+    else
+      platform->endFrame();
+  }
+  tab = platform->capture();
+  EXPECT_TRUE(varied(tab));
+  save(tab, "record.png");
+  fs::remove_all(dir);
+}
