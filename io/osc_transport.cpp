@@ -4,7 +4,8 @@
 // /touchaffect/frame), except one ending in /end: the sender is done. OSC carries no sequence
 // number, so frames are numbered as they arrive and stamped with their arrival time; an optional
 // leading int32 argument in a message whose pattern ends in /frame is taken as the sequence
-// number (TouchAffect's own sender adds it, so gaps are counted).
+// number, and a following int64 (`h`) the sender's clock in microseconds (TouchAffect's own sender
+// adds both, so gaps are counted and a touch is timed as it was sent).
 #include <lo/lo.h>
 
 #include <chrono>
@@ -32,7 +33,9 @@ class OscReceiver final : public FrameReceiver {
  public:
   explicit OscReceiver(const StreamAddress& a) : address_(a), start_(Clock::now()) {
     const std::string port = std::to_string(a.port);
-    server_ = lo_server_new_with_proto(port.c_str(), LO_UDP, &OscReceiver::onError);
+    // No port: liblo picks a free one (tests).
+    server_ = lo_server_new_with_proto(a.port ? port.c_str() : nullptr, LO_UDP,
+                                       &OscReceiver::onError);
     if (!server_) throw std::runtime_error("cannot listen on " + a.toString() + " (port in use?)");
     lo_server_add_method(server_, nullptr, nullptr, &OscReceiver::onMessage, this);
     port_ = uint16_t(lo_server_get_port(server_));
@@ -80,6 +83,10 @@ class OscReceiver final : public FrameReceiver {
         f.sequence = uint32_t(argv[0]->i);
         numbered = true;
         first = 1;
+        if (argc > 1 && types[1] == 'h') {  // the sender's clock, microseconds
+          f.timestampUs = uint64_t(argv[1]->h);
+          first = 2;
+        }
       }
       std::vector<float> values;
       for (int i = first; i < argc; ++i) {
@@ -137,6 +144,7 @@ class OscSender final : public FrameSender {
       lo_send_message(target_, kEndPath, m);
     } else {
       lo_message_add_int32(m, int32_t(frame.sequence));
+      lo_message_add_int64(m, int64_t(frame.timestampUs));
       for (float v : frame.pressure)
         lo_message_add_float(m, v);
       for (float v : frame.accel)

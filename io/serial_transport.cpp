@@ -322,12 +322,13 @@ class DeviceSender final : public FrameSender {
       throw sysError("cannot link " + address_.device + " to " + name);
     fd_ = master_;
   }
-  // All of it, or (when the port stays full for 20 ms) what fits: a frame cut short is counted
-  // by the receiver as truncated, never mistaken for another.
+  // All of it, waiting up to 100 ms for a slow reader; a port that stays full longer (nobody
+  // reads) drops the rest: a frame cut short is counted by the receiver as truncated, never
+  // mistaken for another.
   void write(const void* data, size_t size) {
     const char* p = static_cast<const char*>(data);
     size_t done = 0;
-    const auto deadline = Clock::now() + std::chrono::milliseconds(20);
+    const auto deadline = Clock::now() + std::chrono::milliseconds(100);
     while (done < size) {
       const ssize_t n = ::write(fd_, p + done, size - done);
       if (n > 0) {
@@ -336,8 +337,9 @@ class DeviceSender final : public FrameSender {
       }
       if (n < 0 && errno == EINTR) continue;
       if (n < 0 && errno != EAGAIN && errno != EIO) throw sysError("write " + address_.device);
-      if (done == 0 || Clock::now() > deadline) return;  // nobody reads: drop
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      if (Clock::now() > deadline) return;  // nobody reads: drop
+      pollfd w{fd_, POLLOUT, 0};
+      ::poll(&w, 1, 5);
     }
   }
 

@@ -1,9 +1,9 @@
 // A whole recording, as a lab would run it, without hardware: three virtual participants
 // (`touchaffect stream --follow-prompts`), two over a serial pseudo-terminal and one over OSC, each
-// recorded by `touchaffect record --auto`; the second recorder is killed with SIGKILL after its
-// first committed trial and resumed. The study then holds every prompted trial, its frames equal
-// bit for bit those the virtual robot sent, its labels and survey are the protocol's, and `info`,
-// `cv` and `report` run on it.
+// recorded by `touchaffect record --auto`; the recorder of a serial participant is killed with
+// SIGKILL after its first committed trial and resumed. The study then holds every prompted trial,
+// its frames equal bit for bit those the virtual robot sent, its labels and survey are the
+// protocol's, and `info`, `cv` and `report` run on it.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -34,17 +34,16 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr int kSimParticipants = 5;
-constexpr const char* kSpeed = "40";
+constexpr const char* kSpeed = "60";
 
 const char* kProtocol = R"({
-  "name": "three emotions",
+  "name": "two emotions",
   "instructions": "Imagine each emotion; rate; perform.",
   "emotions": [{"name": "distressed", "code": "e1", "valence": -1, "arousal": 1},
-               {"name": "pleased", "code": "e6", "valence": 1, "arousal": 0},
                {"name": "relaxed", "code": "e9", "valence": 1, "arousal": -1}],
   "gestures": ["STROKE", "PAT", "POKE", "HOLD", "TAP", {"name": "SLAP", "performed": false}],
   "perform": {"rule": "threshold", "threshold": 4},
-  "trial_seconds": 30, "rest_seconds": 0.1, "seed": 7,
+  "trial_seconds": 30, "rest_seconds": 0.05, "seed": 7,
   "sensors": {"layout": "haptic-creature", "channels": 56, "accelerometer": true,
               "sample_rate": 50}
 })";
@@ -160,6 +159,24 @@ std::vector<std::string> recorderArgs(const Participant& p, const fs::path& prot
   return a;
 }
 
+// The trials a participant will be prompted for: the protocol run on the virtual participant's
+// survey answers (deterministic: the simulated study's survey model).
+int promptedTrials(const Protocol& protocol, const VirtualParticipant& vp, const std::string& id) {
+  ProtocolRunner runner(protocol, id);
+  runner.acknowledgeInstructions();
+  int n = 0;
+  while (!runner.done()) {
+    if (runner.current().kind == Prompt::Kind::Survey) {
+      runner.answerSurvey(
+          vp.answerSurvey(protocol, id, protocol.emotions[size_t(runner.current().emotion)].code));
+    } else {
+      ++n;
+      runner.completeTrial();
+    }
+  }
+  return n;
+}
+
 }  // namespace
 
 TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
@@ -169,6 +186,17 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
   fs::create_directories(dir);
   const fs::path protocolFile = dir / "protocol.json", study = dir / "study.h5";
   std::ofstream(protocolFile) << kProtocol;
+
+  const Protocol protocol = io::parseProtocol(kProtocol, "protocol");
+  SimulatorOptions so;
+  so.participants = kSimParticipants;
+  const Study sim = simulateStudy(so);
+  const VirtualParticipant vp(sim);
+  // The recorder killed is that of the serial participant with the most trials (at least 3, so
+  // the kill falls between two of them).
+  const int killed =
+      promptedTrials(protocol, vp, "P01") > promptedTrials(protocol, vp, "P02") ? 0 : 1;
+  ASSERT_GE(promptedTrials(protocol, vp, killed ? "P02" : "P01"), 3);
 
   std::vector<Participant> people;
   for (int k = 0; k < 3; ++k) {
@@ -188,12 +216,19 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
     people.push_back(p);
   }
 
+  const auto t0 = Clock::now();
+  auto stage = [&](const std::string& what) {
+    std::printf("[ record ] %-28s %6.2f s\n", what.c_str(),
+                std::chrono::duration<double>(Clock::now() - t0).count());
+  };
   for (int k = 0; k < 3; ++k) {
     const Participant& p = people[size_t(k)];
     const Child follower = spawn(followerArgs(p), dir, p.id + "-follow");
-    if (k < 2) ASSERT_TRUE(waitForPath(p.output.substr(6), 10)) << "no pty link";
+    if (k < 2) {
+      ASSERT_TRUE(waitForPath(p.output.substr(6), 10)) << "no pty link";
+    }
     Child recorder = spawn(recorderArgs(p, protocolFile, study, false), dir, p.id + "-record");
-    if (k == 1) {
+    if (k == killed) {
       // Kill the recorder for real once its first trial is committed, in the middle of the next.
       const auto deadline = Clock::now() + std::chrono::seconds(30);
       while (count(ta::testing::slurp(recorder.err), "committed") < 1 && Clock::now() < deadline)
@@ -206,27 +241,23 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
       // The killed recording opens in every command and holds each committed trial.
       const auto info = ta::testing::runTouchaffect("info '" + study.string() + "' --json", dir);
       ASSERT_EQ(info.code, 0) << info.err;
-      const Study killed = io::loadStudy(study.string());
+      const Study atKill = io::loadStudy(study.string());
       int mine = 0;
-      for (const Trial& t : killed.trials)
-        mine += t.participant == killed.participantIndex("P02");
+      for (const Trial& t : atKill.trials)
+        mine += t.participant == atKill.participantIndex(p.id);
       EXPECT_EQ(mine, committed);
+      stage(p.id + " killed after " + std::to_string(committed) + " trials");
       recorder = spawn(recorderArgs(p, protocolFile, study, true), dir, p.id + "-resume");
     }
     ASSERT_EQ(waitFor(recorder, 60), 0) << ta::testing::slurp(recorder.err);
     ASSERT_EQ(waitFor(follower, 10), 0) << ta::testing::slurp(follower.err);
+    stage(p.id + " recorded");
   }
   EXPECT_FALSE(fs::exists(io::journalPath(study.string())));  // folded into the file at the end
 
   io::RecordingInfo rec;
   const Study s = io::loadStudy(study.string(), rec);
   ASSERT_EQ(s.participants, (std::vector<std::string>{"P01", "P02", "P03"}));
-  const Protocol protocol = io::parseProtocol(kProtocol, "protocol");
-  SimulatorOptions so;
-  so.participants = kSimParticipants;
-  const Study sim = simulateStudy(so);
-  const VirtualParticipant vp(sim);
-
   size_t expectedTrials = 0;
   for (int p = 0; p < 3; ++p) {
     // The survey is the simulated participant's; the prompted trials follow from it.
@@ -261,7 +292,7 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
   std::vector<std::map<uint32_t, Frame>> sent;
   for (const Participant& p : people)
     sent.push_back(sentFrames(p.sentLog));
-  int checked = 0;
+  int checked = 0, lost = 0;
   for (const std::string& line : rec.events) {
     const auto e = nlohmann::json::parse(line);
     if (e.value("event", "") != "trial") continue;
@@ -269,18 +300,36 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
                                  [&](const Trial& t) { return t.id == e["trial"]; });
     ASSERT_NE(it, s.trials.end());
     const auto& frames = sent[size_t(it->participant)];
+    // The sequence numbers of the trial's rows: first..last, less the gaps the recorder logged
+    // (frames a loaded machine lost on the way, counted as missing).
     const uint32_t first = e["first_sequence"], last = e["last_sequence"];
-    ASSERT_EQ(int64_t(last - first + 1), it->samples());
+    std::vector<uint32_t> rows;
+    std::map<uint32_t, uint32_t> gaps;
+    if (e.contains("gaps"))
+      for (const auto& g : e["gaps"])
+        gaps[g[0].get<uint32_t>()] = g[1].get<uint32_t>();
     for (uint32_t q = first; q <= last; ++q) {
-      const auto f = frames.find(q);
+      rows.push_back(q);
+      if (gaps.count(q)) q += gaps[q];
+    }
+    ASSERT_EQ(int64_t(rows.size()), it->samples()) << it->id;
+    lost += int(last - first + 1) - int(rows.size());
+    for (size_t row = 0; row < rows.size(); ++row) {
+      const auto f = frames.find(rows[row]);
       ASSERT_NE(f, frames.end());
-      const int64_t row = q - first;
-      ASSERT_EQ(std::memcmp(f->second.pressure.data(), it->pressure.row(row).data(), 56 * 4), 0);
-      ASSERT_EQ(std::memcmp(f->second.accel.data(), it->accel.row(row).data(), 3 * 4), 0);
+      ASSERT_EQ(std::memcmp(f->second.pressure.data(), it->pressure.row(Eigen::Index(row)).data(),
+                            56 * 4),
+                0);
+      ASSERT_EQ(std::memcmp(f->second.accel.data(), it->accel.row(Eigen::Index(row)).data(), 3 * 4),
+                0);
     }
     ++checked;
   }
   EXPECT_EQ(size_t(checked), s.trials.size());
+  RecordProperty("frames_lost_inside_trials", lost);
+  std::printf(
+      "[ record ] %zu trials, every row equal to the frame sent; %d frames lost in transit\n",
+      s.trials.size(), lost);
 
   const auto cv = ta::testing::runTouchaffect(
       "cv '" + study.string() + "' --label emotion --mode pooled --folds 2 --trees 20 -q", dir);

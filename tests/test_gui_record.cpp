@@ -24,6 +24,7 @@
 #include "io/stream_transport.hpp"
 #include "io/study_h5.hpp"
 #include "views/record_view.hpp"
+#include "views/style.hpp"
 
 namespace fs = std::filesystem;
 using namespace ta;
@@ -156,7 +157,17 @@ TEST(GuiRecord, ARealRecordingThroughTheGuiControls) {
   po.width = 1280, po.height = 800;
   po.fixedDeltaTime = 1.0f / 60;
   auto platform = app::createHeadlessPlatform(po);
-  views::applyStyle(1.0f);
+  // The app on the study just recorded (a small forest, trained before the screenshots).
+  AnalysisOptions ao;
+  ao.forest.trees = 50;
+  ao.folds = 2;
+  app::App app(*platform, std::make_shared<const Study>(recorded), "", ao);
+  for (int i = 0; i < 3; ++i) {
+    platform->beginFrame(0);
+    app.frame();
+    platform->discardFrame();
+  }
+  ASSERT_TRUE(app.trainer()->waitIdle(std::chrono::seconds(60)));
 
   // The survey answered with the keys: one digit per gesture, one a frame.
   views::ParticipantScreen screen;
@@ -187,7 +198,6 @@ TEST(GuiRecord, ARealRecordingThroughTheGuiControls) {
     save(im, p.file);
   }
   // The researcher's Record tab, in the app, at the moment of a touch.
-  app::App app(*platform, nullptr, "", AnalysisOptions{});
   app.recordPanel().show(shots.perform, false);
   app.commands().push(views::SelectTabCommand{"record"});
   io::Image tab;

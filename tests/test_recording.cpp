@@ -138,6 +138,7 @@ TEST(StudyJournal, CommitsFoldAndSurviveATornTail) {
   const fs::path dir = scratch("journal");
   const std::string path = (dir / "s.h5").string();
   const Protocol p = io::parseProtocol(kSmall, "small");
+  uintmax_t lastRecordStart = 0;
   {
     io::StudyJournal j(path);
     j.study = emptyStudyFor(p, io::layoutFor(p.sensors));
@@ -148,6 +149,7 @@ TEST(StudyJournal, CommitsFoldAndSurviveATornTail) {
     j.addParticipant("P01");
     j.addSurvey(0, 1, {5, 4, 1});
     j.addTrial(makeTrial("P01-c-PAT", 0, 30, 4, 1.f), R"({"first_sequence": 7})");
+    lastRecordStart = fs::file_size(io::journalPath(path));
     j.addTrial(makeTrial("P01-c-STROKE", 0, 20, 4, 2.f));
     // Killed here: the study file is the empty one, the journal holds the rest.
   }
@@ -168,8 +170,8 @@ TEST(StudyJournal, CommitsFoldAndSurviveATornTail) {
     std::ifstream in(journal, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   }();
-  const size_t lastRecord = 12 + 4 + 200 + 20 * 4 * 4;  // at least the last record's size
-  for (size_t cut = full - lastRecord; cut < full; cut += 37) {
+  // Every cut inside the last record, as a kill during its write leaves it.
+  for (size_t cut = lastRecordStart; cut < full; cut += 7) {
     std::ofstream(journal, std::ios::binary | std::ios::trunc).write(bytes.data(), long(cut));
     const Study torn = io::loadStudy(path);
     EXPECT_EQ(torn.trials.size(), 1u) << "cut at " << cut;
@@ -253,10 +255,12 @@ TEST(SerialInput, BinaryFramesAndValueLinesOverAPseudoTerminal) {
   EXPECT_EQ(lines[1].sequence, 1u);
   EXPECT_EQ(rx2->stats().malformed, 1u);
 
-  // The device goes away (the sender closes the pty): reported, then reopened when it is back.
+  // The device goes away (the sender closes the pty): reported as disconnected.
   tx.reset();
-  for (int i = 0; i < 50 && rx->connected(); ++i)
-    receiveAll(*rx, 1);
+  for (int i = 0; i < 100 && rx->connected(); ++i) {
+    std::vector<io::ReceivedFrame> batch;
+    rx->receive(batch, 10);
+  }
   EXPECT_FALSE(rx->connected());
   fs::remove_all(dir);
 }

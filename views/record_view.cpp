@@ -29,11 +29,6 @@ float centredText(ImDrawList* dl, ImFont* font, float size, ImVec2 p0, float wid
   return y + extent.y;
 }
 
-std::string upperFirst(std::string s) {
-  if (!s.empty()) s[0] = char(std::toupper(static_cast<unsigned char>(s[0])));
-  return s;
-}
-
 std::string lower(std::string s) {
   for (char& c : s)
     c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -59,7 +54,7 @@ RecordActions ParticipantScreen::draw(const RecordSnapshot& s, float scale) {
   dl->AddRectFilled(p0, ImVec2(p0.x + avail.x, p0.y + avail.y), kCalmBackground, 6 * scale);
   ImFont* big = fonts().prompt;
   const float bigSize = std::min(40.0f * scale, avail.y / 8);
-  const float smallSize = std::max(bigSize * 0.45f, 12.0f * scale);
+  const float smallSize = std::max(bigSize * 0.5f, 12.0f * scale);
   float y = p0.y + avail.y * 0.28f;
   const Prompt::Kind kind = s.prompt.kind;
   if (s.paused) {
@@ -117,9 +112,9 @@ RecordActions ParticipantScreen::drawSurvey(const RecordSnapshot& s, float scale
   ImDrawList* dl = ImGui::GetWindowDrawList();
   ImFont* big = fonts().prompt;
   const float bigSize = std::min(40.0f * scale, avail.y / 8);
-  const float smallSize = std::max(bigSize * 0.45f, 12.0f * scale);
+  const float smallSize = std::max(bigSize * 0.5f, 12.0f * scale);
   const size_t at = std::min(ratings_.size(), s.surveyGestures.size() - 1);
-  float y = centredText(dl, big, smallSize, p0, avail.x, p0.y + avail.y * 0.14f, kCalmMuted,
+  float y = centredText(dl, big, smallSize, p0, avail.x, p0.y + avail.y * 0.22f, kCalmMuted,
                         "Imagine you feel");
   y = centredText(dl, big, bigSize, p0, avail.x, y + 8 * scale, kCalmText, lower(s.emotionName));
   if (!s.scenario.empty())
@@ -172,34 +167,36 @@ RecordActions ParticipantScreen::drawSurvey(const RecordSnapshot& s, float scale
 RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
   RecordActions act;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float mapW = std::min(avail.x * 0.45f, avail.y * 1.1f);
-  ImGui::BeginGroup();
+  const float mapW = std::min(avail.x * 0.5f, avail.y * 1.1f);
+  ImGui::BeginChild("input", ImVec2(mapW, 0), false);
   {
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
-    const float h = std::min(avail.y * 0.62f, mapW * 0.9f);
+    const float h = std::min(avail.y * 0.6f, mapW * 0.85f);
     drawFrameMap(ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + mapW, p0.y + h), s.layout,
                  s.pressure, scale);
     ImGui::Dummy(ImVec2(mapW, h));
     if (s.accel.size() == 3)
       ImGui::TextColored(toVec4(palette::muted), "accelerometer %+.2f %+.2f %+.2f g", s.accel[0],
                          s.accel[1], s.accel[2]);
-    ImGui::TextColored(toVec4(s.inputOk ? palette::recogniser : palette::accent), "%s  %s",
-                       s.inputOk ? "input ok" : "input problem", s.input.c_str());
+    ImGui::PushStyleColor(ImGuiCol_Text, toVec4(s.inputOk ? palette::recogniser : palette::accent));
+    ImGui::TextWrapped("%s: %s", s.inputOk ? "input ok" : "input problem", s.input.c_str());
+    ImGui::PopStyleColor();
     ImGui::TextColored(toVec4(s.touching ? palette::accent : palette::muted), "%s",
                        s.touching ? "touch in progress" : "no touch");
     ImGui::PushFont(fonts().bold);
     ImGui::TextUnformatted("Log");
     ImGui::PopFont();
-    ImGui::BeginChild("log", ImVec2(mapW, 0), true);
+    ImGui::BeginChild("log", ImVec2(0, 0), true);
     ImGui::PushFont(fonts().small);
     for (const std::string& e : s.events)
       ImGui::TextWrapped("%s", e.c_str());
+    if (!s.events.empty()) ImGui::SetScrollHereY(1.0f);  // the newest in view
     ImGui::PopFont();
     ImGui::EndChild();
   }
-  ImGui::EndGroup();
+  ImGui::EndChild();
   ImGui::SameLine();
-  ImGui::BeginGroup();
+  ImGui::BeginChild("trials", ImVec2(0, 0), false);
   ImGui::PushFont(fonts().title);
   ImGui::Text("%s", s.done ? "protocol done" : s.promptText.c_str());
   ImGui::PopFont();
@@ -207,12 +204,11 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
                      s.emotionOrdinal, s.emotions, s.trials.size());
   if (ImGui::Button(s.paused ? "Resume" : "Pause")) act.pause = !s.paused;
   ImGui::SameLine();
-  if (ImGui::Button("Redo last trial")) act.redoLast = true;
+  if (ImGui::Button("Redo last")) act.redoLast = true;
   ImGui::SameLine();
   const bool haveSelection = selected_ >= 0 && selected_ < int(s.trials.size());
   if (!haveSelection) ImGui::BeginDisabled();
-  if (ImGui::Button("Discard selected") && haveSelection)
-    act.discard = s.trials[size_t(selected_)].id;
+  if (ImGui::Button("Discard") && haveSelection) act.discard = s.trials[size_t(selected_)].id;
   if (!haveSelection) ImGui::EndDisabled();
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
@@ -238,7 +234,7 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
     }
     ImGui::EndTable();
   }
-  ImGui::EndGroup();
+  ImGui::EndChild();
   return act;
 }
 

@@ -40,7 +40,7 @@ struct RecordSnapshot {
     int64_t frames = 0;
   };
   std::vector<TrialRow> trials;     // this participant's, in the study
-  std::vector<std::string> events;  // the latest, newest last
+  std::vector<std::string> events;  // the recorder's latest lines (prompts, commits, problems)
   int trialsRecorded = 0;
   int emotionOrdinal = 0, emotions = 0;
   bool inputOk = true;

@@ -116,7 +116,7 @@ void RecordPanel::draw(float scale) {
     return;
   }
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float side = avail.x * 0.58f;
+  const float side = avail.x * 0.62f;
   ImGui::BeginChild("researcher", ImVec2(side, 0), true);
   apply(researcher_.draw(*s, scale));
   ImGui::EndChild();

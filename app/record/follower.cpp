@@ -46,6 +46,7 @@ class Follower {
   const Study& study_;
   std::unique_ptr<io::PromptChannel> channel_;
   std::set<std::string> performed_;  // session/step/attempt keys
+  std::string session_;
   FollowResult result_;
 };
 
@@ -53,6 +54,11 @@ void Follower::handle(const std::string& line) {
   const auto prompt = parsePrompt(line);
   if (!prompt) return;
   const PromptContext ctx{prompt->participant, prompt->session, prompt->attempt};
+  if (prompt->session != session_) {  // a recorder (re)started: what it did not see is void
+    if (robot_.performing()) say("a new recording session: the touch in progress is dropped");
+    robot_.cancel();
+    session_ = prompt->session;
+  }
   if (prompt->type == "done") {
     result_.done = true;
     say("the protocol is done");
@@ -84,25 +90,30 @@ FollowResult Follower::run(std::atomic<bool>& stop) {
   auto sender = io::FrameSender::open(io::StreamAddress::parse(o_.to));
   say("listening for prompts on " + o_.prompts + ", frames to " + o_.to);
   std::vector<uint8_t> log;
-  const auto start = Clock::now();
-  const double framePeriod = 1.0 / (robot_.sampleRate() * o_.speed);
+  auto start = Clock::now();
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / (robot_.sampleRate() * o_.speed)));
   Frame frame;
   while (!result_.done && !stop.load()) {
-    const auto due =
-        start + std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(double(robot_.framesSent()) * framePeriod));
+    const auto due = start + period * robot_.framesSent();
     const auto now = Clock::now();
     if (now >= due) {
+      // A robot does not queue up the time it could not send (a port nobody read): it goes on
+      // from now rather than bursting the backlog.
+      if (now - due > std::chrono::milliseconds(250)) start = now - period * robot_.framesSent();
       robot_.next(frame);
       sender->send(frame);
       if (!o_.sentLog.empty()) encodeFrame(frame, log);
       ++result_.frames;
-      continue;
     }
-    const int waitMs =
-        int(std::chrono::duration_cast<std::chrono::milliseconds>(due - now).count());
+    const auto next = start + period * robot_.framesSent();
+    int waitMs = int(std::max<int64_t>(
+        0, std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now()).count()));
     std::string line;
-    if (channel_->receive(line, waitMs)) handle(line);
+    while (channel_->receive(line, waitMs)) {  // every prompt waiting, even when behind
+      handle(line);
+      waitMs = 0;
+    }
   }
   sender->flush();
   if (!o_.sentLog.empty())

@@ -105,6 +105,7 @@ class Session {
   void checkHealth(size_t received);
   bool frameFits(const Frame& f);
   void onFrame(const Frame& f);
+  void armOnQuiet(double t);
   void commitTrial(int64_t first, int64_t last);
   void takeAnswers();
   void answer(const std::vector<int>& ratings);
@@ -114,8 +115,10 @@ class Session {
   void applyControl();
   void discardTrial(const std::string& id);
   void publish(const std::function<void(const RecordStatus&)>& onStatus);
-  void say(const std::string& text) const {
+  void say(const std::string& text) {
     if (!o_.quiet) std::cerr << "record: " << o_.participant << ": " << text << "\n";
+    log_.push_back(text);  // the Record tab's log
+    if (log_.size() > 40) log_.erase(log_.begin());
   }
   std::string describePrompt() const;
 
@@ -140,6 +143,9 @@ class Session {
   Segmenter segmenter_;
   std::vector<Frame> buffer_;  // frames since the Perform prompt
   double performStartSeconds_ = -1;
+  std::vector<std::string> log_;
+  int64_t armedAt_ = -1;    // buffer index from which a touch counts
+  double quietSince_ = -1;  // sender time the current quiet run began
   RecordResult result_;
   struct {
     bool inputOk = true;
@@ -284,7 +290,13 @@ void Session::onFrame(const Frame& f) {
   buffer_.push_back(f);
   const SegmenterEvent ev = segmenter_.push(f.pressure.data(), int(f.pressure.size()),
                                             f.accel.data(), int(f.accel.size()), t);
-  if (ev.kind == SegmenterEvent::Offset) return commitTrial(ev.startFrame, ev.endFrame);
+  armOnQuiet(t);
+  if (ev.kind == SegmenterEvent::Offset) {
+    if (armedAt_ >= 0 && ev.startFrame >= armedAt_) return commitTrial(ev.startFrame, ev.endFrame);
+    // A touch already going on when the prompt came (a resumed recording, a late hand) is not
+    // the prompted one.
+    logEvent({{"event", "touch_before_prompt"}, {"trial", runner_->current().trialId}});
+  }
   if (!segmenter_.touching() && t - performStartSeconds_ > protocol_.trialSeconds) {
     logEvent(
         {{"event", "no_touch"}, {"trial", runner_->current().trialId}, {"attempt", ctx_.attempt}});
@@ -292,8 +304,22 @@ void Session::onFrame(const Frame& f) {
     performStartSeconds_ = t;
     buffer_.clear();
     segmenter_.reset();
+    armedAt_ = -1;
+    quietSince_ = -1;
     announce(true);
   }
+}
+
+// The prompt's touch must start after the sensor has been quiet for kArmSeconds in its window.
+void Session::armOnQuiet(double t) {
+  constexpr double kArmSeconds = 0.2;
+  if (armedAt_ >= 0) return;
+  if (segmenter_.touching() || segmenter_.activity() >= o_.segmenter.offLevel) {
+    quietSince_ = -1;
+    return;
+  }
+  if (quietSince_ < 0) quietSince_ = t;
+  if (t - quietSince_ >= kArmSeconds) armedAt_ = int64_t(buffer_.size()) - 1;
 }
 
 void Session::commitTrial(int64_t first, int64_t last) {
@@ -313,10 +339,17 @@ void Session::commitTrial(int64_t first, int64_t last) {
     std::copy(f.pressure.begin(), f.pressure.end(), trial.pressure.row(i).data());
     if (layoutAccel_) std::copy(f.accel.begin(), f.accel.end(), trial.accel.row(i).data());
   }
-  const json info = {{"first_sequence", buffer_[size_t(first)].sequence},
-                     {"last_sequence", buffer_[size_t(last)].sequence},
-                     {"frames", n},
-                     {"session", ctx_.session}};
+  json info = {{"first_sequence", buffer_[size_t(first)].sequence},
+               {"last_sequence", buffer_[size_t(last)].sequence},
+               {"frames", n},
+               {"session", ctx_.session}};
+  // Frames lost inside the trial (the decoder counted them missing): [after sequence, count].
+  json gaps = json::array();
+  for (int64_t i = first + 1; i <= last; ++i) {
+    const uint32_t jump = buffer_[size_t(i)].sequence - buffer_[size_t(i - 1)].sequence;
+    if (jump > 1) gaps.push_back({buffer_[size_t(i - 1)].sequence, jump - 1});
+  }
+  if (!gaps.empty()) info["gaps"] = gaps;
   journal_.addTrial(std::move(trial), info.dump());
   ++result_.trialsRecorded;
   std::ostringstream o;
@@ -380,6 +413,8 @@ void Session::enterPrompt() {
   buffer_.clear();
   segmenter_.reset();
   performStartSeconds_ = -1;
+  armedAt_ = -1;
+  quietSince_ = -1;
   say("prompt: " + describePrompt());
   announce(true);
   if (o_.autoAdvance && runner_->current().kind == Prompt::Kind::Instructions) {
@@ -426,6 +461,8 @@ void Session::applyControl() {
       buffer_.clear();
       segmenter_.reset();
       performStartSeconds_ = -1;
+      armedAt_ = -1;
+      quietSince_ = -1;
     }
   }
   if (p.redo) {
@@ -475,8 +512,7 @@ void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) 
       s.trials.push_back(
           {t.id, t.emotion >= 0 ? journal_.study.emotions[size_t(t.emotion)].name : "",
            t.gesture >= 0 ? journal_.study.gestures[size_t(t.gesture)] : "free", t.samples()});
-  const size_t from = result_.events.size() > 12 ? result_.events.size() - 12 : 0;
-  s.events.assign(result_.events.begin() + std::ptrdiff_t(from), result_.events.end());
+  s.events = log_;
   s.trialsRecorded = result_.trialsRecorded;
   s.emotionOrdinal = p.emotionOrdinal;
   s.emotions = int(protocol_.emotions.size());

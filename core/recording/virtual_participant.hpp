@@ -34,6 +34,8 @@ class VirtualParticipant {
   // Queues a performance: `leadSeconds` of rest, then the trial's samples.
   void perform(int trial, double leadSeconds);
   bool performing() const { return !queue_.empty(); }
+  // Stops the performance in progress (the recorder restarted: the prompt will come again).
+  void cancel() { queue_.clear(); }
   // The next frame: the queued performance's, or rest.
   void next(Frame& frame);
   double sampleRate() const { return rate_; }
