@@ -7,6 +7,7 @@
 // number, and a following int64 (`h`) the sender's clock in microseconds (TouchAffect's own sender
 // adds both, so gaps are counted and a touch is timed as it was sent).
 #include <lo/lo.h>
+#include <sys/socket.h>
 
 #include <chrono>
 #include <cmath>
@@ -34,10 +35,13 @@ class OscReceiver final : public FrameReceiver {
   explicit OscReceiver(const StreamAddress& a) : address_(a), start_(Clock::now()) {
     const std::string port = std::to_string(a.port);
     // No port: liblo picks a free one (tests).
-    server_ = lo_server_new_with_proto(a.port ? port.c_str() : nullptr, LO_UDP,
-                                       &OscReceiver::onError);
+    server_ =
+        lo_server_new_with_proto(a.port ? port.c_str() : nullptr, LO_UDP, &OscReceiver::onError);
     if (!server_) throw std::runtime_error("cannot listen on " + a.toString() + " (port in use?)");
     lo_server_add_method(server_, nullptr, nullptr, &OscReceiver::onMessage, this);
+    // A large kernel buffer rides out scheduling hiccups at high frame rates (as udp://).
+    int size = 4 << 20;
+    ::setsockopt(lo_server_get_socket_fd(server_), SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
     port_ = uint16_t(lo_server_get_port(server_));
   }
   ~OscReceiver() override { lo_server_free(server_); }

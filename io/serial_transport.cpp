@@ -322,13 +322,13 @@ class DeviceSender final : public FrameSender {
       throw sysError("cannot link " + address_.device + " to " + name);
     fd_ = master_;
   }
-  // All of it, waiting up to 100 ms for a slow reader; a port that stays full longer (nobody
+  // All of it, waiting up to 250 ms for a slow reader; a port that stays full longer (nobody
   // reads) drops the rest: a frame cut short is counted by the receiver as truncated, never
   // mistaken for another.
   void write(const void* data, size_t size) {
     const char* p = static_cast<const char*>(data);
     size_t done = 0;
-    const auto deadline = Clock::now() + std::chrono::milliseconds(100);
+    const auto deadline = Clock::now() + std::chrono::milliseconds(250);
     while (done < size) {
       const ssize_t n = ::write(fd_, p + done, size - done);
       if (n > 0) {

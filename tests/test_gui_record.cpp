@@ -87,12 +87,14 @@ TEST(GuiRecord, ARealRecordingThroughTheGuiControls) {
   so.participants = 5;
   const Study sim = simulateStudy(so);
   VirtualParticipant robot(sim, 4);
-  auto port = io::FrameSender::open(io::StreamAddress::parse("pty://" + (dir / "tty").string()));
+  // The virtual serial port, under a name that reads well in the screenshots.
+  const fs::path tty = fs::temp_directory_path() / "touchaffect-robot-tty";
+  auto port = io::FrameSender::open(io::StreamAddress::parse("pty://" + tty.string()));
 
   app::RecordOptions o;
   o.protocolPath = (dir / "protocol.json").string();
   o.participant = "P01";
-  o.input = "serial://" + (dir / "tty").string();
+  o.input = "serial://" + tty.string();
   o.output = (dir / "study.h5").string();
   o.quiet = true;
   app::RecordControl control;
