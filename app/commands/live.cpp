@@ -10,6 +10,7 @@
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
 #include "app/cli/output_check.hpp"
+#include "app/cli/stop_signals.hpp"
 #include "app/cli/study_source.hpp"
 #include "app/live/session.hpp"
 #include "app/live/stream_player.hpp"
@@ -238,12 +239,12 @@ void runStream(StreamArgs& a) {
   a.follow.speed = a.play.speed;
   a.follow.seed = a.study.simSeed;
   a.follow.quiet = a.play.quiet;
-  gStop.store(false);
-  auto oldInt = std::signal(SIGINT, onSignal);
-  auto oldTerm = std::signal(SIGTERM, onSignal);
-  const FollowResult r = followPrompts(study, a.follow, gStop);
-  std::signal(SIGINT, oldInt);
-  std::signal(SIGTERM, oldTerm);
+  std::atomic<bool> stop{false};
+  FollowResult r;
+  {
+    const StopOnSignals signals(stop);
+    r = followPrompts(study, a.follow, stop);
+  }
   if (!r.done) throw std::runtime_error("stopped before the recorder said the protocol was done");
 }
 

@@ -1,12 +1,12 @@
 // `touchaffect record`: run a study protocol for one participant and record it from a live input
 // (docs/recording.md); `touchaffect protocol`: check a protocol file and print it in full.
 #include <atomic>
-#include <csignal>
 #include <iostream>
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
 #include "app/cli/output_check.hpp"
+#include "app/cli/stop_signals.hpp"
 #include "app/record/recorder.hpp"
 #include "core/live/recognizer.hpp"
 #include "io/atomic_file.hpp"
@@ -17,27 +17,15 @@ namespace {
 
 constexpr double kMaxStallSeconds = 3600;
 
-std::atomic<bool> gStopRecording{false};
-extern "C" void onRecordSignal(int) {
-  gStopRecording.store(true);
-}
-
 void runRecord(RecordOptions o) {
   o.terminal = !o.autoAdvance;
   checkOutputFile(o.output, "-o", {o.protocolPath});
-  gStopRecording.store(false);
-  auto oldInt = std::signal(SIGINT, onRecordSignal);
-  auto oldTerm = std::signal(SIGTERM, onRecordSignal);
+  std::atomic<bool> stop{false};
   RecordResult r;
-  try {
-    r = runRecording(o, gStopRecording);
-  } catch (...) {
-    std::signal(SIGINT, oldInt);
-    std::signal(SIGTERM, oldTerm);
-    throw;
+  {
+    const StopOnSignals signals(stop);  // Ctrl-C: fold the journal into the study, then exit
+    r = runRecording(o, stop);
   }
-  std::signal(SIGINT, oldInt);
-  std::signal(SIGTERM, oldTerm);
   std::cout << "participant " << o.participant << ": " << r.trialsRecorded << " trials recorded, "
             << r.trialsInStudy << " in " << o.output
             << (r.protocolDone ? ", protocol done" : ", stopped (resume with --resume)") << "\n";

@@ -1,18 +1,10 @@
 #include "core/recording/protocol.hpp"
 
+#include <algorithm>
 #include <cctype>
 
 namespace ta {
 namespace {
-
-bool sameName(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
-}
 
 // True when the emotions are the nine of the affect grid, in e1..e9 order.
 bool onAffectGrid(const std::vector<Emotion>& emotions) {
@@ -26,6 +18,13 @@ bool onAffectGrid(const std::vector<Emotion>& emotions) {
 }
 
 }  // namespace
+
+bool sameGestureName(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
 
 std::vector<std::string> Protocol::performedGestures() const {
   std::vector<std::string> names;
@@ -41,11 +40,11 @@ std::vector<std::string> Protocol::surveyGestureNames() const {
   return names;
 }
 
-int Protocol::performedIndex(const std::string& name) const {
+int Protocol::performedIndex(const std::string& gestureName) const {
   int index = 0;
   for (const ProtocolGesture& g : gestures) {
     if (!g.performed) continue;
-    if (sameName(g.name, name)) return index;
+    if (sameGestureName(g.name, gestureName)) return index;
     ++index;
   }
   return -1;

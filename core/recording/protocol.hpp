@@ -64,8 +64,12 @@ struct Protocol {
 
   std::vector<std::string> performedGestures() const;   // the study's gesture vocabulary
   std::vector<std::string> surveyGestureNames() const;  // every gesture, in file order
-  int performedIndex(const std::string& name) const;    // -1 if not performed (case-insensitive)
+  int performedIndex(
+      const std::string& gestureName) const;  // -1 if not performed (case-insensitive)
 };
+
+// Gesture names compare without regard to case ("Stroke" is STROKE).
+bool sameGestureName(const std::string& a, const std::string& b);
 
 // The study a recording starts from: layout and rate from `sensors`, the emotion and gesture
 // vocabularies, no participants or trials, an empty survey over the protocol's gestures.

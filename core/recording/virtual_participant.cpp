@@ -18,13 +18,6 @@ uint64_t hashOf(const std::string& s) {
   return h;
 }
 
-bool sameName(const std::string& a, const std::string& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::toupper(static_cast<unsigned char>(x)) ==
-                  std::toupper(static_cast<unsigned char>(y));
-         });
-}
-
 }  // namespace
 
 VirtualParticipant::VirtualParticipant(const Study& study, uint64_t seed, double restNoise)
@@ -51,7 +44,7 @@ std::vector<int> VirtualParticipant::answerSurvey(const Protocol& protocol, cons
     int rating = 0;
     if (p >= 0 && e >= 0 && !s.empty() && p < s.participants)
       for (size_t k = 0; k < s.gestures.size(); ++k)
-        if (sameName(s.gestures[k], g.name)) rating = s.rating(p, e, int(k));
+        if (sameGestureName(s.gestures[k], g.name)) rating = s.rating(p, e, int(k));
     out.push_back(rating == 0 ? middle : std::clamp(rating, protocol.scaleMin, protocol.scaleMax));
   }
   return out;
