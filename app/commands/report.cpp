@@ -1,6 +1,7 @@
 // `touchaffect report [STUDY]`: the paper's whole analysis in the terminal (accuracies, the
 // confusion on the affect grid, the six expected-loss tables with baselines, near misses, gesture
 // confusions, the fusion curve), or as JSON (--json) or one CSV per table (--csv DIR).
+// `--json --compare EXPECTED.json` also checks the numbers against an earlier report (docs/ci.md).
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,11 +17,13 @@
 #include "app/cli/output_check.hpp"
 #include "app/cli/report_text.hpp"
 #include "app/cli/study_source.hpp"
-#include "core/evaluation/analysis.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/analysis.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
 #include "io/open_study.hpp"
+#include "io/report_compare.hpp"
 #include "io/report_csv.hpp"
 #include "io/report_json.hpp"
 
@@ -43,7 +46,44 @@ struct ReportOptions {
   std::string priorScaling = "shift";
   bool noIndividual = false;
   bool quiet = false;
+  std::string compare;  // an earlier `report --json` to compare with
+  double tolerance = 0;
 };
+
+// The expected report, read before the analysis so that a bad file fails at once.
+nlohmann::ordered_json readExpectedReport(const std::string& path) {
+  const std::string text = io::readFile(path, io::kMaxInputBytes, "report JSON");
+  try {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+    if (!j.is_object() || j.value("schema", "") != "touchaffect.report")
+      throw InputError(path, "a `touchaffect report --json` result (schema touchaffect.report)");
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("valid JSON (") + e.what() + ")");
+  }
+}
+
+// The changes on stderr, at most a few per figure; throws (exit 1) when any number changed.
+void reportChanges(const io::ReportComparison& c, const ReportOptions& o) {
+  if (c.changes.empty()) {
+    std::fprintf(stderr, "report: %lld numbers match %s within %g\n", (long long)c.numbersCompared,
+                 o.compare.c_str(), o.tolerance);
+    return;
+  }
+  std::string figures;
+  for (const std::string& f : c.changedFigures) {
+    figures += (figures.empty() ? "" : ", ") + f;
+    int shown = 0;
+    for (const io::ReportChange& ch : c.changes)
+      if (io::figureOf(ch.path) == f && shown++ < 5)
+        std::fprintf(stderr, "changed: %s: %s -> %s\n", ch.path.c_str(), ch.expected.c_str(),
+                     ch.actual.c_str());
+  }
+  throw std::runtime_error(std::to_string(c.changes.size()) + " of " +
+                           std::to_string(c.numbersCompared) + " numbers changed beyond " +
+                           std::to_string(o.tolerance) + " in " +
+                           std::to_string(c.changedFigures.size()) + " figures: " + figures);
+}
 
 // Progress on stderr: a redrawn line on a terminal, a line per 10% otherwise (logs stay short).
 void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
@@ -71,6 +111,8 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
 void runReport(const ReportOptions& o) {
   checkOutputDirectory(o.csvDir, "--csv");                    // before the analysis
   std::vector<std::string> inputs = io::studyFiles(o.study);  // none of them is written over
+  const nlohmann::ordered_json expected =
+      o.compare.empty() ? nlohmann::ordered_json() : readExpectedReport(o.compare);
   const Study study = openStudyOrDefault(o.study);
   AnalysisOptions a;
   a.forest.trees = o.trees;
@@ -119,7 +161,9 @@ void runReport(const ReportOptions& o) {
   watch(progress, result, o.quiet);
   const Analysis analysis = result.get();
   if (o.json) {
-    std::cout << io::toText(io::analysisJson(analysis));
+    const nlohmann::ordered_json j = io::analysisJson(analysis);
+    std::cout << io::toText(j) << std::flush;
+    if (!o.compare.empty()) reportChanges(io::compareReports(expected, j, o.tolerance), o);
   } else if (!o.csvDir.empty()) {
     for (const auto& table : io::reportCsvTables(analysis))
       checkNotAnInput((std::filesystem::path(o.csvDir) / table.first).string(), "--csv", inputs);
@@ -146,6 +190,15 @@ CommandRegistration reg{
            sub.add_flag("--json", o->json, "JSON (schema: docs/report.md) instead of text");
        sub.add_option("--csv", o->csvDir, "write one CSV per table into this directory")
            ->excludes(json);
+       auto* cmp = sub.add_option("--compare", o->compare,
+                                  "with --json: compare every number with this earlier report; "
+                                  "exit 1 listing the changed figures")
+                       ->needs(json);
+       sub.add_option("--tolerance", o->tolerance,
+                      "largest |change| of a number that --compare accepts")
+           ->default_val(o->tolerance)
+           ->transform(numberIn(0, 1e9))
+           ->needs(cmp);
        sub.add_option("--subset", o->subset,
                       "emotions to analyse: all, positive-valence, negative-valence, high-arousal, "
                       "low-arousal, or codes like e1,e3,e9 (retrained on the subset)")

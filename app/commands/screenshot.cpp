@@ -1,18 +1,63 @@
 // `touchaffect screenshot [STUDY] --out DIR [--size WxH] [--view NAME...]`: headless (EGL)
 // rendering of every view to PNG, plus a dashboard of all views. No display needed.
+// `--compare EXPECTED_DIR` then checks each view against an expected image (docs/ci.md);
+// `--animate SECONDS --view fsr_map|live` writes an animated GIF of that view instead.
 #include <filesystem>
 #include <iostream>
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
+#include "app/cli/output_check.hpp"
 #include "app/gui/gui.hpp"
 #include "app/gui/options.hpp"
-#include "app/cli/output_check.hpp"
+#include "app/share/animate.hpp"
+#include "app/share/view_compare.hpp"
 #include "core/error.hpp"
 #include "io/open_study.hpp"
 
 namespace ta::app {
 namespace {
+
+// The expected images must exist and must not be the output directory (a render would replace
+// what it is compared with).
+void checkExpectedDirectory(const std::string& expected, const std::string& out) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(expected))
+    throw InputError(expected, "a directory of expected PNG images (--compare)");
+  if (std::filesystem::equivalent(expected, out, ec))
+    throw InputError("--compare " + expected, "a directory other than --out");
+}
+
+void writeAnimation(const ScreenshotOptions& o, const AnimateOptions& animate) {
+  const AnimateResult r = renderAnimation(o, animate);
+  std::cout << r.file << "\n";
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "screenshot: %d frames at %g fps, %d colours, %d frames stored, %.0f KB, "
+                 "%.1f s\n",
+                 r.frames, animate.fps, r.gif.colours, r.gif.framesStored,
+                 double(r.gif.bytes) / 1024.0, r.seconds);
+}
+
+void reportComparison(const std::vector<std::string>& files, const std::string& outDir,
+                      ViewCompareOptions options) {
+  options.outDir = outDir;
+  const ViewCompareResult c = compareViews(files, options);
+  std::cout << c.summaryPath << "\n";
+  for (const std::string& f : c.diffFiles)
+    std::cout << f << "\n";
+  if (c.changed.empty()) {
+    std::fprintf(stderr, "screenshot: %d views match %s\n", c.compared,
+                 options.expectedDir.c_str());
+    return;
+  }
+  std::string names;
+  for (const std::string& v : c.changed)
+    names += (names.empty() ? "" : ", ") + v;
+  throw std::runtime_error(std::to_string(c.changed.size()) + " of " + std::to_string(c.compared) +
+                           " views changed beyond the tolerance (" + names + "); see " +
+                           c.summaryPath);
+}
 
 CommandRegistration reg{
     {"screenshot", "Render every view to PNG without a display (EGL)",
@@ -34,22 +79,59 @@ CommandRegistration reg{
            ->default_val(shots->earlyFolds)
            ->transform(integerIn(0, kMaxFolds));
        sub.add_flag("-q,--quiet", shots->quiet, "No progress or timings on stderr");
+       auto compare = std::make_shared<ViewCompareOptions>();
+       auto* cmp = sub.add_option("--compare", compare->expectedDir,
+                                  "Compare each view with EXPECTED_DIR/NAME.png; write "
+                                  "NAME.diff.png and compare.json; exit 1 when one changed");
+       sub.add_option("--tolerance", compare->tolerance,
+                      "Fraction of a view's pixels allowed to change (--compare)")
+           ->default_val(compare->tolerance)
+           ->transform(numberIn(0, 1))
+           ->needs(cmp);
+       sub.add_option("--channel-threshold", compare->channelThreshold,
+                      "A pixel changed when a channel moved by more than this (--compare)")
+           ->default_val(compare->channelThreshold)
+           ->transform(integerIn(0, 255))
+           ->needs(cmp);
+       auto animate = std::make_shared<AnimateOptions>();
+       auto* anim = sub.add_option("--animate", animate->seconds,
+                                   "Write VIEW.gif: SECONDS of a trial's playback (--view "
+                                   "fsr_map) or of the live demo (--view live)")
+                        ->transform(numberIn(0.1, 600, "s"))
+                        ->excludes(cmp);
+       sub.add_option("--fps", animate->fps, "Frames per second of --animate")
+           ->default_val(animate->fps)
+           ->transform(numberIn(1, 50))
+           ->needs(anim);
        addAnalysisOptions(sub, gui->analysis);
        addDisplayOptions(sub, *gui);
-       sub.callback([gui, shots] {
+       sub.callback([gui, shots, compare, animate, anim] {
          ScreenshotOptions o = *shots;
          if (o.earlyFolds == 1) throw InputError("--early-folds", "0 or at least 2 folds");
          checkOutputDirectory(o.outDir, "--out");  // before the study, the training, the live demo
          std::vector<std::string> images = viewNames();  // VIEW.png each, and the dashboard
          images.push_back("dashboard");
+         const bool animated = anim->count() > 0;
+         if (animated && (o.views.size() != 1 || (o.views[0] != "fsr_map" && o.views[0] != "live")))
+           throw InputError("--animate", "exactly one --view: fsr_map or live");
+         if (animated) images = {o.views[0] + ".gif"};
+         std::vector<std::string> outputs;
          for (const std::string& image : images)
-           checkNotAnInput((std::filesystem::path(o.outDir) / (image + ".png")).string(), "--out",
-                           io::studyFiles(gui->studyPath));
+           outputs.push_back(
+               (std::filesystem::path(o.outDir) / (animated ? image : image + ".png")).string());
+         if (!compare->expectedDir.empty()) {
+           checkExpectedDirectory(compare->expectedDir, o.outDir);
+           for (const std::string& f : compareOutputs(o.outDir, images))
+             outputs.push_back(f);
+         }
+         for (const std::string& f : outputs)
+           checkNotAnInput(f, "--out", io::studyFiles(gui->studyPath));
          o.studyPath = gui->studyPath;
          o.width = gui->width;
          o.height = gui->height;
          o.scale = gui->scale > 0 ? gui->scale : 1.0f;
          o.analysis = gui->analysis;
+         if (animated) return writeAnimation(o, *animate);
          const ScreenshotReport r = renderScreenshots(o);
          for (const std::string& f : r.files)
            std::cout << f << "\n";
@@ -60,6 +142,7 @@ CommandRegistration reg{
                         "%.2f s, beside the study), total %.2f s\n",
                         r.studySeconds, r.trainSeconds, r.liveSeconds, r.renderSeconds,
                         r.files.size(), r.rendererStartSeconds, r.totalSeconds);
+         if (!compare->expectedDir.empty()) reportComparison(r.files, o.outDir, *compare);
        });
      },
      40}};
