@@ -39,6 +39,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
+find_package(GIF 5 REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 
 # core: the engine. Plain C++ and Eigen; no GL, no ImGui, no file formats beyond its own.
@@ -52,7 +53,7 @@ target_compile_definitions(core PUBLIC TOUCHAFFECT_VERSION="${PROJECT_VERSION}")
 # io: study files (CSV, HDF5, HAART), exports, PNG.
 file(GLOB IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(io STATIC ${IO_SOURCES})
-target_link_libraries(io PUBLIC core PkgConfig::HDF5 ZLIB::ZLIB PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(io PUBLIC core PkgConfig::HDF5 ZLIB::ZLIB PNG::PNG GIF::GIF nlohmann_json::nlohmann_json)
 target_compile_options(io PRIVATE ${TOUCHAFFECT_WARNINGS})
 
 if(TOUCHAFFECT_BUILD_APP)

@@ -5,10 +5,11 @@ set -euo pipefail
 
 packages=(
   g++ cmake ninja-build pkg-config make
-  libeigen3-dev libhdf5-dev zlib1g-dev libpng-dev
+  libeigen3-dev libhdf5-dev zlib1g-dev libpng-dev libgif-dev
   libimgui-dev libstb-dev libglfw3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libopengl-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   fonts-dejavu-core xvfb xauth
+  chromium  # the HTML report's test opens it in a real headless browser
 )
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(python3-sklearn python3-pandas r-cran-ranger r-cran-jsonlite time)

@@ -32,8 +32,11 @@ class GlfwPlatform final : public Platform {
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);  // HiDPI: window grows with content scale
+    GLFWmonitor* monitor = options.fullscreen ? glfwGetPrimaryMonitor() : nullptr;
+    const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
     window_ =
-        glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
+        glfwCreateWindow(mode ? mode->width : options.width, mode ? mode->height : options.height,
+                         options.title.c_str(), mode ? monitor : nullptr, nullptr);
     if (!window_) {
       glfwTerminate();
       throw std::runtime_error("GLFW: cannot open an OpenGL 3.3 window (" + lastGlfwError + ")");

@@ -17,6 +17,7 @@ struct PlatformOptions {
   float scale = 0;           // UI scale; 0 = the monitor's content scale (headless: 1)
   float fixedDeltaTime = 0;  // > 0: every frame advances by this (headless and tests: 1/60)
   bool vsync = true;
+  bool fullscreen = false;  // windowed: the primary monitor at its current video mode
 };
 
 class Platform {
