@@ -33,10 +33,7 @@ struct Walker {
       else
         walk(*it, a[it.key()], p);
     }
-    for (auto it = a.begin(); it != a.end(); ++it)
-      if (!skipped(it.key()) && !e.contains(it.key()))
-        change(path.empty() ? it.key() : path + "." + it.key(), "(absent)", it->dump(),
-               std::nan(""));
+    // Fields only in the new report are additions (the schema grows, never renames): no change.
   }
 
   void arrays(const json& e, const json& a, const std::string& path) {

@@ -1,10 +1,11 @@
 #pragma once
 // Comparing two `report --json` results number by number (`touchaffect report --json --compare
 // EXPECTED.json --tolerance T`, docs/ci.md): a number changed when |actual - expected| > T; any
-// other difference (a string, null against a number, a missing field, arrays of different
-// lengths) is a change whatever T. Run times (`timings_seconds`, every `seconds`) and the kernel
-// level (`isa`) are not results and are skipped. Each change is attributed to the figure or table
-// it belongs to (`figureOf`).
+// other difference (a string, null against a number, a field missing from the new report, arrays
+// of different lengths) is a change whatever T; fields only in the new report are additions
+// (the schema grows, docs/report.md) and not compared. Run times (`timings_seconds`, every
+// `seconds`) and the kernel level (`isa`) are not results and are skipped. Each change is
+// attributed to the figure or table it belongs to (`figureOf`).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>

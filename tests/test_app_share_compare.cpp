@@ -52,6 +52,7 @@ TEST(ReportCompare, NumbersBeyondTheToleranceAndAnyOtherDifferenceAreChanges) {
   json a = e;
   a["affect"]["pooled"]["seconds"] = 9.0;  // run times are not results
   a["timings_seconds"]["total"] = 1.0;
+  a["importance"] = {{"x", 1}};  // a field the schema gained
   EXPECT_TRUE(ta::io::compareReports(e, a, 0).changes.empty());
   a["affect"]["pooled"]["accuracy"] = 0.3505;
   EXPECT_TRUE(ta::io::compareReports(e, a, 0.001).changes.empty());

@@ -120,6 +120,19 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   number("gui", none, "--quit-after", 0, 1e7);
   integer("screenshot", {"--out", o}, "--live-trees", 0, 100000);
   integer("screenshot", {"--out", o}, "--early-folds", 0, 1000);
+  const std::vector<std::string> compareReq = {"--out", o, "--compare", o};
+  number("screenshot", compareReq, "--tolerance", 0, 1);
+  integer("screenshot", compareReq, "--channel-threshold", 0, 255);
+  number("screenshot", {"--out", o, "--view", "live"}, "--animate", 0.1, 600);
+  number("screenshot", {"--out", o, "--view", "live", "--animate", "1"}, "--fps", 1, 50);
+  number("report", {"--json", "--compare", o}, "--tolerance", 0, 1e9);
+  integer("demo", none, "--trees", 1, 100000);
+  integer("demo", none, "--touches", 1, 1000);
+  seed("demo", none, "--seed");
+  number("demo", none, "--speed", 0.1, 100);
+  number("demo", none, "--scale", 0.5, 4);
+  integer("demo", {"--out", o}, "--frames", 1, 100000);
+  number("demo", none, "--fps", 1, 120);
   return t;
 }
 
@@ -186,7 +199,7 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
       ++cases;
     }
   }
-  EXPECT_EQ(commands.size(), 13u);
+  EXPECT_EQ(commands.size(), 14u);
   RecordProperty("cases", cases);
   std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
               table.size(), commands.size());
