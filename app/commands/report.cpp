@@ -25,6 +25,7 @@
 #include "io/open_study.hpp"
 #include "io/report_compare.hpp"
 #include "io/report_csv.hpp"
+#include "io/report_html.hpp"
 #include "io/report_json.hpp"
 
 namespace ta::app {
@@ -46,6 +47,7 @@ struct ReportOptions {
   std::string priorScaling = "shift";
   bool noIndividual = false;
   bool quiet = false;
+  std::string html;     // a self-contained HTML page of the whole report
   std::string compare;  // an earlier `report --json` to compare with
   double tolerance = 0;
 };
@@ -108,6 +110,28 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
   if (tty && !quiet) std::fprintf(stderr, "\r%70s\r", "");
 }
 
+// The HTML page's context: the study's provenance and the command that reproduces the report.
+io::HtmlReportContext htmlContext(const Study& study, const ReportOptions& o) {
+  io::HtmlReportContext c;
+  c.studyDescription = study.description;
+  const StudySummary s = summarize(study);
+  char durations[96];
+  std::snprintf(durations, sizeof durations, "%.2f s mean (sd %.2f, %.2f to %.2f)", s.meanDuration,
+                s.sdDuration, s.minDuration, s.maxDuration);
+  c.studyFacts = {{"pressure channels", std::to_string(s.channels)},
+                  {"accelerometer", s.accelerometer ? "yes" : "no"},
+                  {"trial duration", durations},
+                  {"survey ratings", std::to_string(s.surveyRatings) + " of " +
+                                         std::to_string(s.surveyCells) + " cells"}};
+  c.commandLine = "touchaffect report" + (o.study.empty() ? "" : " " + o.study) + " --trees " +
+                  std::to_string(o.trees) + " --mtry " + std::to_string(o.mtry) + " --folds " +
+                  std::to_string(o.folds) + " --seed " + std::to_string(o.seed) + " --subset " +
+                  o.subset + " --decision " + o.decision + " --prior-scaling " + o.priorScaling +
+                  (o.noIndividual ? " --no-individual" : "");
+  c.version = TOUCHAFFECT_VERSION;
+  return c;
+}
+
 void runReport(const ReportOptions& o) {
   checkOutputDirectory(o.csvDir, "--csv");                    // before the analysis
   std::vector<std::string> inputs = io::studyFiles(o.study);  // none of them is written over
@@ -155,11 +179,18 @@ void runReport(const ReportOptions& o) {
     a.extraLosses.push_back(
         io::readLossMatrixCsv(path, {int(study.emotions.size()), true, key}, study.emotions));
   }
+  if (!o.compare.empty()) inputs.push_back(o.compare);
+  checkOutputFile(o.html, "--html", inputs);  // before the analysis
   Progress progress;
   std::future<Analysis> result =
       std::async(std::launch::async, [&] { return analyzeStudy(study, a, &progress); });
   watch(progress, result, o.quiet);
   const Analysis analysis = result.get();
+  if (!o.html.empty()) {
+    io::writeFileAtomically(o.html,
+                            io::reportHtml(io::analysisJson(analysis), htmlContext(study, o)));
+    if (!o.json) std::cout << o.html << "\n";
+  }
   if (o.json) {
     const nlohmann::ordered_json j = io::analysisJson(analysis);
     std::cout << io::toText(j) << std::flush;
@@ -169,7 +200,7 @@ void runReport(const ReportOptions& o) {
       checkNotAnInput((std::filesystem::path(o.csvDir) / table.first).string(), "--csv", inputs);
     for (const std::string& path : io::writeReportCsv(analysis, o.csvDir))
       std::cout << path << "\n";
-  } else {
+  } else if (o.html.empty()) {
     std::cout << renderAnalysis(analysis);
   }
 }
@@ -190,6 +221,10 @@ CommandRegistration reg{
            sub.add_flag("--json", o->json, "JSON (schema: docs/report.md) instead of text");
        sub.add_option("--csv", o->csvDir, "write one CSV per table into this directory")
            ->excludes(json);
+       sub.add_option("--html", o->html,
+                      "write the whole report as one self-contained HTML page (inline SVG "
+                      "figures, tables, options and seeds)")
+           ->excludes("--csv");
        auto* cmp = sub.add_option("--compare", o->compare,
                                   "with --json: compare every number with this earlier report; "
                                   "exit 1 listing the changed figures")
