@@ -87,13 +87,13 @@ void DemoPlayer::advance(double seconds) {
 std::string DemoPlayer::caption() const {
   const LiveEstimate& e = recognizer_->estimate();
   const auto& emotions = model_->emotions;
-  if (trial_ < 0) {
-    if (e.valid && e.emotion >= 0 && !state_.decisions.empty())
-      return "Decided: " + emotions[size_t(e.emotion)].name + " (" +
-             percent(e.fusedProbabilities[size_t(e.emotion)]) + ")";
-    return "Waiting for a touch";
+  if (!e.touching) {
+    if (state_.decisions.empty() || state_.decisions.back().emotion < 0)
+      return "Waiting for a touch";
+    const views::LiveSnapshot::Decision& d = state_.decisions.back();
+    return "Decided: " + emotions[size_t(d.emotion)].name + " (" + percent(d.probability) + ")";
   }
-  if (!e.touching || !e.valid || e.emotion < 0) return "A touch begins: the sensors light up";
+  if (!e.valid || e.emotion < 0) return "A touch begins: the sensors light up";
   char b[160];
   std::snprintf(b, sizeof b, "Touch %d, %.1f s in: the grid leans to %s (%s)", e.touchNumber,
                 e.touchSeconds, emotions[size_t(e.emotion)].name.c_str(),
@@ -103,7 +103,7 @@ std::string DemoPlayer::caption() const {
 
 std::string DemoPlayer::detail() const {
   std::string line;
-  const int shown = trial_ >= 0 ? trial_ : (truths_.empty() ? -1 : truths_.back());
+  const int shown = lastTrial_;  // the touch on screen, or the one just decided
   if (shown >= 0) {
     const Trial& t = study_->trials[size_t(shown)];
     line = "The person was asked to feel " + study_->emotions[size_t(t.emotion)].name;
