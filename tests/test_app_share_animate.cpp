@@ -116,6 +116,19 @@ TEST_F(ShareCommands, DemoRendersFramesHeadlessAndAnimateWritesAGif) {
   EXPECT_EQ(last.width, 640);
   EXPECT_NE(ta::io::readPng((dir_ / "demo" / "demo_0000.png").string()).rgba, last.rgba);
 
+  // A live stream instead of the virtual robot: frames on stdin from `touchaffect stream`.
+  const std::string exe = std::string("'") + TOUCHAFFECT_BINARY + "'";
+  const std::string model = (dir_ / "m.bin").string();
+  ASSERT_EQ(
+      ta::testing::runTouchaffect("train '" + study + "' --trees 10 -o '" + model + "'", dir_).code,
+      0);
+  const std::string piped =
+      exe + " stream '" + study + "' --count 2 --speed 0 --quiet --to stdio | " + exe +
+      " demo --listen stdio --model '" + model + "' --frames 4 --fps 4 --size 640x400 --out '" +
+      (dir_ / "live").string() + "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(piped.c_str()), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "live" / "demo_0003.png"));
+
   const ta::testing::CommandResult anim = ta::testing::runTouchaffect(
       "screenshot '" + study +
           "' --animate 2 --fps 4 --view live --live-trees 10 --size 640x400 "

@@ -37,7 +37,14 @@ bool anyInput() {
 
 }  // namespace
 
-int runDemoWindow(Platform& platform, DemoPlayer& player, double speed) {
+DemoSource playerSource(DemoPlayer& player, double speed) {
+  return [&player, speed](double seconds) {
+    player.advance(seconds * speed);
+    return player.frame();
+  };
+}
+
+int runDemoWindow(Platform& platform, const DemoSource& source) {
   views::applyStyle(platform.scale());
   views::DemoView view;
   using Clock = std::chrono::steady_clock;
@@ -48,8 +55,7 @@ int runDemoWindow(Platform& platform, DemoPlayer& player, double speed) {
     // A stalled frame (window dragged) does not make the stream jump ahead.
     const double dt = std::min(0.1, std::chrono::duration<double>(now - last).count());
     last = now;
-    player.advance(dt * speed);
-    views::DemoFrame frame = player.frame();
+    views::DemoFrame frame = source(dt);
     frame.hint = "press any key to quit";
     drawDemo(view, frame, platform.scale());
     const bool quit = anyInput();
@@ -60,14 +66,13 @@ int runDemoWindow(Platform& platform, DemoPlayer& player, double speed) {
   return frames;
 }
 
-std::vector<io::Image> renderDemoFrames(Platform& platform, DemoPlayer& player, int frames,
-                                        double fps, double speed) {
+std::vector<io::Image> renderDemoFrames(Platform& platform, const DemoSource& source, int frames,
+                                        double fps) {
   views::applyStyle(platform.scale());
   views::DemoView view;
   std::vector<io::Image> images;
   for (int k = 0; k < frames; ++k) {
-    player.advance(speed / fps);
-    const views::DemoFrame frame = player.frame();
+    const views::DemoFrame frame = source(1 / fps);
     // The first frame lays the windows out (its sizes differ), unrasterised.
     if (k == 0) {
       platform.beginFrame(0);

@@ -1,6 +1,8 @@
 #pragma once
-// Running the demo on a platform: in a window until a key or a click (or the window closes), or
-// headless for a fixed number of frames (tests, `screenshot --animate SECONDS --view live`).
+// Running the demo (a player's virtual robot or a live stream) on a platform: in a window until a
+// key or a click (or the window closes), or headless for a fixed number of frames (tests,
+// `screenshot --animate SECONDS --view live`).
+#include <functional>
 #include <vector>
 
 #include "app/demo/demo_player.hpp"
@@ -9,12 +11,16 @@
 
 namespace ta::app {
 
-// Windowed: the stream plays in real time times `speed`; returns the frames drawn.
-int runDemoWindow(Platform& platform, DemoPlayer& player, double speed);
+// What the demo shows next, `seconds` of wall (or stream) time after the previous frame: the
+// player's frame after advancing it, or a live session's latest snapshot.
+using DemoSource = std::function<views::DemoFrame(double seconds)>;
+DemoSource playerSource(DemoPlayer& player, double speed = 1);
 
-// Headless: `frames` images `1/fps` of stream time apart (times `speed`), the first one after
-// `1/fps` of play.
-std::vector<io::Image> renderDemoFrames(Platform& platform, DemoPlayer& player, int frames,
-                                        double fps, double speed = 1);
+// Windowed, in real time; returns the frames drawn.
+int runDemoWindow(Platform& platform, const DemoSource& source);
+
+// Headless: `frames` images `1/fps` apart, the first one after `1/fps`.
+std::vector<io::Image> renderDemoFrames(Platform& platform, const DemoSource& source, int frames,
+                                        double fps);
 
 }  // namespace ta::app

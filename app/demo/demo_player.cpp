@@ -84,16 +84,17 @@ void DemoPlayer::advance(double seconds) {
   }
 }
 
-std::string DemoPlayer::caption() const {
-  const LiveEstimate& e = recognizer_->estimate();
-  const auto& emotions = model_->emotions;
+std::string demoCaption(const views::LiveSnapshot& s) {
+  const LiveEstimate& e = s.estimate;
+  if (!s.model) return "Waiting for a live model";
+  const auto& emotions = s.model->emotions;
   if (!e.touching) {
-    if (state_.decisions.empty() || state_.decisions.back().emotion < 0)
-      return "Waiting for a touch";
-    const views::LiveSnapshot::Decision& d = state_.decisions.back();
+    if (s.decisions.empty() || s.decisions.back().emotion < 0) return "Waiting for a touch";
+    const views::LiveSnapshot::Decision& d = s.decisions.back();
     return "Decided: " + emotions[size_t(d.emotion)].name + " (" + percent(d.probability) + ")";
   }
-  if (!e.valid || e.emotion < 0) return "A touch begins: the sensors light up";
+  if (!e.valid || e.emotion < 0 || e.fusedProbabilities.size() != emotions.size())
+    return "A touch begins: the sensors light up";
   char b[160];
   std::snprintf(b, sizeof b, "Touch %d, %.1f s in: the grid leans to %s (%s)", e.touchNumber,
                 e.touchSeconds, emotions[size_t(e.emotion)].name.c_str(),
@@ -127,7 +128,7 @@ views::DemoFrame DemoPlayer::frame() const {
   snapshot->pressure = recognizer_->lastPressure();
   snapshot->accel = recognizer_->lastAccel();
   snapshot->mismatchedFrames = recognizer_->mismatchedFrames();
-  return {snapshot, caption(), detail(), {}};
+  return {snapshot, demoCaption(*snapshot), detail(), {}};
 }
 
 std::unique_ptr<DemoPlayer> makeDemoPlayer(std::shared_ptr<const Study> study, int trees,

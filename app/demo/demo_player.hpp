@@ -38,7 +38,6 @@ class DemoPlayer {
  private:
   void restart();
   void push(const Frame& frame);
-  std::string caption() const;
   std::string detail() const;
 
   std::shared_ptr<const Study> study_;
@@ -53,6 +52,10 @@ class DemoPlayer {
   int historyTouch_ = -1;  // the touch emotionHistory belongs to
   double seconds_ = 0, owed_ = 0;
 };
+
+// What a live snapshot shows, in a sentence: waiting, a touch beginning, the grid leaning to an
+// emotion during the touch, the decision once it ended.
+std::string demoCaption(const views::LiveSnapshot& snapshot);
 
 // A player on `study` ready to run: a live model of `trees` trees per forest trained on every
 // participant but the last one, whose touches (up to `touches`, different emotions) it plays.

@@ -68,7 +68,7 @@ AnimateResult renderAnimation(const ScreenshotOptions& shots, const AnimateOptio
     if (!shots.quiet) std::cerr << "animate: training the demo's live model...\n";
     auto player = makeDemoPlayer(study, std::max(1, shots.liveTrees), options.touches,
                                  shots.analysis.forest.seed);
-    images = renderDemoFrames(*platform, *player, frames, options.fps);
+    images = renderDemoFrames(*platform, playerSource(*player), frames, options.fps);
   }
   AnimateResult r;
   std::filesystem::create_directories(shots.outDir);
