@@ -81,10 +81,12 @@ void reportChanges(const io::ReportComparison& c, const ReportOptions& o) {
         std::fprintf(stderr, "changed: %s: %s -> %s\n", ch.path.c_str(), ch.expected.c_str(),
                      ch.actual.c_str());
   }
+  char tolerance[32];
+  std::snprintf(tolerance, sizeof tolerance, "%g", o.tolerance);
   throw std::runtime_error(std::to_string(c.changes.size()) + " of " +
                            std::to_string(c.numbersCompared) + " numbers changed beyond " +
-                           std::to_string(o.tolerance) + " in " +
-                           std::to_string(c.changedFigures.size()) + " figures: " + figures);
+                           tolerance + " in " + std::to_string(c.changedFigures.size()) +
+                           " figures: " + figures);
 }
 
 // Progress on stderr: a redrawn line on a terminal, a line per 10% otherwise (logs stay short).
