@@ -6,6 +6,7 @@
 #include "tests/fuzz/target_csv.hpp"
 #include "tests/fuzz/target_files.hpp"
 #include "tests/fuzz/target_models.hpp"
+#include "tests/fuzz/target_recording.hpp"
 #include "tests/fuzz/target_stream.hpp"
 
 namespace ta::fuzz {
@@ -30,6 +31,8 @@ inline std::vector<Target> allTargets() {
       {"stream_text", fuzzStreamText},
       {"forest", fuzzForest},
       {"live_model", fuzzLiveModel},
+      {"protocol", fuzzProtocol},
+      {"journal", fuzzJournal},
   };
 }
 

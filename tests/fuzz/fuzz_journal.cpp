@@ -1,0 +1,4 @@
+// libFuzzer target journal: see tests/fuzz/target_recording.hpp.
+#include "tests/fuzz/target_recording.hpp"
+
+TA_FUZZ_TARGET(ta::fuzz::fuzzJournal)
