@@ -93,8 +93,8 @@ class Applier {
       trial(h, values);
     else if (kind == "discard")
       discard(field<std::string>(h, "id"));
-    else if (kind == "event")
-      rec_.events.push_back(h.at("event").dump());
+    else if (kind == "event" && h.contains("event"))
+      rec_.events.push_back(h["event"].dump());
     else
       fail("a record kind participant, survey, trial, discard or event, got '" + kind + "'");
   }
@@ -209,17 +209,28 @@ bool foldJournal(Study& study, RecordingInfo& recording, const std::string& stud
   const std::string path = journalPath(studyPath);
   const std::vector<Record> records = readRecords(readJournal(path), nullptr);
   if (records.empty()) return false;
+  const auto text = [](const json& h, const char* key) {
+    const auto it = h.find(key);
+    return it != h.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
   const json& first = records.front().header;
-  if (first.value("kind", "") != "journal" || first.value("token", "") != recording.token)
+  if (text(first, "kind") != "journal" || text(first, "token") != recording.token)
     return false;  // a journal left by another study: not this file's
   bool applied = false;
   for (size_t i = 1; i < records.size(); ++i) {
     const Record& r = records[i];
-    const int64_t seq = r.header.value("seq", int64_t(0));
+    const std::string where = path + ": record " + std::to_string(i);
+    const auto seqField = r.header.find("seq");
+    if (seqField == r.header.end() || !seqField->is_number_integer())
+      throw InputError(where, "a record number 'seq'");
+    const int64_t seq = seqField->get<int64_t>();
     if (seq <= recording.journalThrough) continue;
-    Applier(study, recording,
-            path + ": record " + std::to_string(i) + " (seq " + std::to_string(seq) + ")")
-        .apply(r.header, r.values);
+    try {
+      Applier(study, recording, where + " (seq " + std::to_string(seq) + ")")
+          .apply(r.header, r.values);
+    } catch (const json::exception& e) {
+      throw InputError(where, std::string("a well-formed record (") + e.what() + ")");
+    }
     recording.journalThrough = seq;
     applied = true;
   }
