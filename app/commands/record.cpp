@@ -11,6 +11,7 @@
 #include "core/live/recognizer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/protocol_file.hpp"
+#include "io/stream_transport.hpp"
 
 namespace ta::app {
 namespace {
@@ -18,7 +19,9 @@ namespace {
 constexpr double kMaxStallSeconds = 3600;
 
 void runRecord(RecordOptions o) {
-  o.terminal = !o.autoAdvance;
+  // The terminal answers too, unless --auto or the frames themselves come on stdin.
+  o.terminal =
+      !o.autoAdvance && io::StreamAddress::parse(o.input).kind != io::StreamAddress::Kind::Stdio;
   checkOutputFile(o.output, "-o", {o.protocolPath});
   std::atomic<bool> stop{false};
   RecordResult r;
