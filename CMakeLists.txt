@@ -48,6 +48,20 @@ target_include_directories(core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(core PRIVATE ${TOUCHAFFECT_WARNINGS})
 target_compile_definitions(core PUBLIC TOUCHAFFECT_VERSION="${PROJECT_VERSION}")
+# The forest's split kernels: one file per instruction set, each built with its own flags and
+# exporting only its kernel table (core/forest/kernels/table.hpp). None fuses a multiply and an add
+# (-ffp-contract=off), so every level rounds each score as the portable one does.
+set(TA_KERNELS ${CMAKE_CURRENT_SOURCE_DIR}/core/forest/kernels)
+set(TA_AVX512_FLAGS -mavx512f -mavx512cd -mavx512bw -mavx512dq -mavx512vl -mavx512vpopcntdq)
+set_source_files_properties(${TA_KERNELS}/portable.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(${TA_KERNELS}/avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+  set_source_files_properties(${TA_KERNELS}/avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "${TA_AVX512_FLAGS};-ffp-contract=off")
+  set_source_files_properties(${TA_KERNELS}/avx512vbmi2.cpp PROPERTIES
+    COMPILE_OPTIONS "${TA_AVX512_FLAGS};-mavx512vbmi;-mavx512vbmi2;-mavx512bitalg;-ffp-contract=off")
+endif()
 
 # io: study files (CSV, HDF5, HAART), exports, PNG.
 file(GLOB IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)

@@ -16,7 +16,6 @@ HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ROOT="$(cd "$HERE/.." && pwd)"
 BIN="${TOUCHAFFECT:-$ROOT/build/touchaffect}"
 PEERS="${PEERS:-$ROOT/../shared/bench}"
-[ -d "$PEERS" ] || PEERS=/work/shared/bench
 OUT="${OUT:-${TMPDIR:-/tmp}/touchaffect-compare}"
 DATA="${DATA:-features}"
 IMPLS="${IMPLS:-touchaffect ranger sklearn}"
@@ -34,6 +33,7 @@ mkdir -p "$OUT"
 RES="$OUT/results.jsonl"
 : > "$RES"
 [ -x "$BIN" ] || { echo "no touchaffect binary at $BIN (set TOUCHAFFECT=...)" >&2; exit 1; }
+[ -d "$PEERS" ] || { echo "no peer scripts at $PEERS (../shared/bench beside the checkout; set PEERS=...)" >&2; exit 1; }
 [ -x /usr/bin/time ] || { echo "need /usr/bin/time (apt-get install time)" >&2; exit 1; }
 
 CSV="$OUT/data_x1.csv"

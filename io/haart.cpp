@@ -215,15 +215,11 @@ SignalMatrix parseHaartFrames(std::string_view text, const std::string& source, 
   return out;
 }
 
-Study loadHaart(const std::string& dir, const HaartOptions& options) {
-  const fs::path root(dir);
-  std::error_code ec;
-  if (!fs::is_directory(root, ec))
-    throw InputError(dir, "not a directory (expected a HAART folder)");
-  const std::string manifestPath = (root / "manifest.csv").string();
-  if (!fs::is_regular_file(manifestPath, ec))
-    throw InputError(manifestPath, "missing: a HAART folder has a manifest.csv");
+namespace {
 
+// The manifest's rows, each checked against the folder (the recording is there) and the label sets.
+std::vector<ManifestRow> readManifest(const fs::path& root, const std::string& manifestPath) {
+  std::error_code ec;
   CsvReader reader = CsvReader::open(manifestPath, kMaxInputBytes, "HAART manifest (CSV)");
   if (!reader.next()) throw InputError(manifestPath, "empty file; expected a header row");
   const CsvHeader header(reader);
@@ -269,7 +265,11 @@ Study loadHaart(const std::string& dir, const HaartOptions& options) {
     rows.push_back(std::move(r));
   }
   if (rows.empty()) throw InputError(manifestPath, "no recordings listed");
+  return rows;
+}
 
+// The study without its trials: names, the 10x10 grid's layout.
+Study haartStudyFrame(const fs::path& root, const std::string& dir, const HaartOptions& options) {
   Study study;
   study.name = "HAART (" + root.filename().string() + ")";
   if (root.filename().empty()) study.name = "HAART";
@@ -296,6 +296,11 @@ Study loadHaart(const std::string& dir, const HaartOptions& options) {
       layout.pressure.push_back(std::move(ch));
     }
 
+  return study;
+}
+
+// The participants of the manifest, in the order of their numbers (P2 before P10).
+std::vector<std::string> sortedParticipants(const std::vector<ManifestRow>& rows) {
   std::vector<std::string> ids;
   for (const auto& r : rows)
     if (std::find(ids.begin(), ids.end(), r.participant) == ids.end()) ids.push_back(r.participant);
@@ -303,8 +308,13 @@ Study loadHaart(const std::string& dir, const HaartOptions& options) {
     const long na = participantNumber(a), nb = participantNumber(b);
     return na != nb ? na < nb : a < b;
   });
-  study.participants = ids;
+  return ids;
+}
 
+// Each row's recording read (in parallel) into its trial's pressure, checked against its frame
+// count; the first row's error is the one reported.
+void readRecordings(const std::vector<ManifestRow>& rows, const std::string& manifestPath,
+                    const HaartOptions& options, Study& study) {
   study.trials.resize(rows.size());
   std::vector<std::exception_ptr> errors(rows.size());
   ThreadPool pool(options.threads);
@@ -326,7 +336,10 @@ Study loadHaart(const std::string& dir, const HaartOptions& options) {
   });
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
+}
 
+// Each trial's id, participant, gesture and conditions from its row.
+void labelTrials(const std::vector<ManifestRow>& rows, Study& study) {
   for (size_t i = 0; i < rows.size(); ++i) {
     const ManifestRow& r = rows[i];
     Trial& t = study.trials[i];
@@ -342,6 +355,23 @@ Study loadHaart(const std::string& dir, const HaartOptions& options) {
     t.accel = SignalMatrix(0, 3);
     t.conditions = {{"substrate", r.substrate}, {"cover", r.cover}, {"challenge_split", r.split}};
   }
+}
+
+}  // namespace
+
+Study loadHaart(const std::string& dir, const HaartOptions& options) {
+  const fs::path root(dir);
+  std::error_code ec;
+  if (!fs::is_directory(root, ec))
+    throw InputError(dir, "not a directory (expected a HAART folder)");
+  const std::string manifestPath = (root / "manifest.csv").string();
+  if (!fs::is_regular_file(manifestPath, ec))
+    throw InputError(manifestPath, "missing: a HAART folder has a manifest.csv");
+  const std::vector<ManifestRow> rows = readManifest(root, manifestPath);
+  Study study = haartStudyFrame(root, dir, options);
+  study.participants = sortedParticipants(rows);
+  readRecordings(rows, manifestPath, options, study);
+  labelTrials(rows, study);
   validateStudy(study, manifestPath);
   return study;
 }

@@ -311,9 +311,8 @@ TEST(Forest, AgreesWithPeerAccuracyOnSharedCsv) {
   const char* env = std::getenv("TOUCHAFFECT_SYNTH_CSV");
   std::string path = env ? env : "/tmp/touchaffect-synth-42.csv";
   if (!std::filesystem::exists(path)) {
-    // ../shared beside the checkout (as in CI), else the workstation's copy.
-    std::string gen = std::string(TOUCHAFFECT_SOURCE_DIR) + "/../shared/bench/make_synth.py";
-    if (!std::filesystem::exists(gen)) gen = "/work/shared/bench/make_synth.py";
+    // ../shared beside the checkout (as in CI).
+    const std::string gen = std::string(TOUCHAFFECT_SOURCE_DIR) + "/../shared/bench/make_synth.py";
     if (!std::filesystem::exists(gen) || !std::filesystem::exists("/usr/bin/python3"))
       GTEST_SKIP() << "no make_synth.py";
     // Written beside the target and renamed: a concurrent or interrupted run never sees half.

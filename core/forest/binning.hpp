@@ -7,31 +7,9 @@
 #include <vector>
 
 #include "core/features/features.hpp"
+#include "core/forest/binned_data.hpp"
 
 namespace ta::detail {
-
-// Zero bytes after the last column: a kernel may load 4 bytes at any row's code (a gather), and
-// 128 bytes from a column's start (splitNodeRows).
-constexpr size_t kCodePadding = 128;
-// Forests of at most this many rows also keep each column's order (the presorted tiny-node
-// kernels, core/forest/split.hpp).
-constexpr int kPresortedRows = 128;
-
-struct BinnedData {
-  int64_t rows = 0;
-  int features = 0;
-  std::vector<uint8_t> codes;       // column-major: codes[f * rows + i], then kCodePadding
-  std::vector<int> binCount;        // per feature
-  std::vector<uint32_t> binOffset;  // per feature, into splitValue
-  // splitValue[binOffset[f] + b]: a value v with (max of bin b) <= v < (min of bin b + 1), so
-  // "x <= splitValue" sends exactly the bins 0..b left for the training data.
-  std::vector<float> splitValue;
-  // At most kPresortedRows rows (else empty): [f * kPresortedRows + k] is the row with the k-th
-  // smallest code of column f, and that code; past the last row, row 127 and code 0xFF.
-  std::vector<uint8_t> orderedRows, orderedCodes;
-
-  const uint8_t* column(int f) const { return codes.data() + size_t(f) * size_t(rows); }
-};
 
 BinnedData binColumns(const FeatureMatrix& x, int maxBins = 256);
 
