@@ -38,7 +38,7 @@ void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int most
                        PresortedCase& t) {
   const int most = Words == 1 ? 64 : ta::detail::kPresortedTreeRows;
   t.rows = (Words == 1 ? 1 : 66) +
-           int(rng.below(uint32_t(ta::detail::kPresortedRows - (Words == 1 ? 0 : 65))));
+           int(rng.below(uint32_t(ta::detail::kPresortedForestRows - (Words == 1 ? 0 : 65))));
   const int rows = t.rows;
   ta::detail::BinnedData& data = t.data;
   data.rows = rows;
@@ -51,7 +51,7 @@ void makePresortedCase(ta::Rng& rng, int trial, int classes, int codes, int most
   for (int& c : t.cls)
     c = int(rng.below(uint32_t(classes)));
   // The forest's order of each column (by code, ties by row), padded as binRows pads it.
-  const size_t stride = ta::detail::kPresortedRows;
+  const size_t stride = ta::detail::kPresortedForestRows;
   data.orderedRows.assign(stride * kPresortedFeatures, stride - 1);
   data.orderedCodes.assign(stride * kPresortedFeatures, 0xFF);
   for (int f = 0; f < kPresortedFeatures; ++f) {
@@ -96,7 +96,7 @@ void expectPresortedIsSorted(ta::Rng& rng, int trial) {
   PresortedCase t;
   makePresortedCase<Words>(rng, trial, classes, codes, 64, t);
   if (t.nodeRows.empty()) return;
-  const size_t stride = ta::detail::kPresortedRows;
+  const size_t stride = ta::detail::kPresortedForestRows;
   const size_t u = t.drawn.size();
   // Each column's tree order: its drawn rows, by code.
   for (int f = 0; f < kFeatures; ++f) {

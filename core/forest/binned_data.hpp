@@ -13,7 +13,7 @@ namespace ta::detail {
 constexpr size_t kCodePadding = 128;
 // Forests of at most this many rows also keep each column's order (the presorted tiny-node
 // kernels, core/forest/kernels/avx512vbmi2.cpp).
-constexpr int kPresortedRows = 128;
+constexpr int kPresortedForestRows = 128;
 
 struct BinnedData {
   int64_t rows = 0;
@@ -24,8 +24,8 @@ struct BinnedData {
   // splitValue[binOffset[f] + b]: a value v with (max of bin b) <= v < (min of bin b + 1), so
   // "x <= splitValue" sends exactly the bins 0..b left for the training data.
   std::vector<float> splitValue;
-  // At most kPresortedRows rows (else empty): [f * kPresortedRows + k] is the row with the k-th
-  // smallest code of column f, and that code; past the last row, row 127 and code 0xFF.
+  // At most kPresortedForestRows rows (else empty): [f * kPresortedForestRows + k] is the row with
+  // the k-th smallest code of column f, and that code; past the last row, row 127 and code 0xFF.
   std::vector<uint8_t> orderedRows, orderedCodes;
 
   const uint8_t* column(int f) const { return codes.data() + size_t(f) * size_t(rows); }

@@ -118,10 +118,11 @@ BinnedData binRows(const FeatureMatrix& x, const ColumnOrder& order, const std::
   sorted.reserve(size_t(n));
   values.reserve(size_t(n));
   std::vector<float> lo, hi;  // value range of each bin
-  const bool presorted = n <= kPresortedRows;
+  const bool presorted = n <= kPresortedForestRows;
   if (presorted) {
-    out.orderedRows.assign(size_t(kPresortedRows) * size_t(out.features), kPresortedRows - 1);
-    out.orderedCodes.assign(size_t(kPresortedRows) * size_t(out.features), 0xFF);
+    out.orderedRows.assign(size_t(kPresortedForestRows) * size_t(out.features),
+                           kPresortedForestRows - 1);
+    out.orderedCodes.assign(size_t(kPresortedForestRows) * size_t(out.features), 0xFF);
   }
   for (int f = 0; f < out.features; ++f) {
     sorted.clear();
@@ -139,8 +140,8 @@ BinnedData binRows(const FeatureMatrix& x, const ColumnOrder& order, const std::
     binSortedColumn(sorted, values, maxBins, codes, lo, hi);
     if (presorted)
       for (int64_t k = 0; k < n; ++k) {
-        out.orderedRows[size_t(f) * kPresortedRows + size_t(k)] = uint8_t(sorted[size_t(k)]);
-        out.orderedCodes[size_t(f) * kPresortedRows + size_t(k)] = codes[sorted[size_t(k)]];
+        out.orderedRows[size_t(f) * kPresortedForestRows + size_t(k)] = uint8_t(sorted[size_t(k)]);
+        out.orderedCodes[size_t(f) * kPresortedForestRows + size_t(k)] = codes[sorted[size_t(k)]];
       }
     out.binCount[size_t(f)] = int(lo.size());
     out.binOffset[size_t(f)] = uint32_t(out.splitValue.size());

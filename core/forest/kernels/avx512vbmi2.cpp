@@ -17,7 +17,7 @@
 namespace ta::detail {
 namespace {
 
-// Trees of a forest of at most kPresortedRows rows (every per-participant forest; at most 127
+// Trees of a forest of at most kPresortedForestRows rows (every per-participant forest; at most 127
 // distinct rows drawn), with AVX-512 VBMI2 and BITALG: the nodes are bit masks, and the tiny-node
 // kernels read each candidate's rows already in order of code instead of gathering and sorting.
 // - Per forest (binRows): each column's rows in order of code, and those codes.
@@ -82,7 +82,7 @@ __attribute__((always_inline)) inline void concatenate(__m512i low, int count, _
 
 // tree.classRows and tree.drawBitRows from tree.cls and tree.draws (u local rows, `classes`
 // classes); tree.order and tree.codes of every column, from the forest's per-column order
-// (orderedRows, orderedCodes: kPresortedRows bytes a column) and tree.localOf.
+// (orderedRows, orderedCodes: kPresortedForestRows bytes a column) and tree.localOf.
 inline void orderTreeColumns(const uint8_t* orderedRows, const uint8_t* orderedCodes, int features,
                              uint32_t u, int classes, PresortedTree& tree) {
   for (int w = 0; w < 2; ++w) {
@@ -102,8 +102,8 @@ inline void orderTreeColumns(const uint8_t* orderedRows, const uint8_t* orderedC
   const __m512i notDrawn = _mm512_set1_epi8(char(kNotDrawn));
   const __m512i lastLocal = _mm512_set1_epi8(kPresortedStride - 1);
   for (int f = 0; f < features; ++f) {
-    const uint8_t* rows = orderedRows + size_t(f) * kPresortedRows;
-    const uint8_t* codes = orderedCodes + size_t(f) * kPresortedRows;
+    const uint8_t* rows = orderedRows + size_t(f) * kPresortedForestRows;
+    const uint8_t* codes = orderedCodes + size_t(f) * kPresortedForestRows;
     // The two halves of the column's order, each compressed to its drawn rows, then one after
     // the other.
     const __m512i local0 = _mm512_permutex2var_epi8(localLo, _mm512_loadu_si512(rows), localHi);
@@ -128,8 +128,8 @@ inline void orderTreeColumns(const uint8_t* orderedRows, const uint8_t* orderedC
 }
 
 // The tree of the drawn rows rows[0..u) (ascending; 0 < u <= kPresortedTreeRows) of `data` (at
-// most kPresortedRows rows), with their classes and draws (<= kTinyNodeMaxDraws) indexed by row:
-// its tables, and the root's local rows.
+// most kPresortedForestRows rows), with their classes and draws (<= kTinyNodeMaxDraws) indexed by
+// row: its tables, and the root's local rows.
 inline LocalRows presortTree(const BinnedData& data, const uint32_t* rows, uint32_t u,
                              const int* labels, int classes, const uint32_t* draws,
                              PresortedTree& tree) {

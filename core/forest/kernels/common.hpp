@@ -107,8 +107,8 @@ struct TinySegmentScores {
   uint64_t beatsFloor;              // as in TinyNodeScores, one bit per lane
 };
 
-// Presorted trees (avx512vbmi2.cpp): the trees of forests of at most kPresortedRows rows that draw
-// at most kPresortedTreeRows distinct rows; their nodes are masks of the tree's local rows.
+// Presorted trees (avx512vbmi2.cpp): the trees of forests of at most kPresortedForestRows rows that
+// draw at most kPresortedTreeRows distinct rows; their nodes are masks of the tree's local rows.
 constexpr int kPresortedTreeRows = 127;
 constexpr int kPresortedStride = 128;  // bytes a column of a tree's order and codes
 constexpr int kNotDrawn = 0xFF;        // local number of a row the tree did not draw
@@ -120,12 +120,12 @@ struct LocalRows {
 struct PresortedTree {
   // The kernels read whole registers of these; lanes past the tree's rows stay as they were
   // (zero at first, so no read is of uninitialised memory).
-  alignas(64) uint8_t cls[kPresortedStride] = {};    // class of each local row
-  alignas(64) uint8_t draws[kPresortedStride] = {};  // and its draws
-  alignas(64) uint8_t row[kPresortedStride] = {};    // and its row of the forest's data
-  alignas(64) uint8_t localOf[kPresortedRows] = {};  // per data row: its local row, kNotDrawn
-  alignas(64) uint64_t classRows[2][32] = {};        // per word, per class (<= 32): its local rows
-  uint64_t drawBitRows[2][3] = {};                   // per word, per bit of the draws: rows with it
+  alignas(64) uint8_t cls[kPresortedStride] = {};          // class of each local row
+  alignas(64) uint8_t draws[kPresortedStride] = {};        // and its draws
+  alignas(64) uint8_t row[kPresortedStride] = {};          // and its row of the forest's data
+  alignas(64) uint8_t localOf[kPresortedForestRows] = {};  // per data row: its local row, kNotDrawn
+  alignas(64) uint64_t classRows[2][32] = {};  // per word, per class (<= 32): its local rows
+  uint64_t drawBitRows[2][3] = {};             // per word, per bit of the draws: rows with it
   // order[f * kPresortedStride + k]: the local row with the k-th smallest code of column f;
   // codes: that code. Past the tree's rows: local row 127 (never drawn) and code 0xFF.
   std::vector<uint8_t> order, codes;
