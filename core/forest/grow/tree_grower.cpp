@@ -7,6 +7,15 @@
 #include <numeric>
 #include <type_traits>
 
+// The grower's steps, one concept a header, compiled here as one translation unit, so that the
+// node loop's steps inline into each other (a per-participant tree takes a few microseconds: a
+// call per step and node costs about 2%).
+#include "core/forest/grow/general_split.hpp"
+#include "core/forest/grow/node_counts.hpp"
+#include "core/forest/grow/partition.hpp"
+#include "core/forest/grow/split_choice.hpp"
+#include "core/forest/grow/tiny_node_split.hpp"
+
 namespace ta::detail {
 
 TreeGrower::TreeGrower(const TrainContext& ctx, Workspace& ws)
@@ -21,13 +30,13 @@ TreeGrower::TreeGrower(const TrainContext& ctx, Workspace& ws)
       partition_(ctx.data->rows <= std::numeric_limits<int32_t>::max() ? table_.partition
                                                                        : nullptr) {}
 
-bool TreeGrower::fastPathFits(const TrainContext& ctx, const Workspace& ws) {
+inline bool TreeGrower::fastPathFits(const TrainContext& ctx, const Workspace& ws) {
   if (ctx.weighted || ctx.classes > 256) return false;
   if (ctx.data->rows <= 65535) return true;
   return *std::max_element(ws.multiplicity.begin(), ws.multiplicity.end()) <= 65535;
 }
 
-const Node* TreeGrower::grow(Rng& rng, Tree* tree, double* importance) {
+inline const Node* TreeGrower::grow(Rng& rng, Tree* tree, double* importance) {
   uint32_t drawBits = 0;
   const uint32_t drawn = compactDrawnRows(drawBits);
   startTree(drawn, drawBits);
@@ -51,7 +60,7 @@ const Node* TreeGrower::grow(Rng& rng, Tree* tree, double* importance) {
 
 // The drawn rows into ws_.index, compacted without a branch (about a third of the rows are not
 // drawn); drawBits: the or of their draws.
-uint32_t TreeGrower::compactDrawnRows(uint32_t& drawBits) {
+inline uint32_t TreeGrower::compactDrawnRows(uint32_t& drawBits) {
   const uint32_t allRows = uint32_t(ctx_.data->rows);
   ws_.index.resize(allRows);
   uint32_t drawn = 0;
@@ -65,7 +74,7 @@ uint32_t TreeGrower::compactDrawnRows(uint32_t& drawBits) {
 }
 
 // The root on the stack; a tree of few rows with the presorted kernels is presorted.
-void TreeGrower::startTree(uint32_t drawn, uint32_t drawBits) {
+inline void TreeGrower::startTree(uint32_t drawn, uint32_t drawBits) {
   const BinnedData& d = *ctx_.data;
   ws_.nodes.clear();
   ws_.nodes.emplace_back();
@@ -81,7 +90,7 @@ void TreeGrower::startTree(uint32_t drawn, uint32_t drawBits) {
   ws_.stackTop = 1;
 }
 
-void TreeGrower::prepareScratch() {
+inline void TreeGrower::prepareScratch() {
   ws_.featurePerm.resize(size_t(ctx_.data->features));
   std::iota(ws_.featurePerm.begin(), ws_.featurePerm.end(), 0);
   const size_t c = size_t(ctx_.classes);
@@ -96,7 +105,7 @@ void TreeGrower::prepareScratch() {
   ws_.radixTemp.resize(ws_.index.size());
 }
 
-void TreeGrower::prepareFastPath() {
+inline void TreeGrower::prepareFastPath() {
   const size_t rows = ws_.index.size();
   const int c = ctx_.classes;
   ws_.classDraws.resize(rows);
@@ -122,7 +131,7 @@ void TreeGrower::prepareFastPath() {
 }
 
 template <bool Weighted>
-void TreeGrower::processNode(const Pending& job, Rng& rng, double* importance) {
+inline void TreeGrower::processNode(const Pending& job, Rng& rng, double* importance) {
   using W = std::conditional_t<Weighted, double, int64_t>;
   const int c = ctx_.classes;
   W* counts = Weighted ? reinterpret_cast<W*>(ws_.nodeCountW.data())
@@ -181,7 +190,7 @@ void TreeGrower::processNode(const Pending& job, Rng& rng, double* importance) {
 // processNode for a presorted tree: the node is its mask of local rows; its class counts and its
 // children's rows are a few mask operations, without a pass over its rows.
 // `job` is the stack's top entry, which the children's entries overwrite: read before.
-void TreeGrower::processPresortedNode(const Pending& job, Rng& rng, double* importance) {
+inline void TreeGrower::processPresortedNode(const Pending& job, Rng& rng, double* importance) {
   const int32_t nodeIndex = job.node, depth = job.depth;
   const LocalRows rows = job.localRows;
   const PresortedTree& tree = ws_.presorted;
@@ -231,7 +240,7 @@ void TreeGrower::processPresortedNode(const Pending& job, Rng& rng, double* impo
 }
 
 // If all of a presorted tree's `rows` are of one class, makes node `nodeIndex` its leaf.
-bool TreeGrower::makePureLeaf(int32_t nodeIndex, const LocalRows& rows) {
+inline bool TreeGrower::makePureLeaf(int32_t nodeIndex, const LocalRows& rows) {
   const PresortedTree& tree = ws_.presorted;
   const int first = firstLocalRow(rows);
   const int cls = tree.cls[first];
@@ -248,7 +257,7 @@ bool TreeGrower::makePureLeaf(int32_t nodeIndex, const LocalRows& rows) {
 // is what processNode finds (its score is the node's total: nothing can beat it), without the
 // node's passes over its rows. False, having drawn nothing, if processNode has more to do:
 // a pure node, or one that a limit stops.
-bool TreeGrower::splitTwoRows(const Pending& job, Rng& rng, double* importance) {
+inline bool TreeGrower::splitTwoRows(const Pending& job, Rng& rng, double* importance) {
   const uint32_t rowA = ws_.index[job.start], rowB = ws_.index[job.start + 1];
   const uint32_t a = ws_.classDraws[job.start], b = ws_.classDraws[job.start + 1];
   const int classA = int(a >> kKeyClassShift), classB = int(b >> kKeyClassShift);
@@ -281,8 +290,8 @@ bool TreeGrower::splitTwoRows(const Pending& job, Rng& rng, double* importance) 
 
 // Node nodeIndex splits as `best`, its children appended (returns the left one's index); the
 // decrease from the node's own score (sum n_k^2 / n) goes to the feature's importance.
-int32_t TreeGrower::writeSplit(int32_t nodeIndex, const Split& best, double nodeScore,
-                               double* importance) {
+inline int32_t TreeGrower::writeSplit(int32_t nodeIndex, const Split& best, double nodeScore,
+                                      double* importance) {
   const BinnedData& d = *ctx_.data;
   Node& node = ws_.nodes[size_t(nodeIndex)];
   node.feature = uint16_t(best.feature);
@@ -297,7 +306,7 @@ int32_t TreeGrower::writeSplit(int32_t nodeIndex, const Split& best, double node
 }
 
 template <typename W>
-void TreeGrower::makeLeaf(int32_t nodeIndex, const W* counts, Rng& rng) {
+inline void TreeGrower::makeLeaf(int32_t nodeIndex, const W* counts, Rng& rng) {
   // Majority of the (weighted) bootstrap counts; ties broken at random like ranger.
   W best = -1;
   int bestClass = 0, ties = 0;

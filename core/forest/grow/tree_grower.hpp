@@ -1,9 +1,10 @@
 #pragma once
 // The tree grower: one tree from its bootstrap, depth first, on the binned columns. Its steps live
 // apart: the node loop and the children's scheduling (tree_grower.cpp), the node's class counts
-// (node_counts.cpp), the choice of the split search by node size (split_choice.cpp) and the tiny
-// nodes' batched searches (tiny_node_split.cpp), the partition of a node's rows (partition.cpp),
-// and the general (class-weighted) search (general_split.cpp). The kernels come from the table of
+// (node_counts.hpp), the choice of the split search by node size (split_choice.hpp) and the tiny
+// nodes' batched searches (tiny_node_split.hpp), the partition of a node's rows (partition.hpp),
+// and the general (class-weighted) search (general_split.hpp); tree_grower.cpp compiles them as
+// one translation unit. The kernels come from the table of
 // the instruction-set level in use (core/forest/kernels/table.hpp). docs/engine.md draws it.
 #include <cstdint>
 #include <utility>
@@ -92,12 +93,12 @@ class TreeGrower {
 
  private:
   using Pending = Workspace::Pending;
-  // A node's bootstrap draws and the bits of its rows' draws (node_counts.cpp).
+  // A node's bootstrap draws and the bits of its rows' draws (node_counts.hpp).
   struct NodeDraws {
     int64_t samples;    // bootstrap draws in the node (ranger's num_samples_node)
     uint32_t drawBits;  // >= the most draws of a row (fast path)
   };
-  // A split node's rows after the partition (partition.cpp): the left ones are [start, lo). On
+  // A split node's rows after the partition (partition.hpp): the left ones are [start, lo). On
   // the fast path, the classDraws bits every row of a side has (all) and any row has (any).
   struct Sides {
     uint32_t lo;
@@ -119,11 +120,11 @@ class TreeGrower {
   void makeLeaf(int32_t nodeIndex, const W* counts, Rng& rng);
   bool makePureLeaf(int32_t nodeIndex, const LocalRows& rows);
 
-  // node_counts.cpp
+  // node_counts.hpp
   template <bool Weighted, typename W>
   NodeDraws countNode(const Pending& job, W* counts) const;
 
-  // split_choice.cpp: the unweighted search of the node of ws_.index[start, end).
+  // split_choice.hpp: the unweighted search of the node of ws_.index[start, end).
   template <int L>
   Split unweightedSplit(uint32_t start, uint32_t end, Rng& rng, const int64_t* counts,
                         int64_t total, int64_t sumSq, uint32_t drawBits);
@@ -133,7 +134,7 @@ class TreeGrower {
                              double floor);
   void fillRankedRows(const uint32_t* classDraws, uint32_t m, int lanes);
 
-  // tiny_node_split.cpp
+  // tiny_node_split.hpp
   Split segmentedTinySplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
                            const LocalRows& localRows, const NodeClasses& node);
   Split tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws, uint32_t m,
@@ -146,10 +147,10 @@ class TreeGrower {
     return rows.word[0] != 0 ? __builtin_ctzll(rows.word[0]) : 64 + __builtin_ctzll(rows.word[1]);
   }
 
-  // partition.cpp
+  // partition.hpp
   Sides partition(const Pending& job, const Split& best, bool fastPath);
 
-  // general_split.cpp
+  // general_split.hpp
   template <bool Weighted, typename W>
   Split findSplit(const Pending& job, Rng& rng, const W* counts, W* left, W total, W sumSq);
 

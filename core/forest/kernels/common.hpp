@@ -6,7 +6,7 @@
 // left" by ranger's Gini form: score = sum_k l_k^2 / n_l + sum_k r_k^2 / n_r (larger is better).
 // Counts are integers and the score is formed from exact doubles in one fixed order (improves()),
 // so every kernel, at every instruction-set level, and the general weighted search
-// (core/forest/grow/general_split.cpp) choose the same boundary: only a strictly better score
+// (core/forest/grow/general_split.hpp) choose the same boundary: only a strictly better score
 // than `floor` is taken, ties go to the lower code. The kernels themselves live one file per
 // instruction set (portable.cpp, avx2.cpp, avx512.cpp, avx512vbmi2.cpp), reached through
 // core/forest/kernels/table.hpp; docs/engine.md draws the whole.

@@ -1,3 +1,4 @@
+#pragma once
 // A node's class counts: its rows' bootstrap draws per class (class-weighted in a weighted
 // forest), read on the fast path from classDraws beside the rows, one contiguous pass.
 #include <algorithm>
@@ -7,7 +8,7 @@
 namespace ta::detail {
 
 template <bool Weighted, typename W>
-TreeGrower::NodeDraws TreeGrower::countNode(const Pending& job, W* counts) const {
+inline TreeGrower::NodeDraws TreeGrower::countNode(const Pending& job, W* counts) const {
   const std::vector<int>& labels = *ctx_.labels;
   const uint32_t* idx = ws_.index.data();
   std::fill(counts, counts + ctx_.classes, W(0));
@@ -34,9 +35,5 @@ TreeGrower::NodeDraws TreeGrower::countNode(const Pending& job, W* counts) const
   }
   return draws;
 }
-
-template TreeGrower::NodeDraws TreeGrower::countNode<false, int64_t>(const Pending&,
-                                                                     int64_t*) const;
-template TreeGrower::NodeDraws TreeGrower::countNode<true, double>(const Pending&, double*) const;
 
 }  // namespace ta::detail

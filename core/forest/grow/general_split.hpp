@@ -1,3 +1,4 @@
+#pragma once
 // The general split search: any class count, class weights (ranger's class.weights in the Gini
 // criterion), any number of draws. The node's rows as 64-bit keys (code, class, draws) sorted by
 // code per candidate, then one pass in double precision; on unweighted data it finds what the
@@ -10,8 +11,8 @@
 namespace ta::detail {
 
 template <bool Weighted, typename W>
-Split TreeGrower::findSplit(const Pending& job, Rng& rng, const W* counts, W* left, W total,
-                            W sumSq) {
+inline Split TreeGrower::findSplit(const Pending& job, Rng& rng, const W* counts, W* left, W total,
+                                   W sumSq) {
   const BinnedData& d = *ctx_.data;
   const int p = d.features;
   const int mtry = std::min(ctx_.mtry, p);
@@ -77,10 +78,5 @@ Split TreeGrower::findSplit(const Pending& job, Rng& rng, const W* counts, W* le
   }
   return best;
 }
-
-template Split TreeGrower::findSplit<false, int64_t>(const Pending&, Rng&, const int64_t*, int64_t*,
-                                                     int64_t, int64_t);
-template Split TreeGrower::findSplit<true, double>(const Pending&, Rng&, const double*, double*,
-                                                   double, double);
 
 }  // namespace ta::detail

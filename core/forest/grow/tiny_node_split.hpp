@@ -1,3 +1,4 @@
+#pragma once
 // The batched searches of tiny nodes (the AVX-512 kernels score several candidate columns in one
 // call) and of a presorted tree's nodes. A batch draws its candidates up front; where a perfect
 // split ends the search inside it, the later draws are taken back, so the random stream, and the
@@ -31,8 +32,8 @@ bool raiseBest(const Scores& scores, int i, double& best) {
 
 // Candidates k..k+batch-1 were drawn from `before` on; the search ended at k+b: the later
 // draws are undone, so the random stream and featurePerm are the one-at-a-time search's.
-void TreeGrower::takeBackDrawsAfter(int b, int k, int batch, const int* swappedWith,
-                                    const Rng& before, Rng& rng) {
+inline void TreeGrower::takeBackDrawsAfter(int b, int k, int batch, const int* swappedWith,
+                                           const Rng& before, Rng& rng) {
   int* perm = ws_.featurePerm.data();
   for (int later = batch - 1; later > b; --later)
     std::swap(perm[k + later], perm[swappedWith[later]]);
@@ -48,9 +49,9 @@ void TreeGrower::takeBackDrawsAfter(int b, int k, int batch, const int* swappedW
 // with 9 classes most nodes of 8 rows and half of 4 need a second call, which costs more than
 // the registers (measured, emotions: 8 rows -2.1% pooled and per participant; 4 rows -2.1%
 // pooled, +1.2% per participant, whose kernels differ).
-Split TreeGrower::segmentedTinySplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws,
-                                     uint32_t m, const LocalRows& localRows,
-                                     const NodeClasses& node) {
+inline Split TreeGrower::segmentedTinySplit(Rng& rng, const uint32_t* idx,
+                                            const uint32_t* classDraws, uint32_t m,
+                                            const LocalRows& localRows, const NodeClasses& node) {
   const BinnedData& d = *ctx_.data;
   const int mtry = std::min(ctx_.mtry, d.features);
   const int eightLanes = m > 4;  // segments of 8 lanes, else 4
@@ -112,8 +113,9 @@ Split TreeGrower::segmentedTinySplit(Rng& rng, const uint32_t* idx, const uint32
 // call of one or two candidates, then the others kTinyNodeMostCandidates - 1 (17-32 rows) or
 // kLargeTinyNodeMostCandidates at a time. If a perfect split ends the search inside a batch, the
 // draws after it are taken back, so the random stream is exactly that of the one-at-a-time search.
-Split TreeGrower::tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws,
-                                uint32_t m, const LocalRows& localRows, const NodeClasses& node) {
+inline Split TreeGrower::tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* classDraws,
+                                       uint32_t m, const LocalRows& localRows,
+                                       const NodeClasses& node) {
   const BinnedData& d = *ctx_.data;
   const int mtry = std::min(ctx_.mtry, d.features);
   Split best;
@@ -185,8 +187,8 @@ Split TreeGrower::tinyNodeSplit(Rng& rng, const uint32_t* idx, const uint32_t* c
 
 // A presorted tree's node of 65 to 127 rows (scorePresortedWideNodeAvx512): one candidate a
 // call, by the smallest kernel that fits the node.
-Split TreeGrower::wideNodeSplit(Rng& rng, uint32_t m, const LocalRows& localRows,
-                                const NodeClasses& node) {
+inline Split TreeGrower::wideNodeSplit(Rng& rng, uint32_t m, const LocalRows& localRows,
+                                       const NodeClasses& node) {
   const int mtry = std::min(ctx_.mtry, ctx_.data->features);
   Split best;
   WideNodeScores scores;
@@ -215,7 +217,7 @@ Split TreeGrower::wideNodeSplit(Rng& rng, uint32_t m, const LocalRows& localRows
 // A presorted tree's node of two rows, of two classes (else it is a leaf): the first candidate
 // whose codes of them differ splits it into two pure children, which ends the search, as in
 // segmentedTinySplit (between the codes, the lower goes left).
-Split TreeGrower::twoRowSplit(Rng& rng, const LocalRows& rows, int64_t total) {
+inline Split TreeGrower::twoRowSplit(Rng& rng, const LocalRows& rows, int64_t total) {
   const BinnedData& d = *ctx_.data;
   const int first = firstLocalRow(rows);
   LocalRows others = rows;

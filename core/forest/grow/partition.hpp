@@ -1,3 +1,4 @@
+#pragma once
 // A split node's rows, partitioned stably in place: the rows whose code in the split column is at
 // most the split's bin first, then the others. Stable and without a data-dependent branch (a
 // branchy in-place partition mispredicts about every other row); stable keeps each node's rows
@@ -23,7 +24,8 @@ __attribute__((optimize("no-tree-loop-distribute-patterns"))) inline void copyWo
 
 }  // namespace
 
-TreeGrower::Sides TreeGrower::partition(const Pending& job, const Split& best, bool fastPath) {
+inline TreeGrower::Sides TreeGrower::partition(const Pending& job, const Split& best,
+                                               bool fastPath) {
   const uint8_t* col = ctx_.data->column(best.feature);
   uint32_t* ix = ws_.index.data();
   uint32_t* right = ws_.partitionRight.data();

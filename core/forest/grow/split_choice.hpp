@@ -1,5 +1,6 @@
+#pragma once
 // The unweighted split search of a node, by its size: tiny nodes (at most kTinyNodeMaxRows rows)
-// to the batched AVX-512 kernels (tiny_node_split.cpp), nodes of at most kRankedSweepMaxRows rows
+// to the batched AVX-512 kernels (tiny_node_split.hpp), nodes of at most kRankedSweepMaxRows rows
 // to the ranked sweep, larger ones to the histogram sweep, more than 32 classes (or more than
 // 32767 draws in a node) to a sort of 32-bit keys and one sweep. A kernel that the level in use
 // lacks passes the node on to the next one down.
@@ -12,7 +13,7 @@
 namespace ta::detail {
 
 // Each row's draws in its class's lane, for the ranked sweep.
-void TreeGrower::fillRankedRows(const uint32_t* classDraws, uint32_t m, int lanes) {
+inline void TreeGrower::fillRankedRows(const uint32_t* classDraws, uint32_t m, int lanes) {
   int16_t* rows = ws_.rowClasses.data();
   std::fill(rows, rows + m * uint32_t(lanes), int16_t(0));
   for (uint32_t q = 0; q < m; ++q) {
@@ -23,8 +24,9 @@ void TreeGrower::fillRankedRows(const uint32_t* classDraws, uint32_t m, int lane
 }
 
 template <int L>
-Split TreeGrower::unweightedSplit(uint32_t start, uint32_t end, Rng& rng, const int64_t* counts,
-                                  int64_t total, int64_t sumSq, uint32_t drawBits) {
+inline Split TreeGrower::unweightedSplit(uint32_t start, uint32_t end, Rng& rng,
+                                         const int64_t* counts, int64_t total, int64_t sumSq,
+                                         uint32_t drawBits) {
   const BinnedData& d = *ctx_.data;
   const int mtry = std::min(ctx_.mtry, d.features);
   Split best;
@@ -82,9 +84,9 @@ Split TreeGrower::unweightedSplit(uint32_t start, uint32_t end, Rng& rng, const 
 // One candidate column through the histogram of draws per (code, class): scattered, its occupied
 // codes listed, swept.
 template <int L>
-Boundary TreeGrower::histogramBoundary(const uint8_t* col, int bins, const uint32_t* idx,
-                                       const uint32_t* classDraws, uint32_t m,
-                                       const NodeClasses& node, double floor) {
+inline Boundary TreeGrower::histogramBoundary(const uint8_t* col, int bins, const uint32_t* idx,
+                                              const uint32_t* classDraws, uint32_t m,
+                                              const NodeClasses& node, double floor) {
   int16_t* hist = ws_.hist16.data();
   int32_t* binDraws = ws_.binDraws.data();
   uint16_t codes[kOccupiedListSize];
@@ -125,12 +127,5 @@ Boundary TreeGrower::histogramBoundary(const uint8_t* col, int bins, const uint3
   }
   return kernels_->histogram.sweep(hist, binDraws, codes, occupiedCodes, node, floor);
 }
-
-template Split TreeGrower::unweightedSplit<0>(uint32_t, uint32_t, Rng&, const int64_t*, int64_t,
-                                              int64_t, uint32_t);
-template Split TreeGrower::unweightedSplit<16>(uint32_t, uint32_t, Rng&, const int64_t*, int64_t,
-                                               int64_t, uint32_t);
-template Split TreeGrower::unweightedSplit<32>(uint32_t, uint32_t, Rng&, const int64_t*, int64_t,
-                                               int64_t, uint32_t);
 
 }  // namespace ta::detail
