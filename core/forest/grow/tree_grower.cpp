@@ -8,8 +8,8 @@
 #include <type_traits>
 
 // The grower's steps, one concept a header, compiled here as one translation unit, so that the
-// node loop's steps inline into each other (a per-participant tree takes a few microseconds: a
-// call per step and node costs about 2%).
+// node loop's steps can inline into each other as they did when the grower was one class in one
+// file (a per-participant tree takes a few microseconds: a call per step and node is a cost there).
 #include "core/forest/grow/general_split.hpp"
 #include "core/forest/grow/node_counts.hpp"
 #include "core/forest/grow/partition.hpp"
