@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/report_significance.hpp"
 
 namespace ta::io {
 namespace {
@@ -45,6 +46,13 @@ std::string nearMissCsv(const std::vector<NearMiss>& nearMiss,
 }
 
 }  // namespace
+
+std::string csvNumber(double v) {
+  return cell(v);
+}
+std::string csvText(const std::string& s) {
+  return text(s);
+}
 
 std::string matrixCsv(const Eigen::MatrixXd& m, const std::vector<std::string>& rowNames,
                       const std::vector<std::string>& colNames, const std::string& corner) {
@@ -149,6 +157,8 @@ std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis&
     put("fusion_priors.csv",
         matrixCsv(a.priors->emotionGivenGesture, a.gestureLabels, emotionCodes, "gesture"));
   }
+  for (auto& table : significanceCsvTables(a.significance))
+    tables.push_back(std::move(table));
   return tables;
 }
 

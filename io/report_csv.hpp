@@ -22,4 +22,8 @@ std::string lossTableCsv(const LossTable& pooled, const LossTable* individual,
 std::string matrixCsv(const Eigen::MatrixXd& m, const std::vector<std::string>& rowNames,
                       const std::vector<std::string>& colNames, const std::string& corner = "true");
 
+// A cell: a number in %.10g ("" when not finite); a name, quoted when it holds , " or a newline.
+std::string csvNumber(double v);
+std::string csvText(const std::string& s);
+
 }  // namespace ta::io

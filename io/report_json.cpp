@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/isa.hpp"
+#include "io/report_significance.hpp"
 
 namespace ta::io {
 
@@ -236,11 +237,13 @@ json analysisJson(const Analysis& a) {
     j["fusion"] = nullptr;
   }
   j["fusion_absent_reason"] = reason(a.fusionAbsentReason);
+  j["significance"] = significanceJson(a.significance);
   j["timings_seconds"] = {{"features", a.timings.features},
                           {"affect_pooled", a.timings.affectPooled},
                           {"affect_individual", a.timings.affectIndividual},
                           {"gesture_pooled", a.timings.gesturePooled},
                           {"evaluation", a.timings.evaluation},
+                          {"significance", a.timings.significance},
                           {"total", a.timings.total}};
   return j;
 }

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <numeric>
 
+#include "app/cli/report_significance.hpp"
+
 namespace ta::app {
 namespace {
 
@@ -69,16 +71,17 @@ std::string accuracySection(const Analysis& a) {
   const CvResult& p = *a.affectPooled;
   const double chance = 1.0 / double(p.classes.size());
   const bool paperSet = a.options.subset.all() && p.classes.size() == 9;  // paper figures apply
-  out += fmt("All participants (pooled, %d-fold CV): %5.1f%%%s\n", a.options.folds,
-             100 * p.accuracy, paperSet ? "   [paper 35.9%]" : "");
+  out += fmt("All participants (pooled, %d-fold CV): %5.1f%%%s%s\n", a.options.folds,
+             100 * p.accuracy, intervalSuffix(a.significance, "affect_pooled").c_str(),
+             paperSet ? "   [paper 35.9%]" : "");
   if (a.affectIndividual) {
     const CvResult& ind = *a.affectIndividual;
     const auto people =
         std::count_if(ind.participantAccuracy.begin(), ind.participantAccuracy.end(),
                       [](double v) { return std::isfinite(v); });
-    out += fmt("Individual participants (mean of %d): %5.1f%% (sd %.1f)%s\n", int(people),
-               100 * ind.accuracy, 100 * stddev(ind.participantAccuracy),
-               paperSet ? "   [paper 47.8%]" : "");
+    out += fmt("Individual participants (mean of %d): %5.1f%%%s (sd %.1f)%s\n", int(people),
+               100 * ind.accuracy, intervalSuffix(a.significance, "affect_individual").c_str(),
+               100 * stddev(ind.participantAccuracy), paperSet ? "   [paper 47.8%]" : "");
   } else if (!a.affectIndividualAbsentReason.empty()) {
     out += "Individual participants: not available: " + a.affectIndividualAbsentReason + "\n";
   }
@@ -118,9 +121,10 @@ std::string gestureSection(const Analysis& a) {
   if (!a.gesturePooled) return out + "Not available: " + a.gestureAbsentReason + "\n";
   const CvResult& g = *a.gesturePooled;
   out +=
-      fmt("All participants (pooled, same folds as affect): %5.1f%%   chance %.1f%%   "
+      fmt("All participants (pooled, same folds as affect): %5.1f%%%s   chance %.1f%%   "
           "[paper 32.8%% for 26 gestures]\n",
-          100 * g.accuracy, 100.0 / double(g.classes.size()));
+          100 * g.accuracy, intervalSuffix(a.significance, "gesture_pooled").c_str(),
+          100.0 / double(g.classes.size()));
   if (a.topGestureConfusions.empty()) return out;
   out += "\nLargest confusions (true -> decided):\n";
   for (const GestureConfusion& c : a.topGestureConfusions)
@@ -152,14 +156,16 @@ std::string fusionSection(const Analysis& a, int barWidth) {
            (s.alphas[i] == s.bestAlphaOracle ? "*" : " ") + "    " +
            std::string(size_t(std::max(0, n)), '#') + "\n";
   }
-  out +=
-      fmt("Direct recognition (alpha = 1): %.1f%%   [paper 35.9%%]\n"
-          "Best with RF gestures:          %.1f%% at alpha = %.1f   [paper 36.1%% at 0.7]\n"
-          "Best with the gesture oracle:   %.1f%% at alpha = %.1f   [paper 37.6%% at 0.4]\n"
-          "(* = best, ties to the largest alpha; bar = RF-gesture curve, scaled from its lowest "
-          "to its highest accuracy)\n",
-          100 * s.directAccuracy, 100 * s.bestAccuracyRecogniser, s.bestAlphaRecogniser,
-          100 * s.bestAccuracyOracle, s.bestAlphaOracle);
+  out += fmt(
+      "Direct recognition (alpha = 1): %.1f%%%s   [paper 35.9%%]\n"
+      "Best with RF gestures:          %.1f%%%s at alpha = %.1f   [paper 36.1%% at 0.7]\n"
+      "Best with the gesture oracle:   %.1f%%%s at alpha = %.1f   [paper 37.6%% at 0.4]\n"
+      "(* = best, ties to the largest alpha; bar = RF-gesture curve, scaled from its lowest "
+      "to its highest accuracy)\n",
+      100 * s.directAccuracy, intervalSuffix(a.significance, "affect_pooled").c_str(),
+      100 * s.bestAccuracyRecogniser, intervalSuffix(a.significance, "fused_rf_gestures").c_str(),
+      s.bestAlphaRecogniser, 100 * s.bestAccuracyOracle,
+      intervalSuffix(a.significance, "fused_oracle_gestures").c_str(), s.bestAlphaOracle);
   return out;
 }
 
@@ -323,6 +329,7 @@ std::string renderAnalysis(const Analysis& a, const ReportTextOptions& options) 
   }
   out += gestureSection(a);
   out += fusionSection(a, options.barWidth);
+  out += renderSignificance(a);
   const AnalysisTimings& t = a.timings;
   out +=
       fmt("\nTimings: features %.2f s, affect pooled %.1f s, individual %.1f s, gesture %.1f s, "

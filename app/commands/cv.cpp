@@ -3,6 +3,8 @@
 // progress bar on stderr. Hidden: `--features-csv FILE [--fold-col COL]` runs on a feature table
 // (the one `touchaffect features` writes, or make_synth.py's) with its stored folds, for
 // bench/compare_peers.sh.
+#include "core/evaluation/cv.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,8 +15,8 @@
 #include "app/cli/common_options.hpp"
 #include "app/cli/progress_bar.hpp"
 #include "app/cli/study_source.hpp"
-#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/permutation.hpp"
 #include "core/features/features.hpp"
 #include "core/isa.hpp"
 #include "io/features_csv.hpp"
@@ -42,6 +44,7 @@ struct CvArgs {
   bool quiet = false;
   std::string featuresCsv;
   std::string foldCol;
+  int permutations = 0;
 };
 
 struct Problem {
@@ -182,6 +185,13 @@ void run(const CvArgs& a) {
     ProgressBar bar(progress, "cv " + a.label + " " + a.mode, !a.quiet);
     r = crossValidate(p.x, p.labels, p.classes, p.participants, o, &progress);
   }
+  PermutationTest permuted;
+  if (a.permutations > 0) {
+    Progress permutationProgress;
+    permutationProgress.addTotal(int64_t(a.permutations) * o.folds * a.trees);
+    ProgressBar bar(permutationProgress, "permutations", !a.quiet);
+    permuted = permutationTest(p.x, r, o, a.permutations, a.seed, &permutationProgress);
+  }
   const int c = int(p.classes.size());
   if (a.json) {
     nlohmann::json j;
@@ -213,6 +223,13 @@ void run(const CvArgs& a) {
     }
     j["isa"] = isaName(isaLevel());
     j["timing"] = {{"features_s", p.featureSeconds}, {"cv_s", r.seconds}};
+    if (permuted.ran())
+      j["permutation_test"] = {{"permutations", permuted.null.size()},
+                               {"p_value", permuted.pValue},
+                               {"null_mean", permuted.nullMean},
+                               {"null", permuted.null},
+                               {"seconds", permuted.seconds},
+                               {"seconds_per_permutation", permuted.seconds / a.permutations}};
     std::cout << j.dump() << "\n";
     return;
   }
@@ -246,6 +263,12 @@ void run(const CvArgs& a) {
     std::printf("\n");
   }
   std::printf("\ntime: features %.3f s, cross-validation %.3f s\n", p.featureSeconds, r.seconds);
+  if (permuted.ran())
+    std::printf(
+        "permutation test (%d permutations, labels within participant): p = %.4g, null "
+        "mean %.4f, %.2f s (%.3f s each)\n",
+        a.permutations, permuted.pValue, permuted.nullMean, permuted.seconds,
+        permuted.seconds / a.permutations);
 }
 
 CommandRegistration cvReg{
@@ -266,6 +289,10 @@ CommandRegistration cvReg{
            ->transform(integerIn(1, kMaxMinNodeSize));
        sub.add_option("--test-participants", a->testParticipants,
                       "Train on the others, test once on these (comma-separated ids)");
+       sub.add_option("--permutations", a->permutations,
+                      "Permutation test against chance: the CV rerun this many times on the same "
+                      "folds with labels permuted within participant (0 = none)")
+           ->transform(integerIn(0, 1000000));
        sub.add_flag("--json", a->json, "Print one JSON object instead of the tables");
        sub.add_flag("-q,--quiet", a->quiet, "No progress bar");
        // For bench/compare_peers.sh: a feature table with stored folds instead of a study.

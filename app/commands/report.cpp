@@ -16,8 +16,8 @@
 #include "app/cli/output_check.hpp"
 #include "app/cli/report_text.hpp"
 #include "app/cli/study_source.hpp"
-#include "core/evaluation/analysis.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/analysis.hpp"
 #include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
 #include "io/open_study.hpp"
@@ -43,6 +43,7 @@ struct ReportOptions {
   std::string priorScaling = "shift";
   bool noIndividual = false;
   bool quiet = false;
+  SignificanceOptions significance;  // --bootstrap, --permutations, --seeds
 };
 
 // Progress on stderr: a redrawn line on a terminal, a line per 10% otherwise (logs stay short).
@@ -68,6 +69,23 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
   if (tty && !quiet) std::fprintf(stderr, "\r%70s\r", "");
 }
 
+// The intervals, permutation tests and seeds of docs/report.md#intervals-and-tests.
+void addSignificanceOptions(CLI::App& sub, SignificanceOptions& s) {
+  sub.add_option("--bootstrap", s.bootstrap.resamples,
+                 "bootstrap resamples over participants for the 95% intervals (0 = none)")
+      ->check(integerIn(0, 1000000))
+      ->capture_default_str();
+  sub.add_option("--permutations", s.permutations,
+                 "permutation tests against chance: the whole CV rerun this many times per "
+                 "recogniser, labels permuted within participant (0 = none)")
+      ->check(integerIn(0, 1000000))
+      ->capture_default_str();
+  sub.add_option("--seeds", s.seeds,
+                 "forest seeds: the analysis rerun with seeds S..S+K-1, mean and spread")
+      ->check(integerIn(1, 1000))
+      ->capture_default_str();
+}
+
 void runReport(const ReportOptions& o) {
   checkOutputDirectory(o.csvDir, "--csv");                    // before the analysis
   std::vector<std::string> inputs = io::studyFiles(o.study);  // none of them is written over
@@ -81,6 +99,9 @@ void runReport(const ReportOptions& o) {
   a.folds = o.folds;
   a.seed = o.seed;
   a.individual = !o.noIndividual;
+  a.significance = o.significance;
+  a.significance.bootstrap.seed = o.seed;
+  a.significance.paired.bootstrap = a.significance.bootstrap;
   a.subset = parseEmotionSubset(o.subset, study.emotions);
   a.priorScaling = o.priorScaling == "raw" ? PriorScaling::Raw : PriorScaling::ShiftToZero;
   if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};
@@ -164,6 +185,7 @@ CommandRegistration reg{
        sub.add_flag("--no-individual", o->noIndividual,
                     "skip the per-participant cross-validation");
        sub.add_flag("--quiet", o->quiet, "no progress on stderr");
+       addSignificanceOptions(sub, o->significance);
        sub.callback([o] { runReport(*o); });
      },
      50}};

@@ -195,6 +195,19 @@ void checkPooledProtocol(const Study& study, const AnalysisOptions& options, con
 
 }  // namespace
 
+namespace {
+
+// The trees of the significance stage (permutations, extra seeds) for this plan.
+int64_t plannedSignificanceTrees(const Plan& plan, const AnalysisOptions& options) {
+  const int64_t perCv = int64_t(options.folds) * options.forest.trees;
+  const int64_t pooled = plan.affect ? perCv : 0, gestures = plan.gestures ? perCv : 0;
+  const int64_t individual = plan.individual ? perCv * plan.participantsWithSamples : 0;
+  return significanceTrees(pooled + individual + gestures, pooled, individual, gestures,
+                           options.significance);
+}
+
+}  // namespace
+
 int64_t plannedTrees(const Study& study, const AnalysisOptions& options) {
   const Plan plan = makePlan(study, options);
   const int64_t perCv = int64_t(options.folds) * options.forest.trees;
@@ -202,7 +215,7 @@ int64_t plannedTrees(const Study& study, const AnalysisOptions& options) {
   if (plan.affect) trees += perCv;
   if (plan.individual) trees += perCv * plan.participantsWithSamples;
   if (plan.gestures) trees += perCv;
-  return trees;
+  return trees + plannedSignificanceTrees(plan, options);
 }
 
 Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progress* progress) {
@@ -307,6 +320,13 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
     }
   }
   a.timings.evaluation = since(t);
+
+  t = Clock::now();
+  {
+    StageProgress stage(progress, plannedSignificanceTrees(plan, options));
+    a.significance = computeSignificance(study, a, options.significance, stage.get());
+  }
+  a.timings.significance = since(t);
   a.timings.total = since(t0);
   return a;
 }

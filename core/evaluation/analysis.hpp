@@ -9,10 +9,11 @@
 
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/decision.hpp"
-#include "core/features/features.hpp"
-#include "core/forest/forest.hpp"
 #include "core/evaluation/fusion.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/evaluation/significance.hpp"
+#include "core/features/features.hpp"
+#include "core/forest/forest.hpp"
 #include "core/progress.hpp"
 #include "core/study.hpp"
 
@@ -31,6 +32,7 @@ struct AnalysisOptions {
   bool individual = true;  // per-participant CV (31 x folds forests)
   bool gestures = true;    // gesture recogniser (needed for fusion)
   int topGestureConfusions = 12;
+  SignificanceOptions significance;  // intervals, permutation tests, seeds (docs/report.md)
 };
 
 struct GestureConfusion {
@@ -41,7 +43,7 @@ struct GestureConfusion {
 
 struct AnalysisTimings {  // wall-clock seconds
   double features = 0, affectPooled = 0, affectIndividual = 0, gesturePooled = 0, evaluation = 0,
-         total = 0;
+         total = 0, significance = 0;
 };
 
 // The affect-grid parts: present only when the (subset of the) study's emotions are on the grid.
@@ -90,6 +92,9 @@ struct Analysis {
   FusionCache fusion;
   std::optional<FusionSweep> sweep;
   std::string fusionAbsentReason;
+
+  // Intervals, permutation tests, paired comparisons and the seed spread of the numbers above.
+  Significance significance;
 
   AnalysisTimings timings;
 };

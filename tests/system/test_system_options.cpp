@@ -51,6 +51,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   analysis("cv", none, true, true);
   integer("cv", none, "--max-depth", 0, 10000);
   integer("cv", none, "--min-node-size", 1, 1000000);
+  integer("cv", none, "--permutations", 0, 1000000);
   integer("features", none, "--folds", 2, 1000);
   seed("features", none, "--seed");
   integer("features", none, "--threads", 0, 1024);
@@ -63,6 +64,9 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   seed("early", none, "--sim-seed");
   integer("early", none, "--participants", 0, 10000);
   analysis("report", none, true, true);
+  integer("report", none, "--bootstrap", 0, 1000000);
+  integer("report", none, "--permutations", 0, 1000000);
+  integer("report", none, "--seeds", 1, 1000);
   integer("haart", none, "--folds", 2, 1000);
   seed("haart", none, "--seed");
   integer("haart", none, "--threads", 0, 1024);
