@@ -73,16 +73,16 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
 void addSignificanceOptions(CLI::App& sub, SignificanceOptions& s) {
   sub.add_option("--bootstrap", s.bootstrap.resamples,
                  "bootstrap resamples over participants for the 95% intervals (0 = none)")
-      ->check(integerIn(0, 1000000))
+      ->transform(integerIn(0, 1000000))
       ->capture_default_str();
   sub.add_option("--permutations", s.permutations,
                  "permutation tests against chance: the whole CV rerun this many times per "
                  "recogniser, labels permuted within participant (0 = none)")
-      ->check(integerIn(0, 1000000))
+      ->transform(integerIn(0, 1000000))
       ->capture_default_str();
   sub.add_option("--seeds", s.seeds,
                  "forest seeds: the analysis rerun with seeds S..S+K-1, mean and spread")
-      ->check(integerIn(1, 1000))
+      ->transform(integerIn(1, 1000))
       ->capture_default_str();
 }
 
