@@ -67,6 +67,24 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   integer("report", none, "--bootstrap", 0, 1000000);
   integer("report", none, "--permutations", 0, 1000000);
   integer("report", none, "--seeds", 1, 1000);
+  const std::vector<std::string> planReq = {"-q"};
+  integer("plan", planReq, "--participants", 2, 10000);
+  number("plan", planReq, "--trial-scales", 0.05, 100);
+  integer("plan", planReq, "--sensors", 8, 4096);
+  integer("plan", planReq, "--trees", 1, 100000);
+  integer("plan", planReq, "--folds", 2, 1000);
+  seed("plan", planReq, "--seed");
+  integer("plan", planReq, "--threads", 0, 1024);
+  number("plan", planReq, "--difference", 0.0001, 1);
+  number("plan", planReq, "--alpha", 0.0001, 0.5);
+  integer("plan", planReq, "--bootstrap", 1, 1000000);
+  integer("learning-curve", none, "--steps", 1, 10000);
+  number("learning-curve", none, "--trial-fractions", 0.01, 1);
+  integer("learning-curve", none, "--groups", 2, 10000);
+  integer("learning-curve", none, "--trees", 1, 100000);
+  seed("learning-curve", none, "--seed");
+  integer("learning-curve", none, "--threads", 0, 1024);
+  integer("learning-curve", none, "--bootstrap", 1, 1000000);
   integer("haart", none, "--folds", 2, 1000);
   seed("haart", none, "--seed");
   integer("haart", none, "--threads", 0, 1024);
@@ -190,7 +208,7 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
       ++cases;
     }
   }
-  EXPECT_EQ(commands.size(), 13u);
+  EXPECT_EQ(commands.size(), 15u);
   RecordProperty("cases", cases);
   std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
               table.size(), commands.size());
