@@ -10,8 +10,9 @@
 #include "core/evaluation/analysis.hpp"
 #include "core/evaluation/decision.hpp"
 #include "core/evaluation/fusion.hpp"
-#include "core/live/recognizer.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/live/recognizer.hpp"
+#include "core/random.hpp"
 #include "core/study.hpp"
 #include "views/live_view.hpp"
 
@@ -190,6 +191,19 @@ inline Analysis fixtureAnalysis(const Study& s) {
   a.fusion = buildFusionCache(a.affectPooled->probabilities, a.gesturePooled->probabilities, truth,
                               gestures, *a.priors);
   a.sweep = sweepAlpha(a.fusion, 0.1);
+  SignificanceOptions significance;
+  significance.bootstrap.resamples = 400;
+  a.significance = computeSignificance(s, a, significance);
+  // A null distribution without forests: 200 accuracies around chance.
+  PermutationTest null;
+  null.recogniser = "affect pooled";
+  null.observed = a.affectPooled->accuracy;
+  Rng rng(5);
+  for (int k = 0; k < 200; ++k)
+    null.null.push_back(1.0 / 9.0 + 0.02 * rng.normal());
+  null.pValue = 1.0 / 201.0;
+  null.nullMean = mean(null.null);
+  a.significance.permutationTests.push_back(std::move(null));
   a.timings.total = 1.25;
   return a;
 }

@@ -121,7 +121,7 @@ TEST_P(GuiGolden, MatchesGolden) {
 
 INSTANTIATE_TEST_SUITE_P(Views, GuiGolden,
                          ::testing::Values("fsr_map", "confusion", "losses", "fusion", "training",
-                                           "live", "dashboard"));
+                                           "live", "significance", "dashboard"));
 
 TEST(GuiRender, EveryViewHasAName) {
   const auto& names = app::viewNames();

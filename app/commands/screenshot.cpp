@@ -5,9 +5,9 @@
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
+#include "app/cli/output_check.hpp"
 #include "app/gui/gui.hpp"
 #include "app/gui/options.hpp"
-#include "app/cli/output_check.hpp"
 #include "core/error.hpp"
 #include "io/open_study.hpp"
 
@@ -21,9 +21,10 @@ CommandRegistration reg{
        auto shots = std::make_shared<ScreenshotOptions>();
        addStudyArgument(sub, gui->studyPath);
        sub.add_option("--out,-o", shots->outDir, "Output directory for the PNG files")->required();
-       sub.add_option("--view", shots->views,
-                      "Views to render: fsr_map, confusion, losses, fusion, training, live, "
-                      "dashboard (default: all)");
+       sub.add_option(
+           "--view", shots->views,
+           "Views to render: fsr_map, confusion, losses, fusion, training, live, significance, "
+           "dashboard (default: all)");
        sub.add_option("--live-trees", shots->liveTrees,
                       "Trees of the live view's replayed session and its early-recognition CV "
                       "(0: no live demo)")

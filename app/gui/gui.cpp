@@ -31,9 +31,10 @@ struct ViewInfo {
   const char* name;
   const char* title;
 };
-const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"}, {"confusion", "Confusion grid"},
-                           {"losses", "Loss charts"},   {"fusion", "Gesture fusion"},
-                           {"training", "Training"},    {"live", "Live"}};
+const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"},    {"confusion", "Confusion grid"},
+                           {"losses", "Loss charts"},      {"fusion", "Gesture fusion"},
+                           {"training", "Training"},       {"live", "Live"},
+                           {"significance", "Uncertainty"}};
 
 const char* titleOf(const std::string& name) {
   for (const ViewInfo& v : kViews)
@@ -267,6 +268,8 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     fusion_.draw(ctx);
   else if (name == "training")
     training_.draw(ctx);
+  else if (name == "significance")
+    significance_.draw(ctx);
   else if (name == "live") {
     if (injectedLive_)
       liveView_.draw(injectedLive_.get(), injectedEarly_.get(), ctx.scale);
@@ -337,6 +340,12 @@ void App::drawInteractive(const views::ViewContext& ctx) {
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
       }
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Uncertainty", nullptr, flags("significance"))) {
+      ImGui::BeginChild("significance", ImVec2(0, 0), true);
+      drawView(ctx, "significance");
+      ImGui::EndChild();
       ImGui::EndTabItem();
     }
     // Live mode (docs/live.md): stream frames in, recognise while the touch happens.
@@ -534,7 +543,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
         std::find(viewNames().begin(), viewNames().end(), n) == viewNames().end())
       throw InputError("--view", "unknown view '" + n +
                                      "'; expected fsr_map, confusion, losses, fusion, training, "
-                                     "live or dashboard");
+                                     "live, significance or dashboard");
   std::error_code ec;
   std::filesystem::create_directories(options.outDir, ec);
   if (!std::filesystem::is_directory(options.outDir))

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "app/gui/live_demo.hpp"
-#include "app/gui/trainer.hpp"
 #include "app/gui/live_panel.hpp"
+#include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
 #include "views/context.hpp"
@@ -20,6 +20,7 @@
 #include "views/heatmap.hpp"
 #include "views/live_view.hpp"
 #include "views/loss_view.hpp"
+#include "views/significance_view.hpp"
 #include "views/training_view.hpp"
 
 namespace ta::app {
@@ -98,6 +99,7 @@ class App {
   views::ConfusionView confusion_;
   views::LossView losses_;
   views::FusionView fusion_;
+  views::SignificanceView significance_;
   views::TrainingView training_;
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)

@@ -14,6 +14,9 @@ void addAnalysisOptions(CLI::App& sub, AnalysisOptions& o) {
   addFoldsOption(sub, o.folds);
   addThreadsOption(sub, o.forest.threads);
   sub.add_flag("!--no-individual", o.individual, "Skip the per-participant cross-validation");
+  sub.add_option("--permutations", o.significance.permutations,
+                 "Permutation tests against chance (the Uncertainty view's null histograms)")
+      ->transform(integerIn(0, 1000000));
 }
 
 void parseSize(const std::string& text, int& width, int& height) {

@@ -137,6 +137,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
         cmd == std::string("screenshot") ? std::vector<std::string>{"--out", o} : none;
     analysis(cmd, req, true, true);
     number(cmd, req, "--scale", 0.5, 4);
+    integer(cmd, req, "--permutations", 0, 1000000);
   }
   integer("gui", none, "--preview-trees", 0, 100000);
   number("gui", none, "--quit-after", 0, 1e7);
