@@ -348,6 +348,12 @@ void App::drawInteractive(const views::ViewContext& ctx) {
       ImGui::EndChild();
       ImGui::EndTabItem();
     }
+    if (ImGui::BeginTabItem("Plan", nullptr, flags("plan"))) {
+      ImGui::BeginChild("plan", ImVec2(0, 0), true);
+      plan_.draw(ctx.scale);
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
     // Live mode (docs/live.md): stream frames in, recognise while the touch happens.
     if (ImGui::BeginTabItem("Live", nullptr, flags("live"))) {
       ImGui::BeginChild("live", ImVec2(0, 0), true);

@@ -11,6 +11,7 @@
 
 #include "app/gui/live_demo.hpp"
 #include "app/gui/live_panel.hpp"
+#include "app/gui/plan_panel.hpp"
 #include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
@@ -101,6 +102,7 @@ class App {
   views::FusionView fusion_;
   views::SignificanceView significance_;
   views::TrainingView training_;
+  PlanPanel plan_;            // the Plan tab: app/gui/plan_panel.hpp
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)
   std::shared_ptr<const views::LiveSnapshot> injectedLive_;
