@@ -1,6 +1,7 @@
 // `touchaffect report [STUDY]`: the paper's whole analysis in the terminal (accuracies, the
 // confusion on the affect grid, the six expected-loss tables with baselines, near misses, gesture
 // confusions, the fusion curve), or as JSON (--json) or one CSV per table (--csv DIR).
+// `--json --compare EXPECTED.json` also checks the numbers against an earlier report (docs/ci.md).
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,10 +19,13 @@
 #include "app/cli/study_source.hpp"
 #include "core/error.hpp"
 #include "core/evaluation/analysis.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
 #include "io/open_study.hpp"
+#include "io/report_compare.hpp"
 #include "io/report_csv.hpp"
+#include "io/report_html.hpp"
 #include "io/report_json.hpp"
 
 namespace ta::app {
@@ -44,7 +48,47 @@ struct ReportOptions {
   bool noIndividual = false;
   bool quiet = false;
   SignificanceOptions significance;  // --bootstrap, --permutations, --seeds
+  std::string html;                  // a self-contained HTML page of the whole report
+  std::string compare;               // an earlier `report --json` to compare with
+  double tolerance = 0;
 };
+
+// The expected report, read before the analysis so that a bad file fails at once.
+nlohmann::ordered_json readExpectedReport(const std::string& path) {
+  const std::string text = io::readFile(path, io::kMaxInputBytes, "report JSON");
+  try {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+    if (!j.is_object() || j.value("schema", "") != "touchaffect.report")
+      throw InputError(path, "a `touchaffect report --json` result (schema touchaffect.report)");
+    return j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("valid JSON (") + e.what() + ")");
+  }
+}
+
+// The changes on stderr, at most a few per figure; throws (exit 1) when any number changed.
+void reportChanges(const io::ReportComparison& c, const ReportOptions& o) {
+  if (c.changes.empty()) {
+    std::fprintf(stderr, "report: %lld numbers match %s within %g\n", (long long)c.numbersCompared,
+                 o.compare.c_str(), o.tolerance);
+    return;
+  }
+  std::string figures;
+  for (const std::string& f : c.changedFigures) {
+    figures += (figures.empty() ? "" : ", ") + f;
+    int shown = 0;
+    for (const io::ReportChange& ch : c.changes)
+      if (io::figureOf(ch.path) == f && shown++ < 5)
+        std::fprintf(stderr, "changed: %s: %s -> %s\n", ch.path.c_str(), ch.expected.c_str(),
+                     ch.actual.c_str());
+  }
+  char tolerance[32];
+  std::snprintf(tolerance, sizeof tolerance, "%g", o.tolerance);
+  throw std::runtime_error(std::to_string(c.changes.size()) + " of " +
+                           std::to_string(c.numbersCompared) + " numbers changed beyond " +
+                           tolerance + " in " + std::to_string(c.changedFigures.size()) +
+                           " figures: " + figures);
+}
 
 // Progress on stderr: a redrawn line on a terminal, a line per 10% otherwise (logs stay short).
 void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
@@ -86,9 +130,33 @@ void addSignificanceOptions(CLI::App& sub, SignificanceOptions& s) {
       ->capture_default_str();
 }
 
+// The HTML page's context: the study's provenance and the command that reproduces the report.
+io::HtmlReportContext htmlContext(const Study& study, const ReportOptions& o) {
+  io::HtmlReportContext c;
+  c.studyDescription = study.description;
+  const StudySummary s = summarize(study);
+  char durations[96];
+  std::snprintf(durations, sizeof durations, "%.2f s mean (sd %.2f, %.2f to %.2f)", s.meanDuration,
+                s.sdDuration, s.minDuration, s.maxDuration);
+  c.studyFacts = {{"pressure channels", std::to_string(s.channels)},
+                  {"accelerometer", s.accelerometer ? "yes" : "no"},
+                  {"trial duration", durations},
+                  {"survey ratings", std::to_string(s.surveyRatings) + " of " +
+                                         std::to_string(s.surveyCells) + " cells"}};
+  c.commandLine = "touchaffect report" + (o.study.empty() ? "" : " " + o.study) + " --trees " +
+                  std::to_string(o.trees) + " --mtry " + std::to_string(o.mtry) + " --folds " +
+                  std::to_string(o.folds) + " --seed " + std::to_string(o.seed) + " --subset " +
+                  o.subset + " --decision " + o.decision + " --prior-scaling " + o.priorScaling +
+                  (o.noIndividual ? " --no-individual" : "");
+  c.version = TOUCHAFFECT_VERSION;
+  return c;
+}
+
 void runReport(const ReportOptions& o) {
   checkOutputDirectory(o.csvDir, "--csv");                    // before the analysis
   std::vector<std::string> inputs = io::studyFiles(o.study);  // none of them is written over
+  const nlohmann::ordered_json expected =
+      o.compare.empty() ? nlohmann::ordered_json() : readExpectedReport(o.compare);
   const Study study = openStudyOrDefault(o.study);
   AnalysisOptions a;
   a.forest.trees = o.trees;
@@ -134,19 +202,28 @@ void runReport(const ReportOptions& o) {
     a.extraLosses.push_back(
         io::readLossMatrixCsv(path, {int(study.emotions.size()), true, key}, study.emotions));
   }
+  if (!o.compare.empty()) inputs.push_back(o.compare);
+  checkOutputFile(o.html, "--html", inputs);  // before the analysis
   Progress progress;
   std::future<Analysis> result =
       std::async(std::launch::async, [&] { return analyzeStudy(study, a, &progress); });
   watch(progress, result, o.quiet);
   const Analysis analysis = result.get();
+  if (!o.html.empty()) {
+    io::writeFileAtomically(o.html,
+                            io::reportHtml(io::analysisJson(analysis), htmlContext(study, o)));
+    if (!o.json) std::cout << o.html << "\n";
+  }
   if (o.json) {
-    std::cout << io::toText(io::analysisJson(analysis));
+    const nlohmann::ordered_json j = io::analysisJson(analysis);
+    std::cout << io::toText(j) << std::flush;
+    if (!o.compare.empty()) reportChanges(io::compareReports(expected, j, o.tolerance), o);
   } else if (!o.csvDir.empty()) {
     for (const auto& table : io::reportCsvTables(analysis))
       checkNotAnInput((std::filesystem::path(o.csvDir) / table.first).string(), "--csv", inputs);
     for (const std::string& path : io::writeReportCsv(analysis, o.csvDir))
       std::cout << path << "\n";
-  } else {
+  } else if (o.html.empty()) {
     std::cout << renderAnalysis(analysis);
   }
 }
@@ -167,6 +244,19 @@ CommandRegistration reg{
            sub.add_flag("--json", o->json, "JSON (schema: docs/report.md) instead of text");
        sub.add_option("--csv", o->csvDir, "write one CSV per table into this directory")
            ->excludes(json);
+       sub.add_option("--html", o->html,
+                      "write the whole report as one self-contained HTML page (inline SVG "
+                      "figures, tables, options and seeds)")
+           ->excludes("--csv");
+       auto* cmp = sub.add_option("--compare", o->compare,
+                                  "with --json: compare every number with this earlier report; "
+                                  "exit 1 listing the changed figures")
+                       ->needs(json);
+       sub.add_option("--tolerance", o->tolerance,
+                      "largest |change| of a number that --compare accepts")
+           ->default_val(o->tolerance)
+           ->transform(numberIn(0, 1e9))
+           ->needs(cmp);
        sub.add_option("--subset", o->subset,
                       "emotions to analyse: all, positive-valence, negative-valence, high-arousal, "
                       "low-arousal, or codes like e1,e3,e9 (retrained on the subset)")
