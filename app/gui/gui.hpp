@@ -12,6 +12,7 @@
 #include "app/gui/live_demo.hpp"
 #include "app/gui/live_panel.hpp"
 #include "app/gui/plan_panel.hpp"
+#include "app/gui/record_panel.hpp"
 #include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
@@ -46,6 +47,7 @@ class App {
   void setPreviewTrees(int trees) { previewTrees_ = trees; }
 
   views::CommandQueue& commands() { return commands_; }
+  RecordPanel& recordPanel() { return record_; }  // the Record tab (tests, screenshots)
   Trainer* trainer() { return trainer_.get(); }
   const views::HeatmapRenderer* heatmap() const { return heatmap_.get(); }
   const views::UiState& ui() const { return ui_; }
@@ -104,6 +106,7 @@ class App {
   views::TrainingView training_;
   PlanPanel plan_;            // the Plan tab: app/gui/plan_panel.hpp
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
+  RecordPanel record_;        // Record tab: app/gui/record_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)
   std::shared_ptr<const views::LiveSnapshot> injectedLive_;
   std::shared_ptr<const EarlyRecognitionResult> injectedEarly_;
