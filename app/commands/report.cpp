@@ -47,8 +47,9 @@ struct ReportOptions {
   std::string priorScaling = "shift";
   bool noIndividual = false;
   bool quiet = false;
-  std::string html;     // a self-contained HTML page of the whole report
-  std::string compare;  // an earlier `report --json` to compare with
+  SignificanceOptions significance;  // --bootstrap, --permutations, --seeds
+  std::string html;                  // a self-contained HTML page of the whole report
+  std::string compare;               // an earlier `report --json` to compare with
   double tolerance = 0;
 };
 
@@ -112,6 +113,23 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
   if (tty && !quiet) std::fprintf(stderr, "\r%70s\r", "");
 }
 
+// The intervals, permutation tests and seeds of docs/report.md#intervals-and-tests.
+void addSignificanceOptions(CLI::App& sub, SignificanceOptions& s) {
+  sub.add_option("--bootstrap", s.bootstrap.resamples,
+                 "bootstrap resamples over participants for the 95% intervals (0 = none)")
+      ->transform(integerIn(0, 1000000))
+      ->capture_default_str();
+  sub.add_option("--permutations", s.permutations,
+                 "permutation tests against chance: the whole CV rerun this many times per "
+                 "recogniser, labels permuted within participant (0 = none)")
+      ->transform(integerIn(0, 1000000))
+      ->capture_default_str();
+  sub.add_option("--seeds", s.seeds,
+                 "forest seeds: the analysis rerun with seeds S..S+K-1, mean and spread")
+      ->transform(integerIn(1, 1000))
+      ->capture_default_str();
+}
+
 // The HTML page's context: the study's provenance and the command that reproduces the report.
 io::HtmlReportContext htmlContext(const Study& study, const ReportOptions& o) {
   io::HtmlReportContext c;
@@ -149,6 +167,9 @@ void runReport(const ReportOptions& o) {
   a.folds = o.folds;
   a.seed = o.seed;
   a.individual = !o.noIndividual;
+  a.significance = o.significance;
+  a.significance.bootstrap.seed = o.seed;
+  a.significance.paired.bootstrap = a.significance.bootstrap;
   a.subset = parseEmotionSubset(o.subset, study.emotions);
   a.priorScaling = o.priorScaling == "raw" ? PriorScaling::Raw : PriorScaling::ShiftToZero;
   if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};
@@ -254,6 +275,7 @@ CommandRegistration reg{
        sub.add_flag("--no-individual", o->noIndividual,
                     "skip the per-participant cross-validation");
        sub.add_flag("--quiet", o->quiet, "no progress on stderr");
+       addSignificanceOptions(sub, o->significance);
        sub.callback([o] { runReport(*o); });
      },
      50}};

@@ -66,9 +66,10 @@ CommandRegistration reg{
        auto shots = std::make_shared<ScreenshotOptions>();
        addStudyArgument(sub, gui->studyPath);
        sub.add_option("--out,-o", shots->outDir, "Output directory for the PNG files")->required();
-       sub.add_option("--view", shots->views,
-                      "Views to render: fsr_map, confusion, losses, fusion, training, live, "
-                      "dashboard (default: all)");
+       sub.add_option(
+           "--view", shots->views,
+           "Views to render: fsr_map, confusion, losses, fusion, training, live, significance, "
+           "dashboard (default: all)");
        sub.add_option("--live-trees", shots->liveTrees,
                       "Trees of the live view's replayed session and its early-recognition CV "
                       "(0: no live demo)")

@@ -11,6 +11,7 @@
 
 #include "app/gui/live_demo.hpp"
 #include "app/gui/live_panel.hpp"
+#include "app/gui/plan_panel.hpp"
 #include "app/gui/record_panel.hpp"
 #include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
@@ -21,6 +22,7 @@
 #include "views/heatmap.hpp"
 #include "views/live_view.hpp"
 #include "views/loss_view.hpp"
+#include "views/significance_view.hpp"
 #include "views/training_view.hpp"
 
 namespace ta::app {
@@ -100,7 +102,9 @@ class App {
   views::ConfusionView confusion_;
   views::LossView losses_;
   views::FusionView fusion_;
+  views::SignificanceView significance_;
   views::TrainingView training_;
+  PlanPanel plan_;            // the Plan tab: app/gui/plan_panel.hpp
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
   RecordPanel record_;        // Record tab: app/gui/record_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)

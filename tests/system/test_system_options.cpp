@@ -51,6 +51,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   analysis("cv", none, true, true);
   integer("cv", none, "--max-depth", 0, 10000);
   integer("cv", none, "--min-node-size", 1, 1000000);
+  integer("cv", none, "--permutations", 0, 1000000);
   integer("features", none, "--folds", 2, 1000);
   seed("features", none, "--seed");
   integer("features", none, "--threads", 0, 1024);
@@ -63,6 +64,27 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   seed("early", none, "--sim-seed");
   integer("early", none, "--participants", 0, 10000);
   analysis("report", none, true, true);
+  integer("report", none, "--bootstrap", 0, 1000000);
+  integer("report", none, "--permutations", 0, 1000000);
+  integer("report", none, "--seeds", 1, 1000);
+  const std::vector<std::string> planReq = {"-q"};
+  integer("plan", planReq, "--participants", 2, 10000);
+  number("plan", planReq, "--trial-scales", 0.05, 100);
+  integer("plan", planReq, "--sensors", 8, 4096);
+  integer("plan", planReq, "--trees", 1, 100000);
+  integer("plan", planReq, "--folds", 2, 1000);
+  seed("plan", planReq, "--seed");
+  integer("plan", planReq, "--threads", 0, 1024);
+  number("plan", planReq, "--difference", 0.0001, 1);
+  number("plan", planReq, "--alpha", 0.0001, 0.5);
+  integer("plan", planReq, "--bootstrap", 1, 1000000);
+  integer("learning-curve", none, "--steps", 1, 10000);
+  number("learning-curve", none, "--trial-fractions", 0.01, 1);
+  integer("learning-curve", none, "--groups", 2, 10000);
+  integer("learning-curve", none, "--trees", 1, 100000);
+  seed("learning-curve", none, "--seed");
+  integer("learning-curve", none, "--threads", 0, 1024);
+  integer("learning-curve", none, "--bootstrap", 1, 1000000);
   integer("haart", none, "--folds", 2, 1000);
   seed("haart", none, "--seed");
   integer("haart", none, "--threads", 0, 1024);
@@ -121,6 +143,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
         cmd == std::string("screenshot") ? std::vector<std::string>{"--out", o} : none;
     analysis(cmd, req, true, true);
     number(cmd, req, "--scale", 0.5, 4);
+    integer(cmd, req, "--permutations", 0, 1000000);
   }
   integer("gui", none, "--preview-trees", 0, 100000);
   number("gui", none, "--quit-after", 0, 1e7);
@@ -205,7 +228,7 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
       ++cases;
     }
   }
-  EXPECT_EQ(commands.size(), 15u);
+  EXPECT_EQ(commands.size(), 17u);
   RecordProperty("cases", cases);
   std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
               table.size(), commands.size());
