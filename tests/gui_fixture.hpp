@@ -10,8 +10,8 @@
 #include "core/evaluation/analysis.hpp"
 #include "core/evaluation/decision.hpp"
 #include "core/evaluation/fusion.hpp"
-#include "core/live/recognizer.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/live/recognizer.hpp"
 #include "core/study.hpp"
 #include "views/live_view.hpp"
 
@@ -185,6 +185,7 @@ inline Analysis fixtureAnalysis(const Study& s) {
   g.nearMissIndividual = nearMissAnalysis(g.individual);
   g.gridIndividual = confusionGrid(ind, a.emotions, "individual");
   g.chosen = evaluateDecision(a.affectPooled->probabilities, truth, {}, g.losses);
+  g.gridChosen = g.gridPooled;
   a.grid = std::move(g);
   a.priors = surveyPriors(s);
   a.fusion = buildFusionCache(a.affectPooled->probabilities, a.gesturePooled->probabilities, truth,

@@ -188,6 +188,13 @@ ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& ite
                   float maxWidth) {
   const float line = ImGui::GetTextLineHeight();
   const float box = line * 0.7f;
+  if (dl && !items.empty()) {  // a background, so the legend reads over the data
+    const ImVec2 size = drawLegend(nullptr, pos, items, scale, maxWidth);
+    const float pad = 3 * scale;
+    dl->AddRectFilled(ImVec2(pos.x - pad, pos.y - pad),
+                      ImVec2(pos.x + size.x + pad, pos.y + size.y + pad),
+                      IM_COL32(255, 255, 255, 225), 3 * scale);
+  }
   float x = pos.x, y = pos.y, widest = 0;
   for (const LegendItem& item : items) {
     const float sample = item.line ? 2 * box + 5 * scale : box + 5 * scale;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "views/chart.hpp"
+#include "views/glossary.hpp"
 #include "views/style.hpp"
 
 namespace ta::views {
@@ -12,6 +13,11 @@ namespace {
 
 ImU32 textOn(float p) {
   return p > 0.55f ? IM_COL32(255, 255, 255, 255) : palette::text;
+}
+
+// Whether a grid cell is large enough for its percentage in the small font.
+bool numbersFit(float cell, float scale) {
+  return cell > 17 * scale;
 }
 
 // One Fig. 10 panel. `counts` (pooled only) gives counts in the tooltip.
@@ -49,7 +55,7 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
           const ImVec2 c1(c0.x + cell, c0.y + cell);
           dl->AddRectFilled(
               c0, c1, std::isfinite(p) ? colourBlues(float(p)) : IM_COL32(235, 235, 235, 255));
-          if (cell > 26 * scale && std::isfinite(p)) {
+          if (numbersFit(cell, scale) && std::isfinite(p)) {
             char buf[8];
             std::snprintf(buf, sizeof buf, "%.0f", 100 * p);
             ImGui::PushFont(fonts().small);
@@ -174,110 +180,141 @@ void ConfusionView::draw(const ViewContext& ctx) {
                    "Training... the matrices appear when it finishes.");
     return;
   }
-  const bool haveGrid = a->grid.has_value();
-  const bool haveAffect = a->affectPooled.has_value();
-  const bool haveGesture = a->gesturePooled.has_value();
-  int mode = int(mode_);
-  if (!haveGrid && mode == int(Mode::Grid))
-    mode = haveAffect ? int(Mode::FlatAffect) : int(Mode::FlatGesture);
-  ImGui::BeginDisabled(!haveGrid);
-  ImGui::RadioButton("affect grid (Fig. 10)", &mode, int(Mode::Grid));
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!haveAffect);
-  ImGui::RadioButton("emotions, flat", &mode, int(Mode::FlatAffect));
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!haveGesture);
-  ImGui::RadioButton("gestures, flat", &mode, int(Mode::FlatGesture));
-  ImGui::EndDisabled();
-  if (haveGrid || mode != int(Mode::Grid)) mode_ = Mode(mode);
-  if (!haveGrid) {
-    ImGui::SameLine();
-    ImGui::TextDisabled("(%s)", a->gridAbsentReason.empty() ? "no 9-emotion affect grid"
-                                                            : a->gridAbsentReason.c_str());
-  }
+  drawModeChoice(*a);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const bool tooltips = !ctx.screenshot && ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows);
-
-  if (mode_ == Mode::Grid && haveGrid) {
-    const AffectGridResults& g = *a->grid;
-    const CvResult& pooled = *a->affectPooled;
-    char t1[96], t2[96];
-    std::snprintf(t1, sizeof t1, "Pooled (accuracy %.1f%%)", 100 * pooled.accuracy);
-    if (a->affectIndividual)
-      std::snprintf(t2, sizeof t2, "Individual average (%.1f%%)",
-                    100 * a->affectIndividual->accuracy);
-    else
-      std::snprintf(t2, sizeof t2, "Individual (not computed)");
-    const float line = ImGui::GetTextLineHeight();
-    const float barSpace = 70 * ctx.scale;
-    const float gap = 2.2f * line;
-    // Narrow (the dashboard's quarter): the pooled panel only, large enough to read.
-    const int panels = avail.x >= 640 * ctx.scale ? 3 : 1;
-    const float side = std::max(
-        60.0f, std::min((avail.x - barSpace - panels * gap) / panels, avail.y - 4.0f * line));
-    const ImVec2 o = ImGui::GetCursorScreenPos();
-    ImDrawList* dl = ImGui::GetWindowDrawList();
-    drawGridPanel(dl, ImVec2(o.x + gap, o.y), side, g.gridPooled, a->emotions, &pooled.confusion,
-                  t1, ctx.scale, tooltips);
-    if (panels == 3) {
-      if (a->affectIndividual)
-        drawGridPanel(dl, ImVec2(o.x + 2 * gap + side, o.y), side, g.gridIndividual, a->emotions,
-                      nullptr, t2, ctx.scale, tooltips);
-      else
-        drawTextCentred(dl, ImVec2(o.x + 2 * gap + 1.5f * side, o.y + side / 2), palette::muted,
-                        a->affectIndividualAbsentReason.empty()
-                            ? "individual CV was not run"
-                            : a->affectIndividualAbsentReason.c_str());
-      drawGridPanel(dl, ImVec2(o.x + 3 * gap + 2 * side, o.y), side, g.gridPerfect, a->emotions,
-                    nullptr, "Perfect classifier", ctx.scale, tooltips);
-    }
-    const float top = o.y + line * 1.4f;
-    const float right = o.x + panels * (gap + side);
-    drawColourBar(dl, ImVec2(right + 14 * ctx.scale, top),
-                  ImVec2(right + 26 * ctx.scale, top + side * 0.8f), colourBlues, "0", "1",
-                  "P(decided | true)");
-    ImGui::Dummy(ImVec2(avail.x, side + 3.2f * line));
-    ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
-    ImGui::TextWrapped(
-        "Each block is a true emotion at its place on the affect grid (valence left to right, "
-        "arousal bottom to top); its 9 cells are the decided emotions at their places, shaded by "
-        "the fraction of that emotion's samples (numbers in %%). Dark cells off the block's own "
-        "position near it are near misses.");
-    ImGui::PopStyleColor();
-  } else if (mode_ == Mode::FlatAffect && haveAffect) {
-    const CvResult& cv = *a->affectPooled;
-    std::vector<std::string> labels;
-    for (const Emotion& e : a->emotions)
-      labels.push_back(e.code + " " + e.name);
-    const bool both = a->affectIndividual.has_value();
-    ImGui::BeginGroup();
-    ImGui::Text("Pooled, accuracy %.1f%%", 100 * cv.accuracy);
-    drawConfusionMatrix("pooled", cv.rowNormalised, cv.confusion, labels,
-                        ImVec2(both ? avail.x / 2 : avail.x, avail.y - 2 * ImGui::GetFrameHeight()),
-                        ctx.scale, tooltips);
-    ImGui::EndGroup();
-    if (both) {
-      ImGui::SameLine();
-      ImGui::BeginGroup();
-      ImGui::Text("Individual average, accuracy %.1f%%", 100 * a->affectIndividual->accuracy);
-      drawConfusionMatrix("individual", a->affectIndividual->rowNormalised, {}, labels,
-                          ImVec2(avail.x / 2, avail.y - 2 * ImGui::GetFrameHeight()), ctx.scale,
-                          tooltips);
-      ImGui::EndGroup();
-    }
-  } else if (haveGesture) {
-    const CvResult& cv = *a->gesturePooled;
-    ImGui::Text("Gestures, pooled, accuracy %.1f%% (chance %.1f%%)", 100 * cv.accuracy,
-                100.0 / std::max<size_t>(1, cv.classes.size()));
-    drawConfusionMatrix("gesture", cv.rowNormalised, cv.confusion, cv.classes,
-                        ImVec2(avail.x, avail.y - ImGui::GetFrameHeight()), ctx.scale, tooltips);
-  } else {
+  if (mode_ == Mode::Grid && a->grid)
+    drawGrids(ctx, *a, avail, tooltips);
+  else if (mode_ == Mode::FlatAffect && a->affectPooled)
+    drawFlatAffect(ctx, *a, avail, tooltips);
+  else if (a->gesturePooled)
+    drawFlatGesture(ctx, *a, avail, tooltips);
+  else
     drawMessage("No confusion matrix", a->affectAbsentReason +
                                            (a->gestureAbsentReason.empty() ? "" : "; ") +
                                            a->gestureAbsentReason);
+}
+
+void ConfusionView::drawModeChoice(const Analysis& a) {
+  const bool haveGrid = a.grid.has_value();
+  const bool haveAffect = a.affectPooled.has_value();
+  const bool haveGesture = a.gesturePooled.has_value();
+  int mode = int(mode_);
+  if (!haveGrid && mode == int(Mode::Grid))
+    mode = haveAffect ? int(Mode::FlatAffect) : int(Mode::FlatGesture);
+  // Only what the study has: a gesture-only study (HAART) shows its gestures alone.
+  if (haveGrid) {
+    ImGui::RadioButton("affect grid (Fig. 10)", &mode, int(Mode::Grid));
+    ImGui::SameLine();
   }
+  if (haveAffect) {
+    ImGui::RadioButton("emotions, flat", &mode, int(Mode::FlatAffect));
+    ImGui::SameLine();
+  }
+  if (haveGesture) ImGui::RadioButton("gestures, flat", &mode, int(Mode::FlatGesture));
+  if (haveGrid || mode != int(Mode::Grid)) mode_ = Mode(mode);
+  if (!haveGrid && haveAffect) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("(%s)", a.gridAbsentReason.empty() ? "no 9-emotion affect grid"
+                                                           : a.gridAbsentReason.c_str());
+  }
+}
+
+// The decided emotions follow the decision rule the analysis was run with (argmax or minimum
+// expected loss): the pooled panel and its accuracy are those of that rule.
+void ConfusionView::drawGrids(const ViewContext& ctx, const Analysis& a, ImVec2 avail,
+                              bool tooltips) {
+  const AffectGridResults& g = *a.grid;
+  const bool minLoss = a.options.decision.rule == DecisionRule::MinimumExpectedLoss;
+  const ConfusionGrid& pooledGrid = minLoss ? g.gridChosen : g.gridPooled;
+  const Eigen::MatrixXd& pooledCounts = minLoss ? g.chosen.confusion : a.affectPooled->confusion;
+  const double pooledAccuracy = minLoss ? g.chosen.accuracy : a.affectPooled->accuracy;
+  char t1[96], t2[96];
+  if (minLoss)
+    std::snprintf(t1, sizeof t1, "Pooled, min expected %s (%.1f%%)",
+                  lossLabel(a.options.decision.lossKey).c_str(), 100 * pooledAccuracy);
+  else
+    std::snprintf(t1, sizeof t1, "Pooled (accuracy %.1f%%)", 100 * pooledAccuracy);
+  if (a.affectIndividual)
+    std::snprintf(t2, sizeof t2, "Individual average, argmax (%.1f%%)",
+                  100 * a.affectIndividual->accuracy);
+  else
+    std::snprintf(t2, sizeof t2, "Individual (not computed)");
+  noteMessage(t1);
+  const float line = ImGui::GetTextLineHeight();
+  const float barSpace = 70 * ctx.scale;
+  const float gap = 2.2f * line;
+  // Wide: the pooled panel large, the individual and perfect ones beside it, stacked; narrow
+  // (the dashboard's quarter): the pooled panel only, large enough to read.
+  const bool all = avail.x >= 640 * ctx.scale;
+  const float room = avail.x - barSpace - (all ? 2 : 1) * gap;
+  const float big = std::max(60.0f, std::min(all ? room * 0.64f : room, avail.y - 4.0f * line));
+  const float small = std::max(40.0f, std::min(room - big, (big - 2.8f * line) / 2));
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  drawGridPanel(dl, ImVec2(o.x + gap, o.y), big, pooledGrid, a.emotions, &pooledCounts, t1,
+                ctx.scale, tooltips);
+  float right = o.x + gap + big;
+  if (all) {
+    const float x = o.x + 2 * gap + big;
+    if (a.affectIndividual)
+      drawGridPanel(dl, ImVec2(x, o.y), small, g.gridIndividual, a.emotions, nullptr, t2, ctx.scale,
+                    tooltips);
+    else
+      drawTextCentred(dl, ImVec2(x + small / 2, o.y + small / 2), palette::muted,
+                      a.affectIndividualAbsentReason.empty()
+                          ? "individual CV was not run"
+                          : a.affectIndividualAbsentReason.c_str());
+    drawGridPanel(dl, ImVec2(x, o.y + small + 2.8f * line), small, g.gridPerfect, a.emotions,
+                  nullptr, "Perfect classifier", ctx.scale, tooltips);
+    right = x + small;
+  }
+  const float top = o.y + line * 1.4f;
+  drawColourBar(dl, ImVec2(right + 14 * ctx.scale, top),
+                ImVec2(right + 26 * ctx.scale, top + big * 0.8f), colourBlues, "0", "1",
+                "P(decided | true)");
+  ImGui::Dummy(ImVec2(avail.x, big + 3.2f * line));
+  const bool numbers = numbersFit(big / 9.5f, ctx.scale);
+  ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
+  ImGui::TextWrapped(
+      "Each block is a true emotion at its place on the affect grid (valence left to right, "
+      "arousal bottom to top); its 9 cells are the decided emotions at their places, shaded by "
+      "the fraction of that emotion's samples%s. Dark cells off the block's own position near "
+      "it are near misses.",
+      numbers ? " (numbers in %)" : "");
+  ImGui::PopStyleColor();
+}
+
+void ConfusionView::drawFlatAffect(const ViewContext& ctx, const Analysis& a, ImVec2 avail,
+                                   bool tooltips) {
+  const CvResult& cv = *a.affectPooled;
+  std::vector<std::string> labels;
+  for (const Emotion& e : a.emotions)
+    labels.push_back(e.code + " " + e.name);
+  const bool both = a.affectIndividual.has_value();
+  ImGui::BeginGroup();
+  ImGui::Text("Pooled, accuracy %.1f%%", 100 * cv.accuracy);
+  drawConfusionMatrix("pooled", cv.rowNormalised, cv.confusion, labels,
+                      ImVec2(both ? avail.x / 2 : avail.x, avail.y - 2 * ImGui::GetFrameHeight()),
+                      ctx.scale, tooltips);
+  ImGui::EndGroup();
+  if (!both) return;
+  ImGui::SameLine();
+  ImGui::BeginGroup();
+  ImGui::Text("Individual average, accuracy %.1f%%", 100 * a.affectIndividual->accuracy);
+  drawConfusionMatrix("individual", a.affectIndividual->rowNormalised, {}, labels,
+                      ImVec2(avail.x / 2, avail.y - 2 * ImGui::GetFrameHeight()), ctx.scale,
+                      tooltips);
+  ImGui::EndGroup();
+}
+
+void ConfusionView::drawFlatGesture(const ViewContext& ctx, const Analysis& a, ImVec2 avail,
+                                    bool tooltips) {
+  const CvResult& cv = *a.gesturePooled;
+  ImGui::Text("Gestures, pooled, accuracy %.1f%% (chance %.1f%%)", 100 * cv.accuracy,
+              100.0 / std::max<size_t>(1, cv.classes.size()));
+  drawConfusionMatrix("gesture", cv.rowNormalised, cv.confusion, cv.classes,
+                      ImVec2(avail.x, avail.y - ImGui::GetFrameHeight()), ctx.scale, tooltips);
 }
 
 }  // namespace ta::views

@@ -1,7 +1,7 @@
 #pragma once
 // View 2, the confusion grid (the paper's Fig. 10): 3x3 blocks (true emotion at its affect-grid
 // position) of 3x3 cells (decided emotion), shaded by probability, for the pooled, individual-
-// average and perfect classifiers side by side; flat 9x9 and gesture matrices on request.
+// average and perfect classifiers (the pooled one large); flat 9x9 and gesture matrices on request.
 #include <imgui.h>
 
 #include "views/context.hpp"
@@ -15,6 +15,11 @@ class ConfusionView {
   void setMode(Mode mode) { mode_ = mode; }
 
  private:
+  void drawModeChoice(const Analysis& a);
+  void drawGrids(const ViewContext& ctx, const Analysis& a, ImVec2 avail, bool tooltips);
+  void drawFlatAffect(const ViewContext& ctx, const Analysis& a, ImVec2 avail, bool tooltips);
+  void drawFlatGesture(const ViewContext& ctx, const Analysis& a, ImVec2 avail, bool tooltips);
+
   Mode mode_ = Mode::Grid;
 };
 

@@ -38,14 +38,18 @@ struct SetSpeedCommand {
   float speed = 1;
 };
 struct QuitCommand {};
+// The loss the sidebar's decision and the Loss tab's table use (one selection for both).
+struct SelectLossCommand {
+  std::string key;
+};
 // Brings a tab of the interactive layout to the front: a view name (fsr_map, confusion, losses,
 // fusion, live) or "all" for the "All views" tab.
 struct SelectTabCommand {
   std::string tab;
 };
-using Command =
-    std::variant<RetrainCommand, CancelTrainingCommand, SetAlphaCommand, SelectTrialCommand,
-                 SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand, SelectTabCommand>;
+using Command = std::variant<RetrainCommand, CancelTrainingCommand, SetAlphaCommand,
+                             SelectTrialCommand, SetTimeCommand, SetPlayingCommand, SetSpeedCommand,
+                             QuitCommand, SelectTabCommand, SelectLossCommand>;
 
 // Thread-safe: a test thread may push while the UI thread drains.
 class CommandQueue {
@@ -81,12 +85,18 @@ class CommandQueue {
 // The trainer's state as the UI last saw it (copied once per frame).
 struct TrainingStatus {
   bool running = false;
-  double fraction = 0;  // 0..1
+  double fraction = 0;  // 0..1, by stage (a stage's trees differ in cost from another's)
   int64_t treesDone = 0, treesTotal = 0;
+  std::string stage;  // the running stage ("affect, pooled CV", ..., "evaluation")
+  int stageIndex = 0, stageCount = 0;
+  int64_t stageTreesDone = 0, stageTreesTotal = 0;
+  bool cancelled = false;  // the last run was cancelled (its bar stops where it was)
+  double cancelledAt = 0;  // the fraction it had reached
   double elapsedSeconds = 0;
   std::string message;  // last outcome: "cancelled", an error, or "" after success
   bool failed = false;
-  int generation = 0;  // number of analyses published so far
+  int generation = 0;      // number of analyses published so far
+  double lastSeconds = 0;  // wall time of the last published analysis
 };
 
 struct PlaybackState {
@@ -98,8 +108,9 @@ struct PlaybackState {
 
 struct UiState {
   PlaybackState playback;
-  double alpha = 0.7;       // fusion weight of the direct affect recogniser
-  AnalysisOptions options;  // what the current (or running) analysis was asked for
+  double alpha = 0.7;          // fusion weight of the direct affect recogniser
+  AnalysisOptions options;     // what the current (or running) analysis was asked for
+  std::string lossKey = "LD";  // the selected loss (sidebar and Loss tab), SelectLossCommand
 };
 
 struct ViewContext {
@@ -112,6 +123,10 @@ struct ViewContext {
   HeatmapRenderer* heatmap = nullptr;  // GL resources of the FSR map (UI thread only)
   float scale = 1;                     // UI scale (fonts, line widths)
   bool screenshot = false;             // headless capture: no hover tooltips
+  // The analysis on screen is the quick first one (fewer trees); the requested one follows.
+  bool preview = false;
+  // Settings in the sidebar differ from those of the results on screen (until a Retrain).
+  bool stale = false;
 };
 
 }  // namespace ta::views

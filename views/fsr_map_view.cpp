@@ -5,9 +5,12 @@
 #include <cstdio>
 #include <numeric>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "core/features/features.hpp"
 #include "views/chart.hpp"
+#include "views/glossary.hpp"
 #include "views/heatmap.hpp"
 #include "views/style.hpp"
 
@@ -42,6 +45,11 @@ void FsrMapView::refreshCaches(const ViewContext& ctx) {
   if (cachedStudy_ != &study) {
     cachedStudy_ = &study;
     cachedTrial_ = -1;
+    // Filters of another study (or restored from the settings) that this one does not have.
+    if (participantFilter_ >= int(study.participants.size())) participantFilter_ = -1;
+    if (emotionFilter_ >= int(study.emotions.size())) emotionFilter_ = -1;
+    if (gestureFilter_ >= int(study.gestures.size())) gestureFilter_ = -1;
+    collectConditions(study);
     sampleOfTrial_.clear();  // re-mapped below
     const int c = study.layout.channelCount();
     layoutX_.assign(c, 0);
@@ -93,9 +101,12 @@ void FsrMapView::draw(const ViewContext& ctx) {
     return;
   }
   refreshCaches(ctx);
+  filtered_ = filteredTrials(ctx);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  // Narrow (the dashboard's quarter): the map and traces only; the browser needs room.
-  if (avail.x >= 680 * ctx.scale) {
+  // Narrow (the dashboard's quarter, a small window): the browser opens from a button above the
+  // map instead of beside it.
+  browserInline_ = avail.x >= 680 * ctx.scale;
+  if (browserInline_) {
     const float browserWidth = std::clamp(avail.x * 0.38f, 250.0f * ctx.scale, 430.0f * ctx.scale);
     ImGui::BeginChild("browser", ImVec2(browserWidth, avail.y), true);
     drawBrowser(ctx, browserWidth);
@@ -107,6 +118,97 @@ void FsrMapView::draw(const ViewContext& ctx) {
   drawMap(ctx, ImVec2(inner.x, inner.y * 0.62f));
   drawTraces(ctx, ImGui::GetContentRegionAvail());
   ImGui::EndChild();
+}
+
+namespace {
+// The trial before (direction < 0) or after the current one among `rows`; -1 when none.
+int stepWithin(const std::vector<int>& rows, int current, int direction) {
+  if (rows.empty()) return -1;
+  if (direction > 0) {
+    const auto next = std::upper_bound(rows.begin(), rows.end(), current);
+    return next == rows.end() ? -1 : *next;
+  }
+  const auto at = std::lower_bound(rows.begin(), rows.end(), current);
+  return at == rows.begin() ? -1 : *(at - 1);
+}
+}  // namespace
+
+int FsrMapView::neighbour(int trial, int direction) const {
+  return stepWithin(filtered_, trial, direction);
+}
+
+// The trials' condition columns (substrate, cover, ...) and their values, for the browser's
+// columns and filters; at most three columns, the keys in alphabetical order.
+void FsrMapView::collectConditions(const Study& study) {
+  conditionKeys_.clear();
+  conditionValues_.clear();
+  for (const Trial& t : study.trials)
+    for (const auto& [key, value] : t.conditions) {
+      if (key == "challenge_split") continue;  // the CV mode's split, not a condition
+      auto it = std::find(conditionKeys_.begin(), conditionKeys_.end(), key);
+      if (it == conditionKeys_.end()) {
+        if (conditionKeys_.size() == 3) continue;
+        conditionKeys_.push_back(key);
+        conditionValues_.emplace_back();
+        it = conditionKeys_.end() - 1;
+      }
+      auto& values = conditionValues_[size_t(it - conditionKeys_.begin())];
+      if (std::find(values.begin(), values.end(), value) == values.end()) values.push_back(value);
+    }
+  for (auto& v : conditionValues_)
+    std::sort(v.begin(), v.end());
+  conditionFilter_.assign(conditionKeys_.size(), -1);
+}
+
+std::string FsrMapView::conditionOf(const Trial& trial, size_t key) const {
+  auto it = trial.conditions.find(conditionKeys_[key]);
+  return it == trial.conditions.end() ? "-" : it->second;
+}
+
+std::vector<int> FsrMapView::filteredTrials(const ViewContext& ctx) const {
+  const Study& study = *ctx.study;
+  const Analysis* a = ctx.analysis.get();
+  const bool haveAffect = a && a->affectPooled;
+  std::vector<int> rows;
+  for (int t = 0; t < int(study.trials.size()); ++t) {
+    const Trial& tr = study.trials[t];
+    if (participantFilter_ >= 0 && tr.participant != participantFilter_) continue;
+    if (emotionFilter_ >= 0 && tr.emotion != emotionFilter_) continue;
+    if (gestureFilter_ >= 0 && tr.gesture != gestureFilter_) continue;
+    bool conditionsMatch = true;
+    for (size_t c = 0; c < conditionFilter_.size() && c < conditionKeys_.size(); ++c)
+      if (conditionFilter_[c] >= 0 &&
+          conditionOf(tr, c) != conditionValues_[c][size_t(conditionFilter_[c])])
+        conditionsMatch = false;
+    if (!conditionsMatch) continue;
+    if (onlyErrors_ && a) {
+      const int k = t < int(sampleOfTrial_.size()) ? sampleOfTrial_[t] : -1;
+      const bool wrong = k >= 0 && ((haveAffect && a->affectPooled->decided[k] >= 0 &&
+                                     a->affectPooled->decided[k] != a->affectPooled->truth[k]));
+      if (!wrong) continue;
+    }
+    rows.push_back(t);
+  }
+  return rows;
+}
+
+// The browser in a popup, where the tab is too narrow to show it beside the map.
+void FsrMapView::drawBrowserButton(const ViewContext& ctx) {
+  char label[64];
+  std::snprintf(label, sizeof label, "Trials (%zu of %zu)...", filtered_.size(),
+                ctx.study->trials.size());
+  if (ImGui::Button(label)) ImGui::OpenPopup("trial browser");
+  noteMessage(label);
+  explainLastItem(
+      "The trial browser: filters and the forest's predictions (beside the map in a "
+      "wider window).");
+  ImGui::SameLine();
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowSize(ImVec2(std::min(display.x * 0.9f, 520 * ctx.scale), display.y * 0.7f));
+  if (ImGui::BeginPopup("trial browser")) {
+    drawBrowser(ctx, ImGui::GetContentRegionAvail().x);
+    ImGui::EndPopup();
+  }
 }
 
 void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
@@ -122,30 +224,24 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
   filterCombo("participant", &participantFilter_, study.participants, comboWidth);
   if (!emotionNames.empty()) filterCombo("emotion", &emotionFilter_, emotionNames, comboWidth);
   if (!study.gestures.empty()) filterCombo("gesture", &gestureFilter_, study.gestures, comboWidth);
+  for (size_t c = 0; c < conditionKeys_.size(); ++c)
+    filterCombo(conditionKeys_[c].c_str(), &conditionFilter_[c], conditionValues_[c], comboWidth);
+  const bool haveEmotions = !study.emotions.empty();
   const bool haveAffect = a && a->affectPooled;
   const bool haveGesture = a && a->gesturePooled;
   if (a) ImGui::Checkbox("misclassified only", &onlyErrors_);
-
-  std::vector<int> rows;
-  for (int t = 0; t < int(study.trials.size()); ++t) {
-    const Trial& tr = study.trials[t];
-    if (participantFilter_ >= 0 && tr.participant != participantFilter_) continue;
-    if (emotionFilter_ >= 0 && tr.emotion != emotionFilter_) continue;
-    if (gestureFilter_ >= 0 && tr.gesture != gestureFilter_) continue;
-    if (onlyErrors_ && a) {
-      const int k = sampleOfTrial_[t];
-      const bool wrong = k >= 0 && ((haveAffect && a->affectPooled->decided[k] >= 0 &&
-                                     a->affectPooled->decided[k] != a->affectPooled->truth[k]));
-      if (!wrong) continue;
-    }
-    rows.push_back(t);
-  }
+  const std::vector<int> rows = filteredTrials(ctx);
   ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
   ImGui::Text("%zu of %zu trials%s", rows.size(), study.trials.size(),
               a ? "; predictions are out-of-fold" : "");
+  noteMessage(std::to_string(rows.size()) + " of " + std::to_string(study.trials.size()) +
+              " trials");
   ImGui::PopStyleColor();
 
-  const int columns = 3 + (haveAffect ? 1 : 0) + (haveGesture ? 1 : 0);
+  // Only the columns the study has: no emotion column in a gesture-only study (HAART), one
+  // column per condition.
+  const int columns = 2 + (haveEmotions ? 1 : 0) + int(conditionKeys_.size()) +
+                      (haveAffect ? 1 : 0) + (haveGesture ? 1 : 0);
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
   // The small font: five columns of names fit the browser's width at 1280x800.
@@ -155,8 +251,10 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
   if (table) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("who", ImGuiTableColumnFlags_WidthStretch, 0.6f);
-    ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    if (haveEmotions) ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
     ImGui::TableSetupColumn("gesture", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    for (const std::string& key : conditionKeys_)
+      ImGui::TableSetupColumn(key.c_str(), ImGuiTableColumnFlags_WidthStretch, 0.8f);
     if (haveAffect) ImGui::TableSetupColumn("RF emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
     if (haveGesture)
       ImGui::TableSetupColumn("RF gesture", ImGuiTableColumnFlags_WidthStretch, 1.0f);
@@ -177,10 +275,16 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
             !selected)
           ctx.commands->push(SelectTrialCommand{t});
         ImGui::PopID();
-        ImGui::TableNextColumn();
-        ImGui::TextUnformatted(emotionName(study, tr.emotion).c_str());
+        if (haveEmotions) {
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted(emotionName(study, tr.emotion).c_str());
+        }
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(labelOf(study.gestures, tr.gesture));
+        for (size_t c = 0; c < conditionKeys_.size(); ++c) {
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted(conditionOf(tr, c).c_str());
+        }
         const int k = sampleOfTrial_[t];
         auto prediction = [&](const CvResult& cv, const std::vector<std::string>& names) {
           ImGui::TableNextColumn();
@@ -211,6 +315,26 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
 
 namespace {
 
+// "P01  -  happy  -  STROKE  -  substrate foam, cover fur  -  4.2 s at 54 Hz": the parts the
+// study has (no emotion in a gesture-only study), every condition named.
+std::string trialCaption(const Study& study, const Trial& trial) {
+  std::vector<std::string> parts{labelOf(study.participants, trial.participant)};
+  if (!study.emotions.empty()) parts.push_back(emotionName(study, trial.emotion));
+  if (!study.gestures.empty()) parts.push_back(labelOf(study.gestures, trial.gesture));
+  std::string conditions;
+  for (const auto& [key, value] : trial.conditions)
+    if (key != "challenge_split")
+      conditions += (conditions.empty() ? "" : ", ") + key + " " + value;
+  if (!conditions.empty()) parts.push_back(conditions);
+  char timing[48];
+  std::snprintf(timing, sizeof timing, "%.1f s at %.0f Hz", trial.duration(), trial.sampleRate);
+  parts.push_back(timing);
+  std::string out;
+  for (const std::string& p : parts)
+    out += (out.empty() ? "" : "  -  ") + p;
+  return out;
+}
+
 // Header: which trial, what the forest said about it.
 void drawTrialHeader(const ViewContext& ctx, const Trial& trial, int trialIndex,
                      const std::vector<int>& sampleOfTrial) {
@@ -220,10 +344,9 @@ void drawTrialHeader(const ViewContext& ctx, const Trial& trial, int trialIndex,
   ImGui::PopFont();
   ImGui::SameLine();
   ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
-  ImGui::Text("%s  -  %s  -  %s  -  %.1f s at %.0f Hz",
-              labelOf(study.participants, trial.participant),
-              emotionName(study, trial.emotion).c_str(), labelOf(study.gestures, trial.gesture),
-              trial.duration(), trial.sampleRate);
+  const std::string caption = trialCaption(study, trial);
+  ImGui::TextUnformatted(caption.c_str());
+  noteMessage(caption);
   ImGui::PopStyleColor();
   if (const Analysis* a = ctx.analysis.get()) {
     const int k = sampleOfTrial.empty() ? -1 : sampleOfTrial[trialIndex];
@@ -250,16 +373,25 @@ void drawTrialHeader(const ViewContext& ctx, const Trial& trial, int trialIndex,
 }
 
 // Transport: play/pause, scrub, speed, previous/next trial.
-void drawTransport(const ViewContext& ctx, int trialIndex, double time, double duration) {
+// Previous/next step through the browser's filtered trials (`rows`, ascending), also when the
+// trial shown is outside the filter.
+void drawTransport(const ViewContext& ctx, const std::vector<int>& rows, int trialIndex,
+                   double time, double duration) {
   const PlaybackState& pb = ctx.ui->playback;
   if (ImGui::Button(pb.playing ? "Pause" : "Play", ImVec2(64 * ctx.scale, 0)))
     ctx.commands->push(SetPlayingCommand{!pb.playing});
+  explainLastItem("Play or pause the trial (Space).");
   ImGui::SameLine();
-  if (ImGui::ArrowButton("prev", ImGuiDir_Left) && trialIndex > 0)
-    ctx.commands->push(SelectTrialCommand{trialIndex - 1});
+  const int prev = stepWithin(rows, trialIndex, -1), next = stepWithin(rows, trialIndex, +1);
+  ImGui::BeginDisabled(prev < 0);
+  if (ImGui::ArrowButton("prev", ImGuiDir_Left)) ctx.commands->push(SelectTrialCommand{prev});
+  ImGui::EndDisabled();
+  explainLastItem("The previous trial in the browser's filter (Left).");
   ImGui::SameLine();
-  if (ImGui::ArrowButton("next", ImGuiDir_Right) && trialIndex + 1 < int(ctx.study->trials.size()))
-    ctx.commands->push(SelectTrialCommand{trialIndex + 1});
+  ImGui::BeginDisabled(next < 0);
+  if (ImGui::ArrowButton("next", ImGuiDir_Right)) ctx.commands->push(SelectTrialCommand{next});
+  ImGui::EndDisabled();
+  explainLastItem("The next trial in the browser's filter (Right).");
   ImGui::SameLine();
   float t = float(time);
   ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 150 * ctx.scale));
@@ -377,15 +509,33 @@ void drawBodyOutline(ImDrawList* dl, const MapFrame& m, const HeatmapRequest& re
 }
 
 // Sensors: small dots, the top-3 ringed and numbered. Returns the sensor under the mouse, or -1.
+// The heat map's colour ramp (shaders/heatmap_colour.glsl) for a reading / the bar's top.
+ImU32 rampColour(float v) {
+  static const float c[5][3] = {{1.000f, 0.992f, 0.902f},
+                                {0.996f, 0.851f, 0.463f},
+                                {0.992f, 0.553f, 0.235f},
+                                {0.890f, 0.102f, 0.110f},
+                                {0.502f, 0.000f, 0.149f}};
+  v = std::clamp(v, 0.0f, 1.0f) * 4;
+  const int i = std::min(3, int(v));
+  const float f = v - float(i);
+  auto ch = [&](int k) { return int(std::lround(255 * (c[i][k] + f * (c[i + 1][k] - c[i][k])))); };
+  return IM_COL32(ch(0), ch(1), ch(2), 255);
+}
+
+// Each sensor's disc is filled with its own reading's colour on the bar (the smooth field
+// between sensors averages neighbours, so only the disc is the sensor's exact value).
 int drawSensors(ImDrawList* dl, const ViewContext& ctx, const MapFrame& m,
                 const std::vector<float>& xs, const std::vector<float>& ys,
-                const std::vector<int>& top3, int channels) {
-  const float dot = std::clamp(m.spacing * m.pxPerMetre * 0.12f, 1.5f, 4.0f * ctx.scale);
+                const std::vector<int>& top3, const HeatmapRequest& req, int channels) {
+  const float dot =
+      std::clamp(m.spacing * m.pxPerMetre * 0.16f, 3.0f * ctx.scale, 6.0f * ctx.scale);
   int hoveredSensor = -1;
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   for (int i = 0; i < channels; ++i) {
     const ImVec2 p = m.toScreen(xs[i], ys[i]);
-    dl->AddCircleFilled(p, dot, IM_COL32(40, 40, 48, 200), 10);
+    dl->AddCircleFilled(p, dot + 1.0f * ctx.scale, IM_COL32(40, 40, 48, 220), 16);
+    dl->AddCircleFilled(p, dot, rampColour(req.sensors[size_t(i)].value), 16);
     if (!ctx.screenshot && std::hypot(mouse.x - p.x, mouse.y - p.y) < std::max(dot * 2.5f, 6.0f))
       hoveredSensor = i;
   }
@@ -402,30 +552,17 @@ int drawSensors(ImDrawList* dl, const ViewContext& ctx, const MapFrame& m,
 }
 
 // Colour bar of the readings, beside the map.
-void drawReadingColourBar(ImDrawList* dl, const MapFrame& m, ImVec2 origin, float peak,
-                          float scale) {
+std::pair<ImVec2, ImVec2> drawReadingColourBar(ImDrawList* dl, const MapFrame& m, ImVec2 origin,
+                                               float peak, float scale) {
   const ImVec2 barMin(m.imgMin.x + float(m.texW) + 14 * scale, origin.y + 10 * scale);
   const ImVec2 barMax(barMin.x + 12 * scale,
                       origin.y + std::min(float(m.texH), 200 * scale) - 4 * scale);
   char hi[16];
   std::snprintf(hi, sizeof hi, "%.0f", peak);
   ImGui::PushFont(fonts().small);
-  drawColourBar(
-      dl, barMin, barMax,
-      [](float v) -> ImU32 {
-        static const float c[5][3] = {{1.000f, 0.992f, 0.902f},
-                                      {0.996f, 0.851f, 0.463f},
-                                      {0.992f, 0.553f, 0.235f},
-                                      {0.890f, 0.102f, 0.110f},
-                                      {0.502f, 0.000f, 0.149f}};
-        v = std::clamp(v, 0.0f, 1.0f) * 4;
-        const int i = std::min(3, int(v));
-        const float f = v - i;
-        auto ch = [&](int k) { return int(255 * (c[i][k] + f * (c[i + 1][k] - c[i][k]))); };
-        return IM_COL32(ch(0), ch(1), ch(2), 255);
-      },
-      "0", hi, "reading");
+  drawColourBar(dl, barMin, barMax, rampColour, "0", hi, "reading");
   ImGui::PopFont();
+  return {barMin, barMax};
 }
 
 }  // namespace
@@ -442,7 +579,8 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
       samples > 0 ? std::clamp<int64_t>(int64_t(time * trial.sampleRate), 0, samples - 1) : 0;
 
   drawTrialHeader(ctx, trial, trialIndex, sampleOfTrial_);
-  drawTransport(ctx, trialIndex, time, trial.duration());
+  if (!browserInline_) drawBrowserButton(ctx);
+  drawTransport(ctx, filtered_, trialIndex, time, trial.duration());
 
   // Map area: the heat map of the current frame.
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -469,16 +607,20 @@ void FsrMapView::drawMap(const ViewContext& ctx, ImVec2 size) {
   }
 
   drawBodyOutline(dl, m, req, layout, ctx.scale);
-  const int hoveredSensor = drawSensors(dl, ctx, m, layoutX_, layoutY_, top3_, channels);
+  const int hoveredSensor = drawSensors(dl, ctx, m, layoutX_, layoutY_, top3_, req, channels);
   if (hoveredSensor >= 0 && ImGui::IsWindowHovered()) {
     const PressureChannel& ch = layout.pressure[hoveredSensor];
     ImGui::BeginTooltip();
     ImGui::Text("%s (%s)", ch.name.c_str(), ch.region.c_str());
-    ImGui::Text("reading %.0f of %.0f", samples > 0 ? trial.pressure(row, hoveredSensor) : 0.0f,
-                fullScale);
+    ImGui::Text("reading %.0f of %.0f full scale",
+                samples > 0 ? trial.pressure(row, hoveredSensor) : 0.0f, fullScale);
+    ImGui::TextDisabled("the colour bar runs from 0 to this trial's peak, %.0f", peak);
     ImGui::EndTooltip();
   }
-  drawReadingColourBar(dl, m, origin, peak, ctx.scale);
+  std::tie(barMin_, barMax_) = drawReadingColourBar(dl, m, origin, peak, ctx.scale);
+  sensorDots_.resize(size_t(channels));
+  for (int i = 0; i < channels; ++i)
+    sensorDots_[size_t(i)] = {m.toScreen(layoutX_[i], layoutY_[i]), req.sensors[size_t(i)].value};
   ImGui::SetCursorScreenPos(ImVec2(origin.x, origin.y + area.y));
 }
 
@@ -557,6 +699,10 @@ void FsrMapView::drawTraces(const ViewContext& ctx, ImVec2 size) {
   }
   ImGui::PopFont();
   ImGui::Dummy(size);
+}
+
+ImU32 readingColour(float fraction) {
+  return rampColour(fraction);
 }
 
 }  // namespace ta::views

@@ -6,24 +6,60 @@
 #include <imgui.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "views/context.hpp"
 
 namespace ta::views {
 
+// The colour of a reading at `fraction` of the colour bar (0..1): the heat map's ramp, the
+// sensors' discs and the bar itself.
+ImU32 readingColour(float fraction);
+
 class FsrMapView {
  public:
   void draw(const ViewContext& ctx);
+  // The trial before (direction < 0) or after `trial` among the browser's filtered trials of
+  // the last frame; -1 when there is none.
+  int neighbour(int trial, int direction) const;
+  struct Filters {
+    int participant = -1, emotion = -1, gesture = -1;  // -1 = all
+  };
+  // Where the last frame drew each sensor (screen position) and its reading as a fraction of
+  // the colour bar, and the bar's rectangle (0 at the bottom): what a pixel read-back checks.
+  struct SensorDot {
+    ImVec2 centre;
+    float value = 0;
+  };
+  const std::vector<SensorDot>& sensorDots() const { return sensorDots_; }
+  ImVec2 colourBarMin() const { return barMin_; }
+  ImVec2 colourBarMax() const { return barMax_; }
+  Filters filters() const { return {participantFilter_, emotionFilter_, gestureFilter_}; }
+  void setFilters(const Filters& f) {
+    participantFilter_ = f.participant, emotionFilter_ = f.emotion, gestureFilter_ = f.gesture;
+  }
 
  private:
   void drawBrowser(const ViewContext& ctx, float width);
+  void drawBrowserButton(const ViewContext& ctx);
+  // The trials the browser's filters let through, ascending.
+  std::vector<int> filteredTrials(const ViewContext& ctx) const;
   void drawMap(const ViewContext& ctx, ImVec2 size);
   void drawTraces(const ViewContext& ctx, ImVec2 size);
   void refreshCaches(const ViewContext& ctx);
+  void collectConditions(const Study& study);
+  std::string conditionOf(const Trial& trial, size_t key) const;
 
   int participantFilter_ = -1, emotionFilter_ = -1, gestureFilter_ = -1;
   bool onlyErrors_ = false;
+  std::vector<int> filtered_;  // filteredTrials of this frame (the browser, previous/next)
+  bool browserInline_ = true;
+  std::vector<SensorDot> sensorDots_;
+  ImVec2 barMin_, barMax_;
+  std::vector<std::string> conditionKeys_;                 // the trials' condition columns
+  std::vector<std::vector<std::string>> conditionValues_;  // per key, sorted
+  std::vector<int> conditionFilter_;                       // per key: a value index, -1 = all
   // Caches keyed by the snapshot they were computed from.
   const Study* cachedStudy_ = nullptr;
   std::shared_ptr<const Analysis> cachedAnalysis_;

@@ -175,8 +175,15 @@ void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* 
   const LiveSnapshot& s = *snapshot;
   const LiveModel& m = *s.model;
   const LiveEstimate& e = s.estimate;
-  ImGui::Text("%s   frames %llu   %s", s.status.c_str(), static_cast<unsigned long long>(e.frames),
-              e.touching ? "TOUCH" : "idle");
+  // Frames recognised; an end-of-stream frame is counted by the stream, not recognised.
+  if (s.ended)
+    ImGui::Text("%s   stream ended after %llu frames (+%llu end-of-stream)", s.status.c_str(),
+                static_cast<unsigned long long>(e.frames),
+                static_cast<unsigned long long>(s.endOfStreamFrames));
+  else
+    ImGui::Text("%s   %llu frames   %s", s.status.c_str(),
+                static_cast<unsigned long long>(e.frames), e.touching ? "TOUCH" : "idle");
+  noteMessage(s.ended ? "stream ended" : s.status);
   ImGui::SameLine();
   ImGui::TextColored(toVec4(palette::muted),
                      "activity %.2f   problems: %llu malformed, %llu truncated, %llu late, %llu "
@@ -215,8 +222,9 @@ void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* 
   // Column 2: affect grid + probability history of the touch.
   ImGui::BeginGroup();
   {
-    ImGui::Text("Touch %d  %.1f s  %s", e.touchNumber, e.touchSeconds,
-                e.valid ? (e.final ? "(final)" : "(updating)") : "");
+    const char* state = !e.valid ? "" : (e.final || s.ended) ? "(final)" : "(updating)";
+    ImGui::Text("Touch %d  %.1f s  %s", e.touchNumber, e.touchSeconds, state);
+    if (*state) noteMessage(state);
     const float indent = ImGui::GetTextLineHeight() * 1.4f;  // room for the arousal label
     const ImVec2 p0(ImGui::GetCursorScreenPos().x + indent, ImGui::GetCursorScreenPos().y);
     const float size = std::min(colW - indent, avail.y * 0.5f);

@@ -23,6 +23,10 @@ struct LiveSnapshot {
   double latencyP50 = 0, latencyP99 = 0;  // microseconds over the session (NaN before any)
   std::string source;                     // the listening address
   std::string status;                     // "listening on ...", "stopped", an error
+  // The stream ended (its end-of-stream frame arrived, or the session was stopped) and no frame
+  // has arrived since: the last touch is decided, nothing is updating.
+  bool ended = false;
+  uint64_t endOfStreamFrames = 0;  // received (counted in stream.frames, not in estimate.frames)
   struct Decision {
     int touch = 0;
     int emotion = -1, gesture = -1;

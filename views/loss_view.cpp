@@ -5,20 +5,11 @@
 #include <cstdio>
 
 #include "views/chart.hpp"
+#include "views/glossary.hpp"
 #include "views/style.hpp"
 
 namespace ta::views {
 namespace {
-
-const char* prettyKey(const std::string& key) {
-  if (key == "LD") return "L_D";
-  if (key == "LE") return "L_E";
-  if (key == "LE2") return "L_E\xc2\xb2";
-  if (key == "LC") return "L_C";
-  if (key == "LV") return "L_V";
-  if (key == "LA") return "L_A";
-  return key.c_str();
-}
 
 void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<NearMiss>& bars,
                    const std::vector<Emotion>& emotions, const char* title, float scale,
@@ -62,7 +53,7 @@ void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<Nea
       if (tooltips && mouse.x >= a.x && mouse.x < b.x && mouse.y >= a.y - 2 && mouse.y < b.y + 2) {
         ImGui::BeginTooltip();
         ImGui::Text("%s %s, %s", emotions[i].code.c_str(), emotions[i].name.c_str(),
-                    prettyKey(keys[k]));
+                    lossLabel(keys[k]).c_str());
         ImGui::Text("RF decrease vs L_D: %.1f%%", series[k]->classifierDecrease[i]);
         ImGui::Text("class-frequency decrease: %.1f%%", series[k]->classFrequencyDecrease[i]);
         ImGui::Text("bar: %+.1f points", v);
@@ -71,7 +62,7 @@ void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<Nea
     }
   std::vector<LegendItem> legend;
   for (int k = 0; k < 5; ++k)
-    legend.push_back({prettyKey(keys[k]), palette::losses[k]});
+    legend.push_back({lossLabel(keys[k]), palette::losses[k]});
   ImGui::PushFont(fonts().small);
   drawLegend(dl, ImVec2(chart.plotMin().x + 6 * scale, chart.plotMin().y + 4 * scale), legend,
              scale);
@@ -93,7 +84,6 @@ void LossView::draw(const ViewContext& ctx) {
                     : a->gridAbsentReason);
     return;
   }
-  const AffectGridResults& g = *a->grid;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   // Narrow (the dashboard's quarter): the charts only; the table needs room.
   const bool withTable = avail.x >= 760 * ctx.scale;
@@ -101,49 +91,64 @@ void LossView::draw(const ViewContext& ctx) {
       withTable ? std::clamp(avail.x * 0.40f, 330 * ctx.scale, 520 * ctx.scale) : 0.0f;
   const float chartWidth =
       withTable ? avail.x - tableWidth - ImGui::GetStyle().ItemSpacing.x : avail.x;
-  const bool tooltips = !ctx.screenshot && ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows);
-
-  ImGui::BeginChild("charts", ImVec2(chartWidth, avail.y), false, ImGuiWindowFlags_NoScrollbar);
-  {
-    ImDrawList* dl = ImGui::GetWindowDrawList();
-    const ImVec2 o = ImGui::GetCursorScreenPos();
-    const bool indiv = !g.nearMissIndividual.empty();
-    const float h = indiv ? avail.y / 2 : avail.y;
-    nearMissChart(dl, o, ImVec2(o.x + chartWidth, o.y + h - 4 * ctx.scale), g.nearMissPooled,
-                  a->emotions, "Near misses, all participants pooled", ctx.scale, tooltips);
-    if (indiv)
-      nearMissChart(dl, ImVec2(o.x, o.y + h), ImVec2(o.x + chartWidth, o.y + avail.y - 4),
-                    g.nearMissIndividual, a->emotions, "Near misses, individual participants",
-                    ctx.scale, tooltips);
-    ImGui::Dummy(ImVec2(chartWidth, avail.y - 8));
-  }
-  ImGui::EndChild();
+  drawCharts(ctx, *a, ImVec2(chartWidth, avail.y));
   if (!withTable) return;
   ImGui::SameLine();
   ImGui::BeginChild("table", ImVec2(0, avail.y), false);
+  drawTable(ctx, *a);
+  ImGui::EndChild();
+}
+
+void LossView::drawCharts(const ViewContext& ctx, const Analysis& a, ImVec2 size) {
+  const AffectGridResults& g = *a.grid;
+  const bool tooltips = !ctx.screenshot && ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows);
+  ImGui::BeginChild("charts", size, false, ImGuiWindowFlags_NoScrollbar);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  const bool indiv = !g.nearMissIndividual.empty();
+  const float h = indiv ? size.y / 2 : size.y;
+  nearMissChart(dl, o, ImVec2(o.x + size.x, o.y + h - 4 * ctx.scale), g.nearMissPooled, a.emotions,
+                "Near misses, all participants pooled", ctx.scale, tooltips);
+  if (indiv)
+    nearMissChart(dl, ImVec2(o.x, o.y + h), ImVec2(o.x + size.x, o.y + size.y - 4),
+                  g.nearMissIndividual, a.emotions, "Near misses, individual participants",
+                  ctx.scale, tooltips);
+  ImGui::Dummy(ImVec2(size.x, size.y - 8));
+  ImGui::EndChild();
+}
+
+// The loss of the table is the sidebar's loss (one selection, SelectLossCommand).
+int LossView::drawLossChoice(const ViewContext& ctx, const AffectGridResults& g) {
+  int chosen = 0;
+  for (int i = 0; i < int(g.losses.size()); ++i)
+    if (g.losses[i].key == ctx.ui->lossKey) chosen = i;
+  auto label = [&](int i) { return lossLabel(g.losses[i].key) + "  " + g.losses[i].name; };
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+  if (ImGui::BeginCombo("loss", label(chosen).c_str())) {
+    for (int i = 0; i < int(g.losses.size()); ++i) {
+      if (ImGui::Selectable(label(i).c_str(), i == chosen))
+        ctx.commands->push(SelectLossCommand{g.losses[i].key});
+      explainLastItem(lossExplanation(g.losses[i].key));
+    }
+    ImGui::EndCombo();
+  }
+  explainLastItem(lossExplanation(g.losses[chosen].key));
+  return chosen;
+}
+
+void LossView::drawTable(const ViewContext& ctx, const Analysis& a) {
+  const AffectGridResults& g = *a.grid;
   ImGui::PushFont(fonts().bold);
   ImGui::TextUnformatted("Expected loss per emotion");
   ImGui::PopFont();
   if (g.losses.empty() || g.pooled.empty()) {
     ImGui::TextDisabled("no loss tables");
-    ImGui::EndChild();
     return;
   }
-  tableLoss_ = std::clamp(tableLoss_, 0, int(g.losses.size()) - 1);
-  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
-  if (ImGui::BeginCombo("loss", (std::string(prettyKey(g.losses[tableLoss_].key)) + "  " +
-                                 g.losses[tableLoss_].name)
-                                    .c_str())) {
-    for (int i = 0; i < int(g.losses.size()); ++i)
-      if (ImGui::Selectable(
-              (std::string(prettyKey(g.losses[i].key)) + "  " + g.losses[i].name).c_str(),
-              i == tableLoss_))
-        tableLoss_ = i;
-    ImGui::EndCombo();
-  }
-  const LossTable& pt = g.pooled[std::min<size_t>(tableLoss_, g.pooled.size() - 1)];
+  const int chosen = drawLossChoice(ctx, g);
+  const LossTable& pt = g.pooled[std::min<size_t>(size_t(chosen), g.pooled.size() - 1)];
   const LossTable* it =
-      g.individual.size() > size_t(tableLoss_) ? &g.individual[tableLoss_] : nullptr;
+      g.individual.size() > size_t(chosen) ? &g.individual[size_t(chosen)] : nullptr;
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH |
                                 ImGuiTableFlags_BordersOuter | ImGuiTableFlags_SizingStretchSame;
   if (ImGui::BeginTable("losses", 6, flags)) {
@@ -173,7 +178,7 @@ void LossView::draw(const ViewContext& ctx) {
       if (avg)
         ImGui::TextUnformatted("average");
       else
-        ImGui::Text("%s %s", a->emotions[i].code.c_str(), a->emotions[i].name.c_str());
+        ImGui::Text("%s %s", a.emotions[i].code.c_str(), a.emotions[i].name.c_str());
       auto get = [&](const ExpectedLosses& e) { return avg ? e.average : e.perClass[i]; };
       auto has = [&](const ExpectedLosses& e) {
         return avg ? e.classesWithSamples > 0 : (i < int(e.hasSamples.size()) && e.hasSamples[i]);
@@ -200,7 +205,6 @@ void LossView::draw(const ViewContext& ctx) {
       "forest's errors shrink under a graded loss than the baseline's do; high bars mean its "
       "mistakes are near misses on the affect grid.");
   ImGui::PopStyleColor();
-  ImGui::EndChild();
 }
 
 }  // namespace ta::views

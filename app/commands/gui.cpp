@@ -1,19 +1,67 @@
 // `touchaffect gui [STUDY]` and `touchaffect` with no command: the interactive app.
+#include "app/gui/gui.hpp"
+
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <iostream>
 #include <mutex>
 #include <thread>
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
-#include "app/gui/gui.hpp"
-#include "app/gui/options.hpp"
 #include "app/cli/study_source.hpp"
+#include "app/gui/options.hpp"
+#include "app/gui/settings.hpp"
 #include "core/error.hpp"
 
 namespace ta::app {
 namespace {
+
+// SIGINT/SIGTERM end the loop like closing the window (statistics and settings still written).
+volatile std::sig_atomic_t signalled = 0;
+void onSignal(int) {
+  signalled = 1;  // the loop sees it within its idle wait (app/gui/frame_pacer.hpp)
+}
+
+// Restored settings; an unreadable file is reported and the defaults used.
+GuiSettings loadSettings(const std::string& path) {
+  try {
+    if (auto s = readSettings(path)) return *s;
+  } catch (const std::exception& e) {
+    std::cerr << "touchaffect: ignoring the settings: " << e.what() << "\n";
+  }
+  return {};
+}
+
+// The command line wins over the restored settings for what it names.
+void mergeCommandLine(GuiSettings& s, const GuiCommandOptions& o) {
+  if (o.given.trees) s.trees = o.analysis.forest.trees;
+  if (o.given.mtry) s.mtry = o.analysis.forest.mtry;
+  if (o.given.folds) s.folds = o.analysis.folds;
+  if (o.given.individual) s.individual = o.analysis.individual;
+  if (o.given.size || !o.restoreSize) s.width = o.width, s.height = o.height;
+  if (!o.tab.empty()) s.tab = o.tab;
+}
+
+std::unique_ptr<Platform> openWindow(const GuiCommandOptions& options, const GuiSettings& s) {
+  PlatformOptions po;
+  po.width = s.width;
+  po.height = s.height;
+  po.scale = options.scale;
+  try {
+    return createWindowedPlatform(po);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("cannot open the window: ") + e.what());
+  }
+}
+
+void printFrameStatistics(const App& app) {
+  std::cerr << "frames: " << app.pacer().summary() << "\n";
+  if (const Trainer* t = app.trainer())
+    for (const Trainer::Run& r : t->runs())
+      std::cerr << "analysis: " << r.trees << " trees a forest in " << r.seconds << " s\n";
+}
 
 int runGui(const GuiCommandOptions& options) {
   if (!displayAvailable()) {
@@ -23,19 +71,19 @@ int runGui(const GuiCommandOptions& options) {
                  "  Or print the analysis:             touchaffect report\n";
     return 1;
   }
-  PlatformOptions po;
-  po.width = options.width;
-  po.height = options.height;
-  po.scale = options.scale;
-  auto platform = createWindowedPlatform(po);
+  const std::string settingsFile = options.keepSettings ? settingsPath() : "";
+  GuiSettings settings = options.keepSettings ? loadSettings(settingsFile) : GuiSettings{};
+  mergeCommandLine(settings, options);
+  auto platform = openWindow(options, settings);
   // The window appears at once: the study loads (or is simulated, ~2 s) behind a loading panel,
   // then trains in the background; a load error shows in the views.
   App app(*platform, nullptr, "", options.analysis);
+  app.applySettings(settings);
   app.setPreviewTrees(options.previewTrees);
-  const std::string path = options.studyPath;
-  app.loadStudyAsync([path] { return openStudyOrDefault(path); },
-                     path.empty() ? "the simulated default study" : path, true);
-  if (!options.tab.empty()) app.commands().push(views::SelectTabCommand{options.tab});
+  if (options.studyPath.empty())
+    app.loadStudyAsync([] { return openStudyOrDefault(""); }, "the simulated default study", true);
+  else
+    app.openStudy(options.studyPath);
   std::thread closer;
   std::mutex closeMutex;
   std::condition_variable closeCv;
@@ -48,18 +96,27 @@ int runGui(const GuiCommandOptions& options) {
         app.commands().push(views::QuitCommand{});
     });
   }
+  signalled = 0;
+  auto previousInt = std::signal(SIGINT, onSignal);
+  auto previousTerm = std::signal(SIGTERM, onSignal);
+  app.setStopFlag(&signalled);
   app.runLoop();
+  std::signal(SIGINT, previousInt);
+  std::signal(SIGTERM, previousTerm);
   {
     std::lock_guard lock(closeMutex);
     done = true;
   }
   closeCv.notify_all();
   if (closer.joinable()) closer.join();
-  const App::FrameStats s = app.frameStats();
-  if (options.verbose)
-    std::cerr << "frames " << s.frames << ", mean " << s.meanMs << " ms, p95 " << s.p95Ms
-              << " ms; while training: " << s.framesWhileTraining << " frames, mean "
-              << s.meanMsWhileTraining << " ms, p95 " << s.p95MsWhileTraining << " ms\n";
+  if (options.verbose) printFrameStatistics(app);
+  if (!settingsFile.empty()) {
+    try {
+      writeSettings(settingsFile, app.collectSettings());
+    } catch (const std::exception& e) {
+      std::cerr << "touchaffect: the settings were not saved: " << e.what() << "\n";
+    }
+  }
   return 0;
 }
 
@@ -70,7 +127,12 @@ CommandRegistration reg{
        addStudyArgument(sub, options->studyPath);
        addAnalysisOptions(sub, options->analysis);
        addDisplayOptions(sub, *options);
-       sub.add_flag("--verbose", options->verbose, "Print frame-time statistics on exit");
+       sub.add_flag("--verbose", options->verbose,
+                    "Print frame-time statistics (loading, training, idle and playing frames "
+                    "apart) and each analysis' time on exit, also after SIGINT or SIGTERM");
+       sub.add_flag("!--no-settings", options->keepSettings,
+                    "Neither restore nor save the settings and view state "
+                    "($XDG_CONFIG_HOME/touchaffect/gui.json)");
        sub.add_option("--tab", options->tab,
                       "Tab to open: fsr_map, confusion, losses, fusion, all, "
                       "live")
@@ -83,7 +145,12 @@ CommandRegistration reg{
        sub.add_option("--quit-after", options->quitAfter,
                       "Close the window after this many seconds")
            ->transform(numberIn(0, 1e7, "s"));
-       sub.callback([options] {
+       sub.callback([options, &sub] {
+         options->given.trees = sub.count("--trees") > 0;
+         options->given.mtry = sub.count("--mtry") > 0;
+         options->given.folds = sub.count("--folds") > 0;
+         options->given.individual = sub.count("--no-individual") > 0;
+         options->given.size = sub.count("--size") > 0;
          const int rc = runGui(*options);
          if (rc != 0) throw std::runtime_error("no display; see above");
        });

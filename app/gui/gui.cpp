@@ -47,12 +47,6 @@ constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_N
                                     ImGuiWindowFlags_NoBringToFrontOnFocus |
                                     ImGuiWindowFlags_NoBackground;
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
-}
-
 }  // namespace
 
 const std::vector<std::string>& viewNames() {
@@ -69,6 +63,7 @@ App::App(Platform& platform, std::shared_ptr<const Study> study, std::string stu
          const AnalysisOptions& initial)
     : platform_(platform), study_(std::move(study)), studyError_(std::move(studyError)) {
   ui_.options = initial;
+  ui_.lossKey = initial.decision.lossKey;
   views::applyStyle(platform_.scale());
   try {
     heatmap_ = std::make_unique<views::HeatmapRenderer>();
@@ -124,6 +119,7 @@ void App::pollLoading() {
       AnalysisOptions preview = ui_.options;
       preview.forest.trees = previewTrees_;
       afterPreview_ = ui_.options;
+      previewGeneration_ = trainer_->status().generation + 1;
       trainer_->request(preview);
     } else {
       trainer_->request(ui_.options);
@@ -193,6 +189,8 @@ void App::applyCommands() {
             quit_ = true;
           } else if constexpr (std::is_same_v<T, views::SelectTabCommand>) {
             selectTab_ = c.tab;
+          } else if constexpr (std::is_same_v<T, views::SelectLossCommand>) {
+            ui_.lossKey = c.key;
           }
         },
         command);
@@ -244,6 +242,10 @@ bool App::frame(const std::string& only) {
   ctx.heatmap = heatmap_.get();
   ctx.scale = platform_.scale();
   ctx.screenshot = platform_.headless();
+  ctx.preview = ctx.analysis && previewGeneration_ > 0 &&
+                ctx.training.generation == previewGeneration_ &&
+                ctx.analysis->options.forest.trees < ui_.options.forest.trees;
+  ctx.stale = training_.stale();
 
   if (loading_.valid())
     drawLoading(ctx);
@@ -275,30 +277,63 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
   }
 }
 
+std::string App::statusLine(const views::ViewContext& ctx) const {
+  const views::TrainingStatus& st = ctx.training;
+  char buf[256];
+  std::string shown;
+  if (ctx.analysis) {
+    std::snprintf(buf, sizeof buf, "%s  -  %s%d trees, %d-fold CV%s",
+                  ctx.analysis->studyName.c_str(), ctx.preview ? "preview: " : "",
+                  ctx.analysis->options.forest.trees, ctx.analysis->options.folds,
+                  ctx.stale ? " (stale: settings changed, Retrain)" : "");
+    shown = buf;
+  }
+  if (st.running) {
+    std::snprintf(buf, sizeof buf, "Training %.0f%%, stage %d/%d: %s", 100 * st.fraction,
+                  st.stageIndex, st.stageCount, st.stage.empty() ? "starting" : st.stage.c_str());
+    return shown.empty() ? buf : std::string(buf) + "   |   on screen: " + shown;
+  }
+  if (st.cancelled)
+    return "Training cancelled" + (shown.empty() ? "" : "   |   on screen: " + shown);
+  if (!shown.empty()) return shown;
+  return ctx.study ? "no results yet" : "no study";
+}
+
+// One line: what is on screen and what runs (clipped where the window is narrow), then the
+// Open and Keys buttons and the frame time at the right.
 void App::drawStatusBar(const views::ViewContext& ctx) {
-  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
-  if (ctx.training.running)
-    ImGui::Text("Training %.0f%%  (%lld / %lld trees)", 100 * ctx.training.fraction,
-                static_cast<long long>(ctx.training.treesDone),
-                static_cast<long long>(ctx.training.treesTotal));
-  else if (ctx.analysis)
-    ImGui::Text("%s  -  %d trees, %d-fold CV", ctx.analysis->studyName.c_str(),
-                ctx.analysis->options.forest.trees, ctx.analysis->options.folds);
-  else
-    ImGui::TextUnformatted(ctx.study ? "no results yet" : "no study");
-  ImGui::SameLine(ImGui::GetWindowWidth() - 260 * ctx.scale);
+  char frameText[64];
   // The time a frame takes to draw (not ImGui's frame rate: an idle window sleeps between
   // events, which would read as a low rate).
-  if (frameMs_.empty()) {
-    ImGui::Text("TouchAffect %s", TOUCHAFFECT_VERSION);
-  } else {
-    const size_t n = std::min<size_t>(30, frameMs_.size());
-    double sum = 0;
-    for (size_t i = frameMs_.size() - n; i < frameMs_.size(); ++i)
-      sum += frameMs_[i];
-    ImGui::Text("TouchAffect %s  -  frame %.1f ms", TOUCHAFFECT_VERSION, sum / double(n));
-  }
+  if (const double ms = pacer_.recentMeanMs(30); ms > 0)
+    std::snprintf(frameText, sizeof frameText, "frame %.1f ms", ms);
+  else
+    std::snprintf(frameText, sizeof frameText, "TouchAffect %s", TOUCHAFFECT_VERSION);
+  const ImGuiStyle& style = ImGui::GetStyle();
+  auto buttonWidth = [&](const char* label) {
+    return ImGui::CalcTextSize(label).x + 2 * style.FramePadding.x + style.ItemSpacing.x;
+  };
+  const char* kOpen = "Open study (Ctrl+O)";
+  const char* kKeys = "Keys (F1)";
+  const float right =
+      buttonWidth(kOpen) + buttonWidth(kKeys) + ImGui::CalcTextSize(frameText).x + 8 * ctx.scale;
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float leftWidth = std::max(0.0f, ImGui::GetContentRegionAvail().x - right);
+  std::string left = statusLine(ctx);
+  if (!notice_.empty()) left += "   |   " + notice_;
+  ImGui::PushClipRect(p, ImVec2(p.x + leftWidth, p.y + ImGui::GetFrameHeight()), true);
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  ImGui::TextUnformatted(left.c_str());
   ImGui::PopStyleColor();
+  ImGui::PopClipRect();
+  if (ImGui::IsItemHovered() && ImGui::CalcTextSize(left.c_str()).x > leftWidth)
+    ImGui::SetTooltip("%s", left.c_str());
+  ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - right);
+  if (ImGui::SmallButton(kOpen)) openDialog_ = true;
+  ImGui::SameLine();
+  if (ImGui::SmallButton(kKeys)) helpOpen_ = !helpOpen_;
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s", frameText);
 }
 
 void App::drawInteractive(const views::ViewContext& ctx) {
@@ -306,10 +341,12 @@ void App::drawInteractive(const views::ViewContext& ctx) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(display);
   ImGui::Begin("TouchAffect", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  hoveredView_ = {};
   const float status = ImGui::GetFrameHeightWithSpacing();
   const float sidebar = std::min(340 * ctx.scale, display.x * 0.3f);
   const float h = ImGui::GetContentRegionAvail().y - status;
   ImGui::BeginChild("sidebar", ImVec2(sidebar, h), true);
+  noteViewWindow("training");
   drawView(ctx, "training");
   ImGui::EndChild();
   ImGui::SameLine();
@@ -321,19 +358,23 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     };
     for (int i = 0; i < 4; ++i) {
       if (ImGui::BeginTabItem(kViews[i].title, nullptr, flags(kViews[i].name))) {
+        currentTab_ = kViews[i].name;
         ImGui::BeginChild(kViews[i].name, ImVec2(0, 0), true);
+        noteViewWindow(kViews[i].name);
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
         ImGui::EndTabItem();
       }
     }
     if (ImGui::BeginTabItem("All views", nullptr, flags("all"))) {
+      currentTab_ = "all";
       const ImVec2 avail = ImGui::GetContentRegionAvail();
       const float spacing = ImGui::GetStyle().ItemSpacing.x;
       const float w = (avail.x - spacing) / 2, hh = (avail.y - spacing) / 2;
       for (int i = 0; i < 4; ++i) {
         if (i % 2) ImGui::SameLine();
         ImGui::BeginChild(kViews[i].name, ImVec2(w, hh), true);
+        noteViewWindow(kViews[i].name);
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
       }
@@ -341,7 +382,9 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     }
     // Live mode (docs/live.md): stream frames in, recognise while the touch happens.
     if (ImGui::BeginTabItem("Live", nullptr, flags("live"))) {
+      currentTab_ = "live";
       ImGui::BeginChild("live", ImVec2(0, 0), true);
+      noteViewWindow("live");
       drawView(ctx, "live");
       ImGui::EndChild();
       ImGui::EndTabItem();
@@ -352,6 +395,7 @@ void App::drawInteractive(const views::ViewContext& ctx) {
   ImGui::EndChild();
   drawStatusBar(ctx);
   ImGui::End();
+  drawOverlays(ctx);
 }
 
 void App::drawDashboard(const views::ViewContext& ctx) {
@@ -403,38 +447,46 @@ void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
   ImGui::End();
 }
 
+Activity App::activity() const {
+  if (loading_.valid()) return Activity::Loading;
+  if (ui_.playback.playing || live_.streaming()) return Activity::Playing;
+  if ((trainer_ && trainer_->busy()) || live_.busy()) return Activity::Training;
+  return Activity::Idle;
+}
+
+void App::requestStop() {
+  stopRequested_ = true;
+  platform_.wake();
+}
+
 void App::runLoop() {
   lastFrame_ = Clock::now();
-  frameMs_.clear();
-  trainingFrameMs_.clear();
-  while (true) {
-    // Idle: sleep until an event (input, a command, the trainer) arrives; busy: poll.
-    const bool animating =
-        ui_.playback.playing || loading_.valid() || (trainer_ && trainer_->busy());
-    if (!platform_.beginFrame(animating ? 0.0 : 0.25)) break;
+  pacer_ = FramePacer();
+  while (!stopRequested_ && !(stopFlag_ && *stopFlag_)) {
+    const double wait = pacer_.beforeFrame(activity());
+    const auto waitStart = Clock::now();
+    if (!platform_.beginFrame(wait)) break;
+    pacer_.afterWait(secondsSince(waitStart), wait);
     const auto start = Clock::now();
-    const bool training = trainer_ && trainer_->busy();
+    const Activity doing = activity();
     const bool keep = frame();
     platform_.endFrame();
-    const double ms = 1000 * secondsSince(start);
-    frameMs_.push_back(ms);
-    if (training) trainingFrameMs_.push_back(ms);
+    pacer_.record(doing, 1000 * secondsSince(start));
+    saveFigureIfRequested();
     if (!keep) break;
   }
 }
 
 App::FrameStats App::frameStats() const {
   FrameStats s;
-  s.frames = int(frameMs_.size());
-  for (double v : frameMs_)
-    s.meanMs += v, s.maxMs = std::max(s.maxMs, v);
-  if (s.frames) s.meanMs /= s.frames;
-  s.p95Ms = percentile(frameMs_, 0.95);
-  s.framesWhileTraining = int(trainingFrameMs_.size());
-  for (double v : trainingFrameMs_)
-    s.meanMsWhileTraining += v;
-  if (s.framesWhileTraining) s.meanMsWhileTraining /= s.framesWhileTraining;
-  s.p95MsWhileTraining = percentile(trainingFrameMs_, 0.95);
+  const FramePacer::Stats all = pacer_.stats(), training = pacer_.stats(Activity::Training);
+  s.frames = all.frames;
+  s.meanMs = all.meanMs;
+  s.maxMs = all.maxMs;
+  s.p95Ms = all.p95Ms;
+  s.framesWhileTraining = training.frames;
+  s.meanMsWhileTraining = training.meanMs;
+  s.p95MsWhileTraining = training.p95Ms;
   return s;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // The interactive app: one main loop that applies queued commands, advances playback and draws
 // every view from the latest immutable analysis, windowed (GLFW) or headless (EGL screenshots).
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <functional>
 #include <future>
 #include <memory>
@@ -9,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/frame_pacer.hpp"
 #include "app/gui/live_demo.hpp"
-#include "app/gui/trainer.hpp"
 #include "app/gui/live_panel.hpp"
+#include "app/gui/settings.hpp"
+#include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
 #include "views/context.hpp"
@@ -45,8 +49,10 @@ class App {
 
   views::CommandQueue& commands() { return commands_; }
   Trainer* trainer() { return trainer_.get(); }
+  const Trainer* trainer() const { return trainer_.get(); }
   const views::HeatmapRenderer* heatmap() const { return heatmap_.get(); }
   const views::UiState& ui() const { return ui_; }
+  const views::FsrMapView& fsrMapView() const { return fsrMap_; }
   // Shows a precomputed analysis (headless rendering) until the trainer publishes one.
   void setAnalysis(std::shared_ptr<const Analysis> analysis);
   // Headless rendering of a failed analysis: the views show this failure while there is none.
@@ -61,8 +67,26 @@ class App {
   // Returns false when the platform asked to close or a QuitCommand arrived.
   bool frame(const std::string& only = {});
 
-  // Windowed main loop until the window closes. Never blocks on training.
+  // Windowed main loop until the window closes. Never blocks on training. Frames are paced
+  // (app/gui/frame_pacer.hpp): at once on events and new results, else at the activity's rate.
   void runLoop();
+  // What the app is doing now (the pacing and the frame statistics follow it).
+  Activity activity() const;
+  // Ends runLoop at its next frame (from any thread).
+  void requestStop();
+  // runLoop also ends when `*flag` becomes non-zero (set by a signal handler; polled each frame
+  // and at least every idle wait).
+  void setStopFlag(const volatile std::sig_atomic_t* flag) { stopFlag_ = flag; }
+
+  // Settings and view state kept between runs (app/gui/settings.hpp): restored before the
+  // first frame, collected when the loop ends. `study` names the study opened (recent list).
+  void applySettings(const GuiSettings& settings);
+  GuiSettings collectSettings() const;
+  // The last everyday action's outcome ("saved figure ...", an open error), in the status bar.
+  const std::string& notice() const { return notice_; }
+  // Opens a study in the running app (the Open dialog, a dropped file, Ctrl+O): loads it behind
+  // the loading panel, then trains it with the current settings.
+  void openStudy(const std::string& path);
 
   // Frame-time statistics of the last runLoop, in milliseconds.
   struct FrameStats {
@@ -72,6 +96,7 @@ class App {
     double meanMsWhileTraining = 0, p95MsWhileTraining = 0;
   };
   FrameStats frameStats() const;
+  const FramePacer& pacer() const { return pacer_; }
 
  private:
   void applyCommands();
@@ -83,6 +108,14 @@ class App {
   void drawSingle(const views::ViewContext& ctx, const std::string& name);
   void drawView(const views::ViewContext& ctx, const std::string& name);
   void drawStatusBar(const views::ViewContext& ctx);
+  // Everyday features (app/gui/everyday.cpp): shortcuts, the Open dialog, saving a figure.
+  void handleKeys(const views::ViewContext& ctx);
+  void drawOpenDialog(const views::ViewContext& ctx);
+  void drawOverlays(const views::ViewContext& ctx);
+  void noteViewWindow(const char* name);  // inside a view's child window: for Ctrl+S
+  void saveFigureIfRequested();
+  void openDroppedFiles();
+  std::string statusLine(const views::ViewContext& ctx) const;
 
   Platform& platform_;
   std::shared_ptr<const Study> study_;
@@ -108,11 +141,26 @@ class App {
   std::string loadingWhat_;
   bool retrainWhenLoaded_ = false;
   int previewTrees_ = 0;
+  int previewGeneration_ = 0;  // the trainer generation that published the preview
   std::optional<AnalysisOptions> afterPreview_;  // the full analysis, requested after the preview
   std::chrono::steady_clock::time_point loadingSince_;
   std::string selectTab_;  // SelectTabCommand, applied in the next interactive frame
   std::chrono::steady_clock::time_point lastFrame_;
-  std::vector<double> frameMs_, trainingFrameMs_;
+  FramePacer pacer_;
+  GuiSettings settings_;   // the restored settings; recent studies updated as studies open
+  std::string studyPath_;  // the study on screen ("" = the simulated default)
+  std::string currentTab_ = "fsr_map";
+  bool helpOpen_ = false, openDialog_ = false, saveFigure_ = false;
+  char openPath_[1024] = "";
+  struct ViewRect {
+    std::string name;
+    ImVec2 min, max;
+  };
+  ViewRect hoveredView_;  // the view under the mouse this frame
+  std::string notice_;
+  int figures_ = 0;
+  std::atomic<bool> stopRequested_{false};
+  const volatile std::sig_atomic_t* stopFlag_ = nullptr;
 };
 
 struct ScreenshotOptions {

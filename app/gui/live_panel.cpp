@@ -17,14 +17,24 @@ void LivePanel::start(std::shared_ptr<const LiveModel> model, const std::string&
   stop();
   model_ = std::move(model);
   session_ = std::make_unique<LiveSession>(model_, address);
+  stopped_.reset();
 }
 
 void LivePanel::stop() {
-  session_.reset();
+  if (!session_) return;
+  session_->stop();
+  auto last = session_->snapshot();
+  session_.reset();  // joins the worker: no snapshot follows
+  if (last) {
+    auto review = std::make_shared<views::LiveSnapshot>(*last);
+    review->status = "stopped; the session stays on screen for review";
+    review->ended = true;
+    stopped_ = std::move(review);
+  }
 }
 
 std::shared_ptr<const views::LiveSnapshot> LivePanel::snapshot() const {
-  return session_ ? session_->snapshot() : nullptr;
+  return session_ ? session_->snapshot() : stopped_;
 }
 
 void LivePanel::poll() {
@@ -40,6 +50,7 @@ void LivePanel::poll() {
   if (earlyJob_.valid() && earlyJob_.wait_for(0s) == std::future_status::ready) {
     try {
       early_ = earlyJob_.get();
+      message_ = "early recognition measured: the chart is on the right";
     } catch (const std::exception& e) {
       message_ = std::string("early recognition failed: ") + e.what();
     }

@@ -20,7 +20,12 @@ class LivePanel {
   // Starts listening with a model (for scripted use and tests); throws on a bad address.
   void start(std::shared_ptr<const LiveModel> model, const std::string& address);
   void stop();
+  // The running session's latest snapshot; after Stop, the stopped session's last one (kept on
+  // screen for review until the next Start).
   std::shared_ptr<const views::LiveSnapshot> snapshot() const;
+  bool streaming() const { return session_ != nullptr; }
+  // Training a live model or measuring early recognition in the background.
+  bool busy() const { return training_.valid() || earlyJob_.valid(); }
 
  private:
   void poll();
@@ -30,6 +35,7 @@ class LivePanel {
   std::string message_;
   std::shared_ptr<const LiveModel> model_;
   std::unique_ptr<LiveSession> session_;
+  std::shared_ptr<const views::LiveSnapshot> stopped_;  // the last session, for review
   std::future<std::shared_ptr<const LiveModel>> training_;
   std::future<std::shared_ptr<const EarlyRecognitionResult>> earlyJob_;
   std::shared_ptr<const EarlyRecognitionResult> early_;

@@ -13,9 +13,14 @@ struct GuiCommandOptions {
   int width = 1280, height = 800;
   float scale = 0;
   bool verbose = false;
-  std::string tab;        // initial tab: fsr_map, confusion, losses, fusion, all, live
-  double quitAfter = 0;   // > 0: close the window after this many seconds (scripted demos)
-  int previewTrees = 50;  // gui: a quick first analysis with this many trees, then --trees
+  std::string tab;           // initial tab: fsr_map, confusion, losses, fusion, all, live
+  double quitAfter = 0;      // > 0: close the window after this many seconds (scripted demos)
+  int previewTrees = 50;     // gui: a quick first analysis with this many trees, then --trees
+  bool keepSettings = true;  // gui: restore and save app/gui/settings.hpp
+  bool restoreSize = true;   // gui: the restored window size unless --size is given
+  struct Given {             // options given on the command line (they win over settings)
+    bool trees = false, mtry = false, folds = false, individual = false, size = false;
+  } given;
 };
 
 // --trees, --mtry, --seed, --folds, --threads, --no-individual.

@@ -53,11 +53,21 @@ views::TrainingStatus Trainer::status() const {
   if (current_) {
     s.treesDone = current_->done.load(std::memory_order_relaxed);
     s.treesTotal = current_->total.load(std::memory_order_relaxed);
-    s.fraction = current_->fraction();
+    s.fraction = current_->stagedFraction();
+    s.stage = current_->stageName.load(std::memory_order_relaxed);
+    s.stageIndex = current_->stage.load(std::memory_order_relaxed);
+    s.stageCount = current_->stages.load(std::memory_order_relaxed);
+    s.stageTreesDone = current_->stageDone.load(std::memory_order_relaxed);
+    s.stageTreesTotal = current_->stageTotal.load(std::memory_order_relaxed);
     s.elapsedSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   }
   return s;
+}
+
+std::vector<Trainer::Run> Trainer::runs() const {
+  std::lock_guard lock(mutex_);
+  return runs_;
 }
 
 bool Trainer::busy() const {
@@ -87,6 +97,7 @@ void Trainer::run() {
     auto progress = std::make_shared<Progress>();
     current_ = progress;
     started_ = std::chrono::steady_clock::now();
+    status_.cancelled = false;
     lock.unlock();
 
     std::shared_ptr<const Analysis> result;
@@ -112,10 +123,15 @@ void Trainer::run() {
       ++status_.generation;
       status_.failed = false;
       char buf[96];
-      std::snprintf(buf, sizeof buf, "Trained in %.1f s.", seconds);
+      std::snprintf(buf, sizeof buf, "Trained %d trees a forest in %.1f s.", options.forest.trees,
+                    seconds);
+      status_.lastSeconds = seconds;
+      runs_.push_back({options.forest.trees, seconds});
       status_.message = buf;
     } else if (cancelled && !superseded) {
       status_.failed = false;
+      status_.cancelled = true;
+      status_.cancelledAt = progress->stagedFraction();
       status_.message = "Training cancelled; the previous results stay on screen.";
     } else if (failed) {
       status_.failed = true;

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "core/evaluation/analysis.hpp"
 #include "core/progress.hpp"
@@ -31,6 +32,12 @@ class Trainer {
   bool busy() const;  // running or pending
   // Blocks until idle (tests and the headless export); false on timeout.
   bool waitIdle(std::chrono::milliseconds timeout) const;
+  // Every published analysis: its trees a forest and wall seconds (`gui --verbose` prints them).
+  struct Run {
+    int trees = 0;
+    double seconds = 0;
+  };
+  std::vector<Run> runs() const;
 
  private:
   void run();
@@ -44,6 +51,7 @@ class Trainer {
   std::chrono::steady_clock::time_point started_;
   std::shared_ptr<const Analysis> latest_;
   views::TrainingStatus status_;
+  std::vector<Run> runs_;
   bool stop_ = false;
   std::thread worker_;
 };

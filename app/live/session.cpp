@@ -50,6 +50,7 @@ LiveLoopResult runLiveLoop(io::FrameReceiver& receiver, LiveRecognizer& recogniz
       lastArrival = rf.arrival;
       if (rf.frame.type == FrameType::EndOfStream) {
         result.endOfStream = true;
+        if (options.onEndOfStream) options.onEndOfStream();
         finishTouch(rf.arrival);  // the sender's stream ended: so did its touch
         continue;
       }
@@ -99,6 +100,10 @@ LiveSession::LiveSession(std::shared_ptr<const LiveModel> model, const std::stri
       if (!heldBack_) return;
       lastPublish_ = {};
       publish(recognizer, false, status);
+    };
+    loop.onEndOfStream = [&] {
+      ++endsSeen_;
+      framesAtEnd_ = recognizer.estimate().frames;
     };
     try {
       runLiveLoop(
@@ -170,6 +175,8 @@ void LiveSession::publish(const LiveRecognizer& r, bool updated, const std::stri
   s->source = receiver_->describe();
   s->status = status;
   s->decisions = decisions_;
+  s->endOfStreamFrames = endsSeen_;
+  s->ended = e.frames == framesAtEnd_;
   std::function<void()> notify;
   {
     std::lock_guard lock(mutex_);

@@ -2,6 +2,7 @@
 // The receive -> recognise loop shared by `touchaffect live` (on the main thread) and the GUI's
 // Live mode (LiveSession runs it on a worker thread and publishes immutable snapshots).
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -24,6 +25,8 @@ struct LiveLoopOptions {
   // Called after a poll that brought no frame (the stream paused or ended): a caller that
   // throttles its updates publishes what it held back.
   std::function<void()> onIdle;
+  // Called when an end-of-stream frame arrives, before the open touch is decided.
+  std::function<void()> onEndOfStream;
 };
 
 // Latency of each probability update: frame arrival (bytes read) -> probabilities updated.
@@ -88,7 +91,10 @@ class LiveSession {
   std::vector<LiveSnapshot::Decision> decisions_;
   std::vector<float> latencies_;
   std::chrono::steady_clock::time_point lastPublish_{};
-  bool heldBack_ = false;  // frames arrived since the last published snapshot (throttle)
+  bool heldBack_ = false;
+  uint64_t endsSeen_ = 0;              // end-of-stream frames received
+  uint64_t framesAtEnd_ = UINT64_MAX;  // recognised frames when the last one arrived  // frames
+                                       // arrived since the last published snapshot (throttle)
   std::thread worker_;
 };
 

@@ -132,6 +132,11 @@ class EglPlatform final : public Platform {
     return image;
   }
 
+  void windowSize(int& width, int& height) const override {
+    width = width_;
+    height = height_;
+  }
+
   void resize(int width, int height) override {
     if (width == width_ && height == height_) return;
     destroyFramebuffer();

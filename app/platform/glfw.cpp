@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "app/platform/platform.hpp"
 
@@ -39,6 +41,12 @@ class GlfwPlatform final : public Platform {
       throw std::runtime_error("GLFW: cannot open an OpenGL 3.3 window (" + lastGlfwError + ")");
     }
     glfwMakeContextCurrent(window_);
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetDropCallback(window_, [](GLFWwindow* w, int count, const char** paths) {
+      auto* self = static_cast<GlfwPlatform*>(glfwGetWindowUserPointer(w));
+      for (int i = 0; i < count; ++i)
+        self->dropped_.emplace_back(paths[i]);
+    });
     glfwSwapInterval(options.vsync ? 1 : 0);
     float sx = 1, sy = 1;
     glfwGetWindowContentScale(window_, &sx, &sy);
@@ -48,7 +56,7 @@ class GlfwPlatform final : public Platform {
     ImGui::CreateContext();
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = nullptr;  // the layout is computed from the window size every frame
-    io.ConfigFlags |= ImGuiConfigFlags_NavEnableKeyboard;
+    // No keyboard navigation: Space and the arrows are the app's shortcuts (app/gui/shortcuts).
     ImGui_ImplGlfw_InitForOpenGL(window_, true);
     if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
       throw std::runtime_error("ImGui: OpenGL 3 renderer initialisation failed");
@@ -117,11 +125,16 @@ class GlfwPlatform final : public Platform {
   }
 
   void resize(int width, int height) override { glfwSetWindowSize(window_, width, height); }
+  void windowSize(int& width, int& height) const override {
+    glfwGetWindowSize(window_, &width, &height);
+  }
+  std::vector<std::string> takeDroppedPaths() override { return std::exchange(dropped_, {}); }
 
  private:
   PlatformOptions options_;
   GLFWwindow* window_ = nullptr;
   float scale_ = 1;
+  std::vector<std::string> dropped_;  // by the drop callback, during glfwPollEvents
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 // thread that created a Platform may call it (GL and ImGui are single-threaded).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "io/png.hpp"
 
@@ -43,6 +44,10 @@ class Platform {
   virtual io::Image capture() = 0;
   // Headless: changes the framebuffer size (per-view screenshots of other sizes).
   virtual void resize(int width, int height) = 0;
+  // The window's size in screen coordinates (headless: the framebuffer's).
+  virtual void windowSize(int& width, int& height) const = 0;
+  // Paths of the files dropped onto the window since the last call (windowed only).
+  virtual std::vector<std::string> takeDroppedPaths() { return {}; }
 };
 
 // True when a window can be opened (an X11 or Wayland display is set and GLFW initialises).

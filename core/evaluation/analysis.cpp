@@ -27,8 +27,10 @@ void checkCancelled(const Progress* progress) {
 // and a cancel request is forwarded into the stage.
 class StageProgress {
  public:
-  StageProgress(Progress* outer, int64_t planned) : outer_(outer), planned_(planned) {
+  StageProgress(Progress* outer, int64_t planned, int index, int count, const char* name)
+      : outer_(outer), planned_(planned) {
     if (!outer_) return;
+    outer_->beginStage(index, count, name, planned);
     base_ = outer_->done.load();
     watcher_ = std::thread([this] {
       std::unique_lock lock(mutex_);
@@ -48,9 +50,10 @@ class StageProgress {
     watcher_.join();
     // A finished stage counts whole (the engine may train fewer forests than planned, e.g. a
     // participant with fewer samples than folds); a cancelled one keeps what it did.
-    if (std::uncaught_exceptions() == uncaught_)
+    if (std::uncaught_exceptions() == uncaught_) {
       outer_->done.store(base_ + planned_);
-    else
+      outer_->stageDone.store(planned_);
+    } else
       mirror();
   }
   StageProgress(const StageProgress&) = delete;
@@ -60,7 +63,9 @@ class StageProgress {
  private:
   void mirror() {
     if (outer_->cancelled()) stage_.cancelRequested.store(true);
-    outer_->done.store(base_ + std::min(stage_.done.load(), planned_));
+    const int64_t done = std::min(stage_.done.load(), planned_);
+    outer_->done.store(base_ + done);
+    outer_->stageDone.store(done);
   }
 
   Progress* outer_;
@@ -179,6 +184,8 @@ AffectGridResults gridResults(const Analysis& a, const AnalysisOptions& options,
                                            g.losses));
   }
   g.chosen = evaluateDecision(pooled.probabilities, pooled.truth, options.decision, g.losses);
+  g.gridChosen = confusionGrid(rowNormalise(g.chosen.confusion), a.emotions,
+                               "all participants (pooled), the chosen decision rule");
   return g;
 }
 
@@ -186,22 +193,43 @@ AffectGridResults gridResults(const Analysis& a, const AnalysisOptions& options,
 // gesture-only study): a study too small for it cannot be analysed.
 void checkPooledProtocol(const Study& study, const AnalysisOptions& options, const Plan& plan) {
   if (!plan.affect && !plan.gestures) return;
-  CvOptions cv;
-  cv.mode = CvMode::Pooled;
-  cv.folds = options.folds;
+  const CvOptions cv = pooledProtocol(options);
   if (const std::string why = protocolUnavailable(plan.selection.participants, cv); !why.empty())
     throw InputError(study.name, why);
 }
 
+// Forests one pooled recogniser trains under the protocol.
+int64_t pooledForests(const AnalysisOptions& options, const Plan& plan) {
+  switch (options.protocol) {
+    case CvMode::LeaveOneParticipantOut:
+      return plan.participantsWithSamples;
+    case CvMode::HeldOutParticipants:
+      return 1;
+    default:
+      return options.folds;
+  }
+}
+
 }  // namespace
+
+CvOptions pooledProtocol(const AnalysisOptions& options) {
+  CvOptions cv;
+  cv.mode = options.protocol == CvMode::Individual ? CvMode::Pooled : options.protocol;
+  cv.folds = options.folds;
+  cv.seed = options.seed;
+  cv.forest = options.forest;
+  cv.testParticipants = options.testParticipants;
+  return cv;
+}
 
 int64_t plannedTrees(const Study& study, const AnalysisOptions& options) {
   const Plan plan = makePlan(study, options);
   const int64_t perCv = int64_t(options.folds) * options.forest.trees;
+  const int64_t perPooled = pooledForests(options, plan) * options.forest.trees;
   int64_t trees = 0;
-  if (plan.affect) trees += perCv;
+  if (plan.affect) trees += perPooled;
   if (plan.individual) trees += perCv * plan.participantsWithSamples;
-  if (plan.gestures) trees += perCv;
+  if (plan.gestures) trees += perPooled;
   return trees;
 }
 
@@ -239,15 +267,18 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   a.timings.features = since(t);
   checkCancelled(progress);
 
-  CvOptions cv;
-  cv.folds = options.folds;
-  cv.seed = options.seed;
-  cv.forest = options.forest;
+  // Progress in stages: each cross-validation, then the evaluation (losses, decisions, fusion).
+  const int stages = int(plan.affect) + int(plan.individual) + int(plan.gestures) + 1;
+  int stageIndex = 0;
+  const CvOptions pooled = pooledProtocol(options);
+  const int64_t perPooled = pooledForests(options, plan) * options.forest.trees;
+  const bool kFold = pooled.mode == CvMode::Pooled;
+  CvOptions cv = pooled;
   if (plan.affect) {
     t = Clock::now();
-    cv.mode = CvMode::Pooled;
     {
-      StageProgress stage(progress, perCv);
+      StageProgress stage(progress, perPooled, ++stageIndex, stages,
+                          kFold ? "affect, pooled CV" : "affect, by participant");
       a.affectPooled = crossValidate(x, plan.selection.labels, plan.selection.classes,
                                      plan.selection.participants, cv, stage.get());
     }
@@ -258,7 +289,8 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
     t = Clock::now();
     cv.mode = CvMode::Individual;
     {
-      StageProgress stage(progress, perCv * plan.participantsWithSamples);
+      StageProgress stage(progress, perCv * plan.participantsWithSamples, ++stageIndex, stages,
+                          "affect, per-participant CV");
       a.affectIndividual = crossValidate(x, plan.selection.labels, plan.selection.classes,
                                          plan.selection.participants, cv, stage.get());
     }
@@ -267,11 +299,13 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   }
   if (plan.gestures) {
     t = Clock::now();
-    cv.mode = CvMode::Pooled;
-    // Same folds as the affect recogniser, so both distributions of a sample are out-of-fold.
-    if (a.affectPooled) cv.foldOverride = a.affectPooled->fold;
+    cv = pooled;
+    // Same folds as the affect recogniser, so both distributions of a sample are out-of-fold
+    // (the other protocols split by participant, the same for both).
+    if (a.affectPooled && kFold) cv.foldOverride = a.affectPooled->fold;
     {
-      StageProgress stage(progress, perCv);
+      StageProgress stage(progress, perPooled, ++stageIndex, stages,
+                          kFold ? "gestures, pooled CV" : "gestures, by participant");
       a.gesturePooled = crossValidate(x, plan.selection.gestureLabels, study.gestures,
                                       plan.selection.participants, cv, stage.get());
     }
@@ -281,6 +315,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   }
 
   t = Clock::now();
+  if (progress) progress->beginStage(stages, stages, "evaluation", 0);
   if (!a.affectPooled)
     a.gridAbsentReason = plan.affectAbsent;
   else if (!study.emotionsOnAffectGrid)

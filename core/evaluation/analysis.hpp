@@ -9,10 +9,10 @@
 
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/decision.hpp"
-#include "core/features/features.hpp"
-#include "core/forest/forest.hpp"
 #include "core/evaluation/fusion.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/features/features.hpp"
+#include "core/forest/forest.hpp"
 #include "core/progress.hpp"
 #include "core/study.hpp"
 
@@ -31,7 +31,13 @@ struct AnalysisOptions {
   bool individual = true;  // per-participant CV (31 x folds forests)
   bool gestures = true;    // gesture recogniser (needed for fusion)
   int topGestureConfusions = 12;
+  // The protocol of the pooled recognisers (affect and gestures): pooled k-fold (the paper's),
+  // leave-one-participant-out, or train on the others and test on `testParticipants`.
+  CvMode protocol = CvMode::Pooled;
+  std::vector<int> testParticipants;  // HeldOutParticipants: indices into Study::participants
 };
+// The protocol options of the pooled recognisers for `options` (mode, folds, seed, forest).
+CvOptions pooledProtocol(const AnalysisOptions& options);
 
 struct GestureConfusion {
   int truth = -1, decided = -1;  // gesture class indices
@@ -54,6 +60,7 @@ struct AffectGridResults {
   // Argmax and minimum expected loss under each loss, each evaluated under every loss (pooled).
   std::vector<DecisionEvaluation> decisions;
   DecisionEvaluation chosen;  // options.decision
+  ConfusionGrid gridChosen;   // the pooled grid of `chosen`'s decisions (argmax: = gridPooled)
 };
 
 struct Analysis {
