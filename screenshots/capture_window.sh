@@ -14,7 +14,7 @@ for tab in $tabs; do
   # Wait for the analysis (the status line says so), then grab the root window: no window
   # manager, so the app's window is the whole 1280x800 screen.
   xvfb-run -a -s "-screen 0 1280x800x24" sh -c "
-    '$build/touchaffect' gui --trees $trees --tab $tab --quit-after \${TA_QUIT:-40} --verbose &
+    '$build/touchaffect' gui --no-settings --trees $trees --tab $tab --quit-after \${TA_QUIT:-40} --verbose &
     app=\$!
     sleep \${TA_WAIT:-25}
     xwd -root -silent | convert xwd:- '$out/$tab.png'

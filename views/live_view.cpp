@@ -164,40 +164,11 @@ void bars(const char* title, const std::vector<float>& p, const std::vector<std:
   }
 }
 
-}  // namespace
-
-void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* early,
-                    float scale) {
-  if (!snapshot || !snapshot->model) {
-    drawMessage("Live", "No live session. Start one with a model and a listening address.");
-    return;
-  }
-  const LiveSnapshot& s = *snapshot;
+// Column 1: the FSR map of the incoming frame and the recent decisions.
+void drawRecentColumn(const LiveSnapshot& s, const EarlyRecognitionResult* /*early*/, ImVec2 avail,
+                      float colW, float scale) {
   const LiveModel& m = *s.model;
-  const LiveEstimate& e = s.estimate;
-  // Frames recognised; an end-of-stream frame is counted by the stream, not recognised.
-  if (s.ended)
-    ImGui::Text("%s   stream ended after %llu frames (+%llu end-of-stream)", s.status.c_str(),
-                static_cast<unsigned long long>(e.frames),
-                static_cast<unsigned long long>(s.endOfStreamFrames));
-  else
-    ImGui::Text("%s   %llu frames   %s", s.status.c_str(),
-                static_cast<unsigned long long>(e.frames), e.touching ? "TOUCH" : "idle");
-  noteMessage(s.ended ? "stream ended" : s.status);
-  ImGui::SameLine();
-  ImGui::TextColored(toVec4(palette::muted),
-                     "activity %.2f   problems: %llu malformed, %llu truncated, %llu late, %llu "
-                     "missing   latency p50 %.2f ms p99 %.2f ms",
-                     e.activity, static_cast<unsigned long long>(s.stream.malformed),
-                     static_cast<unsigned long long>(s.stream.truncated),
-                     static_cast<unsigned long long>(s.stream.outOfOrder),
-                     static_cast<unsigned long long>(s.stream.missing), s.latencyP50 / 1000,
-                     s.latencyP99 / 1000);
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float colW = (avail.x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3;
   ImDrawList* dl = ImGui::GetWindowDrawList();
-
-  // Column 1: FSR map + recent decisions.
   ImGui::BeginGroup();
   {
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
@@ -217,9 +188,14 @@ void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* 
     }
   }
   ImGui::EndGroup();
-  ImGui::SameLine();
+}
 
-  // Column 2: affect grid + probability history of the touch.
+// Column 2: the affect grid and the probability history of the touch.
+void drawTouchColumn(const LiveSnapshot& s, const EarlyRecognitionResult* /*early*/, ImVec2 avail,
+                     float colW, float scale) {
+  const LiveModel& m = *s.model;
+  const LiveEstimate& e = s.estimate;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
   ImGui::BeginGroup();
   {
     const char* state = !e.valid ? "" : (e.final || s.ended) ? "(final)" : "(updating)";
@@ -260,9 +236,14 @@ void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* 
     ImGui::Dummy(ImVec2(colW, hh));
   }
   ImGui::EndGroup();
-  ImGui::SameLine();
+}
 
-  // Column 3: probability bars + early recognition chart.
+// Column 3: the probability bars and the early-recognition chart.
+void drawProbabilityColumn(const LiveSnapshot& s, const EarlyRecognitionResult* early, ImVec2 avail,
+                           float colW, float scale) {
+  const LiveModel& m = *s.model;
+  const LiveEstimate& e = s.estimate;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
   ImGui::BeginGroup();
   {
     std::vector<std::string> names;
@@ -302,6 +283,44 @@ void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* 
     }
   }
   ImGui::EndGroup();
+}
+
+}  // namespace
+
+void LiveView::draw(const LiveSnapshot* snapshot, const EarlyRecognitionResult* early,
+                    float scale) {
+  if (!snapshot || !snapshot->model) {
+    drawMessage("Live", "No live session. Start one with a model and a listening address.");
+    return;
+  }
+  const LiveSnapshot& s = *snapshot;
+  const LiveEstimate& e = s.estimate;
+  // Frames recognised; an end-of-stream frame is counted by the stream, not recognised.
+  if (s.ended)
+    ImGui::Text("%s   stream ended after %llu frames (+%llu end-of-stream)", s.status.c_str(),
+                static_cast<unsigned long long>(e.frames),
+                static_cast<unsigned long long>(s.endOfStreamFrames));
+  else
+    ImGui::Text("%s   %llu frames   %s", s.status.c_str(),
+                static_cast<unsigned long long>(e.frames), e.touching ? "TOUCH" : "idle");
+  noteMessage(s.ended ? "stream ended" : s.status);
+  ImGui::SameLine();
+  ImGui::TextColored(toVec4(palette::muted),
+                     "activity %.2f   problems: %llu malformed, %llu truncated, %llu late, %llu "
+                     "missing   latency p50 %.2f ms p99 %.2f ms",
+                     e.activity, static_cast<unsigned long long>(s.stream.malformed),
+                     static_cast<unsigned long long>(s.stream.truncated),
+                     static_cast<unsigned long long>(s.stream.outOfOrder),
+                     static_cast<unsigned long long>(s.stream.missing), s.latencyP50 / 1000,
+                     s.latencyP99 / 1000);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float colW = (avail.x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3;
+
+  drawRecentColumn(s, early, avail, colW, scale);
+  ImGui::SameLine();
+  drawTouchColumn(s, early, avail, colW, scale);
+  ImGui::SameLine();
+  drawProbabilityColumn(s, early, avail, colW, scale);
 }
 
 }  // namespace ta::views

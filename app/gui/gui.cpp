@@ -570,12 +570,9 @@ namespace {
 double processCpuSeconds() {
   return double(std::clock()) / CLOCKS_PER_SEC;
 }
-}  // namespace
 
-ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
-  ScreenshotReport report;
-  const auto t0 = Clock::now();
-  const double c0 = processCpuSeconds();
+// The views asked for (every view and the dashboard when none), each checked; the output folder.
+std::vector<std::string> checkedViewNames(const ScreenshotOptions& options) {
   std::vector<std::string> names = options.views;
   if (names.empty()) {
     names = viewNames();
@@ -591,6 +588,105 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   std::filesystem::create_directories(options.outDir, ec);
   if (!std::filesystem::is_directory(options.outDir))
     throw std::runtime_error("cannot create the output directory " + options.outDir);
+  return names;
+}
+
+// The analysis, or the reason it failed (the views render it, then the command fails with it).
+struct Trained {
+  std::shared_ptr<const Analysis> analysis;
+  std::string error;
+  std::exception_ptr failure;
+};
+Trained trainForScreenshots(const Study& study, const ScreenshotOptions& options) {
+  Trained t;
+  try {
+    Progress progress;
+    if (!options.quiet)
+      std::cerr << "training " << plannedTrees(study, options.analysis) << " trees...\n";
+    t.analysis = std::make_shared<const Analysis>(analyzeStudy(study, options.analysis, &progress));
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    t.error = e.what();
+    t.failure = std::current_exception();
+  }
+  return t;
+}
+
+// What the views show: a trial the forest got right, of a clear touch (the first correctly
+// classified one), at the best alpha.
+RenderRequest screenshotRequest(const ScreenshotOptions& options,
+                                const std::shared_ptr<const Study>& study, const Trained& trained,
+                                const std::vector<std::string>& names) {
+  RenderRequest rr;
+  rr.study = study;
+  rr.analysis = trained.analysis;
+  rr.analysisError = trained.error;
+  rr.width = options.width;
+  rr.height = options.height;
+  rr.scale = options.scale;
+  rr.views = names;
+  const Analysis* analysis = trained.analysis.get();
+  if (analysis && analysis->affectPooled) {
+    const CvResult& cv = *analysis->affectPooled;
+    for (size_t k = 0; k < cv.truth.size(); ++k)
+      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size()) {
+        rr.trial = analysis->sampleTrial[k];
+        break;
+      }
+  }
+  if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+  return rr;
+}
+
+// The Live view: the virtual robot replays touches of a held-out participant through a live
+// model, ending mid-touch on the trial the FSR map shows.
+LiveInputs liveForScreenshots(const Study& study, const ScreenshotOptions& options,
+                              const Analysis* analysis, int trial,
+                              const std::vector<std::string>& names) {
+  LiveInputs live;
+  if (options.liveTrees <= 0 || std::find(names.begin(), names.end(), "live") == names.end())
+    return live;
+  LiveDemoOptions lo;
+  lo.trees = options.liveTrees;
+  lo.earlyTrees = options.liveTrees;
+  lo.earlyFolds = options.earlyFolds;
+  lo.lastTrial = trial;
+  lo.seed = options.analysis.forest.seed;
+  if (analysis && analysis->trialFeatures && options.analysis.features.sameFeaturesAs({}))
+    lo.features = analysis->trialFeatures;  // the live demo's features are the defaults
+  try {
+    if (!options.quiet) std::cerr << "live view: training a live model and replaying touches...\n";
+    LiveDemo demo = makeLiveDemo(study, lo);
+    live = {demo.snapshot, demo.early};
+    if (!demo.snapshot && !options.quiet)
+      std::cerr << "touchaffect: no live demo: " << demo.why << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
+  }
+  return live;
+}
+
+// zlib's compression is most of a PNG's time and each image is independent: on every core.
+std::vector<std::string> writeScreenshots(const ScreenshotOptions& options,
+                                          const std::vector<std::string>& names,
+                                          const std::vector<io::Image>& images) {
+  std::vector<std::string> files;
+  for (const std::string& name : names)
+    files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
+  ThreadPool(options.analysis.forest.threads)
+      .parallelFor(int64_t(images.size()),
+                   [&](int64_t i, int) { io::writePng(files[size_t(i)], images[size_t(i)]); });
+  return files;
+}
+
+}  // namespace
+
+ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
+  ScreenshotReport report;
+  const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
+  const std::vector<std::string> names = checkedViewNames(options);
 
   // The renderer starts at once, on its own thread: loading Mesa and LLVM and creating the EGL
   // context (one core, ~0.2 s) overlap the study, and the views render while the live demo
@@ -623,84 +719,26 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   rethrowRendererFailure();
 
   const auto t1 = Clock::now();
-  std::shared_ptr<const Analysis> analysis;
-  std::string error;
-  std::exception_ptr failure;  // rethrown once the views have shown it
-  try {
-    Progress progress;
-    if (!options.quiet)
-      std::cerr << "training " << plannedTrees(*study, options.analysis) << " trees...\n";
-    analysis = std::make_shared<const Analysis>(analyzeStudy(*study, options.analysis, &progress));
-  } catch (const Cancelled&) {
-    throw;
-  } catch (const std::exception& e) {
-    // Render anyway: the views show the reason; then the command fails with it.
-    error = e.what();
-    failure = std::current_exception();
-  }
+  const Trained trained = trainForScreenshots(*study, options);
   report.trainSeconds = secondsSince(t1);
   const double c2 = processCpuSeconds();
   rethrowRendererFailure();
 
-  RenderRequest rr;
-  rr.study = study;
-  rr.analysis = analysis;
-  rr.analysisError = error;
-  rr.width = options.width;
-  rr.height = options.height;
-  rr.scale = options.scale;
-  rr.views = names;
-  // Show a trial the forest got right, of a clear touch: the first correctly classified one.
-  if (analysis && analysis->affectPooled) {
-    const CvResult& cv = *analysis->affectPooled;
-    for (size_t k = 0; k < cv.truth.size(); ++k)
-      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size()) {
-        rr.trial = analysis->sampleTrial[k];
-        break;
-      }
-  }
-  if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+  RenderRequest rr = screenshotRequest(options, study, trained, names);
   rr.liveLater = liveInputs.get_future().share();
   const int liveTrial = rr.trial;
   renderInputs.set_value(std::move(rr));
 
-  // The Live view: the virtual robot replays touches of a held-out participant through a live
-  // model, ending mid-touch on the trial the FSR map shows. The other views render meanwhile.
+  // The other views render while the live demo computes.
   const auto tl = Clock::now();
-  LiveInputs live;
-  if (options.liveTrees > 0 && std::find(names.begin(), names.end(), "live") != names.end()) {
-    LiveDemoOptions lo;
-    lo.trees = options.liveTrees;
-    lo.earlyTrees = options.liveTrees;
-    lo.earlyFolds = options.earlyFolds;
-    lo.lastTrial = liveTrial;
-    lo.seed = options.analysis.forest.seed;
-    if (analysis && analysis->trialFeatures && options.analysis.features.sameFeaturesAs({}))
-      lo.features = analysis->trialFeatures;  // the live demo's features are the defaults
-    try {
-      if (!options.quiet)
-        std::cerr << "live view: training a live model and replaying touches...\n";
-      LiveDemo demo = makeLiveDemo(*study, lo);
-      live = {demo.snapshot, demo.early};
-      if (!demo.snapshot && !options.quiet)
-        std::cerr << "touchaffect: no live demo: " << demo.why << "\n";
-    } catch (const std::exception& e) {
-      std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
-    }
-  }
-  liveInputs.set_value(std::move(live));
+  liveInputs.set_value(
+      liveForScreenshots(*study, options, trained.analysis.get(), liveTrial, names));
   report.liveSeconds = secondsSince(tl);
 
-  std::vector<io::Image> images = rendering.get();
+  const std::vector<io::Image> images = rendering.get();
   report.renderSeconds = renderStats.renderSeconds;
   report.rendererStartSeconds = platformSeconds;
-  for (const std::string& name : names)
-    report.files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
-  // zlib's compression is most of a PNG's time and each image is independent: on every core.
-  ThreadPool(options.analysis.forest.threads)
-      .parallelFor(int64_t(images.size()), [&](int64_t i, int) {
-        io::writePng(report.files[size_t(i)], images[size_t(i)]);
-      });
+  report.files = writeScreenshots(options, names, images);
   report.totalSeconds = secondsSince(t0);
   if (!options.quiet) {
     const double c3 = processCpuSeconds();
@@ -709,7 +747,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
                  "demo+rendering+PNG %.2f s, total %.2f s\n",
                  c1 - c0, c2 - c1, c3 - c2, c3 - c0);
   }
-  if (failure) std::rethrow_exception(failure);
+  if (trained.failure) std::rethrow_exception(trained.failure);
   return report;
 }
 

@@ -3,10 +3,41 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <sstream>
 
+#include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
 
 namespace ta::app {
+
+namespace {
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+}  // namespace
+
+std::string saveSession(const views::LiveSnapshot& s, const std::string& path) {
+  std::ostringstream csv;
+  csv << "touch,seconds,emotion,gesture,probability\n";
+  for (const auto& d : s.decisions) {
+    const std::string emotion =
+        d.emotion >= 0 && s.model ? s.model->emotions[size_t(d.emotion)].name : "";
+    const std::string gesture =
+        d.gesture >= 0 && s.model ? s.model->gestures[size_t(d.gesture)] : "";
+    csv << d.touch << ',' << d.seconds << ',' << csvField(emotion) << ',' << csvField(gesture)
+        << ',' << d.probability << '\n';
+  }
+  try {
+    io::writeFileAtomically(path, csv.str());
+    return "saved " + std::to_string(s.decisions.size()) + " decisions to " + path;
+  } catch (const std::exception& e) {
+    return std::string("could not save the session: ") + e.what();
+  }
+}
 
 LivePanel::LivePanel() = default;
 LivePanel::~LivePanel() {
@@ -110,6 +141,10 @@ void LivePanel::draw(const std::shared_ptr<const Study>& study, float scale) {
     ImGui::EndDisabled();
   } else if (ImGui::Button("Stop")) {
     stop();
+  }
+  if (stopped_ && !session_) {
+    ImGui::SameLine();
+    if (ImGui::Button("Save session")) message_ = saveSession(*stopped_, "touchaffect-live.csv");
   }
   if (!message_.empty()) {
     ImGui::SameLine();

@@ -12,6 +12,10 @@
 
 namespace ta::app {
 
+// Writes a session's decisions (touch, seconds, emotion, gesture, probability) as CSV,
+// atomically; returns the message the panel shows.
+std::string saveSession(const views::LiveSnapshot& session, const std::string& path);
+
 class LivePanel {
  public:
   LivePanel();
