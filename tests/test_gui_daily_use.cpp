@@ -4,8 +4,10 @@
 // decision rule, the Live view's end of stream, a gesture-only study, frame pacing, the settings
 // file, and the interactive layout at the window sizes of docs/app.md.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include "app/gui/settings.hpp"
 #include "core/error.hpp"
 #include "gui_fixture.hpp"
+#include "io/atomic_file.hpp"
 #include "views/chart.hpp"
 #include "views/glossary.hpp"
 #include "views/training_view.hpp"
@@ -206,13 +209,9 @@ TEST(GuiDailyUse, AnEndedStreamIsFinalNotUpdating) {
   s.ended = true;
   s.endOfStreamFrames = 1;
   s.status = "listening on udp://127.0.0.1:9750";
-  views::clearMessagesShown();
-  auto platform = app::createHeadlessPlatform(app::screenshotPlatformOptions(1280, 800, 1));
-  platform->beginFrame(0);
-  ImGui::Begin("live");
-  views::LiveView().draw(&s, nullptr, 1);
-  ImGui::End();
-  platform->endFrame();
+  Headless h;
+  h.app->setLive(std::make_shared<const views::LiveSnapshot>(s), nullptr);
+  h.draw("live");
   const auto m = views::messagesShown();
   EXPECT_TRUE(contains(m, "(final)"));
   EXPECT_FALSE(contains(m, "(updating)"));
