@@ -1,10 +1,6 @@
 #include "app/gui/trainer.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
+#include <system_error>
 
 #include "core/error.hpp"
 
@@ -12,7 +8,12 @@ namespace ta::app {
 
 Trainer::Trainer(std::shared_ptr<const Study> study, std::function<void()> onChange)
     : study_(std::move(study)), onChange_(std::move(onChange)) {
-  worker_ = std::thread([this] { run(); });
+  try {
+    worker_ = std::thread([this] { run(); });
+  } catch (const std::system_error& e) {  // e.g. EAGAIN: the process may start no more threads
+    throw std::runtime_error(std::string("cannot start the background trainer's thread: ") +
+                             e.what());
+  }
 }
 
 Trainer::~Trainer() {
@@ -81,13 +82,11 @@ bool Trainer::waitIdle(std::chrono::milliseconds timeout) const {
 }
 
 void Trainer::run() {
-  // Train only on CPU time the UI does not want, so frames keep their rate on 2 cores: Linux's
-  // SCHED_IDLE (per thread, inherited by the threads the forest starts from here), which a
-  // nice +10 thread was not (it still took a share of the CPU from llvmpipe's rasteriser
-  // threads, p95 frames over 16 ms while training). Where SCHED_IDLE is refused: nice +10.
-  sched_param idle{};
-  if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle) != 0)
-    setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 10);
+  // The trainer runs at the process's own priority, as the headless commands do: the window's
+  // frames are paced (app/gui/frame_pacer.hpp), so the UI and the software rasteriser take a
+  // small share of the cores and a GUI retrain costs about what the same work costs headless.
+  // (At SCHED_IDLE it would get only the CPU time no other process wants: on a shared, loaded
+  // machine a retrain then takes more than twice the headless time.)
   std::unique_lock lock(mutex_);
   while (true) {
     cv_.wait(lock, [&] { return stop_ || pending_.has_value(); });
