@@ -31,9 +31,13 @@ gui() {
   local size=$1
   shift
   local quit=$(python3 -c "print(round(4 + 4 * $h, 1))")
-  XDG_CONFIG_HOME="$out/config" xvfb-run -a -s "-screen 0 1920x1080x24" \
-    "$bin" gui "$out/study.h5" --trees "$trees" --preview-trees 0 --size "$size" --verbose \
-    --no-settings --quit-after "$quit" "$@" 2>"$out/gui.log" >/dev/null || true
+  # A fresh Xvfb sometimes refuses its first client ("Failed to open display"): retried.
+  for attempt in 1 2 3; do
+    XDG_CONFIG_HOME="$out/config" xvfb-run -a -s "-screen 0 1920x1080x24" \
+      "$bin" gui "$out/study.h5" --trees "$trees" --preview-trees 0 --size "$size" --verbose \
+      --no-settings --quit-after "$quit" "$@" 2>"$out/gui.log" >/dev/null || true
+    grep -q "cannot open the window" "$out/gui.log" || break
+  done
   python3 - "$out/gui.log" <<'PY'
 import re, sys
 text = open(sys.argv[1]).read()

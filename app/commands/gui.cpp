@@ -49,10 +49,18 @@ std::unique_ptr<Platform> openWindow(const GuiCommandOptions& options, const Gui
   po.width = s.width;
   po.height = s.height;
   po.scale = options.scale;
-  try {
-    return createWindowedPlatform(po);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("cannot open the window: ") + e.what());
+  // A display that answered a moment ago can refuse the next connection (a fresh or loaded X
+  // server): a few attempts before giving up, then the error names the display's failure.
+  for (int attempt = 1;; ++attempt) {
+    try {
+      return createWindowedPlatform(po);
+    } catch (const std::exception& e) {
+      if (attempt < 4) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(250 * attempt));
+        continue;
+      }
+      throw std::runtime_error(std::string("cannot open the window: ") + e.what());
+    }
   }
 }
 
