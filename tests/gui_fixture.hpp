@@ -186,6 +186,7 @@ inline Analysis fixtureAnalysis(const Study& s) {
   g.nearMissIndividual = nearMissAnalysis(g.individual);
   g.gridIndividual = confusionGrid(ind, a.emotions, "individual");
   g.chosen = evaluateDecision(a.affectPooled->probabilities, truth, {}, g.losses);
+  g.gridChosen = g.gridPooled;
   a.grid = std::move(g);
   a.priors = surveyPriors(s);
   a.fusion = buildFusionCache(a.affectPooled->probabilities, a.gesturePooled->probabilities, truth,

@@ -48,12 +48,6 @@ constexpr ImGuiWindowFlags kFixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_N
                                     ImGuiWindowFlags_NoBringToFrontOnFocus |
                                     ImGuiWindowFlags_NoBackground;
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
-}
-
 }  // namespace
 
 const std::vector<std::string>& viewNames() {
@@ -70,6 +64,7 @@ App::App(Platform& platform, std::shared_ptr<const Study> study, std::string stu
          const AnalysisOptions& initial)
     : platform_(platform), study_(std::move(study)), studyError_(std::move(studyError)) {
   ui_.options = initial;
+  ui_.lossKey = initial.decision.lossKey;
   views::applyStyle(platform_.scale());
   try {
     heatmap_ = std::make_unique<views::HeatmapRenderer>();
@@ -125,6 +120,7 @@ void App::pollLoading() {
       AnalysisOptions preview = ui_.options;
       preview.forest.trees = previewTrees_;
       afterPreview_ = ui_.options;
+      previewGeneration_ = trainer_->status().generation + 1;
       trainer_->request(preview);
     } else {
       trainer_->request(ui_.options);
@@ -194,6 +190,8 @@ void App::applyCommands() {
             quit_ = true;
           } else if constexpr (std::is_same_v<T, views::SelectTabCommand>) {
             selectTab_ = c.tab;
+          } else if constexpr (std::is_same_v<T, views::SelectLossCommand>) {
+            ui_.lossKey = c.key;
           }
         },
         command);
@@ -245,6 +243,10 @@ bool App::frame(const std::string& only) {
   ctx.heatmap = heatmap_.get();
   ctx.scale = platform_.scale();
   ctx.screenshot = platform_.headless();
+  ctx.preview = ctx.analysis && previewGeneration_ > 0 &&
+                ctx.training.generation == previewGeneration_ &&
+                ctx.analysis->options.forest.trees < ui_.options.forest.trees;
+  ctx.stale = training_.stale();
 
   if (loading_.valid())
     drawLoading(ctx);
@@ -278,30 +280,63 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
   }
 }
 
+std::string App::statusLine(const views::ViewContext& ctx) const {
+  const views::TrainingStatus& st = ctx.training;
+  char buf[256];
+  std::string shown;
+  if (ctx.analysis) {
+    std::snprintf(buf, sizeof buf, "%s  -  %s%d trees, %d-fold CV%s",
+                  ctx.analysis->studyName.c_str(), ctx.preview ? "preview: " : "",
+                  ctx.analysis->options.forest.trees, ctx.analysis->options.folds,
+                  ctx.stale ? " (stale: settings changed, Retrain)" : "");
+    shown = buf;
+  }
+  if (st.running) {
+    std::snprintf(buf, sizeof buf, "Training %.0f%%, stage %d/%d: %s", 100 * st.fraction,
+                  st.stageIndex, st.stageCount, st.stage.empty() ? "starting" : st.stage.c_str());
+    return shown.empty() ? buf : std::string(buf) + "   |   on screen: " + shown;
+  }
+  if (st.cancelled)
+    return "Training cancelled" + (shown.empty() ? "" : "   |   on screen: " + shown);
+  if (!shown.empty()) return shown;
+  return ctx.study ? "no results yet" : "no study";
+}
+
+// One line: what is on screen and what runs (clipped where the window is narrow), then the
+// Open and Keys buttons and the frame time at the right.
 void App::drawStatusBar(const views::ViewContext& ctx) {
-  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
-  if (ctx.training.running)
-    ImGui::Text("Training %.0f%%  (%lld / %lld trees)", 100 * ctx.training.fraction,
-                static_cast<long long>(ctx.training.treesDone),
-                static_cast<long long>(ctx.training.treesTotal));
-  else if (ctx.analysis)
-    ImGui::Text("%s  -  %d trees, %d-fold CV", ctx.analysis->studyName.c_str(),
-                ctx.analysis->options.forest.trees, ctx.analysis->options.folds);
-  else
-    ImGui::TextUnformatted(ctx.study ? "no results yet" : "no study");
-  ImGui::SameLine(ImGui::GetWindowWidth() - 260 * ctx.scale);
+  char frameText[64];
   // The time a frame takes to draw (not ImGui's frame rate: an idle window sleeps between
   // events, which would read as a low rate).
-  if (frameMs_.empty()) {
-    ImGui::Text("TouchAffect %s", TOUCHAFFECT_VERSION);
-  } else {
-    const size_t n = std::min<size_t>(30, frameMs_.size());
-    double sum = 0;
-    for (size_t i = frameMs_.size() - n; i < frameMs_.size(); ++i)
-      sum += frameMs_[i];
-    ImGui::Text("TouchAffect %s  -  frame %.1f ms", TOUCHAFFECT_VERSION, sum / double(n));
-  }
+  if (const double ms = pacer_.recentMeanMs(30); ms > 0)
+    std::snprintf(frameText, sizeof frameText, "frame %.1f ms", ms);
+  else
+    std::snprintf(frameText, sizeof frameText, "TouchAffect %s", TOUCHAFFECT_VERSION);
+  const ImGuiStyle& style = ImGui::GetStyle();
+  auto buttonWidth = [&](const char* label) {
+    return ImGui::CalcTextSize(label).x + 2 * style.FramePadding.x + style.ItemSpacing.x;
+  };
+  const char* kOpen = "Open study (Ctrl+O)";
+  const char* kKeys = "Keys (F1)";
+  const float right =
+      buttonWidth(kOpen) + buttonWidth(kKeys) + ImGui::CalcTextSize(frameText).x + 8 * ctx.scale;
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  const float leftWidth = std::max(0.0f, ImGui::GetContentRegionAvail().x - right);
+  std::string left = statusLine(ctx);
+  if (!notice_.empty()) left += "   |   " + notice_;
+  ImGui::PushClipRect(p, ImVec2(p.x + leftWidth, p.y + ImGui::GetFrameHeight()), true);
+  ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  ImGui::TextUnformatted(left.c_str());
   ImGui::PopStyleColor();
+  ImGui::PopClipRect();
+  if (ImGui::IsItemHovered() && ImGui::CalcTextSize(left.c_str()).x > leftWidth)
+    ImGui::SetTooltip("%s", left.c_str());
+  ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - right);
+  if (ImGui::SmallButton(kOpen)) openDialog_ = true;
+  ImGui::SameLine();
+  if (ImGui::SmallButton(kKeys)) helpOpen_ = !helpOpen_;
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s", frameText);
 }
 
 void App::drawInteractive(const views::ViewContext& ctx) {
@@ -309,10 +344,12 @@ void App::drawInteractive(const views::ViewContext& ctx) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(display);
   ImGui::Begin("TouchAffect", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  hoveredView_ = {};
   const float status = ImGui::GetFrameHeightWithSpacing();
   const float sidebar = std::min(340 * ctx.scale, display.x * 0.3f);
   const float h = ImGui::GetContentRegionAvail().y - status;
   ImGui::BeginChild("sidebar", ImVec2(sidebar, h), true);
+  noteViewWindow("training");
   drawView(ctx, "training");
   ImGui::EndChild();
   ImGui::SameLine();
@@ -324,19 +361,23 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     };
     for (int i = 0; i < 4; ++i) {
       if (ImGui::BeginTabItem(kViews[i].title, nullptr, flags(kViews[i].name))) {
+        currentTab_ = kViews[i].name;
         ImGui::BeginChild(kViews[i].name, ImVec2(0, 0), true);
+        noteViewWindow(kViews[i].name);
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
         ImGui::EndTabItem();
       }
     }
     if (ImGui::BeginTabItem("All views", nullptr, flags("all"))) {
+      currentTab_ = "all";
       const ImVec2 avail = ImGui::GetContentRegionAvail();
       const float spacing = ImGui::GetStyle().ItemSpacing.x;
       const float w = (avail.x - spacing) / 2, hh = (avail.y - spacing) / 2;
       for (int i = 0; i < 4; ++i) {
         if (i % 2) ImGui::SameLine();
         ImGui::BeginChild(kViews[i].name, ImVec2(w, hh), true);
+        noteViewWindow(kViews[i].name);
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
       }
@@ -356,7 +397,9 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     }
     // Live mode (docs/live.md): stream frames in, recognise while the touch happens.
     if (ImGui::BeginTabItem("Live", nullptr, flags("live"))) {
+      currentTab_ = "live";
       ImGui::BeginChild("live", ImVec2(0, 0), true);
+      noteViewWindow("live");
       drawView(ctx, "live");
       ImGui::EndChild();
       ImGui::EndTabItem();
@@ -374,6 +417,7 @@ void App::drawInteractive(const views::ViewContext& ctx) {
   ImGui::EndChild();
   drawStatusBar(ctx);
   ImGui::End();
+  drawOverlays(ctx);
 }
 
 void App::drawDashboard(const views::ViewContext& ctx) {
@@ -425,38 +469,46 @@ void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
   ImGui::End();
 }
 
+Activity App::activity() const {
+  if (loading_.valid()) return Activity::Loading;
+  if (ui_.playback.playing || live_.streaming()) return Activity::Playing;
+  if ((trainer_ && trainer_->busy()) || live_.busy()) return Activity::Training;
+  return Activity::Idle;
+}
+
+void App::requestStop() {
+  stopRequested_ = true;
+  platform_.wake();
+}
+
 void App::runLoop() {
   lastFrame_ = Clock::now();
-  frameMs_.clear();
-  trainingFrameMs_.clear();
-  while (true) {
-    // Idle: sleep until an event (input, a command, the trainer) arrives; busy: poll.
-    const bool animating =
-        ui_.playback.playing || loading_.valid() || (trainer_ && trainer_->busy());
-    if (!platform_.beginFrame(animating ? 0.0 : 0.25)) break;
+  pacer_ = FramePacer();
+  while (!stopRequested_ && !(stopFlag_ && *stopFlag_)) {
+    const double wait = pacer_.beforeFrame(activity());
+    const auto waitStart = Clock::now();
+    if (!platform_.beginFrame(wait)) break;
+    pacer_.afterWait(secondsSince(waitStart), wait);
     const auto start = Clock::now();
-    const bool training = trainer_ && trainer_->busy();
+    const Activity doing = activity();
     const bool keep = frame();
     platform_.endFrame();
-    const double ms = 1000 * secondsSince(start);
-    frameMs_.push_back(ms);
-    if (training) trainingFrameMs_.push_back(ms);
+    pacer_.record(doing, 1000 * secondsSince(start));
+    saveFigureIfRequested();
     if (!keep) break;
   }
 }
 
 App::FrameStats App::frameStats() const {
   FrameStats s;
-  s.frames = int(frameMs_.size());
-  for (double v : frameMs_)
-    s.meanMs += v, s.maxMs = std::max(s.maxMs, v);
-  if (s.frames) s.meanMs /= s.frames;
-  s.p95Ms = percentile(frameMs_, 0.95);
-  s.framesWhileTraining = int(trainingFrameMs_.size());
-  for (double v : trainingFrameMs_)
-    s.meanMsWhileTraining += v;
-  if (s.framesWhileTraining) s.meanMsWhileTraining /= s.framesWhileTraining;
-  s.p95MsWhileTraining = percentile(trainingFrameMs_, 0.95);
+  const FramePacer::Stats all = pacer_.stats(), training = pacer_.stats(Activity::Training);
+  s.frames = all.frames;
+  s.meanMs = all.meanMs;
+  s.maxMs = all.maxMs;
+  s.p95Ms = all.p95Ms;
+  s.framesWhileTraining = training.frames;
+  s.meanMsWhileTraining = training.meanMs;
+  s.p95MsWhileTraining = training.p95Ms;
   return s;
 }
 
@@ -540,12 +592,9 @@ namespace {
 double processCpuSeconds() {
   return double(std::clock()) / CLOCKS_PER_SEC;
 }
-}  // namespace
 
-ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
-  ScreenshotReport report;
-  const auto t0 = Clock::now();
-  const double c0 = processCpuSeconds();
+// The views asked for (every view and the dashboard when none), each checked; the output folder.
+std::vector<std::string> checkedViewNames(const ScreenshotOptions& options) {
   std::vector<std::string> names = options.views;
   if (names.empty()) {
     names = viewNames();
@@ -561,6 +610,105 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   std::filesystem::create_directories(options.outDir, ec);
   if (!std::filesystem::is_directory(options.outDir))
     throw std::runtime_error("cannot create the output directory " + options.outDir);
+  return names;
+}
+
+// The analysis, or the reason it failed (the views render it, then the command fails with it).
+struct Trained {
+  std::shared_ptr<const Analysis> analysis;
+  std::string error;
+  std::exception_ptr failure;
+};
+Trained trainForScreenshots(const Study& study, const ScreenshotOptions& options) {
+  Trained t;
+  try {
+    Progress progress;
+    if (!options.quiet)
+      std::cerr << "training " << plannedTrees(study, options.analysis) << " trees...\n";
+    t.analysis = std::make_shared<const Analysis>(analyzeStudy(study, options.analysis, &progress));
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    t.error = e.what();
+    t.failure = std::current_exception();
+  }
+  return t;
+}
+
+// What the views show: a trial the forest got right, of a clear touch (the first correctly
+// classified one), at the best alpha.
+RenderRequest screenshotRequest(const ScreenshotOptions& options,
+                                const std::shared_ptr<const Study>& study, const Trained& trained,
+                                const std::vector<std::string>& names) {
+  RenderRequest rr;
+  rr.study = study;
+  rr.analysis = trained.analysis;
+  rr.analysisError = trained.error;
+  rr.width = options.width;
+  rr.height = options.height;
+  rr.scale = options.scale;
+  rr.views = names;
+  const Analysis* analysis = trained.analysis.get();
+  if (analysis && analysis->affectPooled) {
+    const CvResult& cv = *analysis->affectPooled;
+    for (size_t k = 0; k < cv.truth.size(); ++k)
+      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size()) {
+        rr.trial = analysis->sampleTrial[k];
+        break;
+      }
+  }
+  if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+  return rr;
+}
+
+// The Live view: the virtual robot replays touches of a held-out participant through a live
+// model, ending mid-touch on the trial the FSR map shows.
+LiveInputs liveForScreenshots(const Study& study, const ScreenshotOptions& options,
+                              const Analysis* analysis, int trial,
+                              const std::vector<std::string>& names) {
+  LiveInputs live;
+  if (options.liveTrees <= 0 || std::find(names.begin(), names.end(), "live") == names.end())
+    return live;
+  LiveDemoOptions lo;
+  lo.trees = options.liveTrees;
+  lo.earlyTrees = options.liveTrees;
+  lo.earlyFolds = options.earlyFolds;
+  lo.lastTrial = trial;
+  lo.seed = options.analysis.forest.seed;
+  if (analysis && analysis->trialFeatures && options.analysis.features.sameFeaturesAs({}))
+    lo.features = analysis->trialFeatures;  // the live demo's features are the defaults
+  try {
+    if (!options.quiet) std::cerr << "live view: training a live model and replaying touches...\n";
+    LiveDemo demo = makeLiveDemo(study, lo);
+    live = {demo.snapshot, demo.early};
+    if (!demo.snapshot && !options.quiet)
+      std::cerr << "touchaffect: no live demo: " << demo.why << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
+  }
+  return live;
+}
+
+// zlib's compression is most of a PNG's time and each image is independent: on every core.
+std::vector<std::string> writeScreenshots(const ScreenshotOptions& options,
+                                          const std::vector<std::string>& names,
+                                          const std::vector<io::Image>& images) {
+  std::vector<std::string> files;
+  for (const std::string& name : names)
+    files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
+  ThreadPool(options.analysis.forest.threads)
+      .parallelFor(int64_t(images.size()),
+                   [&](int64_t i, int) { io::writePng(files[size_t(i)], images[size_t(i)]); });
+  return files;
+}
+
+}  // namespace
+
+ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
+  ScreenshotReport report;
+  const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
+  const std::vector<std::string> names = checkedViewNames(options);
 
   // The renderer starts at once, on its own thread: loading Mesa and LLVM and creating the EGL
   // context (one core, ~0.2 s) overlap the study, and the views render while the live demo
@@ -593,84 +741,26 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   rethrowRendererFailure();
 
   const auto t1 = Clock::now();
-  std::shared_ptr<const Analysis> analysis;
-  std::string error;
-  std::exception_ptr failure;  // rethrown once the views have shown it
-  try {
-    Progress progress;
-    if (!options.quiet)
-      std::cerr << "training " << plannedTrees(*study, options.analysis) << " trees...\n";
-    analysis = std::make_shared<const Analysis>(analyzeStudy(*study, options.analysis, &progress));
-  } catch (const Cancelled&) {
-    throw;
-  } catch (const std::exception& e) {
-    // Render anyway: the views show the reason; then the command fails with it.
-    error = e.what();
-    failure = std::current_exception();
-  }
+  const Trained trained = trainForScreenshots(*study, options);
   report.trainSeconds = secondsSince(t1);
   const double c2 = processCpuSeconds();
   rethrowRendererFailure();
 
-  RenderRequest rr;
-  rr.study = study;
-  rr.analysis = analysis;
-  rr.analysisError = error;
-  rr.width = options.width;
-  rr.height = options.height;
-  rr.scale = options.scale;
-  rr.views = names;
-  // Show a trial the forest got right, of a clear touch: the first correctly classified one.
-  if (analysis && analysis->affectPooled) {
-    const CvResult& cv = *analysis->affectPooled;
-    for (size_t k = 0; k < cv.truth.size(); ++k)
-      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size()) {
-        rr.trial = analysis->sampleTrial[k];
-        break;
-      }
-  }
-  if (analysis && analysis->sweep) rr.alpha = analysis->sweep->bestAlphaRecogniser;
+  RenderRequest rr = screenshotRequest(options, study, trained, names);
   rr.liveLater = liveInputs.get_future().share();
   const int liveTrial = rr.trial;
   renderInputs.set_value(std::move(rr));
 
-  // The Live view: the virtual robot replays touches of a held-out participant through a live
-  // model, ending mid-touch on the trial the FSR map shows. The other views render meanwhile.
+  // The other views render while the live demo computes.
   const auto tl = Clock::now();
-  LiveInputs live;
-  if (options.liveTrees > 0 && std::find(names.begin(), names.end(), "live") != names.end()) {
-    LiveDemoOptions lo;
-    lo.trees = options.liveTrees;
-    lo.earlyTrees = options.liveTrees;
-    lo.earlyFolds = options.earlyFolds;
-    lo.lastTrial = liveTrial;
-    lo.seed = options.analysis.forest.seed;
-    if (analysis && analysis->trialFeatures && options.analysis.features.sameFeaturesAs({}))
-      lo.features = analysis->trialFeatures;  // the live demo's features are the defaults
-    try {
-      if (!options.quiet)
-        std::cerr << "live view: training a live model and replaying touches...\n";
-      LiveDemo demo = makeLiveDemo(*study, lo);
-      live = {demo.snapshot, demo.early};
-      if (!demo.snapshot && !options.quiet)
-        std::cerr << "touchaffect: no live demo: " << demo.why << "\n";
-    } catch (const std::exception& e) {
-      std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
-    }
-  }
-  liveInputs.set_value(std::move(live));
+  liveInputs.set_value(
+      liveForScreenshots(*study, options, trained.analysis.get(), liveTrial, names));
   report.liveSeconds = secondsSince(tl);
 
-  std::vector<io::Image> images = rendering.get();
+  const std::vector<io::Image> images = rendering.get();
   report.renderSeconds = renderStats.renderSeconds;
   report.rendererStartSeconds = platformSeconds;
-  for (const std::string& name : names)
-    report.files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
-  // zlib's compression is most of a PNG's time and each image is independent: on every core.
-  ThreadPool(options.analysis.forest.threads)
-      .parallelFor(int64_t(images.size()), [&](int64_t i, int) {
-        io::writePng(report.files[size_t(i)], images[size_t(i)]);
-      });
+  report.files = writeScreenshots(options, names, images);
   report.totalSeconds = secondsSince(t0);
   if (!options.quiet) {
     const double c3 = processCpuSeconds();
@@ -679,7 +769,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
                  "demo+rendering+PNG %.2f s, total %.2f s\n",
                  c1 - c0, c2 - c1, c3 - c2, c3 - c0);
   }
-  if (failure) std::rethrow_exception(failure);
+  if (trained.failure) std::rethrow_exception(trained.failure);
   return report;
 }
 

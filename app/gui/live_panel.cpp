@@ -3,10 +3,41 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <sstream>
 
+#include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
 
 namespace ta::app {
+
+namespace {
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+}  // namespace
+
+std::string saveSession(const views::LiveSnapshot& s, const std::string& path) {
+  std::ostringstream csv;
+  csv << "touch,seconds,emotion,gesture,probability\n";
+  for (const auto& d : s.decisions) {
+    const std::string emotion =
+        d.emotion >= 0 && s.model ? s.model->emotions[size_t(d.emotion)].name : "";
+    const std::string gesture =
+        d.gesture >= 0 && s.model ? s.model->gestures[size_t(d.gesture)] : "";
+    csv << d.touch << ',' << d.seconds << ',' << csvField(emotion) << ',' << csvField(gesture)
+        << ',' << d.probability << '\n';
+  }
+  try {
+    io::writeFileAtomically(path, csv.str());
+    return "saved " + std::to_string(s.decisions.size()) + " decisions to " + path;
+  } catch (const std::exception& e) {
+    return std::string("could not save the session: ") + e.what();
+  }
+}
 
 LivePanel::LivePanel() = default;
 LivePanel::~LivePanel() {
@@ -17,14 +48,24 @@ void LivePanel::start(std::shared_ptr<const LiveModel> model, const std::string&
   stop();
   model_ = std::move(model);
   session_ = std::make_unique<LiveSession>(model_, address);
+  stopped_.reset();
 }
 
 void LivePanel::stop() {
-  session_.reset();
+  if (!session_) return;
+  session_->stop();
+  auto last = session_->snapshot();
+  session_.reset();  // joins the worker: no snapshot follows
+  if (last) {
+    auto review = std::make_shared<views::LiveSnapshot>(*last);
+    review->status = "stopped; the session stays on screen for review";
+    review->ended = true;
+    stopped_ = std::move(review);
+  }
 }
 
 std::shared_ptr<const views::LiveSnapshot> LivePanel::snapshot() const {
-  return session_ ? session_->snapshot() : nullptr;
+  return session_ ? session_->snapshot() : stopped_;
 }
 
 void LivePanel::poll() {
@@ -40,6 +81,7 @@ void LivePanel::poll() {
   if (earlyJob_.valid() && earlyJob_.wait_for(0s) == std::future_status::ready) {
     try {
       early_ = earlyJob_.get();
+      message_ = "early recognition measured: the chart is on the right";
     } catch (const std::exception& e) {
       message_ = std::string("early recognition failed: ") + e.what();
     }
@@ -99,6 +141,10 @@ void LivePanel::draw(const std::shared_ptr<const Study>& study, float scale) {
     ImGui::EndDisabled();
   } else if (ImGui::Button("Stop")) {
     stop();
+  }
+  if (stopped_ && !session_) {
+    ImGui::SameLine();
+    if (ImGui::Button("Save session")) message_ = saveSession(*stopped_, "touchaffect-live.csv");
   }
   if (!message_.empty()) {
     ImGui::SameLine();

@@ -33,7 +33,13 @@ struct AnalysisOptions {
   bool gestures = true;    // gesture recogniser (needed for fusion)
   int topGestureConfusions = 12;
   SignificanceOptions significance;  // intervals, permutation tests, seeds (docs/report.md)
+  // The protocol of the pooled recognisers (affect and gestures): pooled k-fold (the paper's),
+  // leave-one-participant-out, or train on the others and test on `testParticipants`.
+  CvMode protocol = CvMode::Pooled;
+  std::vector<int> testParticipants;  // HeldOutParticipants: indices into Study::participants
 };
+// The protocol options of the pooled recognisers for `options` (mode, folds, seed, forest).
+CvOptions pooledProtocol(const AnalysisOptions& options);
 
 struct GestureConfusion {
   int truth = -1, decided = -1;  // gesture class indices
@@ -56,6 +62,7 @@ struct AffectGridResults {
   // Argmax and minimum expected loss under each loss, each evaluated under every loss (pooled).
   std::vector<DecisionEvaluation> decisions;
   DecisionEvaluation chosen;  // options.decision
+  ConfusionGrid gridChosen;   // the pooled grid of `chosen`'s decisions (argmax: = gridPooled)
 };
 
 struct Analysis {
