@@ -40,12 +40,19 @@ find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+# The learners beside the forest (core/learners/): XGBoost's C API and libsvm, in memory only.
+find_path(XGBOOST_INCLUDE_DIR xgboost/c_api.h REQUIRED)
+find_library(XGBOOST_LIBRARY xgboost REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
 
 # core: the engine. Plain C++ and Eigen; no GL, no ImGui, no file formats beyond its own.
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(core STATIC ${CORE_SOURCES})
 target_include_directories(core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(core PUBLIC Eigen3::Eigen Threads::Threads)
+target_include_directories(core SYSTEM PRIVATE ${XGBOOST_INCLUDE_DIR} ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(core PRIVATE ${XGBOOST_LIBRARY} ${LIBSVM_LIBRARY})
 target_compile_options(core PRIVATE ${TOUCHAFFECT_WARNINGS})
 target_compile_definitions(core PUBLIC TOUCHAFFECT_VERSION="${PROJECT_VERSION}")
 

@@ -170,6 +170,7 @@ json analysisJson(const Analysis& a) {
       {"emotions", emotionsJson(a.emotions)},
       {"gestures", a.gestureLabels},
       {"features", a.featureNames}};
+  if (!o.learner.isForest()) j["options"]["learner"] = learnerName(o.learner.kind);
   auto reason = [](const std::string& r) { return r.empty() ? json(nullptr) : json(r); };
   j["affect"] = {
       {"pooled", a.affectPooled ? cvJson(*a.affectPooled, false) : json(nullptr)},

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libhdf5-dev zlib1g-dev libpng-dev
   libimgui-dev libstb-dev libglfw3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libopengl-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+  libxgboost-dev libsvm-dev
   fonts-dejavu-core xvfb xauth
 )
 if [[ "${1:-}" == "--bench" ]]; then

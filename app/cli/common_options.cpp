@@ -120,6 +120,24 @@ CLI::Option* addThreadsOption(CLI::App& sub, int& threads) {
       ->capture_default_str();
 }
 
+CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner) {
+  std::vector<std::string> names;
+  for (LearnerKind kind : allLearners())
+    names.push_back(learnerName(kind));
+  return sub
+      .add_option("--learner", learner,
+                  "Learner: " + learnerNameList() +
+                      " (hyper-parameters of the others chosen by inner CV on each training fold)")
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
+}
+
+LearnerChoice learnerChoice(const std::string& learner) {
+  LearnerChoice choice;
+  if (const auto kind = parseLearner(learner)) choice.kind = *kind;
+  return choice;
+}
+
 void addStreamPlayOptions(CLI::App& sub, StreamPlayOptions& play) {
   sub.add_option("--speed", play.speed,
                  "Stream speed: 1 = real time, 10 = ten times faster, 0 = as fast as possible")

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/live/stream_player.hpp"
+#include "core/learners/learner.hpp"
 #include "core/simulator/simulator.hpp"
 #include "core/study.hpp"
 
@@ -32,6 +33,10 @@ CLI::Option* addMtryOption(CLI::App& sub, int& mtry);
 CLI::Option* addFoldsOption(CLI::App& sub, int& folds);
 CLI::Option* addSeedOption(CLI::App& sub, uint64_t& seed);
 CLI::Option* addThreadsOption(CLI::App& sub, int& threads);
+// --learner forest|xgboost|svm|logistic|knn (docs/learners.md); another name is a usage error.
+CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner);
+// The choice a valid --learner names (hyper-parameters tuned inside each training fold).
+LearnerChoice learnerChoice(const std::string& learner);
 
 // The virtual robot's pace: --speed and --count (`stream`, `simulate --stream`).
 void addStreamPlayOptions(CLI::App& sub, StreamPlayOptions& play);

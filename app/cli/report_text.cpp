@@ -300,6 +300,8 @@ std::string renderAnalysis(const Analysis& a, const ReportTextOptions& options) 
           a.options.forest.mtry > 0 ? std::to_string(a.options.forest.mtry).c_str() : "sqrt(p)",
           a.options.folds, (unsigned long long)a.options.seed,
           (unsigned long long)a.options.forest.seed);
+  if (!a.options.learner.isForest())
+    out += "learner: " + a.options.learner.describe(a.options.forest) + "\n";
   if (a.affectPooled) {
     out += accuracySection(a);
   } else {

@@ -3,6 +3,8 @@
 // progress bar on stderr. Hidden: `--features-csv FILE [--fold-col COL]` runs on a feature table
 // (the one `touchaffect features` writes, or make_synth.py's) with its stored folds, for
 // bench/compare_peers.sh.
+#include "core/evaluation/cv.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,7 +15,6 @@
 #include "app/cli/common_options.hpp"
 #include "app/cli/progress_bar.hpp"
 #include "app/cli/study_source.hpp"
-#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
 #include "core/features/features.hpp"
 #include "core/isa.hpp"
@@ -42,6 +43,8 @@ struct CvArgs {
   bool quiet = false;
   std::string featuresCsv;
   std::string foldCol;
+  std::string learner = "forest";
+  bool noTune = false;
 };
 
 struct Problem {
@@ -172,6 +175,8 @@ void run(const CvArgs& a) {
   o.forest.threads = a.threads;
   o.forest.maxDepth = a.maxDepth;
   o.forest.minNodeSize = a.minNodeSize;
+  o.learner = learnerChoice(a.learner);
+  o.learner.tune = !a.noTune;
   if (const std::string why = protocolUnavailable(p.participants, o, p.participantIds);
       !why.empty())
     throw InputError(p.source, why);
@@ -194,6 +199,10 @@ void run(const CvArgs& a) {
     j["mtry"] = a.mtry;
     j["folds"] = a.folds;
     j["seed"] = a.seed;
+    if (!o.learner.isForest()) {
+      j["learner"] = a.learner;
+      j["chosen_parameters"] = r.chosenParameters;
+    }
     j["accuracy"] = io::number(r.accuracy);
     j["pooled_accuracy"] = io::number(r.pooledAccuracy);
     j["labels"] = p.classes;
@@ -217,8 +226,10 @@ void run(const CvArgs& a) {
     return;
   }
   const char* modeName = o.mode == CvMode::HeldOutParticipants ? "held-out" : a.mode.c_str();
-  std::printf("%s: %s, %s, %zu samples, %d features, %d trees\n", p.source.c_str(), a.label.c_str(),
-              modeName, p.labels.size(), int(p.x.cols()), a.trees);
+  std::printf("%s: %s, %s, %zu samples, %d features, %s\n", p.source.c_str(), a.label.c_str(),
+              modeName, p.labels.size(), int(p.x.cols()),
+              o.learner.isForest() ? (std::to_string(a.trees) + " trees").c_str()
+                                   : o.learner.describe(o.forest).c_str());
   std::printf("accuracy %.4f", r.accuracy);
   if (o.mode == CvMode::Individual)
     std::printf(" (mean over participants; pooled %.4f)", r.pooledAccuracy);
@@ -260,6 +271,9 @@ CommandRegistration cvReg{
        addFoldsOption(sub, a->folds);
        addSeedOption(sub, a->seed);
        addThreadsOption(sub, a->threads);
+       addLearnerOption(sub, a->learner);
+       sub.add_flag("--no-tune", a->noTune,
+                    "The learner's default hyper-parameters (scikit-learn's defaults) untuned");
        sub.add_option("--max-depth", a->maxDepth, "Tree depth limit (0 = grow to purity)")
            ->transform(integerIn(0, kMaxTreeDepth));
        sub.add_option("--min-node-size", a->minNodeSize, "Nodes this small become leaves")

@@ -3,6 +3,8 @@
 //      leave-one-participant-out inside the training participants; one final test on P1, P2, P9;
 //  (b) leave-one-participant-out over all 10 participants; (c) pooled stratified 10-fold CV;
 // with the paper's pipeline as is beside ours, and the published challenge numbers.
+#include "io/haart.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,10 +19,9 @@
 #include "app/cli/output_check.hpp"
 #include "app/cli/progress_bar.hpp"
 #include "core/error.hpp"
-#include "core/isa.hpp"
 #include "core/evaluation/model_selection.hpp"
+#include "core/isa.hpp"
 #include "io/atomic_file.hpp"
-#include "io/haart.hpp"
 #include "io/open_study.hpp"
 
 namespace ta::app {
@@ -37,6 +38,7 @@ struct HaartCommandOptions {
   std::vector<std::string> sets;
   std::vector<double> windows, mtry;
   std::vector<int> trees;
+  std::vector<std::string> learners;  // extra candidates: "svm", "forest+xgboost", ...
 };
 
 constexpr double kMaxWindowSeconds = 3600;
@@ -66,6 +68,31 @@ FeatureSet parseSet(const std::string& s) {
   if (s == "grid") return FeatureSet::Grid;
   if (s == "paper+grid" || s == "both") return FeatureSet::PaperAndGrid;
   throw InputError("--sets", "unknown feature set '" + s + "'; expected paper, grid or paper+grid");
+}
+
+// One --learners entry: a learner (every point of its tuning grid becomes a candidate) or an
+// ensemble "a+b+..." of learners at their default hyper-parameters.
+std::vector<ModelSelectionOptions::Extra> parseLearnerCandidates(const std::string& s) {
+  std::vector<LearnerKind> members;
+  std::stringstream ss(s);
+  std::string name;
+  while (std::getline(ss, name, '+')) {
+    const auto kind = parseLearner(name);
+    if (!kind)
+      throw InputError("--learners", "unknown learner '" + name + "' in '" + s + "'; expected " +
+                                         learnerNameList() + ", or several joined by +");
+    members.push_back(*kind);
+  }
+  if (members.empty()) throw InputError("--learners", "empty learner name");
+  std::vector<ModelSelectionOptions::Extra> out;
+  if (members.size() == 1 && members[0] == LearnerKind::Forest) return out;  // the grid has them
+  if (members.size() == 1) {
+    for (const HyperParameters& h : tuningGrid(members[0]))
+      out.push_back({members, h});
+  } else {
+    out.push_back({members, HyperParameters{}});
+  }
+  return out;
 }
 
 std::string defaultDir() {
@@ -207,6 +234,9 @@ void run(const HaartCommandOptions& a) {
   if (!a.windows.empty()) sel.windowSeconds = a.windows;
   if (!a.trees.empty()) sel.trees = a.trees;
   if (!a.mtry.empty()) sel.mtryFactors = a.mtry;
+  for (const std::string& l : a.learners)
+    for (const auto& extra : parseLearnerCandidates(l))
+      sel.extras.push_back(extra);
 
   FeatureCache cache(study);
   Progress selProgress;
@@ -351,6 +381,9 @@ CommandRegistration reg{
            ->transform(integerIn(1, kMaxTrees));
        sub.add_option("--mtry", o->mtry, "Candidate mtry factors (x sqrt(p))")
            ->transform(numberIn(kMinMtryFactor, kMaxMtryFactor));
+       sub.add_option("--learners", o->learners,
+                      "Candidate learners beside the forests: " + learnerNameList() +
+                          " (each over its tuning grid), or an ensemble such as forest+svm");
        sub.callback([o] { run(*o); });
      },
      60}};

@@ -16,8 +16,8 @@
 #include "app/cli/output_check.hpp"
 #include "app/cli/report_text.hpp"
 #include "app/cli/study_source.hpp"
-#include "core/evaluation/analysis.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/analysis.hpp"
 #include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
 #include "io/open_study.hpp"
@@ -43,6 +43,7 @@ struct ReportOptions {
   std::string priorScaling = "shift";
   bool noIndividual = false;
   bool quiet = false;
+  std::string learner = "forest";
 };
 
 // Progress on stderr: a redrawn line on a terminal, a line per 10% otherwise (logs stay short).
@@ -77,6 +78,7 @@ void runReport(const ReportOptions& o) {
   a.forest.mtry = o.mtry;
   a.forest.seed = o.seed;
   a.forest.threads = o.threads;
+  a.learner = learnerChoice(o.learner);
   a.features.threads = o.threads;
   a.folds = o.folds;
   a.seed = o.seed;
@@ -139,6 +141,7 @@ CommandRegistration reg{
        addStudyArgument(sub, o->study);
        addTreesOption(sub, o->trees);
        addMtryOption(sub, o->mtry);
+       addLearnerOption(sub, o->learner);
        addFoldsOption(sub, o->folds);
        addSeedOption(sub, o->seed);
        addThreadsOption(sub, o->threads);

@@ -243,6 +243,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   cv.folds = options.folds;
   cv.seed = options.seed;
   cv.forest = options.forest;
+  cv.learner = options.learner;
   if (plan.affect) {
     t = Clock::now();
     cv.mode = CvMode::Pooled;

@@ -9,17 +9,18 @@
 
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/decision.hpp"
-#include "core/features/features.hpp"
-#include "core/forest/forest.hpp"
 #include "core/evaluation/fusion.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/features/features.hpp"
+#include "core/forest/forest.hpp"
 #include "core/progress.hpp"
 #include "core/study.hpp"
 
 namespace ta {
 
 struct AnalysisOptions {
-  ForestOptions forest;  // trees, mtry, seed, threads for every forest trained
+  ForestOptions forest;   // trees, mtry, seed, threads for every forest trained
+  LearnerChoice learner;  // the forest by default; any learner of core/learners/
   int folds = 10;
   uint64_t seed = 1;  // fold assignment seed
   FeatureOptions features;

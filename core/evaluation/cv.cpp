@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/evaluation/learner_cv.hpp"
 #include "core/random.hpp"
 #include "core/thread_pool.hpp"
 
@@ -433,7 +434,14 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
 
   const std::set<int> people(participants.begin(), participants.end());
   const SplitPlan plan = planSplits(n, labels, participants, people, options);
-  growSplitForests(x, labels, c, plan, options, progress, result);
+  if (options.learner.isForest()) {
+    growSplitForests(x, labels, c, plan, options, progress, result);
+  } else {
+    std::vector<detail::LearnerSplit> splits;
+    for (const Split& s : plan.splits)
+      splits.push_back({&s.train, &s.test, s.fold});
+    detail::fitSplitLearners(x, labels, c, participants, splits, options, progress, result);
+  }
 
   scorePooled(labels, c, result);
   const std::vector<Eigen::MatrixXd> perParticipant =

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/forest/forest.hpp"
+#include "core/learners/learner.hpp"
 
 namespace ta {
 
@@ -16,6 +17,7 @@ struct CvOptions {
   int folds = 10;
   uint64_t seed = 1;  // fold assignment seed; the forest seed is forest.seed
   ForestOptions forest;
+  LearnerChoice learner;  // the forest by default; the others run through learner_cv
   // Explicit fold per sample (e.g. emotion-stratified folds reused for the gesture recogniser
   // so fusion sees out-of-fold distributions from the same folds). Empty = stratify on labels.
   std::vector<int> foldOverride;
@@ -38,6 +40,7 @@ struct CvResult {
   std::vector<double> participantAccuracy;    // individual and LOPO: per participant (NaN if none)
   std::vector<double> precision, recall, f1;  // per class, from `confusion`
   double seconds = 0;
+  std::vector<std::string> chosenParameters;  // learners other than the forest: per split
 };
 
 // Stratified k-fold: each stratum's samples shuffled (seeded) and dealt round-robin to folds.

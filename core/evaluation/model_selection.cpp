@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
-#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/cv.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ta {
 namespace {
@@ -27,6 +29,21 @@ double effectiveHop(const PipelineConfig& c) {
   return c.hopSeconds > 0 ? c.hopSeconds : c.windowSeconds / 2;
 }
 
+// Runs fold(i, threads) for i in [0, n): a forest-only pipeline one fold after another, each on
+// all the threads (the forest parallelises inside and its result does not depend on them); other
+// learners' folds in parallel, each on one thread.
+void forEachFold(const PipelineConfig& c, int64_t n, int threads,
+                 const std::function<void(int64_t, int)>& fold) {
+  const bool forestOnly = c.learners.size() == 1 && c.learners[0] == LearnerKind::Forest;
+  if (forestOnly) {
+    for (int64_t i = 0; i < n; ++i)
+      fold(i, threads);
+    return;
+  }
+  ThreadPool pool(ThreadPool::resolveThreads(threads));
+  pool.parallelFor(n, [&](int64_t i, int) { fold(i, 1); });
+}
+
 }  // namespace
 
 int PipelineConfig::mtryFor(int featureCount) const {
@@ -41,7 +58,19 @@ std::string PipelineConfig::describe() const {
     s << windowSeconds << " s windows (" << effectiveHop(*this) << " s hop), ";
   else
     s << "whole trials, ";
-  s << trees << " trees, mtry " << mtryFactor << " x sqrt(p)";
+  const bool forestOnly = learners.size() == 1 && learners[0] == LearnerKind::Forest;
+  if (forestOnly) {
+    s << trees << " trees, mtry " << mtryFactor << " x sqrt(p)";
+    return s.str();
+  }
+  for (size_t i = 0; i < learners.size(); ++i) {
+    s << (i ? " + " : "") << learnerName(learners[i]);
+    const std::string p = learners[i] == LearnerKind::Forest
+                              ? std::to_string(trees) + " trees, mtry " +
+                                    std::to_string(mtryFactor).substr(0, 3) + " x sqrt(p)"
+                              : params.describe(learners[i]);
+    s << " (" << p << ")";
+  }
   return s.str();
 }
 
@@ -135,10 +164,21 @@ Eigen::MatrixXf trainAndPredict(const WindowedFeatures& features, const std::vec
   fo.mtry = config.mtryFor(p);
   fo.seed = seed;
   fo.threads = threads;
-  Forest forest;
-  forest.train(xTrain, rowLabels, classCount, fo, progress);
-  const Eigen::MatrixXf windowProb =
-      testRows.empty() ? Eigen::MatrixXf(0, classCount) : forest.predictProbabilities(xTest);
+  Eigen::MatrixXf windowProb = Eigen::MatrixXf::Zero(xTest.rows(), classCount);
+  for (LearnerKind kind : config.learners) {
+    if (kind == LearnerKind::Forest) {
+      Forest forest;
+      forest.train(xTrain, rowLabels, classCount, fo, progress);
+      if (!testRows.empty()) windowProb += forest.predictProbabilities(xTest);
+    } else {
+      // One thread: the same result for any thread count (the folds run in parallel instead).
+      auto learner = makeLearner(kind, config.params, fo, seed, 1);
+      learner->fit(xTrain, rowLabels, classCount);
+      if (!testRows.empty()) windowProb += learner->predictProbabilities(xTest);
+      if (progress) progress->advance(config.trees);
+    }
+  }
+  if (config.learners.size() > 1) windowProb /= float(config.learners.size());
 
   Eigen::MatrixXf out = Eigen::MatrixXf::Zero(Eigen::Index(testTrials.size()), classCount);
   size_t row = 0;
@@ -174,32 +214,49 @@ ModelSelection selectModel(const Study& study, const std::vector<int>& labels, i
           c.mtryFactor = m;
           result.candidates.push_back({c, 0, {}});
         }
+  for (FeatureSet set : options.featureSets)
+    for (double w : options.windowSeconds)
+      for (const ModelSelectionOptions::Extra& extra : options.extras) {
+        PipelineConfig c;
+        c.features = set;
+        c.windowSeconds = w;
+        c.trees = options.trees.empty() ? 300 : options.trees.front();
+        c.mtryFactor = options.mtryFactors.empty() ? 1.0 : options.mtryFactors.back();
+        c.learners = extra.learners;
+        c.params = extra.params;
+        result.candidates.push_back({c, 0, {}});
+      }
   if (progress) {
     int64_t total = 0;
     for (const auto& c : result.candidates)
-      total += int64_t(c.config.trees) * participants.size();
+      total += int64_t(c.config.trees) * int64_t(c.config.learners.size()) *
+               int64_t(participants.size());
     progress->addTotal(total);
   }
   for (CandidateScore& cand : result.candidates) {
     const WindowedFeatures& f = cache.get(cand.config);
-    int correct = 0, tested = 0;
-    for (int held : participants) {
-      if (progress && progress->cancelled()) throw Cancelled();
-      std::vector<int> inTrain, inTest;
+    std::vector<std::vector<int>> inTrain(participants.size()), inTest(participants.size());
+    for (size_t k = 0; k < participants.size(); ++k)
       for (int t : trainTrials)
-        (study.trials[size_t(t)].participant == held ? inTest : inTrain).push_back(t);
-      const Eigen::MatrixXf prob =
-          trainAndPredict(f, labels, classCount, inTrain, inTest, cand.config, options.seed,
-                          options.threads, progress);
+        (study.trials[size_t(t)].participant == participants[k] ? inTest : inTrain)[k].push_back(t);
+    std::vector<Eigen::MatrixXf> prob(participants.size());
+    forEachFold(cand.config, int64_t(participants.size()), options.threads, [&](int64_t k, int th) {
+      if (progress && progress->cancelled()) throw Cancelled();
+      prob[size_t(k)] = trainAndPredict(f, labels, classCount, inTrain[size_t(k)],
+                                        inTest[size_t(k)], cand.config, options.seed, th, progress);
+    });
+    int correct = 0, tested = 0;
+    for (size_t k = 0; k < participants.size(); ++k) {
       int ok = 0;
-      for (size_t i = 0; i < inTest.size(); ++i) {
+      for (size_t i = 0; i < inTest[k].size(); ++i) {
         Eigen::Index best;
-        prob.row(Eigen::Index(i)).maxCoeff(&best);
-        ok += int(best) == labels[size_t(inTest[i])];
+        prob[k].row(Eigen::Index(i)).maxCoeff(&best);
+        ok += int(best) == labels[size_t(inTest[k][i])];
       }
       correct += ok;
-      tested += int(inTest.size());
-      cand.participantAccuracy.push_back(inTest.empty() ? NAN : double(ok) / double(inTest.size()));
+      tested += int(inTest[k].size());
+      cand.participantAccuracy.push_back(inTest[k].empty() ? NAN
+                                                           : double(ok) / double(inTest[k].size()));
     }
     cand.accuracy = tested ? double(correct) / tested : 0;
     if (result.bestIndex < 0 ||
@@ -260,7 +317,7 @@ Evaluation evaluateHeldOut(const Study& study, const std::vector<int>& labels,
   }
   if (test.empty())
     throw std::invalid_argument("evaluateHeldOut: no trials of the test participants");
-  if (progress) progress->addTotal(config.trees);
+  if (progress) progress->addTotal(int64_t(config.trees) * int64_t(config.learners.size()));
   const Eigen::MatrixXf prob = trainAndPredict(cache.get(config), labels, int(classes.size()),
                                                train, test, config, seed, threads, progress);
   Evaluation e = summarizeEvaluation(study, classes, labels, test, prob);
@@ -278,18 +335,24 @@ Evaluation evaluateLopo(const Study& study, const std::vector<int>& labels,
   std::vector<int> order;
   Eigen::MatrixXf all =
       Eigen::MatrixXf::Zero(Eigen::Index(study.trials.size()), Eigen::Index(classes.size()));
-  if (progress) progress->addTotal(int64_t(config.trees) * int64_t(study.participants.size()));
-  for (int p = 0; p < int(study.participants.size()); ++p) {
-    std::vector<int> train, test;
-    for (size_t i = 0; i < study.trials.size(); ++i)
-      (study.trials[i].participant == p ? test : train).push_back(int(i));
-    if (test.empty() || train.empty()) continue;
-    const Eigen::MatrixXf prob = trainAndPredict(f, labels, int(classes.size()), train, test,
-                                                 config, seed, threads, progress);
-    for (size_t i = 0; i < test.size(); ++i)
-      all.row(test[i]) = prob.row(Eigen::Index(i));
-    order.insert(order.end(), test.begin(), test.end());
-  }
+  if (progress)
+    progress->addTotal(int64_t(config.trees) * int64_t(config.learners.size()) *
+                       int64_t(study.participants.size()));
+  const size_t people = study.participants.size();
+  std::vector<std::vector<int>> train(people), test(people);
+  for (size_t i = 0; i < study.trials.size(); ++i)
+    for (size_t p = 0; p < people; ++p)
+      (study.trials[i].participant == int(p) ? test : train)[p].push_back(int(i));
+  forEachFold(config, int64_t(people), threads, [&](int64_t p, int th) {
+    if (test[size_t(p)].empty() || train[size_t(p)].empty()) return;
+    const Eigen::MatrixXf prob = trainAndPredict(f, labels, int(classes.size()), train[size_t(p)],
+                                                 test[size_t(p)], config, seed, th, progress);
+    for (size_t i = 0; i < test[size_t(p)].size(); ++i)
+      all.row(test[size_t(p)][i]) = prob.row(Eigen::Index(i));
+  });
+  for (size_t p = 0; p < people; ++p)
+    if (!test[p].empty() && !train[p].empty())
+      order.insert(order.end(), test[p].begin(), test[p].end());
   std::sort(order.begin(), order.end());
   Eigen::MatrixXf prob(Eigen::Index(order.size()), all.cols());
   for (size_t i = 0; i < order.size(); ++i)
@@ -310,17 +373,19 @@ Evaluation evaluatePooled(const Study& study, const std::vector<int>& labels,
   const std::vector<int> fold = stratifiedFolds(labels, folds, seed);
   Eigen::MatrixXf prob =
       Eigen::MatrixXf::Zero(Eigen::Index(study.trials.size()), Eigen::Index(classes.size()));
-  if (progress) progress->addTotal(int64_t(config.trees) * folds);
-  for (int k = 0; k < folds; ++k) {
-    std::vector<int> train, test;
-    for (size_t i = 0; i < study.trials.size(); ++i)
-      (fold[i] == k ? test : train).push_back(int(i));
-    if (test.empty() || train.empty()) continue;
-    const Eigen::MatrixXf p = trainAndPredict(f, labels, int(classes.size()), train, test, config,
-                                              seed, threads, progress);
-    for (size_t i = 0; i < test.size(); ++i)
-      prob.row(test[i]) = p.row(Eigen::Index(i));
-  }
+  if (progress) progress->addTotal(int64_t(config.trees) * int64_t(config.learners.size()) * folds);
+  const size_t foldCount = static_cast<size_t>(folds);
+  std::vector<std::vector<int>> train(foldCount), test(foldCount);
+  for (size_t i = 0; i < study.trials.size(); ++i)
+    for (int k = 0; k < folds; ++k)
+      (fold[i] == k ? test : train)[size_t(k)].push_back(int(i));
+  forEachFold(config, folds, threads, [&](int64_t k, int th) {
+    if (test[size_t(k)].empty() || train[size_t(k)].empty()) return;
+    const Eigen::MatrixXf p = trainAndPredict(f, labels, int(classes.size()), train[size_t(k)],
+                                              test[size_t(k)], config, seed, th, progress);
+    for (size_t i = 0; i < test[size_t(k)].size(); ++i)
+      prob.row(test[size_t(k)][i]) = p.row(Eigen::Index(i));
+  });
   std::vector<int> all(study.trials.size());
   for (size_t i = 0; i < all.size(); ++i)
     all[i] = int(i);

@@ -15,6 +15,7 @@
 
 #include "core/features/features.hpp"
 #include "core/forest/forest.hpp"
+#include "core/learners/learner.hpp"
 #include "core/progress.hpp"
 #include "core/study.hpp"
 
@@ -25,7 +26,11 @@ struct PipelineConfig {
   double windowSeconds = 0;  // 0 = one feature row per whole trial
   double hopSeconds = 0;     // window step; 0 = half the window
   int trees = 300;
-  double mtryFactor = 1.0;       // mtry = round(mtryFactor * sqrt(p)), clamped to 1..p
+  double mtryFactor = 1.0;  // mtry = round(mtryFactor * sqrt(p)), clamped to 1..p
+  // The learner(s): one, or several whose probabilities are averaged (an ensemble). The forest
+  // uses trees and mtryFactor; the others their params (no inner tuning: the candidates are).
+  std::vector<LearnerKind> learners = {LearnerKind::Forest};
+  HyperParameters params;
   std::string describe() const;  // e.g. "grid, 2 s windows (1 s hop), 300 trees, mtry 12"
   int mtryFor(int featureCount) const;
 };
@@ -66,6 +71,13 @@ struct ModelSelectionOptions {
   std::vector<double> windowSeconds = {0.0, 2.0};
   std::vector<int> trees = {300};
   std::vector<double> mtryFactors = {1.0, 2.0};
+  // Candidates beside the forests (each with the feature sets and windows above): one learner
+  // with fixed hyper-parameters, or an ensemble (docs/learners.md).
+  struct Extra {
+    std::vector<LearnerKind> learners;
+    HyperParameters params;
+  };
+  std::vector<Extra> extras;
   uint64_t seed = 1;
   int threads = 0;
 };

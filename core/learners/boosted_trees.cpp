@@ -1,0 +1,107 @@
+#include "core/learners/boosted_trees.hpp"
+
+#include <xgboost/c_api.h>
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "core/thread_pool.hpp"
+
+namespace ta {
+namespace {
+
+void check(int rc, const char* what) {
+  if (rc != 0) throw std::runtime_error(std::string("xgboost: ") + what + ": " + XGBGetLastError());
+}
+
+// An XGBoost DMatrix over a row-major float matrix (copied by XGBoost).
+class DMatrix {
+ public:
+  explicit DMatrix(const FeatureMatrix& x) {
+    check(XGDMatrixCreateFromMat(x.data(), bst_ulong(x.rows()), bst_ulong(x.cols()),
+                                 std::numeric_limits<float>::quiet_NaN(), &handle_),
+          "XGDMatrixCreateFromMat");
+  }
+  ~DMatrix() { XGDMatrixFree(handle_); }
+  DMatrix(const DMatrix&) = delete;
+  DMatrix& operator=(const DMatrix&) = delete;
+  DMatrixHandle get() const { return handle_; }
+
+ private:
+  DMatrixHandle handle_ = nullptr;
+};
+
+class BoostedTrees final : public Learner {
+ public:
+  BoostedTrees(const HyperParameters& params, uint64_t seed, int threads)
+      : params_(params), seed_(seed), threads_(ThreadPool::resolveThreads(threads)) {}
+  ~BoostedTrees() override {
+    if (booster_) XGBoosterFree(booster_);
+  }
+
+  void fit(const FeatureMatrix& x, const std::vector<int>& labels, int classCount) override {
+    if (int64_t(labels.size()) != x.rows() || classCount < 1)
+      throw std::invalid_argument("xgboost: labels do not match the rows");
+    classes_ = classCount;
+    const DMatrix train(x);
+    std::vector<float> y(labels.begin(), labels.end());
+    check(XGDMatrixSetFloatInfo(train.get(), "label", y.data(), bst_ulong(y.size())), "labels");
+    if (booster_) XGBoosterFree(booster_);
+    booster_ = nullptr;
+    DMatrixHandle handles[] = {train.get()};
+    check(XGBoosterCreate(handles, 1, &booster_), "XGBoosterCreate");
+    set("verbosity", "0");
+    set("objective", "multi:softprob");
+    set("num_class", std::to_string(std::max(2, classCount)));
+    set("tree_method", "hist");
+    set("max_depth", std::to_string(params_.depth));
+    set("eta", std::to_string(params_.eta));
+    set("subsample", std::to_string(params_.subsample));
+    set("colsample_bytree", std::to_string(params_.colsample));
+    set("seed", std::to_string(seed_ & 0x7fffffff));
+    set("nthread", std::to_string(threads_));
+    for (int round = 0; round < params_.rounds; ++round)
+      check(XGBoosterUpdateOneIter(booster_, round, train.get()), "XGBoosterUpdateOneIter");
+  }
+
+  Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const override {
+    if (!booster_) throw std::logic_error("xgboost: predict before fit");
+    Eigen::MatrixXf out(x.rows(), classes_);
+    if (x.rows() == 0) return out;
+    const DMatrix test(x);
+    bst_ulong length = 0;
+    const float* result = nullptr;
+    check(XGBoosterPredict(booster_, test.get(), 0, 0, 0, &length, &result), "XGBoosterPredict");
+    const int stride = std::max(2, classes_);
+    if (length != bst_ulong(x.rows()) * bst_ulong(stride))
+      throw std::runtime_error("xgboost: unexpected prediction size");
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      for (int k = 0; k < classes_; ++k)
+        out(i, k) = result[i * stride + k];
+      const float s = out.row(i).sum();
+      if (s > 0) out.row(i) /= s;
+    }
+    return out;
+  }
+
+ private:
+  void set(const char* name, const std::string& value) {
+    check(XGBoosterSetParam(booster_, name, value.c_str()), name);
+  }
+
+  HyperParameters params_;
+  uint64_t seed_;
+  int threads_;
+  int classes_ = 0;
+  BoosterHandle booster_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<Learner> makeBoostedTrees(const HyperParameters& params, uint64_t seed,
+                                          int threads) {
+  return std::make_unique<BoostedTrees>(params, seed, threads);
+}
+
+}  // namespace ta
