@@ -13,6 +13,11 @@ void addAnalysisOptions(CLI::App& sub, AnalysisOptions& o) {
   addSeedOption(sub, o.forest.seed)->each([&o](const std::string&) { o.seed = o.forest.seed; });
   addFoldsOption(sub, o.folds);
   addThreadsOption(sub, o.forest.threads);
+  sub.add_option_function<std::string>(
+         "--learner", [&o](const std::string& name) { o.learner = learnerChoice(name); },
+         "Learner: " + learnerNameList() + " (docs/learners.md)")
+      ->check(
+          CLI::IsMember(std::vector<std::string>{"forest", "xgboost", "svm", "logistic", "knn"}));
   sub.add_flag("!--no-individual", o.individual, "Skip the per-participant cross-validation");
 }
 

@@ -18,7 +18,7 @@ struct GuiCommandOptions {
   int previewTrees = 50;  // gui: a quick first analysis with this many trees, then --trees
 };
 
-// --trees, --mtry, --seed, --folds, --threads, --no-individual.
+// --trees, --mtry, --seed, --folds, --threads, --learner, --no-individual.
 void addAnalysisOptions(CLI::App& sub, AnalysisOptions& options);
 // --size WxH, --scale.
 void addDisplayOptions(CLI::App& sub, GuiCommandOptions& options);

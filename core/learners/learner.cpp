@@ -205,15 +205,13 @@ std::vector<HyperParameters> tuningGrid(LearnerKind kind) {
       grid.push_back(h);
       break;
     case LearnerKind::Boosting:
-      for (int depth : {3, 6})
-        for (int rounds : {100, 300}) {
-          h.depth = depth;
-          h.rounds = rounds;
-          grid.push_back(h);
-        }
+      for (int rounds : {100, 300}) {
+        h.rounds = rounds;
+        grid.push_back(h);
+      }
       break;
     case LearnerKind::Svm:
-      for (double c : {1.0, 4.0, 16.0})
+      for (double c : {1.0, 10.0})
         for (double g : {0.5, 1.0}) {
           h.cost = c;
           h.gammaFactor = g;

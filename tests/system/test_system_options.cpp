@@ -63,6 +63,8 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   seed("early", none, "--sim-seed");
   integer("early", none, "--participants", 0, 10000);
   analysis("report", none, true, true);
+  analysis("compare", none, false, true);
+  integer("compare", none, "--bootstrap", 1, 100000);
   integer("haart", none, "--folds", 2, 1000);
   seed("haart", none, "--seed");
   integer("haart", none, "--threads", 0, 1024);
