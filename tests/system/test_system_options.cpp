@@ -201,7 +201,7 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
       ++cases;
     }
   }
-  EXPECT_EQ(commands.size(), 14u);
+  EXPECT_EQ(commands.size(), 15u);
   RecordProperty("cases", cases);
   std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
               table.size(), commands.size());
