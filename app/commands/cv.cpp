@@ -45,6 +45,8 @@ struct CvArgs {
   std::string featuresCsv;
   std::string foldCol;
   int permutations = 0;
+  std::string learner = "forest";
+  bool noTune = false;
 };
 
 struct Problem {
@@ -175,6 +177,8 @@ void run(const CvArgs& a) {
   o.forest.threads = a.threads;
   o.forest.maxDepth = a.maxDepth;
   o.forest.minNodeSize = a.minNodeSize;
+  o.learner = learnerChoice(a.learner);
+  o.learner.tune = !a.noTune;
   if (const std::string why = protocolUnavailable(p.participants, o, p.participantIds);
       !why.empty())
     throw InputError(p.source, why);
@@ -204,6 +208,10 @@ void run(const CvArgs& a) {
     j["mtry"] = a.mtry;
     j["folds"] = a.folds;
     j["seed"] = a.seed;
+    if (!o.learner.isForest()) {
+      j["learner"] = a.learner;
+      j["chosen_parameters"] = r.chosenParameters;
+    }
     j["accuracy"] = io::number(r.accuracy);
     j["pooled_accuracy"] = io::number(r.pooledAccuracy);
     j["labels"] = p.classes;
@@ -234,8 +242,10 @@ void run(const CvArgs& a) {
     return;
   }
   const char* modeName = o.mode == CvMode::HeldOutParticipants ? "held-out" : a.mode.c_str();
-  std::printf("%s: %s, %s, %zu samples, %d features, %d trees\n", p.source.c_str(), a.label.c_str(),
-              modeName, p.labels.size(), int(p.x.cols()), a.trees);
+  std::printf("%s: %s, %s, %zu samples, %d features, %s\n", p.source.c_str(), a.label.c_str(),
+              modeName, p.labels.size(), int(p.x.cols()),
+              o.learner.isForest() ? (std::to_string(a.trees) + " trees").c_str()
+                                   : o.learner.describe(o.forest).c_str());
   std::printf("accuracy %.4f", r.accuracy);
   if (o.mode == CvMode::Individual)
     std::printf(" (mean over participants; pooled %.4f)", r.pooledAccuracy);
@@ -283,6 +293,9 @@ CommandRegistration cvReg{
        addFoldsOption(sub, a->folds);
        addSeedOption(sub, a->seed);
        addThreadsOption(sub, a->threads);
+       addLearnerOption(sub, a->learner);
+       sub.add_flag("--no-tune", a->noTune,
+                    "The learner's default hyper-parameters (scikit-learn's defaults) untuned");
        sub.add_option("--max-depth", a->maxDepth, "Tree depth limit (0 = grow to purity)")
            ->transform(integerIn(0, kMaxTreeDepth));
        sub.add_option("--min-node-size", a->minNodeSize, "Nodes this small become leaves")

@@ -48,8 +48,9 @@ struct ReportOptions {
   bool noIndividual = false;
   bool quiet = false;
   SignificanceOptions significance;  // --bootstrap, --permutations, --seeds
-  std::string html;                  // a self-contained HTML page of the whole report
-  std::string compare;               // an earlier `report --json` to compare with
+  std::string learner = "forest";
+  std::string html;     // a self-contained HTML page of the whole report
+  std::string compare;  // an earlier `report --json` to compare with
   double tolerance = 0;
 };
 
@@ -163,6 +164,7 @@ void runReport(const ReportOptions& o) {
   a.forest.mtry = o.mtry;
   a.forest.seed = o.seed;
   a.forest.threads = o.threads;
+  a.learner = learnerChoice(o.learner);
   a.features.threads = o.threads;
   a.folds = o.folds;
   a.seed = o.seed;
@@ -237,6 +239,7 @@ CommandRegistration reg{
        addStudyArgument(sub, o->study);
        addTreesOption(sub, o->trees);
        addMtryOption(sub, o->mtry);
+       addLearnerOption(sub, o->learner);
        addFoldsOption(sub, o->folds);
        addSeedOption(sub, o->seed);
        addThreadsOption(sub, o->threads);

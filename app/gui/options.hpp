@@ -23,7 +23,7 @@ struct GuiCommandOptions {
   } given;
 };
 
-// --trees, --mtry, --seed, --folds, --threads, --no-individual.
+// --trees, --mtry, --seed, --folds, --threads, --learner, --no-individual.
 void addAnalysisOptions(CLI::App& sub, AnalysisOptions& options);
 // --size WxH, --scale.
 void addDisplayOptions(CLI::App& sub, GuiCommandOptions& options);

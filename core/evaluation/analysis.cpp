@@ -232,6 +232,7 @@ CvOptions pooledProtocol(const AnalysisOptions& options) {
   cv.seed = options.seed;
   cv.forest = options.forest;
   cv.testParticipants = options.testParticipants;
+  cv.learner = options.learner;
   return cv;
 }
 
@@ -287,6 +288,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   const int64_t perPooled = pooledForests(options, plan) * options.forest.trees;
   const bool kFold = pooled.mode == CvMode::Pooled;
   CvOptions cv = pooled;
+  cv.learner = options.learner;
   if (plan.affect) {
     t = Clock::now();
     {

@@ -20,7 +20,8 @@
 namespace ta {
 
 struct AnalysisOptions {
-  ForestOptions forest;  // trees, mtry, seed, threads for every forest trained
+  ForestOptions forest;   // trees, mtry, seed, threads for every forest trained
+  LearnerChoice learner;  // the forest by default; any learner of core/learners/
   int folds = 10;
   uint64_t seed = 1;  // fold assignment seed
   FeatureOptions features;

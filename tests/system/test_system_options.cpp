@@ -85,6 +85,8 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   seed("learning-curve", none, "--seed");
   integer("learning-curve", none, "--threads", 0, 1024);
   integer("learning-curve", none, "--bootstrap", 1, 1000000);
+  analysis("compare", none, false, true);
+  integer("compare", none, "--bootstrap", 1, 100000);
   integer("haart", none, "--folds", 2, 1000);
   seed("haart", none, "--seed");
   integer("haart", none, "--threads", 0, 1024);
@@ -228,7 +230,7 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
       ++cases;
     }
   }
-  EXPECT_EQ(commands.size(), 17u);
+  EXPECT_EQ(commands.size(), 18u);
   RecordProperty("cases", cases);
   std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
               table.size(), commands.size());
