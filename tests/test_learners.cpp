@@ -150,14 +150,14 @@ TEST(Compare, SameFoldsIntervalsAndPairedTest) {
   EXPECT_EQ(c.participants, 8);
   EXPECT_EQ(c.learners[0].cv.fold, c.learners[1].cv.fold);  // the same folds for every learner
   for (const ta::LearnerComparison& l : c.learners) {
-    EXPECT_LE(l.accuracy.low, l.accuracy.value);
-    EXPECT_GE(l.accuracy.high, l.accuracy.value);
-    EXPECT_NEAR(l.accuracy.value, l.cv.pooledAccuracy, 1e-12);
+    EXPECT_LE(l.accuracy.lower, l.accuracy.estimate);
+    EXPECT_GE(l.accuracy.upper, l.accuracy.estimate);
+    EXPECT_NEAR(l.accuracy.estimate, l.cv.pooledAccuracy, 1e-12);
     // With the discrete loss, the expected loss is 1 - the mean per-class recall.
     double recall = 0;
     for (double r : l.cv.recall)
       recall += r;
-    EXPECT_NEAR(l.expectedLoss[0].value, 1 - recall / 3, 1e-9);
+    EXPECT_NEAR(l.expectedLoss[0].estimate, 1 - recall / 3, 1e-9);
     EXPECT_GE(l.pValue, 0.0);
     EXPECT_LE(l.pValue, 1.0);
     EXPECT_GT(l.trainSeconds, 0.0);

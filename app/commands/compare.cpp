@@ -90,15 +90,17 @@ Problem loadProblem(const CompareArgs& a) {
 }
 
 std::string cell(const Interval& v, double scale) {
-  if (!std::isfinite(v.value)) return "-";
+  if (!std::isfinite(v.estimate)) return "-";
   char b[64];
-  std::snprintf(b, sizeof b, scale > 1 ? "%.1f [%.1f, %.1f]" : "%.3f [%.3f, %.3f]", scale * v.value,
-                scale * v.low, scale * v.high);
+  std::snprintf(b, sizeof b, scale > 1 ? "%.1f [%.1f, %.1f]" : "%.3f [%.3f, %.3f]",
+                scale * v.estimate, scale * v.lower, scale * v.upper);
   return b;
 }
 
 nlohmann::ordered_json intervalJson(const Interval& v) {
-  return {{"value", io::number(v.value)}, {"low", io::number(v.low)}, {"high", io::number(v.high)}};
+  return {{"value", io::number(v.estimate)},
+          {"low", io::number(v.lower)},
+          {"high", io::number(v.upper)}};
 }
 
 nlohmann::ordered_json comparisonJson(const Comparison& c, const Problem& p, const CompareArgs& a,

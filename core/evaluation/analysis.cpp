@@ -281,8 +281,11 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   a.timings.features = since(t);
   checkCancelled(progress);
 
-  // Progress in stages: each cross-validation, then the evaluation (losses, decisions, fusion).
-  const int stages = int(plan.affect) + int(plan.individual) + int(plan.gestures) + 1;
+  // Progress in stages: each cross-validation, the evaluation (losses, decisions, fusion), then,
+  // when it trains forests (permutations, extra seeds), the significance stage.
+  const int64_t extraTrees = plannedSignificanceTrees(plan, options);
+  const int evaluationStage = int(plan.affect) + int(plan.individual) + int(plan.gestures) + 1;
+  const int stages = evaluationStage + int(extraTrees > 0);
   int stageIndex = 0;
   const CvOptions pooled = pooledProtocol(options);
   const int64_t perPooled = pooledForests(options, plan) * options.forest.trees;
@@ -330,7 +333,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   }
 
   t = Clock::now();
-  if (progress) progress->beginStage(stages, stages, "evaluation", 0);
+  if (progress) progress->beginStage(evaluationStage, stages, "evaluation", 0);
   if (!a.affectPooled)
     a.gridAbsentReason = plan.affectAbsent;
   else if (!study.emotionsOnAffectGrid)
@@ -359,9 +362,11 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   a.timings.evaluation = since(t);
 
   t = Clock::now();
-  {
-    StageProgress stage(progress, plannedSignificanceTrees(plan, options));
+  if (extraTrees > 0) {
+    StageProgress stage(progress, extraTrees, stages, stages, "significance");
     a.significance = computeSignificance(study, a, options.significance, stage.get());
+  } else {
+    a.significance = computeSignificance(study, a, options.significance, nullptr);
   }
   a.timings.significance = since(t);
   a.timings.total = since(t0);

@@ -9,12 +9,9 @@
 
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/evaluation/statistics.hpp"
 
 namespace ta {
-
-struct Interval {
-  double value = 0, low = 0, high = 0;  // the estimate and its percentile interval
-};
 
 struct LearnerComparison {
   LearnerKind kind = LearnerKind::Forest;
