@@ -174,22 +174,20 @@ nlohmann::json evaluationJson(const Evaluation& e) {
   return j;
 }
 
-void run(const HaartCommandOptions& a) {
-  const std::string dir = a.dir.empty() ? defaultDir() : a.dir;
-  checkOutputFile(a.jsonOut, "--json-out", io::studyFiles(dir));  // before the cross-validation
-  const auto start = std::chrono::steady_clock::now();
-  const Study study = io::openStudy(dir);
-  const double loadSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// Every trial's gesture label (the class to recognise).
+std::vector<int> gestureLabels(const Study& study, const std::string& dir) {
   if (study.gestures.empty()) throw InputError(dir, "the study has no gesture labels");
   std::vector<int> labels;
   for (const Trial& t : study.trials) {
     if (t.gesture < 0) throw InputError(dir + ", trial '" + t.id + "'", "no gesture label");
     labels.push_back(t.gesture);
   }
-  const std::vector<std::string>& classes = study.gestures;
+  return labels;
+}
 
-  // The test participants: --test-participants, else the challenge_split condition.
+// The test participants: --test-participants, else the challenge_split condition.
+std::vector<int> testParticipantsOf(const Study& study, const HaartCommandOptions& a,
+                                    const std::string& dir) {
   std::vector<int> testParticipants;
   if (!a.testParticipants.empty()) {
     std::stringstream ss(a.testParticipants);
@@ -199,24 +197,23 @@ void run(const HaartCommandOptions& a) {
       if (p < 0) throw InputError("--test-participants", "unknown participant '" + id + "'");
       testParticipants.push_back(p);
     }
-  } else {
-    for (const Trial& t : study.trials) {
-      auto it = t.conditions.find("challenge_split");
-      if (it != t.conditions.end() && it->second == "test" &&
-          std::find(testParticipants.begin(), testParticipants.end(), t.participant) ==
-              testParticipants.end())
-        testParticipants.push_back(t.participant);
-    }
-    std::sort(testParticipants.begin(), testParticipants.end());
-    if (testParticipants.empty())
-      throw InputError(dir, "no challenge_split=test trials; give --test-participants P1,P2,...");
+    return testParticipants;
   }
-  std::vector<int> trainTrials;
-  for (size_t i = 0; i < study.trials.size(); ++i)
-    if (std::find(testParticipants.begin(), testParticipants.end(), study.trials[i].participant) ==
-        testParticipants.end())
-      trainTrials.push_back(int(i));
+  for (const Trial& t : study.trials) {
+    auto it = t.conditions.find("challenge_split");
+    if (it != t.conditions.end() && it->second == "test" &&
+        std::find(testParticipants.begin(), testParticipants.end(), t.participant) ==
+            testParticipants.end())
+      testParticipants.push_back(t.participant);
+  }
+  std::sort(testParticipants.begin(), testParticipants.end());
+  if (testParticipants.empty())
+    throw InputError(dir, "no challenge_split=test trials; give --test-participants P1,P2,...");
+  return testParticipants;
+}
 
+// The candidates of the model selection: the full grid, --quick's, or the user's.
+ModelSelectionOptions selectionOptions(const HaartCommandOptions& a) {
   ModelSelectionOptions sel;
   sel.seed = a.seed;
   sel.threads = a.threads;
@@ -237,103 +234,99 @@ void run(const HaartCommandOptions& a) {
   for (const std::string& l : a.learners)
     for (const auto& extra : parseLearnerCandidates(l))
       sel.extras.push_back(extra);
+  return sel;
+}
 
-  FeatureCache cache(study);
-  Progress selProgress;
+using Runs = std::vector<std::pair<std::string, Evaluation>>;
+
+// Everything one `haart` run found, for the JSON and the text.
+struct HaartRun {
+  size_t trials = 0, trainTrials = 0;
+  std::string testIds;
+  double loadSeconds = 0, totalSeconds = 0;
   ModelSelection selection;
-  {
-    ProgressBar bar(selProgress, "haart: model selection inside the training participants",
-                    !a.quiet);
-    selection =
-        selectModel(study, labels, int(classes.size()), trainTrials, sel, cache, &selProgress);
-  }
-  const PipelineConfig best = selection.best();
+  PipelineConfig best;
+  Runs ours, paperRuns;
+  size_t classes = 0;
+};
 
-  // The paper's pipeline as is: top-3 taxels by variance x 8 features, whole trials, 500 trees.
+// The chosen pipeline and the paper's (top-3 taxels by variance x 8 features, whole trials, 500
+// trees) on the challenge split, and on LOPO and pooled CV unless skipped.
+void evaluatePipelines(const Study& study, const std::vector<int>& labels,
+                       const std::vector<int>& testParticipants, const HaartCommandOptions& a,
+                       FeatureCache& cache, HaartRun& r) {
+  const std::vector<std::string>& classes = study.gestures;
   PipelineConfig paper;
   paper.features = FeatureSet::Paper;
   paper.trees = a.quick ? 100 : 500;
-
   Progress evalProgress;
-  std::vector<std::pair<std::string, Evaluation>> ours, paperRuns;
-  {
-    ProgressBar bar(evalProgress, "haart: evaluations", !a.quiet);
-    ours.emplace_back("challenge", evaluateHeldOut(study, labels, classes, testParticipants, best,
+  ProgressBar bar(evalProgress, "haart: evaluations", !a.quiet);
+  r.ours.emplace_back("challenge", evaluateHeldOut(study, labels, classes, testParticipants, r.best,
                                                    cache, a.seed, a.threads, &evalProgress));
-    paperRuns.emplace_back(
-        "challenge", evaluateHeldOut(study, labels, classes, testParticipants, paper, cache, a.seed,
-                                     a.threads, &evalProgress));
-    if (!a.skipLopo) {
-      ours.emplace_back("lopo", evaluateLopo(study, labels, classes, best, cache, a.seed, a.threads,
-                                             &evalProgress));
-      paperRuns.emplace_back("lopo", evaluateLopo(study, labels, classes, paper, cache, a.seed,
+  r.paperRuns.emplace_back(
+      "challenge", evaluateHeldOut(study, labels, classes, testParticipants, paper, cache, a.seed,
+                                   a.threads, &evalProgress));
+  if (!a.skipLopo) {
+    r.ours.emplace_back("lopo", evaluateLopo(study, labels, classes, r.best, cache, a.seed,
+                                             a.threads, &evalProgress));
+    r.paperRuns.emplace_back("lopo", evaluateLopo(study, labels, classes, paper, cache, a.seed,
                                                   a.threads, &evalProgress));
-    }
-    if (!a.skipPooled) {
-      ours.emplace_back("pooled", evaluatePooled(study, labels, classes, best, a.folds, cache,
+  }
+  if (!a.skipPooled) {
+    r.ours.emplace_back("pooled", evaluatePooled(study, labels, classes, r.best, a.folds, cache,
                                                  a.seed, a.threads, &evalProgress));
-      paperRuns.emplace_back("pooled", evaluatePooled(study, labels, classes, paper, a.folds, cache,
+    r.paperRuns.emplace_back("pooled", evaluatePooled(study, labels, classes, paper, a.folds, cache,
                                                       a.seed, a.threads, &evalProgress));
-    }
   }
-  const double totalSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::string testIds;
-  for (int p : testParticipants)
-    testIds += (testIds.empty() ? "" : ",") + study.participants[size_t(p)];
+}
 
-  if (a.json || !a.jsonOut.empty()) {
-    nlohmann::json j;
-    j["study"] = study.name;
-    j["trials"] = study.trials.size();
-    j["train_trials"] = trainTrials.size();
-    j["test_participants"] = testIds;
-    j["load_seconds"] = loadSeconds;
-    j["seconds"] = totalSeconds;
-    nlohmann::json cands = nlohmann::json::array();
-    for (const auto& c : selection.candidates)
-      cands.push_back({{"config", c.config.describe()},
-                       {"inner_lopo_accuracy", c.accuracy},
-                       {"participant_accuracy", c.participantAccuracy}});
-    j["selection"] = {
-        {"candidates", cands},
-        {"best", best.describe()},
-        {"best_inner_accuracy", selection.candidates[size_t(selection.bestIndex)].accuracy}};
-    for (const auto& [k, e] : ours)
-      j["ours"][k] = evaluationJson(e);
-    for (const auto& [k, e] : paperRuns)
-      j["paper_pipeline"][k] = evaluationJson(e);
-    nlohmann::json pub = nlohmann::json::array();
-    for (const auto& p : kPublished)
-      pub.push_back(
-          {{"who", p.who}, {"method", p.method}, {"accuracy", p.accuracy}, {"note", p.note}});
-    j["published_challenge"] = pub;
-    j["isa"] = isaName(isaLevel());
-    if (!a.jsonOut.empty()) io::writeFileAtomically(a.jsonOut, j.dump(2) + "\n");
-    if (a.json) {
-      std::cout << j.dump(2) << "\n";
-      return;
-    }
-  }
+nlohmann::json haartJson(const Study& study, const HaartRun& r) {
+  nlohmann::json j;
+  j["study"] = study.name;
+  j["trials"] = r.trials;
+  j["train_trials"] = r.trainTrials;
+  j["test_participants"] = r.testIds;
+  j["load_seconds"] = r.loadSeconds;
+  j["seconds"] = r.totalSeconds;
+  nlohmann::json cands = nlohmann::json::array();
+  for (const auto& c : r.selection.candidates)
+    cands.push_back({{"config", c.config.describe()},
+                     {"inner_lopo_accuracy", c.accuracy},
+                     {"participant_accuracy", c.participantAccuracy}});
+  j["selection"] = {
+      {"candidates", cands},
+      {"best", r.best.describe()},
+      {"best_inner_accuracy", r.selection.candidates[size_t(r.selection.bestIndex)].accuracy}};
+  for (const auto& [k, e] : r.ours)
+    j["ours"][k] = evaluationJson(e);
+  for (const auto& [k, e] : r.paperRuns)
+    j["paper_pipeline"][k] = evaluationJson(e);
+  nlohmann::json pub = nlohmann::json::array();
+  for (const auto& p : kPublished)
+    pub.push_back(
+        {{"who", p.who}, {"method", p.method}, {"accuracy", p.accuracy}, {"note", p.note}});
+  j["published_challenge"] = pub;
+  j["isa"] = isaName(isaLevel());
+  return j;
+}
 
-  std::ostream& out = std::cout;
+void printHaart(const Study& study, const HaartRun& r, std::ostream& out) {
   out << "# HAART gesture recognition (" << study.trials.size() << " trials, "
       << study.participants.size() << " participants, loaded in ";
   char b[160];
-  std::snprintf(b, sizeof b, "%.2f s)\n", loadSeconds);
+  std::snprintf(b, sizeof b, "%.2f s)\n", r.loadSeconds);
   out << b;
-  out << "\n## (a) model selection: leave-one-participant-out inside the " << trainTrials.size()
-      << " training trials (test participants " << testIds << " never read)\n";
-  for (size_t i = 0; i < selection.candidates.size(); ++i) {
-    const auto& c = selection.candidates[i];
-    out << (int(i) == selection.bestIndex ? " * " : "   ") << pct(c.accuracy) << "  "
+  out << "\n## (a) model selection: leave-one-participant-out inside the " << r.trainTrials
+      << " training trials (test participants " << r.testIds << " never read)\n";
+  for (size_t i = 0; i < r.selection.candidates.size(); ++i) {
+    const auto& c = r.selection.candidates[i];
+    out << (int(i) == r.selection.bestIndex ? " * " : "   ") << pct(c.accuracy) << "  "
         << c.config.describe() << "\n";
   }
   out << "\n## results (accuracy)\n";
   std::snprintf(b, sizeof b, "%-52s %12s %10s %10s\n", "", "challenge", "LOPO", "pooled");
   out << b;
-  auto row = [&](const std::string& name,
-                 const std::vector<std::pair<std::string, Evaluation>>& runs) {
+  auto row = [&](const std::string& name, const Runs& runs) {
     std::string cells[3] = {"-", "-", "-"};
     for (const auto& [k, e] : runs)
       cells[k == "challenge" ? 0 : k == "lopo" ? 1 : 2] = pct(e.accuracy);
@@ -341,19 +334,66 @@ void run(const HaartCommandOptions& a) {
                   cells[1].c_str(), cells[2].c_str());
     out << b;
   };
-  row("TouchAffect: " + best.describe(), ours);
-  row("TouchAffect, paper pipeline as is (top-3 taxels x 8)", paperRuns);
+  row("TouchAffect: " + r.best.describe(), r.ours);
+  row("TouchAffect, paper pipeline as is (top-3 taxels x 8)", r.paperRuns);
   for (const auto& p : kPublished) {
     std::string name = std::string(p.who) + ", " + p.method;
     std::snprintf(b, sizeof b, "%-52.52s %12s %10s %10s%s\n", name.c_str(), pct(p.accuracy).c_str(),
                   "-", "-", *p.note ? (std::string("  (") + p.note + ")").c_str() : "");
     out << b;
   }
-  out << "chance: " << pct(1.0 / double(classes.size())) << "\n";
-  for (const auto& [k, e] : ours)
+  out << "chance: " << pct(1.0 / double(r.classes)) << "\n";
+  for (const auto& [k, e] : r.ours)
     printEvaluation(e, study, out);
-  std::snprintf(b, sizeof b, "\ntotal %.1f s\n", totalSeconds);
+  std::snprintf(b, sizeof b, "\ntotal %.1f s\n", r.totalSeconds);
   out << b;
+}
+
+void run(const HaartCommandOptions& a) {
+  const std::string dir = a.dir.empty() ? defaultDir() : a.dir;
+  checkOutputFile(a.jsonOut, "--json-out", io::studyFiles(dir));  // before the cross-validation
+  const auto start = std::chrono::steady_clock::now();
+  const auto since = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const Study study = io::openStudy(dir);
+  HaartRun r;
+  r.loadSeconds = since();
+  const std::vector<int> labels = gestureLabels(study, dir);
+  r.classes = study.gestures.size();
+  r.trials = study.trials.size();
+
+  const std::vector<int> testParticipants = testParticipantsOf(study, a, dir);
+  std::vector<int> trainTrials;
+  for (size_t i = 0; i < study.trials.size(); ++i)
+    if (std::find(testParticipants.begin(), testParticipants.end(), study.trials[i].participant) ==
+        testParticipants.end())
+      trainTrials.push_back(int(i));
+  r.trainTrials = trainTrials.size();
+
+  FeatureCache cache(study);
+  {
+    Progress selProgress;
+    ProgressBar bar(selProgress, "haart: model selection inside the training participants",
+                    !a.quiet);
+    r.selection = selectModel(study, labels, int(r.classes), trainTrials, selectionOptions(a),
+                              cache, &selProgress);
+  }
+  r.best = r.selection.best();
+  evaluatePipelines(study, labels, testParticipants, a, cache, r);
+  r.totalSeconds = since();
+  for (int p : testParticipants)
+    r.testIds += (r.testIds.empty() ? "" : ",") + study.participants[size_t(p)];
+
+  if (a.json || !a.jsonOut.empty()) {
+    const nlohmann::json j = haartJson(study, r);
+    if (!a.jsonOut.empty()) io::writeFileAtomically(a.jsonOut, j.dump(2) + "\n");
+    if (a.json) {
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+  }
+  printHaart(study, r, std::cout);
 }
 
 CommandRegistration reg{
