@@ -20,9 +20,9 @@
 #include <thread>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/evaluation/analysis.hpp"
 #include "core/evaluation/cv.hpp"
-#include "core/error.hpp"
 #include "core/features/features.hpp"
 #include "core/forest/forest.hpp"
 #include "core/progress.hpp"
@@ -237,7 +237,10 @@ TEST(Concurrency, ReadersSeeConsistentSnapshotsWhileRetraining) {
 
 TEST(Concurrency, NewerRequestSupersedesRunningOne) {
   const Data data = makeData(150, 10);
-  Trainer trainer(data, 600);  // long enough to be caught running
+  // Long enough to be caught running: the cancel takes effect between trees, so a run that
+  // ends before request(99) arrives would (rightly) count as completed, not cancelled.
+  constexpr int kTrees = 6000;
+  Trainer trainer(data, kTrees);
   trainer.request(10);
   while (trainer.runningProgress() < 3)
     std::this_thread::yield();
@@ -247,7 +250,7 @@ TEST(Concurrency, NewerRequestSupersedesRunningOne) {
   EXPECT_EQ(trainer.cancelled(), 1);
   EXPECT_EQ(trainer.completed(), 1);
   const CvResult fresh =
-      crossValidate(data.x, data.labels, data.classes, data.participants, smallCv(1, 99, 600));
+      crossValidate(data.x, data.labels, data.classes, data.participants, smallCv(1, 99, kTrees));
   EXPECT_TRUE(sameBits(result->cv.probabilities, fresh.probabilities));
 
   // A burst of requests while one runs: whatever was overtaken, the last request is published.
