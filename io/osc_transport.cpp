@@ -72,6 +72,15 @@ class OscReceiver final : public FrameReceiver {
     return 0;
   }
 
+  // liblo hands out pointers into the message, where an argument is 4-byte aligned and the
+  // lo_arg union needs 8: read each value by copying its bytes, never through the union.
+  template <typename T>
+  static T argument(const lo_arg* arg) {
+    T v;
+    std::memcpy(&v, static_cast<const void*>(arg), sizeof v);
+    return v;
+  }
+
   void take(const char* path, const char* types, lo_arg** argv, int argc, size_t bytes) {
     const auto arrival = Clock::now();
     stats_.bytes += bytes;
@@ -84,11 +93,11 @@ class OscReceiver final : public FrameReceiver {
       f.type = FrameType::EndOfStream;
     } else {
       if (endsWith(path, "/frame") && argc > 0 && types[0] == 'i') {
-        f.sequence = uint32_t(argv[0]->i);
+        f.sequence = uint32_t(argument<int32_t>(argv[0]));
         numbered = true;
         first = 1;
         if (argc > 1 && types[1] == 'h') {  // the sender's clock, microseconds
-          f.timestampUs = uint64_t(argv[1]->h);
+          f.timestampUs = uint64_t(argument<int64_t>(argv[1]));
           first = 2;
         }
       }
@@ -96,11 +105,11 @@ class OscReceiver final : public FrameReceiver {
       for (int i = first; i < argc; ++i) {
         float v;
         if (types[i] == 'f')
-          v = argv[i]->f;
+          v = argument<float>(argv[i]);
         else if (types[i] == 'i')
-          v = float(argv[i]->i);
+          v = float(argument<int32_t>(argv[i]));
         else if (types[i] == 'd')
-          v = float(argv[i]->d);
+          v = float(argument<double>(argv[i]));
         else
           return void(++stats_.malformed);
         if (!std::isfinite(v)) return void(++stats_.malformed);
