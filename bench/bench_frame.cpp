@@ -30,8 +30,8 @@
 #include <thread>
 #include <vector>
 
-#include "app/gui/gui.hpp"
 #include "app/cli/study_source.hpp"
+#include "app/gui/gui.hpp"
 #include "views/heatmap.hpp"
 
 namespace {

@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "core/live/recognizer.hpp"
-#include "core/simulator/simulator.hpp"
 #include "core/live/stream_protocol.hpp"
 #include "core/live/virtual_robot.hpp"
+#include "core/simulator/simulator.hpp"
 
 namespace ta {
 namespace {

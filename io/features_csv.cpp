@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <map>
 
-#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/cv.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 

@@ -135,8 +135,7 @@ void parseSurveyAndRule(const json& root, const Fields& f, Protocol& p) {
       p.scaleMax = int(f.integer(*s, "max", "survey", 5, 2, 5));
       p.scaleLowLabel = f.text(*s, "low_label", "survey", p.scaleLowLabel);
       p.scaleHighLabel = f.text(*s, "high_label", "survey", p.scaleHighLabel);
-      if (p.scaleMax <= p.scaleMin)
-        f.fail("survey", "max > min (a scale within 1..5)");
+      if (p.scaleMax <= p.scaleMin) f.fail("survey", "max > min (a scale within 1..5)");
     } else {
       f.fail("survey", "true, false or an object {min, max, low_label, high_label}");
     }

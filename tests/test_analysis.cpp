@@ -7,8 +7,8 @@
 #include <random>
 #include <thread>
 
-#include "core/evaluation/analysis.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/analysis.hpp"
 
 namespace {
 

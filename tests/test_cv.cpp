@@ -4,8 +4,8 @@
 #include <cmath>
 #include <map>
 
-#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/cv.hpp"
 #include "core/random.hpp"
 
 namespace {

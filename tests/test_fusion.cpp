@@ -2,8 +2,8 @@
 // checked against hand computations.
 #include <gtest/gtest.h>
 
-#include "core/evaluation/decision.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/decision.hpp"
 #include "core/evaluation/fusion.hpp"
 
 namespace {

@@ -12,8 +12,8 @@
 
 #include "core/error.hpp"
 #include "core/live/recognizer.hpp"
-#include "core/simulator/simulator.hpp"
 #include "core/live/virtual_robot.hpp"
+#include "core/simulator/simulator.hpp"
 #include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
 #include "io/stream_transport.hpp"

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/cv.hpp"
 #include "core/features/features.hpp"
 #include "core/live/recognizer.hpp"
 #include "core/progress.hpp"

@@ -1,6 +1,8 @@
 // `touchaffect features [STUDY] -o features.csv`: the paper's 48 features of every trial plus the
 // fold columns `cv` uses with the same --folds/--seed, in the layout ../shared/bench reads
 // (participant, emotion, gesture, fold, fold_gesture, pfold, pfold_gesture, f0..f47).
+#include "core/features/features.hpp"
+
 #include <chrono>
 #include <iostream>
 
@@ -9,7 +11,6 @@
 #include "app/cli/output_check.hpp"
 #include "app/cli/study_source.hpp"
 #include "core/error.hpp"
-#include "core/features/features.hpp"
 #include "io/features_csv.hpp"
 #include "io/open_study.hpp"
 

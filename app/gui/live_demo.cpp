@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "core/progress.hpp"
 #include "core/live/virtual_robot.hpp"
+#include "core/progress.hpp"
 
 namespace ta::app {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/features/features.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/features/features.hpp"
 #include "core/study.hpp"
 
 namespace ta {

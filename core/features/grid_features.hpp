@@ -4,8 +4,9 @@
 // each summarised with the 8 signal features of docs/method.md#features, plus contact-rhythm,
 // spectral, footprint and location features. docs/haart.md lists every column and why it is there.
 //
-// FeatureSet::Grid and FeatureSet::PaperAndGrid in core/features/features.hpp dispatch here. The functions
-// also work on a study without a grid layout (a single row of channels is taken as a 1 x N grid).
+// FeatureSet::Grid and FeatureSet::PaperAndGrid in core/features/features.hpp dispatch here. The
+// functions also work on a study without a grid layout (a single row of channels is taken as a 1 x
+// N grid).
 #include <string>
 #include <vector>
 

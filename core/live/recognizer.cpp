@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/evaluation/cv.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/cv.hpp"
 #include "core/evaluation/fusion.hpp"
 #include "core/thread_pool.hpp"
 

@@ -10,8 +10,8 @@
 
 #include "core/forest/forest.hpp"
 #include "core/live/recognizer.hpp"
-#include "core/simulator/simulator.hpp"
 #include "core/live/stream_protocol.hpp"
+#include "core/simulator/simulator.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_import.hpp"
 #include "io/live_model.hpp"

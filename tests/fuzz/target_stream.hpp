@@ -1,7 +1,7 @@
 #pragma once
-// Fuzz targets for the live stream protocol (core/live/stream_protocol.hpp). The decoders must never
-// throw, never hold more than one frame's worth of bytes, deliver frames in sequence order, and
-// deliver frames that re-encode to a valid frame decoding to the same values.
+// Fuzz targets for the live stream protocol (core/live/stream_protocol.hpp). The decoders must
+// never throw, never hold more than one frame's worth of bytes, deliver frames in sequence order,
+// and deliver frames that re-encode to a valid frame decoding to the same values.
 #include <cstring>
 #include <span>
 #include <string_view>
