@@ -7,19 +7,10 @@
 #include <numeric>
 
 #include "app/cli/report_significance.hpp"
+#include "app/cli/text_format.hpp"
 
 namespace ta::app {
 namespace {
-
-std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* format, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof buffer, format, args);
-  va_end(args);
-  return buffer;
-}
 
 // A value or a dash when undefined, right-aligned in `width`.
 std::string num(double v, int width, int decimals = 3) {
@@ -30,10 +21,6 @@ std::string num(double v, int width, int decimals = 3) {
 std::string pct(double v, int width) {
   if (!std::isfinite(v)) return fmt("%*s", width, "-");
   return fmt("%*.1f%%", width - 1, 100.0 * v);
-}
-
-std::string heading(const std::string& title) {
-  return "\n" + title + "\n" + std::string(title.size(), '=') + "\n";
 }
 
 std::string label(const Emotion& e, size_t width) {
