@@ -253,7 +253,10 @@ inline std::shared_ptr<const views::LiveSnapshot> fixtureLiveSnapshot(const Stud
   e.gesture = int(std::max_element(e.gestureProbabilities.begin(), e.gestureProbabilities.end()) -
                   e.gestureProbabilities.begin());
   e.activity = 3.2;
-  snap->decisions = {{1, 2, 0, 0.41f, 2.4}, {2, 5, 1, 0.38f, 3.1}, {3, 5, 3, 0.29f, 2.2}};
+  // Three finished touches with the stream's true labels: right, a near miss, wrong.
+  snap->addDecision({1, 2, 0, 0.41f, 2.4, FrameTruth{0, 2, 0}});
+  snap->addDecision({2, 5, 1, 0.38f, 3.1, FrameTruth{3, 4, 1}});
+  snap->addDecision({3, 5, 3, 0.29f, 2.2, FrameTruth{6, 0, 2}});
   snap->stream.frames = 612;
   snap->latencyP50 = 850;
   snap->latencyP99 = 4200;

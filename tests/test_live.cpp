@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/live/recognizer.hpp"
+#include "core/live/truth.hpp"
 #include "core/live/virtual_robot.hpp"
 #include "core/simulator/simulator.hpp"
 #include "io/atomic_file.hpp"
@@ -76,6 +77,92 @@ TEST(LiveRecognizer, DecidesEveryTrialOfTheVirtualRobot) {
   }
   // Trained on these very trials: far above chance (1/9) even with segmentation differences.
   EXPECT_GT(double(correct) / double(c.decisions.size()), 0.4);
+}
+
+// The virtual robot's frames carry their trial's labels; each final decision names the trial most
+// of its touch's frames came from, with that trial's emotion and gesture.
+TEST(LiveTruth, EachDecisionCarriesTheTrialItsTouchPlayed) {
+  const Fixture& fx = fixture();
+  VirtualRobotOptions vo;
+  vo.trials = someTrials(8);
+  for (bool labelled : {true, false}) {
+    vo.truth = labelled;
+    VirtualRobot robot(fx.study, vo);
+    LiveRecognizer r(fx.model);
+    Frame f;
+    int lastTrial = -1, decisions = 0;
+    LiveScore score;
+    while (robot.next(f)) {
+      if (robot.currentTrial() >= 0) lastTrial = robot.currentTrial();
+      EXPECT_EQ(f.truth.has_value(), labelled && robot.currentTrial() >= 0);
+      if (!r.push(f) || !r.estimate().final || !r.estimate().valid) continue;
+      ++decisions;
+      const LiveEstimate& e = r.estimate();
+      const Trial& t = fx.study.trials[size_t(lastTrial)];
+      score.add(emotionVerdict(*fx.model, e.emotion, e.truth ? e.truth->emotion : -1),
+                gestureVerdict(*fx.model, e.gesture, e.truth ? e.truth->gesture : -1));
+      if (!labelled) {
+        EXPECT_FALSE(e.truth.has_value());
+        continue;
+      }
+      ASSERT_TRUE(e.truth.has_value()) << "touch " << e.touchNumber;
+      EXPECT_EQ(e.truth->trial, lastTrial);  // a touch ends in rest after its own trial
+      EXPECT_EQ(e.truth->emotion, t.emotion);
+      EXPECT_EQ(e.truth->gesture, t.gesture);
+    }
+    ASSERT_GE(decisions, 6);
+    EXPECT_EQ(score.decisions, decisions);
+    EXPECT_EQ(score.emotionScored, labelled ? decisions : 0);
+    EXPECT_EQ(score.gestureScored, labelled ? decisions : 0);
+    if (labelled) {
+      EXPECT_GT(score.emotionRight, 0);  // trained on these trials
+    }
+  }
+}
+
+TEST(LiveTruth, VerdictsAndVotes) {
+  const LiveModel& m = *fixture().model;
+  ASSERT_TRUE(m.emotionsOnAffectGrid);
+  const int centre = [&] {
+    for (int i = 0; i < int(m.emotions.size()); ++i)
+      if (m.emotions[size_t(i)].valence == 0 && m.emotions[size_t(i)].arousal == 0) return i;
+    return -1;
+  }();
+  ASSERT_GE(centre, 0);
+  for (int i = 0; i < int(m.emotions.size()); ++i)  // every cell is a neighbour of the centre
+    EXPECT_EQ(emotionVerdict(m, i, centre), i == centre ? Verdict::Right : Verdict::NearMiss);
+  int corners = 0;
+  for (int i = 0; i < int(m.emotions.size()); ++i)
+    for (int j = 0; j < int(m.emotions.size()); ++j) {
+      const Emotion &a = m.emotions[size_t(i)], &b = m.emotions[size_t(j)];
+      if (std::abs(a.valence - b.valence) == 2 || std::abs(a.arousal - b.arousal) == 2) {
+        EXPECT_EQ(emotionVerdict(m, i, j), Verdict::Wrong);
+        ++corners;
+      }
+    }
+  EXPECT_GT(corners, 0);
+  EXPECT_EQ(emotionVerdict(m, 0, -1), Verdict::Unknown);
+  EXPECT_EQ(emotionVerdict(m, 0, int(m.emotions.size())), Verdict::Unknown);  // not the model's
+  EXPECT_EQ(gestureVerdict(m, 2, 2), Verdict::Right);
+  EXPECT_EQ(gestureVerdict(m, 2, 3), Verdict::Wrong);
+  EXPECT_EQ(gestureVerdict(m, 2, 9999), Verdict::Unknown);
+
+  TruthVotes v;
+  EXPECT_FALSE(v.winner().has_value());
+  v.add(std::nullopt);
+  v.add(FrameTruth{1, 2, 3});
+  v.add(FrameTruth{4, 5, 6});
+  v.add(FrameTruth{4, 5, 6});
+  v.add(std::nullopt);
+  EXPECT_EQ(v.winner(), (FrameTruth{4, 5, 6}));
+  LiveScore s;
+  EXPECT_TRUE(std::isnan(s.emotionAccuracy()));
+  s.add(Verdict::Right, Verdict::Wrong);
+  s.add(Verdict::NearMiss, Verdict::Unknown);
+  EXPECT_DOUBLE_EQ(s.emotionAccuracy(), 0.5);
+  EXPECT_EQ(s.emotionNearMiss, 1);
+  EXPECT_DOUBLE_EQ(s.gestureAccuracy(), 0.0);
+  EXPECT_EQ(s.gestureScored, 1);
 }
 
 TEST(LiveRecognizer, IgnoresFramesWithTheWrongChannelCount) {

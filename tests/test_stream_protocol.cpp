@@ -2,6 +2,7 @@
 // delivered and never a crash.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -28,6 +29,7 @@ void expectSame(const Frame& a, const Frame& b) {
   EXPECT_EQ(a.timestampUs, b.timestampUs);
   EXPECT_EQ(a.pressure, b.pressure);
   EXPECT_EQ(a.accel, b.accel);
+  EXPECT_EQ(a.truth, b.truth);
 }
 
 TEST(Crc32, MatchesTheStandardCheckValue) {
@@ -302,6 +304,100 @@ TEST(TextFrame, OverlongLineIsSkipped) {
   d.endOfStream(got);
   EXPECT_EQ(got.size(), 1u);
   EXPECT_EQ(d.stats().malformed, 1u);
+}
+
+// The optional true labels (docs/live.md "True labels"): 8 bytes before the CRC, flag bit 1.
+TEST(FrameTruth, BinaryLayoutIsAsDocumentedAndRoundTrips) {
+  Frame f = sampleFrame(5, 2, true);
+  f.truth = FrameTruth{1234, 7, 25};
+  const auto bytes = encodeFrame(f);
+  ASSERT_EQ(bytes.size(), 24u + 4 * 5 + 8 + 4);
+  EXPECT_EQ(bytes[4] | (bytes[5] << 8), int(bytes.size()));
+  EXPECT_EQ(bytes[7], kFrameFlagTruth);
+  const size_t at = 24 + 4 * 5;
+  EXPECT_EQ(bytes[at] | (bytes[at + 1] << 8), 1234);  // trial, i32 little-endian
+  EXPECT_EQ(bytes[at + 4], 7);                        // emotion, i16
+  EXPECT_EQ(bytes[at + 6], 25);                       // gesture, i16
+  // -1 (none) both ways, in any chunking, beside unlabelled frames of the same stream.
+  Frame rest = sampleFrame(6, 2, true);
+  Frame none = sampleFrame(7, 2, true);
+  none.truth = FrameTruth{8, -1, -1};
+  std::vector<uint8_t> stream;
+  for (const Frame* x : {&f, &rest, &none})
+    encodeFrame(*x, stream);
+  for (size_t chunk : {size_t(1), size_t(5), stream.size()}) {
+    FrameDecoder d;
+    std::vector<Frame> got;
+    for (size_t i = 0; i < stream.size(); i += chunk)
+      d.feed({stream.data() + i, std::min(chunk, stream.size() - i)}, got);
+    ASSERT_EQ(got.size(), 3u) << "chunk " << chunk;
+    expectSame(got[0], f);
+    expectSame(got[1], rest);
+    expectSame(got[2], none);
+    EXPECT_EQ(got[0].flags, 0);  // the truth bit is in Frame::truth, not in flags
+    EXPECT_EQ(d.stats().problems(), 0u);
+  }
+}
+
+TEST(FrameTruth, OldFramesWithoutLabelsStillDecode) {
+  // A 2-channel frame as a sender without labels writes it (no flag, no field), byte by byte.
+  std::vector<uint8_t> old = {'T', 'A', 'F', '1', 36, 0, 1, kFrameFlagRestart, 9, 0, 0, 0};
+  for (int i = 0; i < 8; ++i)
+    old.push_back(i == 0 ? 100 : 0);  // timestamp 100 us
+  old.insert(old.end(), {2, 0, 0, 0});
+  for (float v : {12.0f, 0.5f})
+    for (int i = 0; i < 4; ++i)
+      old.push_back(uint8_t(std::bit_cast<uint32_t>(v) >> (8 * i)));
+  const uint32_t crc = crc32(old);
+  for (int i = 0; i < 4; ++i)
+    old.push_back(uint8_t(crc >> (8 * i)));
+  FrameDecoder d;
+  std::vector<Frame> got;
+  d.feedDatagram(old, got);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].pressure, (std::vector<float>{12.0f, 0.5f}));
+  EXPECT_FALSE(got[0].truth.has_value());
+  EXPECT_EQ(encodeFrame(got[0]), old);  // and the encoder writes the same bytes
+  Frame text;
+  ASSERT_TRUE(parseFrameText("F 3 60000 2 0 12 0.5", text));
+  EXPECT_FALSE(text.truth.has_value());
+}
+
+TEST(FrameTruth, BadLabelsAreMalformedNeverDelivered) {
+  Frame f = sampleFrame(0, 2, false);
+  f.truth = FrameTruth{3, -2, 0};  // below -1: no such label
+  FrameDecoder d;
+  std::vector<Frame> got;
+  d.feedDatagram(encodeFrame(f), got);
+  EXPECT_TRUE(got.empty());
+  EXPECT_EQ(d.stats().malformed, 1u);
+  // The flag without the 8 bytes: the length disagrees with the counts.
+  std::vector<uint8_t> bytes = encodeFrame(sampleFrame(1, 2, false));
+  bytes[7] |= kFrameFlagTruth;
+  FrameDecoder d2;
+  d2.feedDatagram(bytes, got);
+  EXPECT_TRUE(got.empty());
+  EXPECT_GE(d2.stats().malformed, 1u);
+  // Text: the marker needs exactly three integers, each -1 or above.
+  Frame t;
+  EXPECT_FALSE(parseFrameText("F 3 60000 2 0 12 0.5 T 1 2", t));
+  EXPECT_FALSE(parseFrameText("F 3 60000 2 0 12 0.5 T 1 2 x", t));
+  EXPECT_FALSE(parseFrameText("F 3 60000 2 0 12 0.5 T 1 -3 0", t));
+  EXPECT_FALSE(parseFrameText("F 3 60000 2 0 12 0.5 T 1 2 3 4", t));
+  ASSERT_TRUE(parseFrameText("F 3 60000 2 0 12 0.5 T 11 -1 4", t));
+  EXPECT_EQ(t.truth, (FrameTruth{11, -1, 4}));
+}
+
+TEST(FrameTruth, TextRoundTrips) {
+  Frame f = sampleFrame(4, 3, true);
+  f.truth = FrameTruth{42, 3, 17};
+  const std::string line = encodeFrameText(f);
+  EXPECT_NE(line.find(" T 42 3 17\n"), std::string::npos) << line;
+  TextFrameDecoder d;
+  std::vector<Frame> got;
+  d.feed(line, got);
+  ASSERT_EQ(got.size(), 1u);
+  expectSame(got[0], f);
 }
 
 }  // namespace

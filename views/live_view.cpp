@@ -12,7 +12,47 @@
 
 namespace ta::views {
 
+LiveSnapshot::Decision LiveSnapshot::Decision::of(const LiveEstimate& e) {
+  const float p = e.emotion >= 0 ? e.fusedProbabilities[size_t(e.emotion)] : 0.0f;
+  return {e.touchNumber, e.emotion, e.gesture, p, e.touchSeconds, e.truth};
+}
+
+void LiveSnapshot::addDecision(const Decision& d) {
+  decisions.push_back(d);
+  if (decisions.size() > kMaxDecisions)
+    decisions.erase(decisions.begin(), decisions.end() - std::ptrdiff_t(kMaxDecisions));
+  if (!model) return;
+  score.add(emotionVerdict(*model, d.emotion, d.truth ? d.truth->emotion : -1),
+            gestureVerdict(*model, d.gesture, d.truth ? d.truth->gesture : -1));
+}
+
 namespace {
+
+// Decisions against the stream's true labels.
+constexpr ImU32 kRight = IM_COL32(30, 130, 50, 255);
+constexpr ImU32 kNearMiss = IM_COL32(200, 110, 0, 255);
+constexpr ImU32 kWrong = IM_COL32(200, 30, 30, 255);
+
+ImU32 verdictColour(Verdict v) {
+  return v == Verdict::Right ? kRight : v == Verdict::NearMiss ? kNearMiss : kWrong;
+}
+
+// A final decision's true emotion, outlined in green on the affect grid.
+void drawTrueCell(ImDrawList* dl, ImVec2 p0, float cell, const LiveSnapshot& s) {
+  const LiveModel& m = *s.model;
+  const LiveEstimate& e = s.estimate;
+  if (!e.final || !e.truth) return;
+  const int t = e.truth->emotion;
+  if (t < 0 || t >= int(m.emotions.size())) return;
+  const Emotion& em = m.emotions[size_t(t)];
+  const int col = m.emotionsOnAffectGrid ? em.valence + 1 : t % 3;
+  const int row = m.emotionsOnAffectGrid ? 1 - em.arousal : t / 3;
+  const ImVec2 a(p0.x + float(col) * cell + 7, p0.y + float(row) * cell + 7);
+  dl->AddRect(a, ImVec2(a.x + cell - 14, a.y + cell - 14), kRight, 0, 0, 3.0f);
+  ImGui::PushFont(fonts().small);
+  dl->AddText(ImVec2(a.x + 3, a.y + cell - 14 - ImGui::GetTextLineHeight() - 2), kRight, "true");
+  ImGui::PopFont();
+}
 
 // The affect grid: cell shading = fused probability; the decided cell outlined, its grid
 // neighbours (the near misses, Chebyshev distance 1) outlined thinner.
@@ -49,6 +89,7 @@ void drawAffectGrid(ImDrawList* dl, ImVec2 p0, float size, const LiveSnapshot& s
                   dist == 0 ? palette::accent : palette::oracle, 0, 0, dist == 0 ? 4.0f : 1.5f);
     }
   }
+  drawTrueCell(dl, p0, cell, s);
   ImGui::PushFont(fonts().small);
   drawTextCentred(dl, ImVec2(p0.x + size / 2, p0.y + size + 10), palette::muted,
                   "valence: negative  ->  positive");
@@ -84,10 +125,75 @@ void bars(const char* title, const std::vector<float>& p, const std::vector<std:
   }
 }
 
+// The running accuracy against the stream's true labels, over the whole session.
+void drawScore(const LiveSnapshot& s) {
+  const LiveScore& sc = s.score;
+  if (sc.emotionScored == 0 && sc.gestureScored == 0) {
+    if (!s.decisions.empty())
+      ImGui::TextColored(toVec4(palette::muted), "no true labels in this stream");
+    return;
+  }
+  if (sc.emotionScored > 0) {
+    ImGui::Text("emotion: %d of %d right (%.0f%%)", sc.emotionRight, sc.emotionScored,
+                100 * sc.emotionAccuracy());
+    if (s.model->emotionsOnAffectGrid) {
+      ImGui::SameLine();
+      ImGui::TextColored(toVec4(kNearMiss), "+%d near %s", sc.emotionNearMiss,
+                         sc.emotionNearMiss == 1 ? "miss" : "misses");
+    }
+  }
+  if (sc.gestureScored > 0)
+    ImGui::Text("gesture: %d of %d right (%.0f%%)", sc.gestureRight, sc.gestureScored,
+                100 * sc.gestureAccuracy());
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Every decision of the session against the true labels the stream carries.");
+}
+
+// One finished touch: its decision, coloured by the verdict against the true labels (when the
+// stream carries them), the true labels on hover.
+void drawDecision(const LiveSnapshot& s, const LiveSnapshot::Decision& d) {
+  const LiveModel& m = *s.model;
+  const int te = d.truth ? d.truth->emotion : -1, tg = d.truth ? d.truth->gesture : -1;
+  const Verdict ve = emotionVerdict(m, d.emotion, te), vg = gestureVerdict(m, d.gesture, tg);
+  ImGui::BeginGroup();
+  ImGui::Text("#%d  %.1f s ", d.touch, d.seconds);
+  ImGui::SameLine(0, 0);
+  const std::string emotion =
+      d.emotion >= 0 ? m.emotions[size_t(d.emotion)].code + " " + m.emotions[size_t(d.emotion)].name
+                     : std::string("-");
+  char buf[128];
+  std::snprintf(buf, sizeof buf, " %s (%.2f) ", emotion.c_str(), d.probability);
+  ImGui::TextColored(toVec4(ve == Verdict::Unknown ? palette::text : verdictColour(ve)), "%s", buf);
+  ImGui::SameLine(0, 0);
+  const char* gesture = d.gesture >= 0 ? m.gestures[size_t(d.gesture)].c_str() : "";
+  ImGui::TextColored(toVec4(vg == Verdict::Unknown ? palette::text : verdictColour(vg)), " %s",
+                     gesture);
+  if (ve != Verdict::Unknown && ve != Verdict::Right) {
+    ImGui::SameLine();
+    ImGui::TextColored(toVec4(palette::muted), "(true %s)", m.emotions[size_t(te)].code.c_str());
+  }
+  ImGui::EndGroup();
+  if (d.truth && ImGui::IsItemHovered()) {
+    std::string tip = "true labels: trial " + std::to_string(d.truth->trial);
+    if (te >= 0 && te < int(m.emotions.size()))
+      tip += ", " + m.emotions[size_t(te)].code + " " + m.emotions[size_t(te)].name + " (" +
+             verdictName(ve) + ")";
+    if (tg >= 0 && tg < int(m.gestures.size()))
+      tip += ", " + m.gestures[size_t(tg)] + " (" + verdictName(vg) + ")";
+    ImGui::SetTooltip("%s", tip.c_str());
+  }
+}
+
+void drawRecentTouches(const LiveSnapshot& s) {
+  ImGui::TextUnformatted("Recent touches");
+  drawScore(s);
+  for (int i = int(s.decisions.size()) - 1, k = 0; i >= 0 && k < 8; --i, ++k)
+    drawDecision(s, s.decisions[size_t(i)]);
+}
+
 // Column 1: the FSR map of the incoming frame and the recent decisions.
 void drawRecentColumn(const LiveSnapshot& s, const EarlyRecognitionResult* /*early*/, ImVec2 avail,
                       float colW, float scale) {
-  const LiveModel& m = *s.model;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   ImGui::BeginGroup();
   {
@@ -98,14 +204,7 @@ void drawRecentColumn(const LiveSnapshot& s, const EarlyRecognitionResult* /*ear
     if (s.accel.size() == 3)
       ImGui::TextColored(toVec4(palette::muted), "accelerometer %+.2f %+.2f %+.2f g", s.accel[0],
                          s.accel[1], s.accel[2]);
-    ImGui::TextUnformatted("Recent touches");
-    for (int i = int(s.decisions.size()) - 1, k = 0; i >= 0 && k < 8; --i, ++k) {
-      const auto& d = s.decisions[size_t(i)];
-      ImGui::Text("#%d  %.1f s  %s %s (%.2f)  %s", d.touch, d.seconds,
-                  d.emotion >= 0 ? m.emotions[size_t(d.emotion)].code.c_str() : "-",
-                  d.emotion >= 0 ? m.emotions[size_t(d.emotion)].name.c_str() : "", d.probability,
-                  d.gesture >= 0 ? m.gestures[size_t(d.gesture)].c_str() : "");
-    }
+    drawRecentTouches(s);
   }
   ImGui::EndGroup();
 }

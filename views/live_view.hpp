@@ -9,6 +9,7 @@
 
 #include "core/live/recognizer.hpp"
 #include "core/live/stream_protocol.hpp"
+#include "core/live/truth.hpp"
 
 namespace ta::views {
 
@@ -32,8 +33,15 @@ struct LiveSnapshot {
     int emotion = -1, gesture = -1;
     float probability = 0;
     double seconds = 0;
+    std::optional<FrameTruth> truth;  // the stream's true labels for the touch, when it has them
+    // The decision of a final estimate (estimate.final && estimate.valid).
+    static Decision of(const LiveEstimate& e);
   };
-  std::vector<Decision> decisions;  // finished touches, most recent last
+  std::vector<Decision> decisions;  // finished touches, most recent last (the last kMaxDecisions)
+  static constexpr size_t kMaxDecisions = 5000;
+  LiveScore score;  // every decision of the session against the true labels
+  // Keeps `d` (dropping the oldest beyond kMaxDecisions) and scores it.
+  void addDecision(const Decision& d);
 };
 
 class LiveView {

@@ -145,6 +145,8 @@ void addStreamPlayOptions(CLI::App& sub, StreamPlayOptions& play) {
       ->capture_default_str();
   sub.add_option("--count", play.count, "Trials to stream (0 = all)")
       ->transform(integerIn(0, kMaxTrialCount));
+  sub.add_flag("--no-truth{false}", play.truth,
+               "Frames without the trials' true labels (as a real robot sends them)");
 }
 
 CLI::Option* addStudyArgument(CLI::App& sub, std::string& path) {

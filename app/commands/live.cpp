@@ -17,6 +17,7 @@
 #include "app/record/follower.hpp"
 #include "core/error.hpp"
 #include "core/isa.hpp"
+#include "core/live/truth.hpp"
 #include "io/atomic_file.hpp"
 #include "io/live_model.hpp"
 
@@ -63,6 +64,23 @@ std::string top(const std::vector<float>& p, const std::vector<std::string>& nam
   return o.str();
 }
 
+// A final decision against the stream's true labels, as " true HA STROKE (emotion right, gesture
+// wrong)"; empty when the touch carried none.
+std::string truthText(const LiveModel& m, const LiveEstimate& e) {
+  if (!e.final || !e.valid || !e.truth) return "";
+  const Verdict ve = emotionVerdict(m, e.emotion, e.truth->emotion);
+  const Verdict vg = gestureVerdict(m, e.gesture, e.truth->gesture);
+  std::string s = "  true";
+  if (ve != Verdict::Unknown) s += " " + m.emotions[size_t(e.truth->emotion)].code;
+  if (vg != Verdict::Unknown) s += " " + m.gestures[size_t(e.truth->gesture)];
+  if (ve == Verdict::Unknown && vg == Verdict::Unknown) return "";
+  s += " (";
+  if (ve != Verdict::Unknown) s += std::string("emotion ") + verdictName(ve);
+  if (vg != Verdict::Unknown)
+    s += std::string(ve != Verdict::Unknown ? ", " : "") + "gesture " + verdictName(vg);
+  return s + ")";
+}
+
 void printEstimate(const LiveModel& m, const LiveEstimate& e, bool json) {
   std::vector<std::string> emotionNames;
   for (const Emotion& em : m.emotions)
@@ -83,6 +101,9 @@ void printEstimate(const LiveModel& m, const LiveEstimate& e, bool json) {
         j["p_gesture"] = e.gestureProbabilities;
       }
     }
+    if (e.final && e.truth)
+      j["truth"] = {
+          {"trial", e.truth->trial}, {"emotion", e.truth->emotion}, {"gesture", e.truth->gesture}};
     std::cout << j.dump() << "\n";
   } else {
     std::cout << (e.final ? "touch " : "  ... ") << e.touchNumber << (e.final ? " ended " : " at ")
@@ -94,13 +115,26 @@ void printEstimate(const LiveModel& m, const LiveEstimate& e, bool json) {
       if (e.gesture >= 0)
         std::cout << "  gesture " << m.gestures[size_t(e.gesture)] << " "
                   << e.gestureProbabilities[size_t(e.gesture)];
-      std::cout << "  [" << top(e.fusedProbabilities, emotionNames, 3) << "]";
+      std::cout << "  [" << top(e.fusedProbabilities, emotionNames, 3) << "]" << truthText(m, e);
     } else {
       std::cout << "  (too short to decide)";
     }
     std::cout << "\n";
   }
   std::cout.flush();
+}
+
+// The session's decisions against the stream's true labels, when it carried them.
+void printScore(const LiveScore& s) {
+  if (s.emotionScored + s.gestureScored == 0) return;
+  std::cerr << std::fixed << std::setprecision(1) << "live: against the true labels:";
+  if (s.emotionScored > 0)
+    std::cerr << " emotion " << s.emotionRight << "/" << s.emotionScored << " right ("
+              << 100 * s.emotionAccuracy() << "%, " << s.emotionNearMiss << " near misses)";
+  if (s.gestureScored > 0)
+    std::cerr << (s.emotionScored > 0 ? "," : "") << " gesture " << s.gestureRight << "/"
+              << s.gestureScored << " right (" << 100 * s.gestureAccuracy() << "%)";
+  std::cerr << "\n";
 }
 
 void runLive(const LiveArgs& a) {
@@ -132,6 +166,7 @@ void runLive(const LiveArgs& a) {
   loop.idleExitSeconds = a.idleExit;
   loop.stopAtEndOfStream = !a.ignoreEnd;
   LiveLoopResult r;
+  LiveScore score;
   try {
     r = runLiveLoop(
         *receiver, recognizer, loop,
@@ -139,6 +174,9 @@ void runLive(const LiveArgs& a) {
           if (!updated) return;
           const LiveEstimate& e = rec.estimate();
           if (e.final || a.updates) printEstimate(*model, e, a.json);
+          if (e.final && e.valid)
+            score.add(emotionVerdict(*model, e.emotion, e.truth ? e.truth->emotion : -1),
+                      gestureVerdict(*model, e.gesture, e.truth ? e.truth->gesture : -1));
         },
         gStop);
   } catch (...) {
@@ -162,6 +200,7 @@ void runLive(const LiveArgs& a) {
             << " garbage bytes\n"
             << std::setprecision(3) << "live: latency frame arrival -> probabilities: p50 " << p50
             << " ms, p99 " << p99 << " ms, max " << pmax << " ms\n";
+  printScore(score);
   if (!a.statsJson.empty()) {
     nlohmann::json j;
     j["frames"] = r.framesProcessed;
@@ -179,6 +218,11 @@ void runLive(const LiveArgs& a) {
     j["garbage_bytes"] = s.garbageBytes;
     j["latency_ms"] = {{"p50", p50}, {"p99", p99}, {"max", pmax}};
     j["isa"] = isaName(isaLevel());
+    if (score.emotionScored + score.gestureScored > 0)
+      j["truth"] = {
+          {"decisions", score.decisions},          {"emotion_scored", score.emotionScored},
+          {"emotion_right", score.emotionRight},   {"emotion_near_miss", score.emotionNearMiss},
+          {"gesture_scored", score.gestureScored}, {"gesture_right", score.gestureRight}};
     io::writeFileAtomically(a.statsJson, j.dump(2) + "\n");
   }
 }

@@ -62,8 +62,7 @@ void DemoPlayer::push(const Frame& frame) {
     state_.emotionHistory.push_back(e.emotionProbabilities);
   }
   if (updated && e.valid && e.final) {
-    const float p = e.emotion >= 0 ? e.fusedProbabilities[size_t(e.emotion)] : 0.0f;
-    state_.decisions.push_back({e.touchNumber, e.emotion, e.gesture, p, e.touchSeconds});
+    state_.decisions.push_back(views::LiveSnapshot::Decision::of(e));
     if (state_.decisions.size() > 8) state_.decisions.erase(state_.decisions.begin());
     truths_.push_back(lastTrial_);
     if (lastTrial_ >= 0 && study_->trials[size_t(lastTrial_)].emotion == e.emotion) ++right_;

@@ -53,6 +53,7 @@ std::shared_ptr<const views::LiveSnapshot> replayLive(const Study& study,
   int previous = -1;
 
   auto snapshot = std::make_shared<views::LiveSnapshot>();
+  snapshot->model = model;  // before the first decision, which it scores
   std::vector<float> latencies;
   using Clock = std::chrono::steady_clock;
   Frame frame;
@@ -70,10 +71,7 @@ std::shared_ptr<const views::LiveSnapshot> replayLive(const Study& study,
       // What LiveSession::publish keeps: the history of direct probabilities while a touch
       // updates, and each touch's final decision.
       if (e.valid && !e.final) snapshot->emotionHistory.push_back(e.emotionProbabilities);
-      if (e.valid && e.final) {
-        const float p = e.emotion >= 0 ? e.fusedProbabilities[size_t(e.emotion)] : 0.0f;
-        snapshot->decisions.push_back({e.touchNumber, e.emotion, e.gesture, p, e.touchSeconds});
-      }
+      if (e.valid && e.final) snapshot->addDecision(views::LiveSnapshot::Decision::of(e));
     }
     if (played == options.trials.size() && trial == last && robot.currentSample() + 1 >= stopSample)
       break;

@@ -22,14 +22,28 @@ std::string csvField(const std::string& text) {
 
 std::string saveSession(const views::LiveSnapshot& s, const std::string& path) {
   std::ostringstream csv;
-  csv << "touch,seconds,emotion,gesture,probability\n";
+  csv << "touch,seconds,emotion,gesture,probability,true_trial,true_emotion,true_gesture,"
+         "emotion_verdict,gesture_verdict\n";
+  const auto emotionName = [&](int i) {
+    return s.model && i >= 0 && i < int(s.model->emotions.size())
+               ? s.model->emotions[size_t(i)].name
+               : std::string();
+  };
+  const auto gestureName = [&](int i) {
+    return s.model && i >= 0 && i < int(s.model->gestures.size()) ? s.model->gestures[size_t(i)]
+                                                                  : std::string();
+  };
   for (const auto& d : s.decisions) {
-    const std::string emotion =
-        d.emotion >= 0 && s.model ? s.model->emotions[size_t(d.emotion)].name : "";
-    const std::string gesture =
-        d.gesture >= 0 && s.model ? s.model->gestures[size_t(d.gesture)] : "";
-    csv << d.touch << ',' << d.seconds << ',' << csvField(emotion) << ',' << csvField(gesture)
-        << ',' << d.probability << '\n';
+    csv << d.touch << ',' << d.seconds << ',' << csvField(emotionName(d.emotion)) << ','
+        << csvField(gestureName(d.gesture)) << ',' << d.probability << ',';
+    if (d.truth && s.model)
+      csv << d.truth->trial << ',' << csvField(emotionName(d.truth->emotion)) << ','
+          << csvField(gestureName(d.truth->gesture)) << ','
+          << verdictName(emotionVerdict(*s.model, d.emotion, d.truth->emotion)) << ','
+          << verdictName(gestureVerdict(*s.model, d.gesture, d.truth->gesture));
+    else
+      csv << ",,,,";
+    csv << '\n';
   }
   try {
     io::writeFileAtomically(path, csv.str());

@@ -88,6 +88,7 @@ LiveSession::LiveSession(std::shared_ptr<const LiveModel> model, const std::stri
   port_ = receiver_->port();
   auto first = std::make_shared<LiveSnapshot>();
   first->model = model_;
+  record_.model = model_;
   first->source = receiver_->describe();
   first->status = "listening on " + first->source;
   snapshot_ = first;
@@ -147,11 +148,7 @@ void LiveSession::publish(const LiveRecognizer& r, bool updated, const std::stri
     history_.push_back(e.emotionProbabilities);
     if (history_.size() > 500) history_.erase(history_.begin(), history_.begin() + 100);
   }
-  if (updated && e.final && e.valid) {
-    const float p = e.emotion >= 0 ? e.fusedProbabilities[size_t(e.emotion)] : 0.0f;
-    decisions_.push_back({e.touchNumber, e.emotion, e.gesture, p, e.touchSeconds});
-    if (decisions_.size() > 50) decisions_.erase(decisions_.begin());
-  }
+  if (updated && e.final && e.valid) record_.addDecision(LiveSnapshot::Decision::of(e));
   // At most ~60 snapshots a second (a final decision is always published).
   const auto now = std::chrono::steady_clock::now();
   if (!(updated && e.final) && now - lastPublish_ < std::chrono::milliseconds(16)) {
@@ -174,7 +171,8 @@ void LiveSession::publish(const LiveRecognizer& r, bool updated, const std::stri
   if (latencies_.size() > 20000) latencies_.erase(latencies_.begin(), latencies_.begin() + 10000);
   s->source = receiver_->describe();
   s->status = status;
-  s->decisions = decisions_;
+  s->decisions = record_.decisions;
+  s->score = record_.score;
   s->endOfStreamFrames = endsSeen_;
   s->ended = e.frames == framesAtEnd_;
   std::function<void()> notify;

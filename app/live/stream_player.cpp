@@ -18,6 +18,7 @@ StreamPlayResult playStudy(const Study& study, const StreamPlayOptions& options)
   VirtualRobotOptions robot;
   robot.restSeconds = options.restSeconds;
   robot.seed = options.seed;
+  robot.truth = options.truth;
   robot.trials = options.trials;
   if (robot.trials.empty()) {
     const int n = int(study.trials.size());

@@ -18,6 +18,7 @@ struct StreamPlayOptions {
   bool shuffle = false;  // play the chosen trials in a seeded random order
   uint64_t seed = 1;
   bool quiet = false;  // no per-trial lines on stderr
+  bool truth = true;   // frames carry their trial's true labels (docs/live.md, "True labels")
 };
 
 struct StreamPlayResult {

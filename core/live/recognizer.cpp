@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/fusion.hpp"
+#include "core/live/truth.hpp"
 #include "core/thread_pool.hpp"
 
 namespace ta {
@@ -151,6 +152,7 @@ LiveRecognizer::LiveRecognizer(std::shared_ptr<const LiveModel> model, LiveOptio
                                  std::to_string(LiveLimits::maxBufferValues) + " values)");
   pressureRing_.setZero(capacity_, np);
   accelRing_.setZero(capacity_, 3);
+  truthRing_.assign(size_t(capacity_), std::nullopt);
   scratch_.layout = model_->layout;
   scratch_.emotions = model_->emotions;
   scratch_.gestures = model_->gestures;
@@ -167,6 +169,7 @@ void LiveRecognizer::appendFrame(const Frame& frame) {
     pressureRing_(row, c) = frame.pressure[size_t(c)];
   for (int i = 0; i < 3; ++i)
     accelRing_(row, i) = i < int(frame.accel.size()) ? frame.accel[size_t(i)] : 0.0f;
+  truthRing_[size_t(row)] = frame.truth;
   lastPressure_ = frame.pressure;
   lastAccel_ = frame.accel;
 }
@@ -236,6 +239,7 @@ bool LiveRecognizer::push(const Frame& frame) {
     e.emotionProbabilities.clear();
     e.fusedProbabilities.clear();
     e.gestureProbabilities.clear();
+    e.truth.reset();
     sinceUpdate_ = 0;
   }
   if (ev.kind == SegmenterEvent::Offset) return decideTouch(ev);
@@ -258,6 +262,11 @@ bool LiveRecognizer::decideTouch(const SegmenterEvent& offset) {
   e.touchFrames = offset.endFrame - offset.startFrame + 1;
   e.touchSeconds = double(e.touchFrames) / model_->sampleRate;
   if (e.touchSeconds >= options_.minTouchSeconds) recompute(offset.startFrame, offset.endFrame + 1);
+  TruthVotes votes;  // over the frames still in the ring
+  for (int64_t i = std::max(offset.startFrame, segmenter_.frames() - capacity_);
+       i <= offset.endFrame; ++i)
+    votes.add(truthRing_[size_t(i % capacity_)]);
+  e.truth = votes.winner();
   return true;
 }
 

@@ -95,6 +95,9 @@ struct LiveEstimate {
   int emotion = -1;                         // argmax of fusedProbabilities
   int gesture = -1;
   double activity = 0;  // segmenter activity of the last frame
+  // With a final decision: the true labels most of the touch's frames carried (a labelled
+  // stream, docs/live.md "True labels"); empty when they carried none.
+  std::optional<FrameTruth> truth;
 };
 
 class LiveRecognizer {
@@ -131,6 +134,7 @@ class LiveRecognizer {
   LiveEstimate estimate_;
   // Recent frames (ring of `capacity_` rows), indexed by the segmenter's frame count.
   SignalMatrix pressureRing_, accelRing_;
+  std::vector<std::optional<FrameTruth>> truthRing_;
   int64_t capacity_ = 0;
   Study scratch_;  // one-trial study handed to extractFeatures (reused: no per-frame allocation)
   std::vector<float> lastPressure_, lastAccel_;

@@ -58,10 +58,17 @@ bool knownType(uint8_t t) {
 bool plausibleHeader(const uint8_t* p, size_t& frameBytes) {
   frameBytes = get16(p + 4);
   const uint8_t type = p[6];
+  const bool truth = p[7] & kFrameFlagTruth;
   const size_t np = get16(p + 20), na = get16(p + 22);
   if (!knownType(type) || na > kMaxAccelValues) return false;
-  if (type == uint8_t(FrameType::EndOfStream) && np + na != 0) return false;
-  return frameBytes == kFrameHeaderBytes + 4 * (np + na) + kFrameCrcBytes;
+  if (type == uint8_t(FrameType::EndOfStream) && (np + na != 0 || truth)) return false;
+  return frameBytes ==
+         kFrameHeaderBytes + 4 * (np + na) + (truth ? kFrameTruthBytes : 0) + kFrameCrcBytes;
+}
+
+// A truth field names no trial, emotion or gesture below -1 (-1 = none).
+bool validTruth(const FrameTruth& t) {
+  return t.trial >= -1 && t.emotion >= -1 && t.gesture >= -1;
 }
 
 bool startsWithMagic(const uint8_t* p, size_t avail) {
@@ -81,16 +88,18 @@ uint32_t crc32(std::span<const uint8_t> bytes, uint32_t crc) {
 
 void encodeFrame(const Frame& frame, std::vector<uint8_t>& out) {
   const size_t np = frame.pressure.size(), na = frame.accel.size();
-  if (np + na > kMaxFrameValues || na > kMaxAccelValues)
+  const bool truth = frame.truth.has_value() && frame.type == FrameType::Samples;
+  const size_t bytes =
+      kFrameHeaderBytes + 4 * (np + na) + (truth ? kFrameTruthBytes : 0) + kFrameCrcBytes;
+  if (bytes > kMaxFrameBytes || na > kMaxAccelValues)
     throw std::invalid_argument("encodeFrame: too many values for one frame");
-  const size_t bytes = kFrameHeaderBytes + 4 * (np + na) + kFrameCrcBytes;
   const size_t base = out.size();
   out.resize(base + bytes);
   uint8_t* p = out.data() + base;
   std::memcpy(p, kFrameMagic, 4);
   put16(p + 4, uint16_t(bytes));
   p[6] = uint8_t(frame.type);
-  p[7] = frame.flags;
+  p[7] = uint8_t((frame.flags & ~kFrameFlagTruth) | (truth ? kFrameFlagTruth : 0));
   put32(p + 8, frame.sequence);
   put64(p + 12, frame.timestampUs);
   put16(p + 20, uint16_t(np));
@@ -100,6 +109,12 @@ void encodeFrame(const Frame& frame, std::vector<uint8_t>& out) {
     put32(v, std::bit_cast<uint32_t>(f)), v += 4;
   for (float f : frame.accel)
     put32(v, std::bit_cast<uint32_t>(f)), v += 4;
+  if (truth) {
+    put32(v, uint32_t(frame.truth->trial));
+    put16(v + 4, uint16_t(frame.truth->emotion));
+    put16(v + 6, uint16_t(frame.truth->gesture));
+    v += kFrameTruthBytes;
+  }
   put32(v, crc32({p, bytes - kFrameCrcBytes}));
 }
 
@@ -135,6 +150,9 @@ std::string encodeFrameText(const Frame& frame) {
       add(f);
     for (float f : frame.accel)
       add(f);
+    if (frame.truth)
+      s += " T " + std::to_string(frame.truth->trial) + ' ' + std::to_string(frame.truth->emotion) +
+           ' ' + std::to_string(frame.truth->gesture);
   }
   s += '\n';
   return s;
@@ -224,7 +242,7 @@ void FrameDecoder::drain(std::vector<Frame>& out, bool final) {
     }
     Frame f;
     f.type = FrameType(p[6]);
-    f.flags = p[7];
+    f.flags = uint8_t(p[7] & ~kFrameFlagTruth);
     f.sequence = get32(p + 8);
     f.timestampUs = get64(p + 12);
     const size_t np = get16(p + 20), na = get16(p + 22);
@@ -240,10 +258,13 @@ void FrameDecoder::drain(std::vector<Frame>& out, bool final) {
       f.accel[i] = std::bit_cast<float>(get32(v));
       finite = finite && std::isfinite(f.accel[i]);
     }
+    if (p[7] & kFrameFlagTruth)
+      f.truth = FrameTruth{int32_t(get32(v)), int16_t(get16(v + 4)), int16_t(get16(v + 6))};
     start_ += frameBytes;
     inGarbage_ = false;
-    if (!finite) {  // a valid CRC over NaN/Inf readings: the sender is broken; never pass garbage
-                    // on
+    // A valid CRC over NaN/Inf readings or impossible labels: the sender is broken; never pass
+    // garbage on.
+    if (!finite || (f.truth && !validTruth(*f.truth))) {
       ++stats_.malformed;
       continue;
     }
@@ -318,6 +339,15 @@ bool parseFrameText(std::string_view line, Frame& frame) {
       if (!parseNumber(nextToken(rest), v) || !std::isfinite(v)) return false;
     for (float& v : f.accel)
       if (!parseNumber(nextToken(rest), v) || !std::isfinite(v)) return false;
+    std::string_view rest2 = rest;
+    if (nextToken(rest2) == "T") {  // the optional true labels
+      FrameTruth t;
+      if (!parseNumber(nextToken(rest2), t.trial) || !parseNumber(nextToken(rest2), t.emotion) ||
+          !parseNumber(nextToken(rest2), t.gesture) || !validTruth(t))
+        return false;
+      f.truth = t;
+      rest = rest2;
+    }
   }
   if (!nextToken(rest).empty()) return false;  // more values than the counts announce
   frame = std::move(f);

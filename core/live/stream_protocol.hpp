@@ -7,6 +7,7 @@
 // The decoders are incremental (feed any chunking of the bytes) and never throw on bad input: they
 // count malformed, truncated, out-of-order and missing frames and go on.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -21,6 +22,20 @@ enum class FrameType : uint8_t {
 
 // Frame flags (bit field).
 inline constexpr uint8_t kFrameFlagRestart = 0x01;  // first frame of a (re)started sender: new seq
+// The frame carries its true labels (an 8-byte field after the values). Set and cleared by the
+// encoder from Frame::truth; a decoded Frame has it in `truth`, not in `flags`.
+inline constexpr uint8_t kFrameFlagTruth = 0x02;
+
+// The true labels of a frame, as a sender that knows them sends them (the virtual robot playing a
+// study): indices into that study's trials, emotions and gestures, -1 where there is none (a
+// gesture-only study has no emotion). The receiver's model must share the study's vocabularies
+// for the indices to name the same classes (a model trained on that study does).
+struct FrameTruth {
+  int32_t trial = -1;
+  int16_t emotion = -1;
+  int16_t gesture = -1;
+  bool operator==(const FrameTruth&) const = default;
+};
 
 struct Frame {
   FrameType type = FrameType::Samples;
@@ -28,13 +43,15 @@ struct Frame {
   uint32_t sequence = 0;     // +1 per frame; wraps modulo 2^32
   uint64_t timestampUs = 0;  // sender clock, microseconds (monotonic)
   std::vector<float> pressure;
-  std::vector<float> accel;  // empty or 3 values (x, y, z in g)
+  std::vector<float> accel;         // empty or 3 values (x, y, z in g)
+  std::optional<FrameTruth> truth;  // Samples frames only; absent in unlabelled streams
 };
 
 // Binary layout, little-endian (see docs/live.md for the table).
 inline constexpr uint8_t kFrameMagic[4] = {'T', 'A', 'F', '1'};
 inline constexpr size_t kFrameHeaderBytes = 24;
 inline constexpr size_t kFrameCrcBytes = 4;
+inline constexpr size_t kFrameTruthBytes = 8;    // i32 trial, i16 emotion, i16 gesture
 inline constexpr size_t kMaxFrameBytes = 65535;  // frameBytes is a u16
 inline constexpr size_t kMaxFrameValues = (kMaxFrameBytes - kFrameHeaderBytes - kFrameCrcBytes) / 4;
 
@@ -46,8 +63,9 @@ uint32_t crc32(std::span<const uint8_t> bytes, uint32_t crc = 0);
 void encodeFrame(const Frame& frame, std::vector<uint8_t>& out);
 std::vector<uint8_t> encodeFrame(const Frame& frame);
 
-// The text encoding: "F <seq> <timestamp_us> <n_pressure> <n_accel> <v>..." or "E <seq>
-// <timestamp_us>" (end of stream), then '\n'. Restart flag: "F!" instead of "F".
+// The text encoding: "F <seq> <timestamp_us> <n_pressure> <n_accel> <v>... [T <trial> <emotion>
+// <gesture>]" or "E <seq> <timestamp_us>" (end of stream), then '\n'. Restart flag: "F!" instead
+// of "F".
 std::string encodeFrameText(const Frame& frame);
 
 // What the decoder has seen. `frames` counts frames delivered; the rest count problems.

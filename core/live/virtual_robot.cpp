@@ -60,12 +60,14 @@ bool VirtualRobot::next(Frame& frame) {
     frame.type = FrameType::EndOfStream;
     frame.pressure.clear();
     frame.accel.clear();
+    frame.truth.reset();
     ended_ = true;
     ++sequence_;
     trial_ = -1;
     return true;
   }
   frame.type = FrameType::Samples;
+  frame.truth.reset();
   frame.pressure.resize(size_t(np));
   frame.accel.resize(accel ? 3 : 0);
   if (offset_ < restFrames_) {
@@ -89,6 +91,7 @@ bool VirtualRobot::next(Frame& frame) {
       frame.pressure[size_t(c)] = t->pressure(sample_, c);
     for (size_t i = 0; i < frame.accel.size(); ++i)
       frame.accel[i] = t->accel(sample_, Eigen::Index(i));
+    if (options_.truth) frame.truth = FrameTruth{trial_, int16_t(t->emotion), int16_t(t->gesture)};
   }
   ++offset_;
   if (t && offset_ >= restFrames_ + t->samples()) {

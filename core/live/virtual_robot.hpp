@@ -1,7 +1,8 @@
 #pragma once
 // The virtual robot: turns trials of a study into the frame stream a real robot would send —
 // each trial's samples in order, with rest (no touch) between trials — so live recognition can be
-// run, tested and demoed without hardware.
+// run, tested and demoed without hardware. Unlike a real robot it knows what it plays: each
+// trial's frames carry the trial's true labels, so a receiver can score its decisions.
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct VirtualRobotOptions {
   double restNoise = 2.0;    // FSR noise at rest (readings, |N(0, s)|), so rest is not silent
   uint64_t seed = 1;         // of the rest noise
   bool endOfStream = true;   // finish with an EndOfStream frame
+  bool truth = true;         // a trial's frames carry its true labels (Frame::truth); rest none
 };
 
 class VirtualRobot {
