@@ -16,9 +16,11 @@
 #include "app/gui/frame_pacer.hpp"
 #include "app/gui/gui.hpp"
 #include "app/gui/settings.hpp"
+#include "app/gui/study_browser.hpp"
 #include "core/error.hpp"
 #include "gui_fixture.hpp"
 #include "io/atomic_file.hpp"
+#include "io/study_browse.hpp"
 #include "views/chart.hpp"
 #include "views/glossary.hpp"
 #include "views/training_view.hpp"
@@ -341,6 +343,124 @@ TEST(GuiDailyUse, SettingsRoundTripAndABadFileNamesItself) {
     EXPECT_NE(std::string(e.what()).find("trees"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
+}
+
+// A folder of the kinds the Open dialog tells apart.
+fs::path browseTree() {
+  const fs::path root = fs::temp_directory_path() / ("ta_browse_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "sub" / "deeper");
+  fs::create_directories(root / "study");
+  io::writeFileAtomically((root / "study" / "manifest.csv").string(), "file\n");
+  io::writeFileAtomically((root / "a.h5").string(), std::string(2500, 'x'));
+  io::writeFileAtomically((root / "Z.CSV").string(), "participant\n");
+  io::writeFileAtomically((root / "notes.txt").string(), "not a study\n");
+  io::writeFileAtomically((root / ".hidden.h5").string(), "x");
+  io::writeFileAtomically((root / "sub" / "b.hdf5").string(), "x");
+  return fs::canonical(root);
+}
+
+std::vector<std::string> names(const io::StudyListing& l) {
+  std::vector<std::string> n;
+  for (const auto& e : l.entries)
+    n.push_back(e.name);
+  return n;
+}
+
+TEST(GuiDailyUse, TheOpenDialogListsFoldersAndStudyFilesAndNavigates) {
+  const fs::path root = browseTree();
+  const io::StudyListing l = io::listStudyDirectory(root.string());
+  EXPECT_TRUE(l.error.empty()) << l.error;
+  EXPECT_EQ(l.directory, root.string());
+  // Folders first (a folder with manifest.csv is a study), then study files; by name.
+  EXPECT_EQ(names(l), (std::vector<std::string>{"study", "sub", "a.h5", "Z.CSV"}));
+  EXPECT_EQ(l.entries[0].kind, io::StudyEntry::Kind::StudyFolder);
+  EXPECT_EQ(l.entries[1].kind, io::StudyEntry::Kind::Folder);
+  EXPECT_EQ(l.entries[2].kind, io::StudyEntry::Kind::StudyFile);
+  EXPECT_EQ(l.entries[2].bytes, 2500u);
+  EXPECT_EQ(l.skipped, 2u);  // notes.txt and the hidden file
+  EXPECT_FALSE(io::listStudyDirectory((root / "gone").string()).error.empty());
+
+  app::StudyBrowser b;
+  b.open((root / "a.h5").string());  // a file: its folder, the file selected
+  EXPECT_EQ(b.directory(), root.string());
+  ASSERT_TRUE(b.selection());
+  EXPECT_EQ(b.selection()->name, "a.h5");
+  EXPECT_EQ(b.activate(), (root / "a.h5").string());  // a study file is chosen
+  b.select(1);
+  EXPECT_FALSE(b.activate().has_value());  // a plain folder is entered
+  EXPECT_EQ(b.directory(), (root / "sub").string());
+  EXPECT_EQ(names(b.listing()), (std::vector<std::string>{"deeper", "b.hdf5"}));
+  b.up();
+  EXPECT_EQ(b.directory(), root.string());
+  EXPECT_EQ(b.selection()->name, "sub");  // back where we came from
+  b.move(-5);
+  EXPECT_EQ(b.activate(), (root / "study").string());  // a study folder opens as a study
+  b.move(+100);
+  EXPECT_EQ(b.selected(), 3);
+  fs::remove_all(root);
+}
+
+// The GLFW backend's key indices (the EGL platform maps none: the test maps them as GLFW does).
+constexpr int kDown = 264, kUp = 265, kRight = 262, kLeft = 263, kEnter = 257, kBackspace = 259;
+
+void mapKeys() {
+  ImGuiIO& io = ImGui::GetIO();
+  io.KeyMap[ImGuiKey_DownArrow] = kDown;
+  io.KeyMap[ImGuiKey_UpArrow] = kUp;
+  io.KeyMap[ImGuiKey_RightArrow] = kRight;
+  io.KeyMap[ImGuiKey_LeftArrow] = kLeft;
+  io.KeyMap[ImGuiKey_Enter] = kEnter;
+  io.KeyMap[ImGuiKey_Backspace] = kBackspace;
+}
+
+void press(Headless& h, int key) {
+  ImGui::GetIO().KeysDown[key] = true;
+  h.draw("", 1);
+  ImGui::GetIO().KeysDown[key] = false;
+  h.draw("", 1);
+}
+
+TEST(GuiDailyUse, TheOpenDialogIsUsableFromTheKeyboard) {
+  const fs::path root = browseTree();
+  Headless h(1024, 640);
+  mapKeys();
+  const int trial = h.app->ui().playback.trial;
+  h.app->showOpenDialog(root.string());
+  h.draw("", 2);
+  const app::StudyBrowser& b = h.app->studyBrowser();
+  EXPECT_EQ(b.directory(), root.string());
+  EXPECT_EQ(b.selected(), 0);
+  press(h, kDown);
+  EXPECT_EQ(b.selection()->name, "sub");
+  press(h, kRight);  // into sub/
+  EXPECT_EQ(b.directory(), (root / "sub").string());
+  press(h, kBackspace);  // and back up
+  EXPECT_EQ(b.directory(), root.string());
+  EXPECT_EQ(b.selection()->name, "sub");
+  press(h, kLeft);  // up again: the temporary folder's parent, with it selected
+  EXPECT_EQ(b.directory(), root.parent_path().string());
+  EXPECT_EQ(b.selection()->name, root.filename().string());
+  press(h, kEnter);  // a plain folder: entered
+  EXPECT_EQ(b.directory(), root.string());
+  press(h, kDown);
+  press(h, kDown);
+  press(h, kDown);
+  EXPECT_EQ(b.selection()->name, "Z.CSV");
+  press(h, kUp);
+  EXPECT_EQ(b.selection()->name, "a.h5");
+  EXPECT_EQ(h.app->ui().playback.trial, trial) << "the arrows were the dialog's, not the trials'";
+  EXPECT_EQ(h.app->studyPath(), "");
+  press(h, kEnter);  // opens a.h5 (not a study: the load fails and says so)
+  EXPECT_EQ(h.app->studyPath(), (root / "a.h5").string());
+  for (int i = 0; i < 200 && h.app->loading(); ++i) {
+    std::this_thread::sleep_for(10ms);
+    h.draw("", 1);
+  }
+  EXPECT_FALSE(h.app->loading());
+  h.draw("", 2);
+  EXPECT_TRUE(contains(views::messagesShown(), "a.h5")) << "the failed study names itself";
+  fs::remove_all(root);
 }
 
 }  // namespace

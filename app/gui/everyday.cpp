@@ -63,6 +63,7 @@ void App::openDroppedFiles() {
 }
 
 void App::handleKeys(const views::ViewContext& ctx) {
+  if (openDialogShown_) return;  // the Open dialog has the keys (its list, Esc)
   ShortcutActions a;
   a.togglePlay = [&] { commands_.push(views::SetPlayingCommand{!ui_.playback.playing}); };
   auto step = [&](int direction) {
@@ -73,7 +74,7 @@ void App::handleKeys(const views::ViewContext& ctx) {
   a.next = [&] { step(+1); };
   a.retrain = [&] { training_.retrain(ctx); };
   a.cancel = [&] { commands_.push(views::CancelTrainingCommand{}); };
-  a.open = [&] { openDialog_ = true; };
+  a.open = [&] { showOpenDialog(); };
   a.saveFigure = [&] { saveFigure_ = true; };
   handleShortcuts(a, helpOpen_);
 }
@@ -114,27 +115,67 @@ void App::saveFigureIfRequested() {
   }
 }
 
-void App::drawOpenDialog(const views::ViewContext& ctx) {
-  if (openDialog_) {
-    ImGui::OpenPopup("Open a study");
-    openDialog_ = false;
+// Where the Open dialog's browser starts: the folder asked for, else the typed path's folder,
+// else the study on screen's, else the working directory.
+std::string App::openDialogStart() const {
+  if (!openFolder_.empty()) return openFolder_;
+  if (openPath_[0]) return openPath_;
+  if (!studyPath_.empty()) return studyPath_;
+  return ".";
+}
+
+void App::openFromDialog(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec) &&
+      !std::filesystem::exists(std::filesystem::path(path) / "manifest.csv", ec)) {
+    browser_.open(path);  // a plain folder: browse it
+    return;
   }
-  const ImVec2 display = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(display.x / 2, display.y / 2), ImGuiCond_Appearing,
-                          ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(std::min(display.x * 0.9f, 640 * ctx.scale), 0));
-  if (!ImGui::BeginPopupModal("Open a study", nullptr, ImGuiWindowFlags_NoSavedSettings)) return;
-  ImGui::TextWrapped(
-      "An .h5 study file, a CSV manifest, a folder with manifest.csv, or a HAART folder. "
-      "Files dropped onto the window open too.");
+  std::snprintf(openPath_, sizeof openPath_, "%s", path.c_str());
+  openStudy(path);
+  ImGui::CloseCurrentPopup();
+}
+
+// The path field with its Open button, then the folder's entries; a selection fills the field.
+void App::drawOpenBrowser(const views::ViewContext& ctx) {
   ImGui::SetNextItemWidth(-90 * ctx.scale);
   const bool enter =
       ImGui::InputText("##path", openPath_, sizeof openPath_, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if ((ImGui::Button("Open", ImVec2(-1, 0)) || enter) && openPath_[0]) {
-    openStudy(openPath_);
-    ImGui::CloseCurrentPopup();
+    openFromDialog(openPath_);
+    return;
   }
+  const float listHeight = std::max(120 * ctx.scale, ImGui::GetIO().DisplaySize.y * 0.4f);
+  const std::optional<std::string> chosen = browser_.draw(listHeight);
+  const io::StudyEntry* sel = browser_.selection();
+  if (sel && sel->path != browserSynced_) {  // the browser's selection moved: show it
+    browserSynced_ = sel->path;
+    std::snprintf(openPath_, sizeof openPath_, "%s", sel->path.c_str());
+  }
+  if (chosen) openFromDialog(*chosen);
+}
+
+void App::drawOpenDialog(const views::ViewContext& ctx) {
+  if (openDialog_) {
+    ImGui::OpenPopup("Open a study");
+    openDialog_ = false;
+    browser_.open(openDialogStart());
+    openFolder_.clear();
+    browserSynced_.clear();
+  }
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(display.x / 2, display.y / 2), ImGuiCond_Appearing,
+                          ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(std::min(display.x * 0.9f, 640 * ctx.scale), 0));
+  openDialogShown_ =
+      ImGui::BeginPopupModal("Open a study", nullptr, ImGuiWindowFlags_NoSavedSettings);
+  if (!openDialogShown_) return;
+  ImGui::TextWrapped(
+      "An .h5 study file, a CSV manifest, a folder with manifest.csv, or a HAART folder. "
+      "Up/Down select, Enter opens, Left or Backspace goes up, Right enters a folder; files "
+      "dropped onto the window open too.");
+  drawOpenBrowser(ctx);
   if (!settings_.recentStudies.empty()) {
     ImGui::Separator();
     ImGui::TextUnformatted("Recent studies");

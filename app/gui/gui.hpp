@@ -17,6 +17,7 @@
 #include "app/gui/plan_panel.hpp"
 #include "app/gui/record_panel.hpp"
 #include "app/gui/settings.hpp"
+#include "app/gui/study_browser.hpp"
 #include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
@@ -91,6 +92,14 @@ class App {
   // Opens a study in the running app (the Open dialog, a dropped file, Ctrl+O): loads it behind
   // the loading panel, then trains it with the current settings.
   void openStudy(const std::string& path);
+  // Shows the Open dialog at the next frame (Ctrl+O, the "Open study" button), its browser in
+  // `folder` (empty: the typed path's folder, else the study on screen's, else the working one).
+  void showOpenDialog(std::string folder = {}) {
+    openDialog_ = true;
+    openFolder_ = std::move(folder);
+  }
+  const StudyBrowser& studyBrowser() const { return browser_; }
+  const std::string& studyPath() const { return studyPath_; }
 
   // Frame-time statistics of the last runLoop, in milliseconds.
   struct FrameStats {
@@ -115,6 +124,9 @@ class App {
   // Everyday features (app/gui/everyday.cpp): shortcuts, the Open dialog, saving a figure.
   void handleKeys(const views::ViewContext& ctx);
   void drawOpenDialog(const views::ViewContext& ctx);
+  void drawOpenBrowser(const views::ViewContext& ctx);
+  void openFromDialog(const std::string& path);
+  std::string openDialogStart() const;
   void drawOverlays(const views::ViewContext& ctx);
   void noteViewWindow(const char* name);  // inside a view's child window: for Ctrl+S
   void saveFigureIfRequested();
@@ -159,6 +171,10 @@ class App {
   std::string currentTab_ = "fsr_map";
   bool helpOpen_ = false, openDialog_ = false, saveFigure_ = false;
   char openPath_[1024] = "";
+  StudyBrowser browser_;          // the Open dialog's folders and study files
+  std::string browserSynced_;     // the browser selection last copied into openPath_
+  bool openDialogShown_ = false;  // the Open dialog is on screen (it has the keys)
+  std::string openFolder_;        // where the next Open dialog's browser starts ("" = default)
   struct ViewRect {
     std::string name;
     ImVec2 min, max;
