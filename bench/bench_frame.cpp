@@ -12,6 +12,8 @@
 // "fsr_map" it shows what the heat map costs a playing frame. BM_Heatmap/{coarse,per_pixel_half}
 // time the heat map alone (see heatmapBench).
 //   build/bench_frame [--benchmark_filter=...]   (TOUCHAFFECT_BENCH_FRAMES=N frames per case)
+#include <GL/gl.h>
+#include <backends/imgui_impl_opengl3.h>
 #include <benchmark/benchmark.h>
 #include <dirent.h>
 #include <imgui.h>
@@ -97,6 +99,125 @@ void keepTraining() {
   }
 }
 
+// Where a frame's wall time goes: building it (App::frame: the views' ImGui calls), submitting it
+// (ImGui::Render and the GL calls of ImGui's OpenGL backend) and waiting for llvmpipe to
+// rasterise it (glFinish); and what the last frame drew: vertices and draw calls in all, and the
+// window (view) with the most vertices, printed to stderr.
+struct FrameParts {
+  double build = 0, submit = 0, raster = 0;
+  int frames = 0;
+  void add(Clock::time_point t0, Clock::time_point t1, Clock::time_point t2, Clock::time_point t3) {
+    build += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    submit += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    raster += std::chrono::duration<double, std::milli>(t3 - t2).count();
+    ++frames;
+  }
+  void report(benchmark::State& state, const std::string& tab) const {
+    if (!frames) return;
+    state.counters["build_ms"] = build / frames;
+    state.counters["submit_ms"] = submit / frames;
+    state.counters["raster_wait_ms"] = raster / frames;
+    const ImDrawData* d = ImGui::GetDrawData();
+    if (!d) return;
+    state.counters["vertices"] = d->TotalVtxCount;
+    int calls = 0;
+    std::vector<std::pair<int, std::string>> lists;
+    for (int i = 0; i < d->CmdListsCount; ++i) {
+      const ImDrawList* l = d->CmdLists[i];
+      calls += l->CmdBuffer.Size;
+      lists.emplace_back(l->VtxBuffer.Size, l->_OwnerName ? l->_OwnerName : "?");
+    }
+    state.counters["draw_calls"] = calls;
+    std::sort(lists.rbegin(), lists.rend());
+    std::string top;
+    for (size_t i = 0; i < lists.size() && i < 3; ++i)
+      top += (i ? ", " : "") + lists[i].second + " " + std::to_string(lists[i].first);
+    std::fprintf(stderr, "bench_frame: %s: most vertices: %s\n", tab.c_str(), top.c_str());
+  }
+};
+
+// Renders `data` again (+ glFinish) and returns the best of 5 wall times in ms.
+double rasterMs(ImDrawData& data) {
+  double best = 1e9;
+  for (int r = 0; r < 5; ++r) {
+    glFinish();
+    const auto t0 = Clock::now();
+    ImGui_ImplOpenGL3_RenderDrawData(&data);
+    glFinish();
+    best = std::min(best, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  return best;
+}
+
+// The draw calls of one draw list rendered one at a time (the others' element counts set to 0
+// meanwhile): the costliest three, with their triangles, texture and clip rectangle.
+void profileDrawCalls(const std::string& tab, ImDrawData one) {
+  ImDrawList* l = one.CmdLists[0];
+  std::vector<unsigned> counts;
+  for (const ImDrawCmd& c : l->CmdBuffer)
+    counts.push_back(c.ElemCount);
+  std::vector<std::pair<double, std::string>> cost;
+  for (int j = 0; j < l->CmdBuffer.Size; ++j) {
+    for (int k = 0; k < l->CmdBuffer.Size; ++k)
+      l->CmdBuffer[k].ElemCount = k == j ? counts[size_t(k)] : 0;
+    const ImDrawCmd& c = l->CmdBuffer[j];
+    ImVec2 lo(1e9f, 1e9f), hi(-1e9f, -1e9f);  // where the call's vertices are
+    for (unsigned e = 0; e < counts[size_t(j)]; ++e) {
+      const ImVec2 v = l->VtxBuffer[int(c.VtxOffset + l->IdxBuffer[int(c.IdxOffset + e)])].pos;
+      lo = ImVec2(std::min(lo.x, v.x), std::min(lo.y, v.y));
+      hi = ImVec2(std::max(hi.x, v.x), std::max(hi.y, v.y));
+    }
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "call %d: %u triangles, texture %s, vertices in (%.0f,%.0f)-(%.0f,%.0f)", j,
+                  counts[size_t(j)] / 3,
+                  c.TextureId == ImGui::GetIO().Fonts->TexID ? "font atlas" : "other", lo.x, lo.y,
+                  hi.x, hi.y);
+    cost.emplace_back(rasterMs(one), what);
+  }
+  for (int k = 0; k < l->CmdBuffer.Size; ++k)
+    l->CmdBuffer[k].ElemCount = counts[size_t(k)];
+  std::sort(cost.rbegin(), cost.rend());
+  for (size_t i = 0; i < cost.size() && i < 5; ++i)
+    std::fprintf(stderr, "bench_frame: %s:   raster %.2f ms  %s\n", tab.c_str(), cost[i].first,
+                 cost[i].second.c_str());
+}
+
+// With TOUCHAFFECT_BENCH_PROFILE set: the last frame's draw lists rendered again one at a time
+// (each + glFinish, the best of 5), so the rasteriser's time is split by window (view) and
+// printed to stderr, the costliest first, and the costliest list by draw call.
+void profileDrawLists(const std::string& tab) {
+  if (!std::getenv("TOUCHAFFECT_BENCH_PROFILE")) return;
+  ImDrawData* all = ImGui::GetDrawData();
+  if (!all || !all->Valid) return;
+  std::vector<std::pair<double, std::string>> cost;
+  for (int i = 0; i < all->CmdListsCount; ++i) {
+    ImDrawData one = *all;
+    one.CmdLists = &all->CmdLists[i];
+    one.CmdListsCount = 1;
+    one.TotalVtxCount = all->CmdLists[i]->VtxBuffer.Size;
+    one.TotalIdxCount = all->CmdLists[i]->IdxBuffer.Size;
+    const double best = rasterMs(one);
+    const ImDrawList* l = all->CmdLists[i];
+    cost.emplace_back(best, std::string(l->_OwnerName ? l->_OwnerName : "?") + " (" +
+                                std::to_string(l->CmdBuffer.Size) + " calls, " +
+                                std::to_string(l->VtxBuffer.Size) + " vertices)");
+  }
+  std::sort(cost.rbegin(), cost.rend());
+  for (const auto& [ms, what] : cost)
+    std::fprintf(stderr, "bench_frame: %s: raster %.2f ms  %s\n", tab.c_str(), ms, what.c_str());
+  int costliest = 0;  // the list named first above
+  for (int i = 0; i < all->CmdListsCount; ++i)
+    if (!cost.empty() &&
+        cost.front().second.rfind(all->CmdLists[i]->_OwnerName ? all->CmdLists[i]->_OwnerName : "?",
+                                  0) == 0)
+      costliest = i;
+  ImDrawData one = *all;
+  one.CmdLists = &all->CmdLists[costliest];
+  one.CmdListsCount = 1;
+  profileDrawCalls(tab, one);
+}
+
 void frameBench(benchmark::State& state, std::string tab, bool training) {
   app::App& a = *session->app;
   app::Platform& p = *session->platform;
@@ -132,6 +253,7 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
     p.finish();
   }
   std::vector<double> ms;
+  FrameParts parts;
   int busy = 0;
   const ThreadCpu cpu0 = threadCpu();
   for (auto _ : state) {
@@ -139,13 +261,19 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
     const auto t0 = Clock::now();
     p.beginFrame(0);
     draw();
+    const auto t1 = Clock::now();
     p.endFrame();
+    const auto t2 = Clock::now();
     p.finish();
-    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto t3 = Clock::now();
+    const double s = std::chrono::duration<double>(t3 - t0).count();
     state.SetIterationTime(s);
     ms.push_back(1000 * s);
+    parts.add(t0, t1, t2, t3);
     busy += a.trainer()->busy() ? 1 : 0;
   }
+  parts.report(state, tab);
+  profileDrawLists(tab);
   const ThreadCpu cpu1 = threadCpu();
   state.counters["ui_cpu_ms"] = 1000 * (cpu1.ui - cpu0.ui) / double(ms.size());
   state.counters["raster_cpu_ms"] = 1000 * (cpu1.raster - cpu0.raster) / double(ms.size());

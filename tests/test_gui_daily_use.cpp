@@ -288,7 +288,7 @@ TEST(GuiDailyUse, FramesArePacedByActivity) {
   o.maxFps = 1000;  // no sleeping in this test
   app::FramePacer pacer(o);
   EXPECT_DOUBLE_EQ(pacer.beforeFrame(app::Activity::Idle), o.idleSeconds);
-  EXPECT_DOUBLE_EQ(pacer.beforeFrame(app::Activity::Training), 1.0 / o.busyFps);
+  EXPECT_DOUBLE_EQ(pacer.beforeFrame(app::Activity::Training), 1.0 / o.trainingFps);
   EXPECT_DOUBLE_EQ(pacer.beforeFrame(app::Activity::Loading), 1.0 / o.busyFps);
   // An event (the wait ended early): the next frames follow at once, then the pace resumes.
   pacer.afterWait(0.01, 0.5);

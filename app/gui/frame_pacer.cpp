@@ -52,8 +52,9 @@ double FramePacer::beforeFrame(Activity activity) {
     case Activity::Playing:
       return std::max(0.0, 1.0 / options_.playingFps - minInterval);
     case Activity::Loading:
-    case Activity::Training:
       return 1.0 / options_.busyFps;
+    case Activity::Training:
+      return 1.0 / options_.trainingFps;
     case Activity::Idle:
       break;
   }

@@ -13,9 +13,12 @@ namespace ta::app {
 enum class Activity { Idle, Loading, Training, Playing };
 
 struct PacingOptions {
-  double maxFps = 60;        // the cap, whatever wakes the loop
-  double playingFps = 60;    // playback or a live stream on screen
-  double busyFps = 10;       // loading or training: the progress panel only
+  double maxFps = 60;      // the cap, whatever wakes the loop
+  double playingFps = 60;  // playback or a live stream on screen
+  double busyFps = 10;     // loading: the loading panel only
+  // Training: only the progress changes; each frame costs a software rasteriser 10-20 ms of CPU
+  // (bench/bench_frame's raster_cpu_ms), taken from the training.
+  double trainingFps = 4;
   double idleSeconds = 0.5;  // idle: redraw at least this often (clocks, a stop request)
   int framesAfterEvent = 2;  // ImGui settles hover and popups in the frames after an input
 };
