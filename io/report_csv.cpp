@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/report_explain.hpp"
 
 namespace ta::io {
 namespace {
@@ -149,6 +150,8 @@ std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis&
     put("fusion_priors.csv",
         matrixCsv(a.priors->emotionGivenGesture, a.gestureLabels, emotionCodes, "gesture"));
   }
+  for (auto& table : explanationCsvTables(a))
+    tables.push_back(std::move(table));
   return tables;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/isa.hpp"
+#include "io/report_explain.hpp"
 
 namespace ta::io {
 
@@ -241,7 +242,12 @@ json analysisJson(const Analysis& a) {
                           {"affect_individual", a.timings.affectIndividual},
                           {"gesture_pooled", a.timings.gesturePooled},
                           {"evaluation", a.timings.evaluation},
-                          {"total", a.timings.total}};
+                          {"total", a.timings.total},
+                          {"affect_lopo", a.timings.affectLopo},
+                          {"importance", a.timings.importance}};
+  json explanation = explanationJson(a);  // kept alive while its items are moved out
+  for (auto& [key, value] : explanation.items())
+    j[key] = std::move(value);
   return j;
 }
 

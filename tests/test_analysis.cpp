@@ -7,8 +7,8 @@
 #include <random>
 #include <thread>
 
-#include "core/evaluation/analysis.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/analysis.hpp"
 
 namespace {
 
@@ -93,7 +93,24 @@ TEST(Analysis, FullStudyPartsAreConsistent) {
   // Progress counted every planned tree, exactly once.
   EXPECT_EQ(progress.total.load(), ta::plannedTrees(study, smallOptions()));
   EXPECT_EQ(progress.done.load(), progress.total.load());
-  EXPECT_EQ(progress.total.load(), 3 * 12 * (1 + 4 + 1));
+  // Pooled, 4 participants' own CVs and gestures at 3 folds; leave-one-participant-out (4
+  // forests); importance forests of 50 trees: 3 folds each for affect and gestures, 4 participants.
+  EXPECT_EQ(progress.total.load(), 3 * 12 * (1 + 4 + 1) + 4 * 12 + (3 + 4 + 3) * 50);
+  ASSERT_TRUE(a.affectLopo);
+  ASSERT_TRUE(a.explanation.affectImportance);
+  ASSERT_TRUE(a.explanation.gestureImportance);
+  EXPECT_EQ(a.explanation.affectImportance->forests, 3);
+  EXPECT_EQ(a.explanation.participantImportance.permutation.size(), 4u);
+  // affect pooled, individual, leave-one-participant-out, gestures, fused.
+  ASSERT_EQ(a.explanation.recognisers.size(), 5u);
+  EXPECT_DOUBLE_EQ(a.explanation.recogniser("affect_pooled")->metrics.accuracy,
+                   a.affectPooled->pooledAccuracy);
+  EXPECT_DOUBLE_EQ(a.explanation.recogniser("fused")->metrics.accuracy,
+                   a.sweep->bestAccuracyRecogniser);
+  ASSERT_EQ(a.explanation.participants.size(), 4u);
+  EXPECT_DOUBLE_EQ(a.explanation.participants[2].individual,
+                   a.affectIndividual->participantAccuracy[2]);
+  EXPECT_DOUBLE_EQ(a.explanation.participants[2].lopo, a.affectLopo->participantAccuracy[2]);
 
   // The pressure level encodes the emotion: far above chance.
   EXPECT_GT(a.affectPooled->accuracy, 0.5);
@@ -221,7 +238,7 @@ TEST(Analysis, GestureOnlyStudyHasReasonsInsteadOfGridParts) {
   EXPECT_FALSE(a.fusionAbsentReason.empty());
   ASSERT_TRUE(a.gesturePooled);
   EXPECT_GT(a.gesturePooled->accuracy, 0.6);  // the accelerometer frequency gives it away
-  EXPECT_EQ(ta::plannedTrees(study, smallOptions()), 3 * 12);
+  EXPECT_EQ(ta::plannedTrees(study, smallOptions()), 3 * 12 + 3 * 50);  // + importance forests
 }
 
 TEST(Analysis, NoSurveyMeansNoFusionWithReason) {

@@ -120,6 +120,15 @@ CLI::Option* addThreadsOption(CLI::App& sub, int& threads) {
       ->capture_default_str();
 }
 
+void addExplainOptions(CLI::App& sub, ExplainOptions& explain) {
+  sub.add_flag("!--no-lopo", explain.lopo, "Skip the leave-one-participant-out cross-validation");
+  sub.add_flag("!--no-importance", explain.importance, "Skip the feature importance forests");
+  sub.add_option("--importance-trees", explain.importanceTrees,
+                 "Trees of each feature-importance forest (one per fold and per participant)")
+      ->transform(integerIn(1, kMaxTrees))
+      ->capture_default_str();
+}
+
 void addStreamPlayOptions(CLI::App& sub, StreamPlayOptions& play) {
   sub.add_option("--speed", play.speed,
                  "Stream speed: 1 = real time, 10 = ten times faster, 0 = as fast as possible")

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/live/stream_player.hpp"
+#include "core/evaluation/explain.hpp"
 #include "core/simulator/simulator.hpp"
 #include "core/study.hpp"
 
@@ -32,6 +33,8 @@ CLI::Option* addMtryOption(CLI::App& sub, int& mtry);
 CLI::Option* addFoldsOption(CLI::App& sub, int& folds);
 CLI::Option* addSeedOption(CLI::App& sub, uint64_t& seed);
 CLI::Option* addThreadsOption(CLI::App& sub, int& threads);
+// --no-lopo, --no-importance, --importance-trees: the explanation parts of the analysis.
+void addExplainOptions(CLI::App& sub, ExplainOptions& explain);
 
 // The virtual robot's pace: --speed and --count (`stream`, `simulate --stream`).
 void addStreamPlayOptions(CLI::App& sub, StreamPlayOptions& play);

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <numeric>
 
+#include "app/cli/report_explain_text.hpp"
+
 namespace ta::app {
 namespace {
 
@@ -323,11 +325,13 @@ std::string renderAnalysis(const Analysis& a, const ReportTextOptions& options) 
   }
   out += gestureSection(a);
   out += fusionSection(a, options.barWidth);
+  out += renderExplanation(a);
   const AnalysisTimings& t = a.timings;
   out +=
       fmt("\nTimings: features %.2f s, affect pooled %.1f s, individual %.1f s, gesture %.1f s, "
-          "evaluation %.2f s, total %.1f s\n",
-          t.features, t.affectPooled, t.affectIndividual, t.gesturePooled, t.evaluation, t.total);
+          "LOPO %.1f s, importance %.1f s, evaluation %.2f s, total %.1f s\n",
+          t.features, t.affectPooled, t.affectIndividual, t.gesturePooled, t.affectLopo,
+          t.importance, t.evaluation, t.total);
   return stripTrailingSpaces(out);
 }
 

@@ -16,8 +16,8 @@
 #include "app/cli/output_check.hpp"
 #include "app/cli/report_text.hpp"
 #include "app/cli/study_source.hpp"
-#include "core/evaluation/analysis.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/analysis.hpp"
 #include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
 #include "io/open_study.hpp"
@@ -43,6 +43,7 @@ struct ReportOptions {
   std::string priorScaling = "shift";
   bool noIndividual = false;
   bool quiet = false;
+  ExplainOptions explain;
 };
 
 // Progress on stderr: a redrawn line on a terminal, a line per 10% otherwise (logs stay short).
@@ -81,6 +82,7 @@ void runReport(const ReportOptions& o) {
   a.folds = o.folds;
   a.seed = o.seed;
   a.individual = !o.noIndividual;
+  a.explain = o.explain;
   a.subset = parseEmotionSubset(o.subset, study.emotions);
   a.priorScaling = o.priorScaling == "raw" ? PriorScaling::Raw : PriorScaling::ShiftToZero;
   if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};
@@ -163,6 +165,7 @@ CommandRegistration reg{
            ->capture_default_str();
        sub.add_flag("--no-individual", o->noIndividual,
                     "skip the per-participant cross-validation");
+       addExplainOptions(sub, o->explain);
        sub.add_flag("--quiet", o->quiet, "no progress on stderr");
        sub.callback([o] { runReport(*o); });
      },

@@ -14,6 +14,7 @@ void addAnalysisOptions(CLI::App& sub, AnalysisOptions& o) {
   addFoldsOption(sub, o.folds);
   addThreadsOption(sub, o.forest.threads);
   sub.add_flag("!--no-individual", o.individual, "Skip the per-participant cross-validation");
+  addExplainOptions(sub, o.explain);
 }
 
 void parseSize(const std::string& text, int& width, int& height) {

@@ -76,10 +76,23 @@ class StageProgress {
 
 struct Plan {
   SubsetSelection selection;
-  bool affect = false, gestures = false, individual = false;
+  bool affect = false, gestures = false, individual = false, lopo = false;
   int participantsWithSamples = 0;
-  std::string affectAbsent, gestureAbsent, individualAbsent;
+  std::string affectAbsent, gestureAbsent, individualAbsent, lopoAbsent;
 };
+
+void planLopo(Plan& plan, const AnalysisOptions& options, const Study& study) {
+  if (!plan.affect) {
+    plan.lopoAbsent = plan.affectAbsent;
+  } else if (!options.explain.lopo) {
+    plan.lopoAbsent = "leave-one-participant-out was not requested";
+  } else {
+    CvOptions cv;
+    cv.mode = CvMode::LeaveOneParticipantOut;
+    plan.lopoAbsent = protocolUnavailable(plan.selection.participants, cv, study.participants);
+  }
+  plan.lopo = plan.lopoAbsent.empty();
+}
 
 Plan makePlan(const Study& study, const AnalysisOptions& options) {
   Plan plan;
@@ -119,6 +132,7 @@ Plan makePlan(const Study& study, const AnalysisOptions& options) {
   for (int p : plan.selection.participants)
     if (p >= 0 && size_t(p) < seen.size()) seen[size_t(p)] = true;
   plan.participantsWithSamples = int(std::count(seen.begin(), seen.end(), true));
+  planLopo(plan, options, study);
   return plan;
 }
 
@@ -193,6 +207,53 @@ void checkPooledProtocol(const Study& study, const AnalysisOptions& options, con
     throw InputError(study.name, why);
 }
 
+// Leave-one-participant-out and the importance forests, after the recognisers.
+void explainStages(Analysis& a, const Study& study, const FeatureMatrix& x, const Plan& plan,
+                   Progress* progress) {
+  const AnalysisOptions& options = a.options;
+  a.affectLopoAbsentReason = plan.lopoAbsent;
+  if (plan.lopo) {
+    const auto t = Clock::now();
+    CvOptions cv;
+    cv.mode = CvMode::LeaveOneParticipantOut;
+    cv.seed = options.seed;
+    cv.forest = options.forest;
+    {
+      StageProgress stage(progress, int64_t(plan.participantsWithSamples) * options.forest.trees);
+      a.affectLopo = crossValidate(x, plan.selection.labels, plan.selection.classes,
+                                   plan.selection.participants, cv, stage.get());
+    }
+    a.timings.affectLopo = since(t);
+    checkCancelled(progress);
+  }
+  const CvResult* pooled = a.affectPooled    ? &*a.affectPooled
+                           : a.gesturePooled ? &*a.gesturePooled
+                                             : nullptr;
+  if (!pooled) return;
+  const auto t = Clock::now();
+  ImportanceInputs in;
+  in.x = &x;
+  if (a.affectPooled) {
+    in.affectLabels = &plan.selection.labels;
+    in.affectClasses = int(plan.selection.classes.size());
+  }
+  if (a.gesturePooled) {
+    in.gestureLabels = &plan.selection.gestureLabels;
+    in.gestureClasses = int(study.gestures.size());
+  }
+  in.fold = pooled->fold;
+  in.participants = &plan.selection.participants;
+  in.participantCount = int(study.participants.size());
+  {
+    StageProgress stage(
+        progress, plannedImportanceTrees(options.folds, plan.participantsWithSamples, plan.affect,
+                                         plan.gestures, options.explain));
+    addImportance(a.explanation, in, options.forest, options.explain, stage.get());
+  }
+  a.timings.importance = since(t);
+  checkCancelled(progress);
+}
+
 }  // namespace
 
 int64_t plannedTrees(const Study& study, const AnalysisOptions& options) {
@@ -202,6 +263,9 @@ int64_t plannedTrees(const Study& study, const AnalysisOptions& options) {
   if (plan.affect) trees += perCv;
   if (plan.individual) trees += perCv * plan.participantsWithSamples;
   if (plan.gestures) trees += perCv;
+  if (plan.lopo) trees += int64_t(plan.participantsWithSamples) * options.forest.trees;
+  trees += plannedImportanceTrees(options.folds, plan.participantsWithSamples, plan.affect,
+                                  plan.gestures, options.explain);
   return trees;
 }
 
@@ -280,6 +344,8 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
     checkCancelled(progress);
   }
 
+  explainStages(a, study, x, plan, progress);
+
   t = Clock::now();
   if (!a.affectPooled)
     a.gridAbsentReason = plan.affectAbsent;
@@ -306,6 +372,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
       a.fusionAbsentReason = e.what();
     }
   }
+  addMetrics(a.explanation, a, study.participants);
   a.timings.evaluation = since(t);
   a.timings.total = since(t0);
   return a;

@@ -9,10 +9,11 @@
 
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/decision.hpp"
-#include "core/features/features.hpp"
-#include "core/forest/forest.hpp"
+#include "core/evaluation/explain.hpp"
 #include "core/evaluation/fusion.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/features/features.hpp"
+#include "core/forest/forest.hpp"
 #include "core/progress.hpp"
 #include "core/study.hpp"
 
@@ -31,6 +32,7 @@ struct AnalysisOptions {
   bool individual = true;  // per-participant CV (31 x folds forests)
   bool gestures = true;    // gesture recogniser (needed for fusion)
   int topGestureConfusions = 12;
+  ExplainOptions explain;  // leave-one-participant-out, feature importance, confused pairs
 };
 
 struct GestureConfusion {
@@ -42,6 +44,7 @@ struct GestureConfusion {
 struct AnalysisTimings {  // wall-clock seconds
   double features = 0, affectPooled = 0, affectIndividual = 0, gesturePooled = 0, evaluation = 0,
          total = 0;
+  double affectLopo = 0, importance = 0;
 };
 
 // The affect-grid parts: present only when the (subset of the) study's emotions are on the grid.
@@ -81,6 +84,9 @@ struct Analysis {
   std::optional<CvResult> gesturePooled;
   std::string gestureAbsentReason;
   std::vector<GestureConfusion> topGestureConfusions;
+  // Leave-one-participant-out CV of the affect recogniser (options.explain.lopo).
+  std::optional<CvResult> affectLopo;
+  std::string affectLopoAbsentReason;
 
   std::optional<AffectGridResults> grid;
   std::string gridAbsentReason;
@@ -90,6 +96,9 @@ struct Analysis {
   FusionCache fusion;
   std::optional<FusionSweep> sweep;
   std::string fusionAbsentReason;
+
+  // Per-class metrics, per-participant accuracy, confused pairs, feature importance.
+  Explanation explanation;
 
   AnalysisTimings timings;
 };

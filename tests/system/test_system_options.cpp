@@ -63,6 +63,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   seed("early", none, "--sim-seed");
   integer("early", none, "--participants", 0, 10000);
   analysis("report", none, true, true);
+  integer("report", none, "--importance-trees", 1, 100000);
   integer("haart", none, "--folds", 2, 1000);
   seed("haart", none, "--seed");
   integer("haart", none, "--threads", 0, 1024);
@@ -114,6 +115,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
     const std::vector<std::string> req =
         cmd == std::string("screenshot") ? std::vector<std::string>{"--out", o} : none;
     analysis(cmd, req, true, true);
+    integer(cmd, req, "--importance-trees", 1, 100000);
     number(cmd, req, "--scale", 0.5, 4);
   }
   integer("gui", none, "--preview-trees", 0, 100000);
