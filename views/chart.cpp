@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "views/canvas_imgui.hpp"
 #include "views/context.hpp"
 #include "views/style.hpp"
 
@@ -89,23 +90,40 @@ void drawTextVertical(ImDrawList* dl, ImVec2 centre, ImU32 colour, const char* t
 
 Chart::Chart(ImDrawList* dl, ImVec2 outerMin, ImVec2 outerMax, Axis x, Axis y, float scale,
              const std::string& title)
-    : dl_(dl), x_(std::move(x)), y_(std::move(y)), scale_(scale), title_(title) {
-  const float line = ImGui::GetTextLineHeight();
+    : own_(std::make_unique<DrawListCanvas>(dl)),
+      canvas_(own_.get()),
+      x_(std::move(x)),
+      y_(std::move(y)),
+      scale_(scale),
+      title_(title) {
+  layout(outerMin, outerMax);
+}
+
+Chart::Chart(Canvas& canvas, ImVec2 outerMin, ImVec2 outerMax, Axis x, Axis y, float scale,
+             const std::string& title)
+    : canvas_(&canvas), x_(std::move(x)), y_(std::move(y)), scale_(scale), title_(title) {
+  layout(outerMin, outerMax);
+}
+
+Chart::~Chart() = default;
+
+void Chart::layout(ImVec2 outerMin, ImVec2 outerMax) {
+  const float line = canvas_->fontSize();
   // Left margin: the widest y tick label plus the rotated axis label.
   if (y_.ticks.empty())
     y_.ticks =
-        niceTicks(y_.min, y_.max, std::clamp(int((outerMax.y - outerMin.y) / (45 * scale)), 2, 6));
+        niceTicks(y_.min, y_.max, std::clamp(int((outerMax.y - outerMin.y) / (45 * scale_)), 2, 6));
   if (x_.ticks.empty())
     x_.ticks =
-        niceTicks(x_.min, x_.max, std::clamp(int((outerMax.x - outerMin.x) / (75 * scale)), 2, 8));
+        niceTicks(x_.min, x_.max, std::clamp(int((outerMax.x - outerMin.x) / (75 * scale_)), 2, 8));
   float widest = 0;
   const double ystep = y_.ticks.size() > 1 ? y_.ticks[1] - y_.ticks[0] : 1;
-  for (double t : y_.ticks)
-    widest = std::max(widest, ImGui::CalcTextSize((formatTick(t, ystep) + y_.unit).c_str()).x);
-  min_ = ImVec2(outerMin.x + widest + 8 * scale + (y_.label.empty() ? 0 : line + 4 * scale),
+  for (double t : y_.showTicks ? y_.ticks : std::vector<double>{})
+    widest = std::max(widest, canvas_->layoutWidth(formatTick(t, ystep) + y_.unit));
+  min_ = ImVec2(outerMin.x + widest + 8 * scale_ + (y_.label.empty() ? 0 : line + 4 * scale_),
                 outerMin.y + (title_.empty() ? 0.5f * line : 1.6f * line));
-  max_ = ImVec2(outerMax.x - 10 * scale,
-                outerMax.y - line - 6 * scale - (x_.label.empty() ? 0 : line + 2 * scale));
+  max_ = ImVec2(outerMax.x - 10 * scale_,
+                outerMax.y - line - 6 * scale_ - (x_.label.empty() ? 0 : line + 2 * scale_));
   if (max_.x < min_.x + 10) max_.x = min_.x + 10;
   if (max_.y < min_.y + 10) max_.y = min_.y + 10;
 }
@@ -124,91 +142,96 @@ bool Chart::hovered() const {
 }
 
 void Chart::drawAxes(const std::vector<std::string>& xCategories) {
-  const float line = ImGui::GetTextLineHeight();
-  dl_->AddRectFilled(min_, max_, palette::panel);
+  Canvas& c = *canvas_;
+  const float line = c.fontSize();
+  c.rectFilled(toPoint(min_), toPoint(max_), palette::panel);
   if (!title_.empty())
-    drawTextCentred(dl_, ImVec2((min_.x + max_.x) / 2, min_.y - 0.9f * line), palette::text,
-                    title_.c_str(), fonts().bold);
+    c.textCentred({(min_.x + max_.x) / 2, min_.y - 0.9f * line}, palette::text, title_,
+                  FontRole::Bold);
   const double ystep = y_.ticks.size() > 1 ? y_.ticks[1] - y_.ticks[0] : 1;
-  for (double t : y_.ticks) {
+  for (double t : y_.showTicks ? y_.ticks : std::vector<double>{}) {
     const float sy = std::round(float(yToScreen(t))) + 0.5f;
-    if (y_.grid) dl_->AddLine(ImVec2(min_.x, sy), ImVec2(max_.x, sy), palette::grid, 1);
-    dl_->AddLine(ImVec2(min_.x - 4 * scale_, sy), ImVec2(min_.x, sy), palette::axis, 1);
+    if (y_.grid) c.line({min_.x, sy}, {max_.x, sy}, palette::grid, 1);
+    c.line({min_.x - 4 * scale_, sy}, {min_.x, sy}, palette::axis, 1);
     const std::string s = formatTick(t, ystep) + y_.unit;
-    const ImVec2 ts = ImGui::CalcTextSize(s.c_str());
-    dl_->AddText(ImVec2(min_.x - 6 * scale_ - ts.x, sy - ts.y / 2), palette::muted, s.c_str());
+    c.text({min_.x - 6 * scale_ - c.layoutWidth(s), sy - line / 2}, palette::muted, s);
   }
   if (!xCategories.empty()) {
     for (size_t i = 0; i < xCategories.size(); ++i) {
       const float sx = float(xToScreen(double(i)));
-      drawTextCentred(dl_, ImVec2(sx, max_.y + 4 * scale_ + line / 2), palette::text,
-                      xCategories[i].c_str());
+      c.textCentred({sx, max_.y + 4 * scale_ + line / 2}, palette::text, xCategories[i]);
     }
   } else {
     const double xstep = x_.ticks.size() > 1 ? x_.ticks[1] - x_.ticks[0] : 1;
     for (double t : x_.ticks) {
       const float sx = std::round(float(xToScreen(t))) + 0.5f;
-      if (x_.grid) dl_->AddLine(ImVec2(sx, min_.y), ImVec2(sx, max_.y), palette::grid, 1);
-      dl_->AddLine(ImVec2(sx, max_.y), ImVec2(sx, max_.y + 4 * scale_), palette::axis, 1);
-      drawTextCentred(dl_, ImVec2(sx, max_.y + 5 * scale_ + line / 2), palette::muted,
-                      (formatTick(t, xstep) + x_.unit).c_str());
+      if (x_.grid) c.line({sx, min_.y}, {sx, max_.y}, palette::grid, 1);
+      c.line({sx, max_.y}, {sx, max_.y + 4 * scale_}, palette::axis, 1);
+      c.textCentred({sx, max_.y + 5 * scale_ + line / 2}, palette::muted,
+                    formatTick(t, xstep) + x_.unit);
     }
   }
-  dl_->AddLine(ImVec2(min_.x, min_.y), ImVec2(min_.x, max_.y), palette::axis, 1);
-  dl_->AddLine(ImVec2(min_.x, max_.y), ImVec2(max_.x, max_.y), palette::axis, 1);
+  c.line({min_.x, min_.y}, {min_.x, max_.y}, palette::axis, 1);
+  c.line({min_.x, max_.y}, {max_.x, max_.y}, palette::axis, 1);
   if (y_.min < 0 && y_.max > 0) {  // a zero line for signed quantities
     const float sy = std::round(float(yToScreen(0))) + 0.5f;
-    dl_->AddLine(ImVec2(min_.x, sy), ImVec2(max_.x, sy), palette::axis, 1);
+    c.line({min_.x, sy}, {max_.x, sy}, palette::axis, 1);
   }
   if (!x_.label.empty())
-    drawTextCentred(dl_, ImVec2((min_.x + max_.x) / 2, max_.y + 7 * scale_ + 1.5f * line),
-                    palette::text, x_.label.c_str());
+    c.textCentred({(min_.x + max_.x) / 2, max_.y + 7 * scale_ + 1.5f * line}, palette::text,
+                  x_.label);
   if (!y_.label.empty()) {
     float widest = 0;
     for (double t : y_.ticks)
-      widest = std::max(widest, ImGui::CalcTextSize((formatTick(t, ystep) + y_.unit).c_str()).x);
-    drawTextVertical(dl_, ImVec2(min_.x - widest - 8 * scale_ - line / 2, (min_.y + max_.y) / 2),
-                     palette::text, y_.label.c_str());
+      widest = std::max(widest, c.layoutWidth(formatTick(t, ystep) + y_.unit));
+    c.textVertical({min_.x - widest - 8 * scale_ - line / 2, (min_.y + max_.y) / 2}, palette::text,
+                   y_.label);
   }
 }
 
 void Chart::polyline(const std::vector<double>& xs, const std::vector<double>& ys, ImU32 colour,
                      float thickness, bool markers) {
-  std::vector<ImVec2> pts;
+  std::vector<Point> pts;
   pts.reserve(xs.size());
   for (size_t i = 0; i < xs.size() && i < ys.size(); ++i)
-    if (std::isfinite(ys[i])) pts.push_back(toScreen(xs[i], ys[i]));
-  if (pts.size() >= 2) dl_->AddPolyline(pts.data(), int(pts.size()), colour, 0, thickness);
+    if (std::isfinite(ys[i])) pts.push_back(toPoint(toScreen(xs[i], ys[i])));
+  if (pts.size() >= 2) canvas_->polyline(pts, colour, thickness);
   if (markers)
-    for (const ImVec2& p : pts)
-      dl_->AddCircleFilled(p, 3.0f * scale_, colour, 12);
+    for (const Point& p : pts)
+      canvas_->circleFilled(p, 3.0f * scale_, colour, 12);
 }
 
 ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& items, float scale,
                   float maxWidth) {
-  const float line = ImGui::GetTextLineHeight();
+  DrawListCanvas canvas(dl);
+  return drawLegend(canvas, pos, items, scale, maxWidth, dl == nullptr);
+}
+
+ImVec2 drawLegend(Canvas& canvas, ImVec2 pos, const std::vector<LegendItem>& items, float scale,
+                  float maxWidth, bool measureOnly) {
+  const float line = canvas.fontSize();
   const float box = line * 0.7f;
   float x = pos.x, y = pos.y, widest = 0;
   for (const LegendItem& item : items) {
     const float sample = item.line ? 2 * box + 5 * scale : box + 5 * scale;
-    const float w = sample + ImGui::CalcTextSize(item.label.c_str()).x;
+    const float w = sample + canvas.layoutWidth(item.label);
     if (maxWidth > 0 && x > pos.x && x + w > pos.x + maxWidth) {  // wrap
       x = pos.x;
       y += line;
     }
     const float cy = y + line / 2;
     widest = std::max(widest, x + w - pos.x);
-    if (!dl) {  // measuring only
+    if (measureOnly) {
       x += w + 14 * scale;
       continue;
     }
     if (item.line) {
-      dl->AddLine(ImVec2(x, cy), ImVec2(x + 2 * box, cy), item.colour, 2.5f * scale);
-      dl->AddCircleFilled(ImVec2(x + box, cy), 3 * scale, item.colour);
+      canvas.line({x, cy}, {x + 2 * box, cy}, item.colour, 2.5f * scale);
+      canvas.circleFilled({x + box, cy}, 3 * scale, item.colour);
     } else {
-      dl->AddRectFilled(ImVec2(x, cy - box / 2), ImVec2(x + box, cy + box / 2), item.colour);
+      canvas.rectFilled({x, cy - box / 2}, {x + box, cy + box / 2}, item.colour);
     }
-    dl->AddText(ImVec2(x + sample, y), palette::text, item.label.c_str());
+    canvas.text({x + sample, y}, palette::text, item.label);
     x += w + 14 * scale;
   }
   return ImVec2(widest, y + line - pos.y);
@@ -216,18 +239,23 @@ ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& ite
 
 void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), const char* lo,
                    const char* hi, const char* label) {
+  DrawListCanvas canvas(dl);
+  drawColourBar(canvas, min, max, map, lo, hi, label);
+}
+
+void drawColourBar(Canvas& canvas, ImVec2 min, ImVec2 max, ImU32 (*map)(float), const char* lo,
+                   const char* hi, const char* label) {
   const int steps = 32;
   const float h = (max.y - min.y) / steps;
   for (int i = 0; i < steps; ++i) {
     const float t = 1.0f - (i + 0.5f) / steps;
-    dl->AddRectFilled(ImVec2(min.x, min.y + i * h), ImVec2(max.x, min.y + (i + 1) * h + 1), map(t));
+    canvas.rectFilled({min.x, min.y + i * h}, {max.x, min.y + (i + 1) * h + 1}, map(t));
   }
-  dl->AddRect(min, max, palette::axis);
-  const float line = ImGui::GetTextLineHeight();
-  dl->AddText(ImVec2(max.x + 4, min.y - 2), palette::muted, hi);
-  dl->AddText(ImVec2(max.x + 4, max.y - line + 2), palette::muted, lo);
-  if (label)
-    drawTextVertical(dl, ImVec2(max.x + 4 + line, (min.y + max.y) / 2), palette::text, label);
+  canvas.rect(toPoint(min), toPoint(max), palette::axis);
+  const float line = canvas.fontSize();
+  canvas.text({max.x + 4, min.y - 2}, palette::muted, hi);
+  canvas.text({max.x + 4, max.y - line + 2}, palette::muted, lo);
+  if (label) canvas.textVertical({max.x + 4 + line, (min.y + max.y) / 2}, palette::text, label);
 }
 
 namespace {

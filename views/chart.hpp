@@ -3,10 +3,15 @@
 // labels (including rotated y labels), legends, colour maps and colour bars.
 #include <imgui.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "views/canvas.hpp"
+
 namespace ta::views {
+
+class DrawListCanvas;
 
 // Colour maps on t in [0, 1] (clamped). NaN -> a neutral grey hatch colour.
 ImU32 colourViridis(float t);
@@ -25,13 +30,20 @@ struct Axis {
   std::string unit;           // appended to tick labels, e.g. "%"
   std::vector<double> ticks;  // empty = niceTicks
   bool grid = true;
+  bool showTicks = true;  // false: no ticks and no room for their labels (a chart's own labels)
 };
 
-// A plot area inside `outer` leaving margins for tick labels and axis labels.
+// A plot area inside `outer` leaving margins for tick labels and axis labels, drawn through a
+// Canvas (the screen's draw list, or an SVG figure).
 class Chart {
  public:
   Chart(ImDrawList* dl, ImVec2 outerMin, ImVec2 outerMax, Axis x, Axis y, float scale,
         const std::string& title = {});
+  Chart(Canvas& canvas, ImVec2 outerMin, ImVec2 outerMax, Axis x, Axis y, float scale,
+        const std::string& title = {});
+  ~Chart();
+  Chart(const Chart&) = delete;
+  Chart& operator=(const Chart&) = delete;
   ImVec2 toScreen(double x, double y) const;
   double xToScreen(double x) const;
   double yToScreen(double y) const;
@@ -41,11 +53,14 @@ class Chart {
   void drawAxes(const std::vector<std::string>& xCategories = {});
   void polyline(const std::vector<double>& xs, const std::vector<double>& ys, ImU32 colour,
                 float thickness, bool markers);
-  ImDrawList* drawList() const { return dl_; }
+  Canvas& canvas() const { return *canvas_; }
   bool hovered() const;
 
  private:
-  ImDrawList* dl_;
+  void layout(ImVec2 outerMin, ImVec2 outerMax);
+
+  std::unique_ptr<DrawListCanvas> own_;
+  Canvas* canvas_;
   ImVec2 min_, max_;
   Axis x_, y_;
   float scale_;
@@ -67,9 +82,14 @@ struct LegendItem {
 // chart in small panes. With dl == nullptr it only measures.
 ImVec2 drawLegend(ImDrawList* dl, ImVec2 pos, const std::vector<LegendItem>& items, float scale,
                   float maxWidth = 0);
+// The same on any canvas; measureOnly draws nothing.
+ImVec2 drawLegend(Canvas& canvas, ImVec2 pos, const std::vector<LegendItem>& items, float scale,
+                  float maxWidth = 0, bool measureOnly = false);
 
 // A vertical colour bar with min/max labels.
 void drawColourBar(ImDrawList* dl, ImVec2 min, ImVec2 max, ImU32 (*map)(float), const char* lo,
+                   const char* hi, const char* label);
+void drawColourBar(Canvas& canvas, ImVec2 min, ImVec2 max, ImU32 (*map)(float), const char* lo,
                    const char* hi, const char* label);
 
 // Text in a bordered box filling the area: "no data because ..." messages of the views.

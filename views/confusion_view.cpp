@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
 #include "views/style.hpp"
 
@@ -15,17 +16,18 @@ ImU32 textOn(float p) {
 }
 
 // One Fig. 10 panel. `counts` (pooled only) gives counts in the tooltip.
-void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& grid,
+}  // namespace
+
+void drawGridPanel(Canvas& canvas, ImVec2 min, float side, const ConfusionGrid& grid,
                    const std::vector<Emotion>& emotions, const Eigen::MatrixXd* counts,
                    const char* title, float scale, bool tooltips) {
-  const float line = ImGui::GetTextLineHeight();
-  drawTextCentred(dl, ImVec2(min.x + side / 2, min.y + line / 2), palette::text, title,
-                  fonts().bold);
+  const float line = canvas.fontSize();
+  canvas.textCentred({min.x + side / 2, min.y + line / 2}, palette::text, title, FontRole::Bold);
   const float top = min.y + line * 1.4f;
   const float gap = std::max(3.0f, side * 0.025f);
   // Room under each block for its emotion's name.
   const bool names = side > 200 * scale;
-  const float labelH = names ? fonts().small->FontSize + 2 : 0.0f;
+  const float labelH = names ? canvas.fontSize(FontRole::Small) + 2 : 0.0f;
   const float gapY = gap + labelH;
   const float block = std::min((side - 2 * gap) / 3, (side - 2 * gapY - labelH) / 3);
   const float cell = block / 3;
@@ -37,7 +39,8 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
     const int r = gridRow(emotions[i]), c = gridCol(emotions[i]);
     if (r >= 0 && r < 3 && c >= 0 && c < 3) at[r][c] = i;
   }
-  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  Point mouse;
+  tooltips = tooltips && canvas.mouse(&mouse);
   for (int br = 0; br < 3; ++br)
     for (int bc = 0; bc < 3; ++bc) {
       const ImVec2 b0(min.x + bc * (block + gap), top + br * (block + gapY));
@@ -47,18 +50,18 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
           const double p = grid.cells(3 * br + cr, 3 * bc + cc);
           const ImVec2 c0(b0.x + cc * cell, b0.y + cr * cell);
           const ImVec2 c1(c0.x + cell, c0.y + cell);
-          dl->AddRectFilled(
-              c0, c1, std::isfinite(p) ? colourBlues(float(p)) : IM_COL32(235, 235, 235, 255));
+          canvas.rectFilled(
+              toPoint(c0), toPoint(c1),
+              std::isfinite(p) ? colourBlues(float(p)) : IM_COL32(235, 235, 235, 255));
           if (cell > 26 * scale && std::isfinite(p)) {
             char buf[8];
             std::snprintf(buf, sizeof buf, "%.0f", 100 * p);
-            ImGui::PushFont(fonts().small);
-            drawTextCentred(dl, ImVec2((c0.x + c1.x) / 2, (c0.y + c1.y) / 2), textOn(float(p)),
-                            buf);
-            ImGui::PopFont();
+            canvas.pushFont(FontRole::Small);
+            canvas.textCentred({(c0.x + c1.x) / 2, (c0.y + c1.y) / 2}, textOn(float(p)), buf);
+            canvas.popFont();
           }
           if (tooltips && mouse.x >= c0.x && mouse.x < c1.x && mouse.y >= c0.y && mouse.y < c1.y) {
-            dl->AddRect(c0, c1, palette::accent, 0, 0, 2);
+            canvas.rect(toPoint(c0), toPoint(c1), palette::accent, 2);
             const int decided = at[cr][cc];
             ImGui::BeginTooltip();
             if (truth >= 0 && decided >= 0) {
@@ -78,32 +81,31 @@ void drawGridPanel(ImDrawList* dl, ImVec2 min, float side, const ConfusionGrid& 
             ImGui::EndTooltip();
           }
         }
-      dl->AddRect(b0, ImVec2(b0.x + block, b0.y + block), palette::axis);
+      canvas.rect(toPoint(b0), {b0.x + block, b0.y + block}, palette::axis);
       if (truth >= 0 && !std::isfinite(grid.cells(3 * br, 3 * bc))) {
         // A class without samples has no row to shade: say so in its block.
-        ImGui::PushFont(fonts().small);
-        drawTextCentred(dl, ImVec2(b0.x + block / 2, b0.y + block / 2), palette::muted,
-                        block > 60 * scale ? "no samples" : "n/a");
-        ImGui::PopFont();
+        canvas.pushFont(FontRole::Small);
+        canvas.textCentred({b0.x + block / 2, b0.y + block / 2}, palette::muted,
+                           block > 60 * scale ? "no samples" : "n/a");
+        canvas.popFont();
         noteMessage("no samples of " + emotions[truth].name);
       }
       if (truth >= 0 && names) {
-        ImGui::PushFont(fonts().small);
-        dl->AddText(ImVec2(b0.x + 2, b0.y + block + 1), palette::muted,
-                    emotions[truth].name.c_str());
-        ImGui::PopFont();
+        canvas.pushFont(FontRole::Small);
+        canvas.text({b0.x + 2, b0.y + block + 1}, palette::muted, emotions[truth].name);
+        canvas.popFont();
       }
     }
   const float bottom = top + side;
-  ImGui::PushFont(fonts().small);
-  drawTextCentred(dl, ImVec2(min.x + side / 2, bottom + line * 0.9f), palette::muted,
-                  "valence: negative  ->  positive");
-  drawTextVertical(dl, ImVec2(min.x - line * 0.7f, top + side / 2), palette::muted,
-                   "arousal: low  ->  high");
-  ImGui::PopFont();
+  canvas.pushFont(FontRole::Small);
+  canvas.textCentred({min.x + side / 2, bottom + line * 0.9f}, palette::muted,
+                     "valence: negative  ->  positive");
+  canvas.textVertical({min.x - line * 0.7f, top + side / 2}, palette::muted,
+                      "arousal: low  ->  high");
+  canvas.popFont();
 }
 
-}  // namespace
+namespace {}  // namespace
 
 void drawConfusionMatrix(const char* id, const Eigen::MatrixXd& probabilities,
                          const Eigen::MatrixXd& counts, const std::vector<std::string>& labels,
@@ -219,18 +221,19 @@ void ConfusionView::draw(const ViewContext& ctx) {
         60.0f, std::min((avail.x - barSpace - panels * gap) / panels, avail.y - 4.0f * line));
     const ImVec2 o = ImGui::GetCursorScreenPos();
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    drawGridPanel(dl, ImVec2(o.x + gap, o.y), side, g.gridPooled, a->emotions, &pooled.confusion,
-                  t1, ctx.scale, tooltips);
+    DrawListCanvas canvas(dl, true);
+    drawGridPanel(canvas, ImVec2(o.x + gap, o.y), side, g.gridPooled, a->emotions,
+                  &pooled.confusion, t1, ctx.scale, tooltips);
     if (panels == 3) {
       if (a->affectIndividual)
-        drawGridPanel(dl, ImVec2(o.x + 2 * gap + side, o.y), side, g.gridIndividual, a->emotions,
-                      nullptr, t2, ctx.scale, tooltips);
+        drawGridPanel(canvas, ImVec2(o.x + 2 * gap + side, o.y), side, g.gridIndividual,
+                      a->emotions, nullptr, t2, ctx.scale, tooltips);
       else
         drawTextCentred(dl, ImVec2(o.x + 2 * gap + 1.5f * side, o.y + side / 2), palette::muted,
                         a->affectIndividualAbsentReason.empty()
                             ? "individual CV was not run"
                             : a->affectIndividualAbsentReason.c_str());
-      drawGridPanel(dl, ImVec2(o.x + 3 * gap + 2 * side, o.y), side, g.gridPerfect, a->emotions,
+      drawGridPanel(canvas, ImVec2(o.x + 3 * gap + 2 * side, o.y), side, g.gridPerfect, a->emotions,
                     nullptr, "Perfect classifier", ctx.scale, tooltips);
     }
     const float top = o.y + line * 1.4f;

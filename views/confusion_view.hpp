@@ -4,9 +4,16 @@
 // average and perfect classifiers side by side; flat 9x9 and gesture matrices on request.
 #include <imgui.h>
 
+#include "views/canvas.hpp"
 #include "views/context.hpp"
 
 namespace ta::views {
+
+// One Fig. 10 panel of side `side` below a title at `min`: 3x3 blocks (true emotion at its grid
+// position) of 3x3 cells (decided emotion). `counts` (may be null) gives counts in the tooltip.
+void drawGridPanel(Canvas& canvas, ImVec2 min, float side, const ConfusionGrid& grid,
+                   const std::vector<Emotion>& emotions, const Eigen::MatrixXd* counts,
+                   const char* title, float scale, bool tooltips);
 
 class ConfusionView {
  public:

@@ -4,10 +4,56 @@
 #include <cmath>
 #include <cstdio>
 
+#include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
 #include "views/style.hpp"
 
 namespace ta::views {
+
+void drawFusionCurve(Canvas& canvas, ImVec2 min, ImVec2 max, const FusionSweep& sw, double alpha,
+                     double rfAccuracy, double oracle, float scale) {
+  double lo = 1, hi = 0;
+  for (double v : sw.recogniserAccuracy)
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  for (double v : sw.oracleAccuracy)
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  lo = std::min(lo, rfAccuracy), hi = std::max(hi, std::max(rfAccuracy, oracle));
+  const double pad = std::max(0.01, 0.1 * (hi - lo));
+  Axis xa{0, 1, "alpha (weight of direct affect recognition)"};
+  xa.ticks = {0, 0.2, 0.4, 0.6, 0.8, 1.0};
+  Axis ya{100 * std::max(0.0, lo - pad), 100 * std::min(1.0, hi + pad), "accuracy", "%"};
+  Chart chart(canvas, min, max, xa, ya, scale, "Fused affect accuracy against alpha (Fig. 12)");
+  chart.drawAxes();
+  std::vector<double> rec, orc;
+  for (double v : sw.recogniserAccuracy)
+    rec.push_back(100 * v);
+  for (double v : sw.oracleAccuracy)
+    orc.push_back(100 * v);
+  const float direct = float(chart.yToScreen(100 * sw.directAccuracy));
+  for (float x = chart.plotMin().x; x < chart.plotMax().x; x += 8 * scale)
+    canvas.line({x, direct}, {std::min(x + 4 * scale, chart.plotMax().x), direct}, palette::direct,
+                1.2f * scale);
+  chart.polyline(sw.alphas, orc, palette::oracle, 2.2f * scale, true);
+  chart.polyline(sw.alphas, rec, palette::recogniser, 2.2f * scale, true);
+  const float cx = float(chart.xToScreen(alpha));
+  canvas.line({cx, chart.plotMin().y}, {cx, chart.plotMax().y}, palette::accent, 1.5f * scale);
+  canvas.circle(toPoint(chart.toScreen(alpha, 100 * rfAccuracy)), 6 * scale, palette::accent, 16,
+                2 * scale);
+  canvas.circle(toPoint(chart.toScreen(alpha, 100 * oracle)), 6 * scale, palette::accent, 16,
+                2 * scale);
+  canvas.pushFont(FontRole::Small);
+  {
+    const std::vector<LegendItem> items = {{"RF gesture recogniser", palette::recogniser, true},
+                                           {"gesture oracle", palette::oracle, true},
+                                           {"direct (alpha = 1)", palette::direct, true}};
+    const float maxW = chart.plotMax().x - chart.plotMin().x - 12 * scale;
+    const ImVec2 size = drawLegend(canvas, ImVec2(0, 0), items, scale, maxW, true);
+    drawLegend(canvas,
+               ImVec2(chart.plotMin().x + 6 * scale, chart.plotMax().y - size.y - 6 * scale), items,
+               scale, maxW);
+  }
+  canvas.popFont();
+}
 
 void FusionView::draw(const ViewContext& ctx) {
   const Analysis* a = ctx.analysis.get();
@@ -56,49 +102,9 @@ void FusionView::draw(const ViewContext& ctx) {
   const float chartW = recall ? avail.x * 0.58f : avail.x;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 o = ImGui::GetCursorScreenPos();
-  double lo = 1, hi = 0;
-  for (double v : sw.recogniserAccuracy)
-    lo = std::min(lo, v), hi = std::max(hi, v);
-  for (double v : sw.oracleAccuracy)
-    lo = std::min(lo, v), hi = std::max(hi, v);
-  lo = std::min(lo, rf.accuracy), hi = std::max(hi, std::max(rf.accuracy, oracle));
-  const double pad = std::max(0.01, 0.1 * (hi - lo));
-  Axis xa{0, 1, "alpha (weight of direct affect recognition)"};
-  xa.ticks = {0, 0.2, 0.4, 0.6, 0.8, 1.0};
-  Axis ya{100 * std::max(0.0, lo - pad), 100 * std::min(1.0, hi + pad), "accuracy", "%"};
-  Chart chart(dl, o, ImVec2(o.x + chartW, o.y + avail.y - 4), xa, ya, ctx.scale,
-              "Fused affect accuracy against alpha (Fig. 12)");
-  chart.drawAxes();
-  std::vector<double> rec, orc;
-  for (double v : sw.recogniserAccuracy)
-    rec.push_back(100 * v);
-  for (double v : sw.oracleAccuracy)
-    orc.push_back(100 * v);
-  const float direct = float(chart.yToScreen(100 * sw.directAccuracy));
-  for (float x = chart.plotMin().x; x < chart.plotMax().x; x += 8 * ctx.scale)
-    dl->AddLine(ImVec2(x, direct), ImVec2(std::min(x + 4 * ctx.scale, chart.plotMax().x), direct),
-                palette::direct, 1.2f * ctx.scale);
-  chart.polyline(sw.alphas, orc, palette::oracle, 2.2f * ctx.scale, true);
-  chart.polyline(sw.alphas, rec, palette::recogniser, 2.2f * ctx.scale, true);
-  const float cx = float(chart.xToScreen(alpha));
-  dl->AddLine(ImVec2(cx, chart.plotMin().y), ImVec2(cx, chart.plotMax().y), palette::accent,
-              1.5f * ctx.scale);
-  dl->AddCircle(chart.toScreen(alpha, 100 * rf.accuracy), 6 * ctx.scale, palette::accent, 16,
-                2 * ctx.scale);
-  dl->AddCircle(chart.toScreen(alpha, 100 * oracle), 6 * ctx.scale, palette::accent, 16,
-                2 * ctx.scale);
-  ImGui::PushFont(fonts().small);
-  {
-    const std::vector<LegendItem> items = {{"RF gesture recogniser", palette::recogniser, true},
-                                           {"gesture oracle", palette::oracle, true},
-                                           {"direct (alpha = 1)", palette::direct, true}};
-    const float maxW = chart.plotMax().x - chart.plotMin().x - 12 * ctx.scale;
-    const ImVec2 size = drawLegend(nullptr, ImVec2(0, 0), items, ctx.scale, maxW);
-    drawLegend(
-        dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMax().y - size.y - 6 * ctx.scale),
-        items, ctx.scale, maxW);
-  }
-  ImGui::PopFont();
+  DrawListCanvas canvas(dl);
+  drawFusionCurve(canvas, o, ImVec2(o.x + chartW, o.y + avail.y - 4), sw, alpha, rf.accuracy,
+                  oracle, ctx.scale);
 
   if (!recall) {
     ImGui::Dummy(ImVec2(avail.x, avail.y - 4));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
 #include "views/style.hpp"
 
@@ -20,9 +21,11 @@ const char* prettyKey(const std::string& key) {
   return key.c_str();
 }
 
-void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<NearMiss>& bars,
-                   const std::vector<Emotion>& emotions, const char* title, float scale,
-                   bool tooltips) {
+}  // namespace
+
+void drawNearMissChart(Canvas& canvas, ImVec2 min, ImVec2 max, const std::vector<NearMiss>& bars,
+                       const std::vector<Emotion>& emotions, const char* title, float scale,
+                       bool tooltips) {
   static const char* keys[5] = {"LE", "LE2", "LC", "LV", "LA"};
   const NearMiss* series[5] = {};
   for (const NearMiss& nm : bars)
@@ -38,13 +41,14 @@ void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<Nea
   Axis xa{-0.5, n - 0.5};
   xa.grid = false;
   Axis ya{lo < 0 ? lo - pad : 0, hi + pad, "RF - freq. (points)"};
-  Chart chart(dl, min, max, xa, ya, scale, title);
+  Chart chart(canvas, min, max, xa, ya, scale, title);
   std::vector<std::string> cats;
   for (const Emotion& e : emotions)
     cats.push_back(e.code);
   chart.drawAxes(cats);
   const double groupWidth = 0.8, barWidth = groupWidth / 5;
-  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  Point mouse;
+  tooltips = tooltips && canvas.mouse(&mouse);
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 5; ++k) {
       if (!series[k] || i >= int(series[k]->bar.size())) continue;
@@ -52,13 +56,12 @@ void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<Nea
       const double x0 = i - groupWidth / 2 + k * barWidth;
       if (!std::isfinite(v)) {
         const ImVec2 p = chart.toScreen(x0 + barWidth / 2, 0);
-        dl->AddText(fonts().small, fonts().small->FontSize, ImVec2(p.x - 3, p.y - 14 * scale),
-                    palette::muted, "-");
+        canvas.text({p.x - 3, p.y - 14 * scale}, palette::muted, "-", FontRole::Small);
         continue;
       }
       ImVec2 a = chart.toScreen(x0 + barWidth * 0.08, std::max(0.0, v));
       ImVec2 b = chart.toScreen(x0 + barWidth * 0.92, std::min(0.0, v));
-      dl->AddRectFilled(a, b, palette::losses[k]);
+      canvas.rectFilled(toPoint(a), toPoint(b), palette::losses[k]);
       if (tooltips && mouse.x >= a.x && mouse.x < b.x && mouse.y >= a.y - 2 && mouse.y < b.y + 2) {
         ImGui::BeginTooltip();
         ImGui::Text("%s %s, %s", emotions[i].code.c_str(), emotions[i].name.c_str(),
@@ -72,13 +75,11 @@ void nearMissChart(ImDrawList* dl, ImVec2 min, ImVec2 max, const std::vector<Nea
   std::vector<LegendItem> legend;
   for (int k = 0; k < 5; ++k)
     legend.push_back({prettyKey(keys[k]), palette::losses[k]});
-  ImGui::PushFont(fonts().small);
-  drawLegend(dl, ImVec2(chart.plotMin().x + 6 * scale, chart.plotMin().y + 4 * scale), legend,
+  canvas.pushFont(FontRole::Small);
+  drawLegend(canvas, ImVec2(chart.plotMin().x + 6 * scale, chart.plotMin().y + 4 * scale), legend,
              scale);
-  ImGui::PopFont();
+  canvas.popFont();
 }
-
-}  // namespace
 
 void LossView::draw(const ViewContext& ctx) {
   const Analysis* a = ctx.analysis.get();
@@ -105,16 +106,17 @@ void LossView::draw(const ViewContext& ctx) {
 
   ImGui::BeginChild("charts", ImVec2(chartWidth, avail.y), false, ImGuiWindowFlags_NoScrollbar);
   {
-    ImDrawList* dl = ImGui::GetWindowDrawList();
+    DrawListCanvas canvas(ImGui::GetWindowDrawList(), true);
     const ImVec2 o = ImGui::GetCursorScreenPos();
     const bool indiv = !g.nearMissIndividual.empty();
     const float h = indiv ? avail.y / 2 : avail.y;
-    nearMissChart(dl, o, ImVec2(o.x + chartWidth, o.y + h - 4 * ctx.scale), g.nearMissPooled,
-                  a->emotions, "Near misses, all participants pooled", ctx.scale, tooltips);
+    drawNearMissChart(canvas, o, ImVec2(o.x + chartWidth, o.y + h - 4 * ctx.scale),
+                      g.nearMissPooled, a->emotions, "Near misses, all participants pooled",
+                      ctx.scale, tooltips);
     if (indiv)
-      nearMissChart(dl, ImVec2(o.x, o.y + h), ImVec2(o.x + chartWidth, o.y + avail.y - 4),
-                    g.nearMissIndividual, a->emotions, "Near misses, individual participants",
-                    ctx.scale, tooltips);
+      drawNearMissChart(canvas, ImVec2(o.x, o.y + h), ImVec2(o.x + chartWidth, o.y + avail.y - 4),
+                        g.nearMissIndividual, a->emotions, "Near misses, individual participants",
+                        ctx.scale, tooltips);
     ImGui::Dummy(ImVec2(chartWidth, avail.y - 8));
   }
   ImGui::EndChild();
