@@ -30,8 +30,8 @@
 #include <thread>
 #include <vector>
 
-#include "app/gui/gui.hpp"
 #include "app/cli/study_source.hpp"
+#include "app/gui/gui.hpp"
 #include "views/heatmap.hpp"
 
 namespace {
@@ -249,7 +249,7 @@ int main(int argc, char** argv) {
   const int n = framesPerCase();
   for (bool training : {false, true})
     for (const char* tab : {"empty", "fsr_map", "fsr_map_paused", "confusion", "losses", "fusion",
-                            "all", "live", "dashboard"})
+                            "features", "all", "live", "dashboard"})
       benchmark::RegisterBenchmark(
           (std::string("BM_Frame1280x800/") + (training ? "training/" : "idle/") + tab).c_str(),
           [tab = std::string(tab), training](benchmark::State& st) {

@@ -3,6 +3,7 @@
 // from deterministic synthetic out-of-fold probabilities with the evaluation's own functions, so
 // the golden images depend on the views and the (spec-fixed) loss/fusion math, not on the
 // forest's random numbers.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -10,8 +11,8 @@
 #include "core/evaluation/analysis.hpp"
 #include "core/evaluation/decision.hpp"
 #include "core/evaluation/fusion.hpp"
-#include "core/live/recognizer.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/live/recognizer.hpp"
 #include "core/study.hpp"
 #include "views/live_view.hpp"
 
@@ -151,6 +152,44 @@ inline CvResult syntheticCv(const std::vector<int>& truth, const std::vector<int
 }
 
 // The Analysis the views draw, built as analyzeStudy would assemble it.
+// The Features view's inputs: the study's features, the metrics of the synthetic recognisers and
+// a synthetic (deterministic) importance in which the first features matter most.
+inline void addFixtureExplanation(Analysis& a, const Study& s) {
+  FeatureOptions fo;
+  fo.threads = 1;
+  a.featureNames = featureNames(s, fo);
+  a.trialFeatures = std::make_shared<const FeatureMatrix>(extractFeatures(s, fo));
+  addMetrics(a.explanation, a, s.participants);
+  const size_t p = a.featureNames.size();
+  auto synthetic = [&](uint64_t seed) {
+    FeatureImportance imp;
+    imp.forests = 3;
+    imp.trees = 50;
+    for (size_t f = 0; f < p; ++f) {
+      imp.permutation.push_back(0.08 * std::exp(-0.12 * double(f)) * (0.6 + 0.4 * unit(seed + f)));
+      imp.permutationSpread.push_back(0.01 * unit(seed + 100 + f));
+      imp.impurity.push_back(5 * unit(seed + 200 + f));
+      imp.impuritySpread.push_back(0.5 * unit(seed + 300 + f));
+    }
+    imp.ranking.resize(p);
+    for (size_t f = 0; f < p; ++f)
+      imp.ranking[f] = int(f);
+    std::stable_sort(imp.ranking.begin(), imp.ranking.end(), [&](int x, int y) {
+      return imp.permutation[size_t(x)] > imp.permutation[size_t(y)];
+    });
+    return imp;
+  };
+  a.explanation.affectImportance = synthetic(1000);
+  a.explanation.gestureImportance = synthetic(2000);
+  a.explanation.participantImportance.trees = 50;
+  for (size_t q = 0; q < s.participants.size(); ++q) {
+    std::vector<double> v;
+    for (size_t f = 0; f < p; ++f)
+      v.push_back(0.05 * unit(3000 + 100 * q + f));
+    a.explanation.participantImportance.permutation.push_back(v);
+  }
+}
+
 inline Analysis fixtureAnalysis(const Study& s) {
   Analysis a;
   a.options.forest.trees = 50;
@@ -191,6 +230,7 @@ inline Analysis fixtureAnalysis(const Study& s) {
                               gestures, *a.priors);
   a.sweep = sweepAlpha(a.fusion, 0.1);
   a.timings.total = 1.25;
+  addFixtureExplanation(a, s);
   return a;
 }
 

@@ -120,12 +120,12 @@ TEST_P(GuiGolden, MatchesGolden) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Views, GuiGolden,
-                         ::testing::Values("fsr_map", "confusion", "losses", "fusion", "training",
-                                           "live", "dashboard"));
+                         ::testing::Values("fsr_map", "confusion", "losses", "fusion", "features",
+                                           "training", "live", "dashboard"));
 
 TEST(GuiRender, EveryViewHasAName) {
   const auto& names = app::viewNames();
-  for (const char* n : {"fsr_map", "confusion", "losses", "fusion", "training", "live"})
+  for (const char* n : {"fsr_map", "confusion", "losses", "fusion", "features", "training", "live"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
 }
 

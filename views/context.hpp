@@ -38,6 +38,12 @@ struct SetSpeedCommand {
   float speed = 1;
 };
 struct QuitCommand {};
+// Writes every figure the analysis has (SVG and CSV at column width) into the figures folder.
+struct SaveFiguresCommand {};
+// Shows one participant's trials (the FSR map's trial browser filter); -1 = everyone.
+struct SetParticipantCommand {
+  int participant = -1;
+};
 // Brings a tab of the interactive layout to the front: a view name (fsr_map, confusion, losses,
 // fusion, live) or "all" for the "All views" tab.
 struct SelectTabCommand {
@@ -45,7 +51,8 @@ struct SelectTabCommand {
 };
 using Command =
     std::variant<RetrainCommand, CancelTrainingCommand, SetAlphaCommand, SelectTrialCommand,
-                 SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand, SelectTabCommand>;
+                 SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand, SelectTabCommand,
+                 SetParticipantCommand, SaveFiguresCommand>;
 
 // Thread-safe: a test thread may push while the UI thread drains.
 class CommandQueue {
@@ -99,6 +106,8 @@ struct PlaybackState {
 struct UiState {
   PlaybackState playback;
   double alpha = 0.7;       // fusion weight of the direct affect recogniser
+  int participant = -1;     // the participant chosen in the Features view (-1: everyone)
+  float figureScale = 1;    // layout scale of saved figures (504 px x scale at 3.5 in)
   AnalysisOptions options;  // what the current (or running) analysis was asked for
 };
 

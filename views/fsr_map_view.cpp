@@ -119,6 +119,10 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
   for (const Emotion& e : study.emotions)
     emotionNames.push_back(e.name);
   const float comboWidth = ImGui::GetContentRegionAvail().x - 80 * ctx.scale;
+  if (ctx.ui && ctx.ui->participant != chosenParticipant_) {  // chosen in the Features view
+    chosenParticipant_ = ctx.ui->participant;
+    participantFilter_ = chosenParticipant_;
+  }
   filterCombo("participant", &participantFilter_, study.participants, comboWidth);
   if (!emotionNames.empty()) filterCombo("emotion", &emotionFilter_, emotionNames, comboWidth);
   if (!study.gestures.empty()) filterCombo("gesture", &gestureFilter_, study.gestures, comboWidth);

@@ -23,6 +23,7 @@ class FsrMapView {
   void refreshCaches(const ViewContext& ctx);
 
   int participantFilter_ = -1, emotionFilter_ = -1, gestureFilter_ = -1;
+  int chosenParticipant_ = -1;  // the UI's participant last adopted as the filter
   bool onlyErrors_ = false;
   // Caches keyed by the snapshot they were computed from.
   const Study* cachedStudy_ = nullptr;

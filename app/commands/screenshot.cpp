@@ -1,13 +1,15 @@
-// `touchaffect screenshot [STUDY] --out DIR [--size WxH] [--view NAME...]`: headless (EGL)
-// rendering of every view to PNG, plus a dashboard of all views. No display needed.
+// `touchaffect screenshot [STUDY] --out DIR [--size WxH] [--view NAME...] [--format png|svg]
+// [--figures]`: headless (EGL) rendering of every view to PNG, plus a dashboard of all views, or
+// of the views' charts as figures at a paper's column width (PNG or SVG, with their CSV). No
+// display needed.
 #include <filesystem>
 #include <iostream>
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
+#include "app/cli/output_check.hpp"
 #include "app/gui/gui.hpp"
 #include "app/gui/options.hpp"
-#include "app/cli/output_check.hpp"
 #include "core/error.hpp"
 #include "io/open_study.hpp"
 
@@ -22,8 +24,8 @@ CommandRegistration reg{
        addStudyArgument(sub, gui->studyPath);
        sub.add_option("--out,-o", shots->outDir, "Output directory for the PNG files")->required();
        sub.add_option("--view", shots->views,
-                      "Views to render: fsr_map, confusion, losses, fusion, training, live, "
-                      "dashboard (default: all)");
+                      "Views to render: fsr_map, confusion, losses, fusion, features, training, "
+                      "live, dashboard (default: all)");
        sub.add_option("--live-trees", shots->liveTrees,
                       "Trees of the live view's replayed session and its early-recognition CV "
                       "(0: no live demo)")
@@ -33,11 +35,20 @@ CommandRegistration reg{
                       "Folds of the live view's early-recognition chart (0: no chart)")
            ->default_val(shots->earlyFolds)
            ->transform(integerIn(0, kMaxFolds));
+       sub.add_option("--format", shots->format,
+                      "png: images of the views; svg: each view's charts as vector figures at a "
+                      "paper's column width (3.5 in), FIGURE.svg with FIGURE.csv")
+           ->check(CLI::IsMember({"png", "svg"}))
+           ->capture_default_str();
+       sub.add_flag("--figures", shots->figures,
+                    "Write the views' charts as figures at column width (FIGURE.png or .svg, and "
+                    "FIGURE.csv) instead of the views");
        sub.add_flag("-q,--quiet", shots->quiet, "No progress or timings on stderr");
        addAnalysisOptions(sub, gui->analysis);
        addDisplayOptions(sub, *gui);
        sub.callback([gui, shots] {
          ScreenshotOptions o = *shots;
+         o.figures = o.figures || o.format == "svg";
          if (o.earlyFolds == 1) throw InputError("--early-folds", "0 or at least 2 folds");
          checkOutputDirectory(o.outDir, "--out");  // before the study, the training, the live demo
          std::vector<std::string> images = viewNames();  // VIEW.png each, and the dashboard

@@ -13,10 +13,13 @@
 #include <numeric>
 
 #include "app/cli/study_source.hpp"
+#include "app/gui/figure_export.hpp"
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
 #include "io/png.hpp"
+#include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
+#include "views/figures.hpp"
 #include "views/style.hpp"
 
 namespace ta::app {
@@ -31,9 +34,22 @@ struct ViewInfo {
   const char* name;
   const char* title;
 };
-const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"}, {"confusion", "Confusion grid"},
-                           {"losses", "Loss charts"},   {"fusion", "Gesture fusion"},
-                           {"training", "Training"},    {"live", "Live"}};
+const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"},
+                           {"confusion", "Confusion grid"},
+                           {"losses", "Loss charts"},
+                           {"fusion", "Gesture fusion"},
+                           {"features", "Features"},
+                           {"training", "Training"},
+                           {"live", "Live"}};
+constexpr int kAnalysisViews = 5;  // the first five: tabs of their own and the dashboard's panes
+constexpr int kFirstRowPanes = 3;  // the dashboard: three panes above, two below
+
+// Pane i of the analysis views laid out in two rows inside `avail`.
+ImVec2 paneSize(int i, ImVec2 avail) {
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const int inRow = i < kFirstRowPanes ? kFirstRowPanes : kAnalysisViews - kFirstRowPanes;
+  return ImVec2((avail.x - spacing * float(inRow - 1)) / float(inRow), (avail.y - spacing) / 2);
+}
 
 const char* titleOf(const std::string& name) {
   for (const ViewInfo& v : kViews)
@@ -193,6 +209,10 @@ void App::applyCommands() {
             quit_ = true;
           } else if constexpr (std::is_same_v<T, views::SelectTabCommand>) {
             selectTab_ = c.tab;
+          } else if constexpr (std::is_same_v<T, views::SetParticipantCommand>) {
+            ui_.participant = c.participant;
+          } else if constexpr (std::is_same_v<T, views::SaveFiguresCommand>) {
+            saveFigures();
           }
         },
         command);
@@ -265,6 +285,8 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     losses_.draw(ctx);
   else if (name == "fusion")
     fusion_.draw(ctx);
+  else if (name == "features")
+    features_.draw(ctx);
   else if (name == "training")
     training_.draw(ctx);
   else if (name == "live") {
@@ -275,8 +297,39 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
   }
 }
 
+void App::saveFigures() {
+  const std::shared_ptr<const Analysis> a =
+      trainer_ && trainer_->latest() ? trainer_->latest() : injected_;
+  if (!a) return;
+  try {
+    int written = 0;
+    for (const std::string& frame : figureFrames({}, a.get())) {
+      const std::string name = figureOfFrame(frame);
+      writeFigureFiles(
+          figuresDir_,
+          {name, views::figureSvg(name, *a, ui_.figureScale, views::screenFontMetrics()),
+           views::figureCsv(name, *a)});
+      ++written;
+    }
+    figuresMessage_ = std::to_string(written) + " figures (SVG + CSV) in " + figuresDir_;
+  } catch (const std::exception& e) {
+    figuresMessage_ = std::string("saving figures failed: ") + e.what();
+  }
+}
+
 void App::drawStatusBar(const views::ViewContext& ctx) {
+  if (ctx.analysis && !ctx.screenshot) {
+    if (ImGui::SmallButton("Save figures")) commands_.push(views::SaveFiguresCommand{});
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Every chart as a figure at column width: SVG and CSV into %s/",
+                        figuresDir_.c_str());
+    ImGui::SameLine();
+  }
   ImGui::PushStyleColor(ImGuiCol_Text, views::toVec4(views::palette::muted));
+  if (!figuresMessage_.empty()) {
+    ImGui::TextUnformatted(figuresMessage_.c_str());
+    ImGui::SameLine();
+  }
   if (ctx.training.running)
     ImGui::Text("Training %.0f%%  (%lld / %lld trees)", 100 * ctx.training.fraction,
                 static_cast<long long>(ctx.training.treesDone),
@@ -319,7 +372,7 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     auto flags = [&](const char* name) {
       return selectTab_ == name ? ImGuiTabItemFlags_SetSelected : ImGuiTabItemFlags_None;
     };
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < kAnalysisViews; ++i) {
       if (ImGui::BeginTabItem(kViews[i].title, nullptr, flags(kViews[i].name))) {
         ImGui::BeginChild(kViews[i].name, ImVec2(0, 0), true);
         drawView(ctx, kViews[i].name);
@@ -329,11 +382,10 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     }
     if (ImGui::BeginTabItem("All views", nullptr, flags("all"))) {
       const ImVec2 avail = ImGui::GetContentRegionAvail();
-      const float spacing = ImGui::GetStyle().ItemSpacing.x;
-      const float w = (avail.x - spacing) / 2, hh = (avail.y - spacing) / 2;
-      for (int i = 0; i < 4; ++i) {
-        if (i % 2) ImGui::SameLine();
-        ImGui::BeginChild(kViews[i].name, ImVec2(w, hh), true);
+      for (int i = 0; i < kAnalysisViews; ++i) {
+        const ImVec2 size = paneSize(i, avail);
+        if (i != 0 && i != kFirstRowPanes) ImGui::SameLine();
+        ImGui::BeginChild(kViews[i].name, size, true);
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
       }
@@ -366,12 +418,10 @@ void App::drawDashboard(const views::ViewContext& ctx) {
   ImGui::EndChild();
   ImGui::SameLine();
   ImGui::BeginGroup();
-  const float spacing = ImGui::GetStyle().ItemSpacing.x;
-  const ImVec2 rest = ImGui::GetContentRegionAvail();
-  const float w = (rest.x - spacing) / 2, h = (avail.y - spacing) / 2;
-  for (int i = 0; i < 4; ++i) {
-    if (i % 2) ImGui::SameLine();
-    ImGui::BeginChild(kViews[i].name, ImVec2(w, h), true, ImGuiWindowFlags_MenuBar);
+  const ImVec2 rest(ImGui::GetContentRegionAvail().x, avail.y);
+  for (int i = 0; i < kAnalysisViews; ++i) {
+    if (i != 0 && i != kFirstRowPanes) ImGui::SameLine();
+    ImGui::BeginChild(kViews[i].name, paneSize(i, rest), true, ImGuiWindowFlags_MenuBar);
     if (ImGui::BeginMenuBar()) {
       ImGui::PushFont(views::fonts().bold);
       ImGui::TextUnformatted(kViews[i].title);
@@ -387,6 +437,10 @@ void App::drawDashboard(const views::ViewContext& ctx) {
 
 void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
+  if (isFigureFrame(name)) {
+    drawFigureFrame(ctx, figureOfFrame(name));
+    return;
+  }
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(display);
   // (PushFont around Begin would unbalance the draw lists' texture stacks: heading inside.)
@@ -400,6 +454,20 @@ void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
   ImGui::PopStyleColor();
   ImGui::Separator();
   drawView(ctx, name);
+  ImGui::End();
+}
+
+void App::drawFigureFrame(const views::ViewContext& ctx, const std::string& figure) {
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::Begin("figure", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  ImGui::PopStyleVar();
+  if (ctx.analysis && views::figureUnavailable(figure, *ctx.analysis).empty()) {
+    // The foreground list: no window clips it, so the figure's edges are drawn as the SVG's are.
+    views::DrawListCanvas canvas(ImGui::GetForegroundDrawList());
+    views::drawFigure(canvas, ImVec2(0, 0), figure, *ctx.analysis, ctx.scale);
+  }
   ImGui::End();
 }
 
@@ -484,6 +552,7 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
     std::stable_partition(order.begin(), order.end(),
                           [&](size_t i) { return request.views[i] != "live"; });
   double renderSeconds = 0, waitSeconds = 0;
+  int frameWidth = request.width, frameHeight = request.height;  // figures have sizes of their own
   for (size_t i : order) {
     const std::string& name = request.views[i];
     if (name == "live" && liveAwaited) {
@@ -494,6 +563,10 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
       liveAwaited = false;
     }
     const auto t = Clock::now();
+    const ImVec2 size = isFigureFrame(name) ? views::figureSize(figureOfFrame(name), request.scale)
+                                            : ImVec2(float(request.width), float(request.height));
+    const int w = int(std::lround(size.x)), h = int(std::lround(size.y));
+    if (w != frameWidth || h != frameHeight) platform.resize(frameWidth = w, frameHeight = h);
     // Two frames, only the second one rasterised: the first one's window focus and sizes differ
     // (ARCHITECTURE.md). A third changed no pixel of any view (goldens, default study).
     for (int f = 0; f < 2; ++f) {
@@ -505,6 +578,11 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
         platform.endFrame();
     }
     images[i] = platform.capture();
+    if (request.svgs && isFigureFrame(name) && request.analysis) {
+      request.svgs->resize(count);
+      (*request.svgs)[i] = views::figureSvg(figureOfFrame(name), *request.analysis, request.scale,
+                                            views::screenFontMetrics());
+    }
     renderSeconds += secondsSince(t);
     if (request.messages) (*request.messages)[i] = views::messagesShown();
   }
@@ -525,7 +603,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   const auto t0 = Clock::now();
   const double c0 = processCpuSeconds();
   std::vector<std::string> names = options.views;
-  if (names.empty()) {
+  if (names.empty() && !options.figures) {
     names = viewNames();
     names.push_back("dashboard");
   }
@@ -533,8 +611,8 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
     if (n != "dashboard" &&
         std::find(viewNames().begin(), viewNames().end(), n) == viewNames().end())
       throw InputError("--view", "unknown view '" + n +
-                                     "'; expected fsr_map, confusion, losses, fusion, training, "
-                                     "live or dashboard");
+                                     "'; expected fsr_map, confusion, losses, fusion, features, "
+                                     "training, live or dashboard");
   std::error_code ec;
   std::filesystem::create_directories(options.outDir, ec);
   if (!std::filesystem::is_directory(options.outDir))
@@ -597,7 +675,16 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   rr.width = options.width;
   rr.height = options.height;
   rr.scale = options.scale;
+  if (options.figures) {  // the views' charts as figures, instead of the views
+    std::vector<std::string> skipped;
+    names = figureFrames(names, analysis.get(), &skipped);
+    if (!options.quiet)
+      for (const std::string& why : skipped)
+        std::cerr << "touchaffect: no figure " << why << "\n";
+  }
   rr.views = names;
+  std::vector<std::string> svgs;
+  if (options.format == "svg") rr.svgs = &svgs;
   // Show a trial the forest got right, of a clear touch: the first correctly classified one.
   if (analysis && analysis->affectPooled) {
     const CvResult& cv = *analysis->affectPooled;
@@ -642,13 +729,28 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   std::vector<io::Image> images = rendering.get();
   report.renderSeconds = renderStats.renderSeconds;
   report.rendererStartSeconds = platformSeconds;
-  for (const std::string& name : names)
-    report.files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
+  std::vector<std::string> pngs;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& name = names[i];
+    if (isFigureFrame(name)) {
+      FigureFiles f{figureOfFrame(name), i < svgs.size() ? svgs[i] : "",
+                    views::figureCsv(figureOfFrame(name), *analysis)};
+      for (const std::string& path : writeFigureFiles(options.outDir, f))
+        report.files.push_back(path);
+      if (options.format == "svg") continue;
+    }
+    pngs.push_back(
+        (std::filesystem::path(options.outDir) / (figureOfFrame(name) + ".png")).string());
+    report.files.push_back(pngs.back());
+  }
+  std::vector<io::Image> pngImages;
+  for (size_t i = 0; i < names.size(); ++i)
+    if (!(isFigureFrame(names[i]) && options.format == "svg"))
+      pngImages.push_back(std::move(images[i]));
   // zlib's compression is most of a PNG's time and each image is independent: on every core.
   ThreadPool(options.analysis.forest.threads)
-      .parallelFor(int64_t(images.size()), [&](int64_t i, int) {
-        io::writePng(report.files[size_t(i)], images[size_t(i)]);
-      });
+      .parallelFor(int64_t(pngImages.size()),
+                   [&](int64_t i, int) { io::writePng(pngs[size_t(i)], pngImages[size_t(i)]); });
   report.totalSeconds = secondsSince(t0);
   if (!options.quiet) {
     const double c3 = processCpuSeconds();

@@ -10,11 +10,12 @@
 #include <vector>
 
 #include "app/gui/live_demo.hpp"
-#include "app/gui/trainer.hpp"
 #include "app/gui/live_panel.hpp"
+#include "app/gui/trainer.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
 #include "views/context.hpp"
+#include "views/features_view.hpp"
 #include "views/fsr_map_view.hpp"
 #include "views/fusion_view.hpp"
 #include "views/heatmap.hpp"
@@ -81,6 +82,8 @@ class App {
   void drawInteractive(const views::ViewContext& ctx);
   void drawDashboard(const views::ViewContext& ctx);
   void drawSingle(const views::ViewContext& ctx, const std::string& name);
+  void drawFigureFrame(const views::ViewContext& ctx, const std::string& figure);
+  void saveFigures();  // SVG + CSV of every figure into figuresDir_
   void drawView(const views::ViewContext& ctx, const std::string& name);
   void drawStatusBar(const views::ViewContext& ctx);
 
@@ -98,6 +101,9 @@ class App {
   views::ConfusionView confusion_;
   views::LossView losses_;
   views::FusionView fusion_;
+  views::FeaturesView features_;
+  std::string figuresDir_ = "figures";  // relative to the working directory
+  std::string figuresMessage_;          // the last save's outcome, in the status line
   views::TrainingView training_;
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)
@@ -125,6 +131,10 @@ struct ScreenshotOptions {
   int liveTrees = 100;  // forests of the live view's replayed session (0: no live demo)
   int earlyFolds = 5;   // the live view's early-recognition chart (0: none)
   bool quiet = false;
+  // "png" or "svg". figures (implied by svg): the charts of the views at column width
+  // (FIGURE.png or FIGURE.svg, with FIGURE.csv) instead of the views (app/gui/figure_export).
+  std::string format = "png";
+  bool figures = false;
 };
 struct ScreenshotReport {
   std::vector<std::string> files;
@@ -168,6 +178,8 @@ struct RenderRequest {
   double alpha = 0.7;
   // When set: per requested view, the messages it showed (views::messagesShown()).
   std::vector<std::vector<std::string>>* messages = nullptr;
+  // When set: per requested view, the SVG document of a figure frame ("figure:NAME"), else "".
+  std::vector<std::string>* svgs = nullptr;
 };
 // The headless platform the screenshots use: that size and scale, a fixed 1/60 s per frame.
 PlatformOptions screenshotPlatformOptions(int width, int height, float scale);

@@ -1,0 +1,257 @@
+#include "views/features_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "views/canvas_imgui.hpp"
+#include "views/chart.hpp"
+#include "views/explain_charts.hpp"
+#include "views/style.hpp"
+
+namespace ta::views {
+namespace {
+
+// Class indices of the affect recogniser in affect-grid order (high arousal first, then valence
+// negative to positive), the others after them.
+std::vector<int> gridOrder(const std::vector<Emotion>& emotions) {
+  std::vector<int> order(emotions.size());
+  for (size_t i = 0; i < order.size(); ++i)
+    order[i] = int(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const Emotion &x = emotions[size_t(a)], &y = emotions[size_t(b)];
+    return std::make_pair(gridRow(x), gridCol(x)) < std::make_pair(gridRow(y), gridCol(y));
+  });
+  return order;
+}
+
+// The selected feature's values per class of a recogniser, classes in `order`.
+std::vector<std::vector<float>> valuesPerClass(const Analysis& a, const CvResult& cv, int feature,
+                                               const std::vector<int>& order) {
+  std::vector<std::vector<float>> byClass(cv.classes.size());
+  const FeatureMatrix& x = *a.trialFeatures;
+  for (size_t s = 0; s < cv.truth.size() && s < a.sampleTrial.size(); ++s) {
+    const int c = cv.truth[s];
+    if (c >= 0 && size_t(c) < byClass.size())
+      byClass[size_t(c)].push_back(x(a.sampleTrial[s], feature));
+  }
+  std::vector<std::vector<float>> out;
+  for (int c : order)
+    out.push_back(std::move(byClass[size_t(c)]));
+  return out;
+}
+
+std::string pct(double v) {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100 * v);
+  return buf;
+}
+
+}  // namespace
+
+void FeaturesView::draw(const ViewContext& ctx) {
+  const Analysis* a = ctx.analysis.get();
+  if (!a) {
+    drawNoAnalysis("Features", ctx.training,
+                   "Training... feature importance appears when it finishes.");
+    return;
+  }
+  const Explanation& e = a->explanation;
+  const FeatureImportance* imp = gestures_ && e.gestureImportance ? &*e.gestureImportance
+                                 : e.affectImportance             ? &*e.affectImportance
+                                 : e.gestureImportance            ? &*e.gestureImportance
+                                                                  : nullptr;
+  if (!imp || imp->ranking.empty()) {
+    drawMessage("Feature importance is not available",
+                e.importanceAbsentReason.empty() ? "The analysis has no importance forests."
+                                                 : e.importanceAbsentReason);
+    return;
+  }
+  const bool showingGestures = imp == (e.gestureImportance ? &*e.gestureImportance : nullptr);
+  if (e.affectImportance && e.gestureImportance) {
+    int which = showingGestures ? 1 : 0;
+    ImGui::RadioButton("emotion recogniser", &which, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("gesture recogniser", &which, 1);
+    gestures_ = which == 1;
+    ImGui::SameLine();
+  }
+  const int feature =
+      feature_ >= 0 && feature_ < int(imp->permutation.size()) ? feature_ : imp->ranking.front();
+  ImGui::TextDisabled("selected: %s (%s, %s)", e.features[size_t(feature)].name.c_str(),
+                      e.features[size_t(feature)].group.c_str(),
+                      e.features[size_t(feature)].statistic.c_str());
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float s = ctx.scale;
+  const bool wide = avail.x >= 900 * s;
+  const float leftW = wide ? avail.x * 0.36f : avail.x;
+  const float topH = wide ? avail.y * 0.58f : avail.y;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  DrawListCanvas canvas(dl, !ctx.screenshot);
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  const int hovered = drawImportanceChart(
+      canvas, o, ImVec2(o.x + leftW, o.y + topH - 4 * s), *imp, e.features, 20, feature,
+      showingGestures ? "Feature importance, gestures" : "Feature importance, emotions", s);
+  if (hovered >= 0 && ImGui::IsMouseClicked(0) && ImGui::IsWindowHovered()) feature_ = hovered;
+  if (hovered >= 0 && !ctx.screenshot) {
+    ImGui::BeginTooltip();
+    ImGui::Text("%s: permutation %.4f (sd %.4f), impurity %.2f",
+                e.features[size_t(hovered)].name.c_str(), imp->permutation[size_t(hovered)],
+                imp->permutationSpread[size_t(hovered)], imp->impurity[size_t(hovered)]);
+    ImGui::TextDisabled("click: show its distribution");
+    ImGui::EndTooltip();
+  }
+  if (!wide) {
+    ImGui::Dummy(ImVec2(avail.x, topH));
+    return;
+  }
+  // The selected feature per emotion (affect-grid order) and per gesture.
+  const float midX = o.x + leftW + 10 * s, midW = avail.x * 0.34f;
+  if (a->affectPooled) {
+    std::vector<std::string> labels;
+    const std::vector<int> order = gridOrder(a->emotions);
+    for (int c : order)
+      labels.push_back(a->emotions[size_t(c)].code);
+    drawBoxPlots(canvas, ImVec2(midX, o.y), ImVec2(midX + midW, o.y + topH / 2 - 4 * s),
+                 valuesPerClass(*a, *a->affectPooled, feature, order), labels,
+                 e.features[size_t(feature)].name, "Per emotion (affect-grid order)", s);
+  }
+  if (a->gesturePooled) {
+    std::vector<int> order(a->gestureLabels.size());
+    std::vector<std::string> labels;
+    for (size_t g = 0; g < order.size(); ++g)
+      order[g] = int(g), labels.push_back("");
+    drawBoxPlots(canvas, ImVec2(midX, o.y + topH / 2), ImVec2(midX + midW, o.y + topH - 4 * s),
+                 valuesPerClass(*a, *a->gesturePooled, feature, order), labels,
+                 e.features[size_t(feature)].name, "Per gesture", s);
+  }
+  const float rightX = midX + midW + 10 * s;
+  const int participant =
+      drawParticipantChart(canvas, ImVec2(rightX, o.y), ImVec2(o.x + avail.x, o.y + topH - 4 * s),
+                           e, ctx.ui ? ctx.ui->participant : -1, "Accuracy per participant", s);
+  if (participant >= 0 && !ctx.screenshot) {
+    const ParticipantResult& r = e.participants[size_t(participant)];
+    ImGui::BeginTooltip();
+    ImGui::Text("%s: individual %s, leave-one-out %s, in the pooled CV %s (%d trials)",
+                r.id.c_str(), pct(r.individual).c_str(), pct(r.lopo).c_str(), pct(r.pooled).c_str(),
+                r.samples);
+    ImGui::TextDisabled("click: show this participant's trials in the FSR map");
+    ImGui::EndTooltip();
+    if (ImGui::IsMouseClicked(0) && ctx.commands)
+      ctx.commands->push(SetParticipantCommand{participant});
+  }
+  ImGui::Dummy(ImVec2(avail.x, topH));
+  drawTables(ctx, *a, avail.x * 0.5f, avail.y - topH - 4 * s);
+  ImGui::SameLine();
+  drawParticipantImportance(*a, 0, avail.y - topH - 4 * s, s);
+}
+
+void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float width,
+                              float height) {
+  const Explanation& e = a.explanation;
+  ImGui::BeginChild("per_class", ImVec2(width, height), false);
+  if (e.recognisers.empty()) {
+    ImGui::TextDisabled("no recogniser");
+    ImGui::EndChild();
+    return;
+  }
+  recogniser_ = std::clamp(recogniser_, 0, int(e.recognisers.size()) - 1);
+  const RecogniserMetrics& r = e.recognisers[size_t(recogniser_)];
+  ImGui::SetNextItemWidth(width * 0.6f);
+  if (ImGui::BeginCombo("recogniser", r.title.c_str())) {
+    for (int i = 0; i < int(e.recognisers.size()); ++i)
+      if (ImGui::Selectable(e.recognisers[size_t(i)].title.c_str(), i == recogniser_))
+        recogniser_ = i;
+    ImGui::EndCombo();
+  }
+  ImGui::Text("accuracy %s   macro-F1 %.3f   balanced accuracy %s   kappa %.3f",
+              pct(r.metrics.accuracy).c_str(), r.metrics.macroF1,
+              pct(r.metrics.balancedAccuracy).c_str(), r.metrics.kappa);
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersOuter |
+                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchSame;
+  if (ImGui::BeginTable("classes", 5, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    for (const char* h : {"class", "samples", "precision", "recall", "F1"})
+      ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    const ClassMetrics& m = r.metrics;
+    for (size_t c = 0; c < r.classes.size(); ++c) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(r.classes[c].c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%.0f", m.support[c]);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(pct(m.precision[c]).c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(pct(m.recall[c]).c_str());
+      ImGui::TableNextColumn();
+      if (std::isfinite(m.f1[c]))
+        ImGui::Text("%.3f", m.f1[c]);
+      else
+        ImGui::TextDisabled("-");
+    }
+    ImGui::EndTable();
+  }
+  (void)ctx;
+  ImGui::EndChild();
+}
+
+void FeaturesView::drawParticipantImportance(const Analysis& a, float width, float height,
+                                             float scale) {
+  const Explanation& e = a.explanation;
+  ImGui::BeginChild("participant_importance", ImVec2(width, height), false);
+  ImGui::PushFont(fonts().bold);
+  ImGui::TextUnformatted("Importance per participant (individual models)");
+  ImGui::PopFont();
+  if (!e.affectImportance || e.participantImportance.permutation.empty()) {
+    ImGui::TextDisabled("not available");
+    ImGui::EndChild();
+    return;
+  }
+  // Rows: participants; columns: the 10 features most important over everyone.
+  const int cols = std::min<int>(10, int(e.affectImportance->ranking.size()));
+  std::vector<int> rows;
+  double hi = 1e-9;
+  for (size_t p = 0; p < e.participantImportance.permutation.size(); ++p)
+    if (!e.participantImportance.permutation[p].empty()) {
+      rows.push_back(int(p));
+      for (int k = 0; k < cols; ++k)
+        hi = std::max(
+            hi,
+            e.participantImportance.permutation[p][size_t(e.affectImportance->ranking[size_t(k)])]);
+    }
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  ImGui::PushFont(fonts().small);
+  const float labelW = 48 * scale, headH = ImGui::GetTextLineHeight() * 1.2f;
+  const float cw = (avail.x - labelW) / float(std::max(1, cols));
+  const float rh = std::max(2.0f, (avail.y - headH) / float(std::max<size_t>(1, rows.size())));
+  for (int k = 0; k < cols; ++k) {
+    const std::string& name = e.features[size_t(e.affectImportance->ranking[size_t(k)])].name;
+    dl->PushClipRect(ImVec2(o.x + labelW + k * cw, o.y),
+                     ImVec2(o.x + labelW + (k + 1) * cw - 2, o.y + headH), true);
+    dl->AddText(ImVec2(o.x + labelW + k * cw, o.y), palette::text, name.c_str());
+    dl->PopClipRect();
+  }
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const float y = o.y + headH + float(r) * rh;
+    if (rh >= ImGui::GetTextLineHeight())
+      dl->AddText(ImVec2(o.x, y), palette::muted, e.participants[size_t(rows[r])].id.c_str());
+    for (int k = 0; k < cols; ++k) {
+      const double v =
+          e.participantImportance
+              .permutation[size_t(rows[r])][size_t(e.affectImportance->ranking[size_t(k)])];
+      dl->AddRectFilled(ImVec2(o.x + labelW + k * cw, y),
+                        ImVec2(o.x + labelW + (k + 1) * cw - 1, y + rh - 1),
+                        colourViridis(float(std::max(0.0, v) / hi)));
+    }
+  }
+  ImGui::PopFont();
+  ImGui::Dummy(avail);
+  ImGui::EndChild();
+}
+
+}  // namespace ta::views
