@@ -12,19 +12,10 @@ namespace ta::io {
 namespace {
 
 std::string cell(double v) {
-  if (!std::isfinite(v)) return "";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
+  return csvCell(v);
 }
-
-// Quote names that could contain separators.
 std::string text(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s)
-    out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
+  return csvText(s);
 }
 
 std::vector<std::string> codes(const std::vector<Emotion>& emotions) {
@@ -46,6 +37,22 @@ std::string nearMissCsv(const std::vector<NearMiss>& nearMiss,
 }
 
 }  // namespace
+
+std::string csvCell(double v) {
+  if (!std::isfinite(v)) return "";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
+
+// Quote names that could contain separators.
+std::string csvText(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
 
 std::string matrixCsv(const Eigen::MatrixXd& m, const std::vector<std::string>& rowNames,
                       const std::vector<std::string>& colNames, const std::string& corner) {

@@ -16,6 +16,10 @@ std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis&
 // and removes the directory it created); returns the paths written, in a fixed order.
 std::vector<std::string> writeReportCsv(const Analysis& analysis, const std::string& dir);
 
+// A number as a CSV cell (%.10g; empty when not finite) and text quoted when it holds a separator.
+std::string csvCell(double v);
+std::string csvText(const std::string& s);
+
 // The CSV text of single tables (also used by tests).
 std::string lossTableCsv(const LossTable& pooled, const LossTable* individual,
                          const std::vector<Emotion>& emotions);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "io/report_csv.hpp"
 #include "io/report_json.hpp"
 
 namespace ta::io {
@@ -11,18 +12,10 @@ namespace {
 using json = nlohmann::ordered_json;
 
 std::string cell(double v) {
-  if (!std::isfinite(v)) return "";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
+  return csvCell(v);
 }
-
 std::string text(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s)
-    out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
+  return csvText(s);
 }
 
 json reason(const std::string& r) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "io/report_csv.hpp"
 #include "io/report_explain.hpp"
 #include "views/chart.hpp"
 #include "views/confusion_view.hpp"
@@ -15,10 +16,7 @@ namespace ta::views {
 namespace {
 
 std::string cell(double v) {
-  if (!std::isfinite(v)) return "";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
+  return io::csvCell(v);
 }
 
 std::string confusionCsv(const Analysis& a) {

@@ -9,9 +9,7 @@
 #include "app/cli/report_explain_text.hpp"
 
 namespace ta::app {
-namespace {
 
-std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
 std::string fmt(const char* format, ...) {
   char buffer[512];
   va_list args;
@@ -20,6 +18,8 @@ std::string fmt(const char* format, ...) {
   va_end(args);
   return buffer;
 }
+
+namespace {
 
 // A value or a dash when undefined, right-aligned in `width`.
 std::string num(double v, int width, int decimals = 3) {

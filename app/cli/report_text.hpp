@@ -12,6 +12,9 @@ struct ReportTextOptions {
   int barWidth = 20;  // characters for a half-bar (near misses) or a full bar (fusion curve)
 };
 
+// printf into a string (at most 511 characters), for the report's lines.
+std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 std::string renderAnalysis(const Analysis& analysis, const ReportTextOptions& options = {});
 std::string renderConfusionEvaluation(const ConfusionEvaluation& evaluation,
                                       const std::string& source,
