@@ -4,9 +4,16 @@
 // L_E2, L_C, L_V, L_A, pooled and individual; beside them the expected-loss table with baselines.
 #include <imgui.h>
 
+#include "views/canvas.hpp"
 #include "views/context.hpp"
 
 namespace ta::views {
+
+// One Fig. 11 panel inside [min, max]: per emotion, a bar per graded loss (RF minus class
+// frequency, points). Tooltips when the canvas has a mouse over a bar.
+void drawNearMissChart(Canvas& canvas, ImVec2 min, ImVec2 max, const std::vector<NearMiss>& bars,
+                       const std::vector<Emotion>& emotions, const char* title, float scale,
+                       bool tooltips);
 
 class LossView {
  public:

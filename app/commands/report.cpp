@@ -49,6 +49,7 @@ struct ReportOptions {
   bool quiet = false;
   SignificanceOptions significance;  // --bootstrap, --permutations, --seeds
   std::string learner = "forest";
+  ExplainOptions explain;
   std::string html;     // a self-contained HTML page of the whole report
   std::string compare;  // an earlier `report --json` to compare with
   double tolerance = 0;
@@ -172,6 +173,7 @@ void runReport(const ReportOptions& o) {
   a.significance = o.significance;
   a.significance.bootstrap.seed = o.seed;
   a.significance.paired.bootstrap = a.significance.bootstrap;
+  a.explain = o.explain;
   a.subset = parseEmotionSubset(o.subset, study.emotions);
   a.priorScaling = o.priorScaling == "raw" ? PriorScaling::Raw : PriorScaling::ShiftToZero;
   if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};
@@ -277,6 +279,7 @@ CommandRegistration reg{
            ->capture_default_str();
        sub.add_flag("--no-individual", o->noIndividual,
                     "skip the per-participant cross-validation");
+       addExplainOptions(sub, o->explain);
        sub.add_flag("--quiet", o->quiet, "no progress on stderr");
        addSignificanceOptions(sub, o->significance);
        sub.callback([o] { runReport(*o); });

@@ -82,9 +82,27 @@ class StageProgress {
 struct Plan {
   SubsetSelection selection;
   bool affect = false, gestures = false, individual = false;
+  bool lopo = false;          // a leave-one-participant-out CV of the affect recogniser to run
+  bool lopoIsPooled = false;  // the pooled protocol is leave-one-participant-out: reuse it
   int participantsWithSamples = 0;
-  std::string affectAbsent, gestureAbsent, individualAbsent;
+  std::string affectAbsent, gestureAbsent, individualAbsent, lopoAbsent;
 };
+
+void planLopo(Plan& plan, const AnalysisOptions& options, const Study& study) {
+  if (!plan.affect) {
+    plan.lopoAbsent = plan.affectAbsent;
+  } else if (!options.explain.lopo) {
+    plan.lopoAbsent = "leave-one-participant-out was not requested";
+  } else if (options.protocol == CvMode::LeaveOneParticipantOut) {
+    plan.lopoIsPooled = true;
+    return;
+  } else {
+    CvOptions cv;
+    cv.mode = CvMode::LeaveOneParticipantOut;
+    plan.lopoAbsent = protocolUnavailable(plan.selection.participants, cv, study.participants);
+  }
+  plan.lopo = plan.lopoAbsent.empty();
+}
 
 Plan makePlan(const Study& study, const AnalysisOptions& options) {
   Plan plan;
@@ -124,6 +142,7 @@ Plan makePlan(const Study& study, const AnalysisOptions& options) {
   for (int p : plan.selection.participants)
     if (p >= 0 && size_t(p) < seen.size()) seen[size_t(p)] = true;
   plan.participantsWithSamples = int(std::count(seen.begin(), seen.end(), true));
+  planLopo(plan, options, study);
   return plan;
 }
 
@@ -210,6 +229,74 @@ int64_t pooledForests(const AnalysisOptions& options, const Plan& plan) {
   }
 }
 
+// The stages of the analysis that train forests, in order, and the evaluation after them.
+struct Stages {
+  int index = 0, count = 0;
+};
+
+// The folds the importance forests are grown on: the pooled k-fold folds, or, under the other
+// protocols, stratified k folds of the same samples (importance is out-of-bag, the folds give
+// its spread).
+std::vector<int> importanceFolds(const Analysis& a, const Plan& plan, const CvResult& pooled) {
+  if (a.options.protocol == CvMode::Pooled) return pooled.fold;
+  const std::vector<int>& strata =
+      a.affectPooled ? plan.selection.labels : plan.selection.gestureLabels;
+  return stratifiedFolds(strata, a.options.folds, a.options.seed);
+}
+
+// Leave-one-participant-out (reused when it is the pooled protocol) and the importance forests,
+// after the recognisers.
+void explainStages(Analysis& a, const Study& study, const FeatureMatrix& x, const Plan& plan,
+                   Stages& stages, Progress* progress) {
+  const AnalysisOptions& options = a.options;
+  a.affectLopoAbsentReason = plan.lopoAbsent;
+  if (plan.lopoIsPooled) a.affectLopo = a.affectPooled;
+  if (plan.lopo) {
+    const auto t = Clock::now();
+    CvOptions cv = pooledProtocol(options);
+    cv.mode = CvMode::LeaveOneParticipantOut;
+    {
+      StageProgress stage(progress, int64_t(plan.participantsWithSamples) * options.forest.trees,
+                          ++stages.index, stages.count, "affect, leave one participant out");
+      a.affectLopo = crossValidate(x, plan.selection.labels, plan.selection.classes,
+                                   plan.selection.participants, cv, stage.get());
+    }
+    a.timings.affectLopo = since(t);
+    checkCancelled(progress);
+  }
+  const CvResult* pooled = a.affectPooled    ? &*a.affectPooled
+                           : a.gesturePooled ? &*a.gesturePooled
+                                             : nullptr;
+  if (!pooled) return;
+  if (!options.explain.importance) {
+    addImportance(a.explanation, {}, options.forest, options.explain);  // records why not
+    return;
+  }
+  const auto t = Clock::now();
+  ImportanceInputs in;
+  in.x = &x;
+  if (a.affectPooled) {
+    in.affectLabels = &plan.selection.labels;
+    in.affectClasses = int(plan.selection.classes.size());
+  }
+  if (a.gesturePooled) {
+    in.gestureLabels = &plan.selection.gestureLabels;
+    in.gestureClasses = int(study.gestures.size());
+  }
+  in.fold = importanceFolds(a, plan, *pooled);
+  in.participants = &plan.selection.participants;
+  in.participantCount = int(study.participants.size());
+  {
+    StageProgress stage(progress,
+                        plannedImportanceTrees(options.folds, plan.participantsWithSamples,
+                                               plan.affect, plan.gestures, options.explain),
+                        ++stages.index, stages.count, "feature importance");
+    addImportance(a.explanation, in, options.forest, options.explain, stage.get());
+  }
+  a.timings.importance = since(t);
+  checkCancelled(progress);
+}
+
 }  // namespace
 
 namespace {
@@ -244,6 +331,9 @@ int64_t plannedTrees(const Study& study, const AnalysisOptions& options) {
   if (plan.affect) trees += perPooled;
   if (plan.individual) trees += perCv * plan.participantsWithSamples;
   if (plan.gestures) trees += perPooled;
+  if (plan.lopo) trees += int64_t(plan.participantsWithSamples) * options.forest.trees;
+  trees += plannedImportanceTrees(options.folds, plan.participantsWithSamples, plan.affect,
+                                  plan.gestures, options.explain);
   return trees + plannedSignificanceTrees(plan, options);
 }
 
@@ -284,9 +374,11 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   // Progress in stages: each cross-validation, the evaluation (losses, decisions, fusion), then,
   // when it trains forests (permutations, extra seeds), the significance stage.
   const int64_t extraTrees = plannedSignificanceTrees(plan, options);
-  const int evaluationStage = int(plan.affect) + int(plan.individual) + int(plan.gestures) + 1;
-  const int stages = evaluationStage + int(extraTrees > 0);
-  int stageIndex = 0;
+  const bool importance = (plan.affect || plan.gestures) && options.explain.importance;
+  const int evaluationStage = int(plan.affect) + int(plan.individual) + int(plan.gestures) +
+                              int(plan.lopo) + int(importance) + 1;
+  Stages stages;
+  stages.count = evaluationStage + int(extraTrees > 0);
   const CvOptions pooled = pooledProtocol(options);
   const int64_t perPooled = pooledForests(options, plan) * options.forest.trees;
   const bool kFold = pooled.mode == CvMode::Pooled;
@@ -295,7 +387,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   if (plan.affect) {
     t = Clock::now();
     {
-      StageProgress stage(progress, perPooled, ++stageIndex, stages,
+      StageProgress stage(progress, perPooled, ++stages.index, stages.count,
                           kFold ? "affect, pooled CV" : "affect, by participant");
       a.affectPooled = crossValidate(x, plan.selection.labels, plan.selection.classes,
                                      plan.selection.participants, cv, stage.get());
@@ -307,8 +399,8 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
     t = Clock::now();
     cv.mode = CvMode::Individual;
     {
-      StageProgress stage(progress, perCv * plan.participantsWithSamples, ++stageIndex, stages,
-                          "affect, per-participant CV");
+      StageProgress stage(progress, perCv * plan.participantsWithSamples, ++stages.index,
+                          stages.count, "affect, per-participant CV");
       a.affectIndividual = crossValidate(x, plan.selection.labels, plan.selection.classes,
                                          plan.selection.participants, cv, stage.get());
     }
@@ -322,7 +414,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
     // (the other protocols split by participant, the same for both).
     if (a.affectPooled && kFold) cv.foldOverride = a.affectPooled->fold;
     {
-      StageProgress stage(progress, perPooled, ++stageIndex, stages,
+      StageProgress stage(progress, perPooled, ++stages.index, stages.count,
                           kFold ? "gestures, pooled CV" : "gestures, by participant");
       a.gesturePooled = crossValidate(x, plan.selection.gestureLabels, study.gestures,
                                       plan.selection.participants, cv, stage.get());
@@ -332,8 +424,10 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
     checkCancelled(progress);
   }
 
+  explainStages(a, study, x, plan, stages, progress);
+
   t = Clock::now();
-  if (progress) progress->beginStage(evaluationStage, stages, "evaluation", 0);
+  if (progress) progress->beginStage(evaluationStage, stages.count, "evaluation", 0);
   if (!a.affectPooled)
     a.gridAbsentReason = plan.affectAbsent;
   else if (!study.emotionsOnAffectGrid)
@@ -359,11 +453,12 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
       a.fusionAbsentReason = e.what();
     }
   }
+  addMetrics(a.explanation, a, study.participants);
   a.timings.evaluation = since(t);
 
   t = Clock::now();
   if (extraTrees > 0) {
-    StageProgress stage(progress, extraTrees, stages, stages, "significance");
+    StageProgress stage(progress, extraTrees, stages.count, stages.count, "significance");
     a.significance = computeSignificance(study, a, options.significance, stage.get());
   } else {
     a.significance = computeSignificance(study, a, options.significance, nullptr);

@@ -64,6 +64,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   seed("early", none, "--sim-seed");
   integer("early", none, "--participants", 0, 10000);
   analysis("report", none, true, true);
+  integer("report", none, "--importance-trees", 1, 100000);
   integer("report", none, "--bootstrap", 0, 1000000);
   integer("report", none, "--permutations", 0, 1000000);
   integer("report", none, "--seeds", 1, 1000);
@@ -144,6 +145,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
     const std::vector<std::string> req =
         cmd == std::string("screenshot") ? std::vector<std::string>{"--out", o} : none;
     analysis(cmd, req, true, true);
+    integer(cmd, req, "--importance-trees", 1, 100000);
     number(cmd, req, "--scale", 0.5, 4);
     integer(cmd, req, "--permutations", 0, 1000000);
   }
