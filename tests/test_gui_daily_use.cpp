@@ -157,10 +157,12 @@ AnalysisOptions small(int trees) {
 TEST(GuiDailyUse, ProgressCountsTheStagesAndTheEvaluation) {
   Progress progress;
   const Analysis a = analyzeStudy(*study(), small(4), &progress);
-  EXPECT_EQ(progress.stages.load(), 4);  // affect pooled, per participant, gestures, evaluation
-  EXPECT_EQ(progress.stage.load(), 4);
+  // Affect pooled, per participant, gestures, leave one participant out, feature importance,
+  // evaluation.
+  EXPECT_EQ(progress.stages.load(), 6);
+  EXPECT_EQ(progress.stage.load(), 6);
   EXPECT_STREQ(progress.stageName.load(), "evaluation");
-  EXPECT_DOUBLE_EQ(progress.stagedFraction(), 0.75);  // the evaluation itself reports no steps
+  EXPECT_DOUBLE_EQ(progress.stagedFraction(), 5.0 / 6);  // the evaluation reports no steps
   EXPECT_EQ(progress.done.load(), progress.total.load());
 }
 
@@ -237,6 +239,7 @@ TEST(GuiDailyUse, AGestureOnlyStudyShowsItsConditionsAndOffersParticipantProtoco
   auto s = std::make_shared<const Study>(gestureOnlyStudy());
   AnalysisOptions o = small(4);
   o.protocol = CvMode::LeaveOneParticipantOut;
+  o.explain.importance = false;  // only the protocol's forests
   Progress progress;
   auto a = std::make_shared<const Analysis>(analyzeStudy(*s, o, &progress));
   ASSERT_TRUE(a->gesturePooled);
