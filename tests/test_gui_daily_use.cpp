@@ -22,6 +22,7 @@
 #include "io/atomic_file.hpp"
 #include "io/study_browse.hpp"
 #include "views/chart.hpp"
+#include "views/confusion_view.hpp"
 #include "views/glossary.hpp"
 #include "views/training_view.hpp"
 
@@ -464,6 +465,18 @@ TEST(GuiDailyUse, TheOpenDialogIsUsableFromTheKeyboard) {
   h.draw("", 2);
   EXPECT_TRUE(contains(views::messagesShown(), "a.h5")) << "the failed study names itself";
   fs::remove_all(root);
+}
+
+// The 26x26 gesture matrix in a small pane: every k-th label, so that no two overlap.
+TEST(GuiDailyUse, MatrixLabelsNeverOverlap) {
+  const float line = 14;
+  for (float cell : {3.0f, 5.5f, 7.0f, 10.0f, 13.3f, 14.0f, 30.0f}) {
+    const int k = views::labelStride(cell, line);
+    EXPECT_GE(k * cell, line * 0.95f) << "cell " << cell;  // labels k cells apart do not touch
+    EXPECT_LT((k - 1) * cell, line * 0.95f) << "cell " << cell;  // and no sparser than needed
+  }
+  EXPECT_EQ(views::labelStride(30, line), 1);
+  EXPECT_EQ(views::labelStride(0, line), 1);
 }
 
 }  // namespace

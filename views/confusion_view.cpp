@@ -21,6 +21,18 @@ bool numbersFit(float cell, float scale) {
   return cell > 17 * scale;
 }
 
+// An emotion's name as wide as `width` allows in the current font: the name, else the code and
+// as much of the name as fits with an ellipsis, else the code (so neighbouring blocks' names
+// never touch).
+std::string fittedName(const Canvas& canvas, const Emotion& e, float width) {
+  if (canvas.textSize(e.name).x <= width || e.code.empty()) return e.name;
+  for (size_t n = e.name.size(); n >= 3; --n) {
+    const std::string s = e.code + " " + e.name.substr(0, n - 1) + ".";
+    if (canvas.textSize(s).x <= width) return s;
+  }
+  return e.code;
+}
+
 }  // namespace
 
 // One Fig. 10 panel. `counts` (pooled only) gives counts in the tooltip.
@@ -98,7 +110,8 @@ void drawGridPanel(Canvas& canvas, ImVec2 min, float side, const ConfusionGrid& 
       }
       if (truth >= 0 && names) {
         canvas.pushFont(FontRole::Small);
-        canvas.text({b0.x + 2, b0.y + block + 1}, palette::muted, emotions[truth].name);
+        canvas.text({b0.x + 2, b0.y + block + 1}, palette::muted,
+                    fittedName(canvas, emotions[truth], block + gap * 0.5f - 4));
         canvas.popFont();
       }
     }
@@ -109,6 +122,11 @@ void drawGridPanel(Canvas& canvas, ImVec2 min, float side, const ConfusionGrid& 
   canvas.textVertical({min.x - line * 0.7f, top + side / 2}, palette::muted,
                       "arousal: low  ->  high");
   canvas.popFont();
+}
+
+int labelStride(float cell, float lineHeight) {
+  if (cell <= 0) return 1;
+  return std::max(1, int(std::ceil(lineHeight * 0.95f / cell)));
 }
 
 void drawConfusionMatrix(const char* id, const Eigen::MatrixXd& probabilities,
@@ -144,16 +162,31 @@ void drawConfusionMatrix(const char* id, const Eigen::MatrixXd& probabilities,
         hr = r, hc = c;
     }
   dl->AddRect(m0, ImVec2(m0.x + side, m0.y + side), palette::axis);
+  // Cells lower than a line of text: every k-th label, so that none overlaps; the hovered
+  // cell's row and column are labelled too (in the accent colour) and the tooltip names both.
+  const int every = labelStride(cell, line);
   for (int i = 0; i < n && i < int(labels.size()); ++i) {
+    const bool hovered = i == hr || i == hc;
+    if (i % every != 0 && !hovered) continue;
     const ImVec2 ts = ImGui::CalcTextSize(labels[i].c_str());
-    dl->AddText(ImVec2(m0.x - ts.x - 4, m0.y + (i + 0.5f) * cell - ts.y / 2), palette::text,
-                labels[i].c_str());
-    drawTextVertical(dl, ImVec2(m0.x + (i + 0.5f) * cell, m0.y + side + 4 + ts.x / 2),
-                     palette::text, labels[i].c_str());
+    if (i % every == 0 || i == hr)
+      dl->AddText(ImVec2(m0.x - ts.x - 4, m0.y + (i + 0.5f) * cell - ts.y / 2),
+                  i == hr ? palette::accent : palette::text, labels[i].c_str());
+    if (i % every == 0 || i == hc)
+      drawTextVertical(dl, ImVec2(m0.x + (i + 0.5f) * cell, m0.y + side + 4 + ts.x / 2),
+                       i == hc ? palette::accent : palette::text, labels[i].c_str());
   }
   drawTextVertical(dl, ImVec2(origin.x + line * 0.5f, m0.y + side / 2), palette::muted, "true");
+  char caption[64];
+  if (every > 1)
+    std::snprintf(caption, sizeof caption, "decided (every %s label; hover a cell)",
+                  every == 2   ? "2nd"
+                  : every == 3 ? "3rd"
+                               : (std::to_string(every) + "th").c_str());
+  else
+    std::snprintf(caption, sizeof caption, "decided");
   drawTextCentred(dl, ImVec2(m0.x + side / 2, m0.y + side + labelWidth + line * 0.9f),
-                  palette::muted, "decided");
+                  palette::muted, caption);
   drawColourBar(dl, ImVec2(m0.x + side + 12 * scale, m0.y),
                 ImVec2(m0.x + side + 24 * scale, m0.y + std::min(side, 220 * scale)), colourBlues,
                 "0", "1", "P(decided | true)");

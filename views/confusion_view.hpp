@@ -30,8 +30,12 @@ class ConfusionView {
   Mode mode_ = Mode::Grid;
 };
 
+// Which labels a matrix of `cell`-pixel cells shows: every k-th, so that labels a line of text
+// high never overlap (1 when a cell is as high as a line).
+int labelStride(float cell, float lineHeight);
 // A flat confusion matrix (rows true), shaded by row-normalised probability, counts on hover.
-// `counts` may be empty (then only probabilities are shown).
+// `counts` may be empty (then only probabilities are shown); with cells lower than a line, every
+// k-th label (labelStride) and the hovered cell's row and column.
 void drawConfusionMatrix(const char* id, const Eigen::MatrixXd& probabilities,
                          const Eigen::MatrixXd& counts, const std::vector<std::string>& labels,
                          ImVec2 size, float scale, bool tooltips);
