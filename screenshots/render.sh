@@ -18,7 +18,8 @@ bin="$build/touchaffect"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-"$bin" screenshot --out screenshots -q
+"$bin" screenshot --out screenshots -q \
+  --view fsr_map confusion losses fusion features training live dashboard
 "$bin" screenshot --animate 4.3 --view fsr_map --size 960x600 --fps 10 --out "$tmp" -q
 mv "$tmp/fsr_map.gif" screenshots/fsr_map.gif
 "$bin" screenshot --animate 10 --view live --size 960x600 --fps 8 --out "$tmp" -q
