@@ -54,6 +54,18 @@ void drawTrueCell(ImDrawList* dl, ImVec2 p0, float cell, const LiveSnapshot& s) 
   ImGui::PopFont();
 }
 
+// "e1 distressed" as wide as `width` allows: the name cut short with a full stop, else the code
+// (neighbouring cells' names never touch).
+std::string cellName(const Emotion& e, float width) {
+  std::string s = e.code + " " + e.name;
+  if (ImGui::CalcTextSize(s.c_str()).x <= width) return s;
+  for (size_t n = e.name.size(); n >= 3; --n) {
+    s = e.code + " " + e.name.substr(0, n - 1) + ".";
+    if (ImGui::CalcTextSize(s.c_str()).x <= width) return s;
+  }
+  return e.code;
+}
+
 // The affect grid: cell shading = fused probability; the decided cell outlined, its grid
 // neighbours (the near misses, Chebyshev distance 1) outlined thinner.
 void drawAffectGrid(ImDrawList* dl, ImVec2 p0, float size, const LiveSnapshot& s) {
@@ -71,9 +83,8 @@ void drawAffectGrid(ImDrawList* dl, ImVec2 p0, float size, const LiveSnapshot& s
     dl->AddRectFilled(a, b, colourBlues(std::min(1.0f, p * 2.5f)));
     dl->AddRect(a, b, palette::grid);
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%s %s", em.code.c_str(), em.name.c_str());
     const ImU32 tc = p > 0.25f ? IM_COL32(255, 255, 255, 255) : palette::text;
-    dl->AddText(ImVec2(a.x + 4, a.y + 3), tc, buf);
+    dl->AddText(ImVec2(a.x + 4, a.y + 3), tc, cellName(em, cell - 8).c_str());
     if (e.valid) {
       std::snprintf(buf, sizeof buf, "%.0f%%", 100 * p);
       drawTextCentred(dl, ImVec2((a.x + b.x) / 2, (a.y + b.y) / 2 + 6), tc, buf);
