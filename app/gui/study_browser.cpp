@@ -27,14 +27,6 @@ void StudyBrowser::open(const std::string& directory) {
   scrollToSelection_ = true;
 }
 
-void StudyBrowser::refresh() {
-  const io::StudyEntry* s = selection();
-  const std::string name = s ? s->name : "";
-  listing_ = io::listStudyDirectory(listing_.directory);
-  selected_ = listing_.entries.empty() ? -1 : 0;
-  if (!name.empty()) selectName(name);
-}
-
 void StudyBrowser::up() {
   const fs::path dir(listing_.directory);
   if (!dir.has_parent_path() || dir.parent_path() == dir) return;  // the root

@@ -17,8 +17,7 @@ class StudyBrowser {
   // Lists `directory` (a file: its folder, with that file selected); the selection starts on the
   // first entry.
   void open(const std::string& directory);
-  void refresh();  // lists the current folder again, keeping the selection by name
-  void up();       // the parent folder, with the folder we came from selected
+  void up();  // the parent folder, with the folder we came from selected
   // Enters the selected folder (any kind); false when the selection is not a folder.
   bool enter();
   // Enter on the selection: a study file or study folder is returned (the study to open); a plain
