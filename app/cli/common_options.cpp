@@ -120,13 +120,14 @@ CLI::Option* addThreadsOption(CLI::App& sub, int& threads) {
       ->capture_default_str();
 }
 
-CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner) {
+CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner, const std::string& name,
+                              const std::string& what) {
   std::vector<std::string> names;
   for (LearnerKind kind : allLearners())
     names.push_back(learnerName(kind));
   return sub
-      .add_option("--learner", learner,
-                  "Learner: " + learnerNameList() +
+      .add_option(name, learner,
+                  what + ": " + learnerNameList() +
                       " (hyper-parameters of the others chosen by inner CV on each training fold)")
       ->check(CLI::IsMember(names))
       ->capture_default_str();

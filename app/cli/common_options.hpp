@@ -34,7 +34,10 @@ CLI::Option* addFoldsOption(CLI::App& sub, int& folds);
 CLI::Option* addSeedOption(CLI::App& sub, uint64_t& seed);
 CLI::Option* addThreadsOption(CLI::App& sub, int& threads);
 // --learner forest|xgboost|svm|logistic|knn (docs/learners.md); another name is a usage error.
-CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner);
+// `name` and `what` let another option name a learner (report's --versus-learner).
+CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner,
+                              const std::string& name = "--learner",
+                              const std::string& what = "Learner");
 // The choice a valid --learner names (hyper-parameters tuned inside each training fold).
 LearnerChoice learnerChoice(const std::string& learner);
 

@@ -85,16 +85,19 @@ std::string comparisonsPart(const Significance& s) {
   std::string out =
       "\nPaired comparisons over participants (a - b in points; d_z = mean / sd of the "
       "differences;\np: sign-flip permutation test, two-sided; sign: exact sign test, a>b/a<b):\n";
-  out += fmt("%-34s %3s %8s  %-16s %6s %9s %9s %7s\n", "comparison", "n", "mean", "interval", "d_z",
-             "p", "sign p", "a>b/a<b");
+  int width = 34;  // the longest name (a subset's comparisons are longer)
+  for (const PairedComparison& c : s.comparisons)
+    width = std::max(width, int(c.name.size()));
+  out += fmt("%-*s %3s %8s  %-16s %6s %9s %9s %7s\n", width, "comparison", "n", "mean", "interval",
+             "d_z", "p", "sign p", "a>b/a<b");
   for (const PairedComparison& c : s.comparisons) {
     const std::string interval =
         std::isfinite(c.difference.lower)
             ? fmt("[%+.1f, %+.1f]", 100 * c.difference.lower, 100 * c.difference.upper)
             : "";
-    out += fmt("%-34s %3d %+8.1f  %-16s %6.2f %9s %9s %3d/%d\n", c.name.c_str(), c.participants,
-               100 * c.meanDifference, interval.c_str(), c.effectSize, pValue(c.pValue).c_str(),
-               pValue(c.signTestP).c_str(), c.positive, c.negative);
+    out += fmt("%-*s %3d %+8.1f  %-16s %6.2f %9s %9s %3d/%d\n", width, c.name.c_str(),
+               c.participants, 100 * c.meanDifference, interval.c_str(), c.effectSize,
+               pValue(c.pValue).c_str(), pValue(c.signTestP).c_str(), c.positive, c.negative);
   }
   return out;
 }

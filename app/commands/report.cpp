@@ -47,7 +47,8 @@ struct ReportOptions {
   std::string priorScaling = "shift";
   bool noIndividual = false;
   bool quiet = false;
-  SignificanceOptions significance;  // --bootstrap, --permutations, --seeds
+  SignificanceOptions significance;         // --bootstrap, --permutations, --seeds
+  std::string versusSubset, versusLearner;  // paired comparisons against a second run
   std::string learner = "forest";
   std::string html;     // a self-contained HTML page of the whole report
   std::string compare;  // an earlier `report --json` to compare with
@@ -131,6 +132,15 @@ void addSignificanceOptions(CLI::App& sub, SignificanceOptions& s) {
       ->capture_default_str();
 }
 
+// --versus-subset: the same names as --subset's, an error named for this option.
+EmotionSubset versusSubset(const std::string& spec, const std::vector<Emotion>& emotions) {
+  try {
+    return parseEmotionSubset(spec, emotions);
+  } catch (const InputError& e) {
+    throw InputError("--versus-subset", std::string(e.what()).substr(e.where().size() + 2));
+  }
+}
+
 // The HTML page's context: the study's provenance and the command that reproduces the report.
 io::HtmlReportContext htmlContext(const Study& study, const ReportOptions& o) {
   io::HtmlReportContext c;
@@ -173,6 +183,9 @@ void runReport(const ReportOptions& o) {
   a.significance.bootstrap.seed = o.seed;
   a.significance.paired.bootstrap = a.significance.bootstrap;
   a.subset = parseEmotionSubset(o.subset, study.emotions);
+  if (!o.versusSubset.empty())
+    a.significance.versusSubset = versusSubset(o.versusSubset, study.emotions);
+  if (!o.versusLearner.empty()) a.significance.versusLearner = learnerChoice(o.versusLearner);
   a.priorScaling = o.priorScaling == "raw" ? PriorScaling::Raw : PriorScaling::ShiftToZero;
   if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};
   if (!o.lossMatrices.empty() && !study.emotionsOnAffectGrid)
@@ -279,6 +292,11 @@ CommandRegistration reg{
                     "skip the per-participant cross-validation");
        sub.add_flag("--quiet", o->quiet, "no progress on stderr");
        addSignificanceOptions(sub, o->significance);
+       sub.add_option("--versus-subset", o->versusSubset,
+                      "paired comparison over participants with this emotion subset retrained on "
+                      "its own trials (e.g. positive-valence; same names as --subset)");
+       addLearnerOption(sub, o->versusLearner, "--versus-learner",
+                        "paired comparison over participants with this learner on the same folds");
        sub.callback([o] { runReport(*o); });
      },
      50}};

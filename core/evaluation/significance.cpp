@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/evaluation/analysis.hpp"
+#include "core/evaluation/versus.hpp"
 #include "core/random.hpp"
 
 namespace ta {
@@ -272,6 +273,7 @@ Significance computeSignificance(const Study& study, const Analysis& analysis,
   s.intervals = builder.build();
   s.comparisons = comparisons(analysis, builder, options.paired);
   s.permutationTests = permutationTests(analysis, options, progress);
+  addVersusRuns(study, analysis, options, s, progress);
   s.seeds = seedSpread(study, analysis, s.intervals, options.seeds, progress);
   return s;
 }
@@ -280,7 +282,9 @@ int64_t significanceTrees(int64_t analysisTrees, int64_t pooledTrees, int64_t in
                           int64_t gestureTrees, const SignificanceOptions& options) {
   const int64_t permuted =
       int64_t(std::max(0, options.permutations)) * (pooledTrees + individualTrees + gestureTrees);
-  return permuted + int64_t(std::max(0, options.seeds - 1)) * analysisTrees;
+  const int64_t versus =
+      int64_t(versusRuns(options)) * (pooledTrees > 0 ? pooledTrees : gestureTrees);
+  return permuted + versus + int64_t(std::max(0, options.seeds - 1)) * analysisTrees;
 }
 
 }  // namespace ta

@@ -4,11 +4,14 @@
 // tests against chance, paired comparisons over participants, and the spread over forest seeds.
 // Part of the Analysis snapshot (Analysis::significance), computed by analyzeStudy.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/evaluation/decision.hpp"
 #include "core/evaluation/permutation.hpp"
 #include "core/evaluation/statistics.hpp"
+#include "core/learners/learner.hpp"
 #include "core/progress.hpp"
 
 namespace ta {
@@ -18,6 +21,10 @@ struct SignificanceOptions {
   int permutations = 0;        // per permutation test (affect pooled, gesture pooled)
   int seeds = 1;               // forest seeds: > 1 reruns the analysis with seeds 2..K
   PairedOptions paired;
+  // Paired comparisons against a second run on the same participants (core/evaluation/versus):
+  // another emotion subset retrained on its own trials, another learner on the same folds.
+  std::optional<EmotionSubset> versusSubset;
+  std::optional<LearnerChoice> versusLearner;
 };
 
 // A named number with its interval ("affect pooled", "LE pooled", "fused (RF gestures)", ...).
