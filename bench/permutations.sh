@@ -3,7 +3,8 @@
 # default simulated study at TREES (100) trees (`touchaffect cv --permutations`: labels permuted
 # within participant, the whole 10-fold CV rerun on the same folds each time), the plain CV it
 # permutes, and one ranger CV of the same features, folds, trees and mtry, all in one run. Prints
-# the seconds per permutation against ranger's one CV (docs/report.md#permutation-tests).
+# the seconds per permutation against the plain CV and ranger's one CV
+# (docs/planner.md#speed).
 #
 #   bash bench/permutations.sh                 # ~3 min on a quiet 2-core machine
 #   PERMUTATIONS=100 bash bench/permutations.sh
@@ -38,9 +39,10 @@ if [ -f "$PEERS/peer_ranger.R" ] && command -v Rscript > /dev/null; then
     --trees "$TREES" --threads "$THREADS" --mtry "$MTRY" --seed 1 > "$OUT/ranger.json"
   ranger=ok
 fi
-python3 - "$OUT" "$PERMUTATIONS" "$TREES" "$load" "$ranger" <<'PY'
+python3 - "$OUT" "$PERMUTATIONS" "$TREES" "$load" "$ranger" "$THREADS" <<'PY'
 import json, sys, os
-out, perms, trees, load, ranger = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
+out, perms, trees, load, ranger, threads = (sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4],
+                                            sys.argv[5], sys.argv[6])
 cv = json.load(open(os.path.join(out, "cv.json")))
 pm = json.load(open(os.path.join(out, "perm.json")))
 t = pm["permutation_test"]
@@ -51,6 +53,8 @@ print(f"  one CV (touchaffect)        {cv['timing']['cv_s']:8.3f} s   accuracy {
 print(f"  {perms} permutations          {t['seconds']:8.2f} s   ({each * 1000:.1f} ms each; "
       f"process {wall:.1f} s wall, {user + sys_:.1f} s CPU)")
 print(f"  p = {t['p_value']:.4g}, null mean {t['null_mean']:.4f}")
+print(f"  one permutation / one CV    {each / cv['timing']['cv_s']:8.2f}x  "
+      f"(permutations side by side, one thread each; the CV on {threads} threads)")
 if ranger == "ok":
     r = json.loads(open(os.path.join(out, "ranger.json")).read())
     print(f"  one CV (ranger)             {r['wall_s']:8.3f} s   accuracy {r['accuracy']:.4f}")

@@ -196,6 +196,23 @@ TEST(Permutation, SameFoldsAndSeedsRepeatTheObservedRun) {
   EXPECT_EQ(again.decided, observed.decided);
 }
 
+// Permutations run side by side, one thread each, or one after another on every thread: the
+// same null, permutation for permutation.
+TEST(Permutation, NullIsTheSameForAnyThreadCount) {
+  const CvData d = cvData(5, 24, true, 3);
+  ta::CvOptions o = tinyCv();
+  const ta::CvResult observed = ta::crossValidate(d.x, d.y, {"a", "b", "c"}, d.participant, o);
+  o.forest.threads = 1;
+  const ta::PermutationTest one = ta::permutationTest(d.x, observed, o, 7, 4);
+  o.forest.threads = 2;
+  const ta::PermutationTest two = ta::permutationTest(d.x, observed, o, 7, 4);
+  const ta::PermutationTest single = ta::permutationTest(d.x, observed, o, 1, 4);
+  EXPECT_EQ(one.null, two.null);
+  EXPECT_EQ(one.pValue, two.pValue);
+  EXPECT_EQ(one.nullMean, two.nullMean);
+  EXPECT_EQ(single.null[0], two.null[0]);  // one permutation: its CV on both threads
+}
+
 TEST(Permutation, PValuesAreNearUniformWithoutSignal) {
   std::vector<double> p;
   for (uint64_t s = 1; s <= 20; ++s) {

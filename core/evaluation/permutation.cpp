@@ -1,11 +1,13 @@
 #include "core/evaluation/permutation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/random.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ta {
 
@@ -40,21 +42,30 @@ PermutationTest permutationTest(const FeatureMatrix& x, const CvResult& observed
   test.observed = observed.accuracy;
   CvOptions cv = options;
   if (cv.mode == CvMode::Pooled || cv.mode == CvMode::Individual) cv.foldOverride = observed.fold;
-  int atLeast = 0;
-  double sum = 0;
-  for (int k = 0; k < permutations; ++k) {
+  // Permutations run side by side, each cross-validation on one thread: no thread waits for
+  // another inside a CV (for its last forest), and each permutation writes its own slot, so the
+  // null is the same for any thread count (a CV's result does not depend on its threads).
+  const int lanes = std::min(ThreadPool::resolveThreads(options.forest.threads), permutations);
+  if (lanes > 1) cv.forest.threads = 1;
+  test.null.assign(size_t(permutations), 0.0);
+  ThreadPool pool(std::max(1, lanes));
+  pool.parallelFor(permutations, [&](int64_t k, int) {
     if (progress && progress->cancelled()) throw Cancelled();
     const std::vector<int> labels =
-        permuteWithinParticipants(observed.truth, observed.participant, seed, k);
+        permuteWithinParticipants(observed.truth, observed.participant, seed, int(k));
     // Each permutation's trees are counted into `progress` when it is done: the caller sets the
     // total (crossValidate would add its own per call).
     Progress own;
     const CvResult r = crossValidate(x, labels, observed.classes, observed.participant, cv,
                                      progress ? &own : nullptr);
     if (progress) progress->advance(own.done.load());
-    test.null.push_back(r.accuracy);
-    sum += r.accuracy;
-    atLeast += r.accuracy >= observed.accuracy;
+    test.null[size_t(k)] = r.accuracy;
+  });
+  int atLeast = 0;
+  double sum = 0;
+  for (double accuracy : test.null) {  // in permutation order, whatever ran first
+    sum += accuracy;
+    atLeast += accuracy >= observed.accuracy;
   }
   if (permutations > 0) {
     test.pValue = double(1 + atLeast) / double(1 + permutations);
