@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
 #include "views/style.hpp"
 
@@ -37,22 +38,21 @@ void drawAlphaControls(const ViewContext& ctx, const FusionSweep& sw, double alp
   ImGui::PopStyleColor();
 }
 
-// Fig. 12: accuracy against alpha, the current alpha marked; the values under the mouse.
-void drawAccuracyCurves(const ViewContext& ctx, const FusionSweep& sw, double alpha,
-                        double recogniser, double oracle, ImVec2 o, ImVec2 size) {
-  ImDrawList* dl = ImGui::GetWindowDrawList();
+}  // namespace
+
+PlotArea drawFusionCurve(Canvas& canvas, ImVec2 min, ImVec2 max, const FusionSweep& sw,
+                         double alpha, double rfAccuracy, double oracle, float scale) {
   double lo = 1, hi = 0;
   for (double v : sw.recogniserAccuracy)
     lo = std::min(lo, v), hi = std::max(hi, v);
   for (double v : sw.oracleAccuracy)
     lo = std::min(lo, v), hi = std::max(hi, v);
-  lo = std::min(lo, recogniser), hi = std::max(hi, std::max(recogniser, oracle));
+  lo = std::min(lo, rfAccuracy), hi = std::max(hi, std::max(rfAccuracy, oracle));
   const double pad = std::max(0.01, 0.1 * (hi - lo));
   Axis xa{0, 1, "alpha (weight of direct affect recognition)"};
   xa.ticks = {0, 0.2, 0.4, 0.6, 0.8, 1.0};
   Axis ya{100 * std::max(0.0, lo - pad), 100 * std::min(1.0, hi + pad), "accuracy", "%"};
-  Chart chart(dl, o, ImVec2(o.x + size.x, o.y + size.y), xa, ya, ctx.scale,
-              "Fused affect accuracy against alpha (Fig. 12)");
+  Chart chart(canvas, min, max, xa, ya, scale, "Fused affect accuracy against alpha (Fig. 12)");
   chart.drawAxes();
   std::vector<double> rec, orc;
   for (double v : sw.recogniserAccuracy)
@@ -60,39 +60,48 @@ void drawAccuracyCurves(const ViewContext& ctx, const FusionSweep& sw, double al
   for (double v : sw.oracleAccuracy)
     orc.push_back(100 * v);
   const float direct = float(chart.yToScreen(100 * sw.directAccuracy));
-  for (float x = chart.plotMin().x; x < chart.plotMax().x; x += 8 * ctx.scale)
-    dl->AddLine(ImVec2(x, direct), ImVec2(std::min(x + 4 * ctx.scale, chart.plotMax().x), direct),
-                palette::direct, 1.2f * ctx.scale);
-  chart.polyline(sw.alphas, orc, palette::oracle, 2.2f * ctx.scale, true);
-  chart.polyline(sw.alphas, rec, palette::recogniser, 2.2f * ctx.scale, true);
+  for (float x = chart.plotMin().x; x < chart.plotMax().x; x += 8 * scale)
+    canvas.line({x, direct}, {std::min(x + 4 * scale, chart.plotMax().x), direct}, palette::direct,
+                1.2f * scale);
+  chart.polyline(sw.alphas, orc, palette::oracle, 2.2f * scale, true);
+  chart.polyline(sw.alphas, rec, palette::recogniser, 2.2f * scale, true);
   const float cx = float(chart.xToScreen(alpha));
-  dl->AddLine(ImVec2(cx, chart.plotMin().y), ImVec2(cx, chart.plotMax().y), palette::accent,
-              1.5f * ctx.scale);
-  dl->AddCircle(chart.toScreen(alpha, 100 * recogniser), 6 * ctx.scale, palette::accent, 16,
-                2 * ctx.scale);
-  dl->AddCircle(chart.toScreen(alpha, 100 * oracle), 6 * ctx.scale, palette::accent, 16,
-                2 * ctx.scale);
-  ImGui::PushFont(fonts().small);
-  const std::vector<LegendItem> items = {{"RF gesture recogniser", palette::recogniser, true},
-                                         {"gesture oracle", palette::oracle, true},
-                                         {"direct (alpha = 1)", palette::direct, true}};
-  const float maxW = chart.plotMax().x - chart.plotMin().x - 12 * ctx.scale;
-  const ImVec2 legend = drawLegend(nullptr, ImVec2(0, 0), items, ctx.scale, maxW);
-  drawLegend(
-      dl, ImVec2(chart.plotMin().x + 6 * ctx.scale, chart.plotMax().y - legend.y - 6 * ctx.scale),
-      items, ctx.scale, maxW);
-  ImGui::PopFont();
-  // Hover: the sweep's point nearest the mouse.
+  canvas.line({cx, chart.plotMin().y}, {cx, chart.plotMax().y}, palette::accent, 1.5f * scale);
+  canvas.circle(toPoint(chart.toScreen(alpha, 100 * rfAccuracy)), 6 * scale, palette::accent, 16,
+                2 * scale);
+  canvas.circle(toPoint(chart.toScreen(alpha, 100 * oracle)), 6 * scale, palette::accent, 16,
+                2 * scale);
+  canvas.pushFont(FontRole::Small);
+  {
+    const std::vector<LegendItem> items = {{"RF gesture recogniser", palette::recogniser, true},
+                                           {"gesture oracle", palette::oracle, true},
+                                           {"direct (alpha = 1)", palette::direct, true}};
+    const float maxW = chart.plotMax().x - chart.plotMin().x - 12 * scale;
+    const ImVec2 size = drawLegend(canvas, ImVec2(0, 0), items, scale, maxW, true);
+    drawLegend(canvas,
+               ImVec2(chart.plotMin().x + 6 * scale, chart.plotMax().y - size.y - 6 * scale), items,
+               scale, maxW);
+  }
+  canvas.popFont();
+  return {chart.plotMin(), chart.plotMax()};
+}
+
+namespace {
+
+// Fig. 12 on screen; the sweep's values nearest the mouse in a tooltip.
+void drawAccuracyCurves(const ViewContext& ctx, const FusionSweep& sw, double alpha,
+                        double recogniser, double oracle, ImVec2 o, ImVec2 size) {
+  DrawListCanvas canvas(ImGui::GetWindowDrawList());
+  const PlotArea plot = drawFusionCurve(canvas, o, ImVec2(o.x + size.x, o.y + size.y), sw, alpha,
+                                        recogniser, oracle, ctx.scale);
   const ImVec2 mouse = ImGui::GetIO().MousePos;
-  if (ctx.screenshot || sw.alphas.empty() || !ImGui::IsWindowHovered() ||
-      mouse.x < chart.plotMin().x || mouse.x > chart.plotMax().x || mouse.y < chart.plotMin().y ||
-      mouse.y > chart.plotMax().y)
+  if (ctx.screenshot || sw.alphas.empty() || !ImGui::IsWindowHovered() || mouse.x < plot.min.x ||
+      mouse.x > plot.max.x || mouse.y < plot.min.y || mouse.y > plot.max.y)
     return;
+  const double at = (mouse.x - plot.min.x) / std::max(1.0f, plot.max.x - plot.min.x);
   size_t k = 0;
   for (size_t i = 1; i < sw.alphas.size(); ++i)
-    if (std::abs(chart.xToScreen(sw.alphas[i]) - mouse.x) <
-        std::abs(chart.xToScreen(sw.alphas[k]) - mouse.x))
-      k = i;
+    if (std::abs(sw.alphas[i] - at) < std::abs(sw.alphas[k] - at)) k = i;
   ImGui::BeginTooltip();
   ImGui::Text("alpha %.2f", sw.alphas[k]);
   ImGui::Text("RF gestures %.1f%%, oracle %.1f%%, direct %.1f%%", 100 * sw.recogniserAccuracy[k],

@@ -50,6 +50,7 @@ struct ReportOptions {
   SignificanceOptions significance;         // --bootstrap, --permutations, --seeds
   std::string versusSubset, versusLearner;  // paired comparisons against a second run
   std::string learner = "forest";
+  ExplainOptions explain;
   std::string html;     // a self-contained HTML page of the whole report
   std::string compare;  // an earlier `report --json` to compare with
   double tolerance = 0;
@@ -182,6 +183,7 @@ void runReport(const ReportOptions& o) {
   a.significance = o.significance;
   a.significance.bootstrap.seed = o.seed;
   a.significance.paired.bootstrap = a.significance.bootstrap;
+  a.explain = o.explain;
   a.subset = parseEmotionSubset(o.subset, study.emotions);
   if (!o.versusSubset.empty())
     a.significance.versusSubset = versusSubset(o.versusSubset, study.emotions);
@@ -290,6 +292,7 @@ CommandRegistration reg{
            ->capture_default_str();
        sub.add_flag("--no-individual", o->noIndividual,
                     "skip the per-participant cross-validation");
+       addExplainOptions(sub, o->explain);
        sub.add_flag("--quiet", o->quiet, "no progress on stderr");
        addSignificanceOptions(sub, o->significance);
        sub.add_option("--versus-subset", o->versusSubset,

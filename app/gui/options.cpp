@@ -22,6 +22,7 @@ void addAnalysisOptions(CLI::App& sub, AnalysisOptions& o) {
   sub.add_option("--permutations", o.significance.permutations,
                  "Permutation tests against chance (the Uncertainty view's null histograms)")
       ->transform(integerIn(0, 1000000));
+  addExplainOptions(sub, o.explain);
 }
 
 void parseSize(const std::string& text, int& width, int& height) {
