@@ -39,15 +39,30 @@ json pairsJson(const RecogniserMetrics& r, const std::vector<int>& sampleTrial) 
   return out;
 }
 
-json recogniserJson(const RecogniserMetrics& r, const std::vector<int>& sampleTrial) {
+// The class's 95% intervals (docs/report.md#intervals-and-tests), appended to its entry.
+void addClassIntervals(json& entry, const ClassIntervals* ci, size_t c) {
+  if (!ci || c >= ci->precision.size()) return;
+  for (auto [name, interval] : {std::pair{"precision", &ci->precision[c]},
+                                {"recall", &ci->recall[c]},
+                                {"f1", &ci->f1[c]}}) {
+    entry[std::string(name) + "_lower"] = number(interval->lower);
+    entry[std::string(name) + "_upper"] = number(interval->upper);
+  }
+}
+
+json recogniserJson(const RecogniserMetrics& r, const std::vector<int>& sampleTrial,
+                    const ClassIntervals* intervals) {
   const ClassMetrics& m = r.metrics;
   json classes = json::array();
-  for (size_t c = 0; c < r.classes.size(); ++c)
-    classes.push_back({{"class", r.classes[c]},
-                       {"samples", m.support[c]},
-                       {"precision", number(m.precision[c])},
-                       {"recall", number(m.recall[c])},
-                       {"f1", number(m.f1[c])}});
+  for (size_t c = 0; c < r.classes.size(); ++c) {
+    json entry = {{"class", r.classes[c]},
+                  {"samples", m.support[c]},
+                  {"precision", number(m.precision[c])},
+                  {"recall", number(m.recall[c])},
+                  {"f1", number(m.f1[c])}};
+    addClassIntervals(entry, intervals, c);
+    classes.push_back(std::move(entry));
+  }
   return {{"title", r.title},
           {"samples", m.samples},
           {"accuracy", number(m.accuracy)},
@@ -130,13 +145,25 @@ json perParticipantJson(const Analysis& a) {
           {"participants", std::move(rows)}};
 }
 
-std::string perClassCsv(const Explanation& e) {
-  std::string out = "recogniser,class,samples,precision,recall,f1\n";
+// The class's interval cells: empty when the report has no intervals.
+std::string classIntervalCells(const ClassIntervals* ci, size_t c) {
+  if (!ci || c >= ci->precision.size()) return ",,,,,";
+  return cell(ci->precision[c].lower) + "," + cell(ci->precision[c].upper) + "," +
+         cell(ci->recall[c].lower) + "," + cell(ci->recall[c].upper) + "," + cell(ci->f1[c].lower) +
+         "," + cell(ci->f1[c].upper);
+}
+
+std::string perClassCsv(const Explanation& e, const Significance& s) {
+  std::string out =
+      "recogniser,class,samples,precision,recall,f1,precision_lower,precision_upper,recall_lower,"
+      "recall_upper,f1_lower,f1_upper\n";
   for (const RecogniserMetrics& r : e.recognisers) {
     const ClassMetrics& m = r.metrics;
+    const ClassIntervals* ci = s.classIntervals(r.key);
     for (size_t c = 0; c < r.classes.size(); ++c)
       out += r.key + "," + text(r.classes[c]) + "," + cell(m.support[c]) + "," +
-             cell(m.precision[c]) + "," + cell(m.recall[c]) + "," + cell(m.f1[c]) + "\n";
+             cell(m.precision[c]) + "," + cell(m.recall[c]) + "," + cell(m.f1[c]) + "," +
+             classIntervalCells(ci, c) + "\n";
   }
   return out;
 }
@@ -222,7 +249,7 @@ json explanationJson(const Analysis& a) {
   const Explanation& e = a.explanation;
   json perClass = json::object();
   for (const RecogniserMetrics& r : e.recognisers)
-    perClass[r.key] = recogniserJson(r, a.sampleTrial);
+    perClass[r.key] = recogniserJson(r, a.sampleTrial, a.significance.classIntervals(r.key));
   json importance = {
       {"absent_reason", reason(e.importanceAbsentReason)},
       {"features", featuresJson(e.features)},
@@ -241,7 +268,7 @@ std::vector<std::pair<std::string, std::string>> explanationCsvTables(const Anal
   std::vector<std::pair<std::string, std::string>> tables;
   if (!e.recognisers.empty()) {
     tables.emplace_back("recognisers.csv", summaryCsv(e));
-    tables.emplace_back("per_class.csv", perClassCsv(e));
+    tables.emplace_back("per_class.csv", perClassCsv(e, a.significance));
     tables.emplace_back("confused_pairs.csv", pairsCsv(e));
   }
   if (!e.participants.empty()) tables.emplace_back("per_participant.csv", participantsCsv(e));

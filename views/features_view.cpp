@@ -48,6 +48,26 @@ std::string pct(double v) {
   return buf;
 }
 
+std::string fmtNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+// "35.1% [32.6, 37.8]": the value and, when the report has it, its 95% interval over participants.
+std::string withInterval(const std::string& value, const ClassIntervals* ci,
+                         std::vector<Interval> ClassIntervals::*metric, size_t c, bool percent) {
+  if (!ci || c >= (ci->*metric).size()) return value;
+  const Interval& i = (ci->*metric)[c];
+  if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return value;
+  char buf[48];
+  if (percent)
+    std::snprintf(buf, sizeof buf, " [%.1f, %.1f]", 100 * i.lower, 100 * i.upper);
+  else
+    std::snprintf(buf, sizeof buf, " [%.3f, %.3f]", i.lower, i.upper);
+  return value + buf;
+}
+
 }  // namespace
 
 void FeaturesView::draw(const ViewContext& ctx) {
@@ -176,6 +196,7 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
       ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     const ClassMetrics& m = r.metrics;
+    const ClassIntervals* ci = a.significance.classIntervals(r.key);
     for (size_t c = 0; c < r.classes.size(); ++c) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
@@ -183,12 +204,15 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
       ImGui::TableNextColumn();
       ImGui::Text("%.0f", m.support[c]);
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(pct(m.precision[c]).c_str());
+      ImGui::TextUnformatted(
+          withInterval(pct(m.precision[c]), ci, &ClassIntervals::precision, c, true).c_str());
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(pct(m.recall[c]).c_str());
+      ImGui::TextUnformatted(
+          withInterval(pct(m.recall[c]), ci, &ClassIntervals::recall, c, true).c_str());
       ImGui::TableNextColumn();
       if (std::isfinite(m.f1[c]))
-        ImGui::Text("%.3f", m.f1[c]);
+        ImGui::TextUnformatted(
+            withInterval(fmtNumber(m.f1[c]), ci, &ClassIntervals::f1, c, false).c_str());
       else
         ImGui::TextDisabled("-");
     }

@@ -32,13 +32,33 @@ std::string summaryTable(const Explanation& e) {
   return out;
 }
 
-std::string classTable(const RecogniserMetrics& r) {
+// " [lo, hi]" of an interval in percent (or F1's 3 decimals), padded to `width`; blank when the
+// interval is undefined.
+std::string bracket(const Interval& i, bool percent, int width) {
+  if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return fmt("%*s", width, "");
+  const std::string b = percent ? fmt(" [%.1f, %.1f]", 100 * i.lower, 100 * i.upper)
+                                : fmt(" [%.3f, %.3f]", i.lower, i.upper);
+  return fmt("%-*s", width, b.c_str());
+}
+
+std::string classTable(const RecogniserMetrics& r, const ClassIntervals* ci) {
   std::string out = "\n" + r.title + "\n";
-  out += "class          samples  precision  recall      F1\n";
   const ClassMetrics& m = r.metrics;
+  if (!ci) {
+    out += "class          samples  precision  recall      F1\n";
+    for (size_t c = 0; c < r.classes.size(); ++c)
+      out += fmt("%-14s %7.0f", r.classes[c].c_str(), m.support[c]) + pct(m.precision[c], 11) +
+             pct(m.recall[c], 8) + num(m.f1[c], 8, 3) + "\n";
+    return out;
+  }
+  out +=
+      "class          samples  precision [95% interval]  recall [95% interval]     F1 [95% "
+      "interval]\n";
   for (size_t c = 0; c < r.classes.size(); ++c)
     out += fmt("%-14s %7.0f", r.classes[c].c_str(), m.support[c]) + pct(m.precision[c], 11) +
-           pct(m.recall[c], 8) + num(m.f1[c], 8, 3) + "\n";
+           bracket(ci->precision[c], true, 15) + pct(m.recall[c], 8) +
+           bracket(ci->recall[c], true, 15) + num(m.f1[c], 8, 3) + bracket(ci->f1[c], false, 0) +
+           "\n";
   return out;
 }
 
@@ -108,7 +128,7 @@ std::string renderExplanation(const Analysis& a, int topFeatures) {
         "agreement the class frequencies give by chance.\n\n";
     out += summaryTable(e);
     for (const RecogniserMetrics& r : e.recognisers)
-      out += classTable(r);
+      out += classTable(r, a.significance.classIntervals(r.key));
     out += heading("Most confused pairs");
     for (const RecogniserMetrics& r : e.recognisers)
       out += pairsTable(r, 5);

@@ -17,6 +17,12 @@ const Interval* Significance::find(const std::string& key) const {
   return nullptr;
 }
 
+const ClassIntervals* Significance::classIntervals(const std::string& key) const {
+  for (const ClassIntervals& c : perClass)
+    if (c.key == key) return &c;
+  return nullptr;
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -272,6 +278,7 @@ Significance computeSignificance(const Study& study, const Analysis& analysis,
   s.participants = builder.participants();
   s.intervals = builder.build();
   s.comparisons = comparisons(analysis, builder, options.paired);
+  s.perClass = analysisClassIntervals(analysis, options.bootstrap);
   s.permutationTests = permutationTests(analysis, options, progress);
   addVersusRuns(study, analysis, options, s, progress);
   s.seeds = seedSpread(study, analysis, s.intervals, options.seeds, progress);

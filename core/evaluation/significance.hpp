@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/evaluation/class_intervals.hpp"
 #include "core/evaluation/decision.hpp"
 #include "core/evaluation/permutation.hpp"
 #include "core/evaluation/statistics.hpp"
@@ -48,9 +49,13 @@ struct Significance {
   std::vector<PermutationTest> permutationTests;
   std::vector<PairedComparison> comparisons;
   std::vector<SeedSummary> seeds;  // empty unless options.seeds > 1; forest seeds s, s+1, ...
+  // Per recogniser of the explanation: its per-class precision, recall and F1 with intervals.
+  std::vector<ClassIntervals> perClass;
 
   // The interval of `key`, or nullptr.
   const Interval* find(const std::string& key) const;
+  // The per-class intervals of recogniser `key` ("affect_pooled", ...), or nullptr.
+  const ClassIntervals* classIntervals(const std::string& key) const;
 };
 
 struct Analysis;
