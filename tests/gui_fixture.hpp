@@ -246,6 +246,7 @@ inline Analysis fixtureAnalysis(const Study& s) {
   a.significance.permutationTests.push_back(std::move(null));
   a.timings.total = 1.25;
   addFixtureExplanation(a, s);
+  a.significance.perClass = analysisClassIntervals(a, significance.bootstrap);  // the table's
   return a;
 }
 

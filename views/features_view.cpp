@@ -54,7 +54,8 @@ std::string fmtNumber(double v) {
   return buf;
 }
 
-// "35.1% [32.6, 37.8]": the value and, when the report has it, its 95% interval over participants.
+// "35.1% [33, 38]", "0.512 [0.47, 0.55]": the value and, when the analysis has it, its 95%
+// interval over participants, rounded to fit the table's column.
 std::string withInterval(const std::string& value, const ClassIntervals* ci,
                          std::vector<Interval> ClassIntervals::*metric, size_t c, bool percent) {
   if (!ci || c >= (ci->*metric).size()) return value;
@@ -62,9 +63,9 @@ std::string withInterval(const std::string& value, const ClassIntervals* ci,
   if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return value;
   char buf[48];
   if (percent)
-    std::snprintf(buf, sizeof buf, " [%.1f, %.1f]", 100 * i.lower, 100 * i.upper);
+    std::snprintf(buf, sizeof buf, " [%.0f, %.0f]", 100 * i.lower, 100 * i.upper);
   else
-    std::snprintf(buf, sizeof buf, " [%.3f, %.3f]", i.lower, i.upper);
+    std::snprintf(buf, sizeof buf, " [%.2f, %.2f]", i.lower, i.upper);
   return value + buf;
 }
 
@@ -192,8 +193,12 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchSame;
   if (ImGui::BeginTable("classes", 5, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
     ImGui::TableSetupScrollFreeze(0, 1);
-    for (const char* h : {"class", "samples", "precision", "recall", "F1"})
-      ImGui::TableSetupColumn(h);
+    // The class and its samples as wide as they need; the metrics (with their intervals) share
+    // the rest.
+    ImGui::TableSetupColumn("class", ImGuiTableColumnFlags_WidthFixed);
+    ImGui::TableSetupColumn("samples", ImGuiTableColumnFlags_WidthFixed);
+    for (const char* h : {"precision", "recall", "F1"})
+      ImGui::TableSetupColumn(h, ImGuiTableColumnFlags_WidthStretch);
     ImGui::TableHeadersRow();
     const ClassMetrics& m = r.metrics;
     const ClassIntervals* ci = a.significance.classIntervals(r.key);
