@@ -48,13 +48,13 @@ std::string pct(double v) {
   return buf;
 }
 
-std::string fmtNumber(double v) {
+std::string fmtNumber(double v, int decimals) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
 }
 
-// "35.1% [33, 38]", "0.512 [0.47, 0.55]": the value and, when the analysis has it, its 95%
+// "35.1% [33, 38]", "0.51 [0.47, 0.55]": the value and, when the analysis has it, its 95%
 // interval over participants, rounded to fit the table's column.
 std::string withInterval(const std::string& value, const ClassIntervals* ci,
                          std::vector<Interval> ClassIntervals::*metric, size_t c, bool percent) {
@@ -217,7 +217,8 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
       ImGui::TableNextColumn();
       if (std::isfinite(m.f1[c]))
         ImGui::TextUnformatted(
-            withInterval(fmtNumber(m.f1[c]), ci, &ClassIntervals::f1, c, false).c_str());
+            withInterval(fmtNumber(m.f1[c], ci ? 2 : 3), ci, &ClassIntervals::f1, c, false)
+                .c_str());
       else
         ImGui::TextDisabled("-");
     }
