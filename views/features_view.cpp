@@ -48,6 +48,27 @@ std::string pct(double v) {
   return buf;
 }
 
+std::string fmtNumber(double v, int decimals) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// "35.1% [33, 38]", "0.51 [0.47, 0.55]": the value and, when the analysis has it, its 95%
+// interval over participants, rounded to fit the table's column.
+std::string withInterval(const std::string& value, const ClassIntervals* ci,
+                         std::vector<Interval> ClassIntervals::*metric, size_t c, bool percent) {
+  if (!ci || c >= (ci->*metric).size()) return value;
+  const Interval& i = (ci->*metric)[c];
+  if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return value;
+  char buf[48];
+  if (percent)
+    std::snprintf(buf, sizeof buf, " [%.0f, %.0f]", 100 * i.lower, 100 * i.upper);
+  else
+    std::snprintf(buf, sizeof buf, " [%.2f, %.2f]", i.lower, i.upper);
+  return value + buf;
+}
+
 }  // namespace
 
 void FeaturesView::draw(const ViewContext& ctx) {
@@ -172,10 +193,15 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchSame;
   if (ImGui::BeginTable("classes", 5, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
     ImGui::TableSetupScrollFreeze(0, 1);
-    for (const char* h : {"class", "samples", "precision", "recall", "F1"})
-      ImGui::TableSetupColumn(h);
+    // The class and its samples as wide as they need; the metrics (with their intervals) share
+    // the rest.
+    ImGui::TableSetupColumn("class", ImGuiTableColumnFlags_WidthFixed);
+    ImGui::TableSetupColumn("samples", ImGuiTableColumnFlags_WidthFixed);
+    for (const char* h : {"precision", "recall", "F1"})
+      ImGui::TableSetupColumn(h, ImGuiTableColumnFlags_WidthStretch);
     ImGui::TableHeadersRow();
     const ClassMetrics& m = r.metrics;
+    const ClassIntervals* ci = a.significance.classIntervals(r.key);
     for (size_t c = 0; c < r.classes.size(); ++c) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
@@ -183,12 +209,16 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
       ImGui::TableNextColumn();
       ImGui::Text("%.0f", m.support[c]);
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(pct(m.precision[c]).c_str());
+      ImGui::TextUnformatted(
+          withInterval(pct(m.precision[c]), ci, &ClassIntervals::precision, c, true).c_str());
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(pct(m.recall[c]).c_str());
+      ImGui::TextUnformatted(
+          withInterval(pct(m.recall[c]), ci, &ClassIntervals::recall, c, true).c_str());
       ImGui::TableNextColumn();
       if (std::isfinite(m.f1[c]))
-        ImGui::Text("%.3f", m.f1[c]);
+        ImGui::TextUnformatted(
+            withInterval(fmtNumber(m.f1[c], ci ? 2 : 3), ci, &ClassIntervals::f1, c, false)
+                .c_str());
       else
         ImGui::TextDisabled("-");
     }
