@@ -61,13 +61,74 @@ void requireProbabilityRows(const Eigen::MatrixXd& table, const std::vector<std:
   }
 }
 
+nlohmann::json parametersJson(const HyperParameters& p) {
+  return {{"rounds", p.rounds},
+          {"depth", p.depth},
+          {"eta", p.eta},
+          {"subsample", p.subsample},
+          {"colsample", p.colsample},
+          {"cost", p.cost},
+          {"gamma_factor", p.gammaFactor},
+          {"neighbours", p.neighbours}};
+}
+
+HyperParameters parametersOf(const nlohmann::json& j) {
+  HyperParameters p;
+  p.rounds = j.at("rounds").get<int>();
+  p.depth = j.at("depth").get<int>();
+  p.eta = j.at("eta").get<double>();
+  p.subsample = j.at("subsample").get<double>();
+  p.colsample = j.at("colsample").get<double>();
+  p.cost = j.at("cost").get<double>();
+  p.gammaFactor = j.at("gamma_factor").get<double>();
+  p.neighbours = j.at("neighbours").get<int>();
+  return p;
+}
+
+// The three sections after the magic (header, emotion model, gesture model) and the checksum.
+// A section that runs past the end is named (a truncated file); then the checksum is checked.
+struct Sections {
+  std::string header, emotion, gesture;
+};
+Sections readSections(const std::string& bytes, const std::string& source) {
+  if (bytes.size() < sizeof kMagic + 8 * 3 + 4 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    throw InputError(source, "a TouchAffect live model (from `touchaffect train`)");
+  const size_t body = bytes.size() - 4;
+  size_t at = sizeof kMagic;
+  auto section = [&](const char* name) {
+    if (at + 8 > body)
+      throw InputError(source + ": " + name + " section",
+                       "its length at byte " + std::to_string(at) + " (the file is truncated)");
+    const uint64_t n = getU64(bytes, at);
+    at += 8;
+    if (n > body - at)
+      throw InputError(source + ": " + name + " section",
+                       std::to_string(n) + " bytes at byte " + std::to_string(at) + ", " +
+                           std::to_string(body - at) + " left (the file is truncated)");
+    std::string s = bytes.substr(at, size_t(n));
+    at += size_t(n);
+    return s;
+  };
+  Sections out;
+  out.header = section("header");
+  out.emotion = section("emotion model");
+  out.gesture = section("gesture model");
+  uint32_t stored = 0;
+  for (int i = 0; i < 4; ++i)
+    stored |= uint32_t(uint8_t(bytes[body + size_t(i)])) << (8 * i);
+  if (at != body || stored != crcOf(bytes, body))
+    throw InputError(source, "an intact model file (checksum mismatch: truncated or corrupt)");
+  return out;
+}
+
 }  // namespace
 
 std::string serializeLiveModel(const LiveModel& m) {
   using nlohmann::json;
   json h;
   h["format"] = "touchaffect live model";
-  h["version"] = 1;
+  // Version 1 holds forests (and stays byte-for-byte what it was); version 2 any learner.
+  h["version"] = m.emotion.isForest() ? 1 : 2;
   h["description"] = m.description;
   h["sample_rate"] = m.sampleRate;
   json channels = json::array();
@@ -101,6 +162,11 @@ std::string serializeLiveModel(const LiveModel& m) {
     priors.push_back(row);
   }
   h["emotion_given_gesture"] = priors;
+  if (!m.emotion.isForest()) {
+    h["learner"] = learnerName(m.emotion.kind());
+    h["emotion_parameters"] = parametersJson(m.emotion.parameters());
+    if (m.gesture) h["gesture_parameters"] = parametersJson(m.gesture->parameters());
+  }
 
   const std::string header = h.dump();
   const std::string emotion = m.emotion.serialize();
@@ -118,32 +184,32 @@ std::string serializeLiveModel(const LiveModel& m) {
   return out;
 }
 
-LiveModel deserializeLiveModel(const std::string& bytes, const std::string& source) {
-  if (bytes.size() < sizeof kMagic + 8 * 3 + 4 || std::memcmp(bytes.data(), kMagic, 8) != 0)
-    throw InputError(source, "a TouchAffect live model (from `touchaffect train`)");
-  const size_t body = bytes.size() - 4;
-  uint32_t stored = 0;
-  for (int i = 0; i < 4; ++i)
-    stored |= uint32_t(uint8_t(bytes[body + size_t(i)])) << (8 * i);
-  if (stored != crcOf(bytes, body))
-    throw InputError(source, "an intact model file (checksum mismatch: truncated or corrupt)");
-  size_t at = sizeof kMagic;
-  auto section = [&](const char* name) {
-    if (at + 8 > body) throw InputError(source, std::string("the ") + name + " section");
-    const uint64_t n = getU64(bytes, at);
-    at += 8;
-    if (n > body - at) throw InputError(source, std::string("the ") + name + " section (cut off)");
-    std::string s = bytes.substr(at, size_t(n));
-    at += size_t(n);
-    return s;
-  };
-  const std::string header = section("header");
-  const std::string emotion = section("emotion forest");
-  const std::string gesture = section("gesture forest");
-  LiveModel m;
+namespace {
+
+// What the header says of the models beside the bundle's other fields.
+struct ModelKinds {
+  LearnerKind kind = LearnerKind::Forest;
+  HyperParameters emotion, gesture;
+};
+
+ModelKinds readHeader(const std::string& header, const std::string& source, LiveModel& m) {
+  ModelKinds out;
   try {
     const nlohmann::json h = nlohmann::json::parse(header);
-    if (h.at("version").get<int>() != 1) throw InputError(source + ": header.version", "version 1");
+    const int version = h.at("version").get<int>();
+    if (version != 1 && version != 2)
+      throw InputError(source + ": header.version", "version 1 or 2 (this TouchAffect's)");
+    if (version == 2) {
+      const std::string name = h.at("learner").get<std::string>();
+      const std::optional<LearnerKind> kind = parseLearner(name);
+      if (!kind || *kind == LearnerKind::Forest)
+        throw InputError(
+            source + ": header.learner",
+            "one of " + learnerNameList() + " other than the forest, got '" + name + "'");
+      out.kind = *kind;
+      out.emotion = parametersOf(h.at("emotion_parameters"));
+      if (h.contains("gesture_parameters")) out.gesture = parametersOf(h.at("gesture_parameters"));
+    }
     m.description = h.value("description", "");
     m.sampleRate = h.at("sample_rate").get<double>();
     if (!(m.sampleRate > 0) || !std::isfinite(m.sampleRate))
@@ -192,6 +258,12 @@ LiveModel deserializeLiveModel(const std::string& bytes, const std::string& sour
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": header", std::string("a valid model header (") + e.what() + ")");
   }
+  return out;
+}
+
+// The header describes a valid layout and exactly the features the models were trained on: the
+// live recognizer computes features from it for every frame.
+void checkHeader(const LiveModel& m, const std::string& source) {
   if (m.emotionGivenGesture.size() > 0 &&
       m.emotionGivenGesture.rows() != Eigen::Index(m.gestures.size()))
     throw InputError(source + ": header.emotion_given_gesture",
@@ -215,21 +287,41 @@ LiveModel deserializeLiveModel(const std::string& bytes, const std::string& sour
     for (const Emotion& e : m.emotions)
       if (e.valence < -1 || e.valence > 1 || e.arousal < -1 || e.arousal > 1)
         throw InputError(source + ": header.emotions", "affect-grid coordinates in -1..1");
-  m.emotion = Forest::deserialize(emotion, source + ": emotion forest");
+}
+
+void readModels(const Sections& s, const ModelKinds& kinds, const std::string& source,
+                LiveModel& m) {
+  const bool forest = kinds.kind == LearnerKind::Forest;
+  const std::string what = forest ? "forest" : std::string(learnerName(kinds.kind)) + " model";
+  m.emotion = TrainedModel::deserialize(kinds.kind, kinds.emotion, s.emotion,
+                                        source + ": emotion " + (forest ? "forest" : "model"));
+  Study shape;
+  shape.layout = m.layout;
   const size_t featureCount = featureNames(shape, m.features).size();
   if (size_t(m.emotion.featureCount()) != featureCount)
-    throw InputError(source, "forests on the " + std::to_string(featureCount) +
-                                 " features the header describes (the emotion forest has " +
+    throw InputError(source, "models on the " + std::to_string(featureCount) +
+                                 " features the header describes (the emotion " + what + " has " +
                                  std::to_string(m.emotion.featureCount()) + ")");
   if (m.emotion.classCount() != int(m.emotions.size()))
-    throw InputError(source, "an emotion forest with one class per emotion");
-  if (!gesture.empty()) {
-    m.gesture = Forest::deserialize(gesture, source + ": gesture forest");
+    throw InputError(source, "an emotion " + what + " with one class per emotion");
+  if (!s.gesture.empty()) {
+    m.gesture = TrainedModel::deserialize(kinds.kind, kinds.gesture, s.gesture,
+                                          source + ": gesture " + (forest ? "forest" : "model"));
     if (m.gesture->classCount() != int(m.gestures.size()))
-      throw InputError(source, "a gesture forest with one class per gesture");
+      throw InputError(source, "a gesture " + what + " with one class per gesture");
     if (m.gesture->featureCount() != m.emotion.featureCount())
-      throw InputError(source, "emotion and gesture forests on the same features");
+      throw InputError(source, "emotion and gesture " + what + "s on the same features");
   }
+}
+
+}  // namespace
+
+LiveModel deserializeLiveModel(const std::string& bytes, const std::string& source) {
+  const Sections sections = readSections(bytes, source);
+  LiveModel m;
+  const ModelKinds kinds = readHeader(sections.header, source, m);
+  checkHeader(m, source);
+  readModels(sections, kinds, source, m);
   return m;
 }
 

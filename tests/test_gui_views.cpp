@@ -153,7 +153,7 @@ TEST(GuiLive, ReplayOfHeldOutTouches) {
   EXPECT_EQ(s.stream.problems(), 0u);
   EXPECT_EQ(s.mismatchedFrames, 0u);
   // Every replayed trial belongs to the held-out participant, who is not in the model's data.
-  EXPECT_EQ(demo.model->emotion.treeCount(), 20);
+  EXPECT_EQ(demo.model->emotion.forest().treeCount(), 20);
 }
 
 TEST(GuiLive, NoDemoWithoutEmotionsOrSecondParticipant) {

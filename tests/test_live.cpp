@@ -290,23 +290,28 @@ TEST(LiveCommands, TrainStreamLiveOverStdio) {
   std::filesystem::create_directories(dir);
   const std::string model = (dir / "m.talive").string(), out = (dir / "out.txt").string(),
                     stats = (dir / "stats.json").string();
-  ASSERT_EQ(std::system(
-                (exe + " train --participants 2 --trees 20 -o " + model + " 2>/dev/null").c_str()),
-            0);
-  const std::string pipeline =
-      exe + " stream --participants 2 --count 3 --speed 0 --quiet --to stdio | " + exe +
-      " live --model " + model + " --listen stdio --json --stats-json " + stats + " > " + out +
-      " 2>/dev/null";
-  ASSERT_EQ(std::system(pipeline.c_str()), 0);
-  std::ifstream in(out);
-  std::string line;
-  int ends = 0;
-  while (std::getline(in, line))
-    ends += line.find("\"touch_end\"") != std::string::npos;
-  EXPECT_GE(ends, 3);
-  const std::string s = io::readFile(stats);
-  EXPECT_NE(s.find("\"malformed\": 0"), std::string::npos) << s;
-  EXPECT_NE(s.find("\"p99\""), std::string::npos);
+  // The forest (a version-1 bundle) and another learner (version 2) recognise the same stream.
+  for (const std::string learner : {"forest", "knn"}) {
+    SCOPED_TRACE(learner);
+    ASSERT_EQ(std::system((exe + " train --participants 2 --trees 20 --learner " + learner +
+                           " -o " + model + " 2>/dev/null")
+                              .c_str()),
+              0);
+    const std::string pipeline =
+        exe + " stream --participants 2 --count 3 --speed 0 --quiet --to stdio | " + exe +
+        " live --model " + model + " --listen stdio --json --stats-json " + stats + " > " + out +
+        " 2>/dev/null";
+    ASSERT_EQ(std::system(pipeline.c_str()), 0);
+    std::ifstream in(out);
+    std::string line;
+    int ends = 0;
+    while (std::getline(in, line))
+      ends += line.find("\"touch_end\"") != std::string::npos;
+    EXPECT_GE(ends, 3);
+    const std::string s = io::readFile(stats);
+    EXPECT_NE(s.find("\"malformed\": 0"), std::string::npos) << s;
+    EXPECT_NE(s.find("\"p99\""), std::string::npos);
+  }
   // A model file that is not one: exit code 1 with a message, never a crash.
   io::writeFileAtomically(model, "not a model");
   EXPECT_EQ(

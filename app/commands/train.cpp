@@ -26,10 +26,12 @@ struct TrainArgs {
   uint64_t seed = 1;
   int threads = 0;
   bool noGesture = false;
+  std::string learner = "forest";
+  bool noTune = false;
 };
 
 CommandRegistration trainReg{
-    {"train", "Train the emotion + gesture forests on a whole study for `live`",
+    {"train", "Train the emotion + gesture recognisers on a whole study for `live`",
      [](CLI::App& sub) {
        auto a = std::make_shared<TrainArgs>();
        addStudyArgument(sub, a->study.path);
@@ -39,11 +41,16 @@ CommandRegistration trainReg{
        addSeedOption(sub, a->seed);
        addThreadsOption(sub, a->threads);
        sub.add_flag("--no-gesture", a->noGesture, "Emotion recogniser only");
+       addLearnerOption(sub, a->learner);
+       sub.add_flag("--no-tune", a->noTune,
+                    "The learner's default hyper-parameters (scikit-learn's defaults) untuned");
        addSimulatedStudyOptions(sub, a->study);
        sub.callback([a] {
          checkOutputFile(a->out, "-o", io::studyFiles(a->study.path));  // before the training
          const Study study = openChosenStudy(a->study);
          LiveTrainOptions o;
+         o.learner = learnerChoice(a->learner);
+         o.learner.tune = !a->noTune;
          o.forest.trees = a->trees;
          o.forest.mtry = a->mtry;
          o.forest.seed = a->seed;

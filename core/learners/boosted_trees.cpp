@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/learners/learner_bytes.hpp"
 #include "core/thread_pool.hpp"
 
 namespace ta {
@@ -44,6 +45,7 @@ class BoostedTrees final : public Learner {
     if (int64_t(labels.size()) != x.rows() || classCount < 1)
       throw std::invalid_argument("xgboost: labels do not match the rows");
     classes_ = classCount;
+    features_ = int(x.cols());
     const DMatrix train(x);
     std::vector<float> y(labels.begin(), labels.end());
     check(XGDMatrixSetFloatInfo(train.get(), "label", y.data(), bst_ulong(y.size())), "labels");
@@ -85,7 +87,52 @@ class BoostedTrees final : public Learner {
     return out;
   }
 
+  int featureCount() const override { return features_; }
+  int classCount() const override { return classes_; }
+
+  std::string serialize() const override {
+    if (!booster_) throw std::logic_error("xgboost: serialize before fit");
+    bst_ulong length = 0;
+    const char* model = nullptr;
+    check(XGBoosterSaveModelToBuffer(booster_, R"({"format": "ubj"})", &length, &model),
+          "XGBoosterSaveModelToBuffer");
+    bytes::Writer out;
+    out.put(uint32_t(classes_));
+    out.put(uint32_t(features_));
+    out.putArray(model, size_t(length));
+    return out.take();
+  }
+
+  void restore(const std::string& bytes, const std::string& source) {
+    bytes::Reader in(bytes, source);
+    classes_ = int(in.count("classes", 1, 1 << 16));
+    features_ = int(in.count("features", 1, 1 << 20));
+    const std::vector<char> model = in.getArray<char>("booster");
+    in.finish("booster");
+    check(XGBoosterCreate(nullptr, 0, &booster_), "XGBoosterCreate");
+    if (XGBoosterLoadModelFromBuffer(booster_, model.data(), bst_ulong(model.size())) != 0)
+      in.fail("booster", std::string("an XGBoost model (") + XGBGetLastError() + ")");
+    set("nthread", std::to_string(threads_));
+    bst_ulong columns = 0;
+    check(XGBoosterGetNumFeature(booster_, &columns), "XGBoosterGetNumFeature");
+    if (columns != bst_ulong(features_))
+      in.fail("booster", "a booster on " + std::to_string(features_) + " features, got " +
+                             std::to_string(columns));
+    probeClasses(in);
+  }
+
  private:
+  // The stored booster must give one probability per class for a row.
+  void probeClasses(const bytes::Reader& in) const {
+    const FeatureMatrix row = FeatureMatrix::Zero(1, features_);
+    const DMatrix probe(row);
+    bst_ulong length = 0;
+    const float* result = nullptr;
+    if (XGBoosterPredict(booster_, probe.get(), 0, 0, 0, &length, &result) != 0 ||
+        length != bst_ulong(std::max(2, classes_)))
+      in.fail("booster", "a booster giving " + std::to_string(classes_) + " class probabilities");
+  }
+
   void set(const char* name, const std::string& value) {
     check(XGBoosterSetParam(booster_, name, value.c_str()), name);
   }
@@ -94,6 +141,7 @@ class BoostedTrees final : public Learner {
   uint64_t seed_;
   int threads_;
   int classes_ = 0;
+  int features_ = 0;
   BoosterHandle booster_ = nullptr;
 };
 
@@ -102,6 +150,13 @@ class BoostedTrees final : public Learner {
 std::unique_ptr<Learner> makeBoostedTrees(const HyperParameters& params, uint64_t seed,
                                           int threads) {
   return std::make_unique<BoostedTrees>(params, seed, threads);
+}
+
+std::unique_ptr<Learner> restoreBoostedTrees(const std::string& bytes, const std::string& source,
+                                             int threads) {
+  auto learner = std::make_unique<BoostedTrees>(HyperParameters{}, 0, threads);
+  learner->restore(bytes, source);
+  return learner;
 }
 
 }  // namespace ta

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/learners/learner_bytes.hpp"
+
 namespace ta {
 namespace {
 
@@ -45,6 +47,39 @@ class Knn final : public Learner {
     return out;
   }
 
+  int featureCount() const override { return int(train_.cols()); }
+  int classCount() const override { return classes_; }
+
+  std::string serialize() const override {
+    bytes::Writer out;
+    out.put(uint32_t(classes_));
+    out.put(uint32_t(train_.cols()));
+    out.put(uint32_t(params_.neighbours));
+    standardizer_.write(out);
+    out.putArray(train_.data(), size_t(train_.size()));
+    out.putArray(labels_.data(), labels_.size());
+    return out.take();
+  }
+
+  void restore(const std::string& bytes, const std::string& source) {
+    bytes::Reader in(bytes, source);
+    classes_ = int(in.count("classes", 1, 1 << 16));
+    const int p = int(in.count("features", 1, 1 << 20));
+    params_.neighbours = int(in.count("neighbours", 1, 1 << 24));
+    standardizer_.read(in, p);
+    const std::vector<float> rows = in.getFiniteArray<float>("training rows", -1);
+    if (rows.empty() || rows.size() % size_t(p) != 0)
+      in.fail("training rows", "a whole number of rows of " + std::to_string(p) + " features");
+    const int64_t n = int64_t(rows.size() / size_t(p));
+    labels_ = in.getArray<int>("training labels", n);
+    for (int l : labels_)
+      if (l < 0 || l >= classes_)
+        in.fail("training labels", "labels in 0.." + std::to_string(classes_ - 1));
+    in.finish("knn");
+    train_ = Eigen::Map<const FeatureMatrix>(rows.data(), n, p);
+    norms_ = train_.rowwise().squaredNorm();
+  }
+
  private:
   HyperParameters params_;
   Standardizer standardizer_;
@@ -58,6 +93,12 @@ class Knn final : public Learner {
 
 std::unique_ptr<Learner> makeKnn(const HyperParameters& params) {
   return std::make_unique<Knn>(params);
+}
+
+std::unique_ptr<Learner> restoreKnn(const std::string& bytes, const std::string& source) {
+  auto learner = std::make_unique<Knn>(HyperParameters{});
+  learner->restore(bytes, source);
+  return learner;
 }
 
 }  // namespace ta

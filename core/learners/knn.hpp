@@ -9,5 +9,6 @@
 namespace ta {
 
 std::unique_ptr<Learner> makeKnn(const HyperParameters& params);
+std::unique_ptr<Learner> restoreKnn(const std::string& bytes, const std::string& source);
 
 }  // namespace ta

@@ -9,6 +9,7 @@
 
 #include "core/learners/boosted_trees.hpp"
 #include "core/learners/knn.hpp"
+#include "core/learners/learner_bytes.hpp"
 #include "core/learners/logistic.hpp"
 #include "core/learners/svm.hpp"
 #include "core/random.hpp"
@@ -42,12 +43,16 @@ class ForestLearner final : public Learner {
     options_.seed = seed;
     options_.threads = threads;
   }
+  explicit ForestLearner(Forest forest) : forest_(std::move(forest)) {}
   void fit(const FeatureMatrix& x, const std::vector<int>& labels, int classCount) override {
     forest_.train(x, labels, classCount, options_);
   }
   Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const override {
     return forest_.predictProbabilities(x);
   }
+  int featureCount() const override { return forest_.featureCount(); }
+  int classCount() const override { return forest_.classCount(); }
+  std::string serialize() const override { return forest_.serialize(); }
 
  private:
   ForestOptions options_;
@@ -197,6 +202,23 @@ std::unique_ptr<Learner> makeLearner(LearnerKind kind, const HyperParameters& pa
   throw std::invalid_argument("makeLearner: unknown learner");
 }
 
+std::unique_ptr<Learner> restoreLearner(LearnerKind kind, const std::string& bytes,
+                                        const std::string& source, int threads) {
+  switch (kind) {
+    case LearnerKind::Forest:
+      return std::make_unique<ForestLearner>(Forest::deserialize(bytes, source));
+    case LearnerKind::Boosting:
+      return restoreBoostedTrees(bytes, source, threads);
+    case LearnerKind::Svm:
+      return restoreSvm(bytes, source);
+    case LearnerKind::Logistic:
+      return restoreLogistic(bytes, source);
+    case LearnerKind::Knn:
+      return restoreKnn(bytes, source);
+  }
+  throw std::invalid_argument("restoreLearner: unknown learner");
+}
+
 std::vector<HyperParameters> tuningGrid(LearnerKind kind) {
   std::vector<HyperParameters> grid;
   HyperParameters h;
@@ -284,6 +306,20 @@ FeatureMatrix Standardizer::apply(const FeatureMatrix& x) const {
   for (Eigen::Index i = 0; i < out.rows(); ++i)
     out.row(i) = (out.row(i) - mean).cwiseQuotient(scale);
   return out;
+}
+
+void Standardizer::write(bytes::Writer& out) const {
+  out.putArray(mean.data(), size_t(mean.size()));
+  out.putArray(scale.data(), size_t(scale.size()));
+}
+
+void Standardizer::read(bytes::Reader& in, int features) {
+  const std::vector<float> m = in.getFiniteArray<float>("standardisation means", features);
+  const std::vector<float> s = in.getFiniteArray<float>("standardisation scales", features);
+  for (float v : s)
+    if (!(v > 0)) in.fail("standardisation scales", "positive scales");
+  mean = Eigen::Map<const Eigen::RowVectorXf>(m.data(), features);
+  scale = Eigen::Map<const Eigen::RowVectorXf>(s.data(), features);
 }
 
 }  // namespace ta

@@ -5,7 +5,8 @@
 // (core/forest/); gradient-boosted trees come from XGBoost (its C API), the kernel SVM from
 // libsvm, multinomial logistic regression and k-nearest neighbours are written on Eigen. The
 // SVM, logistic regression and kNN see features standardised on the rows they are fitted on.
-// None of them reads or writes a file.
+// None of them reads or writes a file: a fitted learner gives its state as bytes (serialize) and
+// restoreLearner rebuilds it, for the model bundle io/live_model writes.
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
@@ -17,6 +18,11 @@
 #include "core/forest/forest.hpp"
 
 namespace ta {
+
+namespace bytes {
+class Reader;
+class Writer;
+}  // namespace bytes
 
 enum class LearnerKind { Forest, Boosting, Svm, Logistic, Knn };
 
@@ -58,7 +64,19 @@ class Learner {
   virtual void fit(const FeatureMatrix& x, const std::vector<int>& labels, int classCount) = 0;
   // Rows of x -> rows of class probabilities (n x classCount), each row summing to 1.
   virtual Eigen::MatrixXf predictProbabilities(const FeatureMatrix& x) const = 0;
+  // After fit (or restoreLearner): the columns and classes it was fitted on.
+  virtual int featureCount() const = 0;
+  virtual int classCount() const = 0;
+  // The fitted state (core/learners/learner_bytes.hpp); restoreLearner reads it back into a
+  // learner that predicts exactly the same probabilities.
+  virtual std::string serialize() const = 0;
 };
+
+// Rebuilds a fitted learner of this kind from serialize()'s bytes. Throws InputError naming
+// `source` and the field for truncated, corrupt or inconsistent bytes. `threads` (0 = all
+// cores) serves prediction where the learner uses threads.
+std::unique_ptr<Learner> restoreLearner(LearnerKind kind, const std::string& bytes,
+                                        const std::string& source, int threads = 1);
 
 // A learner with fixed hyper-parameters. `threads` 0 = all cores.
 std::unique_ptr<Learner> makeLearner(LearnerKind kind, const HyperParameters& params,
@@ -86,6 +104,9 @@ struct Standardizer {
   Eigen::RowVectorXf mean, scale;
   void fit(const FeatureMatrix& x);
   FeatureMatrix apply(const FeatureMatrix& x) const;
+  void write(bytes::Writer& out) const;
+  // `features` columns, every mean finite and every scale finite and > 0.
+  void read(bytes::Reader& in, int features);
 };
 
 }  // namespace ta

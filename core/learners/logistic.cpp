@@ -5,6 +5,8 @@
 #include <deque>
 #include <stdexcept>
 
+#include "core/learners/learner_bytes.hpp"
+
 namespace ta {
 namespace {
 
@@ -126,6 +128,7 @@ class Logistic final : public Learner {
     const Objective f{z, y, 1.0 / (params_.cost * double(z.rows()))};
     const Eigen::Index p = z.cols(), k = classCount;
     const Vector theta = minimise(f, Vector::Zero(p * k + k));
+    features_ = int(p);
     weights_ = Eigen::Map<const Matrix>(theta.data(), p, k);
     bias_ = Eigen::Map<const Vector>(theta.data() + p * k, k);
   }
@@ -137,9 +140,35 @@ class Logistic final : public Learner {
     return z.cast<float>();
   }
 
+  int featureCount() const override { return features_; }
+  int classCount() const override { return int(bias_.size()); }
+
+  std::string serialize() const override {
+    bytes::Writer out;
+    out.put(uint32_t(bias_.size()));
+    out.put(uint32_t(features_));
+    standardizer_.write(out);
+    out.putArray(weights_.data(), size_t(weights_.size()));
+    out.putArray(bias_.data(), size_t(bias_.size()));
+    return out.take();
+  }
+
+  void restore(const std::string& bytes, const std::string& source) {
+    bytes::Reader in(bytes, source);
+    const int k = int(in.count("classes", 1, 1 << 16));
+    features_ = int(in.count("features", 1, 1 << 20));
+    standardizer_.read(in, features_);
+    const std::vector<double> w = in.getFiniteArray<double>("weights", int64_t(features_) * k);
+    const std::vector<double> b = in.getFiniteArray<double>("intercepts", k);
+    in.finish("logistic");
+    weights_ = Eigen::Map<const Matrix>(w.data(), features_, k);
+    bias_ = Eigen::Map<const Vector>(b.data(), k);
+  }
+
  private:
   HyperParameters params_;
   Standardizer standardizer_;
+  int features_ = 0;
   Matrix weights_;
   Vector bias_;
 };
@@ -148,6 +177,12 @@ class Logistic final : public Learner {
 
 std::unique_ptr<Learner> makeLogistic(const HyperParameters& params) {
   return std::make_unique<Logistic>(params);
+}
+
+std::unique_ptr<Learner> restoreLogistic(const std::string& bytes, const std::string& source) {
+  auto learner = std::make_unique<Logistic>(HyperParameters{});
+  learner->restore(bytes, source);
+  return learner;
 }
 
 }  // namespace ta

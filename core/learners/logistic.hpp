@@ -9,5 +9,6 @@
 namespace ta {
 
 std::unique_ptr<Learner> makeLogistic(const HyperParameters& params);
+std::unique_ptr<Learner> restoreLogistic(const std::string& bytes, const std::string& source);
 
 }  // namespace ta

@@ -60,13 +60,15 @@ LiveModel trainLiveModel(const Study& study, const FeatureMatrix& features,
                                                  : study.trials[size_t(trials.front())].sampleRate;
   if (!(model.sampleRate > 0)) throw InputError(study.name, "a sample rate > 0");
 
-  auto trainOn = [&](bool gesture, Forest& forest) {
-    std::vector<int> rows, labels;
+  auto trainOn = [&](bool gesture) {
+    std::vector<int> rows, labels, groups;
     for (int i : trials) {
-      const int label = gesture ? study.trials[size_t(i)].gesture : study.trials[size_t(i)].emotion;
+      const Trial& t = study.trials[size_t(i)];
+      const int label = gesture ? t.gesture : t.emotion;
       if (label < 0) continue;
       rows.push_back(i);
       labels.push_back(label);
+      groups.push_back(t.participant);
     }
     if (rows.empty())
       throw InputError(study.name, gesture ? "trials with gesture labels" : "trials with emotions");
@@ -74,14 +76,13 @@ LiveModel trainLiveModel(const Study& study, const FeatureMatrix& features,
     for (size_t r = 0; r < rows.size(); ++r)
       sub.row(Eigen::Index(r)) = features.row(rows[r]);
     const int classes = gesture ? int(study.gestures.size()) : int(study.emotions.size());
-    forest.train(sub, labels, classes, options.forest, progress);
+    return TrainedModel::fit(sub, labels, classes, groups, options.learner, options.forest,
+                             progress);
   };
-  trainOn(false, model.emotion);
+  model.emotion = trainOn(false);
   if (options.gesture && !study.gestures.empty()) {
     model.gestures = study.gestures;
-    Forest g;
-    trainOn(true, g);
-    model.gesture = std::move(g);
+    model.gesture = trainOn(true);
     if (!study.survey.empty()) {
       try {
         model.emotionGivenGesture = surveyPriors(study).emotionGivenGesture;
@@ -90,9 +91,11 @@ LiveModel trainLiveModel(const Study& study, const FeatureMatrix& features,
       }
     }
   }
+  const std::string learner = options.learner.isForest()
+                                  ? std::to_string(options.forest.trees) + " trees"
+                                  : model.emotion.describe();
   model.description = "trained on " + study.name + " (" + std::to_string(trials.size()) +
-                      " trials, " + std::to_string(options.forest.trees) + " trees, seed " +
-                      std::to_string(options.forest.seed) + ")";
+                      " trials, " + learner + ", seed " + std::to_string(options.forest.seed) + ")";
   return model;
 }
 

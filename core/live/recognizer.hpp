@@ -11,6 +11,7 @@
 
 #include "core/features/features.hpp"
 #include "core/forest/forest.hpp"
+#include "core/learners/trained_model.hpp"
 #include "core/live/segmenter.hpp"
 #include "core/live/stream_protocol.hpp"
 #include "core/study.hpp"
@@ -25,11 +26,11 @@ struct LiveModel {
   std::vector<std::string> gestures;  // class order of `gesture` (empty without a gesture model)
   double sampleRate = 50;             // Hz, the training study's rate (feature 8 depends on it)
   FeatureOptions features;
-  Forest emotion;
-  std::optional<Forest> gesture;
+  TrainedModel emotion;                 // the forest or another learner (LiveTrainOptions::learner)
+  std::optional<TrainedModel> gesture;  // the same kind of learner as `emotion`
   // P(e | g): gestures x emotions, from the survey (core/evaluation/fusion.hpp); empty = no fusion.
   Eigen::MatrixXd emotionGivenGesture;
-  std::string description;  // provenance: study, trees, seed
+  std::string description;  // provenance: study, learner (or trees), seed
 
   bool hasGesture() const { return gesture.has_value(); }
   bool canFuse() const {
@@ -41,7 +42,8 @@ struct LiveModel {
 // Trains both forests on every trial of `study` (the model a live session uses). Throws
 // InputError if the study has no emotion labels.
 struct LiveTrainOptions {
-  ForestOptions forest;
+  LearnerChoice learner;  // the forest (default) or another learner, tuned inside the study
+  ForestOptions forest;   // the forest's options; its seed and threads serve every learner
   FeatureOptions features;
   bool gesture = true;  // also train the gesture recogniser (and keep the survey priors)
 };

@@ -67,6 +67,17 @@ inline void checkPredictions(const Forest& f) {
     TA_FUZZ_CHECK(d >= 0 && d < f.classCount());
 }
 
+// Another learner (a version-2 bundle): probabilities of the right shape for an ordinary row.
+inline void checkPredictions(const TrainedModel& m) {
+  if (m.isForest()) return checkPredictions(m.forest());
+  TA_FUZZ_CHECK(m.classCount() >= 1 && m.classCount() <= (1 << 16) && m.featureCount() >= 1);
+  FeatureMatrix x(1, m.featureCount());
+  for (int j = 0; j < m.featureCount(); ++j)
+    x(0, j) = float(j % 7) - 3.0f;
+  const Eigen::MatrixXf p = m.predictProbabilities(x);
+  TA_FUZZ_CHECK(p.rows() == 1 && p.cols() == m.classCount());
+}
+
 inline void fuzzForest(std::string_view data) {
   if (data.empty()) return;
   const bool fix = uint8_t(data[0]) & 1;
