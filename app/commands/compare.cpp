@@ -39,11 +39,7 @@ struct CompareArgs {
   std::string jsonOut;
 };
 
-struct Problem {
-  FeatureMatrix x;
-  std::vector<int> labels, participants;
-  std::vector<std::string> classes;
-  std::vector<Loss> losses;
+struct Problem : CompareProblem {
   std::string source;
 };
 
@@ -59,33 +55,11 @@ Problem loadProblem(const CompareArgs& a) {
   const Study study = openStudyOrDefault(a.study);
   Problem p;
   p.source = a.study.empty() ? study.name : a.study;
-  const bool emotion = a.label == "emotion";
-  if (emotion && study.emotions.empty())
-    throw InputError(p.source, "the study has no emotion labels; try --label gesture");
-  if (!emotion && study.gestures.empty()) throw InputError(p.source, "no gesture labels");
   FeatureOptions fo;
   fo.set = featureSetOf(a.features);
   fo.threads = a.threads;
-  const FeatureMatrix all = extractFeatures(study, fo);
-  std::vector<int> rows;
-  for (size_t i = 0; i < study.trials.size(); ++i) {
-    const int l = emotion ? study.trials[i].emotion : study.trials[i].gesture;
-    if (l < 0) continue;
-    rows.push_back(int(i));
-    p.labels.push_back(l);
-    p.participants.push_back(study.trials[i].participant);
-  }
-  if (rows.empty()) throw InputError(p.source, "no trials with a " + a.label + " label");
-  p.x.resize(Eigen::Index(rows.size()), all.cols());
-  for (size_t i = 0; i < rows.size(); ++i)
-    p.x.row(Eigen::Index(i)) = all.row(rows[i]);
-  if (emotion) {
-    for (const Emotion& e : study.emotions)
-      p.classes.push_back(e.name);
-    if (study.emotionsOnAffectGrid) p.losses = gridLosses(study.emotions);
-  } else {
-    p.classes = study.gestures;
-  }
+  static_cast<CompareProblem&>(p) =
+      compareProblem(study, extractFeatures(study, fo), a.label == "emotion", p.source);
   return p;
 }
 

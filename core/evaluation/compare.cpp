@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/random.hpp"
 
 namespace ta {
@@ -147,6 +148,38 @@ void timeFullFit(const FeatureMatrix& x, const std::vector<int>& labels, int cla
 
 }  // namespace
 
+CompareProblem compareProblem(const Study& study, const FeatureMatrix& trialFeatures, bool emotion,
+                              const std::string& source) {
+  if (emotion && study.emotions.empty())
+    throw InputError(source, "the study has no emotion labels; try --label gesture");
+  if (!emotion && study.gestures.empty()) throw InputError(source, "no gesture labels");
+  if (trialFeatures.rows() != Eigen::Index(study.trials.size()))
+    throw std::invalid_argument("compareProblem: one feature row per trial");
+  CompareProblem p;
+  std::vector<int> rows;
+  for (size_t i = 0; i < study.trials.size(); ++i) {
+    const int l = emotion ? study.trials[i].emotion : study.trials[i].gesture;
+    if (l < 0) continue;
+    rows.push_back(int(i));
+    p.labels.push_back(l);
+    p.participants.push_back(study.trials[i].participant);
+  }
+  if (rows.empty())
+    throw InputError(
+        source, std::string("no trials with a ") + (emotion ? "emotion" : "gesture") + " label");
+  p.x.resize(Eigen::Index(rows.size()), trialFeatures.cols());
+  for (size_t i = 0; i < rows.size(); ++i)
+    p.x.row(Eigen::Index(i)) = trialFeatures.row(rows[i]);
+  if (emotion) {
+    for (const Emotion& e : study.emotions)
+      p.classes.push_back(e.name);
+    if (study.emotionsOnAffectGrid) p.losses = gridLosses(study.emotions);
+  } else {
+    p.classes = study.gestures;
+  }
+  return p;
+}
+
 Comparison compareLearners(const FeatureMatrix& x, const std::vector<int>& labels,
                            const std::vector<std::string>& classes,
                            const std::vector<int>& participants, const CompareOptions& options,
@@ -157,6 +190,9 @@ Comparison compareLearners(const FeatureMatrix& x, const std::vector<int>& label
     out.lossKeys.push_back(l.key);
   std::vector<double> referenceAccuracy;
   for (LearnerKind kind : options.learners) {
+    if (progress)
+      progress->beginStage(int(out.learners.size()) + 1, int(options.learners.size()),
+                           learnerName(kind), 0);
     LearnerComparison lc;
     lc.kind = kind;
     CvOptions cv = options.cv;

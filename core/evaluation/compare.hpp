@@ -10,6 +10,7 @@
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/losses.hpp"
 #include "core/evaluation/statistics.hpp"
+#include "core/study.hpp"
 
 namespace ta {
 
@@ -41,6 +42,18 @@ struct Comparison {
   std::vector<LearnerComparison> learners;
   int participants = 0;  // participants with tested samples
 };
+
+// The labelled trials of a study as a comparison's input: their rows of `trialFeatures` (one row
+// per study trial), labels and participants, the class names, and the six grid losses for
+// emotions on the affect grid. Throws InputError naming `source` when there is nothing to compare.
+struct CompareProblem {
+  FeatureMatrix x;
+  std::vector<int> labels, participants;
+  std::vector<std::string> classes;
+  std::vector<Loss> losses;
+};
+CompareProblem compareProblem(const Study& study, const FeatureMatrix& trialFeatures, bool emotion,
+                              const std::string& source);
 
 // Throws std::invalid_argument as crossValidate does.
 Comparison compareLearners(const FeatureMatrix& x, const std::vector<int>& labels,
