@@ -240,6 +240,16 @@ inline void writeModelSeeds(const std::filesystem::path& corpus) {
     writeSeed(corpus / "live_model", name + "_fixsum", "\x01" + bytes);
     writeSeed(corpus / "live_model", name, std::string(1, '\0') + bytes);
   }
+  // Version-2 bundles: other learners' fitted state behind the header.
+  train.gesture = false;
+  train.learner.tune = false;
+  for (LearnerKind kind : {LearnerKind::Logistic, LearnerKind::Knn, LearnerKind::Svm}) {
+    train.learner.kind = kind;
+    const std::string bytes = io::serializeLiveModel(trainLiveModel(study, train));
+    const std::string name = std::string(learnerName(kind)) + "_emotion_only";
+    writeSeed(corpus / "live_model", name + "_fixsum", "\x01" + bytes);
+    writeSeed(corpus / "live_model", name, std::string(1, '\0') + bytes);
+  }
 }
 
 inline void writeSeedCorpora(const std::filesystem::path& corpus,
