@@ -52,6 +52,7 @@ class FsrMapView {
   std::string conditionOf(const Trial& trial, size_t key) const;
 
   int participantFilter_ = -1, emotionFilter_ = -1, gestureFilter_ = -1;
+  int chosenParticipant_ = -1;  // the UI's participant last adopted as the filter
   bool onlyErrors_ = false;
   std::vector<int> filtered_;  // filteredTrials of this frame (the browser, previous/next)
   bool browserInline_ = true;

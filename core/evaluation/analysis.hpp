@@ -9,6 +9,7 @@
 
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/decision.hpp"
+#include "core/evaluation/explain.hpp"
 #include "core/evaluation/fusion.hpp"
 #include "core/evaluation/losses.hpp"
 #include "core/evaluation/significance.hpp"
@@ -38,6 +39,7 @@ struct AnalysisOptions {
   // leave-one-participant-out, or train on the others and test on `testParticipants`.
   CvMode protocol = CvMode::Pooled;
   std::vector<int> testParticipants;  // HeldOutParticipants: indices into Study::participants
+  ExplainOptions explain;  // leave-one-participant-out, feature importance, confused pairs
 };
 // The protocol options of the pooled recognisers for `options` (mode, folds, seed, forest).
 CvOptions pooledProtocol(const AnalysisOptions& options);
@@ -50,7 +52,7 @@ struct GestureConfusion {
 
 struct AnalysisTimings {  // wall-clock seconds
   double features = 0, affectPooled = 0, affectIndividual = 0, gesturePooled = 0, evaluation = 0,
-         total = 0, significance = 0;
+         total = 0, significance = 0, affectLopo = 0, importance = 0;
 };
 
 // The affect-grid parts: present only when the (subset of the) study's emotions are on the grid.
@@ -91,6 +93,9 @@ struct Analysis {
   std::optional<CvResult> gesturePooled;
   std::string gestureAbsentReason;
   std::vector<GestureConfusion> topGestureConfusions;
+  // Leave-one-participant-out CV of the affect recogniser (options.explain.lopo).
+  std::optional<CvResult> affectLopo;
+  std::string affectLopoAbsentReason;
 
   std::optional<AffectGridResults> grid;
   std::string gridAbsentReason;
@@ -103,6 +108,9 @@ struct Analysis {
 
   // Intervals, permutation tests, paired comparisons and the seed spread of the numbers above.
   Significance significance;
+
+  // Per-class metrics, per-participant accuracy, confused pairs, feature importance.
+  Explanation explanation;
 
   AnalysisTimings timings;
 };
