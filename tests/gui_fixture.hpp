@@ -15,6 +15,7 @@
 #include "core/live/recognizer.hpp"
 #include "core/random.hpp"
 #include "core/study.hpp"
+#include "views/compare_view.hpp"
 #include "views/live_view.hpp"
 
 namespace ta::testing {
@@ -312,6 +313,42 @@ inline std::shared_ptr<const EarlyRecognitionResult> fixtureEarly() {
   r->gestureChance = 1.0 / 26;
   r->samples = 54;
   return r;
+}
+
+// A finished comparison of the five learners with fixed figures (the Compare view's golden does
+// not move with the learners).
+inline std::shared_ptr<const views::CompareSnapshot> fixtureComparison() {
+  auto s = std::make_shared<views::CompareSnapshot>();
+  s->study = "fixture";
+  s->label = "emotions";
+  s->protocol = "pooled 5-fold CV";
+  s->samples = 54;
+  s->seconds = 12.5;
+  Comparison& c = s->comparison;
+  c.participants = 3;
+  c.lossKeys = {"LD", "LE", "LE2", "LC", "LV", "LA"};
+  const double accuracy[] = {0.353, 0.352, 0.248, 0.240, 0.211};
+  const char* names[] = {"forest (100 trees)", "xgboost (100 rounds, depth 3, eta 0.1)",
+                         "svm (C 1, gamma 1 x scale)", "logistic (C 1)", "knn (k 5)"};
+  for (size_t k = 0; k < allLearners().size(); ++k) {
+    LearnerComparison l;
+    l.kind = allLearners()[k];
+    l.description = names[k];
+    const double a = accuracy[k];
+    l.accuracy = {a, a - 0.022, a + 0.020};
+    l.macroF1 = {a - 0.03, a - 0.052, a - 0.011};
+    for (int j = 0; j < 6; ++j) {
+      const double v = 0.17 + 0.1 * j + (0.353 - a) * 0.8;
+      l.expectedLoss.push_back({v, v - 0.02, v + 0.02});
+    }
+    l.meanDifference = a - accuracy[0];
+    l.pValue = k == 0 ? 1 : k == 1 ? 0.425 : 0.0001;
+    l.cv.seconds = 4.3 * double(k + 1);
+    l.trainSeconds = 0.46 * double(k + 1);
+    l.predictSeconds = 0.07 / double(k + 1);
+    c.learners.push_back(l);
+  }
+  return s;
 }
 
 }  // namespace ta::testing

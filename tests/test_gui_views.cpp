@@ -96,6 +96,7 @@ app::RenderRequest request(std::vector<std::string> views) {
   r.alpha = 0.6;
   r.live = testing::fixtureLiveSnapshot(*study(), 4);
   r.early = testing::fixtureEarly();
+  r.compare = testing::fixtureComparison();
   return r;
 }
 
@@ -121,7 +122,8 @@ TEST_P(GuiGolden, MatchesGolden) {
 
 INSTANTIATE_TEST_SUITE_P(Views, GuiGolden,
                          ::testing::Values("fsr_map", "confusion", "losses", "fusion", "features",
-                                           "training", "live", "significance", "dashboard"));
+                                           "training", "live", "significance", "compare",
+                                           "dashboard"));
 
 TEST(GuiRender, EveryViewHasAName) {
   const auto& names = app::viewNames();

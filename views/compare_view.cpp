@@ -81,14 +81,13 @@ void axisRow(double top, float width, float scale) {
 void accuracyTable(const CompareSnapshot& s, float scale) {
   const Comparison& c = s.comparison;
   const double top = axisTop(c);
-  const float barWidth = std::max(120.0f * scale, ImGui::GetContentRegionAvail().x * 0.22f);
+  const float barWidth = std::max(120.0f * scale, ImGui::GetContentRegionAvail().x * 0.18f);
   constexpr ImGuiTableFlags flags =
       ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_BordersInnerV;
   if (!ImGui::BeginTable("compare", 8, flags)) return;
   ImGui::TableSetupColumn("learner");
   ImGui::TableSetupColumn("accuracy % [95%]");
-  ImGui::TableSetupColumn("accuracy (bar) and macro-F1 (thin)", ImGuiTableColumnFlags_WidthFixed,
-                          barWidth);
+  ImGui::TableSetupColumn("accuracy, macro-F1", ImGuiTableColumnFlags_WidthFixed, barWidth);
   ImGui::TableSetupColumn("macro-F1 % [95%]");
   ImGui::TableSetupColumn("vs forest (p)");
   ImGui::TableSetupColumn("CV s");

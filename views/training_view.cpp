@@ -56,7 +56,8 @@ void progressText(const ViewContext& ctx, float& fraction, char* overlay, size_t
 }  // namespace
 
 bool TrainingView::resultsDiffer(const AnalysisOptions& a, const AnalysisOptions& b) {
-  return a.forest.trees != b.forest.trees || a.forest.mtry != b.forest.mtry ||
+  return a.learner.kind != b.learner.kind || a.learner.tune != b.learner.tune ||
+         a.forest.trees != b.forest.trees || a.forest.mtry != b.forest.mtry ||
          a.forest.seed != b.forest.seed || a.folds != b.folds || a.individual != b.individual ||
          a.gestures != b.gestures || a.subset.name != b.subset.name || a.protocol != b.protocol ||
          a.testParticipants != b.testParticipants || a.decision.rule != b.decision.rule ||
@@ -83,7 +84,7 @@ void TrainingView::draw(const ViewContext& ctx) {
     return;
   }
   drawStudySummary(*study);
-  drawForestSettings();
+  drawLearnerSettings(ctx);
   drawEvaluationSettings(ctx);
   drawRetrainControls(ctx);
   drawProgress(ctx);
@@ -110,9 +111,31 @@ void TrainingView::drawStudySummary(const Study& study) {
   ImGui::Separator();
 }
 
-void TrainingView::drawForestSettings() {
-  boldHeading("Random forest");
+// The learner menu (docs/learners.md): choosing one retrains with it in the background.
+void TrainingView::drawLearnerSettings(const ViewContext& ctx) {
+  boldHeading("Learner");
   const float w = ImGui::GetContentRegionAvail().x * 0.48f;
+  ImGui::SetNextItemWidth(w);
+  if (ImGui::BeginCombo("learner", learnerTitle(draft_.learner.kind))) {
+    for (LearnerKind kind : allLearners())
+      if (ImGui::Selectable(learnerTitle(kind), kind == draft_.learner.kind) &&
+          kind != draft_.learner.kind) {
+        draft_.learner.kind = kind;
+        retrain(ctx);
+      }
+    ImGui::EndCombo();
+  }
+  explainLastItem(
+      "The recogniser behind every analysis: our Random Forest or XGBoost, an RBF SVM, "
+      "logistic regression or k-nearest neighbours, all on the same folds and losses. "
+      "Choosing one retrains.");
+  if (!draft_.learner.isForest()) {
+    ImGui::Checkbox("tune by inner CV", &draft_.learner.tune);
+    explainLastItem(
+        "Choose the learner's hyper-parameters by 3-fold cross-validation inside each "
+        "training fold (slower); off: the libraries' defaults.");
+  }
+  ImGui::BeginDisabled(!draft_.learner.isForest());
   ImGui::SetNextItemWidth(w);
   ImGui::InputInt("trees", &draft_.forest.trees, 50, 100);
   explainLastItem("Trees in each forest; more trees give steadier probabilities and take longer.");
@@ -121,6 +144,7 @@ void TrainingView::drawForestSettings() {
   ImGui::InputInt("mtry (0 = sqrt p)", &draft_.forest.mtry);
   explainLastItem(kMtryExplanation);
   draft_.forest.mtry = std::clamp(draft_.forest.mtry, 0, 1000);
+  ImGui::EndDisabled();
   int seed = int(draft_.forest.seed);
   ImGui::SetNextItemWidth(w);
   if (ImGui::InputInt("seed", &seed)) {

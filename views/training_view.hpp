@@ -1,6 +1,6 @@
 #pragma once
-// View 5, the training panel: forest and evaluation options, Retrain, progress and Cancel, and
-// the headline numbers of the current analysis.
+// View 5, the training panel: the learner menu, forest and evaluation options, Retrain, progress
+// and Cancel, and the headline numbers of the current analysis.
 #include <string>
 
 #include "views/context.hpp"
@@ -20,7 +20,7 @@ class TrainingView {
 
  private:
   void drawStudySummary(const Study& study);
-  void drawForestSettings();
+  void drawLearnerSettings(const ViewContext& ctx);
   void drawEvaluationSettings(const ViewContext& ctx);
   void drawProtocolChoice(const Study& study);
   void drawRetrainControls(const ViewContext& ctx);

@@ -35,7 +35,7 @@ struct CompareArgs {
   uint64_t seed = 1;
   int threads = 0;
   int bootstrap = 1000;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, noTune = false;
   std::string jsonOut;
 };
 
@@ -88,6 +88,7 @@ nlohmann::ordered_json comparisonJson(const Comparison& c, const Problem& p, con
   j["participants"] = c.participants;
   j["bootstrap"] = a.bootstrap;
   j["seed"] = a.seed;
+  j["tuned"] = !a.noTune;
   j["loss_keys"] = c.lossKeys;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const LearnerComparison& l : c.learners) {
@@ -143,7 +144,8 @@ void printComparison(const Comparison& c, const Problem& p, const CompareArgs& a
   }
   std::printf(
       "\nvs forest: mean over participants of the accuracy difference, paired sign-flip "
-      "test; hyper-parameters chosen by inner CV on each training fold:\n");
+      "test; hyper-parameters %s:\n",
+      a.noTune ? "the libraries' defaults" : "chosen by inner CV on each training fold");
   for (const LearnerComparison& l : c.learners)
     if (!l.cv.chosenParameters.empty())
       std::printf("  %-9s e.g. %s (fold 1)\n", learnerName(l.kind),
@@ -172,6 +174,7 @@ void run(const CompareArgs& a) {
   o.cv.forest.threads = a.threads;
   o.seed = a.seed;
   o.bootstrap = a.bootstrap;
+  o.cv.learner.tune = !a.noTune;
   o.losses = p.losses;
   for (const std::string& name : a.learners)
     o.learners.push_back(*parseLearner(name));
@@ -217,6 +220,8 @@ CommandRegistration reg{
        sub.add_option("--bootstrap", a->bootstrap, "Bootstrap resamples of the participants")
            ->transform(integerIn(1, kMaxBootstrap))
            ->capture_default_str();
+       sub.add_flag("--no-tune", a->noTune,
+                    "Every learner with its library's default hyper-parameters, untuned");
        sub.add_flag("--json", a->json, "Print one JSON object instead of the tables");
        sub.add_option("--json-out", a->jsonOut, "Also write the JSON object to this file");
        sub.add_flag("-q,--quiet", a->quiet, "No progress bar");

@@ -53,6 +53,11 @@ std::shared_ptr<const views::CompareSnapshot> ComparePanel::result() const {
   return result_;
 }
 
+void ComparePanel::show(std::shared_ptr<const views::CompareSnapshot> snapshot) {
+  std::lock_guard lock(mutex_);
+  result_ = std::move(snapshot);
+}
+
 std::string ComparePanel::message() const {
   std::lock_guard lock(mutex_);
   return message_;

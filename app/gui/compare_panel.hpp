@@ -42,6 +42,7 @@ class ComparePanel {
   double fraction();          // of the current or last run (UI thread)
   std::string stage() const;  // e.g. "2/5 xgboost"
   std::shared_ptr<const views::CompareSnapshot> result() const;
+  void show(std::shared_ptr<const views::CompareSnapshot> snapshot);  // a comparison made elsewhere
   std::string message() const;
   Settings& settings() { return settings_; }
 

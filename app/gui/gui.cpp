@@ -41,7 +41,8 @@ const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"},
                            {"features", "Features"},
                            {"training", "Training"},
                            {"live", "Live"},
-                           {"significance", "Uncertainty"}};
+                           {"significance", "Uncertainty"},
+                           {"compare", "Compare"}};
 constexpr int kAnalysisViews = 5;  // the first five: tabs of their own and the dashboard's panes
 constexpr int kFirstRowPanes = 3;  // the dashboard: three panes above, two below
 
@@ -292,6 +293,8 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     features_.draw(ctx);
   else if (name == "training")
     training_.draw(ctx);
+  else if (name == "compare")
+    compare_.draw(study_, ctx.analysis, ui_.options, ctx.scale);
   else if (name == "significance")
     significance_.draw(ctx);
   else if (name == "live") {
@@ -436,6 +439,14 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     if (ImGui::BeginTabItem("Uncertainty", nullptr, flags("significance"))) {
       ImGui::BeginChild("significance", ImVec2(0, 0), true);
       drawView(ctx, "significance");
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Compare", nullptr, flags("compare"))) {
+      currentTab_ = "compare";
+      ImGui::BeginChild("compare", ImVec2(0, 0), true);
+      noteViewWindow("compare");
+      drawView(ctx, "compare");
       ImGui::EndChild();
       ImGui::EndTabItem();
     }
@@ -602,6 +613,7 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
   app.setAnalysis(request.analysis);
   app.setAnalysisError(request.analysisError);
   app.setLive(request.live, request.early);
+  if (request.compare) app.comparePanel().show(request.compare);
   app.commands().push(views::SetAlphaCommand{request.alpha});
   if (request.study && !request.study->trials.empty()) {
     const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
@@ -673,7 +685,8 @@ double processCpuSeconds() {
 std::vector<std::string> checkedViewNames(const ScreenshotOptions& options) {
   std::vector<std::string> names = options.views;
   if (names.empty() && !options.figures) {
-    names = viewNames();
+    names = viewNames();  // the comparison is computed on demand only: --view compare
+    names.erase(std::find(names.begin(), names.end(), "compare"));
     names.push_back("dashboard");
   }
   for (const std::string& n : names)
@@ -681,7 +694,7 @@ std::vector<std::string> checkedViewNames(const ScreenshotOptions& options) {
         std::find(viewNames().begin(), viewNames().end(), n) == viewNames().end())
       throw InputError("--view", "unknown view '" + n +
                                      "'; expected fsr_map, confusion, losses, fusion, features, "
-                                     "training, live, significance or dashboard");
+                                     "training, live, significance, compare or dashboard");
   std::error_code ec;
   std::filesystem::create_directories(options.outDir, ec);
   if (!std::filesystem::is_directory(options.outDir))
@@ -763,6 +776,21 @@ LiveInputs liveForScreenshots(const Study& study, const ScreenshotOptions& optio
     std::cerr << "touchaffect: live demo failed: " << e.what() << "\n";
   }
   return live;
+}
+
+// The Compare view: the comparison the tab computes on demand, with its default learners (all,
+// the libraries' defaults) on the analysis' folds.
+std::shared_ptr<const views::CompareSnapshot> compareForScreenshots(
+    const std::shared_ptr<const Study>& study, const ScreenshotOptions& options,
+    const Analysis* analysis, const std::vector<std::string>& names) {
+  if (std::find(names.begin(), names.end(), "compare") == names.end()) return nullptr;
+  if (!options.quiet) std::cerr << "compare view: cross-validating every learner...\n";
+  ComparePanel panel;
+  panel.start(study, analysis ? analysis->trialFeatures : nullptr,
+              analysis ? analysis->options : options.analysis);
+  panel.wait();
+  if (!panel.result()) std::cerr << "touchaffect: no comparison: " << panel.message() << "\n";
+  return panel.result();
 }
 
 // The frames to render: the views, or with --figures the figures of their charts (those the
@@ -857,6 +885,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   std::vector<std::string> svgs;
   if (options.format == "svg") rr.svgs = &svgs;
   rr.liveLater = liveInputs.get_future().share();
+  rr.compare = compareForScreenshots(study, options, trained.analysis.get(), names);
   const int liveTrial = rr.trial;
   renderInputs.set_value(std::move(rr));
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/compare_panel.hpp"
 #include "app/gui/frame_pacer.hpp"
 #include "app/gui/live_demo.hpp"
 #include "app/gui/live_panel.hpp"
@@ -52,7 +53,8 @@ class App {
   void setPreviewTrees(int trees) { previewTrees_ = trees; }
 
   views::CommandQueue& commands() { return commands_; }
-  RecordPanel& recordPanel() { return record_; }  // the Record tab (tests, screenshots)
+  RecordPanel& recordPanel() { return record_; }     // the Record tab (tests, screenshots)
+  ComparePanel& comparePanel() { return compare_; }  // the Compare tab (tests, screenshots)
   Trainer* trainer() { return trainer_.get(); }
   const Trainer* trainer() const { return trainer_.get(); }
   const views::HeatmapRenderer* heatmap() const { return heatmap_.get(); }
@@ -143,6 +145,7 @@ class App {
   std::string figuresDir_ = "figures";  // relative to the working directory
   views::TrainingView training_;
   PlanPanel plan_;            // the Plan tab: app/gui/plan_panel.hpp
+  ComparePanel compare_;      // the Compare tab: app/gui/compare_panel.hpp
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
   RecordPanel record_;        // Record tab: app/gui/record_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)
@@ -218,6 +221,7 @@ struct RenderRequest {
   std::shared_ptr<const Analysis> analysis;             // may be null
   std::shared_ptr<const views::LiveSnapshot> live;      // the "live" view's session (may be null)
   std::shared_ptr<const EarlyRecognitionResult> early;  // its early-recognition chart (may be null)
+  std::shared_ptr<const views::CompareSnapshot> compare;  // the "compare" view's (may be null)
   // When valid, replaces live and early, which are still being computed: the views that do not
   // show them render first, then the "live" view waits for them.
   std::shared_future<LiveInputs> liveLater;
