@@ -47,11 +47,12 @@ LiveModel trainWith(LearnerKind kind, bool tune = false) {
   return trainLiveModel(smallStudy(), smallFeatures(), all, o);
 }
 
-// One untuned model of each learner, trained once per test program.
+// One untuned model of each learner, trained once per test program. Never destroyed: an XGBoost
+// booster freed during static destruction may outlive the library's own globals.
 const LiveModel& modelOf(LearnerKind kind) {
-  static std::map<LearnerKind, LiveModel> models;
-  auto it = models.find(kind);
-  if (it == models.end()) it = models.emplace(kind, trainWith(kind)).first;
+  static auto* models = new std::map<LearnerKind, LiveModel>();
+  auto it = models->find(kind);
+  if (it == models->end()) it = models->emplace(kind, trainWith(kind)).first;
   return it->second;
 }
 
