@@ -270,9 +270,11 @@ class SerialReceiver final : public FrameReceiver {
   int connections_ = 1;
 };
 
-// Writes frames to a descriptor: a serial port, or the master side of a pseudo-terminal. A port
-// nobody reads fills up; its frames are then dropped (as a board's USB buffer would) rather than
-// blocking the sender.
+// Writes frames to a descriptor: a serial port, or the master side of a pseudo-terminal. A slow
+// reader holds the sender back (the port's buffer fills, the write waits), so nothing is lost
+// while the reader is merely late (descheduled, committing a trial). A port nobody reads for
+// kNobodyReads (no recorder running) drops whole frames, as a board's USB buffer would, rather
+// than blocking the sender: the receiver counts them as missing.
 class DeviceSender final : public FrameSender {
  public:
   explicit DeviceSender(const StreamAddress& a) : address_(a) {
@@ -322,13 +324,20 @@ class DeviceSender final : public FrameSender {
       throw sysError("cannot link " + address_.device + " to " + name);
     fd_ = master_;
   }
-  // All of it, waiting up to 250 ms for a slow reader; a port that stays full longer (nobody
-  // reads) drops the rest: a frame cut short is counted by the receiver as truncated, never
-  // mistaken for another.
+  static constexpr std::chrono::milliseconds kNobodyReads{2000};
+
+  // All of it, waiting for a slow reader; once a write has waited kNobodyReads in vain, later
+  // frames are dropped whole until the port takes bytes again. A frame cut short by that wait is
+  // counted by the receiver as truncated, never mistaken for another.
   void write(const void* data, size_t size) {
+    if (abandoned_) {
+      pollfd w{fd_, POLLOUT, 0};
+      if (::poll(&w, 1, 0) <= 0 || !(w.revents & POLLOUT)) return;  // still nobody reads: drop
+      abandoned_ = false;
+    }
     const char* p = static_cast<const char*>(data);
     size_t done = 0;
-    const auto deadline = Clock::now() + std::chrono::milliseconds(250);
+    const auto deadline = Clock::now() + kNobodyReads;
     while (done < size) {
       const ssize_t n = ::write(fd_, p + done, size - done);
       if (n > 0) {
@@ -337,7 +346,10 @@ class DeviceSender final : public FrameSender {
       }
       if (n < 0 && errno == EINTR) continue;
       if (n < 0 && errno != EAGAIN && errno != EIO) throw sysError("write " + address_.device);
-      if (Clock::now() > deadline) return;  // nobody reads: drop
+      if (Clock::now() > deadline) {
+        abandoned_ = true;
+        return;
+      }
       pollfd w{fd_, POLLOUT, 0};
       ::poll(&w, 1, 5);
     }
@@ -346,6 +358,7 @@ class DeviceSender final : public FrameSender {
   StreamAddress address_;
   Port port_;
   int fd_ = -1, master_ = -1, slave_ = -1;
+  bool abandoned_ = false;  // a write waited kNobodyReads in vain
   std::vector<uint8_t> bytes_;
 };
 

@@ -177,6 +177,20 @@ int promptedTrials(const Protocol& protocol, const VirtualParticipant& vp, const
   return n;
 }
 
+// A loaded machine, at its worst: the recorder is not scheduled at all for kStallSeconds in the
+// middle of a touch (SIGSTOP .. SIGCONT), while the robot goes on sending. Nothing may be lost:
+// the serial port holds the sender back, the OSC socket's buffer holds the datagrams.
+constexpr double kStallSeconds = 0.4;
+
+void stallDuringFirstTouch(const Child& recorder, const Child& follower) {
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (count(ta::testing::slurp(follower.err), "performing") < 1 && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(recorder.pid, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::duration<double>(kStallSeconds));
+  ::kill(recorder.pid, SIGCONT);
+}
+
 }  // namespace
 
 TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
@@ -228,6 +242,7 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
       ASSERT_TRUE(waitForPath(p.output.substr(6), 10)) << "no pty link";
     }
     Child recorder = spawn(recorderArgs(p, protocolFile, study, false), dir, p.id + "-record");
+    if (k != killed) stallDuringFirstTouch(recorder, follower);
     if (k == killed) {
       // Kill the recorder for real once its first trial is committed, in the middle of the next.
       const auto deadline = Clock::now() + std::chrono::seconds(30);
@@ -314,6 +329,7 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
     }
     ASSERT_EQ(int64_t(rows.size()), it->samples()) << it->id;
     lost += int(last - first + 1) - int(rows.size());
+    EXPECT_FALSE(e.contains("gaps")) << it->id << " lost frames in transit: " << e["gaps"].dump();
     for (size_t row = 0; row < rows.size(); ++row) {
       const auto f = frames.find(rows[row]);
       ASSERT_NE(f, frames.end());

@@ -18,6 +18,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
+constexpr std::chrono::milliseconds kMaxBurst{20};
+
 // The part of a protocol a survey prompt carries: its gestures and scale.
 Protocol surveyProtocol(const json& j) {
   Protocol p;
@@ -98,9 +100,10 @@ FollowResult Follower::run(std::atomic<bool>& stop) {
     const auto due = start + period * robot_.framesSent();
     const auto now = Clock::now();
     if (now >= due) {
-      // A robot does not queue up the time it could not send (a port nobody read): it goes on
-      // from now rather than bursting the backlog.
-      if (now - due > std::chrono::milliseconds(250)) start = now - period * robot_.framesSent();
+      // A robot does not queue up the time it could not send (a port that held it back, a
+      // sender descheduled): it goes on from now, catching up at most kMaxBurst, so it never
+      // floods a datagram socket with a backlog the receiver's buffer cannot hold.
+      if (now - due > kMaxBurst) start = now - kMaxBurst - period * robot_.framesSent();
       robot_.next(frame);
       sender->send(frame);
       if (!o_.sentLog.empty()) encodeFrame(frame, log);

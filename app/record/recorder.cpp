@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "app/record/input_reader.hpp"
 #include "app/record/prompt_messages.hpp"
 #include "core/error.hpp"
 #include "io/prompt_channel.hpp"
@@ -131,7 +132,7 @@ class Session {
   Clock::time_point lastPublish_{};
   Protocol protocol_;
   std::unique_ptr<ProtocolRunner> runner_;
-  std::unique_ptr<io::FrameReceiver> input_;
+  std::unique_ptr<InputReader> input_;
   std::unique_ptr<io::PromptChannel> prompts_;
   PromptContext ctx_;
   int participant_ = -1;
@@ -141,7 +142,8 @@ class Session {
   bool resting_ = false, stopped_ = false, connected_ = true;
   uint64_t wrongWidth_ = 0, loggedProblems_ = 0;
   Segmenter segmenter_;
-  std::vector<Frame> buffer_;  // frames since the Perform prompt
+  std::vector<io::ReceivedFrame> frames_;  // taken from the input, not yet handled
+  std::vector<Frame> buffer_;              // frames since the Perform prompt
   double performStartSeconds_ = -1;
   std::vector<std::string> log_;
   int64_t armedAt_ = -1;    // buffer index from which a touch counts
@@ -208,7 +210,7 @@ void Session::restoreRunner() {
 void Session::openInput() {
   io::StreamAddress address = io::StreamAddress::parse(o_.input);
   if (address.accelValues < 0) address.accelValues = layoutAccel_;
-  input_ = io::FrameReceiver::open(address);
+  input_ = std::make_unique<InputReader>(io::FrameReceiver::open(address));
   if (!o_.prompts.empty())
     prompts_ = io::PromptChannel::announceTo(io::StreamAddress::parse(o_.prompts));
   say("frames from " + input_->describe() + (prompts_ ? ", prompts to " + o_.prompts : ""));
@@ -255,22 +257,24 @@ void Session::checkHealth(size_t received) {
   if (secondsSince(lastProblemCheck_) > 2) {
     lastProblemCheck_ = Clock::now();
     const StreamStats s = input_->stats();
-    if (s.problems() > loggedProblems_) {
+    if (s.problems() + input_->overflowed() > loggedProblems_) {
       logEvent({{"event", "stream_problems"},
                 {"malformed", s.malformed},
                 {"truncated", s.truncated},
                 {"out_of_order", s.outOfOrder},
                 {"missing", s.missing},
-                {"layout_changes", s.layoutChanges}});
-      loggedProblems_ = s.problems();
+                {"layout_changes", s.layoutChanges},
+                {"overflowed", input_->overflowed()}});
+      loggedProblems_ = s.problems() + input_->overflowed();
     }
   }
   status_.inputOk = connected_ && !stopped_ && wrongWidth_ == 0;
 }
 
 void Session::pump() {
-  std::vector<io::ReceivedFrame> frames;
-  input_->receive(frames, 10);
+  frames_.clear();
+  input_->take(frames_, 10);
+  const std::vector<io::ReceivedFrame>& frames = frames_;
   size_t good = 0;
   for (const io::ReceivedFrame& rf : frames) {
     if (rf.frame.type != FrameType::Samples || !frameFits(rf.frame)) continue;
