@@ -54,13 +54,15 @@ struct Child {
   fs::path err;
 };
 
-Child spawn(const std::vector<std::string>& args, const fs::path& dir, const std::string& name) {
+// `stdinFd` (when >= 0) becomes the child's stdin; otherwise /dev/null.
+Child spawn(const std::vector<std::string>& args, const fs::path& dir, const std::string& name,
+            int stdinFd = -1) {
   Child c;
   c.err = dir / (name + ".err");
   const fs::path out = dir / (name + ".out");
   c.pid = ::fork();
   if (c.pid == 0) {
-    const int in = ::open("/dev/null", O_RDONLY);
+    const int in = stdinFd >= 0 ? stdinFd : ::open("/dev/null", O_RDONLY);
     const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = ::open(c.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(in, 0);
@@ -353,5 +355,83 @@ TEST(RecordEndToEnd, ThreeVirtualParticipantsSerialOscKillAndResume) {
   const auto report = ta::testing::runTouchaffect(
       "report '" + study.string() + "' --trees 20 --folds 2 --quiet", dir);
   EXPECT_EQ(report.code, 0) << report.err;
+  fs::remove_all(dir);
+}
+
+// Trials started and ended by a key on the terminal (`record --boundaries key`), the key arriving
+// through a pipe as a foot switch's Enter would: pressed once the trial is prompted, again once
+// the recorder says the touch seems over. Each trial is the frames between the two presses.
+TEST(RecordEndToEnd, KeyOnStdinStartsAndEndsEachTrial) {
+  if (!ta::testing::touchaffectBuilt()) GTEST_SKIP() << "the touchaffect binary is not built";
+  const fs::path dir = fs::temp_directory_path() / ("ta-record-key-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path protocolFile = dir / "protocol.json", study = dir / "study.h5";
+  std::ofstream(protocolFile) << R"({
+    "name": "key", "instructions": "Perform each gesture.",
+    "emotions": [{"name": "relaxed", "code": "e9", "valence": 1, "arousal": -1}],
+    "gestures": ["STROKE", "PAT"], "survey": false,
+    "perform": {"rule": "list", "gestures": ["STROKE", "PAT"]},
+    "trial_seconds": 1, "rest_seconds": 0.05, "seed": 7})";
+  Participant p;
+  p.id = "P01";
+  p.prompts = "udp://127.0.0.1:" + std::to_string(freePort());
+  p.sentLog = dir / "P01.sent";
+  p.output = "pty://" + (dir / "tty").string();
+  p.input = "serial://" + (dir / "tty").string();
+  std::vector<std::string> follow = followerArgs(p);
+  follow[6] = "10";  // --speed: a touch lasts long enough to be bracketed by hand
+  follow[8] = "3";   // --lead: the key comes well before the touch
+  const Child follower = spawn(follow, dir, "follow");
+  ASSERT_TRUE(waitForPath(dir / "tty", 10));
+  int keys[2];
+  ASSERT_EQ(::pipe(keys), 0);
+  std::vector<std::string> args = recorderArgs(p, protocolFile, study, false);
+  args.erase(std::find(args.begin(), args.end(), "--auto"));
+  args.insert(args.end(), {"--boundaries", "key"});
+  const Child recorder = spawn(args, dir, "record", keys[0]);
+  ::close(keys[0]);
+  auto waitForLine = [&](const std::string& what, int n) {
+    const auto deadline = Clock::now() + std::chrono::seconds(20);
+    while (count(ta::testing::slurp(recorder.err), what) < n && Clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    return count(ta::testing::slurp(recorder.err), what) >= n;
+  };
+  for (int trial = 1; trial <= 2; ++trial) {
+    ASSERT_TRUE(waitForLine("prompt: perform", trial));
+    ASSERT_EQ(::write(keys[1], "\n", 1), 1);
+    ASSERT_TRUE(waitForLine("started by the key", trial));
+    ASSERT_TRUE(waitForLine("the touch seems over", trial));
+    ASSERT_EQ(::write(keys[1], "\n", 1), 1);
+    ASSERT_TRUE(waitForLine("committed", trial)) << ta::testing::slurp(recorder.err);
+  }
+  ASSERT_EQ(waitFor(recorder, 20), 0) << ta::testing::slurp(recorder.err);
+  ::close(keys[1]);
+  ASSERT_EQ(waitFor(follower, 10), 0) << ta::testing::slurp(follower.err);
+
+  io::RecordingInfo rec;
+  const Study s = io::loadStudy(study.string(), rec);
+  ASSERT_EQ(s.trials.size(), 2u);
+  const std::map<uint32_t, Frame> sent = sentFrames(p.sentLog);
+  int checked = 0;
+  for (const std::string& line : rec.events) {
+    const auto e = nlohmann::json::parse(line);
+    if (e.value("event", "") != "trial") continue;
+    const Trial& t = s.trials[size_t(checked++)];
+    ASSERT_EQ(t.id, e["trial"]);
+    const uint32_t first = e["first_sequence"];
+    ASSERT_EQ(t.samples(), int64_t(e["last_sequence"].get<uint32_t>() - first + 1));
+    float peak = 0;
+    for (int64_t r = 0; r < t.samples(); ++r) {
+      ASSERT_EQ(std::memcmp(sent.at(first + uint32_t(r)).pressure.data(), t.pressure.row(r).data(),
+                            56 * 4),
+                0);
+      peak = std::max(peak, t.pressure.row(r).maxCoeff());
+    }
+    // Rest at both ends: the presses bracket the whole touch.
+    EXPECT_LT(t.pressure.row(0).maxCoeff(), peak * 0.2f) << t.id;
+    EXPECT_LT(t.pressure.row(t.samples() - 1).maxCoeff(), peak * 0.2f) << t.id;
+  }
+  EXPECT_EQ(checked, 2);
   fs::remove_all(dir);
 }

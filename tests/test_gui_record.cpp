@@ -8,9 +8,12 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "app/gui/gui.hpp"
@@ -214,5 +217,124 @@ TEST(GuiRecord, ARealRecordingThroughTheGuiControls) {
   tab = platform->capture();
   EXPECT_TRUE(varied(tab));
   save(tab, "record.png");
+  fs::remove_all(dir);
+}
+
+// Trials started and ended by a key: the Record tab runs a real recording over a virtual serial
+// port with --boundaries key, and this test presses Space in the tab (through ImGui's key state,
+// as the keyboard or a foot switch does) before each touch and after it. Each trial is then the
+// frames between the two presses: the whole touch, rest on both sides, every row as sent.
+TEST(GuiRecord, SpaceStartsAndEndsEachTrial) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ta-gui-record-key-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "protocol.json") << R"({
+    "name": "key", "instructions": "Perform each gesture.",
+    "emotions": [{"name": "pleased", "code": "e6", "valence": 1, "arousal": 0}],
+    "gestures": ["STROKE", "PAT"], "survey": false,
+    "perform": {"rule": "list", "gestures": ["STROKE", "PAT"]},
+    "trial_seconds": 1, "rest_seconds": 0.05, "seed": 3})";
+  SimulatorOptions so;
+  so.participants = 3;
+  const Study sim = simulateStudy(so);
+  VirtualParticipant robot(sim, 5);
+  const fs::path tty = dir / "tty";
+  auto port = io::FrameSender::open(io::StreamAddress::parse("pty://" + tty.string()));
+
+  app::PlatformOptions po;
+  po.width = 1000, po.height = 700;
+  po.fixedDeltaTime = 1.0f / 60;
+  auto platform = app::createHeadlessPlatform(po);
+  views::applyStyle(1.0f);
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.KeyMap[ImGuiKey_Space] < 0) io.KeyMap[ImGuiKey_Space] = 32;  // as the GLFW backend maps it
+  const int space = io.KeyMap[ImGuiKey_Space];
+
+  app::RecordPanel panel;
+  app::RecordOptions o;
+  o.protocolPath = (dir / "protocol.json").string();
+  o.participant = "P01";
+  o.input = "serial://" + tty.string();
+  o.output = (dir / "study.h5").string();
+  o.boundaries = app::RecordOptions::Boundaries::Key;
+  o.quiet = true;
+  panel.start(o);
+
+  std::map<uint32_t, Frame> sent;
+  bool pressSpace = false;
+  int presses = 0, handledStep = -1, trialsTouched = 0;
+  enum { Idle, Started, Performing } phase = Idle;
+  const double framePeriod = 1.0 / (robot.sampleRate() * 20);  // 20 x real time
+  const auto start = Clock::now(), deadline = start + std::chrono::seconds(60);
+  Frame frame;
+  while (Clock::now() < deadline) {
+    platform->beginFrame(0);
+    io.KeysDown[space] = pressSpace;
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(1000, 700));
+    ImGui::Begin("tab", nullptr, ImGuiWindowFlags_NoDecoration);
+    panel.draw(1.0f);
+    ImGui::End();
+    platform->discardFrame();
+    if (pressSpace) ++presses;
+    pressSpace = false;
+
+    const auto s = panel.latest();
+    if (s && s->done) break;
+    if (s && !s->resting && s->prompt.kind != Prompt::Kind::Perform &&
+        s->prompt.step != handledStep) {
+      handledStep = s->prompt.step;
+      if (s->prompt.kind == Prompt::Kind::Instructions) panel.control().acknowledge();
+    }
+    if (s && !s->resting && s->prompt.kind == Prompt::Kind::Perform) {
+      if (phase == Idle && !s->keyTrialOpen && s->prompt.step != handledStep) {
+        handledStep = s->prompt.step;
+        pressSpace = true;  // start the trial, then the touch begins
+        phase = Started;
+      } else if (phase == Started && s->keyTrialOpen) {
+        robot.perform(robot.trialFor("P01", "e6", s->gestureName, 0), 0.3);
+        phase = Performing;
+        ++trialsTouched;
+      } else if (phase == Performing && !robot.performing()) {
+        pressSpace = true;  // the touch is over: end the trial
+        phase = Idle;
+      }
+    }
+    const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    while (double(robot.framesSent()) * framePeriod < t) {
+      robot.next(frame);
+      port->send(frame);
+      sent[frame.sequence] = frame;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  panel.stop();
+  const auto s = panel.latest();
+  ASSERT_TRUE(s && s->done) << "the protocol did not finish";
+  EXPECT_EQ(trialsTouched, 2);
+  EXPECT_EQ(presses, 4);
+
+  io::RecordingInfo rec;
+  const Study recorded = io::loadStudy(o.output, rec);
+  ASSERT_EQ(recorded.trials.size(), 2u);
+  for (const std::string& line : rec.events) {
+    const auto e = nlohmann::json::parse(line);
+    if (e.value("event", "") != "trial") continue;
+    const auto it = std::find_if(recorded.trials.begin(), recorded.trials.end(),
+                                 [&](const Trial& t) { return t.id == e["trial"]; });
+    ASSERT_NE(it, recorded.trials.end());
+    const uint32_t first = e["first_sequence"];
+    ASSERT_EQ(it->samples(), int64_t(e["last_sequence"].get<uint32_t>() - first + 1));
+    float peak = 0;
+    for (int64_t r = 0; r < it->samples(); ++r) {
+      const Frame& f = sent.at(first + uint32_t(r));
+      ASSERT_EQ(std::memcmp(f.pressure.data(), it->pressure.row(r).data(), 56 * 4), 0);
+      peak = std::max(peak, it->pressure.row(r).maxCoeff());
+    }
+    // Rest at both ends (the key came before the touch and after it), a touch between.
+    EXPECT_LT(it->pressure.row(0).maxCoeff(), peak * 0.2f) << it->id;
+    EXPECT_LT(it->pressure.row(it->samples() - 1).maxCoeff(), peak * 0.2f) << it->id;
+  }
   fs::remove_all(dir);
 }

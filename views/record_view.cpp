@@ -95,8 +95,13 @@ RecordActions ParticipantScreen::draw(const RecordSnapshot& s, float scale) {
     if (!s.gestureDescription.empty())
       y = centredText(dl, big, smallSize, p0, avail.x, y + 8 * scale, kCalmMuted,
                       s.gestureDescription);
-    countdown(dl, p0, avail.x, y + 40 * scale, scale, s.performSeconds - s.performElapsed,
-              s.performSeconds);
+    if (s.keyBoundaries)  // the researcher's key times the trial: no countdown
+      centredText(dl, big, smallSize, p0, avail.x, y + 40 * scale,
+                  s.keyTrialOpen ? kCalmAccent : kCalmMuted,
+                  s.keyTrialOpen ? "recording" : "whenever you are ready");
+    else
+      countdown(dl, p0, avail.x, y + 40 * scale, scale, s.performSeconds - s.performElapsed,
+                s.performSeconds);
   }
   ImGui::Dummy(avail);
   return act;
@@ -183,6 +188,10 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
     ImGui::PopStyleColor();
     ImGui::TextColored(toVec4(s.touching ? palette::accent : palette::muted), "%s",
                        s.touching ? "touch in progress" : "no touch");
+    if (s.keyBoundaries)
+      ImGui::TextColored(toVec4(s.keyTrialOpen ? palette::accent : palette::muted),
+                         s.keyTrialOpen ? "trial open: %s ends it" : "%s starts a trial",
+                         s.keyName.c_str());
     ImGui::PushFont(fonts().bold);
     ImGui::TextUnformatted("Log");
     ImGui::PopFont();

@@ -45,6 +45,11 @@ struct RecordSnapshot {
   int emotionOrdinal = 0, emotions = 0;
   bool inputOk = true;
   std::string input;
+  // Trials started and ended by a key (a foot switch) rather than the segmenter: whether one is
+  // open, and the key's name (set by the GUI).
+  bool keyBoundaries = false;
+  bool keyTrialOpen = false;
+  std::string keyName = "Space";
 };
 
 struct RecordActions {

@@ -2,6 +2,7 @@
 // (docs/recording.md); `touchaffect protocol`: check a protocol file and print it in full.
 #include <atomic>
 #include <iostream>
+#include <map>
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
@@ -19,6 +20,9 @@ namespace {
 constexpr double kMaxStallSeconds = 3600;
 
 void runRecord(RecordOptions o) {
+  if (o.boundaries == RecordOptions::Boundaries::Key && o.autoAdvance)
+    throw CLI::ValidationError("--boundaries key",
+                               "needs someone to press the key: not with --auto");
   // The terminal answers too, unless --auto or the frames themselves come on stdin.
   o.terminal =
       !o.autoAdvance && io::StreamAddress::parse(o.input).kind != io::StreamAddress::Kind::Stdio;
@@ -51,6 +55,12 @@ CommandRegistration recordReg{
        sub.add_flag("--auto", o->autoAdvance,
                     "Unattended: no keyboard; prompts advance by themselves, surveys are "
                     "answered on the prompt channel");
+       auto boundaries = std::make_shared<std::string>("segmenter");
+       sub.add_option("--boundaries", *boundaries,
+                      "What starts and ends a trial: segmenter (the touch's onset and offset) or "
+                      "key (Enter on the terminal, pressed twice; a foot switch)")
+           ->check(CLI::IsMember({"segmenter", "key"}))
+           ->capture_default_str();
        sub.add_option("--prompts", o->prompts,
                       "Announce each prompt as a JSON line to udp://HOST:PORT");
        sub.add_option("--stall", o->stallSeconds, "No frames this long: input stopped (s)")
@@ -68,7 +78,11 @@ CommandRegistration recordReg{
            ->transform(numberIn(LiveLimits::minThreshold, LiveLimits::maxAccelThreshold, "g"))
            ->capture_default_str();
        sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
-       sub.callback([o] { runRecord(*o); });
+       sub.callback([o, boundaries] {
+         o->boundaries = *boundaries == "key" ? RecordOptions::Boundaries::Key
+                                              : RecordOptions::Boundaries::Segmenter;
+         runRecord(*o);
+       });
      },
      62}};
 

@@ -7,6 +7,15 @@
 
 namespace ta::app {
 
+const std::vector<std::pair<const char*, int>>& RecordPanel::boundaryKeys() {
+  static const std::vector<std::pair<const char*, int>> keys = {{"Space", ImGuiKey_Space},
+                                                                {"Enter", ImGuiKey_Enter},
+                                                                {"Page Down", ImGuiKey_PageDown},
+                                                                {"Page Up", ImGuiKey_PageUp},
+                                                                {"Tab", ImGuiKey_Tab}};
+  return keys;
+}
+
 RecordPanel::~RecordPanel() {
   stop();
 }
@@ -17,12 +26,14 @@ void RecordPanel::start(const RecordOptions& options) {
   stop_.store(false);
   running_.store(true);
   injected_ = false;
-  worker_ = std::thread([this, options] {
+  const std::string keyName = boundaryKeys()[size_t(boundaryKey_)].first;
+  worker_ = std::thread([this, options, keyName] {
     try {
       const RecordResult r = runRecording(
           options, stop_,
-          [this](const RecordStatus& s) {
-            auto copy = std::make_shared<const views::RecordSnapshot>(s);
+          [this, keyName](const RecordStatus& s) {
+            auto copy = std::make_shared<views::RecordSnapshot>(s);
+            copy->keyName = keyName;
             std::lock_guard lock(mutex_);
             snapshot_ = std::move(copy);
           },
@@ -79,6 +90,17 @@ void RecordPanel::drawForm(float scale) {
   ImGui::InputText("prompt channel (udp://, optional)", prompts_, sizeof prompts_);
   ImGui::PopItemWidth();
   ImGui::Checkbox("resume this participant", &resume_);
+  ImGui::SetNextItemWidth(160 * scale);
+  ImGui::Combo("trials start and end by", &boundaries_, "the segmenter (a touch)\0a key\0");
+  if (boundaries_ == 1) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(120 * scale);
+    if (ImGui::BeginCombo("key", boundaryKeys()[size_t(boundaryKey_)].first)) {
+      for (int i = 0; i < int(boundaryKeys().size()); ++i)
+        if (ImGui::Selectable(boundaryKeys()[size_t(i)].first, i == boundaryKey_)) boundaryKey_ = i;
+      ImGui::EndCombo();
+    }
+  }
   if (ImGui::Button("Start recording")) {
     RecordOptions o;
     o.protocolPath = protocol_;
@@ -87,9 +109,21 @@ void RecordPanel::drawForm(float scale) {
     o.output = output_;
     o.prompts = prompts_;
     o.resume = resume_;
+    o.boundaries =
+        boundaries_ == 1 ? RecordOptions::Boundaries::Key : RecordOptions::Boundaries::Segmenter;
     o.quiet = true;
     start(o);
   }
+}
+
+// The boundary key, pressed while a trial is prompted (not while typing in a field; Space on the
+// instructions is the participant's "begin").
+void RecordPanel::pollBoundaryKey(const views::RecordSnapshot& s) {
+  if (injected_ || !s.keyBoundaries || s.resting || s.paused ||
+      s.prompt.kind != Prompt::Kind::Perform || ImGui::GetIO().WantTextInput)
+    return;
+  const int key = ImGui::GetKeyIndex(boundaryKeys()[size_t(boundaryKey_)].second);
+  if (key >= 0 && ImGui::IsKeyPressed(key, false)) control_.boundaryKey();
 }
 
 void RecordPanel::draw(float scale) {
@@ -104,6 +138,7 @@ void RecordPanel::draw(float scale) {
     if (!message.empty()) ImGui::TextWrapped("%s", message.c_str());
     return;
   }
+  pollBoundaryKey(*s);
   if (!injected_) {
     ImGui::Checkbox("participant screen only", &participantOnly_);
     ImGui::SameLine();

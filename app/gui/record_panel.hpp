@@ -9,6 +9,8 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "app/record/recorder.hpp"
 #include "views/record_view.hpp"
@@ -30,11 +32,17 @@ class RecordPanel {
   // Shows this snapshot instead of a recording's (screenshots of a captured moment).
   void show(std::shared_ptr<const views::RecordSnapshot> snapshot, bool participantOnly);
   RecordControl& control() { return control_; }
+  // The recording's latest snapshot (null before the first).
+  std::shared_ptr<const views::RecordSnapshot> latest() const;
+
+  // The keys that may start and end a trial (--boundaries key), by name: a foot switch or a
+  // presenter remote is set to send one of them.
+  static const std::vector<std::pair<const char*, int>>& boundaryKeys();
 
  private:
   void drawForm(float scale);
   void apply(const views::RecordActions& actions);
-  std::shared_ptr<const views::RecordSnapshot> latest() const;
+  void pollBoundaryKey(const views::RecordSnapshot& s);
 
   char protocol_[512] = "";
   char participant_[64] = "P01";
@@ -42,6 +50,8 @@ class RecordPanel {
   char output_[512] = "study.h5";
   char prompts_[128] = "";
   bool resume_ = false;
+  int boundaries_ = 0;   // 0 segmenter, 1 key
+  int boundaryKey_ = 0;  // index into boundaryKeys()
   bool participantOnly_ = false;
   std::string message_;
 

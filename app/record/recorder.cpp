@@ -36,15 +36,22 @@ std::string randomToken() {
   return o.str();
 }
 
-// A line typed on the terminal, if one is waiting (non-blocking).
-bool readTerminalLine(std::string& line) {
+// Whatever was typed on the terminal (non-blocking), appended to `pending`.
+void readTerminal(std::string& pending) {
   pollfd p{0, POLLIN, 0};
-  if (::poll(&p, 1, 0) <= 0 || !(p.revents & POLLIN)) return false;
+  if (::poll(&p, 1, 0) <= 0 || !(p.revents & POLLIN)) return;
   char buffer[4096];
   const ssize_t n = ::read(0, buffer, sizeof buffer);
-  if (n <= 0) return false;
-  line.assign(buffer, size_t(n));
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
+  if (n > 0) pending.append(buffer, size_t(n));
+}
+
+// The first whole line of `pending` (without its end), taken out of it.
+bool takeLine(std::string& pending, std::string& line) {
+  const size_t end = pending.find('\n');
+  if (end == std::string::npos) return false;
+  line = pending.substr(0, end);
+  pending.erase(0, end + 1);
+  while (!line.empty() && line.back() == '\r')
     line.pop_back();
   return true;
 }
@@ -73,6 +80,10 @@ void RecordControl::acknowledge() {
 void RecordControl::setPaused(bool paused) {
   std::lock_guard lock(mutex_);
   pending_.paused = paused ? 1 : 0;
+}
+void RecordControl::boundaryKey() {
+  std::lock_guard lock(mutex_);
+  ++pending_.keys;
 }
 void RecordControl::redoLast() {
   std::lock_guard lock(mutex_);
@@ -107,6 +118,9 @@ class Session {
   bool frameFits(const Frame& f);
   void onFrame(const Frame& f);
   void armOnQuiet(double t);
+  void onFrameKeyed(const Frame& f, const SegmenterEvent& ev, double t);
+  void onBoundaryKey();
+  bool keyBoundaries() const { return o_.boundaries == RecordOptions::Boundaries::Key; }
   void commitTrial(int64_t first, int64_t last);
   void takeAnswers();
   void answer(const std::vector<int>& ratings);
@@ -146,8 +160,10 @@ class Session {
   std::vector<Frame> buffer_;              // frames since the Perform prompt
   double performStartSeconds_ = -1;
   std::vector<std::string> log_;
-  int64_t armedAt_ = -1;    // buffer index from which a touch counts
-  double quietSince_ = -1;  // sender time the current quiet run began
+  int64_t armedAt_ = -1;         // buffer index from which a touch counts
+  bool keyOpen_ = false;         // --boundaries key: the key started a trial, buffer_ is its frames
+  std::string terminalPending_;  // typed, not yet a whole line
+  double quietSince_ = -1;       // sender time the current quiet run began
   RecordResult result_;
   struct {
     bool inputOk = true;
@@ -294,6 +310,7 @@ void Session::onFrame(const Frame& f) {
   buffer_.push_back(f);
   const SegmenterEvent ev = segmenter_.push(f.pressure.data(), int(f.pressure.size()),
                                             f.accel.data(), int(f.accel.size()), t);
+  if (keyBoundaries()) return onFrameKeyed(f, ev, t);
   armOnQuiet(t);
   if (ev.kind == SegmenterEvent::Offset) {
     if (armedAt_ >= 0 && ev.startFrame >= armedAt_) return commitTrial(ev.startFrame, ev.endFrame);
@@ -312,6 +329,33 @@ void Session::onFrame(const Frame& f) {
     quietSince_ = -1;
     announce(true);
   }
+}
+
+// --boundaries key: the frames between the two presses are the trial, whatever the segmenter
+// says; it only tells the researcher when the touch seems over. No key, no timeout.
+void Session::onFrameKeyed(const Frame& f, const SegmenterEvent& ev, double t) {
+  (void)f;
+  (void)t;
+  if (!keyOpen_) buffer_.clear();
+  if (keyOpen_ && ev.kind == SegmenterEvent::Offset)
+    say("the touch seems over: the key ends trial " + runner_->current().trialId);
+}
+
+void Session::onBoundaryKey() {
+  const Prompt& p = runner_->current();
+  if (p.kind != Prompt::Kind::Perform || resting_ || paused_)
+    return say("key: no trial to start or end now");
+  if (!keyOpen_) {
+    keyOpen_ = true;
+    buffer_.clear();
+    return say("trial " + p.trialId + " started by the key");
+  }
+  keyOpen_ = false;
+  if (buffer_.size() < 2) {
+    buffer_.clear();
+    return say("trial " + p.trialId + " ended by the key with fewer than 2 frames: not recorded");
+  }
+  commitTrial(0, int64_t(buffer_.size()) - 1);
 }
 
 // The prompt's touch must start after the sensor has been quiet for kArmSeconds in its window.
@@ -389,8 +433,12 @@ void Session::takeAnswers() {
       return enterPrompt();
     }
   }
-  if (o_.autoAdvance || !o_.terminal || !readTerminalLine(line)) return;
-  if (p.kind == Prompt::Kind::Instructions) {
+  if (o_.autoAdvance || !o_.terminal) return;
+  readTerminal(terminalPending_);
+  if (!takeLine(terminalPending_, line)) return;
+  if (p.kind == Prompt::Kind::Perform && keyBoundaries()) {
+    onBoundaryKey();
+  } else if (p.kind == Prompt::Kind::Instructions) {
     runner_->acknowledgeInstructions();
     enterPrompt();
   } else if (p.kind == Prompt::Kind::Survey) {
@@ -414,6 +462,7 @@ std::string Session::describePrompt() const {
 
 void Session::enterPrompt() {
   ctx_.attempt = 1;
+  keyOpen_ = false;
   buffer_.clear();
   segmenter_.reset();
   performStartSeconds_ = -1;
@@ -462,6 +511,7 @@ void Session::applyControl() {
     paused_ = bool(p.paused);
     logEvent({{"event", paused_ ? "paused" : "unpaused"}});
     if (paused_) {
+      keyOpen_ = false;
       buffer_.clear();
       segmenter_.reset();
       performStartSeconds_ = -1;
@@ -477,6 +527,8 @@ void Session::applyControl() {
   }
   for (const std::string& id : p.discards)
     discardTrial(id);
+  for (int i = 0; i < p.keys; ++i)
+    onBoundaryKey();
 }
 
 void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) {
@@ -506,6 +558,8 @@ void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) 
   s.restLeft = resting_ ? std::max(0.0, -secondsSince(restUntil_)) : 0;
   s.touching = segmenter_.touching();
   s.paused = paused_;
+  s.keyBoundaries = keyBoundaries();
+  s.keyTrialOpen = keyOpen_;
   s.done = runner_->done();
   s.pressure = lastPressure_;
   s.accel = lastAccel_;

@@ -27,6 +27,10 @@ struct RecordOptions {
   bool resume = false;
   bool autoAdvance = false;   // --auto: no keyboard; prompts advance by themselves
   bool terminal = false;      // the terminal answers too (Enter, typed ratings); not with --auto
+  // What starts and ends a trial: the live segmenter (a touch's onset and offset), or a key
+  // pressed twice (a foot switch; in the GUI the Record tab's key, on the terminal Enter).
+  enum class Boundaries { Segmenter, Key };
+  Boundaries boundaries = Boundaries::Segmenter;
   std::string prompts;        // udp://HOST:PORT, or empty
   double stallSeconds = 1.0;  // no frames this long: the input has stopped
   SegmenterOptions segmenter;
@@ -45,12 +49,14 @@ class RecordControl {
   void setPaused(bool paused);               // frames are not recorded while paused
   void redoLast();                           // discard the last trial and prompt it again
   void discard(const std::string& trialId);  // remove a trial; its prompt comes again next
+  void boundaryKey();                        // --boundaries key: starts, then ends a trial
   struct Pending {
     std::vector<std::vector<int>> answers;
     int acks = 0;
     int paused = -1;  // -1 unchanged
     bool redo = false;
     std::vector<std::string> discards;
+    int keys = 0;
   };
   Pending take();
 
