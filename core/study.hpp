@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,13 @@ struct Emotion {
   int arousal = 0;
 };
 
+// The frames a trim keeps out of the analysis (core/study_edit.hpp): the trial as recorded is
+// these head rows, then the trial's kept rows, then these tail rows. Nothing recorded is dropped.
+struct TrimmedFrames {
+  SignalMatrix headPressure, headAccel;  // accel: 0 x 3 without an accelerometer
+  SignalMatrix tailPressure, tailAccel;
+};
+
 struct Trial {
   std::string id;
   int participant = -1;   // index into Study::participants
@@ -50,6 +58,9 @@ struct Trial {
   SignalMatrix pressure;  // T x channelCount
   SignalMatrix accel;     // T x 3 (same rate as pressure), or 0 x 3 without an accelerometer
   std::map<std::string, std::string> conditions;  // e.g. {"substrate": "foam", "cover": "fur"}
+  // A trim: pressure/accel hold the kept range, these the rest (null: the trial as recorded).
+  std::shared_ptr<const TrimmedFrames> trimmed;
+  std::string note;  // free-text annotation
 
   int64_t samples() const { return pressure.rows(); }
   double duration() const { return sampleRate > 0 ? double(pressure.rows()) / sampleRate : 0.0; }

@@ -8,12 +8,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/study_edit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/h5_common.hpp"
 
@@ -226,11 +228,24 @@ void writeTrials(const Study& study, const Writer& w, hid_t file) {
   std::vector<std::string> ids(N);
   std::set<std::string> keys;
   hsize_t rows = 0;
+  // A trimmed trial is stored as recorded, its kept range beside it (docs/formats.md#trims).
+  std::vector<int64_t> trimStart(N), trimEnd(N);
+  std::vector<std::string> notes(N);
+  std::map<const Trial*, std::pair<SignalMatrix, SignalMatrix>> recorded;
+  bool anyTrim = false, anyNote = false;
   for (size_t i = 0; i < N; ++i) {
     const Trial& t = study.trials[i];
     offset[i] = int64_t(rows);
-    length[i] = t.samples();
-    rows += hsize_t(t.samples());
+    length[i] = recordedSamples(t);
+    rows += hsize_t(length[i]);
+    trimStart[i] = trimFirst(t);
+    trimEnd[i] = trimStart[i] + t.samples();
+    notes[i] = t.note;
+    anyNote = anyNote || !t.note.empty();
+    if (isTrimmed(t)) {
+      anyTrim = true;
+      recorded[&t] = {recordedPressure(t), recordedAccel(t)};
+    }
     participant[i] = t.participant;
     emotion[i] = t.emotion;
     gesture[i] = t.gesture;
@@ -239,11 +254,15 @@ void writeTrials(const Study& study, const Writer& w, hid_t file) {
     for (const auto& kv : t.conditions)
       keys.insert(kv.first);
   }
-  w.signal(g, "pressure", rows, C, study.trials,
-           [](const Trial& t) -> const SignalMatrix& { return t.pressure; });
+  w.signal(g, "pressure", rows, C, study.trials, [&](const Trial& t) -> const SignalMatrix& {
+    const auto it = recorded.find(&t);
+    return it == recorded.end() ? t.pressure : it->second.first;
+  });
   if (L.hasAccelerometer)
-    w.signal(g, "accel", rows, 3, study.trials,
-             [](const Trial& t) -> const SignalMatrix& { return t.accel; });
+    w.signal(g, "accel", rows, 3, study.trials, [&](const Trial& t) -> const SignalMatrix& {
+      const auto it = recorded.find(&t);
+      return it == recorded.end() ? t.accel : it->second.second;
+    });
   w.array(g, "offset", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, offset.data());
   w.array(g, "length", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, length.data());
   w.array(g, "participant", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, participant.data());
@@ -251,6 +270,11 @@ void writeTrials(const Study& study, const Writer& w, hid_t file) {
   w.array(g, "gesture", H5T_STD_I32LE, H5T_NATIVE_INT32, {N}, gesture.data());
   w.array(g, "sample_rate", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {N}, rate.data());
   w.strings(g, "id", ids);
+  if (anyTrim) {
+    w.array(g, "trim_start", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, trimStart.data());
+    w.array(g, "trim_end", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, trimEnd.data());
+  }
+  if (anyNote) w.strings(g, "note", notes);
   if (!keys.empty()) {
     const std::vector<std::string> names(keys.begin(), keys.end());
     const size_t K = names.size();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/study_edit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/h5_common.hpp"
 #include "io/h5_vlen.hpp"
@@ -406,6 +407,16 @@ void readTrialConditions(const Reader& r, Study& s, int64_t N) {
       if (present[i * size_t(K) + k]) s.trials[i].conditions[keys[k]] = values[i * size_t(K) + k];
 }
 
+// The kept range of each trial (docs/formats.md#trims): the rows read are the trial as recorded.
+void readTrims(const Reader& r, Study& s, int64_t N) {
+  const auto start = r.numbers<int64_t>("/trials/trim_start", H5T_NATIVE_INT64, H5T_INTEGER, {N});
+  const auto end = r.numbers<int64_t>("/trials/trim_end", H5T_NATIVE_INT64, H5T_INTEGER, {N});
+  for (size_t i = 0; i < size_t(N); ++i)
+    trimTrial(s.trials[i], start[i], end[i],
+              r.where("/trials/trim_start[" + std::to_string(i) + "]") + " (trial '" +
+                  s.trials[i].id + "')");
+}
+
 // Trials: index arrays first (all the same length), then the signals, checked before allocating.
 void readTrials(const Reader& r, Study& s) {
   const TrialIndex x = readTrialIndex(r);
@@ -451,6 +462,12 @@ void readTrials(const Reader& r, Study& s) {
       t.accel.resize(0, 3);
   }
   if (r.exists(r.file, "/trials/condition_names")) readTrialConditions(r, s, N);
+  if (r.exists(r.file, "/trials/trim_start")) readTrims(r, s, N);
+  if (r.exists(r.file, "/trials/note")) {
+    const auto notes = r.strings("/trials/note", {N});
+    for (size_t i = 0; i < size_t(N); ++i)
+      s.trials[i].note = notes[i];
+  }
 }
 
 // Survey (optional).

@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "core/live/stream_protocol.hpp"
+#include "core/study_edit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/study_h5.hpp"
 
@@ -93,10 +94,12 @@ class Applier {
       trial(h, values);
     else if (kind == "discard")
       discard(field<std::string>(h, "id"));
+    else if (kind == "edit")
+      edit(h);
     else if (kind == "event" && h.contains("event"))
       rec_.events.push_back(h["event"].dump());
     else
-      fail("a record kind participant, survey, trial, discard or event, got '" + kind + "'");
+      fail("a record kind participant, survey, trial, discard, edit or event, got '" + kind + "'");
   }
 
  private:
@@ -177,6 +180,23 @@ class Applier {
     s_.trials.erase(it);
   }
 
+  void edit(const json& h) {
+    TrialEdit e;
+    if (h.contains("trim")) {
+      const auto range = field<std::vector<int64_t>>(h, "trim");
+      if (range.size() != 2) fail("a trim [first, end]");
+      e.trim = true;
+      e.first = range[0];
+      e.end = range[1];
+    }
+    e.untrim = h.contains("untrim");
+    if (h.contains("note")) {
+      e.setNote = true;
+      e.note = field<std::string>(h, "note");
+    }
+    applyTrialEdit(s_, field<std::string>(h, "id"), e, where_);
+  }
+
   Study& s_;
   RecordingInfo& rec_;
   std::string where_;
@@ -194,6 +214,17 @@ std::runtime_error sysError(const std::string& what) {
 }
 
 }  // namespace
+
+void applyTrialEdit(Study& study, const std::string& trialId, const TrialEdit& edit,
+                    const std::string& where) {
+  const auto it = std::find_if(study.trials.begin(), study.trials.end(),
+                               [&](const Trial& t) { return t.id == trialId; });
+  if (it == study.trials.end())
+    throw InputError(where, "a trial of the study, got '" + trialId + "'");
+  if (edit.untrim) untrimTrial(*it);
+  if (edit.trim) trimTrial(*it, edit.first, edit.end, where + ": trial '" + trialId + "'");
+  if (edit.setNote) it->note = edit.note;
+}
 
 std::string journalPath(const std::string& studyPath) {
   return studyPath + ".journal";
@@ -338,6 +369,14 @@ void StudyJournal::addTrial(Trial t, const std::string& infoJson) {
 
 void StudyJournal::discardTrial(const std::string& trialId) {
   add({{"seq", seq_ + 1}, {"kind", "discard"}, {"id", trialId}}, {});
+}
+
+void StudyJournal::editTrial(const std::string& trialId, const TrialEdit& edit) {
+  json h = {{"seq", seq_ + 1}, {"kind", "edit"}, {"id", trialId}};
+  if (edit.untrim) h["untrim"] = true;
+  if (edit.trim) h["trim"] = {edit.first, edit.end};
+  if (edit.setNote) h["note"] = edit.note;
+  add(h, {});
 }
 
 void StudyJournal::addEvent(const std::string& eventJson) {

@@ -19,6 +19,19 @@ namespace ta::io {
 
 std::string journalPath(const std::string& studyPath);  // STUDY.h5.journal
 
+// An edit of a recorded trial: a trim, putting it back whole, a note; any of them.
+struct TrialEdit {
+  bool trim = false;  // keep frames [first, end) of the recording
+  int64_t first = 0, end = 0;
+  bool untrim = false;  // the whole recording again
+  bool setNote = false;
+  std::string note;
+};
+// Applies `edit` to the trial `trialId` of `study`; InputError(where, ...) when there is no such
+// trial or the range does not fit it.
+void applyTrialEdit(Study& study, const std::string& trialId, const TrialEdit& edit,
+                    const std::string& where);
+
 // Applies the journal's records numbered above recording.journalThrough (and sets it to the last
 // applied). Returns false when there is no journal or it belongs to another study (token).
 // Throws InputError naming the journal and record when a complete record does not fit the study.
@@ -61,6 +74,9 @@ class StudyJournal {
   // `infoJson` (an object) is logged with the trial as a "trial" event, in the same record.
   void addTrial(Trial trial, const std::string& infoJson = "");
   void discardTrial(const std::string& trialId);
+  // Trims a trial to frames [first, end) of its recording (core/study_edit), or puts it back
+  // whole when `first` < 0; and/or sets its note. Throws InputError for an unknown trial or range.
+  void editTrial(const std::string& trialId, const TrialEdit& edit);
   void addEvent(const std::string& eventJson);
 
   double lastAppendSeconds() const { return lastAppendSeconds_; }

@@ -22,6 +22,7 @@
 #include "app/record/recorder.hpp"
 #include "core/recording/virtual_participant.hpp"
 #include "core/simulator/simulator.hpp"
+#include "core/study_edit.hpp"
 #include "io/png.hpp"
 #include "io/protocol_file.hpp"
 #include "io/stream_transport.hpp"
@@ -262,7 +263,7 @@ TEST(GuiRecord, SpaceStartsAndEndsEachTrial) {
   panel.start(o);
 
   std::map<uint32_t, Frame> sent;
-  bool pressSpace = false;
+  bool pressSpace = false, edited = false, traceShown = false;
   int presses = 0, handledStep = -1, trialsTouched = 0;
   enum { Idle, Started, Performing } phase = Idle;
   const double framePeriod = 1.0 / (robot.sampleRate() * 20);  // 20 x real time
@@ -282,6 +283,27 @@ TEST(GuiRecord, SpaceStartsAndEndsEachTrial) {
 
     const auto s = panel.latest();
     if (s && s->done) break;
+    // The first trial, once committed, is trimmed and annotated through the tab's control path
+    // (its trial editor's Trim and Save note), while the recording goes on.
+    if (s && s->trials.size() == 1 && !edited) {
+      const auto& row = s->trials[0];
+      panel.control().select(row.id);
+      views::TrialEditAction trim;
+      trim.trial = row.id;
+      trim.trim = true;
+      trim.first = 2;
+      trim.end = row.recordedFrames - 3;
+      panel.control().editTrial(trim);
+      views::TrialEditAction note;
+      note.trial = row.id;
+      note.setNote = true;
+      note.note = "started a little early";
+      panel.control().editTrial(note);
+      edited = true;
+    }
+    if (s && s->trials.size() == 1 && s->trials[0].frames < s->trials[0].recordedFrames &&
+        s->selectedTrial == s->trials[0].id)
+      traceShown = s->selectedTrace.size() == size_t(s->trials[0].recordedFrames);
     if (s && !s->resting && s->prompt.kind != Prompt::Kind::Perform &&
         s->prompt.step != handledStep) {
       handledStep = s->prompt.step;
@@ -314,6 +336,7 @@ TEST(GuiRecord, SpaceStartsAndEndsEachTrial) {
   ASSERT_TRUE(s && s->done) << "the protocol did not finish";
   EXPECT_EQ(trialsTouched, 2);
   EXPECT_EQ(presses, 4);
+  EXPECT_TRUE(traceShown);
 
   io::RecordingInfo rec;
   const Study recorded = io::loadStudy(o.output, rec);
@@ -325,16 +348,25 @@ TEST(GuiRecord, SpaceStartsAndEndsEachTrial) {
                                  [&](const Trial& t) { return t.id == e["trial"]; });
     ASSERT_NE(it, recorded.trials.end());
     const uint32_t first = e["first_sequence"];
-    ASSERT_EQ(it->samples(), int64_t(e["last_sequence"].get<uint32_t>() - first + 1));
+    const SignalMatrix recordedRows = recordedPressure(*it);
+    const int64_t n = recordedRows.rows();
+    ASSERT_EQ(n, int64_t(e["last_sequence"].get<uint32_t>() - first + 1));
     float peak = 0;
-    for (int64_t r = 0; r < it->samples(); ++r) {
+    for (int64_t r = 0; r < n; ++r) {
       const Frame& f = sent.at(first + uint32_t(r));
-      ASSERT_EQ(std::memcmp(f.pressure.data(), it->pressure.row(r).data(), 56 * 4), 0);
-      peak = std::max(peak, it->pressure.row(r).maxCoeff());
+      ASSERT_EQ(std::memcmp(f.pressure.data(), recordedRows.row(r).data(), 56 * 4), 0);
+      peak = std::max(peak, recordedRows.row(r).maxCoeff());
     }
     // Rest at both ends (the key came before the touch and after it), a touch between.
-    EXPECT_LT(it->pressure.row(0).maxCoeff(), peak * 0.2f) << it->id;
-    EXPECT_LT(it->pressure.row(it->samples() - 1).maxCoeff(), peak * 0.2f) << it->id;
+    EXPECT_LT(recordedRows.row(0).maxCoeff(), peak * 0.2f) << it->id;
+    EXPECT_LT(recordedRows.row(n - 1).maxCoeff(), peak * 0.2f) << it->id;
+    if (it == recorded.trials.begin()) {  // trimmed and annotated: every recorded frame kept
+      EXPECT_EQ(trimFirst(*it), 2);
+      EXPECT_EQ(it->pressure, recordedRows.middleRows(2, n - 5));
+      EXPECT_EQ(it->note, "started a little early");
+    } else {
+      EXPECT_FALSE(isTrimmed(*it));
+    }
   }
   fs::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 
@@ -221,7 +222,9 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
   if (!haveSelection) ImGui::EndDisabled();
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
-  if (ImGui::BeginTable("trials", 4, flags, ImVec2(0, 0))) {
+  const float editorHeight = haveSelection ? 190 * scale : 0;
+  const float tableHeight = std::max(60 * scale, ImGui::GetContentRegionAvail().y - editorHeight);
+  if (ImGui::BeginTable("trials", 4, flags, ImVec2(0, tableHeight))) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("trial", ImGuiTableColumnFlags_WidthStretch, 2.2f);
     ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.2f);
@@ -232,19 +235,82 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
       const auto& t = s.trials[size_t(i)];
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      if (ImGui::Selectable(t.id.c_str(), selected_ == i, ImGuiSelectableFlags_SpanAllColumns))
+      if (ImGui::Selectable(t.id.c_str(), selected_ == i, ImGuiSelectableFlags_SpanAllColumns)) {
         selected_ = i;
+        act.select = t.id;
+      }
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.emotion.c_str());
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.gesture.c_str());
       ImGui::TableNextColumn();
-      ImGui::Text("%.1f", s.sampleRate > 0 ? double(t.frames) / s.sampleRate : 0.0);
+      ImGui::Text("%.1f%s%s", s.sampleRate > 0 ? double(t.frames) / s.sampleRate : 0.0,
+                  t.frames < t.recordedFrames ? " trimmed" : "", t.note.empty() ? "" : " *");
     }
     ImGui::EndTable();
   }
+  if (haveSelection) drawTrialEditor(s, scale, act);
   ImGui::EndChild();
   return act;
+}
+
+// The selected trial's trace (summed pressure per recorded frame) with the kept range, the range's
+// first and last frame, and the note.
+void ResearcherView::drawTrialEditor(const RecordSnapshot& s, float scale, RecordActions& act) {
+  const auto& t = s.trials[size_t(selected_)];
+  if (editing_ != t.id) {
+    editing_ = t.id;
+    first_ = t.first;
+    last_ = t.first + t.frames - 1;
+    std::snprintf(note_, sizeof note_, "%s", t.note.c_str());
+  }
+  const int64_t lastFrame = std::max<int64_t>(t.recordedFrames - 1, 1);
+  if (s.selectedTrial == t.id && !s.selectedTrace.empty()) {
+    const ImVec2 size(ImGui::GetContentRegionAvail().x, 70 * scale);
+    ImGui::PlotLines("##trace", s.selectedTrace.data(), int(s.selectedTrace.size()), 0, nullptr,
+                     0.0f, FLT_MAX, size);
+    // The kept range, shaded over the trace.
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    const float n = float(std::max<size_t>(s.selectedTrace.size() - 1, 1));
+    const float x0 = a.x + (b.x - a.x) * float(first_) / n;
+    const float x1 = a.x + (b.x - a.x) * float(last_) / n;
+    ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(x0, a.y), ImVec2(x1, b.y),
+                                              IM_COL32(31, 119, 180, 50));
+  }
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.35f);
+  const int64_t zero = 0;
+  ImGui::SliderScalar("first", ImGuiDataType_S64, &first_, &zero, &lastFrame);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
+  ImGui::SliderScalar("last", ImGuiDataType_S64, &last_, &zero, &lastFrame);
+  last_ = std::max(last_, first_ + 1);
+  if (ImGui::Button("Trim")) {
+    TrialEditAction e;
+    e.trial = t.id;
+    e.trim = true;
+    e.first = first_;
+    e.end = last_ + 1;
+    act.edit = e;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Whole trial")) {
+    TrialEditAction e;
+    e.trial = t.id;
+    e.untrim = true;
+    act.edit = e;
+    first_ = 0;
+    last_ = lastFrame;
+  }
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
+  ImGui::InputText("##note", note_, sizeof note_);
+  ImGui::SameLine();
+  if (ImGui::Button("Save note")) {
+    TrialEditAction e;
+    e.trial = t.id;
+    e.setNote = true;
+    e.note = note_;
+    act.edit = e;
+  }
 }
 
 }  // namespace ta::views

@@ -37,7 +37,10 @@ struct RecordSnapshot {
   double sampleRate = 50;
   struct TrialRow {
     std::string id, emotion, gesture;
-    int64_t frames = 0;
+    int64_t frames = 0;          // kept (the trimmed range)
+    int64_t recordedFrames = 0;  // as recorded
+    int64_t first = 0;           // first kept frame
+    std::string note;
   };
   std::vector<TrialRow> trials;     // this participant's, in the study
   std::vector<std::string> events;  // the recorder's latest lines (prompts, commits, problems)
@@ -50,6 +53,20 @@ struct RecordSnapshot {
   bool keyBoundaries = false;
   bool keyTrialOpen = false;
   std::string keyName = "Space";
+  // The trial selected in the researcher's list: its summed pressure per recorded frame (for
+  // trimming it).
+  std::string selectedTrial;
+  std::vector<float> selectedTrace;
+};
+
+// A trim or a note for a recorded trial (the recorder applies it through the study's journal).
+struct TrialEditAction {
+  std::string trial;
+  bool trim = false;  // keep recorded frames [first, end)
+  int64_t first = 0, end = 0;
+  bool untrim = false;
+  bool setNote = false;
+  std::string note;
 };
 
 struct RecordActions {
@@ -57,7 +74,9 @@ struct RecordActions {
   bool acknowledge = false;
   std::optional<bool> pause;
   bool redoLast = false;
-  std::string discard;  // a trial id
+  std::string discard;                // a trial id
+  std::optional<std::string> select;  // the trial now selected in the list
+  std::optional<TrialEditAction> edit;
 };
 
 class ParticipantScreen {
@@ -76,7 +95,11 @@ class ResearcherView {
   RecordActions draw(const RecordSnapshot& s, float scale);
 
  private:
-  int selected_ = -1;  // row of the trial list
+  void drawTrialEditor(const RecordSnapshot& s, float scale, RecordActions& act);
+  int selected_ = -1;    // row of the trial list
+  std::string editing_;  // the trial the editor's fields below belong to
+  int64_t first_ = 0, last_ = 0;
+  char note_[256] = "";
 };
 
 }  // namespace ta::views

@@ -71,7 +71,30 @@ void printFrameStatistics(const App& app) {
       std::cerr << "analysis: " << r.trees << " trees a forest in " << r.seconds << " s\n";
 }
 
+// A recording the window starts by itself (demos, bench/gui_record.sh).
+void addRecordOptions(CLI::App& sub, GuiCommandOptions& options) {
+  RecordOptions& r = options.record;
+  r.participant = "P01";
+  r.quiet = true;
+  auto* input = sub.add_option("--record-input", r.input,
+                               "Start recording in the Record tab from this frame input "
+                               "(serial://, osc.udp://, udp://, tcp://)");
+  sub.add_option("--record-output", r.output, "The study file it records to")->needs(input);
+  sub.add_option("--record-protocol", r.protocolPath, "Its protocol (default: the paper's)")
+      ->needs(input);
+  sub.add_option("--record-participant", r.participant, "Its participant id")
+      ->needs(input)
+      ->capture_default_str();
+  sub.add_option("--record-prompts", r.prompts, "Announce its prompts to udp://HOST:PORT")
+      ->needs(input);
+  sub.add_option("--record-after", options.recordAfter, "Start it after this many seconds")
+      ->needs(input)
+      ->transform(numberIn(0, 3600, "s"));
+}
+
 int runGui(const GuiCommandOptions& options) {
+  if (!options.record.input.empty() && options.record.output.empty())
+    throw CLI::ValidationError("--record-input", "needs --record-output FILE");
   if (!displayAvailable()) {
     std::cerr << "touchaffect: no display (DISPLAY and WAYLAND_DISPLAY are unset or unusable), "
                  "so the app cannot open a window.\n"
@@ -92,6 +115,10 @@ int runGui(const GuiCommandOptions& options) {
     app.loadStudyAsync([] { return openStudyOrDefault(""); }, "the simulated default study", true);
   else
     app.openStudy(options.studyPath);
+  if (!options.record.input.empty()) {
+    app.recordPanel().scheduleStart(options.record, options.recordAfter);
+    app.commands().push(views::SelectTabCommand{"record"});
+  }
   std::thread closer;
   std::mutex closeMutex;
   std::condition_variable closeCv;
@@ -135,9 +162,10 @@ CommandRegistration reg{
        addStudyArgument(sub, options->studyPath);
        addAnalysisOptions(sub, options->analysis);
        addDisplayOptions(sub, *options);
-       sub.add_flag("--verbose", options->verbose,
-                    "Print frame-time statistics (loading, training, idle and playing frames "
-                    "apart) and each analysis' time on exit, also after SIGINT or SIGTERM");
+       sub.add_flag(
+           "--verbose", options->verbose,
+           "Print frame-time statistics (loading, training, idle, playing and recording frames "
+           "apart) and each analysis' time on exit, also after SIGINT or SIGTERM");
        sub.add_flag("!--no-settings", options->keepSettings,
                     "Neither restore nor save the settings and view state "
                     "($XDG_CONFIG_HOME/touchaffect/gui.json)");
@@ -153,6 +181,7 @@ CommandRegistration reg{
        sub.add_option("--quit-after", options->quitAfter,
                       "Close the window after this many seconds")
            ->transform(numberIn(0, 1e7, "s"));
+       addRecordOptions(sub, *options);
        sub.callback([options, &sub] {
          options->given.trees = sub.count("--trees") > 0;
          options->given.mtry = sub.count("--mtry") > 0;

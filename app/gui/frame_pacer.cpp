@@ -33,6 +33,8 @@ const char* activityName(Activity activity) {
       return "training";
     case Activity::Playing:
       return "playing";
+    case Activity::Recording:
+      return "recording";
   }
   return "?";
 }
@@ -50,6 +52,7 @@ double FramePacer::beforeFrame(Activity activity) {
   }
   switch (activity) {
     case Activity::Playing:
+    case Activity::Recording:
       return std::max(0.0, 1.0 / options_.playingFps - minInterval);
     case Activity::Loading:
     case Activity::Training:
@@ -85,7 +88,8 @@ std::string FramePacer::summary() const {
     return std::string(buf);
   };
   std::string out = part("", stats());
-  for (Activity a : {Activity::Loading, Activity::Training, Activity::Idle, Activity::Playing})
+  for (Activity a : {Activity::Loading, Activity::Training, Activity::Idle, Activity::Playing,
+                     Activity::Recording})
     out += "; " + part(activityName(a), stats(a));
   return out;
 }

@@ -10,7 +10,9 @@
 
 namespace ta::app {
 
-enum class Activity { Idle, Loading, Training, Playing };
+// Recording: a study is being recorded (the Record tab's live FSR map, drawn as smoothly as
+// playback).
+enum class Activity { Idle, Loading, Training, Playing, Recording };
 
 struct PacingOptions {
   double maxFps = 60;        // the cap, whatever wakes the loop
@@ -40,7 +42,8 @@ class FramePacer {
   };
   Stats stats() const;                   // every frame
   Stats stats(Activity activity) const;  // the frames of one activity
-  // "frames N, mean .. ms, p95 .. ms; loading: ...; training: ...; idle: ...; playing: ..."
+  // "frames N, mean .. ms, p95 .. ms; loading: ...; training: ...; idle: ...; playing: ...;
+  // recording: ..."
   std::string summary() const;
   // The mean of the last `n` frames (the status bar's figure), 0 before any.
   double recentMeanMs(size_t n) const;
@@ -50,7 +53,7 @@ class FramePacer {
   Clock::time_point lastFrame_{};
   int eventFrames_ = 0;
   std::vector<double> all_;
-  std::vector<double> byActivity_[4];
+  std::vector<double> byActivity_[5];
 };
 
 const char* activityName(Activity activity);

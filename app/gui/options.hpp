@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/record/recorder.hpp"
 #include "core/evaluation/analysis.hpp"
 
 namespace ta::app {
@@ -18,7 +19,10 @@ struct GuiCommandOptions {
   int previewTrees = 50;     // gui: a quick first analysis with this many trees, then --trees
   bool keepSettings = true;  // gui: restore and save app/gui/settings.hpp
   bool restoreSize = true;   // gui: the restored window size unless --size is given
-  struct Given {             // options given on the command line (they win over settings)
+  // gui --record-input: a recording started in the Record tab after recordAfter seconds.
+  RecordOptions record;
+  double recordAfter = 0;
+  struct Given {  // options given on the command line (they win over settings)
     bool trees = false, mtry = false, folds = false, individual = false, size = false;
   } given;
 };

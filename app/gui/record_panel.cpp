@@ -49,6 +49,13 @@ void RecordPanel::start(const RecordOptions& options) {
   });
 }
 
+void RecordPanel::scheduleStart(const RecordOptions& options, double seconds) {
+  scheduled_ = options;
+  scheduledAt_ = std::chrono::steady_clock::now() +
+                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(seconds));
+}
+
 void RecordPanel::stop() {
   stop_.store(true);
   if (worker_.joinable()) worker_.join();
@@ -74,6 +81,8 @@ void RecordPanel::apply(const views::RecordActions& a) {
   if (a.pause) control_.setPaused(*a.pause);
   if (a.redoLast) control_.redoLast();
   if (!a.discard.empty()) control_.discard(a.discard);
+  if (a.select) control_.select(*a.select);
+  if (a.edit) control_.editTrial(*a.edit);
 }
 
 void RecordPanel::drawForm(float scale) {
@@ -127,6 +136,10 @@ void RecordPanel::pollBoundaryKey(const views::RecordSnapshot& s) {
 }
 
 void RecordPanel::draw(float scale) {
+  if (scheduled_ && std::chrono::steady_clock::now() >= scheduledAt_) {
+    start(*scheduled_);
+    scheduled_.reset();
+  }
   const auto s = latest();
   std::string message;
   {

@@ -5,8 +5,10 @@
 // (views::ParticipantScreen), or the participant's screen alone filling the window. UI thread
 // only; the worker publishes immutable snapshots.
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -28,6 +30,8 @@ class RecordPanel {
   // Starts recording (the form's Start button); throws nothing: errors show in the tab.
   void start(const RecordOptions& options);
   void stop();
+  // Starts recording `seconds` from now (at the first frame drawn after that).
+  void scheduleStart(const RecordOptions& options, double seconds);
   bool running() const { return running_.load(); }
   // Shows this snapshot instead of a recording's (screenshots of a captured moment).
   void show(std::shared_ptr<const views::RecordSnapshot> snapshot, bool participantOnly);
@@ -61,6 +65,8 @@ class RecordPanel {
   mutable std::mutex mutex_;
   std::shared_ptr<const views::RecordSnapshot> snapshot_;
   bool injected_ = false;
+  std::optional<RecordOptions> scheduled_;
+  std::chrono::steady_clock::time_point scheduledAt_{};
   views::ParticipantScreen participantScreen_;
   views::ResearcherView researcher_;
 };

@@ -14,6 +14,7 @@
 #include "app/record/input_reader.hpp"
 #include "app/record/prompt_messages.hpp"
 #include "core/error.hpp"
+#include "core/study_edit.hpp"
 #include "io/prompt_channel.hpp"
 #include "io/protocol_file.hpp"
 #include "io/stream_transport.hpp"
@@ -85,6 +86,18 @@ void RecordControl::boundaryKey() {
   std::lock_guard lock(mutex_);
   ++pending_.keys;
 }
+void RecordControl::editTrial(const views::TrialEditAction& edit) {
+  std::lock_guard lock(mutex_);
+  pending_.edits.push_back(edit);
+}
+void RecordControl::select(const std::string& trialId) {
+  std::lock_guard lock(mutex_);
+  selected_ = trialId;
+}
+std::string RecordControl::selected() const {
+  std::lock_guard lock(mutex_);
+  return selected_;
+}
 void RecordControl::redoLast() {
   std::lock_guard lock(mutex_);
   pending_.redo = true;
@@ -129,6 +142,8 @@ class Session {
   void logEvent(json event);
   void applyControl();
   void discardTrial(const std::string& id);
+  void editTrial(const views::TrialEditAction& e);
+  void addSelectedTrace(RecordStatus& s) const;
   void publish(const std::function<void(const RecordStatus&)>& onStatus);
   void say(const std::string& text) {
     if (!o_.quiet) std::cerr << "record: " << o_.participant << ": " << text << "\n";
@@ -495,6 +510,45 @@ void Session::discardTrial(const std::string& id) {
   enterPrompt();
 }
 
+// A trim or a note from the Record tab: one journal record, logged; a range that does not fit is
+// reported, nothing changes.
+void Session::editTrial(const views::TrialEditAction& e) {
+  const auto& trials = journal_.study.trials;
+  const auto it = std::find_if(trials.begin(), trials.end(), [&](const Trial& t) {
+    return t.id == e.trial && t.participant == participant_;
+  });
+  if (it == trials.end()) return say("no trial " + e.trial + " of " + o_.participant + " to edit");
+  io::TrialEdit edit;
+  edit.trim = e.trim;
+  edit.first = e.first;
+  edit.end = e.end;
+  edit.untrim = e.untrim;
+  edit.setNote = e.setNote;
+  edit.note = e.note;
+  try {
+    journal_.editTrial(e.trial, edit);
+  } catch (const InputError& error) {
+    return say(error.what());
+  }
+  json event = {{"event", "edited"}, {"trial", e.trial}};
+  if (e.trim) event["trim"] = {e.first, e.end};
+  if (e.untrim) event["untrim"] = true;
+  if (e.setNote) event["note"] = e.note;
+  logEvent(event);
+}
+
+void Session::addSelectedTrace(RecordStatus& s) const {
+  if (!control_) return;
+  s.selectedTrial = control_->selected();
+  for (const Trial& t : journal_.study.trials)
+    if (t.id == s.selectedTrial && t.participant == participant_) {
+      const SignalMatrix p = recordedPressure(t);
+      s.selectedTrace.resize(size_t(p.rows()));
+      for (Eigen::Index r = 0; r < p.rows(); ++r)
+        s.selectedTrace[size_t(r)] = p.row(r).sum();
+    }
+}
+
 void Session::applyControl() {
   if (!control_) return;
   RecordControl::Pending p = control_->take();
@@ -529,6 +583,8 @@ void Session::applyControl() {
     discardTrial(id);
   for (int i = 0; i < p.keys; ++i)
     onBoundaryKey();
+  for (const views::TrialEditAction& e : p.edits)
+    editTrial(e);
 }
 
 void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) {
@@ -567,9 +623,11 @@ void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) 
   s.sampleRate = protocol_.sensors.sampleRate;
   for (const Trial& t : journal_.study.trials)
     if (t.participant == participant_)
-      s.trials.push_back(
-          {t.id, t.emotion >= 0 ? journal_.study.emotions[size_t(t.emotion)].name : "",
-           t.gesture >= 0 ? journal_.study.gestures[size_t(t.gesture)] : "free", t.samples()});
+      s.trials.push_back({t.id,
+                          t.emotion >= 0 ? journal_.study.emotions[size_t(t.emotion)].name : "",
+                          t.gesture >= 0 ? journal_.study.gestures[size_t(t.gesture)] : "free",
+                          t.samples(), recordedSamples(t), trimFirst(t), t.note});
+  addSelectedTrace(s);
   s.events = log_;
   s.trialsRecorded = result_.trialsRecorded;
   s.emotionOrdinal = p.emotionOrdinal;

@@ -25,8 +25,8 @@ struct RecordOptions {
   std::string input;   // frame input address (io/stream_transport)
   std::string output;  // the study file
   bool resume = false;
-  bool autoAdvance = false;   // --auto: no keyboard; prompts advance by themselves
-  bool terminal = false;      // the terminal answers too (Enter, typed ratings); not with --auto
+  bool autoAdvance = false;  // --auto: no keyboard; prompts advance by themselves
+  bool terminal = false;     // the terminal answers too (Enter, typed ratings); not with --auto
   // What starts and ends a trial: the live segmenter (a touch's onset and offset), or a key
   // pressed twice (a foot switch; in the GUI the Record tab's key, on the terminal Enter).
   enum class Boundaries { Segmenter, Key };
@@ -50,6 +50,11 @@ class RecordControl {
   void redoLast();                           // discard the last trial and prompt it again
   void discard(const std::string& trialId);  // remove a trial; its prompt comes again next
   void boundaryKey();                        // --boundaries key: starts, then ends a trial
+  // A trim or a note for a trial of this participant, committed through the study's journal.
+  void editTrial(const views::TrialEditAction& edit);
+  // The trial the researcher selected: its trace comes with each snapshot.
+  void select(const std::string& trialId);
+  std::string selected() const;
   struct Pending {
     std::vector<std::vector<int>> answers;
     int acks = 0;
@@ -57,12 +62,14 @@ class RecordControl {
     bool redo = false;
     std::vector<std::string> discards;
     int keys = 0;
+    std::vector<views::TrialEditAction> edits;
   };
   Pending take();
 
  private:
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   Pending pending_;
+  std::string selected_;
 };
 
 struct RecordResult {
