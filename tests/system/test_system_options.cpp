@@ -121,6 +121,8 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   number("record", recordReq, "--offset", 0.01, 60);
   number("record", recordReq, "--pressure-threshold", 1e-6, 1e9);
   number("record", recordReq, "--accel-threshold", 1e-6, 1000);
+  integer("trim", {o, "T"}, "--first", 0, int64_t(1) << 40);
+  integer("trim", {o, "T"}, "--last", 0, int64_t(1) << 40);
   const std::vector<std::string> simReq = {"-o", o, "--quiet"};
   number("simulate", simReq, "--speed", 0, 10000);
   integer("simulate", simReq, "--count", 0, 1000000000);
@@ -149,6 +151,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   }
   integer("gui", none, "--preview-trees", 0, 100000);
   number("gui", none, "--quit-after", 0, 1e7);
+  number("gui", {"--record-input", "stdio"}, "--record-after", 0, 3600);
   integer("screenshot", {"--out", o}, "--live-trees", 0, 100000);
   integer("screenshot", {"--out", o}, "--early-folds", 0, 1000);
   const std::vector<std::string> compareReq = {"--out", o, "--compare", o};
@@ -230,7 +233,7 @@ TEST(SystemOptions, EveryNumericOptionRefusesValuesOutOfItsRange) {
       ++cases;
     }
   }
-  EXPECT_EQ(commands.size(), 18u);
+  EXPECT_EQ(commands.size(), 19u);
   RecordProperty("cases", cases);
   std::printf("[ options ] %d out-of-range values of %zu options of %zu commands refused\n", cases,
               table.size(), commands.size());
