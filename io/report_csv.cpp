@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/report_explain.hpp"
 #include "io/report_significance.hpp"
 
 namespace ta::io {
@@ -158,6 +159,8 @@ std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis&
         matrixCsv(a.priors->emotionGivenGesture, a.gestureLabels, emotionCodes, "gesture"));
   }
   for (auto& table : significanceCsvTables(a.significance))
+    tables.push_back(std::move(table));
+  for (auto& table : explanationCsvTables(a))
     tables.push_back(std::move(table));
   return tables;
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/live/stream_player.hpp"
+#include "core/evaluation/explain.hpp"
 #include "core/learners/learner.hpp"
 #include "core/simulator/simulator.hpp"
 #include "core/study.hpp"
@@ -37,6 +38,8 @@ CLI::Option* addThreadsOption(CLI::App& sub, int& threads);
 CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner);
 // The choice a valid --learner names (hyper-parameters tuned inside each training fold).
 LearnerChoice learnerChoice(const std::string& learner);
+// --no-lopo, --no-importance, --importance-trees: the explanation parts of the analysis.
+void addExplainOptions(CLI::App& sub, ExplainOptions& explain);
 
 // The virtual robot's pace: --speed and --count (`stream`, `simulate --stream`).
 void addStreamPlayOptions(CLI::App& sub, StreamPlayOptions& play);

@@ -13,10 +13,13 @@
 #include <numeric>
 
 #include "app/cli/study_source.hpp"
+#include "app/gui/figure_export.hpp"
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
 #include "io/png.hpp"
+#include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
+#include "views/figures.hpp"
 #include "views/style.hpp"
 
 namespace ta::app {
@@ -31,10 +34,23 @@ struct ViewInfo {
   const char* name;
   const char* title;
 };
-const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"},    {"confusion", "Confusion grid"},
-                           {"losses", "Loss charts"},      {"fusion", "Gesture fusion"},
-                           {"training", "Training"},       {"live", "Live"},
+const ViewInfo kViews[] = {{"fsr_map", "Live FSR map"},
+                           {"confusion", "Confusion grid"},
+                           {"losses", "Loss charts"},
+                           {"fusion", "Gesture fusion"},
+                           {"features", "Features"},
+                           {"training", "Training"},
+                           {"live", "Live"},
                            {"significance", "Uncertainty"}};
+constexpr int kAnalysisViews = 5;  // the first five: tabs of their own and the dashboard's panes
+constexpr int kFirstRowPanes = 3;  // the dashboard: three panes above, two below
+
+// Pane i of the analysis views laid out in two rows inside `avail`.
+ImVec2 paneSize(int i, ImVec2 avail) {
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const int inRow = i < kFirstRowPanes ? kFirstRowPanes : kAnalysisViews - kFirstRowPanes;
+  return ImVec2((avail.x - spacing * float(inRow - 1)) / float(inRow), (avail.y - spacing) / 2);
+}
 
 const char* titleOf(const std::string& name) {
   for (const ViewInfo& v : kViews)
@@ -192,6 +208,10 @@ void App::applyCommands() {
             selectTab_ = c.tab;
           } else if constexpr (std::is_same_v<T, views::SelectLossCommand>) {
             ui_.lossKey = c.key;
+          } else if constexpr (std::is_same_v<T, views::SetParticipantCommand>) {
+            ui_.participant = c.participant;
+          } else if constexpr (std::is_same_v<T, views::SaveFiguresCommand>) {
+            saveFigures();
           }
         },
         command);
@@ -268,6 +288,8 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     losses_.draw(ctx);
   else if (name == "fusion")
     fusion_.draw(ctx);
+  else if (name == "features")
+    features_.draw(ctx);
   else if (name == "training")
     training_.draw(ctx);
   else if (name == "significance")
@@ -302,8 +324,28 @@ std::string App::statusLine(const views::ViewContext& ctx) const {
   return ctx.study ? "no results yet" : "no study";
 }
 
+void App::saveFigures() {
+  const std::shared_ptr<const Analysis> a =
+      trainer_ && trainer_->latest() ? trainer_->latest() : injected_;
+  if (!a) return;
+  try {
+    int written = 0;
+    for (const std::string& frame : figureFrames({}, a.get())) {
+      const std::string name = figureOfFrame(frame);
+      writeFigureFiles(
+          figuresDir_,
+          {name, views::figureSvg(name, *a, ui_.figureScale, views::screenFontMetrics()),
+           views::figureCsv(name, *a)});
+      ++written;
+    }
+    notice_ = std::to_string(written) + " figures (SVG + CSV) in " + figuresDir_;
+  } catch (const std::exception& e) {
+    notice_ = std::string("Saving the figures failed: ") + e.what();
+  }
+}
+
 // One line: what is on screen and what runs (clipped where the window is narrow), then the
-// Open and Keys buttons and the frame time at the right.
+// Save figures, Open and Keys buttons and the frame time at the right.
 void App::drawStatusBar(const views::ViewContext& ctx) {
   char frameText[64];
   // The time a frame takes to draw (not ImGui's frame rate: an idle window sleeps between
@@ -316,10 +358,12 @@ void App::drawStatusBar(const views::ViewContext& ctx) {
   auto buttonWidth = [&](const char* label) {
     return ImGui::CalcTextSize(label).x + 2 * style.FramePadding.x + style.ItemSpacing.x;
   };
+  const char* kFigures = "Save figures";
   const char* kOpen = "Open study (Ctrl+O)";
   const char* kKeys = "Keys (F1)";
-  const float right =
-      buttonWidth(kOpen) + buttonWidth(kKeys) + ImGui::CalcTextSize(frameText).x + 8 * ctx.scale;
+  const bool figures = ctx.analysis && !ctx.screenshot;
+  const float right = (figures ? buttonWidth(kFigures) : 0) + buttonWidth(kOpen) +
+                      buttonWidth(kKeys) + ImGui::CalcTextSize(frameText).x + 8 * ctx.scale;
   const ImVec2 p = ImGui::GetCursorScreenPos();
   const float leftWidth = std::max(0.0f, ImGui::GetContentRegionAvail().x - right);
   std::string left = statusLine(ctx);
@@ -332,6 +376,13 @@ void App::drawStatusBar(const views::ViewContext& ctx) {
   if (ImGui::IsItemHovered() && ImGui::CalcTextSize(left.c_str()).x > leftWidth)
     ImGui::SetTooltip("%s", left.c_str());
   ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - right);
+  if (figures) {
+    if (ImGui::SmallButton(kFigures)) commands_.push(views::SaveFiguresCommand{});
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Every chart as a figure at column width: SVG and CSV into %s/",
+                        figuresDir_.c_str());
+    ImGui::SameLine();
+  }
   if (ImGui::SmallButton(kOpen)) openDialog_ = true;
   ImGui::SameLine();
   if (ImGui::SmallButton(kKeys)) helpOpen_ = !helpOpen_;
@@ -359,7 +410,7 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     auto flags = [&](const char* name) {
       return selectTab_ == name ? ImGuiTabItemFlags_SetSelected : ImGuiTabItemFlags_None;
     };
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < kAnalysisViews; ++i) {
       if (ImGui::BeginTabItem(kViews[i].title, nullptr, flags(kViews[i].name))) {
         currentTab_ = kViews[i].name;
         ImGui::BeginChild(kViews[i].name, ImVec2(0, 0), true);
@@ -372,11 +423,10 @@ void App::drawInteractive(const views::ViewContext& ctx) {
     if (ImGui::BeginTabItem("All views", nullptr, flags("all"))) {
       currentTab_ = "all";
       const ImVec2 avail = ImGui::GetContentRegionAvail();
-      const float spacing = ImGui::GetStyle().ItemSpacing.x;
-      const float w = (avail.x - spacing) / 2, hh = (avail.y - spacing) / 2;
-      for (int i = 0; i < 4; ++i) {
-        if (i % 2) ImGui::SameLine();
-        ImGui::BeginChild(kViews[i].name, ImVec2(w, hh), true);
+      for (int i = 0; i < kAnalysisViews; ++i) {
+        const ImVec2 size = paneSize(i, avail);
+        if (i != 0 && i != kFirstRowPanes) ImGui::SameLine();
+        ImGui::BeginChild(kViews[i].name, size, true);
         noteViewWindow(kViews[i].name);
         drawView(ctx, kViews[i].name);
         ImGui::EndChild();
@@ -432,12 +482,10 @@ void App::drawDashboard(const views::ViewContext& ctx) {
   ImGui::EndChild();
   ImGui::SameLine();
   ImGui::BeginGroup();
-  const float spacing = ImGui::GetStyle().ItemSpacing.x;
-  const ImVec2 rest = ImGui::GetContentRegionAvail();
-  const float w = (rest.x - spacing) / 2, h = (avail.y - spacing) / 2;
-  for (int i = 0; i < 4; ++i) {
-    if (i % 2) ImGui::SameLine();
-    ImGui::BeginChild(kViews[i].name, ImVec2(w, h), true, ImGuiWindowFlags_MenuBar);
+  const ImVec2 rest(ImGui::GetContentRegionAvail().x, avail.y);
+  for (int i = 0; i < kAnalysisViews; ++i) {
+    if (i != 0 && i != kFirstRowPanes) ImGui::SameLine();
+    ImGui::BeginChild(kViews[i].name, paneSize(i, rest), true, ImGuiWindowFlags_MenuBar);
     if (ImGui::BeginMenuBar()) {
       ImGui::PushFont(views::fonts().bold);
       ImGui::TextUnformatted(kViews[i].title);
@@ -453,6 +501,10 @@ void App::drawDashboard(const views::ViewContext& ctx) {
 
 void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
+  if (isFigureFrame(name)) {
+    drawFigureFrame(ctx, figureOfFrame(name));
+    return;
+  }
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(display);
   // (PushFont around Begin would unbalance the draw lists' texture stacks: heading inside.)
@@ -479,6 +531,20 @@ Activity App::activity() const {
 void App::requestStop() {
   stopRequested_ = true;
   platform_.wake();
+}
+
+void App::drawFigureFrame(const views::ViewContext& ctx, const std::string& figure) {
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::Begin("figure", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
+  ImGui::PopStyleVar();
+  if (ctx.analysis && views::figureUnavailable(figure, *ctx.analysis).empty()) {
+    // The foreground list: no window clips it, so the figure's edges are drawn as the SVG's are.
+    views::DrawListCanvas canvas(ImGui::GetForegroundDrawList());
+    views::drawFigure(canvas, ImVec2(0, 0), figure, *ctx.analysis, ctx.scale);
+  }
+  ImGui::End();
 }
 
 void App::runLoop() {
@@ -558,6 +624,7 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
     std::stable_partition(order.begin(), order.end(),
                           [&](size_t i) { return request.views[i] != "live"; });
   double renderSeconds = 0, waitSeconds = 0;
+  int frameWidth = request.width, frameHeight = request.height;  // figures have sizes of their own
   for (size_t i : order) {
     const std::string& name = request.views[i];
     if (name == "live" && liveAwaited) {
@@ -568,6 +635,10 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
       liveAwaited = false;
     }
     const auto t = Clock::now();
+    const ImVec2 size = isFigureFrame(name) ? views::figureSize(figureOfFrame(name), request.scale)
+                                            : ImVec2(float(request.width), float(request.height));
+    const int w = int(std::lround(size.x)), h = int(std::lround(size.y));
+    if (w != frameWidth || h != frameHeight) platform.resize(frameWidth = w, frameHeight = h);
     // Two frames, only the second one rasterised: the first one's window focus and sizes differ
     // (ARCHITECTURE.md). A third changed no pixel of any view (goldens, default study).
     for (int f = 0; f < 2; ++f) {
@@ -579,6 +650,11 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
         platform.endFrame();
     }
     images[i] = platform.capture();
+    if (request.svgs && isFigureFrame(name) && request.analysis) {
+      request.svgs->resize(count);
+      (*request.svgs)[i] = views::figureSvg(figureOfFrame(name), *request.analysis, request.scale,
+                                            views::screenFontMetrics());
+    }
     renderSeconds += secondsSince(t);
     if (request.messages) (*request.messages)[i] = views::messagesShown();
   }
@@ -596,7 +672,7 @@ double processCpuSeconds() {
 // The views asked for (every view and the dashboard when none), each checked; the output folder.
 std::vector<std::string> checkedViewNames(const ScreenshotOptions& options) {
   std::vector<std::string> names = options.views;
-  if (names.empty()) {
+  if (names.empty() && !options.figures) {
     names = viewNames();
     names.push_back("dashboard");
   }
@@ -604,8 +680,8 @@ std::vector<std::string> checkedViewNames(const ScreenshotOptions& options) {
     if (n != "dashboard" &&
         std::find(viewNames().begin(), viewNames().end(), n) == viewNames().end())
       throw InputError("--view", "unknown view '" + n +
-                                     "'; expected fsr_map, confusion, losses, fusion, training, "
-                                     "live, significance or dashboard");
+                                     "'; expected fsr_map, confusion, losses, fusion, features, "
+                                     "training, live, significance or dashboard");
   std::error_code ec;
   std::filesystem::create_directories(options.outDir, ec);
   if (!std::filesystem::is_directory(options.outDir))
@@ -689,16 +765,46 @@ LiveInputs liveForScreenshots(const Study& study, const ScreenshotOptions& optio
   return live;
 }
 
+// The frames to render: the views, or with --figures the figures of their charts (those the
+// analysis has; the others are named on stderr).
+std::vector<std::string> framesToRender(const ScreenshotOptions& options,
+                                        const std::vector<std::string>& names,
+                                        const Analysis* analysis) {
+  if (!options.figures) return names;
+  std::vector<std::string> skipped;
+  std::vector<std::string> frames = figureFrames(names, analysis, &skipped);
+  if (!options.quiet)
+    for (const std::string& why : skipped)
+      std::cerr << "touchaffect: no figure " << why << "\n";
+  return frames;
+}
+
+// Every frame as PNG (with --format svg, a figure as SVG instead); a figure's CSV beside it.
 // zlib's compression is most of a PNG's time and each image is independent: on every core.
 std::vector<std::string> writeScreenshots(const ScreenshotOptions& options,
-                                          const std::vector<std::string>& names,
-                                          const std::vector<io::Image>& images) {
-  std::vector<std::string> files;
-  for (const std::string& name : names)
-    files.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
+                                          const std::vector<std::string>& frames,
+                                          const std::vector<io::Image>& images,
+                                          const std::vector<std::string>& svgs,
+                                          const Analysis* analysis) {
+  std::vector<std::string> files, pngs;
+  std::vector<const io::Image*> pngImages;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const std::string& frame = frames[i];
+    const std::string name = figureOfFrame(frame);
+    if (isFigureFrame(frame) && analysis) {
+      const FigureFiles figure{name, i < svgs.size() ? svgs[i] : "",
+                               views::figureCsv(name, *analysis)};
+      for (const std::string& path : writeFigureFiles(options.outDir, figure))
+        files.push_back(path);
+      if (options.format == "svg") continue;
+    }
+    pngs.push_back((std::filesystem::path(options.outDir) / (name + ".png")).string());
+    pngImages.push_back(&images[i]);
+    files.push_back(pngs.back());
+  }
   ThreadPool(options.analysis.forest.threads)
-      .parallelFor(int64_t(images.size()),
-                   [&](int64_t i, int) { io::writePng(files[size_t(i)], images[size_t(i)]); });
+      .parallelFor(int64_t(pngs.size()),
+                   [&](int64_t i, int) { io::writePng(pngs[size_t(i)], *pngImages[size_t(i)]); });
   return files;
 }
 
@@ -746,7 +852,10 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   const double c2 = processCpuSeconds();
   rethrowRendererFailure();
 
-  RenderRequest rr = screenshotRequest(options, study, trained, names);
+  const std::vector<std::string> frames = framesToRender(options, names, trained.analysis.get());
+  RenderRequest rr = screenshotRequest(options, study, trained, frames);
+  std::vector<std::string> svgs;
+  if (options.format == "svg") rr.svgs = &svgs;
   rr.liveLater = liveInputs.get_future().share();
   const int liveTrial = rr.trial;
   renderInputs.set_value(std::move(rr));
@@ -760,7 +869,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   const std::vector<io::Image> images = rendering.get();
   report.renderSeconds = renderStats.renderSeconds;
   report.rendererStartSeconds = platformSeconds;
-  report.files = writeScreenshots(options, names, images);
+  report.files = writeScreenshots(options, frames, images, svgs, trained.analysis.get());
   report.totalSeconds = secondsSince(t0);
   if (!options.quiet) {
     const double c3 = processCpuSeconds();
