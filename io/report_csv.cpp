@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/report_conditions.hpp"
 #include "io/report_explain.hpp"
 #include "io/report_significance.hpp"
 
@@ -161,6 +162,8 @@ std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis&
   for (auto& table : significanceCsvTables(a.significance))
     tables.push_back(std::move(table));
   for (auto& table : explanationCsvTables(a))
+    tables.push_back(std::move(table));
+  for (auto& table : conditionsCsvTables(a))
     tables.push_back(std::move(table));
   return tables;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/isa.hpp"
+#include "io/report_conditions.hpp"
 #include "io/report_explain.hpp"
 #include "io/report_significance.hpp"
 
@@ -252,6 +253,7 @@ json analysisJson(const Analysis& a) {
   json explanation = explanationJson(a);  // kept alive while its items are moved out
   for (auto& [key, value] : explanation.items())
     j[key] = std::move(value);
+  if (!a.byCondition.empty()) j["by_condition"] = conditionsJson(a);
   return j;
 }
 

@@ -137,8 +137,12 @@ int FsrMapView::neighbour(int trial, int direction) const {
   return stepWithin(filtered_, trial, direction);
 }
 
+// The browser's table shows this many condition columns; its filters offer every one.
+constexpr size_t kMaxConditionColumns = 3;
+
 // The trials' condition columns (substrate, cover, ...) and their values, for the browser's
-// columns and filters; at most three columns, the keys in alphabetical order.
+// filters (every column, whatever a manifest or a recording added) and its table (the first
+// kMaxConditionColumns), the keys in the order they first appear.
 void FsrMapView::collectConditions(const Study& study) {
   conditionKeys_.clear();
   conditionValues_.clear();
@@ -147,7 +151,6 @@ void FsrMapView::collectConditions(const Study& study) {
       if (key == "challenge_split") continue;  // the CV mode's split, not a condition
       auto it = std::find(conditionKeys_.begin(), conditionKeys_.end(), key);
       if (it == conditionKeys_.end()) {
-        if (conditionKeys_.size() == 3) continue;
         conditionKeys_.push_back(key);
         conditionValues_.emplace_back();
         it = conditionKeys_.end() - 1;
@@ -244,8 +247,9 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
 
   // Only the columns the study has: no emotion column in a gesture-only study (HAART), one
   // column per condition.
-  const int columns = 2 + (haveEmotions ? 1 : 0) + int(conditionKeys_.size()) +
-                      (haveAffect ? 1 : 0) + (haveGesture ? 1 : 0);
+  const size_t conditionColumns = std::min(conditionKeys_.size(), kMaxConditionColumns);
+  const int columns = 2 + (haveEmotions ? 1 : 0) + int(conditionColumns) + (haveAffect ? 1 : 0) +
+                      (haveGesture ? 1 : 0);
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
   // The small font: five columns of names fit the browser's width at 1280x800.
@@ -257,8 +261,8 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
     ImGui::TableSetupColumn("who", ImGuiTableColumnFlags_WidthStretch, 0.6f);
     if (haveEmotions) ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
     ImGui::TableSetupColumn("gesture", ImGuiTableColumnFlags_WidthStretch, 1.0f);
-    for (const std::string& key : conditionKeys_)
-      ImGui::TableSetupColumn(key.c_str(), ImGuiTableColumnFlags_WidthStretch, 0.8f);
+    for (size_t c = 0; c < conditionColumns; ++c)
+      ImGui::TableSetupColumn(conditionKeys_[c].c_str(), ImGuiTableColumnFlags_WidthStretch, 0.8f);
     if (haveAffect) ImGui::TableSetupColumn("RF emotion", ImGuiTableColumnFlags_WidthStretch, 1.0f);
     if (haveGesture)
       ImGui::TableSetupColumn("RF gesture", ImGuiTableColumnFlags_WidthStretch, 1.0f);
@@ -285,7 +289,7 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
         }
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(labelOf(study.gestures, tr.gesture));
-        for (size_t c = 0; c < conditionKeys_.size(); ++c) {
+        for (size_t c = 0; c < conditionColumns; ++c) {
           ImGui::TableNextColumn();
           ImGui::TextUnformatted(conditionOf(tr, c).c_str());
         }

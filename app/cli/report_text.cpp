@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "app/cli/report_conditions_text.hpp"
 #include "app/cli/report_explain_text.hpp"
 #include "app/cli/report_significance.hpp"
 #include "app/cli/text_format.hpp"
@@ -321,6 +322,7 @@ std::string renderAnalysis(const Analysis& a, const ReportTextOptions& options) 
   out += fusionSection(a, options.barWidth);
   out += renderSignificance(a);
   out += renderExplanation(a);
+  out += renderConditions(a);
   const AnalysisTimings& t = a.timings;
   out +=
       fmt("\nTimings: features %.2f s, affect pooled %.1f s, individual %.1f s, gesture %.1f s, "

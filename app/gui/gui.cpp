@@ -524,6 +524,7 @@ void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
 Activity App::activity() const {
   if (loading_.valid()) return Activity::Loading;
   if (ui_.playback.playing || live_.streaming()) return Activity::Playing;
+  if (record_.running()) return Activity::Recording;  // the Record tab's live map
   if ((trainer_ && trainer_->busy()) || live_.busy()) return Activity::Training;
   return Activity::Idle;
 }

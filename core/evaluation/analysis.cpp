@@ -425,6 +425,10 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   }
 
   explainStages(a, study, x, plan, stages, progress);
+  a.byCondition =
+      breakDownByCondition(study, a.sampleTrial, a.affectPooled ? &*a.affectPooled : nullptr,
+                           a.affectIndividual ? &*a.affectIndividual : nullptr,
+                           a.gesturePooled ? &*a.gesturePooled : nullptr);
 
   t = Clock::now();
   if (progress) progress->beginStage(evaluationStage, stages.count, "evaluation", 0);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/evaluation/by_condition.hpp"
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/decision.hpp"
 #include "core/evaluation/explain.hpp"
@@ -111,6 +112,9 @@ struct Analysis {
 
   // Per-class metrics, per-participant accuracy, confused pairs, feature importance.
   Explanation explanation;
+
+  // Accuracy per value of each condition column of the trials (empty: no conditions).
+  std::vector<ConditionBreakdown> byCondition;
 
   AnalysisTimings timings;
 };
