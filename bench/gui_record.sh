@@ -5,13 +5,13 @@
 # protocol: 56 FSRs + accelerometer, surveys answered, gestures performed at SPEED x real time) for
 # the rest of the run; `--verbose` prints the frame times per activity on exit.
 # Target: p95 frame time while recording <= 16 ms.
-# Usage: bench/gui_record.sh [BUILD_DIR]   (IDLE=10 RECORD=30 SPEED=4 SIZE=1280x800)
+# Usage: bench/gui_record.sh [BUILD_DIR]   (IDLE=25 RECORD=25 SPEED=4 SIZE=1280x800)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 bin="$build/touchaffect"
-idle=${IDLE:-10}
-record=${RECORD:-30}
+idle=${IDLE:-25}
+record=${RECORD:-25}
 speed=${SPEED:-4}
 size=${SIZE:-1280x800}
 [[ -x "$bin" ]] || { echo "build $bin first (scripts/build.sh)" >&2; exit 1; }

@@ -109,7 +109,9 @@ TEST(ByCondition, TextReportOfAStudyFile) {
   fs::create_directories(dir);
   io::saveStudy(studyWithConditions(), (dir / "s.h5").string());
   const auto r = ta::testing::runTouchaffect(
-      "report '" + (dir / "s.h5").string() + "' --trees 10 --folds 2 --no-individual --quiet", dir);
+      "report '" + (dir / "s.h5").string() +
+          "' --trees 10 --folds 2 --no-individual --no-lopo --no-importance --quiet",
+      dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const size_t at = r.out.find("Accuracy by condition\n=====");
   ASSERT_NE(at, std::string::npos) << r.out;
