@@ -35,15 +35,11 @@ struct CompareArgs {
   uint64_t seed = 1;
   int threads = 0;
   int bootstrap = 1000;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, noTune = false;
   std::string jsonOut;
 };
 
-struct Problem {
-  FeatureMatrix x;
-  std::vector<int> labels, participants;
-  std::vector<std::string> classes;
-  std::vector<Loss> losses;
+struct Problem : CompareProblem {
   std::string source;
 };
 
@@ -59,33 +55,11 @@ Problem loadProblem(const CompareArgs& a) {
   const Study study = openStudyOrDefault(a.study);
   Problem p;
   p.source = a.study.empty() ? study.name : a.study;
-  const bool emotion = a.label == "emotion";
-  if (emotion && study.emotions.empty())
-    throw InputError(p.source, "the study has no emotion labels; try --label gesture");
-  if (!emotion && study.gestures.empty()) throw InputError(p.source, "no gesture labels");
   FeatureOptions fo;
   fo.set = featureSetOf(a.features);
   fo.threads = a.threads;
-  const FeatureMatrix all = extractFeatures(study, fo);
-  std::vector<int> rows;
-  for (size_t i = 0; i < study.trials.size(); ++i) {
-    const int l = emotion ? study.trials[i].emotion : study.trials[i].gesture;
-    if (l < 0) continue;
-    rows.push_back(int(i));
-    p.labels.push_back(l);
-    p.participants.push_back(study.trials[i].participant);
-  }
-  if (rows.empty()) throw InputError(p.source, "no trials with a " + a.label + " label");
-  p.x.resize(Eigen::Index(rows.size()), all.cols());
-  for (size_t i = 0; i < rows.size(); ++i)
-    p.x.row(Eigen::Index(i)) = all.row(rows[i]);
-  if (emotion) {
-    for (const Emotion& e : study.emotions)
-      p.classes.push_back(e.name);
-    if (study.emotionsOnAffectGrid) p.losses = gridLosses(study.emotions);
-  } else {
-    p.classes = study.gestures;
-  }
+  static_cast<CompareProblem&>(p) =
+      compareProblem(study, extractFeatures(study, fo), a.label == "emotion", p.source);
   return p;
 }
 
@@ -114,6 +88,7 @@ nlohmann::ordered_json comparisonJson(const Comparison& c, const Problem& p, con
   j["participants"] = c.participants;
   j["bootstrap"] = a.bootstrap;
   j["seed"] = a.seed;
+  j["tuned"] = !a.noTune;
   j["loss_keys"] = c.lossKeys;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const LearnerComparison& l : c.learners) {
@@ -169,7 +144,8 @@ void printComparison(const Comparison& c, const Problem& p, const CompareArgs& a
   }
   std::printf(
       "\nvs forest: mean over participants of the accuracy difference, paired sign-flip "
-      "test; hyper-parameters chosen by inner CV on each training fold:\n");
+      "test; hyper-parameters %s:\n",
+      a.noTune ? "the libraries' defaults" : "chosen by inner CV on each training fold");
   for (const LearnerComparison& l : c.learners)
     if (!l.cv.chosenParameters.empty())
       std::printf("  %-9s e.g. %s (fold 1)\n", learnerName(l.kind),
@@ -198,6 +174,7 @@ void run(const CompareArgs& a) {
   o.cv.forest.threads = a.threads;
   o.seed = a.seed;
   o.bootstrap = a.bootstrap;
+  o.cv.learner.tune = !a.noTune;
   o.losses = p.losses;
   for (const std::string& name : a.learners)
     o.learners.push_back(*parseLearner(name));
@@ -243,6 +220,8 @@ CommandRegistration reg{
        sub.add_option("--bootstrap", a->bootstrap, "Bootstrap resamples of the participants")
            ->transform(integerIn(1, kMaxBootstrap))
            ->capture_default_str();
+       sub.add_flag("--no-tune", a->noTune,
+                    "Every learner with its library's default hyper-parameters, untuned");
        sub.add_flag("--json", a->json, "Print one JSON object instead of the tables");
        sub.add_option("--json-out", a->jsonOut, "Also write the JSON object to this file");
        sub.add_flag("-q,--quiet", a->quiet, "No progress bar");

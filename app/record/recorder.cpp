@@ -11,8 +11,10 @@
 #include <random>
 #include <sstream>
 
+#include "app/record/input_reader.hpp"
 #include "app/record/prompt_messages.hpp"
 #include "core/error.hpp"
+#include "core/study_edit.hpp"
 #include "io/prompt_channel.hpp"
 #include "io/protocol_file.hpp"
 #include "io/stream_transport.hpp"
@@ -35,15 +37,22 @@ std::string randomToken() {
   return o.str();
 }
 
-// A line typed on the terminal, if one is waiting (non-blocking).
-bool readTerminalLine(std::string& line) {
+// Whatever was typed on the terminal (non-blocking), appended to `pending`.
+void readTerminal(std::string& pending) {
   pollfd p{0, POLLIN, 0};
-  if (::poll(&p, 1, 0) <= 0 || !(p.revents & POLLIN)) return false;
+  if (::poll(&p, 1, 0) <= 0 || !(p.revents & POLLIN)) return;
   char buffer[4096];
   const ssize_t n = ::read(0, buffer, sizeof buffer);
-  if (n <= 0) return false;
-  line.assign(buffer, size_t(n));
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
+  if (n > 0) pending.append(buffer, size_t(n));
+}
+
+// The first whole line of `pending` (without its end), taken out of it.
+bool takeLine(std::string& pending, std::string& line) {
+  const size_t end = pending.find('\n');
+  if (end == std::string::npos) return false;
+  line = pending.substr(0, end);
+  pending.erase(0, end + 1);
+  while (!line.empty() && line.back() == '\r')
     line.pop_back();
   return true;
 }
@@ -72,6 +81,22 @@ void RecordControl::acknowledge() {
 void RecordControl::setPaused(bool paused) {
   std::lock_guard lock(mutex_);
   pending_.paused = paused ? 1 : 0;
+}
+void RecordControl::boundaryKey() {
+  std::lock_guard lock(mutex_);
+  ++pending_.keys;
+}
+void RecordControl::editTrial(const views::TrialEditAction& edit) {
+  std::lock_guard lock(mutex_);
+  pending_.edits.push_back(edit);
+}
+void RecordControl::select(const std::string& trialId) {
+  std::lock_guard lock(mutex_);
+  selected_ = trialId;
+}
+std::string RecordControl::selected() const {
+  std::lock_guard lock(mutex_);
+  return selected_;
 }
 void RecordControl::redoLast() {
   std::lock_guard lock(mutex_);
@@ -106,6 +131,9 @@ class Session {
   bool frameFits(const Frame& f);
   void onFrame(const Frame& f);
   void armOnQuiet(double t);
+  void onFrameKeyed(const Frame& f, const SegmenterEvent& ev, double t);
+  void onBoundaryKey();
+  bool keyBoundaries() const { return o_.boundaries == RecordOptions::Boundaries::Key; }
   void commitTrial(int64_t first, int64_t last);
   void takeAnswers();
   void answer(const std::vector<int>& ratings);
@@ -114,6 +142,8 @@ class Session {
   void logEvent(json event);
   void applyControl();
   void discardTrial(const std::string& id);
+  void editTrial(const views::TrialEditAction& e);
+  void addSelectedTrace(RecordStatus& s) const;
   void publish(const std::function<void(const RecordStatus&)>& onStatus);
   void say(const std::string& text) {
     if (!o_.quiet) std::cerr << "record: " << o_.participant << ": " << text << "\n";
@@ -131,7 +161,7 @@ class Session {
   Clock::time_point lastPublish_{};
   Protocol protocol_;
   std::unique_ptr<ProtocolRunner> runner_;
-  std::unique_ptr<io::FrameReceiver> input_;
+  std::unique_ptr<InputReader> input_;
   std::unique_ptr<io::PromptChannel> prompts_;
   PromptContext ctx_;
   int participant_ = -1;
@@ -141,11 +171,14 @@ class Session {
   bool resting_ = false, stopped_ = false, connected_ = true;
   uint64_t wrongWidth_ = 0, loggedProblems_ = 0;
   Segmenter segmenter_;
-  std::vector<Frame> buffer_;  // frames since the Perform prompt
+  std::vector<io::ReceivedFrame> frames_;  // taken from the input, not yet handled
+  std::vector<Frame> buffer_;              // frames since the Perform prompt
   double performStartSeconds_ = -1;
   std::vector<std::string> log_;
-  int64_t armedAt_ = -1;    // buffer index from which a touch counts
-  double quietSince_ = -1;  // sender time the current quiet run began
+  int64_t armedAt_ = -1;         // buffer index from which a touch counts
+  bool keyOpen_ = false;         // --boundaries key: the key started a trial, buffer_ is its frames
+  std::string terminalPending_;  // typed, not yet a whole line
+  double quietSince_ = -1;       // sender time the current quiet run began
   RecordResult result_;
   struct {
     bool inputOk = true;
@@ -208,7 +241,7 @@ void Session::restoreRunner() {
 void Session::openInput() {
   io::StreamAddress address = io::StreamAddress::parse(o_.input);
   if (address.accelValues < 0) address.accelValues = layoutAccel_;
-  input_ = io::FrameReceiver::open(address);
+  input_ = std::make_unique<InputReader>(io::FrameReceiver::open(address));
   if (!o_.prompts.empty())
     prompts_ = io::PromptChannel::announceTo(io::StreamAddress::parse(o_.prompts));
   say("frames from " + input_->describe() + (prompts_ ? ", prompts to " + o_.prompts : ""));
@@ -255,22 +288,24 @@ void Session::checkHealth(size_t received) {
   if (secondsSince(lastProblemCheck_) > 2) {
     lastProblemCheck_ = Clock::now();
     const StreamStats s = input_->stats();
-    if (s.problems() > loggedProblems_) {
+    if (s.problems() + input_->overflowed() > loggedProblems_) {
       logEvent({{"event", "stream_problems"},
                 {"malformed", s.malformed},
                 {"truncated", s.truncated},
                 {"out_of_order", s.outOfOrder},
                 {"missing", s.missing},
-                {"layout_changes", s.layoutChanges}});
-      loggedProblems_ = s.problems();
+                {"layout_changes", s.layoutChanges},
+                {"overflowed", input_->overflowed()}});
+      loggedProblems_ = s.problems() + input_->overflowed();
     }
   }
   status_.inputOk = connected_ && !stopped_ && wrongWidth_ == 0;
 }
 
 void Session::pump() {
-  std::vector<io::ReceivedFrame> frames;
-  input_->receive(frames, 10);
+  frames_.clear();
+  input_->take(frames_, 10);
+  const std::vector<io::ReceivedFrame>& frames = frames_;
   size_t good = 0;
   for (const io::ReceivedFrame& rf : frames) {
     if (rf.frame.type != FrameType::Samples || !frameFits(rf.frame)) continue;
@@ -290,6 +325,7 @@ void Session::onFrame(const Frame& f) {
   buffer_.push_back(f);
   const SegmenterEvent ev = segmenter_.push(f.pressure.data(), int(f.pressure.size()),
                                             f.accel.data(), int(f.accel.size()), t);
+  if (keyBoundaries()) return onFrameKeyed(f, ev, t);
   armOnQuiet(t);
   if (ev.kind == SegmenterEvent::Offset) {
     if (armedAt_ >= 0 && ev.startFrame >= armedAt_) return commitTrial(ev.startFrame, ev.endFrame);
@@ -308,6 +344,33 @@ void Session::onFrame(const Frame& f) {
     quietSince_ = -1;
     announce(true);
   }
+}
+
+// --boundaries key: the frames between the two presses are the trial, whatever the segmenter
+// says; it only tells the researcher when the touch seems over. No key, no timeout.
+void Session::onFrameKeyed(const Frame& f, const SegmenterEvent& ev, double t) {
+  (void)f;
+  (void)t;
+  if (!keyOpen_) buffer_.clear();
+  if (keyOpen_ && ev.kind == SegmenterEvent::Offset)
+    say("the touch seems over: the key ends trial " + runner_->current().trialId);
+}
+
+void Session::onBoundaryKey() {
+  const Prompt& p = runner_->current();
+  if (p.kind != Prompt::Kind::Perform || resting_ || paused_)
+    return say("key: no trial to start or end now");
+  if (!keyOpen_) {
+    keyOpen_ = true;
+    buffer_.clear();
+    return say("trial " + p.trialId + " started by the key");
+  }
+  keyOpen_ = false;
+  if (buffer_.size() < 2) {
+    buffer_.clear();
+    return say("trial " + p.trialId + " ended by the key with fewer than 2 frames: not recorded");
+  }
+  commitTrial(0, int64_t(buffer_.size()) - 1);
 }
 
 // The prompt's touch must start after the sensor has been quiet for kArmSeconds in its window.
@@ -385,8 +448,12 @@ void Session::takeAnswers() {
       return enterPrompt();
     }
   }
-  if (o_.autoAdvance || !o_.terminal || !readTerminalLine(line)) return;
-  if (p.kind == Prompt::Kind::Instructions) {
+  if (o_.autoAdvance || !o_.terminal) return;
+  readTerminal(terminalPending_);
+  if (!takeLine(terminalPending_, line)) return;
+  if (p.kind == Prompt::Kind::Perform && keyBoundaries()) {
+    onBoundaryKey();
+  } else if (p.kind == Prompt::Kind::Instructions) {
     runner_->acknowledgeInstructions();
     enterPrompt();
   } else if (p.kind == Prompt::Kind::Survey) {
@@ -410,6 +477,7 @@ std::string Session::describePrompt() const {
 
 void Session::enterPrompt() {
   ctx_.attempt = 1;
+  keyOpen_ = false;
   buffer_.clear();
   segmenter_.reset();
   performStartSeconds_ = -1;
@@ -442,6 +510,45 @@ void Session::discardTrial(const std::string& id) {
   enterPrompt();
 }
 
+// A trim or a note from the Record tab: one journal record, logged; a range that does not fit is
+// reported, nothing changes.
+void Session::editTrial(const views::TrialEditAction& e) {
+  const auto& trials = journal_.study.trials;
+  const auto it = std::find_if(trials.begin(), trials.end(), [&](const Trial& t) {
+    return t.id == e.trial && t.participant == participant_;
+  });
+  if (it == trials.end()) return say("no trial " + e.trial + " of " + o_.participant + " to edit");
+  io::TrialEdit edit;
+  edit.trim = e.trim;
+  edit.first = e.first;
+  edit.end = e.end;
+  edit.untrim = e.untrim;
+  edit.setNote = e.setNote;
+  edit.note = e.note;
+  try {
+    journal_.editTrial(e.trial, edit);
+  } catch (const InputError& error) {
+    return say(error.what());
+  }
+  json event = {{"event", "edited"}, {"trial", e.trial}};
+  if (e.trim) event["trim"] = {e.first, e.end};
+  if (e.untrim) event["untrim"] = true;
+  if (e.setNote) event["note"] = e.note;
+  logEvent(event);
+}
+
+void Session::addSelectedTrace(RecordStatus& s) const {
+  if (!control_) return;
+  s.selectedTrial = control_->selected();
+  for (const Trial& t : journal_.study.trials)
+    if (t.id == s.selectedTrial && t.participant == participant_) {
+      const SignalMatrix p = recordedPressure(t);
+      s.selectedTrace.resize(size_t(p.rows()));
+      for (Eigen::Index r = 0; r < p.rows(); ++r)
+        s.selectedTrace[size_t(r)] = p.row(r).sum();
+    }
+}
+
 void Session::applyControl() {
   if (!control_) return;
   RecordControl::Pending p = control_->take();
@@ -458,6 +565,7 @@ void Session::applyControl() {
     paused_ = bool(p.paused);
     logEvent({{"event", paused_ ? "paused" : "unpaused"}});
     if (paused_) {
+      keyOpen_ = false;
       buffer_.clear();
       segmenter_.reset();
       performStartSeconds_ = -1;
@@ -473,6 +581,10 @@ void Session::applyControl() {
   }
   for (const std::string& id : p.discards)
     discardTrial(id);
+  for (int i = 0; i < p.keys; ++i)
+    onBoundaryKey();
+  for (const views::TrialEditAction& e : p.edits)
+    editTrial(e);
 }
 
 void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) {
@@ -502,6 +614,8 @@ void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) 
   s.restLeft = resting_ ? std::max(0.0, -secondsSince(restUntil_)) : 0;
   s.touching = segmenter_.touching();
   s.paused = paused_;
+  s.keyBoundaries = keyBoundaries();
+  s.keyTrialOpen = keyOpen_;
   s.done = runner_->done();
   s.pressure = lastPressure_;
   s.accel = lastAccel_;
@@ -509,9 +623,11 @@ void Session::publish(const std::function<void(const RecordStatus&)>& onStatus) 
   s.sampleRate = protocol_.sensors.sampleRate;
   for (const Trial& t : journal_.study.trials)
     if (t.participant == participant_)
-      s.trials.push_back(
-          {t.id, t.emotion >= 0 ? journal_.study.emotions[size_t(t.emotion)].name : "",
-           t.gesture >= 0 ? journal_.study.gestures[size_t(t.gesture)] : "free", t.samples()});
+      s.trials.push_back({t.id,
+                          t.emotion >= 0 ? journal_.study.emotions[size_t(t.emotion)].name : "",
+                          t.gesture >= 0 ? journal_.study.gestures[size_t(t.gesture)] : "free",
+                          t.samples(), recordedSamples(t), trimFirst(t), t.note});
+  addSelectedTrace(s);
   s.events = log_;
   s.trialsRecorded = result_.trialsRecorded;
   s.emotionOrdinal = p.emotionOrdinal;
