@@ -165,12 +165,15 @@ std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis&
   return tables;
 }
 
-std::vector<std::string> writeReportCsv(const Analysis& a, const std::string& dir) {
+std::vector<std::string> writeReportCsv(
+    const Analysis& a, const std::string& dir,
+    const std::vector<std::pair<std::string, std::string>>& extra) {
   std::error_code ec;
   const bool created = !std::filesystem::exists(dir, ec);
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the directory: " + ec.message());
   std::vector<std::pair<std::string, std::string>> files = reportCsvTables(a);
+  files.insert(files.end(), extra.begin(), extra.end());
   std::vector<std::string> written;
   for (auto& [name, body] : files) {
     name = (std::filesystem::path(dir) / name).string();

@@ -13,8 +13,11 @@ namespace ta::io {
 std::vector<std::pair<std::string, std::string>> reportCsvTables(const Analysis& analysis);
 
 // Creates `dir` if needed and writes every table into it, all or none (a failure leaves no table
-// and removes the directory it created); returns the paths written, in a fixed order.
-std::vector<std::string> writeReportCsv(const Analysis& analysis, const std::string& dir);
+// and removes the directory it created); returns the paths written, in a fixed order. `extra`
+// tables (ablation.csv) are written with them, after them.
+std::vector<std::string> writeReportCsv(
+    const Analysis& analysis, const std::string& dir,
+    const std::vector<std::pair<std::string, std::string>>& extra = {});
 
 // The CSV text of single tables (also used by tests).
 std::string lossTableCsv(const LossTable& pooled, const LossTable* individual,

@@ -28,6 +28,8 @@ json permutationJson(const PermutationTest& t) {
           {"null", std::move(null)}};
 }
 
+}  // namespace
+
 json comparisonJson(const PairedComparison& c) {
   return {{"comparison", c.name},
           {"participants", c.participants},
@@ -40,8 +42,6 @@ json comparisonJson(const PairedComparison& c) {
           {"negative", c.negative},
           {"sign_test_p_value", number(c.signTestP)}};
 }
-
-}  // namespace
 
 json significanceJson(const Significance& s) {
   json intervals = json::object();

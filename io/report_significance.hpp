@@ -11,6 +11,8 @@
 namespace ta::io {
 
 nlohmann::ordered_json significanceJson(const Significance& significance);
+// One paired comparison over participants (the "comparisons" entries; ablation's "change").
+nlohmann::ordered_json comparisonJson(const PairedComparison& comparison);
 
 // (file name, CSV text): intervals.csv, and when they ran permutation_tests.csv,
 // permutation_null.csv, paired_comparisons.csv, seeds.csv.

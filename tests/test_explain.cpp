@@ -12,6 +12,7 @@
 #include "core/evaluation/cv.hpp"
 #include "core/evaluation/importance.hpp"
 #include "core/simulator/model.hpp"
+#include "simulated_truth.hpp"
 
 namespace {
 
@@ -152,44 +153,10 @@ TEST(FeatureImportance, TheFeatureThatDecidesTheLabelRanksFirst) {
   EXPECT_EQ(ta::foldImportance(x, labels, 3, fold, o).permutation, imp.permutation);
 }
 
-// The simulator's own ground truth: its calibration says which part of a touch an emotion
-// shapes. Emotion acting only through the robot's motion (energy, fidget, tilt) must make the
-// accelerometer's features the most important; acting only through pressure (force, tempo,
-// smoothness, where), the pressure channels'.
-ta::sim::Calibration motionOnly() {
-  ta::sim::Calibration c;
-  c.arousalForce = c.valenceForce = c.arousalTempo = c.arousalTravel = 0;
-  c.valenceJitter = c.valenceTremor = c.arousalTremor = 0;
-  c.blockForceSd = c.blockTempoSd = c.blockRegionSd = 0;
-  c.arousalEnergy = 1.5;
-  return c;
-}
-
-ta::sim::Calibration pressureOnly() {
-  ta::sim::Calibration c;
-  c.arousalEnergy = c.arousalFidget = 0;
-  c.blockEnergySd = c.blockTiltSd = 0;
-  c.arousalForce = 1.5;
-  return c;
-}
-
+// The simulator's own ground truth (tests/simulated_truth.hpp): the group that carries the
+// emotion ranks on top.
 std::set<std::string> topGroups(const ta::sim::Calibration& calibration, int top) {
-  ta::SimulatorOptions so;
-  so.participants = 8;
-  so.scale = 0.6;
-  so.gestureChoiceStrength = 0;  // which gesture is chosen says nothing of the emotion
-  so.threads = 2;
-  const ta::Study study = ta::sim::simulateStudyWith(so, calibration, nullptr);
-  ta::AnalysisOptions o;
-  o.forest.trees = 60;
-  o.forest.threads = 2;
-  o.features.threads = 2;
-  o.folds = 5;
-  o.individual = false;
-  o.gestures = false;
-  o.explain.lopo = false;
-  o.explain.importanceTrees = 60;
-  const ta::Analysis a = ta::analyzeStudy(study, o);
+  const ta::Analysis a = ta::testing::simulatedAnalysis(calibration);
   EXPECT_TRUE(a.explanation.affectImportance);
   std::set<std::string> groups;
   if (!a.explanation.affectImportance) return groups;
@@ -200,11 +167,11 @@ std::set<std::string> topGroups(const ta::sim::Calibration& calibration, int top
 }
 
 TEST(FeatureImportance, SimulatedMotionEmotionRanksTheAccelerometerFirst) {
-  EXPECT_EQ(topGroups(motionOnly(), 3), std::set<std::string>{"accelerometer"});
+  EXPECT_EQ(topGroups(ta::testing::motionOnly(), 3), std::set<std::string>{"accelerometer"});
 }
 
 TEST(FeatureImportance, SimulatedPressureEmotionRanksThePressureChannelsFirst) {
-  EXPECT_EQ(topGroups(pressureOnly(), 3), std::set<std::string>{"pressure"});
+  EXPECT_EQ(topGroups(ta::testing::pressureOnly(), 3), std::set<std::string>{"pressure"});
 }
 
 }  // namespace

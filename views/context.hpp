@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/evaluation/ablation.hpp"
 #include "core/evaluation/analysis.hpp"
 #include "core/study.hpp"
 
@@ -53,10 +54,18 @@ struct SetParticipantCommand {
 struct SelectTabCommand {
   std::string tab;
 };
+// Retrains the analysis on screen without a feature group (ablationGroups' key), in the
+// background; the Features view shows the accuracy change beside the full model.
+struct AblateCommand {
+  std::string key;
+  bool gestures = false;  // the gesture recogniser instead of the affect one
+};
+struct CancelAblationCommand {};
 using Command =
     std::variant<RetrainCommand, CancelTrainingCommand, SetAlphaCommand, SelectTrialCommand,
                  SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand, SelectTabCommand,
-                 SelectLossCommand, SetParticipantCommand, SaveFiguresCommand>;
+                 SelectLossCommand, SetParticipantCommand, SaveFiguresCommand, AblateCommand,
+                 CancelAblationCommand>;
 
 // Thread-safe: a test thread may push while the UI thread drains.
 class CommandQueue {
@@ -106,6 +115,16 @@ struct TrainingStatus {
   double lastSeconds = 0;  // wall time of the last published analysis
 };
 
+// The background ablations as the UI last saw them (app/gui/ablation_runner).
+struct AblationStatus {
+  bool running = false;
+  std::string runningTitle;  // the group being left out
+  double fraction = 0;
+  std::string message;                  // "cancelled", an error, or ""
+  std::shared_ptr<const Analysis> of;   // the analysis the results compare with
+  std::vector<AblationResult> results;  // finished, oldest first
+};
+
 struct PlaybackState {
   int trial = 0;    // study trial index
   double time = 0;  // seconds into the trial
@@ -127,6 +146,7 @@ struct ViewContext {
   std::string studyError;                    // why there is no study
   std::shared_ptr<const Analysis> analysis;  // null until the first training finishes
   TrainingStatus training;
+  AblationStatus ablation;
   const UiState* ui = nullptr;
   CommandQueue* commands = nullptr;
   HeatmapRenderer* heatmap = nullptr;  // GL resources of the FSR map (UI thread only)

@@ -90,8 +90,12 @@ void FeaturesView::draw(const ViewContext& ctx) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   DrawListCanvas canvas(dl, !ctx.screenshot);
   const ImVec2 o = ImGui::GetCursorScreenPos();
+  // As many bars as have room for their names (a short pane shows the top ones only).
+  const float nameLine = fonts().small ? fonts().small->FontSize : ImGui::GetFontSize();
+  const int rows =
+      std::clamp(int((topH - 4.5f * ImGui::GetTextLineHeightWithSpacing()) / nameLine), 3, 20);
   const int hovered = drawImportanceChart(
-      canvas, o, ImVec2(o.x + leftW, o.y + topH - 4 * s), *imp, e.features, 20, feature,
+      canvas, o, ImVec2(o.x + leftW, o.y + topH - 4 * s), *imp, e.features, rows, feature,
       showingGestures ? "Feature importance, gestures" : "Feature importance, emotions", s);
   if (hovered >= 0 && ImGui::IsMouseClicked(0) && ImGui::IsWindowHovered()) feature_ = hovered;
   if (hovered >= 0 && !ctx.screenshot) {
@@ -142,18 +146,35 @@ void FeaturesView::draw(const ViewContext& ctx) {
       ctx.commands->push(SetParticipantCommand{participant});
   }
   ImGui::Dummy(ImVec2(avail.x, topH));
-  drawTables(ctx, *a, avail.x * 0.5f, avail.y - topH - 4 * s);
+  drawTables(ctx, *a, avail.x * 0.34f, avail.y - topH - 4 * s);
   ImGui::SameLine();
-  drawParticipantImportance(*a, 0, avail.y - topH - 4 * s, s);
+  drawScatter(ctx, *a, feature, avail.x * 0.33f, avail.y - topH - 4 * s);
+  ImGui::SameLine();
+  drawParticipantImportance(*a, 0, avail.y - topH - 4 * s, s, ctx.screenshot);
 }
 
 void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float width,
                               float height) {
-  const Explanation& e = a.explanation;
   ImGui::BeginChild("per_class", ImVec2(width, height), false);
+  if (ImGui::BeginTabBar("explain_tables")) {
+    if (ImGui::BeginTabItem("Per class")) {
+      drawClassTable(a, width);
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Ablation")) {
+      const Explanation& e = a.explanation;
+      ablation_.draw(ctx, a, gestures_ && e.gestureImportance);
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::EndChild();
+}
+
+void FeaturesView::drawClassTable(const Analysis& a, float width) {
+  const Explanation& e = a.explanation;
   if (e.recognisers.empty()) {
     ImGui::TextDisabled("no recogniser");
-    ImGui::EndChild();
     return;
   }
   recogniser_ = std::clamp(recogniser_, 0, int(e.recognisers.size()) - 1);
@@ -194,12 +215,79 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
     }
     ImGui::EndTable();
   }
-  (void)ctx;
+}
+
+// The next most important feature after `x` in the ranking.
+static int otherFeature(const FeatureImportance& imp, int x) {
+  for (int f : imp.ranking)
+    if (f != x) return f;
+  return x;
+}
+
+static bool featureCombo(const char* label, int* feature,
+                         const std::vector<FeatureInfo>& features) {
+  bool changed = false;
+  if (ImGui::BeginCombo(label, features[size_t(*feature)].name.c_str())) {
+    for (int f = 0; f < int(features.size()); ++f)
+      if (ImGui::Selectable(features[size_t(f)].name.c_str(), f == *feature))
+        *feature = f, changed = true;
+    ImGui::EndCombo();
+  }
+  return changed;
+}
+
+void FeaturesView::drawScatter(const ViewContext& ctx, const Analysis& a, int feature, float width,
+                               float height) {
+  const Explanation& e = a.explanation;
+  const FeatureImportance* imp = gestures_ && e.gestureImportance ? &*e.gestureImportance
+                                 : e.affectImportance             ? &*e.affectImportance
+                                                                  : &*e.gestureImportance;
+  const int n = int(e.features.size());
+  int fx = scatterX_ >= 0 && scatterX_ < n ? scatterX_ : feature;
+  int fy = scatterY_ >= 0 && scatterY_ < n ? scatterY_ : otherFeature(*imp, fx);
+  ImGui::BeginChild("scatter", ImVec2(width, height), false);
+  const float s = ctx.scale;
+  ImGui::SetNextItemWidth(width * 0.5f - 24 * s);
+  if (featureCombo("x##scatter", &fx, e.features)) scatterX_ = fx;
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(width * 0.5f - 24 * s);
+  if (featureCombo("y##scatter", &fy, e.features)) scatterY_ = fy;
+  const bool byGesture = imp == (e.gestureImportance ? &*e.gestureImportance : nullptr);
+  if (scatter_.featureX != fx || scatter_.featureY != fy || scatter_.byGesture != byGesture ||
+      scatter_.points.empty())
+    scatter_ = featureScatter(a, fx, fy, byGesture);
+  const ImVec2 o = ImGui::GetCursorScreenPos(), avail = ImGui::GetContentRegionAvail();
+  DrawListCanvas canvas(ImGui::GetWindowDrawList(), !ctx.screenshot);
+  const int hovered = drawFeatureScatter(
+      canvas, o, ImVec2(o.x + avail.x, o.y + avail.y), scatter_, e.features[size_t(fx)].name,
+      e.features[size_t(fy)].name, -1,
+      byGesture ? "Two features by gesture" : "Two features by emotion", s, &scatterScreen_);
+  if (hovered >= 0 && !ctx.screenshot && ImGui::IsWindowHovered()) {
+    const ScatterPoint& p = scatter_.points[size_t(hovered)];
+    const std::string none = "-";
+    auto name = [&](const std::vector<std::string>& v, int i) -> const std::string& {
+      return i >= 0 && size_t(i) < v.size() ? v[size_t(i)] : none;
+    };
+    ImGui::BeginTooltip();
+    ImGui::Text("trial %d: %s, emotion %s, gesture %s", p.trial,
+                name(scatter_.participants, p.participant).c_str(),
+                name(scatter_.emotions, p.emotion).c_str(),
+                name(scatter_.gestures, p.gesture).c_str());
+    ImGui::Text("%s = %.4g, %s = %.4g", e.features[size_t(fx)].name.c_str(), p.x,
+                e.features[size_t(fy)].name.c_str(), p.y);
+    ImGui::TextDisabled("click: open this trial in the FSR map");
+    ImGui::EndTooltip();
+    if (ImGui::IsMouseClicked(0) && ctx.commands) {
+      ctx.commands->push(SelectTrialCommand{p.trial});
+      ctx.commands->push(SelectTabCommand{"fsr_map"});
+    }
+  }
+  ImGui::Dummy(avail);
   ImGui::EndChild();
 }
 
 void FeaturesView::drawParticipantImportance(const Analysis& a, float width, float height,
-                                             float scale) {
+                                             float scale, bool screenshot) {
   const Explanation& e = a.explanation;
   ImGui::BeginChild("participant_importance", ImVec2(width, height), false);
   ImGui::PushFont(fonts().bold);
@@ -226,27 +314,45 @@ void FeaturesView::drawParticipantImportance(const Analysis& a, float width, flo
   const ImVec2 o = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   ImGui::PushFont(fonts().small);
-  const float labelW = 48 * scale, headH = ImGui::GetTextLineHeight() * 1.2f;
+  const float labelW = 48 * scale, line = ImGui::GetTextLineHeight();
+  // Column labels written upwards, as tall as the longest name (at most 40% of the pane).
+  float headH = line;
+  for (int k = 0; k < cols; ++k)
+    headH = std::max(
+        headH,
+        ImGui::CalcTextSize(e.features[size_t(e.affectImportance->ranking[size_t(k)])].name.c_str())
+                .x +
+            4 * scale);
+  headH = std::min(headH, avail.y * 0.4f);
   const float cw = (avail.x - labelW) / float(std::max(1, cols));
   const float rh = std::max(2.0f, (avail.y - headH) / float(std::max<size_t>(1, rows.size())));
   for (int k = 0; k < cols; ++k) {
     const std::string& name = e.features[size_t(e.affectImportance->ranking[size_t(k)])].name;
-    dl->PushClipRect(ImVec2(o.x + labelW + k * cw, o.y),
-                     ImVec2(o.x + labelW + (k + 1) * cw - 2, o.y + headH), true);
-    dl->AddText(ImVec2(o.x + labelW + k * cw, o.y), palette::text, name.c_str());
-    dl->PopClipRect();
+    const float x = o.x + labelW + (float(k) + 0.5f) * cw;
+    std::string shown = name;  // shortened to the header's height (the tooltip has it whole)
+    if (ImGui::CalcTextSize(shown.c_str()).x > headH - 4 * scale) {
+      while (shown.size() > 3 && ImGui::CalcTextSize((shown + "..").c_str()).x > headH - 4 * scale)
+        shown.pop_back();
+      shown += "..";
+    }
+    const float w = ImGui::CalcTextSize(shown.c_str()).x;
+    drawTextVertical(dl, ImVec2(x, o.y + headH - 2 * scale - w / 2), palette::text, shown.c_str());
   }
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
   for (size_t r = 0; r < rows.size(); ++r) {
     const float y = o.y + headH + float(r) * rh;
-    if (rh >= ImGui::GetTextLineHeight())
+    if (rh >= line)
       dl->AddText(ImVec2(o.x, y), palette::muted, e.participants[size_t(rows[r])].id.c_str());
     for (int k = 0; k < cols; ++k) {
-      const double v =
-          e.participantImportance
-              .permutation[size_t(rows[r])][size_t(e.affectImportance->ranking[size_t(k)])];
-      dl->AddRectFilled(ImVec2(o.x + labelW + k * cw, y),
-                        ImVec2(o.x + labelW + (k + 1) * cw - 1, y + rh - 1),
-                        colourViridis(float(std::max(0.0, v) / hi)));
+      const int f = e.affectImportance->ranking[size_t(k)];
+      const double v = e.participantImportance.permutation[size_t(rows[r])][size_t(f)];
+      const ImVec2 c0(o.x + labelW + float(k) * cw, y), c1(c0.x + cw - 1, y + rh - 1);
+      dl->AddRectFilled(c0, c1, colourViridis(float(std::max(0.0, v) / hi)));
+      if (!screenshot && ImGui::IsWindowHovered() && mouse.x >= c0.x && mouse.x < c1.x &&
+          mouse.y >= c0.y && mouse.y < c1.y)
+        ImGui::SetTooltip("%s, %s: permutation importance %.4f",
+                          e.participants[size_t(rows[r])].id.c_str(),
+                          e.features[size_t(f)].name.c_str(), v);
     }
   }
   ImGui::PopFont();

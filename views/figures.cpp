@@ -8,6 +8,7 @@
 #include "views/chart.hpp"
 #include "views/confusion_view.hpp"
 #include "views/explain_charts.hpp"
+#include "views/feature_scatter.hpp"
 #include "views/fusion_view.hpp"
 #include "views/loss_view.hpp"
 #include "views/style.hpp"
@@ -70,6 +71,25 @@ const FeatureImportance* importanceOf(const std::string& name, const Analysis& a
   return nullptr;
 }
 
+// The scatter figure: the two most important features of the affect recogniser (else the
+// gesture one's), coloured by that recogniser's classes.
+FeatureScatter scatterOf(const Analysis& a) {
+  const Explanation& e = a.explanation;
+  const bool affect = e.affectImportance && e.affectImportance->ranking.size() >= 2;
+  const FeatureImportance* imp = affect                ? &*e.affectImportance
+                                 : e.gestureImportance ? &*e.gestureImportance
+                                                       : nullptr;
+  if (!imp || imp->ranking.size() < 2) return {};
+  return featureScatter(a, imp->ranking[0], imp->ranking[1], !affect);
+}
+
+std::string scatterCsv(const Analysis& a) {
+  const FeatureScatter s = scatterOf(a);
+  if (s.points.empty()) return {};
+  return featureScatterCsv(s, a.explanation.features[size_t(s.featureX)].name,
+                           a.explanation.features[size_t(s.featureY)].name);
+}
+
 }  // namespace
 
 const std::vector<FigureSpec>& figureSpecs() {
@@ -80,6 +100,7 @@ const std::vector<FigureSpec>& figureSpecs() {
       {"importance_affect", "features", "Feature importance, affect"},
       {"importance_gesture", "features", "Feature importance, gestures"},
       {"participants", "features", "Accuracy per participant"},
+      {"feature_scatter", "features", "The two most important features by class"},
   };
   return specs;
 }
@@ -101,6 +122,7 @@ ImVec2 figureSize(const std::string& name, float scale) {
   const float w = float(kColumnWidthInches * 144) * scale;
   if (name == "confusion_grid") return ImVec2(w, 470 * scale);
   if (name.rfind("importance", 0) == 0) return ImVec2(w, 440 * scale);
+  if (name == "feature_scatter") return ImVec2(w, 420 * scale);
   return ImVec2(w, 340 * scale);
 }
 
@@ -115,6 +137,10 @@ std::string figureUnavailable(const std::string& name, const Analysis& a) {
                                                         : a.explanation.importanceAbsentReason;
   if (name == "participants" && (a.explanation.participants.empty() || !a.affectPooled))
     return "no per-participant accuracy (the study has no emotion labels)";
+  if (name == "feature_scatter" && scatterOf(a).points.empty())
+    return a.explanation.importanceAbsentReason.empty()
+               ? "no feature ranking to choose the two features from"
+               : a.explanation.importanceAbsentReason;
   return {};
 }
 
@@ -147,6 +173,10 @@ void drawFigure(Canvas& canvas, ImVec2 o, const std::string& name, const Analysi
                         scale);
   } else if (name == "participants") {
     drawParticipantChart(canvas, min, max, a.explanation, -1, title.c_str(), scale);
+  } else if (name == "feature_scatter") {
+    const FeatureScatter s = scatterOf(a);
+    drawFeatureScatter(canvas, min, max, s, a.explanation.features[size_t(s.featureX)].name,
+                       a.explanation.features[size_t(s.featureY)].name, -1, title.c_str(), scale);
   }
 }
 
@@ -164,6 +194,7 @@ std::string figureCsv(const std::string& name, const Analysis& a) {
   if (name == "near_miss") return nearMissCsv(a);
   if (name == "fusion_curve") return fusionCsv(a);
   if (name == "participants") return participantsCsv(a);
+  if (name == "feature_scatter") return scatterCsv(a);
   if (const FeatureImportance* imp = importanceOf(name, a))
     return io::importanceCsv(*imp, a.explanation.features);
   return {};

@@ -12,12 +12,14 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
 #include "app/cli/output_check.hpp"
 #include "app/cli/progress_bar.hpp"
+#include "app/commands/haart_importance.hpp"
 #include "core/error.hpp"
 #include "core/evaluation/model_selection.hpp"
 #include "core/isa.hpp"
@@ -32,6 +34,7 @@ struct HaartCommandOptions {
   std::string testParticipants;  // default: the manifest's challenge_split=test participants
   std::string jsonOut;
   bool json = false, quick = false, quiet = false, skipLopo = false, skipPooled = false;
+  bool importance = false;  // which features the chosen pipeline relies on
   int folds = 10;
   int threads = 0;
   uint64_t seed = 1;
@@ -385,8 +388,16 @@ void run(const HaartCommandOptions& a) {
   for (int p : testParticipants)
     r.testIds += (r.testIds.empty() ? "" : ",") + study.participants[size_t(p)];
 
+  std::optional<HaartImportance> importance;
+  if (a.importance) {
+    Progress p;
+    ProgressBar bar(p, "haart: feature importance", !a.quiet);
+    importance = haartImportance(study, labels, int(r.classes), cache, r.best,
+                                 {a.folds, r.best.trees, a.seed, a.threads}, &p);
+  }
   if (a.json || !a.jsonOut.empty()) {
-    const nlohmann::json j = haartJson(study, r);
+    nlohmann::json j = haartJson(study, r);
+    if (importance) j["importance"] = haartImportanceJson(*importance);
     if (!a.jsonOut.empty()) io::writeFileAtomically(a.jsonOut, j.dump(2) + "\n");
     if (a.json) {
       std::cout << j.dump(2) << "\n";
@@ -394,6 +405,7 @@ void run(const HaartCommandOptions& a) {
     }
   }
   printHaart(study, r, std::cout);
+  if (importance) printHaartImportance(*importance, 20, std::cout);
 }
 
 CommandRegistration reg{
@@ -411,6 +423,8 @@ CommandRegistration reg{
        sub.add_flag("--quiet", o->quiet, "No progress bar");
        sub.add_flag("--skip-lopo", o->skipLopo, "Skip (b) leave-one-participant-out");
        sub.add_flag("--skip-pooled", o->skipPooled, "Skip (c) pooled k-fold CV");
+       sub.add_flag("--importance", o->importance,
+                    "Also the feature importance of the chosen pipeline (docs/haart.md)");
        addFoldsOption(sub, o->folds);
        addSeedOption(sub, o->seed);
        addThreadsOption(sub, o->threads);

@@ -15,6 +15,7 @@
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
 #include "app/cli/output_check.hpp"
+#include "app/cli/report_ablation.hpp"
 #include "app/cli/report_text.hpp"
 #include "app/cli/study_source.hpp"
 #include "core/error.hpp"
@@ -23,6 +24,7 @@
 #include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
 #include "io/open_study.hpp"
+#include "io/report_ablation.hpp"
 #include "io/report_compare.hpp"
 #include "io/report_csv.hpp"
 #include "io/report_html.hpp"
@@ -53,6 +55,8 @@ struct ReportOptions {
   std::string html;     // a self-contained HTML page of the whole report
   std::string compare;  // an earlier `report --json` to compare with
   double tolerance = 0;
+  std::vector<std::string> ablation;  // feature groups to retrain without
+  std::string ablationTarget = "affect";
 };
 
 // The expected report, read before the analysis so that a bad file fails at once.
@@ -154,6 +158,24 @@ io::HtmlReportContext htmlContext(const Study& study, const ReportOptions& o) {
   return c;
 }
 
+// Retrains without each --ablation group, in order, with progress on stderr.
+std::vector<AblationResult> runAblations(const Analysis& analysis, const ReportOptions& o) {
+  std::vector<AblationResult> out;
+  if (o.ablation.empty()) return out;
+  const AblationTarget target =
+      o.ablationTarget == "gestures" ? AblationTarget::Gestures : AblationTarget::Affect;
+  const std::vector<FeatureGroupMask> masks =
+      ablationMasks(analysis.explanation.features, o.ablation);
+  for (size_t k = 0; k < masks.size(); ++k) {
+    if (!o.quiet)
+      std::fprintf(stderr, "ablation %zu/%zu: without %s\n", k + 1, masks.size(),
+                   masks[k].title.c_str());
+    out.push_back(
+        ablate(analysis, masks[k], target, nullptr, analysis.options.significance.paired));
+  }
+  return out;
+}
+
 void runReport(const ReportOptions& o) {
   checkOutputDirectory(o.csvDir, "--csv");                    // before the analysis
   std::vector<std::string> inputs = io::studyFiles(o.study);  // none of them is written over
@@ -213,22 +235,26 @@ void runReport(const ReportOptions& o) {
       std::async(std::launch::async, [&] { return analyzeStudy(study, a, &progress); });
   watch(progress, result, o.quiet);
   const Analysis analysis = result.get();
+  const std::vector<AblationResult> ablations = runAblations(analysis, o);
   if (!o.html.empty()) {
     io::writeFileAtomically(o.html,
                             io::reportHtml(io::analysisJson(analysis), htmlContext(study, o)));
     if (!o.json) std::cout << o.html << "\n";
   }
   if (o.json) {
-    const nlohmann::ordered_json j = io::analysisJson(analysis);
+    nlohmann::ordered_json j = io::analysisJson(analysis);
+    if (!ablations.empty()) j["ablation"] = io::ablationJson(ablations, study.participants);
     std::cout << io::toText(j) << std::flush;
     if (!o.compare.empty()) reportChanges(io::compareReports(expected, j, o.tolerance), o);
   } else if (!o.csvDir.empty()) {
+    std::vector<std::pair<std::string, std::string>> extra;
+    if (!ablations.empty()) extra.emplace_back("ablation.csv", io::ablationCsv(ablations));
     for (const auto& table : io::reportCsvTables(analysis))
       checkNotAnInput((std::filesystem::path(o.csvDir) / table.first).string(), "--csv", inputs);
-    for (const std::string& path : io::writeReportCsv(analysis, o.csvDir))
+    for (const std::string& path : io::writeReportCsv(analysis, o.csvDir, extra))
       std::cout << path << "\n";
   } else if (o.html.empty()) {
-    std::cout << renderAnalysis(analysis);
+    std::cout << renderAnalysis(analysis) << (ablations.empty() ? "" : renderAblation(ablations));
   }
 }
 
@@ -280,6 +306,14 @@ CommandRegistration reg{
        sub.add_flag("--no-individual", o->noIndividual,
                     "skip the per-participant cross-validation");
        addExplainOptions(sub, o->explain);
+       sub.add_option("--ablation", o->ablation,
+                      "retrain without a feature group and compare with the full model over "
+                      "participants: pressure, accelerometer, a statistic (variance, ...), "
+                      "group:NAME, statistic:NAME, groups or all; repeatable (docs/report.md)")
+           ->delimiter(',');
+       sub.add_option("--ablation-target", o->ablationTarget, "the recogniser --ablation retrains")
+           ->check(CLI::IsMember({"affect", "gestures"}))
+           ->capture_default_str();
        sub.add_flag("--quiet", o->quiet, "no progress on stderr");
        addSignificanceOptions(sub, o->significance);
        sub.callback([o] { runReport(*o); });

@@ -175,6 +175,19 @@ App::~App() {
   if (loading_.valid()) loading_.wait();  // the loader wakes the platform when done
   commands_.setOnPush({});
   trainer_.reset();  // joins the worker before the platform goes away
+  ablation_.reset();
+}
+
+void App::ablate(const views::AblateCommand& c) {
+  std::shared_ptr<const Analysis> a =
+      trainer_ && trainer_->latest() ? trainer_->latest() : injected_;
+  if (!a) return;
+  if (!ablation_) ablation_ = std::make_unique<AblationRunner>([this] { platform_.wake(); });
+  try {
+    ablation_->request(a, c.key, c.gestures ? AblationTarget::Gestures : AblationTarget::Affect);
+  } catch (const std::exception& e) {
+    notice_ = e.what();
+  }
 }
 
 void App::applyCommands() {
@@ -212,6 +225,10 @@ void App::applyCommands() {
             ui_.participant = c.participant;
           } else if constexpr (std::is_same_v<T, views::SaveFiguresCommand>) {
             saveFigures();
+          } else if constexpr (std::is_same_v<T, views::AblateCommand>) {
+            ablate(c);
+          } else if constexpr (std::is_same_v<T, views::CancelAblationCommand>) {
+            if (ablation_) ablation_->cancel();
           }
         },
         command);
@@ -253,6 +270,7 @@ bool App::frame(const std::string& only) {
     ctx.training = trainer_->status();
     if (auto latest = trainer_->latest()) ctx.analysis = latest;
   }
+  if (ablation_) ctx.ablation = ablation_->status();
   if (!ctx.analysis && !injectedError_.empty() && !ctx.training.running &&
       ctx.training.message.empty()) {
     ctx.training.failed = true;
@@ -262,7 +280,7 @@ bool App::frame(const std::string& only) {
   ctx.commands = &commands_;
   ctx.heatmap = heatmap_.get();
   ctx.scale = platform_.scale();
-  ctx.screenshot = platform_.headless();
+  ctx.screenshot = platform_.headless() && !pointerInput_;
   ctx.preview = ctx.analysis && previewGeneration_ > 0 &&
                 ctx.training.generation == previewGeneration_ &&
                 ctx.analysis->options.forest.trees < ui_.options.forest.trees;
@@ -524,7 +542,8 @@ void App::drawSingle(const views::ViewContext& ctx, const std::string& name) {
 Activity App::activity() const {
   if (loading_.valid()) return Activity::Loading;
   if (ui_.playback.playing || live_.streaming()) return Activity::Playing;
-  if ((trainer_ && trainer_->busy()) || live_.busy()) return Activity::Training;
+  if ((trainer_ && trainer_->busy()) || live_.busy() || (ablation_ && ablation_->busy()))
+    return Activity::Training;
   return Activity::Idle;
 }
 

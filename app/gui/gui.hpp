@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/ablation_runner.hpp"
 #include "app/gui/frame_pacer.hpp"
 #include "app/gui/live_demo.hpp"
 #include "app/gui/live_panel.hpp"
@@ -55,9 +56,17 @@ class App {
   RecordPanel& recordPanel() { return record_; }  // the Record tab (tests, screenshots)
   Trainer* trainer() { return trainer_.get(); }
   const Trainer* trainer() const { return trainer_.get(); }
+  // The Features view's background ablations (null until the first is asked for).
+  const AblationRunner* ablations() const { return ablation_.get(); }
   const views::HeatmapRenderer* heatmap() const { return heatmap_.get(); }
   const views::UiState& ui() const { return ui_; }
   const views::FsrMapView& fsrMapView() const { return fsrMap_; }
+  const views::FeaturesView& featuresView() const { return features_; }
+  // The interactive layout's tab on screen (a view name, "all", "live").
+  const std::string& currentTab() const { return currentTab_; }
+  // Headless but answering the mouse (hover, clicks) as a window does: tests that drive ImGui's
+  // mouse. Screenshots leave it off (no tooltips in the images).
+  void setPointerInput(bool on) { pointerInput_ = on; }
   // Shows a precomputed analysis (headless rendering) until the trainer publishes one.
   void setAnalysis(std::shared_ptr<const Analysis> analysis);
   // Headless rendering of a failed analysis: the views show this failure while there is none.
@@ -105,6 +114,7 @@ class App {
 
  private:
   void applyCommands();
+  void ablate(const views::AblateCommand& command);
   void adoptStudy();
   void pollLoading();
   void drawLoading(const views::ViewContext& ctx);
@@ -130,6 +140,7 @@ class App {
   views::CommandQueue commands_;
   views::UiState ui_;
   std::unique_ptr<Trainer> trainer_;
+  std::unique_ptr<AblationRunner> ablation_;
   std::shared_ptr<const Analysis> injected_;
   std::string injectedError_;
   std::unique_ptr<views::HeatmapRenderer> heatmap_;
@@ -162,6 +173,7 @@ class App {
   GuiSettings settings_;   // the restored settings; recent studies updated as studies open
   std::string studyPath_;  // the study on screen ("" = the simulated default)
   std::string currentTab_ = "fsr_map";
+  bool pointerInput_ = false;
   bool helpOpen_ = false, openDialog_ = false, saveFigure_ = false;
   char openPath_[1024] = "";
   struct ViewRect {

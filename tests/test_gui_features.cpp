@@ -1,0 +1,156 @@
+// The Features view as a researcher uses it, driven headless (EGL) with ImGui's own mouse: a point
+// of the two-feature scatter, hovered and clicked, opens its trial in the FSR map; and the
+// scatter's figure carries the trials behind its points.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "app/gui/gui.hpp"
+#include "gui_fixture.hpp"
+#include "views/feature_scatter.hpp"
+#include "views/figures.hpp"
+
+namespace ta {
+namespace {
+
+const std::shared_ptr<const Study>& study() {
+  static auto s = std::make_shared<const Study>(testing::fixtureStudy());
+  return s;
+}
+const std::shared_ptr<const Analysis>& analysis() {
+  static auto a = std::make_shared<const Analysis>(testing::fixtureAnalysis(*study()));
+  return a;
+}
+
+struct Headless {
+  std::unique_ptr<app::Platform> platform;
+  std::unique_ptr<app::App> app;
+  Headless() {
+    platform = app::createHeadlessPlatform(app::screenshotPlatformOptions(1400, 860, 1));
+    app = std::make_unique<app::App>(*platform, study(), "", analysis()->options);
+    app->setAnalysis(analysis());
+    app->setPointerInput(true);
+  }
+  // One interactive frame with the mouse at `at`, its left button down or not.
+  void frame(ImVec2 at, bool down) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = at;
+    io.MouseDown[0] = down;
+    platform->beginFrame(0);
+    app->frame("");
+    platform->endFrame();
+  }
+};
+
+// A point with no other point within 8 px (so the click cannot pick a neighbour), away from the
+// legend at the chart's top.
+int isolatedPoint(const std::vector<ImVec2>& at) {
+  for (size_t i = at.size(); i-- > 0;) {
+    bool alone = true;
+    for (size_t j = 0; j < at.size() && alone; ++j)
+      alone = j == i || std::hypot(at[i].x - at[j].x, at[i].y - at[j].y) > 8;
+    if (alone) return int(i);
+  }
+  return -1;
+}
+
+TEST(GuiFeatures, ClickingAScatterPointOpensItsTrialInTheFsrMap) {
+  Headless h;
+  h.app->commands().push(views::SelectTabCommand{"features"});
+  for (int f = 0; f < 3; ++f)
+    h.frame(ImVec2(-1, -1), false);
+  ASSERT_EQ(h.app->currentTab(), "features");
+  const views::FeatureScatter& s = h.app->featuresView().scatter();
+  const std::vector<ImVec2>& at = h.app->featuresView().scatterScreen();
+  ASSERT_EQ(s.points.size(), analysis()->sampleTrial.size());
+  ASSERT_EQ(at.size(), s.points.size());
+  // The points are the trials' feature values, coloured by their emotion.
+  const FeatureMatrix& x = *analysis()->trialFeatures;
+  for (const views::ScatterPoint& p : s.points) {
+    EXPECT_EQ(p.x, x(p.trial, s.featureX));
+    EXPECT_EQ(p.cls, study()->trials[size_t(p.trial)].emotion);
+  }
+  const int k = isolatedPoint(at);
+  ASSERT_GE(k, 0);
+  const int trial = s.points[size_t(k)].trial;
+  ASSERT_NE(trial, h.app->ui().playback.trial) << "pick a trial that is not already selected";
+  h.frame(at[size_t(k)], false);  // hover
+  h.frame(at[size_t(k)], true);   // press: the view pushes the commands
+  h.frame(at[size_t(k)], false);  // applied at the start of this frame
+  h.frame(ImVec2(-1, -1), false);
+  EXPECT_EQ(h.app->ui().playback.trial, trial);
+  EXPECT_EQ(h.app->currentTab(), "fsr_map");
+}
+
+TEST(GuiFeatures, ClickingBesideThePointsSelectsNothing) {
+  Headless h;
+  h.app->commands().push(views::SelectTabCommand{"features"});
+  for (int f = 0; f < 3; ++f)
+    h.frame(ImVec2(-1, -1), false);
+  const int before = h.app->ui().playback.trial;
+  h.frame(ImVec2(5, 5), true);  // the sidebar's corner
+  h.frame(ImVec2(5, 5), false);
+  h.frame(ImVec2(-1, -1), false);
+  EXPECT_EQ(h.app->ui().playback.trial, before);
+  EXPECT_EQ(h.app->currentTab(), "features");
+}
+
+TEST(GuiFeatures, TheScatterFigureHasEveryTrialBehindItsPoints) {
+  const Analysis& a = *analysis();
+  ASSERT_EQ(views::figureUnavailable("feature_scatter", a), "");
+  const std::string csv = views::figureCsv("feature_scatter", a);
+  const std::string& fx =
+      a.explanation.features[size_t(a.explanation.affectImportance->ranking[0])].name;
+  const std::string& fy =
+      a.explanation.features[size_t(a.explanation.affectImportance->ranking[1])].name;
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "trial,participant,emotion,gesture," + fx + "," + fy);
+  EXPECT_EQ(size_t(std::count(csv.begin(), csv.end(), '\n')), 1 + a.sampleTrial.size());
+  // Trial 0 is P01's first trial; its row names its participant, emotion and gesture.
+  const Trial& t0 = study()->trials[0];
+  const std::string row0 = "\n0," + study()->participants[size_t(t0.participant)] + "," +
+                           a.emotions[size_t(t0.emotion)].code + "," +
+                           a.gestureLabels[size_t(t0.gesture)] + ",";
+  EXPECT_NE(csv.find(row0), std::string::npos) << csv.substr(0, 300);
+  // Without an importance ranking there is no pair of features to show.
+  Analysis none = a;
+  none.explanation.affectImportance.reset();
+  none.explanation.gestureImportance.reset();
+  EXPECT_NE(views::figureUnavailable("feature_scatter", none), "");
+}
+
+// The Ablation tab's button pushes this command; the app retrains in the background and the
+// view's status carries the result, compared with the analysis on screen.
+TEST(GuiFeatures, AblationRunsInTheBackgroundBesideTheFullModel) {
+  Headless h;
+  h.app->commands().push(views::SelectTabCommand{"features"});
+  h.frame(ImVec2(-1, -1), false);
+  h.app->commands().push(views::AblateCommand{"group:accelerometer", false});
+  h.app->commands().push(views::AblateCommand{"statistic:variance", false});
+  h.frame(ImVec2(-1, -1), false);
+  ASSERT_NE(h.app->ablations(), nullptr);
+  ASSERT_TRUE(h.app->ablations()->waitIdle(std::chrono::seconds(60)));
+  h.frame(ImVec2(-1, -1), false);
+  const views::AblationStatus st = h.app->ablations()->status();
+  EXPECT_FALSE(st.running);
+  EXPECT_EQ(st.message, "");
+  EXPECT_EQ(st.of, analysis());
+  ASSERT_EQ(st.results.size(), 2u);
+  EXPECT_EQ(st.results[0].key, "group:accelerometer");
+  EXPECT_EQ(st.results[1].key, "statistic:variance");
+  for (const AblationResult& r : st.results) {
+    EXPECT_EQ(r.fullAccuracy, analysis()->affectPooled->pooledAccuracy);
+    EXPECT_GT(r.featuresDropped, 0);
+    EXPECT_EQ(r.change.participants, 3);
+    EXPECT_TRUE(std::isfinite(r.ablatedAccuracy));
+  }
+  // An unknown group is a notice, not a crash.
+  h.app->commands().push(views::AblateCommand{"group:nose", false});
+  h.frame(ImVec2(-1, -1), false);
+  EXPECT_NE(h.app->notice().find("group:nose"), std::string::npos) << h.app->notice();
+}
+
+}  // namespace
+}  // namespace ta
