@@ -114,6 +114,14 @@ TEST(GuiFeatures, TheScatterFigureHasEveryTrialBehindItsPoints) {
                            a.emotions[size_t(t0.emotion)].code + "," +
                            a.gestureLabels[size_t(t0.gesture)] + ",";
   EXPECT_NE(csv.find(row0), std::string::npos) << csv.substr(0, 300);
+  // The vector figure draws one circle per trial (the pixel comparison of tests/test_gui_figures
+  // does not suit hundreds of touching dots of nine colours; this counts them instead).
+  const std::string svg = views::figureSvg("feature_scatter", a, 1, {});
+  size_t circles = 0;
+  for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1))
+    ++circles;
+  EXPECT_EQ(circles, a.sampleTrial.size());
+  EXPECT_NE(svg.find(">" + fx + "<"), std::string::npos);  // the axes name the features
   // Without an importance ranking there is no pair of features to show.
   Analysis none = a;
   none.explanation.affectImportance.reset();

@@ -186,9 +186,9 @@ void FeaturesView::drawClassTable(const Analysis& a, float width) {
         recogniser_ = i;
     ImGui::EndCombo();
   }
-  ImGui::Text("accuracy %s   macro-F1 %.3f   balanced accuracy %s   kappa %.3f",
-              pct(r.metrics.accuracy).c_str(), r.metrics.macroF1,
-              pct(r.metrics.balancedAccuracy).c_str(), r.metrics.kappa);
+  ImGui::TextWrapped("accuracy %s   macro-F1 %.3f   balanced accuracy %s   kappa %.3f",
+                     pct(r.metrics.accuracy).c_str(), r.metrics.macroF1,
+                     pct(r.metrics.balancedAccuracy).c_str(), r.metrics.kappa);
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersOuter |
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchSame;
   if (ImGui::BeginTable("classes", 5, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
