@@ -230,6 +230,9 @@ void runReport(const ReportOptions& o) {
   }
   if (!o.compare.empty()) inputs.push_back(o.compare);
   checkOutputFile(o.html, "--html", inputs);  // before the analysis
+  // --ablation names the study's feature groups: checked before the analysis too.
+  if (!o.ablation.empty())
+    ablationMasks(describeFeatures(featureNames(study, a.features)), o.ablation);
   Progress progress;
   std::future<Analysis> result =
       std::async(std::launch::async, [&] { return analyzeStudy(study, a, &progress); });

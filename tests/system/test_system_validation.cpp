@@ -179,6 +179,29 @@ TEST(SystemValidation, HeldOutParticipantsNeedSomeoneToTrainOn) {
       {"held-out", "outside the test set"});
 }
 
+TEST(SystemValidation, ReportAblationComparesWithTheFullModelAndNamesUnknownGroups) {
+  TA_REQUIRE_BINARY();
+  Scratch s;
+  const std::string small = (s / "small.h5").string();
+  expectSuccess(runTouchaffect(
+      {"simulate", "--participants", "3", "--scale", "0.2", "--seed", "2", "-q", "-o", small},
+      s.dir()));
+  const std::vector<std::string> quick = {"report",          small,
+                                          "--trees",         "10",
+                                          "--folds",         "3",
+                                          "--quiet",         "--no-lopo",
+                                          "--no-individual", "--no-importance"};
+  std::vector<std::string> args = quick;
+  args.insert(args.end(), {"--ablation", "accelerometer", "--json"});
+  const Outcome json = runTouchaffect(args, s.dir());
+  expectSuccess(json);
+  EXPECT_TRUE(contains(json.out, "\"ablation\": [")) << json.out.substr(0, 400);
+  EXPECT_TRUE(contains(json.out, "\"key\": \"group:accelerometer\"")) << json.err;
+  args = quick;
+  args.insert(args.end(), {"--ablation", "nose"});
+  expectCleanError(runTouchaffect(args, s.dir()), {"--ablation", "nose", "group:pressure"});
+}
+
 TEST(SystemValidation, ReportSaysWhyThePerParticipantCvCannotRun) {
   TA_REQUIRE_BINARY();
   Scratch s;
