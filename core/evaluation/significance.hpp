@@ -4,11 +4,15 @@
 // tests against chance, paired comparisons over participants, and the spread over forest seeds.
 // Part of the Analysis snapshot (Analysis::significance), computed by analyzeStudy.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/evaluation/class_intervals.hpp"
+#include "core/evaluation/decision.hpp"
 #include "core/evaluation/permutation.hpp"
 #include "core/evaluation/statistics.hpp"
+#include "core/learners/learner.hpp"
 #include "core/progress.hpp"
 
 namespace ta {
@@ -18,6 +22,10 @@ struct SignificanceOptions {
   int permutations = 0;        // per permutation test (affect pooled, gesture pooled)
   int seeds = 1;               // forest seeds: > 1 reruns the analysis with seeds 2..K
   PairedOptions paired;
+  // Paired comparisons against a second run on the same participants (core/evaluation/versus):
+  // another emotion subset retrained on its own trials, another learner on the same folds.
+  std::optional<EmotionSubset> versusSubset;
+  std::optional<LearnerChoice> versusLearner;
 };
 
 // A named number with its interval ("affect pooled", "LE pooled", "fused (RF gestures)", ...).
@@ -41,9 +49,13 @@ struct Significance {
   std::vector<PermutationTest> permutationTests;
   std::vector<PairedComparison> comparisons;
   std::vector<SeedSummary> seeds;  // empty unless options.seeds > 1; forest seeds s, s+1, ...
+  // Per recogniser of the explanation: its per-class precision, recall and F1 with intervals.
+  std::vector<ClassIntervals> perClass;
 
   // The interval of `key`, or nullptr.
   const Interval* find(const std::string& key) const;
+  // The per-class intervals of recogniser `key` ("affect_pooled", ...), or nullptr.
+  const ClassIntervals* classIntervals(const std::string& key) const;
 };
 
 struct Analysis;
