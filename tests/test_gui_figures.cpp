@@ -170,7 +170,7 @@ double differing(const io::Image& a, const io::Image& b) {
 
 TEST(Figures, SvgRasterisedByABrowserMatchesThePng) {
   if (chromium().empty()) GTEST_SKIP() << "chromium is not installed";
-  const std::vector<std::string> names = {"fusion_curve", "near_miss",      "importance_affect",
+  const std::vector<std::string> names = {"fusion_curve", "near_miss", "importance_affect",
                                           "participants", "confusion_grid"};
   const Rendered r = renderFigures(names, 1.0f);
   ASSERT_EQ(r.svg.size(), names.size());
