@@ -355,4 +355,14 @@ inline std::shared_ptr<const views::CompareSnapshot> fixtureComparison() {
   return s;
 }
 
+// The fixture study and its analysis, built once per test program and shared by its tests.
+inline const std::shared_ptr<const Study>& sharedFixtureStudy() {
+  static auto s = std::make_shared<const Study>(fixtureStudy());
+  return s;
+}
+inline const std::shared_ptr<const Analysis>& sharedFixtureAnalysis() {
+  static auto a = std::make_shared<const Analysis>(fixtureAnalysis(*sharedFixtureStudy()));
+  return a;
+}
+
 }  // namespace ta::testing

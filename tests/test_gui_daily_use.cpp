@@ -32,14 +32,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-const std::shared_ptr<const Study>& study() {
-  static auto s = std::make_shared<const Study>(testing::fixtureStudy());
-  return s;
-}
-const std::shared_ptr<const Analysis>& analysis() {
-  static auto a = std::make_shared<const Analysis>(testing::fixtureAnalysis(*study()));
-  return a;
-}
+constexpr auto& study = testing::sharedFixtureStudy;
+constexpr auto& analysis = testing::sharedFixtureAnalysis;
 
 bool contains(const std::vector<std::string>& messages, const std::string& part) {
   return std::any_of(messages.begin(), messages.end(),

@@ -16,14 +16,8 @@
 namespace ta {
 namespace {
 
-const std::shared_ptr<const Study>& study() {
-  static auto s = std::make_shared<const Study>(testing::fixtureStudy());
-  return s;
-}
-const std::shared_ptr<const Analysis>& analysis() {
-  static auto a = std::make_shared<const Analysis>(testing::fixtureAnalysis(*study()));
-  return a;
-}
+constexpr auto& study = testing::sharedFixtureStudy;
+constexpr auto& analysis = testing::sharedFixtureAnalysis;
 
 struct Headless {
   std::unique_ptr<app::Platform> platform;

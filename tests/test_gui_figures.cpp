@@ -22,14 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::shared_ptr<const Study>& study() {
-  static auto s = std::make_shared<const Study>(testing::fixtureStudy());
-  return s;
-}
-const std::shared_ptr<const Analysis>& analysis() {
-  static auto a = std::make_shared<const Analysis>(testing::fixtureAnalysis(*study()));
-  return a;
-}
+constexpr auto& study = testing::sharedFixtureStudy;
+constexpr auto& analysis = testing::sharedFixtureAnalysis;
 
 std::string chromium() {
   for (const char* c : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})

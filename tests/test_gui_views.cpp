@@ -24,14 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr int kWidth = 1024, kHeight = 640;
 
-const std::shared_ptr<const Study>& study() {
-  static auto s = std::make_shared<const Study>(testing::fixtureStudy());
-  return s;
-}
-const std::shared_ptr<const Analysis>& analysis() {
-  static auto a = std::make_shared<const Analysis>(testing::fixtureAnalysis(*study()));
-  return a;
-}
+constexpr auto& study = testing::sharedFixtureStudy;
+constexpr auto& analysis = testing::sharedFixtureAnalysis;
 
 // Mean over pixels of the largest channel difference, and how many pixels differ by more than
 // `tolerance` in any channel.
