@@ -215,11 +215,12 @@ void FeaturesView::drawClassTable(const Analysis& a, float width) {
   if (ImGui::BeginTable("classes", 5, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
     ImGui::TableSetupScrollFreeze(0, 1);
     // The class and its samples as wide as they need; the metrics (with their intervals) share
-    // the rest.
+    // the rest in proportion to their text ("35.4% [26, 44]", "0.25 [0.17, 0.33]").
     ImGui::TableSetupColumn("class", ImGuiTableColumnFlags_WidthFixed);
     ImGui::TableSetupColumn("samples", ImGuiTableColumnFlags_WidthFixed);
-    for (const char* h : {"precision", "recall", "F1"})
-      ImGui::TableSetupColumn(h, ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("precision", ImGuiTableColumnFlags_WidthStretch, 14);
+    ImGui::TableSetupColumn("recall", ImGuiTableColumnFlags_WidthStretch, 14);
+    ImGui::TableSetupColumn("F1", ImGuiTableColumnFlags_WidthStretch, 17);
     ImGui::TableHeadersRow();
     const ClassMetrics& m = r.metrics;
     const ClassIntervals* ci = a.significance.classIntervals(r.key);
