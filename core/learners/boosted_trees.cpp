@@ -100,6 +100,7 @@ class BoostedTrees final : public Learner {
     out.put(uint32_t(classes_));
     out.put(uint32_t(features_));
     out.putArray(model, size_t(length));
+    out.put(checksum(model, size_t(length)));
     return out.take();
   }
 
@@ -108,6 +109,10 @@ class BoostedTrees final : public Learner {
     classes_ = int(in.count("classes", 1, 1 << 16));
     features_ = int(in.count("features", 1, 1 << 20));
     const std::vector<char> model = in.getArray<char>("booster");
+    // XGBoost's own parser reads past the end of some damaged models (ASan finds it), so a
+    // damaged booster must be refused before XGBoost sees it.
+    if (in.get<uint64_t>("booster checksum") != checksum(model.data(), model.size()))
+      in.fail("booster", "an XGBoost model whose checksum matches (the model is damaged)");
     in.finish("booster");
     check(XGBoosterCreate(nullptr, 0, &booster_), "XGBoosterCreate");
     if (XGBoosterLoadModelFromBuffer(booster_, model.data(), bst_ulong(model.size())) != 0)
@@ -122,6 +127,14 @@ class BoostedTrees final : public Learner {
   }
 
  private:
+  // FNV-1a over the booster's bytes.
+  static uint64_t checksum(const char* data, size_t n) {
+    uint64_t h = 14695981039346656037ull;
+    for (size_t i = 0; i < n; ++i)
+      h = (h ^ uint8_t(data[i])) * 1099511628211ull;
+    return h;
+  }
+
   // The stored booster must give one probability per class for a row.
   void probeClasses(const bytes::Reader& in) const {
     const FeatureMatrix row = FeatureMatrix::Zero(1, features_);
