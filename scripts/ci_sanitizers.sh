@@ -51,15 +51,15 @@ run_asan() {
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   # Leaks inside the GL driver, X11 and font libraries (not ours) are suppressed by library name.
   export LSAN_OPTIONS=suppressions=$(pwd)/tests/sanitizers/lsan.supp:print_suppressions=0
-  if ! (cd build-asan && ctest -E 'Gui|Screenshot|Renders' --output-on-failure --timeout "$ctest_timeout" -j "$jobs"); then
+  if ! (cd build-asan && ctest -E 'Gui|Screenshot|Renders|Figures' --output-on-failure --timeout "$ctest_timeout" -j "$jobs"); then
     status=FAILED
   fi
-  # The GUI tests (every test suite that renders is named Gui*; any other test that renders names Screenshot
+  # The GUI tests (every test suite that renders is named Gui*; any other test that renders names Screenshot, Figures
   # or Renders) load Mesa's GL driver with dlopen; its allocations are reported as leaks
   # from an "<unknown module>" once it is unloaded, which no suppression can name. ASan and UBSan still check every access in them; only leak
   # detection is off.
   if ! (cd build-asan && ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} \
-    ctest -R 'Gui|Screenshot|Renders' --output-on-failure --timeout "$ctest_timeout" -j "$jobs"); then
+    ctest -R 'Gui|Screenshot|Renders|Figures' --output-on-failure --timeout "$ctest_timeout" -j "$jobs"); then
     status=FAILED
   fi
   unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
