@@ -1,6 +1,7 @@
 #include "views/features_view.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -56,18 +57,26 @@ std::string fmtNumber(double v, int decimals) {
 
 // "35.1% [33, 38]", "0.51 [0.47, 0.55]": the value and, when the analysis has it, its 95%
 // interval over participants, rounded to fit the table's column.
-std::string withInterval(const std::string& value, const ClassIntervals* ci,
-                         std::vector<Interval> ClassIntervals::*metric, size_t c, bool percent) {
-  if (!ci || c >= (ci->*metric).size()) return value;
+// "[26, 44]" or "[0.17, 0.33]": the 95% interval of class c's metric, or "" without one.
+std::string intervalText(const ClassIntervals* ci, std::vector<Interval> ClassIntervals::*metric,
+                         size_t c, bool percent) {
+  if (!ci || c >= (ci->*metric).size()) return {};
   const Interval& i = (ci->*metric)[c];
-  if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return value;
+  if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return {};
   char buf[48];
   if (percent)
-    std::snprintf(buf, sizeof buf, " [%.0f, %.0f]", 100 * i.lower, 100 * i.upper);
+    std::snprintf(buf, sizeof buf, "[%.0f, %.0f]", 100 * i.lower, 100 * i.upper);
   else
-    std::snprintf(buf, sizeof buf, " [%.2f, %.2f]", i.lower, i.upper);
-  return value + buf;
+    std::snprintf(buf, sizeof buf, "[%.2f, %.2f]", i.lower, i.upper);
+  return buf;
 }
+
+// One metric of one class: its value and its interval, drawn together when the column is wide
+// enough and the interval in a tooltip otherwise.
+struct MetricCell {
+  std::string value, interval;
+  std::string joined() const { return interval.empty() ? value : value + " " + interval; }
+};
 
 }  // namespace
 
@@ -210,6 +219,28 @@ void FeaturesView::drawClassTable(const Analysis& a, float width) {
   ImGui::TextWrapped("accuracy %s   macro-F1 %.3f   balanced accuracy %s   kappa %.3f",
                      pct(r.metrics.accuracy).c_str(), r.metrics.macroF1,
                      pct(r.metrics.balancedAccuracy).c_str(), r.metrics.kappa);
+  const ClassMetrics& m = r.metrics;
+  const ClassIntervals* ci = a.significance.classIntervals(r.key);
+  std::vector<std::array<MetricCell, 3>> rows(r.classes.size());
+  for (size_t c = 0; c < rows.size(); ++c) {
+    rows[c][0] = {pct(m.precision[c]), intervalText(ci, &ClassIntervals::precision, c, true)};
+    rows[c][1] = {pct(m.recall[c]), intervalText(ci, &ClassIntervals::recall, c, true)};
+    if (std::isfinite(m.f1[c]))
+      rows[c][2] = {fmtNumber(m.f1[c], ci ? 2 : 3),
+                    intervalText(ci, &ClassIntervals::f1, c, false)};
+    else
+      rows[c][2] = {"-", {}};
+  }
+  // Intervals beside the values when every column can hold its widest text, else on hover.
+  float needed = ImGui::CalcTextSize("class  samples  ").x;
+  for (size_t k = 0; k < 3; ++k) {
+    float widest = 0;
+    for (const auto& row : rows)
+      widest = std::max(widest, ImGui::CalcTextSize(row[k].joined().c_str()).x);
+    needed += widest + 2 * ImGui::GetStyle().CellPadding.x;
+  }
+  const bool inline_intervals = needed <= width;
+  if (!inline_intervals && ci) ImGui::TextDisabled("hover a value for its 95%% interval");
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersOuter |
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchSame;
   if (ImGui::BeginTable("classes", 5, flags, ImVec2(0, ImGui::GetContentRegionAvail().y))) {
@@ -222,27 +253,18 @@ void FeaturesView::drawClassTable(const Analysis& a, float width) {
     ImGui::TableSetupColumn("recall", ImGuiTableColumnFlags_WidthStretch, 14);
     ImGui::TableSetupColumn("F1", ImGuiTableColumnFlags_WidthStretch, 17);
     ImGui::TableHeadersRow();
-    const ClassMetrics& m = r.metrics;
-    const ClassIntervals* ci = a.significance.classIntervals(r.key);
-    for (size_t c = 0; c < r.classes.size(); ++c) {
+    for (size_t c = 0; c < rows.size(); ++c) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(r.classes[c].c_str());
       ImGui::TableNextColumn();
       ImGui::Text("%.0f", m.support[c]);
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(
-          withInterval(pct(m.precision[c]), ci, &ClassIntervals::precision, c, true).c_str());
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(
-          withInterval(pct(m.recall[c]), ci, &ClassIntervals::recall, c, true).c_str());
-      ImGui::TableNextColumn();
-      if (std::isfinite(m.f1[c]))
-        ImGui::TextUnformatted(
-            withInterval(fmtNumber(m.f1[c], ci ? 2 : 3), ci, &ClassIntervals::f1, c, false)
-                .c_str());
-      else
-        ImGui::TextDisabled("-");
+      for (const MetricCell& cell : rows[c]) {
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(inline_intervals ? cell.joined().c_str() : cell.value.c_str());
+        if (!inline_intervals && !cell.interval.empty() && ImGui::IsItemHovered())
+          ImGui::SetTooltip("95%% interval %s", cell.interval.c_str());
+      }
     }
     ImGui::EndTable();
   }
