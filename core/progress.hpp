@@ -36,9 +36,18 @@ struct Progress {
     return (std::max(0, k - 1) + std::min(1.0, inStage)) / double(n);
   }
 
+  // A part of a larger job: what it does also counts into `parent`'s done and a cancel of the
+  // parent cancels it, while its total stays its own (the parent's total counted the part).
+  Progress* parent = nullptr;
+
   void addTotal(int64_t n) { total.fetch_add(n, std::memory_order_relaxed); }
-  void advance(int64_t n = 1) { done.fetch_add(n, std::memory_order_relaxed); }
-  bool cancelled() const { return cancelRequested.load(std::memory_order_relaxed); }
+  void advance(int64_t n = 1) {
+    done.fetch_add(n, std::memory_order_relaxed);
+    if (parent) parent->advance(n);
+  }
+  bool cancelled() const {
+    return cancelRequested.load(std::memory_order_relaxed) || (parent && parent->cancelled());
+  }
   double fraction() const {
     const int64_t t = total.load(std::memory_order_relaxed);
     return t > 0 ? double(done.load(std::memory_order_relaxed)) / double(t) : 0.0;

@@ -114,6 +114,12 @@ CommandRegistration reg{
            ->default_val(animate->fps)
            ->transform(numberIn(1, 50))
            ->needs(anim);
+       sub.add_option("--versus-subset", shots->versusSubset,
+                      "The significance view's Compare... panel: this emotion subset retrained on "
+                      "its own trials against the analysis (as report's --versus-subset)");
+       addLearnerOption(sub, shots->versusLearner, "--versus-learner",
+                        "The significance view's Compare... panel: this learner on the same folds "
+                        "(as report's --versus-learner)");
        addAnalysisOptions(sub, gui->analysis);
        addDisplayOptions(sub, *gui);
        sub.callback([gui, shots, compare, animate, anim] {

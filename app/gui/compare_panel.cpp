@@ -19,16 +19,16 @@ ComparePanel::~ComparePanel() {
 }
 
 void ComparePanel::wait() {
-  if (worker_.joinable()) worker_.join();
+  job_.wait();
 }
 
 void ComparePanel::cancel() {
-  if (progress_) progress_->cancelRequested = true;
+  job_.cancel();
 }
 
 double ComparePanel::fraction() {
-  if (!progress_) return 0;
-  const Progress& p = *progress_;
+  if (!job_.progress()) return 0;
+  const Progress& p = *job_.progress();
   const int stages = p.stages.load(), stage = p.stage.load();
   if (stages <= 0 || stage <= 0) return 0;
   // At a learner's start every split of the ones before has advanced: the count then is where
@@ -39,13 +39,14 @@ double ComparePanel::fraction() {
   }
   const int64_t total = p.total.load() - stageBase_, done = p.done.load() - stageBase_;
   const double inStage = total > 0 ? std::clamp(double(done) / double(total), 0.0, 1.0) : 0.0;
-  return running_ ? (stage - 1 + inStage) / double(stages) : 1.0;
+  return running() ? (stage - 1 + inStage) / double(stages) : 1.0;
 }
 
 std::string ComparePanel::stage() const {
-  if (!progress_ || progress_->stage.load() <= 0) return "starting";
-  return std::to_string(progress_->stage.load()) + "/" + std::to_string(progress_->stages.load()) +
-         " " + progress_->stageName.load();
+  const Progress* p = job_.progress();
+  if (!p || p->stage.load() <= 0) return "starting";
+  return std::to_string(p->stage.load()) + "/" + std::to_string(p->stages.load()) + " " +
+         p->stageName.load();
 }
 
 std::shared_ptr<const views::CompareSnapshot> ComparePanel::result() const {
@@ -59,65 +60,49 @@ void ComparePanel::show(std::shared_ptr<const views::CompareSnapshot> snapshot) 
 }
 
 std::string ComparePanel::message() const {
-  std::lock_guard lock(mutex_);
-  return message_;
+  return job_.message();
 }
 
 void ComparePanel::start(std::shared_ptr<const Study> study,
                          std::shared_ptr<const FeatureMatrix> features,
                          const AnalysisOptions& options) {
-  if (running_ || !study) return;
+  if (running() || !study) return;
   wait();
-  progress_ = std::make_unique<Progress>();
   seenStage_ = 0;
   stageBase_ = 0;
-  running_ = true;
-  {
-    std::lock_guard lock(mutex_);
-    message_.clear();
-  }
-  worker_ = std::thread([this, study = std::move(study), features = std::move(features), options,
-                         settings = settings_] { run(study, features, options, settings); });
+  job_.start([this, study = std::move(study), features = std::move(features), options,
+              settings = settings_](Progress& progress) {
+    run(*study, features, options, settings, progress);
+  });
 }
 
-void ComparePanel::run(std::shared_ptr<const Study> study,
-                       std::shared_ptr<const FeatureMatrix> features, AnalysisOptions options,
-                       Settings settings) {
+void ComparePanel::run(const Study& study, std::shared_ptr<const FeatureMatrix> features,
+                       const AnalysisOptions& options, const Settings& settings,
+                       Progress& progress) {
   const auto started = std::chrono::steady_clock::now();
-  try {
-    if (!features)
-      features = std::make_shared<const FeatureMatrix>(extractFeatures(*study, options.features));
-    const CompareProblem p = compareProblem(*study, *features, !settings.gesture, study->name);
-    CompareOptions o;
-    o.cv = pooledProtocol(options);  // the analysis' own folds
-    o.cv.learner = LearnerChoice{};
-    o.cv.learner.tune = settings.tune;
-    o.learners = settings.learners;
-    o.losses = p.losses;
-    o.seed = options.seed;
-    if (const std::string why = protocolUnavailable(p.participants, o.cv); !why.empty())
-      throw InputError(study->name, why);
-    auto snapshot = std::make_shared<views::CompareSnapshot>();
-    snapshot->comparison =
-        compareLearners(p.x, p.labels, p.classes, p.participants, o, progress_.get());
-    snapshot->study = study->name;
-    snapshot->label = settings.gesture ? "gestures" : "emotions";
-    snapshot->protocol = protocolName(o.cv);
-    snapshot->samples = int(p.labels.size());
-    snapshot->tuned = settings.tune;
-    snapshot->seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    std::lock_guard lock(mutex_);
-    result_ = std::move(snapshot);
-    message_.clear();
-  } catch (const Cancelled&) {
-    std::lock_guard lock(mutex_);
-    message_ = "cancelled";
-  } catch (const std::exception& e) {
-    std::lock_guard lock(mutex_);
-    message_ = std::string("failed: ") + e.what();
-  }
-  running_ = false;
+  if (!features)
+    features = std::make_shared<const FeatureMatrix>(extractFeatures(study, options.features));
+  const CompareProblem p = compareProblem(study, *features, !settings.gesture, study.name);
+  CompareOptions o;
+  o.cv = pooledProtocol(options);  // the analysis' own folds
+  o.cv.learner = LearnerChoice{};
+  o.cv.learner.tune = settings.tune;
+  o.learners = settings.learners;
+  o.losses = p.losses;
+  o.seed = options.seed;
+  if (const std::string why = protocolUnavailable(p.participants, o.cv); !why.empty())
+    throw InputError(study.name, why);
+  auto snapshot = std::make_shared<views::CompareSnapshot>();
+  snapshot->comparison = compareLearners(p.x, p.labels, p.classes, p.participants, o, &progress);
+  snapshot->study = study.name;
+  snapshot->label = settings.gesture ? "gestures" : "emotions";
+  snapshot->protocol = protocolName(o.cv);
+  snapshot->samples = int(p.labels.size());
+  snapshot->tuned = settings.tune;
+  snapshot->seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::lock_guard lock(mutex_);
+  result_ = std::move(snapshot);
 }
 
 void ComparePanel::drawControls(const std::shared_ptr<const Study>& study,
@@ -128,7 +113,7 @@ void ComparePanel::drawControls(const std::shared_ptr<const Study>& study,
     ImGui::SameLine();
     auto& chosen = settings_.learners;
     bool on = std::find(chosen.begin(), chosen.end(), kind) != chosen.end();
-    ImGui::BeginDisabled(kind == LearnerKind::Forest || running_);  // the reference stays
+    ImGui::BeginDisabled(kind == LearnerKind::Forest || running());  // the reference stays
     if (ImGui::Checkbox(learnerName(kind), &on)) {
       chosen.clear();
       for (LearnerKind k : allLearners())
@@ -139,7 +124,7 @@ void ComparePanel::drawControls(const std::shared_ptr<const Study>& study,
     }
     ImGui::EndDisabled();
   }
-  ImGui::BeginDisabled(running_);
+  ImGui::BeginDisabled(running());
   ImGui::Checkbox("Tune by inner CV (slower)", &settings_.tune);
   ImGui::SameLine();
   ImGui::BeginDisabled(!study || study->gestures.empty());
@@ -147,7 +132,7 @@ void ComparePanel::drawControls(const std::shared_ptr<const Study>& study,
   ImGui::EndDisabled();
   ImGui::EndDisabled();
   ImGui::SameLine();
-  if (running_) {
+  if (running()) {
     if (ImGui::Button("Cancel")) cancel();
     ImGui::SameLine();
     ImGui::ProgressBar(float(fraction()), ImVec2(180 * scale, 0), stage().c_str());
@@ -178,7 +163,7 @@ void ComparePanel::draw(const std::shared_ptr<const Study>& study,
   ImGui::Separator();
   if (const auto r = result()) {
     views::drawComparison(*r, scale);
-  } else if (!running_) {
+  } else if (!running()) {
     ImGui::TextWrapped(
         "Every chosen learner through the same cross-validation folds as the analysis: accuracy, "
         "macro-F1 and the expected losses with 95%% intervals over participants, a paired test "

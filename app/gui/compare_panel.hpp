@@ -4,13 +4,12 @@
 // its share of splits) and Cancel; the finished comparison drawn by views/compare_view. Hook into
 // the app with a member `ComparePanel compare_;` and, in a tab:
 // `compare_.draw(study, analysis, options, scale);` (UI thread only).
-#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "app/gui/background_job.hpp"
 #include "core/evaluation/analysis.hpp"
 #include "core/progress.hpp"
 #include "views/compare_view.hpp"
@@ -38,7 +37,7 @@ class ComparePanel {
              const AnalysisOptions& options);
   void wait();  // until a run ends (headless rendering, tests)
   void cancel();
-  bool running() const { return running_.load(); }
+  bool running() const { return job_.running(); }
   double fraction();          // of the current or last run (UI thread)
   std::string stage() const;  // e.g. "2/5 xgboost"
   std::shared_ptr<const views::CompareSnapshot> result() const;
@@ -47,21 +46,18 @@ class ComparePanel {
   Settings& settings() { return settings_; }
 
  private:
-  void run(std::shared_ptr<const Study> study, std::shared_ptr<const FeatureMatrix> features,
-           AnalysisOptions options, Settings settings);
+  void run(const Study& study, std::shared_ptr<const FeatureMatrix> features,
+           const AnalysisOptions& options, const Settings& settings, Progress& progress);
   void drawControls(const std::shared_ptr<const Study>& study,
                     const std::shared_ptr<const Analysis>& analysis, const AnalysisOptions& options,
                     float scale);
 
   Settings settings_;
-  std::thread worker_;
-  std::atomic<bool> running_{false};
-  std::unique_ptr<Progress> progress_;  // the run's; replaced by each start
-  int seenStage_ = 0;                   // fraction(): the stage seen last and its first count
+  int seenStage_ = 0;  // fraction(): the stage seen last and its first count
   int64_t stageBase_ = 0;
-  mutable std::mutex mutex_;  // guards the members below
+  mutable std::mutex mutex_;  // guards result_
   std::shared_ptr<const views::CompareSnapshot> result_;
-  std::string message_;
+  BackgroundJob job_;  // last: joined before the members its run writes go
 };
 
 }  // namespace ta::app

@@ -309,9 +309,10 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     training_.draw(ctx);
   else if (name == "compare")
     compare_.draw(study_, ctx.analysis, ui_.options, ctx.scale);
-  else if (name == "significance")
+  else if (name == "significance") {
+    versus_.draw(ctx);
     significance_.draw(ctx);
-  else if (name == "live") {
+  } else if (name == "live") {
     if (injectedLive_)
       liveView_.draw(injectedLive_.get(), injectedEarly_.get(), ctx.scale);
     else
@@ -550,7 +551,8 @@ Activity App::activity() const {
   if (loading_.valid()) return Activity::Loading;
   if (ui_.playback.playing || live_.streaming()) return Activity::Playing;
   if (record_.running()) return Activity::Recording;  // the Record tab's live map
-  if ((trainer_ && trainer_->busy()) || live_.busy() || (ablation_ && ablation_->busy()))
+  if ((trainer_ && trainer_->busy()) || live_.busy() || (ablation_ && ablation_->busy()) ||
+      versus_.running())
     return Activity::Training;
   return Activity::Idle;
 }

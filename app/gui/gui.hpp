@@ -21,6 +21,7 @@
 #include "app/gui/settings.hpp"
 #include "app/gui/study_browser.hpp"
 #include "app/gui/trainer.hpp"
+#include "app/gui/versus_panel.hpp"
 #include "app/platform/platform.hpp"
 #include "views/confusion_view.hpp"
 #include "views/context.hpp"
@@ -57,6 +58,7 @@ class App {
   views::CommandQueue& commands() { return commands_; }
   RecordPanel& recordPanel() { return record_; }     // the Record tab (tests, screenshots)
   ComparePanel& comparePanel() { return compare_; }  // the Compare tab (tests, screenshots)
+  VersusPanel& versusPanel() { return versus_; }     // the Uncertainty tab's Compare... (same)
   Trainer* trainer() { return trainer_.get(); }
   const Trainer* trainer() const { return trainer_.get(); }
   // The Features view's background ablations (null until the first is asked for).
@@ -169,6 +171,7 @@ class App {
   views::TrainingView training_;
   PlanPanel plan_;            // the Plan tab: app/gui/plan_panel.hpp
   ComparePanel compare_;      // the Compare tab: app/gui/compare_panel.hpp
+  VersusPanel versus_;        // the Uncertainty tab's Compare...: app/gui/versus_panel.hpp
   LivePanel live_;            // Live mode: app/gui/live_panel.hpp
   RecordPanel record_;        // Record tab: app/gui/record_panel.hpp
   views::LiveView liveView_;  // draws an injected snapshot (setLive)
@@ -220,6 +223,9 @@ struct ScreenshotOptions {
   // (FIGURE.png or FIGURE.svg, with FIGURE.csv) instead of the views (app/gui/figure_export).
   std::string format = "png";
   bool figures = false;
+  // The significance view's Compare... panel shows this comparison, spelled as report's
+  // --versus-subset / --versus-learner (neither: the panel closed).
+  std::string versusSubset, versusLearner;
 };
 struct ScreenshotReport {
   std::vector<std::string> files;
@@ -250,6 +256,7 @@ struct RenderRequest {
   std::shared_ptr<const views::LiveSnapshot> live;      // the "live" view's session (may be null)
   std::shared_ptr<const EarlyRecognitionResult> early;  // its early-recognition chart (may be null)
   std::shared_ptr<const views::CompareSnapshot> compare;  // the "compare" view's (may be null)
+  std::shared_ptr<const views::VersusSnapshot> versus;    // the "significance" view's Compare...
   // When valid, replaces live and early, which are still being computed: the views that do not
   // show them render first, then the "live" view waits for them.
   std::shared_future<LiveInputs> liveLater;

@@ -56,6 +56,7 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
   app.setAnalysisError(request.analysisError);
   app.setLive(request.live, request.early);
   if (request.compare) app.comparePanel().show(request.compare);
+  if (request.versus) app.versusPanel().show(request.versus, request.study);
   app.commands().push(views::SetAlphaCommand{request.alpha});
   if (request.study && !request.study->trials.empty()) {
     const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
@@ -235,6 +236,35 @@ std::shared_ptr<const views::CompareSnapshot> compareForScreenshots(
   return panel.result();
 }
 
+// The significance view's Compare... panel: the comparison --versus-subset / --versus-learner ask
+// for, run as the panel runs it.
+VersusRequest versusRequest(const Study& study, const ScreenshotOptions& options) {
+  VersusRequest r;
+  if (!options.versusSubset.empty()) {
+    try {
+      r.subset = parseEmotionSubset(options.versusSubset, study.emotions);
+    } catch (const InputError& e) {
+      throw InputError("--versus-subset", std::string(e.what()).substr(e.where().size() + 2));
+    }
+  }
+  if (!options.versusLearner.empty()) {
+    const std::optional<LearnerKind> kind = parseLearner(options.versusLearner);
+    if (!kind) throw InputError("--versus-learner", "one of " + learnerNameList());
+    r.learner = LearnerChoice{};
+    r.learner->kind = *kind;
+  }
+  return r;
+}
+
+std::shared_ptr<const views::VersusSnapshot> versusForScreenshots(
+    const Study& study, const ScreenshotOptions& options, const VersusRequest& request,
+    const Analysis* analysis, const std::vector<std::string>& names) {
+  const bool shown = std::find(names.begin(), names.end(), "significance") != names.end();
+  if (!shown || !analysis || (!request.subset && !request.learner)) return nullptr;
+  if (!options.quiet) std::cerr << "significance view: the paired comparison's second run...\n";
+  return runVersus(study, *analysis, request);
+}
+
 // The frames to render: the views, or with --figures the figures of their charts (those the
 // analysis has; the others are named on stderr).
 std::vector<std::string> framesToRender(const ScreenshotOptions& options,
@@ -313,6 +343,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
 
   auto study = std::make_shared<const Study>(openStudyOrDefault(options.studyPath));
   report.studySeconds = secondsSince(t0);
+  const VersusRequest versus = versusRequest(*study, options);  // a bad spelling before training
   const double c1 = processCpuSeconds();
   rethrowRendererFailure();
 
@@ -328,6 +359,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   if (options.format == "svg") rr.svgs = &svgs;
   rr.liveLater = liveInputs.get_future().share();
   rr.compare = compareForScreenshots(study, options, trained.analysis.get(), names);
+  rr.versus = versusForScreenshots(*study, options, versus, trained.analysis.get(), names);
   const int liveTrial = rr.trial;
   renderInputs.set_value(std::move(rr));
 

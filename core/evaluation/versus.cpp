@@ -72,15 +72,14 @@ CvResult learnerRun(const Analysis& a, const CvResult& base, const LearnerChoice
                        base.participant, cv, progress);
 }
 
-// Runs one cross-validation, counting its trees into `progress` when it is done (the caller has
-// set the total).
+// Runs one cross-validation, counting its trees into `progress` as they grow (the caller has set
+// the total) and stopping when `progress` is cancelled.
 template <typename Run>
 CvResult counted(Progress* progress, Run run) {
   if (progress && progress->cancelled()) throw Cancelled();
   Progress own;
-  CvResult r = run(progress ? &own : nullptr);
-  if (progress) progress->advance(own.done.load());
-  return r;
+  own.parent = progress;
+  return run(progress ? &own : nullptr);
 }
 
 }  // namespace
@@ -101,22 +100,25 @@ std::vector<double> accuracyByParticipant(const CvResult& r, int participants,
 }
 
 void addVersusComparison(const VersusRun& other, const VersusRun& base, int participants,
-                         const SignificanceOptions& options, Significance& out) {
+                         const SignificanceOptions& options, Significance& out,
+                         std::vector<VersusPairs>* pairs) {
   out.intervals.push_back({other.key, other.name + " pooled",
                            pooledInterval(*other.result, participants, options.bootstrap)});
+  const auto compare = [&](const std::string& name, std::vector<double> a, std::vector<double> b) {
+    out.comparisons.push_back(pairedComparison(name, a, b, options.paired));
+    if (pairs) pairs->push_back({name, std::move(a), std::move(b)});
+  };
   const std::string name = other.name + " vs " + base.name;
-  out.comparisons.push_back(
-      pairedComparison(name, accuracyByParticipant(*other.result, participants),
-                       accuracyByParticipant(*base.result, participants), options.paired));
+  compare(name, accuracyByParticipant(*other.result, participants),
+          accuracyByParticipant(*base.result, participants));
   const std::set<int> otherTrials(other.sampleTrial->begin(), other.sampleTrial->end());
   const std::set<int> baseTrials(base.sampleTrial->begin(), base.sampleTrial->end());
   if (otherTrials == baseTrials) return;
   const std::vector<bool> keepOther = samplesIn(*other.sampleTrial, baseTrials);
   const std::vector<bool> keepBase = samplesIn(*base.sampleTrial, otherTrials);
   if (std::none_of(keepBase.begin(), keepBase.end(), [](bool k) { return k; })) return;
-  out.comparisons.push_back(pairedComparison(
-      name + ", same trials", accuracyByParticipant(*other.result, participants, &keepOther),
-      accuracyByParticipant(*base.result, participants, &keepBase), options.paired));
+  compare(name + ", same trials", accuracyByParticipant(*other.result, participants, &keepOther),
+          accuracyByParticipant(*base.result, participants, &keepBase));
 }
 
 int versusRuns(const SignificanceOptions& options) {
@@ -124,7 +126,7 @@ int versusRuns(const SignificanceOptions& options) {
 }
 
 void addVersusRuns(const Study& study, const Analysis& a, const SignificanceOptions& options,
-                   Significance& out, Progress* progress) {
+                   Significance& out, Progress* progress, std::vector<VersusPairs>* pairs) {
   const int participants = int(study.participants.size());
   if (options.versusSubset) {
     if (!a.affectPooled)
@@ -135,7 +137,7 @@ void addVersusRuns(const Study& study, const Analysis& a, const SignificanceOpti
     });
     addVersusComparison({"versus_subset_pooled", options.versusSubset->name, &r, &trials},
                         {"affect_pooled", a.subsetName, &*a.affectPooled, &a.sampleTrial},
-                        participants, options, out);
+                        participants, options, out, pairs);
   }
   if (options.versusLearner) {
     const bool affect = a.affectPooled.has_value();
@@ -147,7 +149,7 @@ void addVersusRuns(const Study& study, const Analysis& a, const SignificanceOpti
                          &r, &a.sampleTrial},
                         {affect ? "affect_pooled" : "gesture_pooled",
                          learnerName(a.options.learner.kind) + what, &base, &a.sampleTrial},
-                        participants, options, out);
+                        participants, options, out, pairs);
   }
 }
 

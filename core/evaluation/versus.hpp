@@ -26,14 +26,23 @@ struct VersusRun {
   const CvResult* result = nullptr;
   const std::vector<int>* sampleTrial = nullptr;
 };
+// The per-participant accuracies one comparison paired (a = the other run, b = the base; NaN for
+// a participant without samples in either): what the GUI's paired chart draws.
+struct VersusPairs {
+  std::string comparison;  // PairedComparison::name
+  std::vector<double> a, b;
+};
+// `pairs`, when given, receives one entry per comparison appended to out.comparisons.
 void addVersusComparison(const VersusRun& other, const VersusRun& base, int participants,
-                         const SignificanceOptions& options, Significance& out);
+                         const SignificanceOptions& options, Significance& out,
+                         std::vector<VersusPairs>* pairs = nullptr);
 
 // Runs what options.versusSubset and options.versusLearner ask for (one cross-validation each)
 // and appends their intervals and comparisons to `out`. Progress: the trees, when each run is
 // done. Throws InputError naming the option when the run cannot be made on this study.
 void addVersusRuns(const Study& study, const Analysis& analysis, const SignificanceOptions& options,
-                   Significance& out, Progress* progress);
+                   Significance& out, Progress* progress,
+                   std::vector<VersusPairs>* pairs = nullptr);
 
 // The number of extra cross-validations options ask for.
 int versusRuns(const SignificanceOptions& options);
