@@ -5,6 +5,7 @@
 // with their 95% intervals, each paired comparison over participants (mean difference, its
 // interval, d_z, p, participants better/worse, sign test) and a paired chart per comparison (each
 // participant's difference a dot, the interval a band, the mean a line, zero marked).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,10 @@ namespace ta::views {
 
 // A finished comparison and what it was computed from (the snapshot the panel draws).
 struct VersusSnapshot {
-  std::string title;          // "positive valence vs all emotions", "svm vs forest"
+  std::string title;  // "positive valence vs all emotions", "svm vs forest"
+  // What was compared with the analysis: one of the two.
+  std::optional<EmotionSubset> subset;
+  std::optional<LearnerChoice> learner;
   NamedInterval other, base;  // the two pooled accuracies
   std::vector<PairedComparison> comparisons;
   std::vector<VersusPairs> pairs;         // per comparison, its per-participant accuracies

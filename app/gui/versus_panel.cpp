@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/error.hpp"
@@ -73,6 +74,8 @@ std::shared_ptr<const views::VersusSnapshot> runVersus(const Study& study, const
   const bool affect = request.subset || a.affectPooled.has_value();
   snapshot->base = baseInterval(a, affect ? "affect_pooled" : "gesture_pooled", baseName);
   snapshot->title = title;
+  snapshot->subset = request.subset;
+  snapshot->learner = request.learner;
   snapshot->comparisons = std::move(s.comparisons);
   snapshot->pairs = std::move(pairs);
   snapshot->participants = study.participants;
@@ -84,6 +87,17 @@ std::shared_ptr<const views::VersusSnapshot> runVersus(const Study& study, const
 }
 
 VersusPanel::VersusPanel() = default;
+
+void VersusPanel::noteControl(const std::string& name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  controls_[name] = ImVec2(0.5f * (a.x + b.x), 0.5f * (a.y + b.y));
+}
+
+std::optional<ImVec2> VersusPanel::controlAt(const std::string& name) const {
+  const auto it = controls_.find(name);
+  if (it == controls_.end()) return std::nullopt;
+  return it->second;
+}
 
 VersusPanel::~VersusPanel() {
   cancel();
@@ -132,6 +146,18 @@ void VersusPanel::show(std::shared_ptr<const views::VersusSnapshot> snapshot,
   result_ = std::move(snapshot);
   resultStudy_ = std::move(study);
   open_ = result_ != nullptr;
+  if (!result_) return;
+  learnerMode_ = result_->learner.has_value();  // the controls say what is shown
+  if (result_->learner) {
+    const auto& kinds = allLearners();
+    learner_ = int(std::find(kinds.begin(), kinds.end(), result_->learner->kind) - kinds.begin());
+  }
+  if (result_->subset) {
+    const auto shownOn = resultStudy_.lock();
+    chosen_.assign(shownOn ? shownOn->emotions.size() : 0, false);
+    for (int e : result_->subset->emotions)
+      if (size_t(e) < chosen_.size()) chosen_[size_t(e)] = true;
+  }
 }
 
 std::string VersusPanel::message() const {
@@ -189,6 +215,7 @@ void VersusPanel::drawSubsetChoice(const Study& study) {
       for (int e : s.emotions)
         chosen_[size_t(e)] = true;
     }
+    noteControl(s.name);
   }
   const auto box = [&](size_t e) {
     bool on = chosen_[e];
@@ -217,6 +244,7 @@ void VersusPanel::drawSubsetChoice(const Study& study) {
 void VersusPanel::drawRunControls(const views::ViewContext& ctx) {
   if (running()) {
     if (ImGui::Button("Cancel##versus")) cancel();
+    noteControl("cancel");
     ImGui::SameLine();
     ImGui::ProgressBar(float(fraction()), ImVec2(220 * ctx.scale, 0), "second run");
     return;
@@ -226,6 +254,7 @@ void VersusPanel::drawRunControls(const views::ViewContext& ctx) {
   if (ctx.study && ctx.analysis) request = chosenRequest(*ctx.study, why);
   ImGui::BeginDisabled(!request);
   if (ImGui::Button("Run##versus")) start(ctx.study, ctx.analysis, *request);
+  noteControl("run");
   ImGui::EndDisabled();
   if (!why.empty()) {
     ImGui::SameLine();
@@ -267,8 +296,10 @@ void VersusPanel::drawControls(const views::ViewContext& ctx) {
 }
 
 void VersusPanel::draw(const views::ViewContext& ctx) {
+  controls_.clear();
   ImGui::SetNextItemOpen(open_);
   open_ = ImGui::CollapsingHeader("Compare... a subset or a learner against the analysis");
+  noteControl("header");
   if (!open_) return;
   drawControls(ctx);
   if (const auto r = result()) {

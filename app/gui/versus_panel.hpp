@@ -6,6 +6,9 @@
 // (`report --versus-subset`, `--versus-learner`): the same core/evaluation/versus run with the
 // analysis' own significance options. Hook: a member `VersusPanel versus_;` and, in the tab,
 // `versus_.draw(ctx);` (UI thread only).
+#include <imgui.h>
+
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -52,17 +55,22 @@ class VersusPanel {
   // The shown comparison no longer matches what is on screen: another study, an analysis with
   // settings that give other results, or settings in the sidebar changed (ctx.stale).
   bool stale(const views::ViewContext& ctx) const;
+  // Where a control was drawn in the last frame (its centre, screen pixels): "header", "run",
+  // "cancel", a preset's name ("positive valence"). Tests click them.
+  std::optional<ImVec2> controlAt(const std::string& name) const;
 
  private:
   void drawControls(const views::ViewContext& ctx);
   void drawSubsetChoice(const Study& study);
   void drawRunControls(const views::ViewContext& ctx);
   std::optional<VersusRequest> chosenRequest(const Study& study, std::string& why) const;
+  void noteControl(const std::string& name);
 
   bool open_ = false;  // the header
   bool learnerMode_ = false;
   std::vector<bool> chosen_;  // by study emotion index
   int learner_ = 1;           // index into allLearners()
+  std::map<std::string, ImVec2> controls_;
   mutable std::mutex mutex_;  // guards the members below
   std::shared_ptr<const views::VersusSnapshot> result_;
   std::weak_ptr<const Study> resultStudy_;
