@@ -139,7 +139,7 @@ void SignificanceView::draw(const ViewContext& ctx) {
   const float spacing = ImGui::GetStyle().ItemSpacing.x;
   const float n = float(s.permutationTests.size());
   const float w = (ImGui::GetContentRegionAvail().x - spacing * (n - 1)) / n;
-  const float h = std::max(120 * ctx.scale, ImGui::GetContentRegionAvail().y - 4);
+  const float h = std::max(96 * ctx.scale, ImGui::GetContentRegionAvail().y - 4);
   for (size_t k = 0; k < s.permutationTests.size(); ++k) {
     if (k > 0) ImGui::SameLine();
     nullHistogram(s.permutationTests[k], w, h, ctx.scale);
