@@ -164,13 +164,13 @@ TEST(GuiVersus, RunFromTheUncertaintyTabShowsTheSubsetComparisonOfCore) {
 
 TEST(GuiVersus, CancelLeavesNoResultAndAPanelThatRunsAgain) {
   auto slow = std::make_shared<Analysis>(*smallAnalysis());
-  slow->options.forest.trees = 4000;  // the second run grows this many trees per fold
+  slow->options.forest.trees = 50000;  // the second run grows this many trees per fold
   Headless h(slow);
   app::VersusPanel& panel = h.app->versusPanel();
   ASSERT_TRUE(h.click("header"));
   ASSERT_TRUE(h.click("positive valence"));
   ASSERT_TRUE(h.click("run"));
-  ASSERT_TRUE(panel.running());
+  ASSERT_TRUE(panel.running()) << panel.message();
   std::this_thread::sleep_for(100ms);
   h.frame(ImVec2(-1, -1), false);
   EXPECT_GT(panel.fraction(), 0.0);

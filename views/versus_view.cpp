@@ -36,52 +36,49 @@ std::string pText(double p) {
   return text;
 }
 
-void accuracyTable(const VersusSnapshot& s) {
-  if (!ImGui::BeginTable("versus_accuracy", 2,
+// A table of text cells, one row per entry of `rows`.
+void textTable(const char* id, const std::vector<const char*>& headers,
+               const std::vector<std::vector<std::string>>& rows) {
+  if (!ImGui::BeginTable(id, int(headers.size()),
                          ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit))
     return;
-  ImGui::TableSetupColumn("pooled accuracy");
-  ImGui::TableSetupColumn("estimate [95% interval]");
+  for (const char* h : headers)
+    ImGui::TableSetupColumn(h);
   ImGui::TableHeadersRow();
-  for (const NamedInterval* n : {&s.other, &s.base}) {
+  for (const std::vector<std::string>& row : rows) {
     ImGui::TableNextRow();
-    ImGui::TableSetColumnIndex(0);
-    ImGui::TextUnformatted(n->name.c_str());
-    ImGui::TableSetColumnIndex(1);
-    ImGui::TextUnformatted(percentInterval(n->interval).c_str());
-    noteMessage(versusAccuracyText(*n));
+    for (size_t k = 0; k < row.size(); ++k) {
+      ImGui::TableSetColumnIndex(int(k));
+      ImGui::TextUnformatted(row[k].c_str());
+    }
   }
   ImGui::EndTable();
 }
 
+void accuracyTable(const VersusSnapshot& s) {
+  std::vector<std::vector<std::string>> rows;
+  for (const NamedInterval* n : {&s.other, &s.base}) {
+    rows.push_back({n->name, percentInterval(n->interval)});
+    noteMessage(versusAccuracyText(*n));
+  }
+  textTable("versus_accuracy", {"pooled accuracy", "estimate [95% interval]"}, rows);
+}
+
 void comparisonTable(const VersusSnapshot& s) {
-  if (!ImGui::BeginTable("versus_paired", 6,
-                         ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit))
-    return;
-  for (const char* h : {"paired over participants", "mean a - b [95% interval]", "d_z", "p",
-                        "better / worse", "sign test p"})
-    ImGui::TableSetupColumn(h);
-  ImGui::TableHeadersRow();
+  std::vector<std::vector<std::string>> rows;
   for (const PairedComparison& c : s.comparisons) {
-    ImGui::TableNextRow();
-    ImGui::TableSetColumnIndex(0);
-    ImGui::TextUnformatted(c.name.c_str());
-    ImGui::TableSetColumnIndex(1);
-    ImGui::TextUnformatted(pointsInterval(c).c_str());
-    ImGui::TableSetColumnIndex(2);
-    if (std::isfinite(c.effectSize))
-      ImGui::Text("%.2f", c.effectSize);
-    else
-      ImGui::TextUnformatted("-");
-    ImGui::TableSetColumnIndex(3);
-    ImGui::TextUnformatted(pText(c.pValue).c_str());
-    ImGui::TableSetColumnIndex(4);
-    ImGui::Text("%d / %d of %d", c.positive, c.negative, c.participants);
-    ImGui::TableSetColumnIndex(5);
-    ImGui::TextUnformatted(pText(c.signTestP).c_str());
+    rows.push_back({c.name, pointsInterval(c),
+                    std::isfinite(c.effectSize) ? format("%.2f", c.effectSize, 0, 0) : "-",
+                    pText(c.pValue),
+                    std::to_string(c.positive) + " / " + std::to_string(c.negative) + " of " +
+                        std::to_string(c.participants),
+                    pText(c.signTestP)});
     noteMessage(versusComparisonText(c));
   }
-  ImGui::EndTable();
+  textTable("versus_paired",
+            {"paired over participants", "mean a - b [95% interval]", "d_z", "p", "better / worse",
+             "sign test p"},
+            rows);
 }
 
 // Per participant (y, in study order) its difference a - b in points (x); the interval of the
