@@ -1,7 +1,8 @@
 #!/bin/sh
 # Renders every screenshot the README and the docs show, into screenshots/:
 #  - the views and the dashboard at 1280x800 (`touchaffect screenshot`, the simulated default
-#    study, 500 trees), the trial's playback (fsr_map.gif) and the live demo (demo.gif) as GIFs;
+#    study, 500 trees; the Uncertainty view with the positive-valence comparison open), the
+#    trial's playback (fsr_map.gif) and the live demo (demo.gif) as GIFs;
 #  - the Record tab and the participant's screens, from a real recording by
 #    tests/test_gui_record (TOUCHAFFECT_SCREENSHOT_DIR);
 #  - the study plan's chart (plan.png; slow: SKIP_PLAN=1 leaves it);
@@ -20,6 +21,8 @@ trap 'rm -rf "$tmp"' EXIT
 
 "$bin" screenshot --out screenshots -q \
   --view fsr_map confusion losses fusion features training live dashboard
+"$bin" screenshot --out screenshots -q --view significance --versus-subset positive-valence \
+  --live-trees 0
 "$bin" screenshot --animate 4.3 --view fsr_map --size 960x600 --fps 10 --out "$tmp" -q
 mv "$tmp/fsr_map.gif" screenshots/fsr_map.gif
 "$bin" screenshot --animate 10 --view live --size 960x600 --fps 8 --out "$tmp" -q

@@ -247,6 +247,18 @@ TEST(GuiVersus, TheNumbersAreThoseOfReportVersusSubset) {
       EXPECT_EQ(c.signTestP, jc["sign_test_p_value"].get<double>());
     }
   EXPECT_EQ(matched, 2u);
+
+  // The headless export shows the panel with a comparison; a bad subset fails before training.
+  const std::string shots = "screenshot '" + path + "' -o '" + (dir / "shots").string() +
+                            "' --view significance --trees 10 --folds 3 --no-individual "
+                            "--live-trees 0 -q ";
+  const testing::CommandResult shot =
+      testing::runTouchaffect(shots + "--versus-subset positive-valence", dir);
+  EXPECT_EQ(shot.code, 0) << shot.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "shots" / "significance.png"));
+  const testing::CommandResult bad = testing::runTouchaffect(shots + "--versus-subset e1,e99", dir);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--versus-subset"), std::string::npos) << bad.err;
   std::filesystem::remove_all(dir);
 }
 

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "app/cli/study_source.hpp"
+#include "core/error.hpp"
 
 namespace ta::app {
 namespace {
@@ -137,6 +138,15 @@ LearnerChoice learnerChoice(const std::string& learner) {
   LearnerChoice choice;
   if (const auto kind = parseLearner(learner)) choice.kind = *kind;
   return choice;
+}
+
+EmotionSubset subsetOption(const std::string& name, const std::string& spec,
+                           const std::vector<Emotion>& emotions) {
+  try {
+    return parseEmotionSubset(spec, emotions);
+  } catch (const InputError& e) {
+    throw InputError(name, std::string(e.what()).substr(e.where().size() + 2));
+  }
 }
 
 void addExplainOptions(CLI::App& sub, ExplainOptions& explain) {

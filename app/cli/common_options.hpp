@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/live/stream_player.hpp"
+#include "core/evaluation/decision.hpp"
 #include "core/evaluation/explain.hpp"
 #include "core/learners/learner.hpp"
 #include "core/simulator/simulator.hpp"
@@ -41,6 +42,10 @@ CLI::Option* addLearnerOption(CLI::App& sub, std::string& learner,
                               const std::string& what = "Learner");
 // The choice a valid --learner names (hyper-parameters tuned inside each training fold).
 LearnerChoice learnerChoice(const std::string& learner);
+// An emotion subset given to option `name` (--subset's spellings: a preset or a list of codes),
+// a bad one an InputError named for that option (report's and screenshot's --versus-subset).
+EmotionSubset subsetOption(const std::string& name, const std::string& spec,
+                           const std::vector<Emotion>& emotions);
 // --no-lopo, --no-importance, --importance-trees: the explanation parts of the analysis.
 void addExplainOptions(CLI::App& sub, ExplainOptions& explain);
 

@@ -137,15 +137,6 @@ void addSignificanceOptions(CLI::App& sub, SignificanceOptions& s) {
       ->capture_default_str();
 }
 
-// --versus-subset: the same names as --subset's, an error named for this option.
-EmotionSubset versusSubset(const std::string& spec, const std::vector<Emotion>& emotions) {
-  try {
-    return parseEmotionSubset(spec, emotions);
-  } catch (const InputError& e) {
-    throw InputError("--versus-subset", std::string(e.what()).substr(e.where().size() + 2));
-  }
-}
-
 // The HTML page's context: the study's provenance and the command that reproduces the report.
 io::HtmlReportContext htmlContext(const Study& study, const ReportOptions& o) {
   io::HtmlReportContext c;
@@ -208,7 +199,7 @@ void runReport(const ReportOptions& o) {
   a.explain = o.explain;
   a.subset = parseEmotionSubset(o.subset, study.emotions);
   if (!o.versusSubset.empty())
-    a.significance.versusSubset = versusSubset(o.versusSubset, study.emotions);
+    a.significance.versusSubset = subsetOption("--versus-subset", o.versusSubset, study.emotions);
   if (!o.versusLearner.empty()) a.significance.versusLearner = learnerChoice(o.versusLearner);
   a.priorScaling = o.priorScaling == "raw" ? PriorScaling::Raw : PriorScaling::ShiftToZero;
   if (o.decision == "min-loss") a.decision = {DecisionRule::MinimumExpectedLoss, o.decisionLoss};

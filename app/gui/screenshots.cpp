@@ -10,6 +10,7 @@
 #include <iostream>
 #include <numeric>
 
+#include "app/cli/common_options.hpp"
 #include "app/cli/study_source.hpp"
 #include "app/gui/figure_export.hpp"
 #include "app/gui/gui.hpp"
@@ -240,18 +241,12 @@ std::shared_ptr<const views::CompareSnapshot> compareForScreenshots(
 // for, run as the panel runs it.
 VersusRequest versusRequest(const Study& study, const ScreenshotOptions& options) {
   VersusRequest r;
-  if (!options.versusSubset.empty()) {
-    try {
-      r.subset = parseEmotionSubset(options.versusSubset, study.emotions);
-    } catch (const InputError& e) {
-      throw InputError("--versus-subset", std::string(e.what()).substr(e.where().size() + 2));
-    }
-  }
+  if (!options.versusSubset.empty())
+    r.subset = subsetOption("--versus-subset", options.versusSubset, study.emotions);
   if (!options.versusLearner.empty()) {
-    const std::optional<LearnerKind> kind = parseLearner(options.versusLearner);
-    if (!kind) throw InputError("--versus-learner", "one of " + learnerNameList());
-    r.learner = LearnerChoice{};
-    r.learner->kind = *kind;
+    if (!parseLearner(options.versusLearner))
+      throw InputError("--versus-learner", "one of " + learnerNameList());
+    r.learner = learnerChoice(options.versusLearner);
   }
   return r;
 }
