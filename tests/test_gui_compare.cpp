@@ -8,18 +8,13 @@
 
 #include "app/gui/compare_panel.hpp"
 #include "core/simulator/simulator.hpp"
+#include "gui_driver.hpp"
 
 namespace ta {
 namespace {
 
 const std::shared_ptr<const Study>& smallStudy() {
-  static const auto s = [] {
-    SimulatorOptions so;
-    so.participants = 4;
-    so.scale = 0.5;
-    so.threads = 1;
-    return std::make_shared<const Study>(simulateStudy(so));
-  }();
+  static const auto s = testing::smallSimulatedStudy(4, 0.5);
   return s;
 }
 

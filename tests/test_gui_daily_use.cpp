@@ -18,6 +18,7 @@
 #include "app/gui/settings.hpp"
 #include "app/gui/study_browser.hpp"
 #include "core/error.hpp"
+#include "gui_driver.hpp"
 #include "gui_fixture.hpp"
 #include "io/atomic_file.hpp"
 #include "io/study_browse.hpp"
@@ -35,10 +36,7 @@ using namespace std::chrono_literals;
 constexpr auto& study = testing::sharedFixtureStudy;
 constexpr auto& analysis = testing::sharedFixtureAnalysis;
 
-bool contains(const std::vector<std::string>& messages, const std::string& part) {
-  return std::any_of(messages.begin(), messages.end(),
-                     [&](const std::string& m) { return m.find(part) != std::string::npos; });
-}
+using testing::contains;
 
 // A headless app on the fixture with its analysis, drawing `view` ("" = the interactive layout).
 struct Headless {

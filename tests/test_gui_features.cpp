@@ -9,6 +9,7 @@
 #include <set>
 
 #include "app/gui/gui.hpp"
+#include "gui_driver.hpp"
 #include "gui_fixture.hpp"
 #include "views/feature_scatter.hpp"
 #include "views/figures.hpp"
@@ -29,14 +30,7 @@ struct Headless {
     app->setPointerInput(true);
   }
   // One interactive frame with the mouse at `at`, its left button down or not.
-  void frame(ImVec2 at, bool down) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = at;
-    io.MouseDown[0] = down;
-    platform->beginFrame(0);
-    app->frame("");
-    platform->endFrame();
-  }
+  void frame(ImVec2 at, bool down) { testing::pointerFrame(*platform, *app, at, down); }
 };
 
 // A point with no other point within 8 px (so the click cannot pick a neighbour), away from the

@@ -13,7 +13,7 @@
 #include "app/gui/gui.hpp"
 #include "command_runner.hpp"
 #include "core/evaluation/versus.hpp"
-#include "core/simulator/simulator.hpp"
+#include "gui_driver.hpp"
 #include "io/open_study.hpp"
 #include "views/chart.hpp"
 
@@ -22,14 +22,10 @@ namespace {
 
 using namespace std::chrono_literals;
 
+using testing::contains;
+
 const std::shared_ptr<const Study>& smallStudy() {
-  static const auto s = [] {
-    SimulatorOptions so;
-    so.participants = 8;
-    so.scale = 0.5;
-    so.threads = 2;
-    return std::make_shared<const Study>(simulateStudy(so));
-  }();
+  static const auto s = testing::smallSimulatedStudy(8, 0.5);
   return s;
 }
 
@@ -53,11 +49,6 @@ const std::shared_ptr<const Analysis>& smallAnalysis() {
   return a;
 }
 
-bool contains(const std::vector<std::string>& messages, const std::string& part) {
-  return std::any_of(messages.begin(), messages.end(),
-                     [&](const std::string& m) { return m.find(part) != std::string::npos; });
-}
-
 // The interactive app on the small study's analysis, on the Uncertainty tab, answering the mouse.
 struct Headless {
   std::unique_ptr<app::Platform> platform;
@@ -71,14 +62,7 @@ struct Headless {
     for (int f = 0; f < 3; ++f)
       frame(ImVec2(-1, -1), false);
   }
-  void frame(ImVec2 at, bool down) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = at;
-    io.MouseDown[0] = down;
-    platform->beginFrame(0);
-    app->frame("");
-    platform->endFrame();
-  }
+  void frame(ImVec2 at, bool down) { testing::pointerFrame(*platform, *app, at, down); }
   // Hover, press, release on the panel's control `name`; false when it is not on screen.
   bool click(const std::string& name) {
     const std::optional<ImVec2> at = app->versusPanel().controlAt(name);
