@@ -107,17 +107,17 @@ VersusPanel::~VersusPanel() {
 void VersusPanel::start(std::shared_ptr<const Study> study,
                         std::shared_ptr<const Analysis> analysis, VersusRequest request) {
   if (running() || !study || !analysis) return;
+  {
+    std::lock_guard lock(mutex_);  // a new run replaces what was shown
+    result_.reset();
+  }
+  open_ = true;
   job_.start([this, study, analysis, request = std::move(request)](Progress& progress) {
     auto snapshot = runVersus(*study, *analysis, request, &progress);
     std::lock_guard lock(mutex_);
     result_ = std::move(snapshot);
     resultStudy_ = study;
   });
-  {
-    std::lock_guard lock(mutex_);  // a new run replaces what was shown
-    result_.reset();
-  }
-  open_ = true;
 }
 
 void VersusPanel::wait() {
