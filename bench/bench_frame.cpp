@@ -34,6 +34,7 @@
 
 #include "app/cli/study_source.hpp"
 #include "app/gui/gui.hpp"
+#include "core/foreground.hpp"
 #include "views/heatmap.hpp"
 
 namespace {
@@ -257,7 +258,15 @@ void frameBench(benchmark::State& state, std::string tab, bool training) {
   int busy = 0;
   const ThreadCpu cpu0 = threadCpu();
   for (auto _ : state) {
-    if (training) keepTraining();
+    if (training) {
+      keepTraining();
+      // The trainer runs between frames, as in the app's paced loop, so a frame starts with
+      // trees in flight.
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    // As the app's loop draws a frame: with the cores to itself, the training parked at its
+    // next tree (core/foreground.hpp).
+    const ForegroundTurn turn;
     const auto t0 = Clock::now();
     p.beginFrame(0);
     draw();

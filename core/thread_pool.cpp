@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/foreground.hpp"
+
 namespace ta {
 
 int ThreadPool::resolveThreads(int threads) {
@@ -30,7 +32,9 @@ ThreadPool::~ThreadPool() {
 }
 
 void ThreadPool::runItems(int worker) {
+  const ForegroundWork scope(forForeground_);
   for (;;) {
+    yieldToForeground();
     if (failed_.load(std::memory_order_relaxed)) return;
     const int64_t item = next_.fetch_add(1, std::memory_order_relaxed);
     if (item >= count_) return;
@@ -63,8 +67,10 @@ void ThreadPool::workerLoop(int worker, uint64_t seen) {
 void ThreadPool::parallelFor(int64_t count, const std::function<void(int64_t, int)>& fn) {
   if (count <= 0) return;
   if (threads_ == 1 || count == 1) {
-    for (int64_t i = 0; i < count; ++i)
+    for (int64_t i = 0; i < count; ++i) {
+      yieldToForeground();
       fn(i, 0);
+    }
     return;
   }
   {
@@ -75,6 +81,7 @@ void ThreadPool::parallelFor(int64_t count, const std::function<void(int64_t, in
     next_.store(0);
     error_ = nullptr;
     failed_.store(false);
+    forForeground_ = workingForForeground();
     active_ = int(workers_.size());
     ++generation_;
   }

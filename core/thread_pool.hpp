@@ -1,6 +1,7 @@
 #pragma once
 // A small persistent thread pool for data-parallel loops. Work items are claimed dynamically,
 // but each item writes only its own output slot, so results never depend on the thread count.
+// Between two items a thread yields to the foreground (core/foreground.hpp).
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -49,6 +50,7 @@ class ThreadPool {
   int active_ = 0;
   std::exception_ptr error_;
   std::atomic<bool> failed_{false};
+  bool forForeground_ = false;  // the loop was started by work for the foreground
 };
 
 }  // namespace ta

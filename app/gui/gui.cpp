@@ -13,6 +13,7 @@
 #include "app/cli/study_source.hpp"
 #include "app/gui/figure_export.hpp"
 #include "core/error.hpp"
+#include "core/foreground.hpp"
 #include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
 #include "views/figures.hpp"
@@ -584,8 +585,13 @@ void App::runLoop() {
     pacer_.afterWait(secondsSince(waitStart), wait);
     const auto start = Clock::now();
     const Activity doing = activity();
-    const bool keep = frame();
-    platform_.endFrame();
+    bool keep = false;
+    {
+      // The frame has the cores to itself: training parks between trees until it is shown.
+      const ForegroundTurn turn;
+      keep = frame();
+      platform_.endFrame();
+    }
     pacer_.record(doing, 1000 * secondsSince(start));
     saveFigureIfRequested();
     if (!keep) break;

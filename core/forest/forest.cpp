@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/foreground.hpp"
 #include "core/forest/binning.hpp"
 #include "core/forest/grow/tree_grower.hpp"
 #include "core/forest/model.hpp"
@@ -216,6 +217,7 @@ void HeldOutForest::growTrees(int first, int last, Progress* progress) {
   std::vector<double> importance(size_t(s.data.features), 0.0);  // scratch: not kept
   Eigen::MatrixXi votes = Eigen::MatrixXi::Zero(s.heldOut.rows(), s.ctx.classes);
   for (int t = first; t < last; ++t) {
+    yieldToForeground();
     if (progress && progress->cancelled()) throw Cancelled();
     Rng rng(deriveSeed(s.options.seed, uint64_t(t)));
     const detail::Node* nodes = detail::growTree(s.ctx, *ws, rng, nullptr, importance.data());
