@@ -74,7 +74,7 @@ run_tsan() {
   # The concurrency patterns: our tests, the GUI's background trainer, and the live session's
   # sender/receiver threads over loopback (paced by acknowledgement, not by the clock, so TSan's
   # ~10x slowdown makes them slower, never lossy).
-  mapfile -t targets < <(test_targets '^test_(concurrency|determinism|gui_trainer|live)$')
+  mapfile -t targets < <(test_targets '^test_(concurrency|determinism|foreground|gui_trainer|live)$')
   cmake --build build-tsan --target "${targets[@]}" -j "$jobs"
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4
   for t in "${targets[@]}"; do

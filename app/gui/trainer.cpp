@@ -84,7 +84,9 @@ bool Trainer::waitIdle(std::chrono::milliseconds timeout) const {
 void Trainer::run() {
   // The trainer runs at the process's own priority, as the headless commands do: the window's
   // frames are paced (app/gui/frame_pacer.hpp), so the UI and the software rasteriser take a
-  // small share of the cores and a GUI retrain costs about what the same work costs headless.
+  // small share of the cores and a GUI retrain costs about what the same work costs headless;
+  // while a frame is drawn the training parks between trees (core/foreground.hpp), so the frame
+  // takes what it takes on an idle machine.
   // (At SCHED_IDLE it would get only the CPU time no other process wants: on a shared, loaded
   // machine a retrain then takes more than twice the headless time.)
   std::unique_lock lock(mutex_);
