@@ -52,6 +52,8 @@ class Canvas {
   void textCentred(Point centre, Colour c, const std::string& s, FontRole font = FontRole::Current);
   // The width ImGui's layout uses for `s` in the current font: rounded up to a whole pixel.
   float layoutWidth(const std::string& s) const;
+  // `s` if it is at most `width` wide in `font`, else its longest start that fits with "...".
+  std::string fitted(const std::string& s, float width, FontRole font = FontRole::Current) const;
 };
 
 }  // namespace ta::views

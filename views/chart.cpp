@@ -108,6 +108,8 @@ Chart::Chart(Canvas& canvas, ImVec2 outerMin, ImVec2 outerMax, Axis x, Axis y, f
 Chart::~Chart() = default;
 
 void Chart::layout(ImVec2 outerMin, ImVec2 outerMax) {
+  outerMin_ = outerMin;
+  outerMax_ = outerMax;
   const float line = canvas_->fontSize();
   // Left margin: the widest y tick label plus the rotated axis label.
   if (y_.ticks.empty())
@@ -145,9 +147,15 @@ void Chart::drawAxes(const std::vector<std::string>& xCategories) {
   Canvas& c = *canvas_;
   const float line = c.fontSize();
   c.rectFilled(toPoint(min_), toPoint(max_), palette::panel);
-  if (!title_.empty())
-    c.textCentred({(min_.x + max_.x) / 2, min_.y - 0.9f * line}, palette::text, title_,
-                  FontRole::Bold);
+  if (!title_.empty()) {
+    // Centred over the plot, unless that would push it past the chart's own box; shortened to
+    // the box so that neighbouring charts' titles never overlap.
+    const float box = outerMax_.x - outerMin_.x;
+    const std::string title = c.fitted(title_, box, FontRole::Bold);
+    const float half = c.textSize(title, FontRole::Bold).x / 2;
+    const float centre = std::clamp((min_.x + max_.x) / 2, outerMin_.x + half, outerMax_.x - half);
+    c.textCentred({centre, min_.y - 0.9f * line}, palette::text, title, FontRole::Bold);
+  }
   const double ystep = y_.ticks.size() > 1 ? y_.ticks[1] - y_.ticks[0] : 1;
   for (double t : y_.showTicks ? y_.ticks : std::vector<double>{}) {
     const float sy = std::round(float(yToScreen(t))) + 0.5f;

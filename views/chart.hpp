@@ -65,6 +65,7 @@ class Chart {
   Axis x_, y_;
   float scale_;
   std::string title_;
+  ImVec2 outerMin_{}, outerMax_{};  // the box the chart was laid out in
 };
 
 // Text rotated 90 degrees counter-clockwise, centred on `centre`.
