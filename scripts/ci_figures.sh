@@ -13,7 +13,8 @@ expected=${EXPECTED:-ci/expected}
 out=${OUT:-${BUILD_DIR:-build}/ci-figures}
 trees=${TREES:-100}
 study=("$@")
-shots=(screenshot "${study[@]}" --trees "$trees" --size 960x600 -q)
+# The significance view with its Compare... panel open on the positive-valence comparison.
+shots=(screenshot "${study[@]}" --trees "$trees" --size 960x600 -q --versus-subset positive-valence)
 report=(report "${study[@]}" --trees "$trees" --json --quiet)
 if ((update)); then
   "$bin" "${shots[@]}" --out "$expected" >/dev/null
