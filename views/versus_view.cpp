@@ -83,7 +83,9 @@ void comparisonTable(const VersusSnapshot& s) {
 
 // Per participant (y, in study order) its difference a - b in points (x); the interval of the
 // mean a shaded band, the mean a line, zero a dark line.
-void pairedChart(const PairedComparison& c, const VersusPairs& pairs, ImVec2 size, float scale) {
+// Hovering a dot names its participant and both accuracies.
+void pairedChart(const PairedComparison& c, const VersusPairs& pairs,
+                 const std::vector<std::string>& names, ImVec2 size, float scale) {
   std::vector<double> ys, xs;
   for (size_t p = 0; p < pairs.a.size() && p < pairs.b.size(); ++p)
     if (std::isfinite(pairs.a[p]) && std::isfinite(pairs.b[p])) {
@@ -111,13 +113,23 @@ void pairedChart(const PairedComparison& c, const VersusPairs& pairs, ImVec2 siz
   if (std::isfinite(c.meanDifference))
     dl->AddLine(ImVec2(x(100 * c.meanDifference), top), ImVec2(x(100 * c.meanDifference), bottom),
                 palette::recogniser, 2 * scale);
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  int hovered = -1;
   for (size_t k = 0; k < xs.size(); ++k) {
     const ImU32 colour = xs[k] > 0   ? palette::recogniser
                          : xs[k] < 0 ? palette::accent
                                      : palette::direct;
-    dl->AddCircleFilled(chart.toScreen(xs[k], ys[k]), 3.2f * scale, colour);
+    const ImVec2 at = chart.toScreen(xs[k], ys[k]);
+    dl->AddCircleFilled(at, 3.2f * scale, colour);
+    if (std::hypot(mouse.x - at.x, mouse.y - at.y) < 5 * scale) hovered = int(ys[k]) - 1;
   }
   ImGui::Dummy(size);
+  if (hovered >= 0 && ImGui::IsItemHovered()) {
+    const size_t p = size_t(hovered);
+    ImGui::SetTooltip("%s: a %.1f%%, b %.1f%%, a - b %+.1f pts",
+                      p < names.size() ? names[p].c_str() : "participant", 100 * pairs.a[p],
+                      100 * pairs.b[p], 100 * (pairs.a[p] - pairs.b[p]));
+  }
 }
 
 }  // namespace
@@ -161,7 +173,7 @@ void drawVersus(const VersusSnapshot& s, bool stale, float scale, float chartHei
       chartHeight > 0 ? chartHeight : std::max(140 * scale, ImGui::GetContentRegionAvail().y - 4);
   for (size_t k = 0; k < n; ++k) {
     if (k > 0) ImGui::SameLine();
-    pairedChart(s.comparisons[k], s.pairs[k], ImVec2(w, h), scale);
+    pairedChart(s.comparisons[k], s.pairs[k], s.participants, ImVec2(w, h), scale);
   }
 }
 

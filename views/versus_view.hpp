@@ -1,10 +1,11 @@
 #pragma once
-// The Uncertainty tab's Compare... result (docs/app.md#uncertainty): a second run of the pooled
+// The Uncertainty tab's Compare... result (docs/app.md, the views): a second run of the pooled
 // recogniser — an emotion subset retrained on its own trials or another learner on the same folds
 // (core/evaluation/versus) — against the analysis, as the report gives it: both pooled accuracies
 // with their 95% intervals, each paired comparison over participants (mean difference, its
 // interval, d_z, p, participants better/worse, sign test) and a paired chart per comparison (each
-// participant's difference a dot, the interval a band, the mean a line, zero marked).
+// participant's difference a dot, named on hover, the interval a band, the mean a line, zero
+// marked).
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// The Uncertainty tab's "Compare..." panel (docs/app.md#uncertainty): an emotion subset (a preset
+// The Uncertainty tab's "Compare..." panel (docs/app.md, the views): an emotion subset (a preset
 // or any emotions by checkboxes, in affect-grid order) or a learner from the learner menu, run on
 // a worker thread against the analysis on screen with progress and Cancel, and its paired
 // comparison over participants drawn by views/versus_view. The numbers are the report's
