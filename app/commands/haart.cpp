@@ -42,10 +42,14 @@ struct HaartCommandOptions {
   std::vector<double> windows, mtry;
   std::vector<int> trees;
   std::vector<std::string> learners;  // extra candidates: "svm", "forest+xgboost", ...
+  RocketOptions rocket;               // the temporal model's transform ("rocket")
 };
 
 constexpr double kMaxWindowSeconds = 3600;
 constexpr double kMinMtryFactor = 0.01, kMaxMtryFactor = 100;
+// The temporal model's tuning grid (its logistic regression's C) when "rocket" is tried alone.
+constexpr double kRocketCosts[] = {0.01, 0.1};
+constexpr int kMaxRocketFeatures = 1000;
 
 struct Published {
   const char* who;
@@ -74,20 +78,37 @@ FeatureSet parseSet(const std::string& s) {
 }
 
 // One --learners entry: a learner (every point of its tuning grid becomes a candidate) or an
-// ensemble "a+b+..." of learners at their default hyper-parameters.
-std::vector<ModelSelectionOptions::Extra> parseLearnerCandidates(const std::string& s) {
+// ensemble "a+b+..." of learners at their default hyper-parameters. "rocket" is the temporal
+// model on the raw frames (core/temporal/).
+std::vector<ModelSelectionOptions::Extra> parseLearnerCandidates(const std::string& s,
+                                                                 const RocketOptions& rocket) {
   std::vector<LearnerKind> members;
+  bool temporal = false;
   std::stringstream ss(s);
   std::string name;
   while (std::getline(ss, name, '+')) {
     const auto kind = parseLearner(name);
+    if (name == "rocket" && !temporal) {
+      temporal = true;
+      continue;
+    }
     if (!kind)
       throw InputError("--learners", "unknown learner '" + name + "' in '" + s + "'; expected " +
-                                         learnerNameList() + ", or several joined by +");
+                                         learnerNameList() +
+                                         ", rocket (temporal), or several joined by +");
     members.push_back(*kind);
   }
-  if (members.empty()) throw InputError("--learners", "empty learner name");
+  if (members.empty() && !temporal) throw InputError("--learners", "empty learner name");
   std::vector<ModelSelectionOptions::Extra> out;
+  if (temporal) {
+    if (!members.empty()) return {{members, HyperParameters{}, true, rocket}};
+    for (double c : kRocketCosts) {
+      RocketOptions r = rocket;
+      r.cost = c;
+      out.push_back({{}, HyperParameters{}, true, r});
+    }
+    return out;
+  }
   if (members.size() == 1 && members[0] == LearnerKind::Forest) return out;  // the grid has them
   if (members.size() == 1) {
     for (const HyperParameters& h : tuningGrid(members[0]))
@@ -235,7 +256,7 @@ ModelSelectionOptions selectionOptions(const HaartCommandOptions& a) {
   if (!a.trees.empty()) sel.trees = a.trees;
   if (!a.mtry.empty()) sel.mtryFactors = a.mtry;
   for (const std::string& l : a.learners)
-    for (const auto& extra : parseLearnerCandidates(l))
+    for (const auto& extra : parseLearnerCandidates(l, a.rocket))
       sel.extras.push_back(extra);
   return sel;
 }
@@ -437,7 +458,12 @@ CommandRegistration reg{
            ->transform(numberIn(kMinMtryFactor, kMaxMtryFactor));
        sub.add_option("--learners", o->learners,
                       "Candidate learners beside the forests: " + learnerNameList() +
-                          " (each over its tuning grid), or an ensemble such as forest+svm");
+                          " (each over its tuning grid), rocket (the temporal model on the raw "
+                          "frames, over C 0.01, 0.1), or an ensemble such as forest+svm, "
+                          "forest+rocket");
+       sub.add_option("--rocket-features", o->rocket.featuresPerKernel,
+                      "The temporal model's features per kernel (84 kernels)")
+           ->transform(integerIn(1, kMaxRocketFeatures));
        sub.callback([o] { run(*o); });
      },
      60}};

@@ -34,7 +34,8 @@ double effectiveHop(const PipelineConfig& c) {
 // learners' folds in parallel, each on one thread.
 void forEachFold(const PipelineConfig& c, int64_t n, int threads,
                  const std::function<void(int64_t, int)>& fold) {
-  const bool forestOnly = c.learners.size() == 1 && c.learners[0] == LearnerKind::Forest;
+  const bool forestOnly =
+      c.learners.size() == 1 && c.learners[0] == LearnerKind::Forest && !c.temporal;
   if (forestOnly) {
     for (int64_t i = 0; i < n; ++i)
       fold(i, threads);
@@ -53,12 +54,16 @@ int PipelineConfig::mtryFor(int featureCount) const {
 
 std::string PipelineConfig::describe() const {
   std::ostringstream s;
+  if (learners.empty() && temporal) {
+    s << "raw frames, " << describeRocket(rocket);
+    return s.str();
+  }
   s << featureSetName(features) << ", ";
   if (windowSeconds > 0)
     s << windowSeconds << " s windows (" << effectiveHop(*this) << " s hop), ";
   else
     s << "whole trials, ";
-  const bool forestOnly = learners.size() == 1 && learners[0] == LearnerKind::Forest;
+  const bool forestOnly = learners.size() == 1 && learners[0] == LearnerKind::Forest && !temporal;
   if (forestOnly) {
     s << trees << " trees, mtry " << mtryFactor << " x sqrt(p)";
     return s.str();
@@ -71,6 +76,7 @@ std::string PipelineConfig::describe() const {
                               : params.describe(learners[i]);
     s << " (" << p << ")";
   }
+  if (temporal) s << " + " << describeRocket(rocket);
   return s.str();
 }
 
@@ -135,13 +141,24 @@ const WindowedFeatures& FeatureCache::get(const PipelineConfig& config) {
   if (!slot)
     slot = std::make_unique<WindowedFeatures>(windowedFeatures(
         study_, config.features, config.windowSeconds, effectiveHop(config), base_));
+  if (config.temporal) {
+    if (!haveSeries_) series_ = studyChannels(study_, 0);
+    haveSeries_ = true;
+    slot->series = &series_;
+  }
   return *slot;
 }
 
-Eigen::MatrixXf trainAndPredict(const WindowedFeatures& features, const std::vector<int>& labels,
-                                int classCount, const std::vector<int>& trainTrials,
-                                const std::vector<int>& testTrials, const PipelineConfig& config,
-                                uint64_t seed, int threads, Progress* progress) {
+namespace {
+
+// The members of config.learners on the feature rows: the mean over members of each window's
+// probabilities, then the mean over each test trial's windows.
+Eigen::MatrixXf windowMembersPredict(const WindowedFeatures& features,
+                                     const std::vector<int>& labels, int classCount,
+                                     const std::vector<int>& trainTrials,
+                                     const std::vector<int>& testTrials,
+                                     const PipelineConfig& config, uint64_t seed, int threads,
+                                     Progress* progress) {
   std::vector<int> trainRows, testRows, rowLabels;
   for (int t : trainTrials)
     for (int r : features.rowsOfTrial.at(size_t(t))) {
@@ -191,6 +208,27 @@ Eigen::MatrixXf trainAndPredict(const WindowedFeatures& features, const std::vec
   return out;
 }
 
+}  // namespace
+
+Eigen::MatrixXf trainAndPredict(const WindowedFeatures& features, const std::vector<int>& labels,
+                                int classCount, const std::vector<int>& trainTrials,
+                                const std::vector<int>& testTrials, const PipelineConfig& config,
+                                uint64_t seed, int threads, Progress* progress) {
+  if (!config.temporal)
+    return windowMembersPredict(features, labels, classCount, trainTrials, testTrials, config, seed,
+                                threads, progress);
+  if (!features.series)
+    throw std::invalid_argument("trainAndPredict: the temporal model needs the frame channels");
+  const Eigen::MatrixXf temporal = temporalTrainAndPredict(
+      *features.series, labels, classCount, trainTrials, testTrials, config.rocket, seed, threads);
+  if (progress) progress->advance(config.trees);
+  if (config.learners.empty()) return temporal;
+  const float others = float(config.learners.size());
+  const Eigen::MatrixXf windows = windowMembersPredict(features, labels, classCount, trainTrials,
+                                                       testTrials, config, seed, threads, progress);
+  return (windows * others + temporal) / (others + 1);
+}
+
 ModelSelection selectModel(const Study& study, const std::vector<int>& labels, int classCount,
                            const std::vector<int>& trainTrials,
                            const ModelSelectionOptions& options, FeatureCache& cache,
@@ -224,13 +262,18 @@ ModelSelection selectModel(const Study& study, const std::vector<int>& labels, i
         c.mtryFactor = options.mtryFactors.empty() ? 1.0 : options.mtryFactors.back();
         c.learners = extra.learners;
         c.params = extra.params;
+        c.temporal = extra.temporal;
+        c.rocket = extra.rocket;
+        const bool framesOnly = c.learners.empty();  // the same candidate for every set/window
+        if (framesOnly &&
+            (set != options.featureSets.front() || w != options.windowSeconds.front()))
+          continue;
         result.candidates.push_back({c, 0, {}});
       }
   if (progress) {
     int64_t total = 0;
     for (const auto& c : result.candidates)
-      total += int64_t(c.config.trees) * int64_t(c.config.learners.size()) *
-               int64_t(participants.size());
+      total += int64_t(c.config.trees) * int64_t(c.config.members()) * int64_t(participants.size());
     progress->addTotal(total);
   }
   for (CandidateScore& cand : result.candidates) {
@@ -317,7 +360,7 @@ Evaluation evaluateHeldOut(const Study& study, const std::vector<int>& labels,
   }
   if (test.empty())
     throw std::invalid_argument("evaluateHeldOut: no trials of the test participants");
-  if (progress) progress->addTotal(int64_t(config.trees) * int64_t(config.learners.size()));
+  if (progress) progress->addTotal(int64_t(config.trees) * int64_t(config.members()));
   const Eigen::MatrixXf prob = trainAndPredict(cache.get(config), labels, int(classes.size()),
                                                train, test, config, seed, threads, progress);
   Evaluation e = summarizeEvaluation(study, classes, labels, test, prob);
@@ -336,7 +379,7 @@ Evaluation evaluateLopo(const Study& study, const std::vector<int>& labels,
   Eigen::MatrixXf all =
       Eigen::MatrixXf::Zero(Eigen::Index(study.trials.size()), Eigen::Index(classes.size()));
   if (progress)
-    progress->addTotal(int64_t(config.trees) * int64_t(config.learners.size()) *
+    progress->addTotal(int64_t(config.trees) * int64_t(config.members()) *
                        int64_t(study.participants.size()));
   const size_t people = study.participants.size();
   std::vector<std::vector<int>> train(people), test(people);
@@ -373,7 +416,7 @@ Evaluation evaluatePooled(const Study& study, const std::vector<int>& labels,
   const std::vector<int> fold = stratifiedFolds(labels, folds, seed);
   Eigen::MatrixXf prob =
       Eigen::MatrixXf::Zero(Eigen::Index(study.trials.size()), Eigen::Index(classes.size()));
-  if (progress) progress->addTotal(int64_t(config.trees) * int64_t(config.learners.size()) * folds);
+  if (progress) progress->addTotal(int64_t(config.trees) * int64_t(config.members()) * folds);
   const size_t foldCount = static_cast<size_t>(folds);
   std::vector<std::vector<int>> train(foldCount), test(foldCount);
   for (size_t i = 0; i < study.trials.size(); ++i)

@@ -18,6 +18,7 @@
 #include "core/learners/learner.hpp"
 #include "core/progress.hpp"
 #include "core/study.hpp"
+#include "core/temporal/temporal_model.hpp"
 
 namespace ta {
 
@@ -31,8 +32,13 @@ struct PipelineConfig {
   // uses trees and mtryFactor; the others their params (no inner tuning: the candidates are).
   std::vector<LearnerKind> learners = {LearnerKind::Forest};
   HyperParameters params;
+  // The temporal model on the raw frames (core/temporal/) as one more member, on whole trials;
+  // alone when learners is empty.
+  bool temporal = false;
+  RocketOptions rocket;
   std::string describe() const;  // e.g. "grid, 2 s windows (1 s hop), 300 trees, mtry 12"
   int mtryFor(int featureCount) const;
+  int members() const { return int(learners.size()) + (temporal ? 1 : 0); }
 };
 
 // Feature rows of every window of every trial for one (feature set, windowing).
@@ -41,6 +47,8 @@ struct WindowedFeatures {
   std::vector<int> trialOfRow;
   std::vector<std::vector<int>> rowsOfTrial;
   std::vector<std::string> names;
+  // Every trial's per-frame channels, for a pipeline with the temporal model (else null).
+  const std::vector<ChannelSeries>* series = nullptr;
 };
 WindowedFeatures windowedFeatures(const Study& study, FeatureSet set, double windowSeconds,
                                   double hopSeconds, const FeatureOptions& base = {});
@@ -54,12 +62,15 @@ class FeatureCache {
  private:
   const Study& study_;
   FeatureOptions base_;
+  std::vector<ChannelSeries> series_;  // computed on the first temporal pipeline
+  bool haveSeries_ = false;
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<WindowedFeatures>> cache_;
 };
 
 // Trains on the windows of trainTrials and returns one row of class probabilities per test trial
-// (the mean of its windows' vote fractions).
+// (the mean of its windows' vote fractions; with the temporal model, the mean of that and the
+// temporal model's probabilities, weighted by the members).
 Eigen::MatrixXf trainAndPredict(const WindowedFeatures& features, const std::vector<int>& labels,
                                 int classCount, const std::vector<int>& trainTrials,
                                 const std::vector<int>& testTrials, const PipelineConfig& config,
@@ -76,6 +87,8 @@ struct ModelSelectionOptions {
   struct Extra {
     std::vector<LearnerKind> learners;
     HyperParameters params;
+    bool temporal = false;  // with the temporal model (alone: tried once, on whole trials)
+    RocketOptions rocket;
   };
   std::vector<Extra> extras;
   uint64_t seed = 1;
