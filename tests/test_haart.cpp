@@ -321,6 +321,22 @@ TEST_F(HaartFixture, CommandsEndToEnd) {
     EXPECT_NE(text.find("\"pooled\""), std::string::npos);
     EXPECT_NE(text.find("\"test_participants\": \"P1\""), std::string::npos) << text.substr(0, 400);
   }
+  // The temporal model as a candidate, alone and with the forest; a misspelt learner is refused.
+  const std::string cmd = exe + " haart " + dir_.string() +
+                          " --quiet --no-forest-grid --learners rocket forest+rocket --sets grid "
+                          "--windows 0 --trees 5 --rocket-features 2 --skip-pooled --json-out " +
+                          json + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string text = readGzipFile(json);
+  EXPECT_NE(text.find("raw frames, rocket (84 kernels x 2 features, C 0.01)"), std::string::npos);
+  EXPECT_NE(text.find("grid, whole trials, forest (5 trees, mtry 1.0 x sqrt(p)) + rocket"),
+            std::string::npos)
+      << text.substr(0, 1200);
+  EXPECT_NE(text.find("\"challenge\""), std::string::npos);
+  EXPECT_NE(std::system(
+                (exe + " haart " + dir_.string() + " --quiet --learners forest+rockets 2>/dev/null")
+                    .c_str()),
+            0);
   // Bad input: exit code 1 with the file named.
   EXPECT_NE(std::system((exe + " haart " + (dir_ / "nope").string() + " 2>/dev/null").c_str()), 0);
 }

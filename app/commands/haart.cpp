@@ -34,7 +34,8 @@ struct HaartCommandOptions {
   std::string testParticipants;  // default: the manifest's challenge_split=test participants
   std::string jsonOut;
   bool json = false, quick = false, quiet = false, skipLopo = false, skipPooled = false;
-  bool importance = false;  // which features the chosen pipeline relies on
+  bool importance = false;    // which features the chosen pipeline relies on
+  bool noForestGrid = false;  // only the --learners candidates
   int folds = 10;
   int threads = 0;
   uint64_t seed = 1;
@@ -112,9 +113,9 @@ std::vector<ModelSelectionOptions::Extra> parseLearnerCandidates(const std::stri
   if (members.size() == 1 && members[0] == LearnerKind::Forest) return out;  // the grid has them
   if (members.size() == 1) {
     for (const HyperParameters& h : tuningGrid(members[0]))
-      out.push_back({members, h});
+      out.push_back({members, h, false, RocketOptions{}});
   } else {
-    out.push_back({members, HyperParameters{}});
+    out.push_back({members, HyperParameters{}, false, RocketOptions{}});
   }
   return out;
 }
@@ -258,6 +259,11 @@ ModelSelectionOptions selectionOptions(const HaartCommandOptions& a) {
   for (const std::string& l : a.learners)
     for (const auto& extra : parseLearnerCandidates(l, a.rocket))
       sel.extras.push_back(extra);
+  if (a.noForestGrid) {
+    if (sel.extras.empty())
+      throw InputError("--no-forest-grid", "needs --learners with a learner other than forest");
+    sel.forestGrid = false;
+  }
   return sel;
 }
 
@@ -461,6 +467,9 @@ CommandRegistration reg{
                           " (each over its tuning grid), rocket (the temporal model on the raw "
                           "frames, over C 0.01, 0.1), or an ensemble such as forest+svm, "
                           "forest+rocket");
+       sub.add_flag("--no-forest-grid", o->noForestGrid,
+                    "Try only the --learners candidates (--trees and --mtry still set the forest "
+                    "of an ensemble)");
        sub.add_option("--rocket-features", o->rocket.featuresPerKernel,
                       "The temporal model's features per kernel (84 kernels)")
            ->transform(integerIn(1, kMaxRocketFeatures));

@@ -243,7 +243,7 @@ ModelSelection selectModel(const Study& study, const std::vector<int>& labels, i
   ModelSelection result;
   for (FeatureSet set : options.featureSets)
     for (double w : options.windowSeconds)
-      for (int trees : options.trees)
+      for (int trees : options.forestGrid ? options.trees : std::vector<int>{})
         for (double m : options.mtryFactors) {
           PipelineConfig c;
           c.features = set;

@@ -91,6 +91,7 @@ struct ModelSelectionOptions {
     RocketOptions rocket;
   };
   std::vector<Extra> extras;
+  bool forestGrid = true;  // false: only the extras (trees and mtry still serve their forests)
   uint64_t seed = 1;
   int threads = 0;
 };

@@ -75,6 +75,41 @@ float quantile(std::vector<float>& v, double q) {
   return float(double(v[lo]) * (1 - f) + double(v[hi]) * f);
 }
 
+// Each channel's mean and standard deviation over every frame of these series.
+void channelMoments(const std::vector<const ChannelSeries*>& train, int channels,
+                    std::vector<float>& mean, std::vector<float>& scale) {
+  mean.assign(size_t(channels), 0.0f);
+  scale.assign(size_t(channels), 1.0f);
+  for (int c = 0; c < channels; ++c) {
+    double s = 0, s2 = 0, n = 0;
+    for (const ChannelSeries* x : train)
+      for (Eigen::Index t = 0; t < x->cols(); ++t) {
+        s += (*x)(c, t);
+        n += 1;
+      }
+    const double m = s / n;
+    for (const ChannelSeries* x : train)
+      for (Eigen::Index t = 0; t < x->cols(); ++t)
+        s2 += ((*x)(c, t) - m) * ((*x)(c, t) - m);
+    const double sd = std::sqrt(s2 / n);
+    mean[size_t(c)] = float(m);
+    scale[size_t(c)] = sd > 1e-9 ? float(sd) : 1.0f;
+  }
+}
+
+// A seeded subset of the channels: 2^u of them, u uniform in [0, log2(at most + 1)), as
+// MiniRocket draws them for multivariate series.
+std::vector<int> channelSubset(int channels, int atMost, Rng& rng) {
+  const int count = int(std::floor(std::pow(2.0, rng.uniform() * std::log2(double(atMost) + 1))));
+  std::vector<int> order(static_cast<size_t>(channels));
+  for (int i = 0; i < channels; ++i)
+    order[size_t(i)] = i;
+  rng.shuffle(order.begin(), order.end());
+  std::vector<int> out(order.begin(), order.begin() + std::clamp(count, 1, atMost));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 std::vector<float> rocketConvolve(const std::vector<float>& x, int kernel, int dilation) {
@@ -132,24 +167,7 @@ void RocketTransform::fit(const std::vector<const ChannelSeries*>& train,
   }
   if (channels_ < 1 || shortest < 1) throw std::invalid_argument("rocket: empty series");
 
-  // Each channel's mean and standard deviation over every training frame.
-  mean_.assign(size_t(channels_), 0.0f);
-  scale_.assign(size_t(channels_), 1.0f);
-  for (int c = 0; c < channels_; ++c) {
-    double s = 0, s2 = 0, n = 0;
-    for (const ChannelSeries* x : train)
-      for (Eigen::Index t = 0; t < x->cols(); ++t) {
-        s += (*x)(c, t);
-        n += 1;
-      }
-    const double m = s / n;
-    for (const ChannelSeries* x : train)
-      for (Eigen::Index t = 0; t < x->cols(); ++t)
-        s2 += ((*x)(c, t) - m) * ((*x)(c, t) - m);
-    const double sd = std::sqrt(s2 / n);
-    mean_[size_t(c)] = float(m);
-    scale_[size_t(c)] = sd > 1e-9 ? float(sd) : 1.0f;
-  }
+  channelMoments(train, channels_, mean_, scale_);
 
   // The (kernel, dilation) combinations, their channels and padding; then the biases.
   Rng rng(deriveSeed(seed, 0x70c4e7u));
@@ -166,14 +184,7 @@ void RocketTransform::fit(const std::vector<const ChannelSeries*>& train,
       c.kernel = k;
       c.dilation = dilations[d].first;
       c.padded = (int(d) + k) % 2 == 0;
-      const int count =
-          int(std::floor(std::pow(2.0, rng.uniform() * std::log2(double(maxChannels) + 1))));
-      std::vector<int> order(static_cast<size_t>(channels_));
-      for (int i = 0; i < channels_; ++i)
-        order[size_t(i)] = i;
-      rng.shuffle(order.begin(), order.end());
-      c.channels.assign(order.begin(), order.begin() + std::clamp(count, 1, maxChannels));
-      std::sort(c.channels.begin(), c.channels.end());
+      c.channels = channelSubset(channels_, maxChannels, rng);
       c.firstFeature = int(biases_.size());
       c.featureCount = perDilation[d];
       const ChannelSeries& example = *train[rng.below(uint32_t(train.size()))];

@@ -94,6 +94,7 @@ std::vector<OptionRange> everyNumericOption(const Corpus& c, const fs::path& out
   integer("haart", none, "--trees", 1, 100000);
   number("haart", none, "--windows", 0, 3600);
   number("haart", none, "--mtry", 0.01, 100);
+  integer("haart", none, "--rocket-features", 1, 1000);
   const std::vector<std::string> haartReq = {c.dir.string(), "-o", o};
   integer("import-haart", haartReq, "--max-frames", 0, 100000000);
   integer("import-haart", haartReq, "--threads", 0, 1024);
