@@ -48,7 +48,7 @@ struct HaartCommandOptions {
 
 constexpr double kMaxWindowSeconds = 3600;
 constexpr double kMinMtryFactor = 0.01, kMaxMtryFactor = 100;
-// The temporal model's tuning grid (its logistic regression's C) when "rocket" is tried alone.
+// The temporal model's tuning grid (its logistic regression's C), alone and in ensembles.
 constexpr double kRocketCosts[] = {0.01, 0.1};
 constexpr int kMaxRocketFeatures = 1000;
 
@@ -101,12 +101,11 @@ std::vector<ModelSelectionOptions::Extra> parseLearnerCandidates(const std::stri
   }
   if (members.empty() && !temporal) throw InputError("--learners", "empty learner name");
   std::vector<ModelSelectionOptions::Extra> out;
-  if (temporal) {
-    if (!members.empty()) return {{members, HyperParameters{}, true, rocket}};
+  if (temporal) {  // alone or in an ensemble: one candidate per C of its logistic regression
     for (double c : kRocketCosts) {
       RocketOptions r = rocket;
       r.cost = c;
-      out.push_back({{}, HyperParameters{}, true, r});
+      out.push_back({members, HyperParameters{}, true, r});
     }
     return out;
   }
@@ -465,8 +464,8 @@ CommandRegistration reg{
        sub.add_option("--learners", o->learners,
                       "Candidate learners beside the forests: " + learnerNameList() +
                           " (each over its tuning grid), rocket (the temporal model on the raw "
-                          "frames, over C 0.01, 0.1), or an ensemble such as forest+svm, "
-                          "forest+rocket");
+                          "frames; alone or with others, over C 0.01, 0.1), or an ensemble such as "
+                          "forest+svm, forest+rocket");
        sub.add_flag("--no-forest-grid", o->noForestGrid,
                     "Try only the --learners candidates (--trees and --mtry still set the forest "
                     "of an ensemble)");
