@@ -329,7 +329,7 @@ TEST_F(HaartFixture, CommandsEndToEnd) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const std::string text = readGzipFile(json);
   EXPECT_NE(text.find("raw frames, rocket (84 kernels x 2 features, C 0.01)"), std::string::npos);
-  EXPECT_NE(text.find("grid, whole trials, forest (5 trees, mtry 1.0 x sqrt(p)) + rocket"),
+  EXPECT_NE(text.find("grid, whole trials, forest (5 trees, mtry 2.0 x sqrt(p)) + rocket"),
             std::string::npos)
       << text.substr(0, 1200);
   EXPECT_NE(text.find("\"challenge\""), std::string::npos);
