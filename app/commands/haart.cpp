@@ -89,7 +89,8 @@ std::vector<ModelSelectionOptions::Extra> parseLearnerCandidates(const std::stri
   std::string name;
   while (std::getline(ss, name, '+')) {
     const auto kind = parseLearner(name);
-    if (name == "rocket" && !temporal) {
+    if (name == "rocket") {
+      if (temporal) throw InputError("--learners", "rocket twice in '" + s + "'");
       temporal = true;
       continue;
     }
