@@ -5,8 +5,11 @@
 # software rendering (llvmpipe), at each window size and at --scale 2. The GUI run opens the
 # study, trains it in the background while the window draws (the FSR map tab, paced frames) and
 # closes after QUIT seconds; `--verbose` prints the analysis' wall time and the frame times,
-# loading, training and idle frames apart.
-# Targets: GUI retrain <= 1.2x headless; p95 frame time while training <= 16 ms.
+# loading, training and idle frames apart; the idle frames (after the results arrived, same
+# window, same run) are the baseline of the training frames.
+# Targets: GUI retrain <= 1.2x headless; p95 frame time while training <= 16 ms. At 100 trees a
+# retrain lasts ~3 s, 10-12 frames at 4 fps, so its p95 is its slowest frame: TREES=1000 (~11 s,
+# ~45 frames) gives a p95 that is one.
 # Usage: bench/gui_retrain.sh [BUILD_DIR]   (TREES=100, SIZES="800x500 1024x640 1280x800 1920x1080")
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,17 +46,20 @@ import re, sys
 text = open(sys.argv[1]).read()
 a = re.search(r"analysis: \d+ trees a forest in ([0-9.]+) s", text)
 t = re.search(r"training: (\d+) frames, mean ([0-9.]+) ms, p95 ([0-9.]+) ms", text)
+i = re.search(r"idle: (\d+) frames, mean ([0-9.]+) ms, p95 ([0-9.]+) ms", text)
 print(a.group(1) if a else "nan", t.group(1) if t else "0", t.group(3) if t else "nan",
-      t.group(2) if t else "nan")
+      t.group(2) if t else "nan", i.group(3) if i else "nan")
 PY
 }
 
 echo "cores: $(nproc); trees $trees; load average $(load)"
-printf '%-16s %10s %10s %7s %8s %12s %12s\n' size headless_s gui_s ratio frames mean_ms p95_ms
+printf '%-16s %10s %10s %7s %8s %12s %12s %12s\n' size headless_s gui_s ratio frames mean_ms p95_ms \
+  idle_p95_ms
 for size in $sizes "1280x800 --scale 2"; do
   h=$(headless)
-  read -r g frames p95 mean < <(gui $size)
+  read -r g frames p95 mean idle < <(gui $size)
   ratio=$(python3 -c "print('%.2f' % ($g / $h))" 2>/dev/null || echo nan)
-  printf '%-16s %10s %10s %7s %8s %12s %12s\n' "$size" "$h" "$g" "$ratio" "$frames" "$mean" "$p95"
+  printf '%-16s %10s %10s %7s %8s %12s %12s %12s\n' "$size" "$h" "$g" "$ratio" "$frames" "$mean" \
+    "$p95" "$idle"
 done
 echo "load average after: $(load)"
