@@ -4,19 +4,14 @@
 #include <random>
 
 #include "core/evaluation/model_selection.hpp"
+#include "grid_study.hpp"
 
 namespace ta {
 namespace {
 
 // 4 participants x 3 gestures x 4 trials on a 4x4 grid: gesture g taps at (g + 1) Hz.
 Study syntheticStudy() {
-  Study s;
-  s.layout.gridRows = s.layout.gridCols = 4;
-  for (int c = 0; c < 16; ++c)
-    s.layout.pressure.push_back(
-        {"c" + std::to_string(c), "grid", Eigen::Vector3f(float(c % 4), float(c / 4), 0)});
-  s.gestures = {"slow", "mid", "fast"};
-  s.participants = {"P1", "P2", "P3", "P4"};
+  Study s = testing::gridStudy(4, 4, {"slow", "mid", "fast"}, 4);
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0, 2);
   for (int p = 0; p < 4; ++p)

@@ -11,6 +11,7 @@
 #include "core/evaluation/model_selection.hpp"
 #include "core/temporal/minirocket.hpp"
 #include "core/temporal/temporal_model.hpp"
+#include "grid_study.hpp"
 #include "io/haart.hpp"
 
 namespace ta {
@@ -21,13 +22,7 @@ namespace {
 // so the same window statistics (mean, median, variance, extremes, total variation, spectrum,
 // contact counts), but the opposite motion in time.
 Study reversedPairsStudy() {
-  Study s;
-  s.layout.gridRows = s.layout.gridCols = 4;
-  for (int c = 0; c < 16; ++c)
-    s.layout.pressure.push_back(
-        {"c" + std::to_string(c), "grid", Eigen::Vector3f(float(c % 4), float(c / 4), 0)});
-  s.gestures = {"rise", "fall"};
-  s.participants = {"P1", "P2", "P3", "P4"};
+  Study s = testing::gridStudy(4, 4, {"rise", "fall"}, 4);
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> period(8, 20), level(60, 140), noise(0, 3);
   const int frames = 160;
