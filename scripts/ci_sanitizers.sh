@@ -52,7 +52,7 @@ run_asan() {
   # Leaks inside the GL driver, X11 and font libraries (not ours) are suppressed by library name.
   export LSAN_OPTIONS=suppressions=$(pwd)/tests/sanitizers/lsan.supp:print_suppressions=0
   # The option-range sweep (every numeric option of every command just outside its range: 1,695
-  # runs of the binary, 48 s plain, the longest test under ASan by far) checks parsing that the
+  # runs of the binary, 48 s plain, each run many times slower under ASan) checks parsing that the
   # other CLI tests also reach under ASan; it runs in the plain suite only.
   if ! (cd build-asan && ctest -E 'Gui|Screenshot|Renders|Figures|EveryNumericOptionRefusesValuesOutOfItsRange' --output-on-failure --timeout "$ctest_timeout" -j "$jobs"); then
     status=FAILED
