@@ -192,8 +192,10 @@ void Chart::drawAxes(const std::vector<std::string>& xCategories) {
     float widest = 0;
     for (double t : y_.ticks)
       widest = std::max(widest, c.layoutWidth(formatTick(t, ystep) + y_.unit));
+    // At most half a line longer than the plot at each end, so that it never runs into the
+    // title above or the x axis' label below.
     c.textVertical({min_.x - widest - 8 * scale_ - line / 2, (min_.y + max_.y) / 2}, palette::text,
-                   y_.label);
+                   c.fitted(y_.label, max_.y - min_.y + line));
   }
 }
 
