@@ -20,7 +20,7 @@ using namespace ta;
 
 namespace {
 
-// The simulated study with two lab-made columns: the robot's motion on every trial, a session
+// The simulated study with two lab-made columns: the robot's motion on every trial, a lab visit
 // on some (the others count under "-").
 Study studyWithConditions() {
   SimulatorOptions so;
@@ -28,7 +28,7 @@ Study studyWithConditions() {
   Study s = simulateStudy(so);
   for (size_t i = 0; i < s.trials.size(); ++i) {
     s.trials[i].conditions["robot_motion"] = i % 3 == 0 ? "breathing" : "still";
-    if (i % 2 == 0) s.trials[i].conditions["session"] = "morning";
+    if (i % 2 == 0) s.trials[i].conditions["visit"] = "morning";
   }
   return s;
 }
@@ -49,7 +49,7 @@ TEST(ByCondition, AccuracyPerValueOfEveryColumn) {
   const Analysis a = analyzeStudy(s, quick());
   ASSERT_EQ(a.byCondition.size(), 2u);
   EXPECT_EQ(a.byCondition[0].column, "robot_motion");
-  EXPECT_EQ(a.byCondition[1].column, "session");
+  EXPECT_EQ(a.byCondition[1].column, "visit");
   ASSERT_EQ(a.byCondition[1].values.size(), 2u);
   EXPECT_EQ(a.byCondition[1].values[0].value, "-");
   EXPECT_EQ(a.byCondition[1].values[1].value, "morning");

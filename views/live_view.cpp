@@ -136,7 +136,7 @@ void bars(const char* title, const std::vector<float>& p, const std::vector<std:
   }
 }
 
-// The running accuracy against the stream's true labels, over the whole session.
+// The running accuracy against the stream's true labels, over every touch of the stream.
 void drawScore(const LiveSnapshot& s) {
   const LiveScore& sc = s.score;
   if (sc.emotionScored == 0 && sc.gestureScored == 0) {
@@ -157,7 +157,7 @@ void drawScore(const LiveSnapshot& s) {
     ImGui::Text("gesture: %d of %d right (%.0f%%)", sc.gestureRight, sc.gestureScored,
                 100 * sc.gestureAccuracy());
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Every decision of the session against the true labels the stream carries.");
+    ImGui::SetTooltip("Every decision so far against the true labels the stream carries.");
 }
 
 // One finished touch: its decision, coloured by the verdict against the true labels (when the

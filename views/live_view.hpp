@@ -39,7 +39,7 @@ struct LiveSnapshot {
   };
   std::vector<Decision> decisions;  // finished touches, most recent last (the last kMaxDecisions)
   static constexpr size_t kMaxDecisions = 5000;
-  LiveScore score;  // every decision of the session against the true labels
+  LiveScore score;  // every decision so far against the true labels
   // Keeps `d` (dropping the oldest beyond kMaxDecisions) and scores it.
   void addDecision(const Decision& d);
 };

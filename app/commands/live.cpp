@@ -124,7 +124,7 @@ void printEstimate(const LiveModel& m, const LiveEstimate& e, bool json) {
   std::cout.flush();
 }
 
-// The session's decisions against the stream's true labels, when it carried them.
+// The decisions against the stream's true labels, when it carried them.
 void printScore(const LiveScore& s) {
   if (s.emotionScored + s.gestureScored == 0) return;
   std::cerr << std::fixed << std::setprecision(1) << "live: against the true labels:";

@@ -12,7 +12,7 @@
 
 namespace ta::app {
 
-// Writes a session's decisions (touch, seconds, emotion, gesture, probability) and, when the
+// Writes the Live view's decisions (touch, seconds, emotion, gesture, probability) and, when the
 // stream carried them, the true labels and each verdict (right, near miss, wrong) as CSV,
 // atomically; returns the message the panel shows.
 std::string saveSession(const views::LiveSnapshot& session, const std::string& path);

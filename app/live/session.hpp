@@ -88,7 +88,7 @@ class LiveSession {
   std::shared_ptr<const LiveSnapshot> snapshot_;
   std::function<void()> onPublish_;
   std::vector<std::vector<float>> history_;
-  LiveSnapshot record_;  // the session's decisions and their score (only those two are used)
+  LiveSnapshot record_;  // the decisions so far and their score (only those two are used)
   std::vector<float> latencies_;
   std::chrono::steady_clock::time_point lastPublish_{};
   bool heldBack_ = false;

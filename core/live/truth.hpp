@@ -1,6 +1,6 @@
 #pragma once
 // Scoring live decisions against the true labels a labelled stream carries (docs/live.md, "True
-// labels"): the label of a touch is the one most of its frames carry, and a session keeps a
+// labels"): the label of a touch is the one most of its frames carry, and the Live view keeps a
 // running tally of its decisions against them (right, near miss on the affect grid, wrong).
 #include <optional>
 #include <utility>
@@ -34,7 +34,7 @@ Verdict emotionVerdict(const LiveModel& model, int decided, int truth);
 // model's gestures.
 Verdict gestureVerdict(const LiveModel& model, int decided, int truth);
 
-// A session's decisions against the true labels, over every touch (not only the recent ones).
+// The decisions against the true labels, over every touch (not only the recent ones).
 struct LiveScore {
   int decisions = 0;      // final decisions
   int emotionScored = 0;  // ... with a known true emotion
