@@ -1,17 +1,12 @@
 #include "app/gui/ablation_runner.hpp"
 
-#include <system_error>
-
+#include "app/gui/background_job.hpp"
 #include "core/error.hpp"
 
 namespace ta::app {
 
 AblationRunner::AblationRunner(std::function<void()> onChange) : onChange_(std::move(onChange)) {
-  try {
-    worker_ = std::thread([this] { run(); });
-  } catch (const std::system_error& e) {
-    throw std::runtime_error(std::string("cannot start the ablation thread: ") + e.what());
-  }
+  worker_ = startWorkerThread("ablation thread", [this] { run(); });
 }
 
 AblationRunner::~AblationRunner() {

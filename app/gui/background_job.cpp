@@ -1,8 +1,18 @@
 #include "app/gui/background_job.hpp"
 
+#include <system_error>
+
 #include "core/error.hpp"
 
 namespace ta::app {
+
+std::thread startWorkerThread(const char* what, std::function<void()> body) {
+  try {
+    return std::thread(std::move(body));
+  } catch (const std::system_error& e) {
+    throw std::runtime_error(std::string("cannot start the ") + what + ": " + e.what());
+  }
+}
 
 BackgroundJob::~BackgroundJob() {
   cancel();
@@ -15,7 +25,7 @@ bool BackgroundJob::start(std::function<void(Progress&)> work) {
   progress_ = std::make_unique<Progress>();
   running_ = true;
   setMessage("");
-  worker_ = std::thread([this, work = std::move(work), progress = progress_.get()] {
+  auto run = [this, work = std::move(work), progress = progress_.get()] {
     std::string outcome;
     try {
       work(*progress);
@@ -26,8 +36,14 @@ bool BackgroundJob::start(std::function<void(Progress&)> work) {
     }
     setMessage(std::move(outcome));
     running_ = false;
-  });
-  return true;
+  };
+  try {
+    worker_ = startWorkerThread("background job's thread", std::move(run));
+  } catch (const std::exception& e) {
+    setMessage(std::string("failed: ") + e.what());
+    running_ = false;
+  }
+  return running_;
 }
 
 void BackgroundJob::cancel() {

@@ -14,6 +14,11 @@
 
 namespace ta::app {
 
+// Starts `body` on a new thread; when the process may start no more threads (EAGAIN), throws a
+// runtime_error that names `what` ("cannot start the ablation thread: Resource temporarily
+// unavailable") instead of std::system_error's bare message.
+std::thread startWorkerThread(const char* what, std::function<void()> body);
+
 class BackgroundJob {
  public:
   BackgroundJob() = default;
@@ -21,7 +26,8 @@ class BackgroundJob {
   BackgroundJob(const BackgroundJob&) = delete;
   BackgroundJob& operator=(const BackgroundJob&) = delete;
 
-  // Starts `work` with a fresh Progress unless a run is going on (then false). The owner must
+  // Starts `work` with a fresh Progress unless a run is going on (then false); false too when no
+  // thread can be started, with the reason as the message. The owner must
   // outlive the run or call cancel() and wait() in its destructor before its members go.
   bool start(std::function<void(Progress&)> work);
   void cancel();

@@ -1,19 +1,13 @@
 #include "app/gui/trainer.hpp"
 
-#include <system_error>
-
+#include "app/gui/background_job.hpp"
 #include "core/error.hpp"
 
 namespace ta::app {
 
 Trainer::Trainer(std::shared_ptr<const Study> study, std::function<void()> onChange)
     : study_(std::move(study)), onChange_(std::move(onChange)) {
-  try {
-    worker_ = std::thread([this] { run(); });
-  } catch (const std::system_error& e) {  // e.g. EAGAIN: the process may start no more threads
-    throw std::runtime_error(std::string("cannot start the background trainer's thread: ") +
-                             e.what());
-  }
+  worker_ = startWorkerThread("background trainer's thread", [this] { run(); });
 }
 
 Trainer::~Trainer() {
