@@ -21,4 +21,12 @@ inline Study gridStudy(int rows, int cols, std::vector<std::string> gestures, in
   return s;
 }
 
+// Each trial's gesture, in trial order.
+inline std::vector<int> gestureLabels(const Study& s) {
+  std::vector<int> l;
+  for (const Trial& t : s.trials)
+    l.push_back(t.gesture);
+  return l;
+}
+
 }  // namespace ta::testing

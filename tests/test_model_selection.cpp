@@ -34,13 +34,6 @@ Study syntheticStudy() {
   return s;
 }
 
-std::vector<int> labelsOf(const Study& s) {
-  std::vector<int> l;
-  for (const Trial& t : s.trials)
-    l.push_back(t.gesture);
-  return l;
-}
-
 TEST(ModelSelection, WindowsStayWithTheirTrial) {
   const Study s = syntheticStudy();
   const WindowedFeatures f = windowedFeatures(s, FeatureSet::Grid, 1.0, 0.5);
@@ -57,7 +50,7 @@ TEST(ModelSelection, WindowsStayWithTheirTrial) {
 
 TEST(ModelSelection, NeverReadsTheTestParticipants) {
   Study s = syntheticStudy();
-  const auto labels = labelsOf(s);
+  const auto labels = testing::gestureLabels(s);
   std::vector<int> train;
   for (size_t i = 0; i < s.trials.size(); ++i)
     if (s.trials[i].participant != 3) train.push_back(int(i));
@@ -90,7 +83,7 @@ TEST(ModelSelection, NeverReadsTheTestParticipants) {
 
 TEST(ModelSelection, EvaluationsCoverTheRightTrials) {
   const Study s = syntheticStudy();
-  const auto labels = labelsOf(s);
+  const auto labels = testing::gestureLabels(s);
   PipelineConfig c;
   c.features = FeatureSet::Grid;
   c.windowSeconds = 1.0;

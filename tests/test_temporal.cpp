@@ -54,13 +54,6 @@ Study reversedPairsStudy() {
   return s;
 }
 
-std::vector<int> labelsOf(const Study& s) {
-  std::vector<int> l;
-  for (const Trial& t : s.trials)
-    l.push_back(t.gesture);
-  return l;
-}
-
 PipelineConfig temporalOnly() {
   PipelineConfig c;
   c.learners.clear();
@@ -71,7 +64,7 @@ PipelineConfig temporalOnly() {
 
 TEST(Temporal, SeesTheMotionThatWindowStatisticsLose) {
   const Study s = reversedPairsStudy();
-  const auto labels = labelsOf(s);
+  const auto labels = testing::gestureLabels(s);
   FeatureCache cache(s);
   PipelineConfig forest;
   forest.features = FeatureSet::Grid;
@@ -99,7 +92,7 @@ TEST(Temporal, SeesTheMotionThatWindowStatisticsLose) {
 
 TEST(Temporal, SameSeedSameProbabilitiesOnAnyThreads) {
   const Study s = reversedPairsStudy();
-  const auto labels = labelsOf(s);
+  const auto labels = testing::gestureLabels(s);
   FeatureCache cache(s);
   const Evaluation one = evaluateLopo(s, labels, s.gestures, temporalOnly(), cache, 5, 1);
   const Evaluation two = evaluateLopo(s, labels, s.gestures, temporalOnly(), cache, 5, 2);
@@ -114,7 +107,7 @@ TEST(Temporal, SameSeedSameProbabilitiesOnAnyThreads) {
 
 TEST(Temporal, FitsNothingOnTheTestTrials) {
   const Study s = reversedPairsStudy();
-  const auto labels = labelsOf(s);
+  const auto labels = testing::gestureLabels(s);
   std::vector<int> train, test;
   for (size_t i = 0; i < s.trials.size(); ++i)
     (s.trials[i].participant == 3 ? test : train).push_back(int(i));
@@ -191,7 +184,7 @@ TEST(Temporal, LearnsRealHaartGestures) {
         all.participants[size_t(t.participant)] == "P8")
       two.trials.push_back(t);
   ASSERT_GT(two.trials.size(), 150u);
-  const auto labels = labelsOf(two);
+  const auto labels = testing::gestureLabels(two);
   const int p8 = two.participantIndex("P8");
   FeatureCache cache(two);
   const auto start = std::chrono::steady_clock::now();
