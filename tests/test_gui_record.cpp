@@ -290,14 +290,14 @@ TEST(GuiRecord, SpaceStartsAndEndsEachTrial) {
       panel.control().select(row.id);
       views::TrialEditAction trim;
       trim.trial = row.id;
-      trim.trim = true;
-      trim.first = 2;
-      trim.end = row.recordedFrames - 3;
+      trim.edit.trim = true;
+      trim.edit.first = 2;
+      trim.edit.end = row.recordedFrames - 3;
       panel.control().editTrial(trim);
       views::TrialEditAction note;
       note.trial = row.id;
-      note.setNote = true;
-      note.note = "started a little early";
+      note.edit.setNote = true;
+      note.edit.note = "started a little early";
       panel.control().editTrial(note);
       edited = true;
     }

@@ -287,16 +287,16 @@ void ResearcherView::drawTrialEditor(const RecordSnapshot& s, float scale, Recor
   if (ImGui::Button("Trim")) {
     TrialEditAction e;
     e.trial = t.id;
-    e.trim = true;
-    e.first = first_;
-    e.end = last_ + 1;
+    e.edit.trim = true;
+    e.edit.first = first_;
+    e.edit.end = last_ + 1;
     act.edit = e;
   }
   ImGui::SameLine();
   if (ImGui::Button("Whole trial")) {
     TrialEditAction e;
     e.trial = t.id;
-    e.untrim = true;
+    e.edit.untrim = true;
     act.edit = e;
     first_ = 0;
     last_ = lastFrame;
@@ -307,8 +307,8 @@ void ResearcherView::drawTrialEditor(const RecordSnapshot& s, float scale, Recor
   if (ImGui::Button("Save note")) {
     TrialEditAction e;
     e.trial = t.id;
-    e.setNote = true;
-    e.note = note_;
+    e.edit.setNote = true;
+    e.edit.note = note_;
     act.edit = e;
   }
 }

@@ -15,6 +15,7 @@
 
 #include "core/recording/protocol_runner.hpp"
 #include "core/study.hpp"
+#include "io/study_journal.hpp"
 
 namespace ta::views {
 
@@ -62,11 +63,7 @@ struct RecordSnapshot {
 // A trim or a note for a recorded trial (the recorder applies it through the study's journal).
 struct TrialEditAction {
   std::string trial;
-  bool trim = false;  // keep recorded frames [first, end)
-  int64_t first = 0, end = 0;
-  bool untrim = false;
-  bool setNote = false;
-  std::string note;
+  io::TrialEdit edit;  // as the recorded study's journal stores it
 };
 
 struct RecordActions {

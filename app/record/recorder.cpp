@@ -518,22 +518,15 @@ void Session::editTrial(const views::TrialEditAction& e) {
     return t.id == e.trial && t.participant == participant_;
   });
   if (it == trials.end()) return say("no trial " + e.trial + " of " + o_.participant + " to edit");
-  io::TrialEdit edit;
-  edit.trim = e.trim;
-  edit.first = e.first;
-  edit.end = e.end;
-  edit.untrim = e.untrim;
-  edit.setNote = e.setNote;
-  edit.note = e.note;
   try {
-    journal_.editTrial(e.trial, edit);
+    journal_.editTrial(e.trial, e.edit);
   } catch (const InputError& error) {
     return say(error.what());
   }
   json event = {{"event", "edited"}, {"trial", e.trial}};
-  if (e.trim) event["trim"] = {e.first, e.end};
-  if (e.untrim) event["untrim"] = true;
-  if (e.setNote) event["note"] = e.note;
+  if (e.edit.trim) event["trim"] = {e.edit.first, e.edit.end};
+  if (e.edit.untrim) event["untrim"] = true;
+  if (e.edit.setNote) event["note"] = e.edit.note;
   logEvent(event);
 }
 
