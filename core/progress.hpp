@@ -36,14 +36,18 @@ struct Progress {
     return (std::max(0, k - 1) + std::min(1.0, inStage)) / double(n);
   }
 
-  // A part of a larger job: what it does also counts into `parent`'s done and a cancel of the
-  // parent cancels it, while its total stays its own (the parent's total counted the part).
+  // A part of a larger job (a stage of it, or a run inside one): what it does also counts into
+  // `parent`'s done and its stage's done, and a cancel of the parent cancels it, while its total
+  // stays its own (the parent's total counted the part).
   Progress* parent = nullptr;
 
   void addTotal(int64_t n) { total.fetch_add(n, std::memory_order_relaxed); }
   void advance(int64_t n = 1) {
     done.fetch_add(n, std::memory_order_relaxed);
-    if (parent) parent->advance(n);
+    if (parent) {
+      parent->stageDone.fetch_add(n, std::memory_order_relaxed);
+      parent->advance(n);
+    }
   }
   bool cancelled() const {
     return cancelRequested.load(std::memory_order_relaxed) || (parent && parent->cancelled());

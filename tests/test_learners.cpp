@@ -93,11 +93,15 @@ TEST_P(EveryLearner, CrossValidationIsTheSameForAnyThreadCount) {
   EXPECT_TRUE(one.probabilities == two.probabilities);
   EXPECT_EQ(one.decided, two.decided);
   EXPECT_GT(one.accuracy, 0.7);
-  if (GetParam() != ta::LearnerKind::Forest) EXPECT_EQ(one.chosenParameters.size(), 6u);
+  if (GetParam() != ta::LearnerKind::Forest) {
+    EXPECT_EQ(one.chosenParameters.size(), 6u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Learners, EveryLearner, ::testing::ValuesIn(ta::allLearners()),
-                         [](const auto& info) { return std::string(ta::learnerName(info.param)); });
+                         [](const auto& learner) {
+                           return std::string(ta::learnerName(learner.param));
+                         });
 
 TEST(Learners, NamesRoundTrip) {
   for (ta::LearnerKind k : ta::allLearners())

@@ -2,10 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <exception>
-#include <mutex>
-#include <thread>
 
 #include "core/error.hpp"
 
@@ -22,9 +19,9 @@ void checkCancelled(const Progress* progress) {
   if (progress && progress->cancelled()) throw Cancelled();
 }
 
-// Runs one stage (a crossValidate call) with its own Progress and mirrors it into the caller's:
-// the caller's total is set once up front over all stages, whatever the engine does with totals,
-// and a cancel request is forwarded into the stage.
+// Runs one stage (a crossValidate call) with its own Progress, a part of the caller's: the
+// caller's total is set once up front over all stages, whatever the engine does with totals; the
+// stage's trees count into the caller's as they grow, and a cancel of the caller reaches it.
 class StageProgress {
  public:
   StageProgress(Progress* outer, int64_t planned, int index, int count, const char* name)
@@ -32,51 +29,26 @@ class StageProgress {
     if (!outer_) return;
     outer_->beginStage(index, count, name, planned);
     base_ = outer_->done.load();
-    watcher_ = std::thread([this] {
-      std::unique_lock lock(mutex_);
-      while (!stop_) {
-        mirror();
-        wake_.wait_for(lock, std::chrono::milliseconds(20));
-      }
-    });
+    stage_.parent = outer_;
   }
   ~StageProgress() {
-    if (!outer_) return;
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    watcher_.join();
     // A finished stage counts whole (the engine may train fewer forests than planned, e.g. a
     // participant with fewer samples than folds); a cancelled one keeps what it did.
-    if (std::uncaught_exceptions() == uncaught_) {
+    if (outer_ && std::uncaught_exceptions() == uncaught_) {
       outer_->done.store(base_ + planned_);
       outer_->stageDone.store(planned_);
-    } else
-      mirror();
+    }
   }
   StageProgress(const StageProgress&) = delete;
   StageProgress& operator=(const StageProgress&) = delete;
   Progress* get() { return outer_ ? &stage_ : nullptr; }
 
  private:
-  void mirror() {
-    if (outer_->cancelled()) stage_.cancelRequested.store(true);
-    const int64_t done = std::min(stage_.done.load(), planned_);
-    outer_->done.store(base_ + done);
-    outer_->stageDone.store(done);
-  }
-
   Progress* outer_;
   int64_t planned_;
   int64_t base_ = 0;
   int uncaught_ = std::uncaught_exceptions();
   Progress stage_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stop_ = false;
-  std::thread watcher_;
 };
 
 struct Plan {
