@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/evaluation/analysis.hpp"
+#include "core/evaluation/participant_share.hpp"
 
 namespace {
 
@@ -166,6 +167,44 @@ TEST(Analysis, FullStudyPartsAreConsistent) {
   }
   for (size_t k = 1; k < a.topGestureConfusions.size(); ++k)
     EXPECT_GE(a.topGestureConfusions[k - 1].count, a.topGestureConfusions[k].count);
+}
+
+// A participant's share counts their own out-of-fold decisions: the shares add up to the whole,
+// and each share's accuracies are the per-participant accuracies the analysis already reports.
+TEST(Analysis, ParticipantShareCountsOnlyTheirSamples) {
+  const ta::Study study = handStudy();
+  const ta::Analysis a = ta::analyzeStudy(study, smallOptions());
+  ASSERT_TRUE(a.affectLopo);
+  Eigen::MatrixXd affect = Eigen::MatrixXd::Zero(9, 9), gestures = Eigen::MatrixXd::Zero(3, 3);
+  for (int p = 0; p < 4; ++p) {
+    const ta::Analysis s = ta::participantShare(a, p, study.participants[size_t(p)]);
+    EXPECT_EQ(s.studyName, a.studyName + ", " + study.participants[size_t(p)]);
+    ASSERT_EQ(s.sampleTrial.size(), 54u);  // 9 emotions x 3 gestures x 2 repetitions
+    for (int trial : s.sampleTrial)
+      EXPECT_EQ(study.trials[size_t(trial)].participant, p);
+    affect += s.affectPooled->confusion;
+    gestures += s.gesturePooled->confusion;
+    EXPECT_DOUBLE_EQ(s.affectPooled->accuracy, a.explanation.participants[size_t(p)].pooled);
+    EXPECT_DOUBLE_EQ(s.affectIndividual->accuracy,
+                     a.affectIndividual->participantAccuracy[size_t(p)]);
+    EXPECT_DOUBLE_EQ(s.affectLopo->accuracy, a.affectLopo->participantAccuracy[size_t(p)]);
+    // The grid parts and the fusion sweep are recomputed from the share.
+    ASSERT_TRUE(s.grid);
+    const Eigen::MatrixXd& c = s.affectPooled->confusion;
+    for (int i = 0; i < 9; ++i) {
+      if (c.row(i).sum() == 0) continue;
+      EXPECT_NEAR(s.grid->pooled[0].classifier.perClass[size_t(i)], 1 - c(i, i) / c.row(i).sum(),
+                  1e-12);
+    }
+    EXPECT_NEAR(s.grid->individual[0].classifier.average,
+                1 - s.affectIndividual->confusion.trace() / 54.0, 1e-12);
+    EXPECT_DOUBLE_EQ(s.grid->decisions[0].accuracy, s.affectPooled->accuracy);
+    ASSERT_TRUE(s.sweep);
+    EXPECT_DOUBLE_EQ(s.sweep->directAccuracy, s.affectPooled->accuracy);
+  }
+  EXPECT_EQ(affect, a.affectPooled->confusion);
+  EXPECT_EQ(gestures, a.gesturePooled->confusion);
+  EXPECT_THROW(ta::participantShare(a, 4, "P5"), std::out_of_range);
 }
 
 TEST(Analysis, DeterministicForAnyThreadCount) {

@@ -9,8 +9,10 @@
 #include <set>
 
 #include "app/gui/gui.hpp"
+#include "core/evaluation/participant_share.hpp"
 #include "gui_driver.hpp"
 #include "gui_fixture.hpp"
+#include "views/chart.hpp"
 #include "views/feature_scatter.hpp"
 #include "views/figures.hpp"
 
@@ -115,6 +117,39 @@ TEST(GuiFeatures, TheScatterFigureHasEveryTrialBehindItsPoints) {
   none.explanation.affectImportance.reset();
   none.explanation.gestureImportance.reset();
   EXPECT_NE(views::figureUnavailable("feature_scatter", none), "");
+}
+
+// A participant chosen (what a click on the per-participant chart pushes) filters the confusion
+// grid, the loss charts and fusion to their share of the results, with a banner; everyone again
+// when the choice is cleared.
+TEST(GuiFeatures, AChosenParticipantFiltersTheConfusionLossAndFusionViews) {
+  Headless h;
+  const int p = 1;
+  const std::string& id = study()->participants[size_t(p)];
+  const Analysis share = participantShare(*analysis(), p, id);
+  auto shown = [&](const char* tab) {
+    h.app->commands().push(views::SelectTabCommand{tab});
+    h.frame(ImVec2(-1, -1), false);
+    h.frame(ImVec2(-1, -1), false);
+    return views::messagesShown();
+  };
+  h.app->commands().push(views::SetParticipantCommand{p});
+  char title[64];
+  std::snprintf(title, sizeof title, "%s, pooled (accuracy %.1f%%)", id.c_str(),
+                100 * share.affectPooled->accuracy);
+  const std::string banner = "Showing " + id + " only";
+  const auto confusion = shown("confusion");
+  EXPECT_TRUE(testing::contains(confusion, banner));
+  EXPECT_TRUE(testing::contains(confusion, title)) << title;
+  EXPECT_TRUE(testing::contains(shown("losses"), banner));
+  EXPECT_TRUE(testing::contains(shown("fusion"), banner));
+
+  h.app->commands().push(views::SetParticipantCommand{-1});
+  const auto everyone = shown("confusion");
+  EXPECT_FALSE(testing::contains(everyone, banner));
+  std::snprintf(title, sizeof title, "Pooled (accuracy %.1f%%)",
+                100 * analysis()->affectPooled->accuracy);
+  EXPECT_TRUE(testing::contains(everyone, title)) << title;
 }
 
 // The Ablation tab's button pushes this command; the app retrains in the background and the

@@ -302,6 +302,25 @@ void drawMessage(const char* title, const std::string& body) {
   ImGui::PopStyleColor();
 }
 
+void drawParticipantBanner(const ViewContext& ctx) {
+  if (ctx.participantShown.empty()) return;
+  const std::string text = "Showing " + ctx.participantShown +
+                           " only: their trials' out-of-fold decisions, from the same models";
+  const std::string shortText = "Showing " + ctx.participantShown + " only";
+  ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::recogniser));
+  ImGui::PushFont(fonts().bold);
+  const float room = ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize("Everyone").x -
+                     4 * ImGui::GetStyle().ItemSpacing.x;
+  ImGui::TextUnformatted(ImGui::CalcTextSize(text.c_str()).x <= room ? text.c_str()
+                                                                     : shortText.c_str());
+  ImGui::PopFont();
+  ImGui::PopStyleColor();
+  noteMessage(text);
+  if (!ctx.commands) return;
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Everyone")) ctx.commands->push(SetParticipantCommand{-1});
+}
+
 void drawNoAnalysis(const char* title, const TrainingStatus& training, const char* whileTraining) {
   if (training.running)
     drawMessage(title, whileTraining);

@@ -97,9 +97,14 @@ void drawColourBar(Canvas& canvas, ImVec2 min, ImVec2 max, ImU32 (*map)(float), 
 void drawMessage(const char* title, const std::string& body);
 
 struct TrainingStatus;
+struct ViewContext;
 // What a view shows while it has no analysis: the training under way (`whileTraining`), the
 // failure of the last one, or how to start one.
 void drawNoAnalysis(const char* title, const TrainingStatus& training, const char* whileTraining);
+
+// A line above a view drawing one participant's share of the results (ctx.participantShown),
+// with a button that shows everyone again; nothing when the view shows everyone.
+void drawParticipantBanner(const ViewContext& ctx);
 
 // The messages (drawMessage titles and bodies, outcome lines, "n/a" cells) shown since the last
 // clear, each once: the app clears it every frame, tests read which UI state was shown.

@@ -213,6 +213,7 @@ void ConfusionView::draw(const ViewContext& ctx) {
                    "Training... the matrices appear when it finishes.");
     return;
   }
+  drawParticipantBanner(ctx);
   drawModeChoice(*a);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const bool tooltips = !ctx.screenshot && ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows);
@@ -262,14 +263,18 @@ void ConfusionView::drawGrids(const ViewContext& ctx, const Analysis& a, ImVec2 
   const ConfusionGrid& pooledGrid = minLoss ? g.gridChosen : g.gridPooled;
   const Eigen::MatrixXd& pooledCounts = minLoss ? g.chosen.confusion : a.affectPooled->confusion;
   const double pooledAccuracy = minLoss ? g.chosen.accuracy : a.affectPooled->accuracy;
+  // One participant's share: their decisions from the pooled models and their own model.
+  const std::string& who = ctx.participantShown;
+  const std::string pooledName = who.empty() ? "Pooled" : who + ", pooled";
   char t1[96], t2[96];
   if (minLoss)
-    std::snprintf(t1, sizeof t1, "Pooled, min expected %s (%.1f%%)",
+    std::snprintf(t1, sizeof t1, "%s, min expected %s (%.1f%%)", pooledName.c_str(),
                   lossLabel(a.options.decision.lossKey).c_str(), 100 * pooledAccuracy);
   else
-    std::snprintf(t1, sizeof t1, "Pooled (accuracy %.1f%%)", 100 * pooledAccuracy);
+    std::snprintf(t1, sizeof t1, "%s (accuracy %.1f%%)", pooledName.c_str(), 100 * pooledAccuracy);
   if (a.affectIndividual)
-    std::snprintf(t2, sizeof t2, "Individual average, argmax (%.1f%%)",
+    std::snprintf(t2, sizeof t2, "%s, argmax (%.1f%%)",
+                  who.empty() ? "Individual average" : "Own model",
                   100 * a.affectIndividual->accuracy);
   else
     std::snprintf(t2, sizeof t2, "Individual (not computed)");
@@ -327,7 +332,9 @@ void ConfusionView::drawFlatAffect(const ViewContext& ctx, const Analysis& a, Im
     labels.push_back(e.code + " " + e.name);
   const bool both = a.affectIndividual.has_value();
   ImGui::BeginGroup();
-  ImGui::Text("Pooled, accuracy %.1f%%", 100 * cv.accuracy);
+  ImGui::Text("%s, accuracy %.1f%%",
+              ctx.participantShown.empty() ? "Pooled" : (ctx.participantShown + ", pooled").c_str(),
+              100 * cv.accuracy);
   drawConfusionMatrix("pooled", cv.rowNormalised, cv.confusion, labels,
                       ImVec2(both ? avail.x / 2 : avail.x, avail.y - 2 * ImGui::GetFrameHeight()),
                       ctx.scale, tooltips);
@@ -335,7 +342,9 @@ void ConfusionView::drawFlatAffect(const ViewContext& ctx, const Analysis& a, Im
   if (!both) return;
   ImGui::SameLine();
   ImGui::BeginGroup();
-  ImGui::Text("Individual average, accuracy %.1f%%", 100 * a.affectIndividual->accuracy);
+  ImGui::Text("%s, accuracy %.1f%%",
+              ctx.participantShown.empty() ? "Individual average" : "Own model",
+              100 * a.affectIndividual->accuracy);
   drawConfusionMatrix("individual", a.affectIndividual->rowNormalised, {}, labels,
                       ImVec2(avail.x / 2, avail.y - 2 * ImGui::GetFrameHeight()), ctx.scale,
                       tooltips);

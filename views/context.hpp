@@ -45,7 +45,8 @@ struct SelectLossCommand {
 };
 // Writes every figure the analysis has (SVG and CSV at column width) into the figures folder.
 struct SaveFiguresCommand {};
-// Shows one participant's trials (the FSR map's trial browser filter); -1 = everyone.
+// Shows one participant: their trials in the FSR map's browser, their share of the results in the
+// confusion, loss and fusion views; -1 = everyone.
 struct SetParticipantCommand {
   int participant = -1;
 };
@@ -135,7 +136,7 @@ struct PlaybackState {
 struct UiState {
   PlaybackState playback;
   double alpha = 0.7;          // fusion weight of the direct affect recogniser
-  int participant = -1;        // the participant chosen in the Features view (-1: everyone)
+  int participant = -1;        // the participant chosen (SetParticipantCommand; -1: everyone)
   float figureScale = 1;       // layout scale of saved figures (504 px x scale at 3.5 in)
   AnalysisOptions options;     // what the current (or running) analysis was asked for
   std::string lossKey = "LD";  // the selected loss (sidebar and Loss tab), SelectLossCommand
@@ -145,6 +146,10 @@ struct ViewContext {
   std::shared_ptr<const Study> study;        // null when loading failed
   std::string studyError;                    // why there is no study
   std::shared_ptr<const Analysis> analysis;  // null until the first training finishes
+  // Non-empty: `analysis` is this participant's share of the results on screen (the participant
+  // chosen in the Features view, core/evaluation/participant_share.hpp). The confusion, loss and
+  // fusion views draw it with a banner saying so.
+  std::string participantShown;
   TrainingStatus training;
   AblationStatus ablation;
   const UiState* ui = nullptr;

@@ -170,10 +170,13 @@ void FeaturesView::draw(const ViewContext& ctx) {
     ImGui::Text("%s: individual %s, leave-one-out %s, in the pooled CV %s (%d trials)",
                 r.id.c_str(), pct(r.individual).c_str(), pct(r.lopo).c_str(), pct(r.pooled).c_str(),
                 r.samples);
-    ImGui::TextDisabled("click: show this participant's trials in the FSR map");
+    const bool chosen = ctx.ui && ctx.ui->participant == participant;
+    ImGui::TextDisabled(chosen ? "click: show everyone again"
+                               : "click: show only them in the FSR map, the confusion grid, the "
+                                 "loss charts and fusion");
     ImGui::EndTooltip();
     if (ImGui::IsMouseClicked(0) && ctx.commands)
-      ctx.commands->push(SetParticipantCommand{participant});
+      ctx.commands->push(SetParticipantCommand{chosen ? -1 : participant});
   }
   ImGui::Dummy(ImVec2(avail.x, topH));
   drawTables(ctx, *a, avail.x * 0.34f, avail.y - topH - 4 * s);

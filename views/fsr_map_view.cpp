@@ -101,6 +101,10 @@ void FsrMapView::draw(const ViewContext& ctx) {
     return;
   }
   refreshCaches(ctx);
+  if (ctx.ui && ctx.ui->participant != chosenParticipant_) {  // chosen in the Features view
+    chosenParticipant_ = ctx.ui->participant;
+    participantFilter_ = chosenParticipant_;
+  }
   filtered_ = filteredTrials(ctx);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   // Narrow (the dashboard's quarter, a small window): the browser opens from a button above the
@@ -224,10 +228,6 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
   for (const Emotion& e : study.emotions)
     emotionNames.push_back(e.name);
   const float comboWidth = ImGui::GetContentRegionAvail().x - 80 * ctx.scale;
-  if (ctx.ui && ctx.ui->participant != chosenParticipant_) {  // chosen in the Features view
-    chosenParticipant_ = ctx.ui->participant;
-    participantFilter_ = chosenParticipant_;
-  }
   filterCombo("participant", &participantFilter_, study.participants, comboWidth);
   if (!emotionNames.empty()) filterCombo("emotion", &emotionFilter_, emotionNames, comboWidth);
   if (!study.gestures.empty()) filterCombo("gesture", &gestureFilter_, study.gestures, comboWidth);

@@ -177,6 +177,7 @@ void FusionView::draw(const ViewContext& ctx) {
                     : a->fusionAbsentReason);
     return;
   }
+  drawParticipantBanner(ctx);
   const FusionSweep& sw = *a->sweep;
   const double alpha = std::clamp(ctx.ui->alpha, 0.0, 1.0);
   // Re-fused from the cache at the current alpha: O(n E), cheap enough for every frame.

@@ -82,6 +82,7 @@ void LossView::draw(const ViewContext& ctx) {
                     : a->gridAbsentReason);
     return;
   }
+  drawParticipantBanner(ctx);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   // Narrow (the dashboard's quarter): the charts only; the table needs room.
   const bool withTable = avail.x >= 760 * ctx.scale;
@@ -105,11 +106,17 @@ void LossView::drawCharts(const ViewContext& ctx, const Analysis& a, ImVec2 size
   const ImVec2 o = ImGui::GetCursorScreenPos();
   const bool indiv = !g.nearMissIndividual.empty();
   const float h = indiv ? size.y / 2 : size.y;
+  const std::string& who = ctx.participantShown;
   drawNearMissChart(canvas, o, ImVec2(o.x + size.x, o.y + h - 4 * ctx.scale), g.nearMissPooled,
-                    a.emotions, "Near misses, all participants pooled", ctx.scale, tooltips);
+                    a.emotions,
+                    who.empty() ? "Near misses, all participants pooled"
+                                : ("Near misses, " + who + ", pooled models").c_str(),
+                    ctx.scale, tooltips);
   if (indiv)
     drawNearMissChart(canvas, ImVec2(o.x, o.y + h), ImVec2(o.x + size.x, o.y + size.y - 4),
-                      g.nearMissIndividual, a.emotions, "Near misses, individual participants",
+                      g.nearMissIndividual, a.emotions,
+                      who.empty() ? "Near misses, individual participants"
+                                  : ("Near misses, " + who + "'s own model").c_str(),
                       ctx.scale, tooltips);
   ImGui::Dummy(ImVec2(size.x, size.y - 8));
   ImGui::EndChild();

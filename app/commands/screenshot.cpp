@@ -120,6 +120,9 @@ CommandRegistration reg{
        addLearnerOption(sub, shots->versusLearner, "--versus-learner",
                         "The significance view's Compare... panel: this learner on the same folds "
                         "(as report's --versus-learner)");
+       sub.add_option("--participant", shots->participant,
+                      "Show this participant (by id), as a click on the Features view's "
+                      "per-participant chart: their trials and their share of the results");
        addAnalysisOptions(sub, gui->analysis);
        addDisplayOptions(sub, *gui);
        sub.callback([gui, shots, compare, animate, anim] {

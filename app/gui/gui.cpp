@@ -13,6 +13,7 @@
 #include "app/cli/study_source.hpp"
 #include "app/gui/figure_export.hpp"
 #include "core/error.hpp"
+#include "core/evaluation/participant_share.hpp"
 #include "core/foreground.hpp"
 #include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
@@ -299,11 +300,11 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
   if (name == "fsr_map")
     fsrMap_.draw(ctx);
   else if (name == "confusion")
-    confusion_.draw(ctx);
+    confusion_.draw(participantContext(ctx));
   else if (name == "losses")
-    losses_.draw(ctx);
+    losses_.draw(participantContext(ctx));
   else if (name == "fusion")
-    fusion_.draw(ctx);
+    fusion_.draw(participantContext(ctx));
   else if (name == "features")
     features_.draw(ctx);
   else if (name == "training")
@@ -319,6 +320,26 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     else
       live_.draw(study_, ctx.scale);
   }
+}
+
+views::ViewContext App::participantContext(const views::ViewContext& ctx) {
+  const int p = ui_.participant;
+  if (!ctx.analysis || !study_ || p < 0 || p >= int(study_->participants.size())) return ctx;
+  if (shareOf_ != ctx.analysis || shareParticipant_ != p) {
+    shareOf_ = ctx.analysis;
+    shareParticipant_ = p;
+    try {
+      share_ = std::make_shared<const Analysis>(
+          participantShare(*ctx.analysis, p, study_->participants[size_t(p)]));
+    } catch (const std::out_of_range&) {
+      share_.reset();  // no samples of theirs in these results (a subset without them)
+    }
+  }
+  if (!share_) return ctx;
+  views::ViewContext shown = ctx;
+  shown.analysis = share_;
+  shown.participantShown = study_->participants[size_t(p)];
+  return shown;
 }
 
 std::string App::statusLine(const views::ViewContext& ctx) const {

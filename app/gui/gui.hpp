@@ -137,6 +137,10 @@ class App {
   void drawFigureFrame(const views::ViewContext& ctx, const std::string& figure);
   void saveFigures();  // SVG + CSV of every figure into figuresDir_
   void drawView(const views::ViewContext& ctx, const std::string& name);
+  // `ctx` with the chosen participant's share of its analysis, for the views that show one
+  // person's results (computed once per analysis and participant); `ctx` itself when everyone is
+  // shown or the participant has no samples in the analysis.
+  views::ViewContext participantContext(const views::ViewContext& ctx);
   void drawStatusBar(const views::ViewContext& ctx);
   // Everyday features (app/gui/everyday.cpp): shortcuts, the Open dialog, saving a figure.
   void handleKeys(const views::ViewContext& ctx);
@@ -158,6 +162,9 @@ class App {
   std::unique_ptr<Trainer> trainer_;
   std::unique_ptr<AblationRunner> ablation_;
   std::shared_ptr<const Analysis> injected_;
+  std::shared_ptr<const Analysis> share_;  // participantContext's cache: share of shareOf_
+  std::shared_ptr<const Analysis> shareOf_;
+  int shareParticipant_ = -1;
   std::string injectedError_;
   std::unique_ptr<views::HeatmapRenderer> heatmap_;
   std::string heatmapError_;
@@ -226,6 +233,9 @@ struct ScreenshotOptions {
   // The significance view's Compare... panel shows this comparison, spelled as report's
   // --versus-subset / --versus-learner (neither: the panel closed).
   std::string versusSubset, versusLearner;
+  // The views show this participant (by id), as a click on the Features view's per-participant
+  // chart does: their trials in the FSR map, their share in the confusion, loss and fusion views.
+  std::string participant;
 };
 struct ScreenshotReport {
   std::vector<std::string> files;
@@ -269,6 +279,7 @@ struct RenderRequest {
   int trial = 0;
   double time = -1;  // < 0: the moment of peak total pressure of the trial
   double alpha = 0.7;
+  int participant = -1;  // the participant shown (views::SetParticipantCommand), -1: everyone
   // When set: per requested view, the messages it showed (views::messagesShown()).
   std::vector<std::vector<std::string>>* messages = nullptr;
   // When set: per requested view, the SVG document of a figure frame ("figure:NAME"), else "".

@@ -59,6 +59,8 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
   if (request.compare) app.comparePanel().show(request.compare);
   if (request.versus) app.versusPanel().show(request.versus, request.study);
   app.commands().push(views::SetAlphaCommand{request.alpha});
+  if (request.participant >= 0)
+    app.commands().push(views::SetParticipantCommand{request.participant});
   if (request.study && !request.study->trials.empty()) {
     const int trial = std::clamp(request.trial, 0, int(request.study->trials.size()) - 1);
     app.commands().push(views::SelectTrialCommand{trial});
@@ -172,8 +174,9 @@ Trained trainForScreenshots(const Study& study, const ScreenshotOptions& options
 // classified one), at the best alpha.
 RenderRequest screenshotRequest(const ScreenshotOptions& options,
                                 const std::shared_ptr<const Study>& study, const Trained& trained,
-                                const std::vector<std::string>& names) {
+                                const std::vector<std::string>& names, int participant) {
   RenderRequest rr;
+  rr.participant = participant;
   rr.study = study;
   rr.analysis = trained.analysis;
   rr.analysisError = trained.error;
@@ -185,7 +188,8 @@ RenderRequest screenshotRequest(const ScreenshotOptions& options,
   if (analysis && analysis->affectPooled) {
     const CvResult& cv = *analysis->affectPooled;
     for (size_t k = 0; k < cv.truth.size(); ++k)
-      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size()) {
+      if (cv.decided[k] == cv.truth[k] && k < analysis->sampleTrial.size() &&
+          (participant < 0 || cv.participant[k] == participant)) {
         rr.trial = analysis->sampleTrial[k];
         break;
       }
@@ -235,6 +239,18 @@ std::shared_ptr<const views::CompareSnapshot> compareForScreenshots(
   panel.wait();
   if (!panel.result()) std::cerr << "touchaffect: no comparison: " << panel.message() << "\n";
   return panel.result();
+}
+
+// The study participant --participant names (-1 when it is empty).
+int participantIndex(const Study& study, const std::string& id) {
+  if (id.empty()) return -1;
+  for (size_t p = 0; p < study.participants.size(); ++p)
+    if (study.participants[p] == id) return int(p);
+  std::string known;
+  for (size_t p = 0; p < study.participants.size() && p < 4; ++p)
+    known += (p ? ", " : "") + study.participants[p];
+  if (study.participants.size() > 4) known += ", ... " + study.participants.back();
+  throw InputError("--participant", "no participant '" + id + "' in the study (" + known + ")");
 }
 
 // The significance view's Compare... panel: the comparison --versus-subset / --versus-learner ask
@@ -339,6 +355,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   auto study = std::make_shared<const Study>(openStudyOrDefault(options.studyPath));
   report.studySeconds = secondsSince(t0);
   const VersusRequest versus = versusRequest(*study, options);  // a bad spelling before training
+  const int participant = participantIndex(*study, options.participant);
   const double c1 = processCpuSeconds();
   rethrowRendererFailure();
 
@@ -349,7 +366,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   rethrowRendererFailure();
 
   const std::vector<std::string> frames = framesToRender(options, names, trained.analysis.get());
-  RenderRequest rr = screenshotRequest(options, study, trained, frames);
+  RenderRequest rr = screenshotRequest(options, study, trained, frames, participant);
   std::vector<std::string> svgs;
   if (options.format == "svg") rr.svgs = &svgs;
   rr.liveLater = liveInputs.get_future().share();

@@ -118,66 +118,25 @@ Plan makePlan(const Study& study, const AnalysisOptions& options) {
   return plan;
 }
 
-std::vector<GestureConfusion> topConfusions(const CvResult& r, int count) {
-  std::vector<GestureConfusion> all;
-  const Eigen::MatrixXd& c = r.confusion;
-  for (Eigen::Index i = 0; i < c.rows(); ++i) {
-    const double rowSum = c.row(i).sum();
-    for (Eigen::Index j = 0; j < c.cols(); ++j)
-      if (i != j && c(i, j) > 0) all.push_back({int(i), int(j), c(i, j), c(i, j) / rowSum});
-  }
-  std::stable_sort(
-      all.begin(), all.end(), [](const GestureConfusion& a, const GestureConfusion& b) {
-        return a.count != b.count ? a.count > b.count : a.fractionOfTruth > b.fractionOfTruth;
-      });
-  if (int(all.size()) > count) all.resize(size_t(std::max(0, count)));
-  return all;
-}
-
 AffectGridResults gridResults(const Analysis& a, const AnalysisOptions& options,
                               const std::vector<int>& classEmotion, const Study& study) {
-  AffectGridResults g;
+  std::vector<Loss> losses;
   for (const Loss& loss : gridLosses(study.emotions))
-    g.losses.push_back(restrictLoss(loss, classEmotion));
+    losses.push_back(restrictLoss(loss, classEmotion));
   const int c = int(classEmotion.size());
   for (const Loss& extra : options.extraLosses) {
     if (extra.matrix.rows() == c && extra.matrix.cols() == c) {
-      g.losses.push_back(extra);
+      losses.push_back(extra);
     } else if (extra.matrix.rows() == int(study.emotions.size()) &&
                extra.matrix.cols() == int(study.emotions.size())) {
-      g.losses.push_back(restrictLoss(extra, classEmotion));  // a full 9x9 loss on a subset
+      losses.push_back(restrictLoss(extra, classEmotion));  // a full 9x9 loss on a subset
     } else {
       throw InputError(extra.key, "loss matrix is " + std::to_string(extra.matrix.rows()) + "x" +
                                       std::to_string(extra.matrix.cols()) + ", expected " +
                                       std::to_string(c) + "x" + std::to_string(c));
     }
   }
-  const CvResult& pooled = *a.affectPooled;
-  const RowDistribution pooledDist = rowNormalise(pooled.confusion);
-  const Eigen::VectorXd counts = pooled.confusion.rowwise().sum();
-  g.pooled = lossTables(g.losses, pooledDist, counts);
-  g.nearMissPooled = nearMissAnalysis(g.pooled);
-  g.gridPooled = confusionGrid(pooledDist, a.emotions, "all participants (pooled)");
-  g.gridPerfect = perfectConfusionGrid(a.emotions);
-  if (a.affectIndividual) {
-    // The averaged row-normalised matrix already has rows summing to 1; rowNormalise only flags
-    // emotions no participant had. Class frequency stays the pooled N_j / N.
-    const RowDistribution indDist = rowNormalise(a.affectIndividual->rowNormalised);
-    g.individual = lossTables(g.losses, indDist, counts);
-    g.nearMissIndividual = nearMissAnalysis(g.individual);
-    g.gridIndividual = confusionGrid(indDist, a.emotions, "individual participants (average)");
-  }
-  g.decisions.push_back(evaluateDecision(pooled.probabilities, pooled.truth, {}, g.losses));
-  for (const Loss& loss : g.losses) {
-    if (loss.key == "LD") continue;  // minimum expected L_D loss is argmax
-    g.decisions.push_back(evaluateDecision(pooled.probabilities, pooled.truth,
-                                           {DecisionRule::MinimumExpectedLoss, loss.key},
-                                           g.losses));
-  }
-  g.chosen = evaluateDecision(pooled.probabilities, pooled.truth, options.decision, g.losses);
-  g.gridChosen = confusionGrid(rowNormalise(g.chosen.confusion), a.emotions,
-                               "all participants (pooled), the chosen decision rule");
-  return g;
+  return affectGridResults(a, std::move(losses));
 }
 
 // Every part of the analysis stands on the pooled cross-validation (affect, or gestures in a
@@ -283,6 +242,53 @@ int64_t plannedSignificanceTrees(const Plan& plan, const AnalysisOptions& option
 }
 
 }  // namespace
+
+std::vector<GestureConfusion> topConfusions(const CvResult& r, int count) {
+  std::vector<GestureConfusion> all;
+  const Eigen::MatrixXd& c = r.confusion;
+  for (Eigen::Index i = 0; i < c.rows(); ++i) {
+    const double rowSum = c.row(i).sum();
+    for (Eigen::Index j = 0; j < c.cols(); ++j)
+      if (i != j && c(i, j) > 0) all.push_back({int(i), int(j), c(i, j), c(i, j) / rowSum});
+  }
+  std::stable_sort(
+      all.begin(), all.end(), [](const GestureConfusion& a, const GestureConfusion& b) {
+        return a.count != b.count ? a.count > b.count : a.fractionOfTruth > b.fractionOfTruth;
+      });
+  if (int(all.size()) > count) all.resize(size_t(std::max(0, count)));
+  return all;
+}
+
+AffectGridResults affectGridResults(const Analysis& a, std::vector<Loss> losses) {
+  AffectGridResults g;
+  g.losses = std::move(losses);
+  const CvResult& pooled = *a.affectPooled;
+  const RowDistribution pooledDist = rowNormalise(pooled.confusion);
+  const Eigen::VectorXd counts = pooled.confusion.rowwise().sum();
+  g.pooled = lossTables(g.losses, pooledDist, counts);
+  g.nearMissPooled = nearMissAnalysis(g.pooled);
+  g.gridPooled = confusionGrid(pooledDist, a.emotions, "all participants (pooled)");
+  g.gridPerfect = perfectConfusionGrid(a.emotions);
+  if (a.affectIndividual) {
+    // The averaged row-normalised matrix already has rows summing to 1; rowNormalise only flags
+    // emotions no participant had. Class frequency stays the pooled N_j / N.
+    const RowDistribution indDist = rowNormalise(a.affectIndividual->rowNormalised);
+    g.individual = lossTables(g.losses, indDist, counts);
+    g.nearMissIndividual = nearMissAnalysis(g.individual);
+    g.gridIndividual = confusionGrid(indDist, a.emotions, "individual participants (average)");
+  }
+  g.decisions.push_back(evaluateDecision(pooled.probabilities, pooled.truth, {}, g.losses));
+  for (const Loss& loss : g.losses) {
+    if (loss.key == "LD") continue;  // minimum expected L_D loss is argmax
+    g.decisions.push_back(evaluateDecision(pooled.probabilities, pooled.truth,
+                                           {DecisionRule::MinimumExpectedLoss, loss.key},
+                                           g.losses));
+  }
+  g.chosen = evaluateDecision(pooled.probabilities, pooled.truth, a.options.decision, g.losses);
+  g.gridChosen = confusionGrid(rowNormalise(g.chosen.confusion), a.emotions,
+                               "all participants (pooled), the chosen decision rule");
+  return g;
+}
 
 CvOptions pooledProtocol(const AnalysisOptions& options) {
   CvOptions cv;

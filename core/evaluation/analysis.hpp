@@ -119,6 +119,15 @@ struct Analysis {
   AnalysisTimings timings;
 };
 
+// The `count` most frequent off-diagonal cells of `r`'s confusion (ties: the larger share of the
+// true class first).
+std::vector<GestureConfusion> topConfusions(const CvResult& r, int count);
+
+// The affect-grid results of `a`'s affect recognisers (affectPooled must be present) under
+// `losses`, restricted to the analysis' emotions, and a.options.decision: loss tables, near
+// misses, the Fig. 10 grids and every decision rule.
+AffectGridResults affectGridResults(const Analysis& a, std::vector<Loss> losses);
+
 // Progress counts one step per tree over every forest trained (the total is set up front);
 // throws Cancelled when progress->cancelled(). Throws InputError for an unusable study.
 Analysis analyzeStudy(const Study& study, const AnalysisOptions& options,

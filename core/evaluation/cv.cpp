@@ -457,4 +457,29 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   return result;
 }
 
+CvResult restrictToParticipant(const CvResult& r, int participant) {
+  std::vector<Eigen::Index> rows;
+  for (size_t i = 0; i < r.participant.size(); ++i)
+    if (r.participant[i] == participant) rows.push_back(Eigen::Index(i));
+  CvResult out;
+  out.classes = r.classes;
+  out.seconds = r.seconds;
+  out.chosenParameters = r.chosenParameters;
+  out.probabilities.resize(Eigen::Index(rows.size()), r.probabilities.cols());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const size_t i = size_t(rows[k]);
+    out.truth.push_back(r.truth[i]);
+    out.decided.push_back(r.decided[i]);
+    out.fold.push_back(r.fold[i]);
+    out.participant.push_back(participant);
+    out.probabilities.row(Eigen::Index(k)) = r.probabilities.row(rows[k]);
+  }
+  const int c = int(r.classes.size());
+  scorePooled(out.truth, c, out);
+  scorePerParticipant(out.truth, c, out.participant, {participant}, out);
+  out.rowNormalised = rowNormalise(out.confusion);
+  out.accuracy = out.pooledAccuracy;
+  return out;
+}
+
 }  // namespace ta

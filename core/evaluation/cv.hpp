@@ -71,4 +71,10 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
                        const std::vector<int>& participants, const CvOptions& options,
                        Progress* progress = nullptr);
 
+// The result on one participant's samples only (in their order): the per-sample vectors and
+// probabilities of those samples, with the confusion, accuracies and per-class scores recomputed.
+// Every mode gives the participant's own row-normalised matrix (the individual mode's average
+// over one participant is that participant's matrix). No sample of theirs: an empty result.
+CvResult restrictToParticipant(const CvResult& r, int participant);
+
 }  // namespace ta
