@@ -43,7 +43,7 @@ Colour groupColour(const std::string& group) {
 
 int drawImportanceChart(Canvas& canvas, ImVec2 min, ImVec2 max, const FeatureImportance& imp,
                         const std::vector<FeatureInfo>& features, int top, int selected,
-                        const char* title, float scale) {
+                        const char* title, float scale, const char* axisLabel) {
   const int n = std::min<int>(top, int(imp.ranking.size()));
   if (n <= 0) return -1;
   canvas.pushFont(FontRole::Small);
@@ -57,7 +57,7 @@ int drawImportanceChart(Canvas& canvas, ImVec2 min, ImVec2 max, const FeatureImp
     const size_t f = size_t(imp.ranking[size_t(k)]);
     hi = std::max(hi, imp.permutation[f] + imp.permutationSpread[f]);
   }
-  Axis xa{0, 100 * std::max(hi * 1.08, 1e-3), "accuracy drop when shuffled (points)"};
+  Axis xa{0, 100 * std::max(hi * 1.08, 1e-3), axisLabel};
   Axis ya{0, double(n)};
   ya.grid = false;
   ya.showTicks = false;  // the feature names take the place of the y tick labels
@@ -107,6 +107,30 @@ int drawImportanceChart(Canvas& canvas, ImVec2 min, ImVec2 max, const FeatureImp
              legend, scale);
   canvas.popFont();
   return hovered;
+}
+
+ImportanceRows groupedImportanceRows(const std::vector<FeatureInfo>& features,
+                                     const FeatureImportance& importance, FeatureGrouping by) {
+  ImportanceRows out;
+  const std::vector<GroupImportance> groups = groupImportance(features, importance, by);
+  for (const GroupImportance& g : groups) {
+    FeatureInfo row;
+    row.name = g.name + " (" + std::to_string(g.features) + ")";
+    if (by == FeatureGrouping::Group) row.group = g.name;
+    if (by == FeatureGrouping::Sensor)
+      for (const FeatureInfo& f : features)
+        if (f.sensor == g.name) row.group = f.group;
+    out.rows.push_back(row);
+    out.importance.permutation.push_back(g.permutation);
+    out.importance.impurity.push_back(g.impurity);
+  }
+  out.importance.forests = importance.forests;
+  out.importance.trees = importance.trees;
+  out.importance.permutationSpread.assign(groups.size(), 0.0);
+  out.importance.impuritySpread.assign(groups.size(), 0.0);
+  out.importance.ranking.resize(groups.size());
+  std::iota(out.importance.ranking.begin(), out.importance.ranking.end(), 0);  // already sorted
+  return out;
 }
 
 int drawParticipantChart(Canvas& canvas, ImVec2 min, ImVec2 max, const Explanation& e, int selected,

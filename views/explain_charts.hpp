@@ -19,7 +19,19 @@ Colour groupColour(const std::string& group);
 // `top` most important features, largest at the top. Returns the feature under the mouse (-1).
 int drawImportanceChart(Canvas& canvas, ImVec2 min, ImVec2 max, const FeatureImportance& importance,
                         const std::vector<FeatureInfo>& features, int top, int selected,
-                        const char* title, float scale);
+                        const char* title, float scale,
+                        const char* axisLabel = "accuracy drop when shuffled (points)");
+
+// The importance chart's rows for sensors or statistics instead of single features: a row per
+// group of features named "fsr2 (6)" (the group and its number of features), its bar their
+// summed permutation importance (no whisker: the spread over folds is per feature), coloured by
+// the sensor's kind (statistics, which span kinds, in grey).
+struct ImportanceRows {
+  FeatureImportance importance;
+  std::vector<FeatureInfo> rows;
+};
+ImportanceRows groupedImportanceRows(const std::vector<FeatureInfo>& features,
+                                     const FeatureImportance& importance, FeatureGrouping by);
 
 // Accuracy of every participant's individual models and of leave-one-participant-out, sorted by
 // the individual accuracy, with the pooled accuracy as a dashed line. Returns the participant

@@ -107,6 +107,10 @@ void FeaturesView::draw(const ViewContext& ctx) {
     gestures_ = which == 1;
     ImGui::SameLine();
   }
+  static const char* const groupings[] = {"features", "by sensor", "by statistic"};
+  ImGui::SetNextItemWidth(ImGui::CalcTextSize("by statistic").x + ImGui::GetFrameHeight() * 2);
+  ImGui::Combo("bars", &grouping_, groupings, 3);
+  ImGui::SameLine();
   const int feature =
       feature_ >= 0 && feature_ < int(imp->permutation.size()) ? feature_ : imp->ranking.front();
   ImGui::TextDisabled("selected: %s (%s, %s)", e.features[size_t(feature)].name.c_str(),
@@ -124,22 +128,18 @@ void FeaturesView::draw(const ViewContext& ctx) {
   const float nameLine = fonts().small ? fonts().small->FontSize : ImGui::GetFontSize();
   const int rows =
       std::clamp(int((topH - 4.5f * ImGui::GetTextLineHeightWithSpacing()) / nameLine), 3, 20);
-  const int hovered = drawImportanceChart(
-      canvas, o, ImVec2(o.x + leftW, o.y + topH - 4 * s), *imp, e.features, rows, feature,
-      showingGestures ? "Feature importance, gestures" : "Feature importance, emotions", s);
-  if (hovered >= 0 && ImGui::IsMouseClicked(0) && ImGui::IsWindowHovered()) feature_ = hovered;
-  if (hovered >= 0 && !ctx.screenshot) {
-    ImGui::BeginTooltip();
-    ImGui::Text("%s: permutation %.4f (sd %.4f), impurity %.2f",
-                e.features[size_t(hovered)].name.c_str(), imp->permutation[size_t(hovered)],
-                imp->permutationSpread[size_t(hovered)], imp->impurity[size_t(hovered)]);
-    ImGui::TextDisabled("click: show its distribution");
-    ImGui::EndTooltip();
+  if (grouping_ > 0) {
+    drawGroupedImportance(ctx, canvas, *imp, e.features, o, ImVec2(o.x + leftW, o.y + topH - 4 * s),
+                          rows, showingGestures);
+  } else {
+    drawFeatureImportance(ctx, canvas, *imp, e.features, o, ImVec2(o.x + leftW, o.y + topH - 4 * s),
+                          rows, feature, showingGestures);
   }
   if (!wide) {
     ImGui::Dummy(ImVec2(avail.x, topH));
     return;
   }
+
   // The selected feature per emotion (affect-grid order) and per gesture.
   const float midX = o.x + leftW + 10 * s, midW = avail.x * 0.34f;
   if (a->affectPooled) {
@@ -184,6 +184,47 @@ void FeaturesView::draw(const ViewContext& ctx) {
   drawScatter(ctx, *a, feature, avail.x * 0.33f, avail.y - topH - 4 * s);
   ImGui::SameLine();
   drawParticipantImportance(*a, 0, avail.y - topH - 4 * s, s, ctx.screenshot);
+}
+
+// Bars of single features: hovering names one, clicking selects it for the distributions.
+void FeaturesView::drawFeatureImportance(const ViewContext& ctx, Canvas& canvas,
+                                         const FeatureImportance& imp,
+                                         const std::vector<FeatureInfo>& features, ImVec2 min,
+                                         ImVec2 max, int rows, int feature, bool gestures) {
+  const int hovered = drawImportanceChart(
+      canvas, min, max, imp, features, rows, feature,
+      gestures ? "Feature importance, gestures" : "Feature importance, emotions", ctx.scale);
+  if (hovered >= 0 && ImGui::IsMouseClicked(0) && ImGui::IsWindowHovered()) feature_ = hovered;
+  if (hovered < 0 || ctx.screenshot) return;
+  ImGui::BeginTooltip();
+  ImGui::Text("%s: permutation %.4f (sd %.4f), impurity %.2f",
+              features[size_t(hovered)].name.c_str(), imp.permutation[size_t(hovered)],
+              imp.permutationSpread[size_t(hovered)], imp.impurity[size_t(hovered)]);
+  ImGui::TextDisabled("click: show its distribution");
+  ImGui::EndTooltip();
+}
+
+// Bars of sensors or statistics: each the summed importance of its features.
+void FeaturesView::drawGroupedImportance(const ViewContext& ctx, Canvas& canvas,
+                                         const FeatureImportance& imp,
+                                         const std::vector<FeatureInfo>& features, ImVec2 min,
+                                         ImVec2 max, int rows, bool gestures) {
+  const bool bySensor = grouping_ == 1;
+  const ImportanceRows g = groupedImportanceRows(
+      features, imp, bySensor ? FeatureGrouping::Sensor : FeatureGrouping::Statistic);
+  char title[64];
+  std::snprintf(title, sizeof title, "Importance by %s, %s", bySensor ? "sensor" : "statistic",
+                gestures ? "gestures" : "emotions");
+  const int hovered =
+      drawImportanceChart(canvas, min, max, g.importance, g.rows, rows, -1, title, ctx.scale,
+                          "summed accuracy drop of its features (points)");
+  if (hovered < 0 || ctx.screenshot) return;
+  ImGui::BeginTooltip();
+  ImGui::Text("%s: summed permutation importance %.4f, impurity %.2f",
+              g.rows[size_t(hovered)].name.c_str(), g.importance.permutation[size_t(hovered)],
+              g.importance.impurity[size_t(hovered)]);
+  ImGui::TextDisabled("bars: features to pick one of them");
+  ImGui::EndTooltip();
 }
 
 void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float width,

@@ -24,6 +24,12 @@ class FeaturesView {
  private:
   void drawScatter(const ViewContext& ctx, const Analysis& a, int feature, float width,
                    float height);
+  void drawFeatureImportance(const ViewContext& ctx, Canvas& canvas, const FeatureImportance& imp,
+                             const std::vector<FeatureInfo>& features, ImVec2 min, ImVec2 max,
+                             int rows, int feature, bool gestures);
+  void drawGroupedImportance(const ViewContext& ctx, Canvas& canvas, const FeatureImportance& imp,
+                             const std::vector<FeatureInfo>& features, ImVec2 min, ImVec2 max,
+                             int rows, bool gestures);
   void drawTables(const ViewContext& ctx, const Analysis& a, float width, float height);
   void drawClassTable(const Analysis& a, float width);
   void drawParticipantImportance(const Analysis& a, float width, float height, float scale,
@@ -31,6 +37,7 @@ class FeaturesView {
 
   bool gestures_ = false;  // importance of the gesture recogniser instead of the affect one
   int feature_ = -1;       // selected feature column (-1: the most important)
+  int grouping_ = 0;       // importance bars: 0 features, 1 summed by sensor, 2 by statistic
   int recogniser_ = 0;     // index into explanation.recognisers for the table
   int scatterX_ = -1, scatterY_ = -1;  // the scatter's features (-1: selected, next most important)
   AblationPanel ablation_;
