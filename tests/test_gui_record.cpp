@@ -303,7 +303,9 @@ TEST(GuiRecord, SpaceStartsAndEndsEachTrial) {
     }
     if (s && s->trials.size() == 1 && s->trials[0].frames < s->trials[0].recordedFrames &&
         s->selectedTrial == s->trials[0].id)
-      traceShown = s->selectedTrace.size() == size_t(s->trials[0].recordedFrames);
+      traceShown = s->selectedTrace.size() == size_t(s->trials[0].recordedFrames) &&
+                   s->selectedFrames && s->selectedFrames->rows() == s->trials[0].recordedFrames &&
+                   s->selectedFrames->row(0).sum() == s->selectedTrace[0];
     if (s && !s->resting && s->prompt.kind != Prompt::Kind::Perform &&
         s->prompt.step != handledStep) {
       handledStep = s->prompt.step;

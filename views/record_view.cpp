@@ -178,10 +178,22 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
   {
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
     const float h = std::min(avail.y * 0.6f, mapW * 0.85f);
-    drawFrameMap(ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + mapW, p0.y + h), s.layout,
-                 s.pressure, scale);
+    const int64_t preview = previewFrame_;
+    previewFrame_ = -1;  // set again below while the trace is hovered or a slider dragged
+    const bool previewing = preview >= 0 && s.selectedFrames && preview < s.selectedFrames->rows();
+    std::vector<float> shown = s.pressure;
+    if (previewing) {
+      const auto row = s.selectedFrames->row(Eigen::Index(preview));
+      shown.assign(row.data(), row.data() + row.size());
+    }
+    drawFrameMap(ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + mapW, p0.y + h), s.layout, shown,
+                 scale);
     ImGui::Dummy(ImVec2(mapW, h));
-    if (s.accel.size() == 3)
+    if (previewing)
+      ImGui::TextColored(toVec4(palette::recogniser), "%s, frame %lld of %lld (not live)",
+                         s.selectedTrial.c_str(), (long long)preview,
+                         (long long)s.selectedFrames->rows());
+    else if (s.accel.size() == 3)
       ImGui::TextColored(toVec4(palette::muted), "accelerometer %+.2f %+.2f %+.2f g", s.accel[0],
                          s.accel[1], s.accel[2]);
     ImGui::PushStyleColor(ImGuiCol_Text, toVec4(s.inputOk ? palette::recogniser : palette::accent));
@@ -269,9 +281,13 @@ void ResearcherView::drawTrialEditor(const RecordSnapshot& s, float scale, Recor
     const ImVec2 size(ImGui::GetContentRegionAvail().x, 70 * scale);
     ImGui::PlotLines("##trace", s.selectedTrace.data(), int(s.selectedTrace.size()), 0, nullptr,
                      0.0f, FLT_MAX, size);
-    // The kept range, shaded over the trace.
+    // The kept range, shaded over the trace; the frame under the mouse previewed in the map.
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     const float n = float(std::max<size_t>(s.selectedTrace.size() - 1, 1));
+    if (ImGui::IsItemHovered() && b.x > a.x)
+      previewFrame_ =
+          std::clamp(int64_t(std::lround((ImGui::GetIO().MousePos.x - a.x) / (b.x - a.x) * n)),
+                     int64_t(0), int64_t(n));
     const float x0 = a.x + (b.x - a.x) * float(first_) / n;
     const float x1 = a.x + (b.x - a.x) * float(last_) / n;
     ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(x0, a.y), ImVec2(x1, b.y),
@@ -280,9 +296,11 @@ void ResearcherView::drawTrialEditor(const RecordSnapshot& s, float scale, Recor
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.35f);
   const int64_t zero = 0;
   ImGui::SliderScalar("first", ImGuiDataType_S64, &first_, &zero, &lastFrame);
+  if (ImGui::IsItemActive()) previewFrame_ = first_;
   ImGui::SameLine();
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
   ImGui::SliderScalar("last", ImGuiDataType_S64, &last_, &zero, &lastFrame);
+  if (ImGui::IsItemActive()) previewFrame_ = last_;
   last_ = std::max(last_, first_ + 1);
   if (ImGui::Button("Trim")) {
     TrialEditAction e;

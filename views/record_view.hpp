@@ -5,10 +5,12 @@
 //    to perform with a countdown, rest, thank you); the survey one gesture at a time, answered with
 //    the mouse or the keys 1..5;
 //  - the researcher's: the live FSR map of the incoming frames, the input's health, the trial list,
-//    the log, and pause / redo / discard.
+//    the log, and pause / redo / discard; a selected trial's trace to trim it, the map showing the
+//    frame under the mouse or at the trim slider being dragged.
 // The views change nothing: what the user does comes back as RecordActions.
 #include <imgui.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,9 +57,10 @@ struct RecordSnapshot {
   bool keyTrialOpen = false;
   std::string keyName = "Space";
   // The trial selected in the researcher's list: its summed pressure per recorded frame (for
-  // trimming it).
+  // trimming it), and its recorded frames, which the map shows while the trim range is scrubbed.
   std::string selectedTrial;
   std::vector<float> selectedTrace;
+  std::shared_ptr<const SignalMatrix> selectedFrames;
 };
 
 // A trim or a note for a recorded trial (the recorder applies it through the study's journal).
@@ -97,6 +100,9 @@ class ResearcherView {
   std::string editing_;  // the trial the editor's fields below belong to
   int64_t first_ = 0, last_ = 0;
   char note_[256] = "";
+  // The selected trial's frame under the trace or the trim slider being dragged (-1: none); the
+  // map shows it instead of the incoming frames on the next frame.
+  int64_t previewFrame_ = -1;
 };
 
 }  // namespace ta::views
