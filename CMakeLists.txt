@@ -22,7 +22,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  add_compile_options(-O2)
+  # ASan's instrumented code (the ASan job's and the fuzzers') compiles a third faster at -O1, its
+  # documented level: compiling is most of those jobs' time in CI. The other builds are the
+  # product's -O2.
+  if(TOUCHAFFECT_SANITIZE STREQUAL "address" OR TOUCHAFFECT_BUILD_FUZZ)
+    add_compile_options(-O1)
+  else()
+    add_compile_options(-O2)
+  endif()
 endif()
 if(TOUCHAFFECT_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
