@@ -107,9 +107,9 @@ void FeaturesView::draw(const ViewContext& ctx) {
     gestures_ = which == 1;
     ImGui::SameLine();
   }
-  static const char* const groupings[] = {"features", "by sensor", "by statistic"};
+  static const char* const groupings[] = {"features", "by sensor", "by statistic", "every feature"};
   ImGui::SetNextItemWidth(ImGui::CalcTextSize("by statistic").x + ImGui::GetFrameHeight() * 2);
-  ImGui::Combo("bars", &grouping_, groupings, 3);
+  ImGui::Combo("bars", &grouping_, groupings, 4);
   ImGui::SameLine();
   const int feature =
       feature_ >= 0 && feature_ < int(imp->permutation.size()) ? feature_ : imp->ranking.front();
@@ -128,9 +128,12 @@ void FeaturesView::draw(const ViewContext& ctx) {
   const float nameLine = fonts().small ? fonts().small->FontSize : ImGui::GetFontSize();
   const int rows =
       std::clamp(int((topH - 4.5f * ImGui::GetTextLineHeightWithSpacing()) / nameLine), 3, 20);
-  if (grouping_ > 0) {
+  if (grouping_ == 1 || grouping_ == 2) {
     drawGroupedImportance(ctx, canvas, *imp, e.features, o, ImVec2(o.x + leftW, o.y + topH - 4 * s),
                           rows, showingGestures);
+  } else if (grouping_ == 3) {
+    drawEveryFeature(ctx, *imp, e.features, ImVec2(leftW, topH - 4 * s), feature, showingGestures);
+    ImGui::SetCursorScreenPos(o);  // the other charts are placed from the same corner
   } else {
     drawFeatureImportance(ctx, canvas, *imp, e.features, o, ImVec2(o.x + leftW, o.y + topH - 4 * s),
                           rows, feature, showingGestures);
@@ -202,6 +205,24 @@ void FeaturesView::drawFeatureImportance(const ViewContext& ctx, Canvas& canvas,
               imp.permutationSpread[size_t(hovered)], imp.impurity[size_t(hovered)]);
   ImGui::TextDisabled("click: show its distribution");
   ImGui::EndTooltip();
+}
+
+// Every feature's bar, in a pane that scrolls when they do not fit (a line of the small font each).
+void FeaturesView::drawEveryFeature(const ViewContext& ctx, const FeatureImportance& imp,
+                                    const std::vector<FeatureInfo>& features, ImVec2 size,
+                                    int feature, bool gestures) {
+  const float nameLine = fonts().small ? fonts().small->FontSize : ImGui::GetFontSize();
+  const int n = int(imp.ranking.size());
+  const float height =
+      std::max(size.y, float(n) * nameLine * 1.1f + 4.5f * ImGui::GetTextLineHeightWithSpacing());
+  ImGui::BeginChild("every_feature", size, false);
+  const float width = ImGui::GetContentRegionAvail().x;
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  DrawListCanvas canvas(ImGui::GetWindowDrawList(), !ctx.screenshot && ImGui::IsWindowHovered());
+  drawFeatureImportance(ctx, canvas, imp, features, o, ImVec2(o.x + width, o.y + height), n,
+                        feature, gestures);
+  ImGui::Dummy(ImVec2(width, height));
+  ImGui::EndChild();
 }
 
 // Bars of sensors or statistics: each the summed importance of its features.

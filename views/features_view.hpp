@@ -27,6 +27,9 @@ class FeaturesView {
   void drawFeatureImportance(const ViewContext& ctx, Canvas& canvas, const FeatureImportance& imp,
                              const std::vector<FeatureInfo>& features, ImVec2 min, ImVec2 max,
                              int rows, int feature, bool gestures);
+  void drawEveryFeature(const ViewContext& ctx, const FeatureImportance& imp,
+                        const std::vector<FeatureInfo>& features, ImVec2 size, int feature,
+                        bool gestures);
   void drawGroupedImportance(const ViewContext& ctx, Canvas& canvas, const FeatureImportance& imp,
                              const std::vector<FeatureInfo>& features, ImVec2 min, ImVec2 max,
                              int rows, bool gestures);
@@ -37,8 +40,10 @@ class FeaturesView {
 
   bool gestures_ = false;  // importance of the gesture recogniser instead of the affect one
   int feature_ = -1;       // selected feature column (-1: the most important)
-  int grouping_ = 0;       // importance bars: 0 features, 1 summed by sensor, 2 by statistic
-  int recogniser_ = 0;     // index into explanation.recognisers for the table
+  // Importance bars: 0 the top features that fit, 1 summed by sensor, 2 by statistic, 3 every
+  // feature (scrolling).
+  int grouping_ = 0;
+  int recogniser_ = 0;                 // index into explanation.recognisers for the table
   int scatterX_ = -1, scatterY_ = -1;  // the scatter's features (-1: selected, next most important)
   AblationPanel ablation_;
   FeatureScatter scatter_;
