@@ -13,6 +13,7 @@
 #include "gui_driver.hpp"
 #include "gui_fixture.hpp"
 #include "views/chart.hpp"
+#include "views/confused_pairs.hpp"
 #include "views/feature_scatter.hpp"
 #include "views/figures.hpp"
 
@@ -150,6 +151,35 @@ TEST(GuiFeatures, AChosenParticipantFiltersTheConfusionLossAndFusionViews) {
   std::snprintf(title, sizeof title, "Pooled (accuracy %.1f%%)",
                 100 * analysis()->affectPooled->accuracy);
   EXPECT_TRUE(testing::contains(everyone, title)) << title;
+}
+
+// A confused pair (what a row of the Confused pairs tab pushes) shows its trials alone in the FSR
+// map, the first of them on screen; "Show all trials" (an empty set) lifts it.
+TEST(GuiFeatures, AConfusedPairShowsItsTrialsAloneInTheFsrMap) {
+  Headless h;
+  const RecogniserMetrics* r = analysis()->explanation.recogniser("affect_pooled");
+  ASSERT_TRUE(r);
+  ASSERT_FALSE(r->confusedPairs.empty());
+  const ConfusedPair& pair = r->confusedPairs.front();
+  std::vector<int> trials = views::trialsOfPair(*analysis(), pair);
+  ASSERT_EQ(trials.size(), size_t(pair.count));
+  for (int t : trials) {  // each is one of the pair mistaken for the other
+    const int truth = study()->trials[size_t(t)].emotion;
+    EXPECT_TRUE(truth == pair.a || truth == pair.b);
+  }
+  h.app->commands().push(views::ShowTrialsCommand{"the pair", trials});
+  h.frame(ImVec2(-1, -1), false);
+  h.frame(ImVec2(-1, -1), false);
+  EXPECT_EQ(h.app->currentTab(), "fsr_map");
+  std::sort(trials.begin(), trials.end());
+  EXPECT_EQ(h.app->fsrMapView().shownTrials(), trials);
+  EXPECT_EQ(h.app->ui().playback.trial, trials.front());
+  EXPECT_TRUE(testing::contains(views::messagesShown(),
+                                "Only the pair: " + std::to_string(trials.size()) + " trials"));
+  h.app->commands().push(views::ShowTrialsCommand{});
+  h.frame(ImVec2(-1, -1), false);
+  h.frame(ImVec2(-1, -1), false);
+  EXPECT_EQ(h.app->fsrMapView().shownTrials().size(), study()->trials.size());
 }
 
 // The Ablation tab's button pushes this command; the app retrains in the background and the

@@ -62,11 +62,18 @@ struct AblateCommand {
   bool gestures = false;  // the gesture recogniser instead of the affect one
 };
 struct CancelAblationCommand {};
+// Shows these study trials alone in the FSR map's browser (a confused pair's, picked in the
+// Features view), under `name`, and brings the FSR map to the front with the first of them; an
+// empty list shows every trial again.
+struct ShowTrialsCommand {
+  std::string name;
+  std::vector<int> trials;
+};
 using Command =
     std::variant<RetrainCommand, CancelTrainingCommand, SetAlphaCommand, SelectTrialCommand,
                  SetTimeCommand, SetPlayingCommand, SetSpeedCommand, QuitCommand, SelectTabCommand,
                  SelectLossCommand, SetParticipantCommand, SaveFiguresCommand, AblateCommand,
-                 CancelAblationCommand>;
+                 CancelAblationCommand, ShowTrialsCommand>;
 
 // Thread-safe: a test thread may push while the UI thread drains.
 class CommandQueue {
@@ -140,6 +147,8 @@ struct UiState {
   float figureScale = 1;       // layout scale of saved figures (504 px x scale at 3.5 in)
   AnalysisOptions options;     // what the current (or running) analysis was asked for
   std::string lossKey = "LD";  // the selected loss (sidebar and Loss tab), SelectLossCommand
+  std::vector<int> trialSet;   // ShowTrialsCommand's trials, ascending (empty: no such set)
+  std::string trialSetName;
 };
 
 struct ViewContext {

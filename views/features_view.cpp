@@ -7,6 +7,7 @@
 
 #include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
+#include "views/confused_pairs.hpp"
 #include "views/explain_charts.hpp"
 #include "views/style.hpp"
 
@@ -256,6 +257,11 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
       drawClassTable(a, width);
       ImGui::EndTabItem();
     }
+    if (ImGui::BeginTabItem("Confused pairs")) {
+      if (const RecogniserMetrics* r = drawRecogniserChoice(a.explanation, width))
+        drawConfusedPairs(ctx, a, *r);
+      ImGui::EndTabItem();
+    }
     if (ImGui::BeginTabItem("Ablation")) {
       const Explanation& e = a.explanation;
       ablation_.draw(ctx, a, gestures_ && e.gestureImportance);
@@ -266,21 +272,28 @@ void FeaturesView::drawTables(const ViewContext& ctx, const Analysis& a, float w
   ImGui::EndChild();
 }
 
-void FeaturesView::drawClassTable(const Analysis& a, float width) {
-  const Explanation& e = a.explanation;
+// The recogniser the per-class and confused-pairs tabs show (one choice for both); null when the
+// analysis has none.
+const RecogniserMetrics* FeaturesView::drawRecogniserChoice(const Explanation& e, float width) {
   if (e.recognisers.empty()) {
     ImGui::TextDisabled("no recogniser");
-    return;
+    return nullptr;
   }
   recogniser_ = std::clamp(recogniser_, 0, int(e.recognisers.size()) - 1);
-  const RecogniserMetrics& r = e.recognisers[size_t(recogniser_)];
   ImGui::SetNextItemWidth(width * 0.6f);
-  if (ImGui::BeginCombo("recogniser", r.title.c_str())) {
+  if (ImGui::BeginCombo("recogniser", e.recognisers[size_t(recogniser_)].title.c_str())) {
     for (int i = 0; i < int(e.recognisers.size()); ++i)
       if (ImGui::Selectable(e.recognisers[size_t(i)].title.c_str(), i == recogniser_))
         recogniser_ = i;
     ImGui::EndCombo();
   }
+  return &e.recognisers[size_t(recogniser_)];
+}
+
+void FeaturesView::drawClassTable(const Analysis& a, float width) {
+  const RecogniserMetrics* chosen = drawRecogniserChoice(a.explanation, width);
+  if (!chosen) return;
+  const RecogniserMetrics& r = *chosen;
   ImGui::TextWrapped("accuracy %s   macro-F1 %.3f   balanced accuracy %s   kappa %.3f",
                      pct(r.metrics.accuracy).c_str(), r.metrics.macroF1,
                      pct(r.metrics.balancedAccuracy).c_str(), r.metrics.kappa);

@@ -34,6 +34,7 @@ class FeaturesView {
                              const std::vector<FeatureInfo>& features, ImVec2 min, ImVec2 max,
                              int rows, bool gestures);
   void drawTables(const ViewContext& ctx, const Analysis& a, float width, float height);
+  const RecogniserMetrics* drawRecogniserChoice(const Explanation& e, float width);
   void drawClassTable(const Analysis& a, float width);
   void drawParticipantImportance(const Analysis& a, float width, float height, float scale,
                                  bool screenshot);

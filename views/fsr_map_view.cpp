@@ -105,6 +105,14 @@ void FsrMapView::draw(const ViewContext& ctx) {
     chosenParticipant_ = ctx.ui->participant;
     participantFilter_ = chosenParticipant_;
   }
+  if (ctx.ui && ctx.ui->trialSet != adoptedSet_) {  // a confused pair's trials: shown whole
+    adoptedSet_ = ctx.ui->trialSet;
+    if (!adoptedSet_.empty()) {
+      participantFilter_ = emotionFilter_ = gestureFilter_ = -1;
+      std::fill(conditionFilter_.begin(), conditionFilter_.end(), -1);
+      onlyErrors_ = false;
+    }
+  }
   filtered_ = filteredTrials(ctx);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   // Narrow (the dashboard's quarter, a small window): the browser opens from a button above the
@@ -177,8 +185,10 @@ std::vector<int> FsrMapView::filteredTrials(const ViewContext& ctx) const {
   const Analysis* a = ctx.analysis.get();
   const bool haveAffect = a && a->affectPooled;
   std::vector<int> rows;
+  const std::vector<int>* set = ctx.ui && !ctx.ui->trialSet.empty() ? &ctx.ui->trialSet : nullptr;
   for (int t = 0; t < int(study.trials.size()); ++t) {
     const Trial& tr = study.trials[t];
+    if (set && !std::binary_search(set->begin(), set->end(), t)) continue;
     if (participantFilter_ >= 0 && tr.participant != participantFilter_) continue;
     if (emotionFilter_ >= 0 && tr.emotion != emotionFilter_) continue;
     if (gestureFilter_ >= 0 && tr.gesture != gestureFilter_) continue;
@@ -228,6 +238,16 @@ void FsrMapView::drawBrowser(const ViewContext& ctx, float width) {
   for (const Emotion& e : study.emotions)
     emotionNames.push_back(e.name);
   const float comboWidth = ImGui::GetContentRegionAvail().x - 80 * ctx.scale;
+  if (ctx.ui && !ctx.ui->trialSet.empty()) {
+    const std::string only =
+        "Only " + ctx.ui->trialSetName + ": " + std::to_string(ctx.ui->trialSet.size()) + " trials";
+    ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::recogniser));
+    ImGui::TextWrapped("%s", only.c_str());
+    ImGui::PopStyleColor();
+    noteMessage(only);
+    if (ImGui::SmallButton("Show all trials") && ctx.commands)
+      ctx.commands->push(ShowTrialsCommand{});
+  }
   filterCombo("participant", &participantFilter_, study.participants, comboWidth);
   if (!emotionNames.empty()) filterCombo("emotion", &emotionFilter_, emotionNames, comboWidth);
   if (!study.gestures.empty()) filterCombo("gesture", &gestureFilter_, study.gestures, comboWidth);

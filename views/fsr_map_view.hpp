@@ -23,6 +23,8 @@ class FsrMapView {
   // The trial before (direction < 0) or after `trial` among the browser's filtered trials of
   // the last frame; -1 when there is none.
   int neighbour(int trial, int direction) const;
+  // The browser's filtered trials of the last frame, ascending.
+  const std::vector<int>& shownTrials() const { return filtered_; }
   struct Filters {
     int participant = -1, emotion = -1, gesture = -1;  // -1 = all
   };
@@ -52,7 +54,8 @@ class FsrMapView {
   std::string conditionOf(const Trial& trial, size_t key) const;
 
   int participantFilter_ = -1, emotionFilter_ = -1, gestureFilter_ = -1;
-  int chosenParticipant_ = -1;  // the UI's participant last adopted as the filter
+  int chosenParticipant_ = -1;   // the UI's participant last adopted as the filter
+  std::vector<int> adoptedSet_;  // the UI's trial set (ShowTrialsCommand) last adopted
   bool onlyErrors_ = false;
   std::vector<int> filtered_;  // filteredTrials of this frame (the browser, previous/next)
   bool browserInline_ = true;

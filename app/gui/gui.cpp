@@ -228,6 +228,8 @@ void App::applyCommands() {
             ablate(c);
           } else if constexpr (std::is_same_v<T, views::CancelAblationCommand>) {
             if (ablation_) ablation_->cancel();
+          } else if constexpr (std::is_same_v<T, views::ShowTrialsCommand>) {
+            showTrials(c);
           }
         },
         command);
@@ -320,6 +322,19 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
     else
       live_.draw(study_, ctx.scale);
   }
+}
+
+void App::showTrials(const views::ShowTrialsCommand& c) {
+  ui_.trialSet.clear();
+  for (int t : c.trials)
+    if (study_ && t >= 0 && t < int(study_->trials.size())) ui_.trialSet.push_back(t);
+  std::sort(ui_.trialSet.begin(), ui_.trialSet.end());
+  ui_.trialSet.erase(std::unique(ui_.trialSet.begin(), ui_.trialSet.end()), ui_.trialSet.end());
+  ui_.trialSetName = ui_.trialSet.empty() ? "" : c.name;
+  if (ui_.trialSet.empty()) return;
+  ui_.playback.trial = ui_.trialSet.front();
+  ui_.playback.time = 0;
+  selectTab_ = "fsr_map";
 }
 
 views::ViewContext App::participantContext(const views::ViewContext& ctx) {

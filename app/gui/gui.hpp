@@ -141,6 +141,7 @@ class App {
   // person's results (computed once per analysis and participant); `ctx` itself when everyone is
   // shown or the participant has no samples in the analysis.
   views::ViewContext participantContext(const views::ViewContext& ctx);
+  void showTrials(const views::ShowTrialsCommand& c);  // the FSR map's trial set
   void drawStatusBar(const views::ViewContext& ctx);
   // Everyday features (app/gui/everyday.cpp): shortcuts, the Open dialog, saving a figure.
   void handleKeys(const views::ViewContext& ctx);
