@@ -9,6 +9,7 @@
 #include "io/study_h5.hpp"
 #include "io/study_journal.hpp"
 #include "tests/fuzz/common.hpp"
+#include "tests/fuzz/target_csv.hpp"  // checkStudy
 
 namespace ta::fuzz {
 
