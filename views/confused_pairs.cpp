@@ -21,16 +21,10 @@ void drawConfusedPairs(const ViewContext& ctx, const Analysis& a, const Recognis
     ImGui::TextDisabled("no confusions: every tested trial was recognised");
     return;
   }
-  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
-                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
-  if (!ImGui::BeginTable("confused_pairs", 4, flags, ImVec2(0, ImGui::GetContentRegionAvail().y)))
+  if (!beginStretchTable("confused_pairs",
+                         {{"pair", 2.0f}, {"a as b", 1.0f}, {"b as a", 1.0f}, {"of errors", 1.2f}},
+                         ImGui::GetContentRegionAvail().y))
     return;
-  ImGui::TableSetupScrollFreeze(0, 1);
-  ImGui::TableSetupColumn("pair", ImGuiTableColumnFlags_WidthStretch, 2.0f);
-  ImGui::TableSetupColumn("a as b", ImGuiTableColumnFlags_WidthStretch, 1.0f);
-  ImGui::TableSetupColumn("b as a", ImGuiTableColumnFlags_WidthStretch, 1.0f);
-  ImGui::TableSetupColumn("of errors", ImGuiTableColumnFlags_WidthStretch, 1.2f);
-  ImGui::TableHeadersRow();
   for (const ConfusedPair& p : r.confusedPairs) {
     if (p.a < 0 || p.b < 0 || p.a >= int(r.classes.size()) || p.b >= int(r.classes.size()))
       continue;

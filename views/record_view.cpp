@@ -232,17 +232,11 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
   if (!haveSelection) ImGui::BeginDisabled();
   if (ImGui::Button("Discard") && haveSelection) act.discard = s.trials[size_t(selected_)].id;
   if (!haveSelection) ImGui::EndDisabled();
-  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
-                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
   const float editorHeight = haveSelection ? 190 * scale : 0;
   const float tableHeight = std::max(60 * scale, ImGui::GetContentRegionAvail().y - editorHeight);
-  if (ImGui::BeginTable("trials", 4, flags, ImVec2(0, tableHeight))) {
-    ImGui::TableSetupScrollFreeze(0, 1);
-    ImGui::TableSetupColumn("trial", ImGuiTableColumnFlags_WidthStretch, 2.2f);
-    ImGui::TableSetupColumn("emotion", ImGuiTableColumnFlags_WidthStretch, 1.2f);
-    ImGui::TableSetupColumn("gesture", ImGuiTableColumnFlags_WidthStretch, 1.2f);
-    ImGui::TableSetupColumn("seconds", ImGuiTableColumnFlags_WidthStretch, 0.6f);
-    ImGui::TableHeadersRow();
+  if (beginStretchTable("trials",
+                        {{"trial", 2.2f}, {"emotion", 1.2f}, {"gesture", 1.2f}, {"seconds", 0.6f}},
+                        tableHeight)) {
     for (int i = 0; i < int(s.trials.size()); ++i) {
       const auto& t = s.trials[size_t(i)];
       ImGui::TableNextRow();

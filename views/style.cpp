@@ -99,4 +99,16 @@ void applyStyle(float scale) {
   ImGui::GetStyle() = style;
 }
 
+bool beginStretchTable(const char* id, std::initializer_list<std::pair<const char*, float>> columns,
+                       float height) {
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
+                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
+  if (!ImGui::BeginTable(id, int(columns.size()), flags, ImVec2(0, height))) return false;
+  ImGui::TableSetupScrollFreeze(0, 1);
+  for (const auto& [name, weight] : columns)
+    ImGui::TableSetupColumn(name, ImGuiTableColumnFlags_WidthStretch, weight);
+  ImGui::TableHeadersRow();
+  return true;
+}
+
 }  // namespace ta::views

@@ -3,6 +3,9 @@
 // read like figures in a paper, and one palette for the five losses / two recognisers.
 #include <imgui.h>
 
+#include <initializer_list>
+#include <utility>
+
 namespace ta::views {
 
 struct Fonts {
@@ -36,5 +39,11 @@ inline constexpr ImU32 losses[5] = {IM_COL32(31, 119, 180, 255), IM_COL32(255, 1
 inline constexpr ImU32 axes3[3] = {IM_COL32(214, 39, 40, 255), IM_COL32(44, 160, 44, 255),
                                    IM_COL32(31, 119, 180, 255)};
 }  // namespace palette
+
+// A bordered table with striped rows that scrolls under its frozen header row, `height` high, its
+// columns (name, width weight) stretched to the width; the header row drawn. False when it is not
+// visible (then no ImGui::EndTable).
+bool beginStretchTable(const char* id, std::initializer_list<std::pair<const char*, float>> columns,
+                       float height);
 
 }  // namespace ta::views
