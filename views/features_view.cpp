@@ -110,7 +110,7 @@ void FeaturesView::draw(const ViewContext& ctx) {
   }
   static const char* const groupings[] = {"features", "by sensor", "by statistic", "every feature"};
   ImGui::SetNextItemWidth(ImGui::CalcTextSize("by statistic").x + ImGui::GetFrameHeight() * 2);
-  ImGui::Combo("bars", &grouping_, groupings, 4);
+  ImGui::Combo("bars", &bars_, groupings, 4);
   ImGui::SameLine();
   const int feature =
       feature_ >= 0 && feature_ < int(imp->permutation.size()) ? feature_ : imp->ranking.front();
@@ -129,10 +129,10 @@ void FeaturesView::draw(const ViewContext& ctx) {
   const float nameLine = fonts().small ? fonts().small->FontSize : ImGui::GetFontSize();
   const int rows =
       std::clamp(int((topH - 4.5f * ImGui::GetTextLineHeightWithSpacing()) / nameLine), 3, 20);
-  if (grouping_ == 1 || grouping_ == 2) {
+  if (bars_ == kBySensor || bars_ == kByStatistic) {
     drawGroupedImportance(ctx, canvas, *imp, e.features, o, ImVec2(o.x + leftW, o.y + topH - 4 * s),
                           rows, showingGestures);
-  } else if (grouping_ == 3) {
+  } else if (bars_ == kEveryFeature) {
     drawEveryFeature(ctx, *imp, e.features, ImVec2(leftW, topH - 4 * s), feature, showingGestures);
     ImGui::SetCursorScreenPos(o);  // the other charts are placed from the same corner
   } else {
@@ -231,7 +231,7 @@ void FeaturesView::drawGroupedImportance(const ViewContext& ctx, Canvas& canvas,
                                          const FeatureImportance& imp,
                                          const std::vector<FeatureInfo>& features, ImVec2 min,
                                          ImVec2 max, int rows, bool gestures) {
-  const bool bySensor = grouping_ == 1;
+  const bool bySensor = bars_ == kBySensor;
   const ImportanceRows g = groupedImportanceRows(
       features, imp, bySensor ? FeatureGrouping::Sensor : FeatureGrouping::Statistic);
   char title[64];

@@ -41,9 +41,9 @@ class FeaturesView {
 
   bool gestures_ = false;  // importance of the gesture recogniser instead of the affect one
   int feature_ = -1;       // selected feature column (-1: the most important)
-  // Importance bars: 0 the top features that fit, 1 summed by sensor, 2 by statistic, 3 every
-  // feature (scrolling).
-  int grouping_ = 0;
+  // The importance chart's bars (the bars menu, in its order).
+  enum Bars { kTopFeatures, kBySensor, kByStatistic, kEveryFeature };
+  int bars_ = kTopFeatures;
   int recogniser_ = 0;                 // index into explanation.recognisers for the table
   int scatterX_ = -1, scatterY_ = -1;  // the scatter's features (-1: selected, next most important)
   AblationPanel ablation_;

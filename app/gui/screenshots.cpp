@@ -244,8 +244,7 @@ std::shared_ptr<const views::CompareSnapshot> compareForScreenshots(
 // The study participant --participant names (-1 when it is empty).
 int participantIndex(const Study& study, const std::string& id) {
   if (id.empty()) return -1;
-  for (size_t p = 0; p < study.participants.size(); ++p)
-    if (study.participants[p] == id) return int(p);
+  if (const int p = study.participantIndex(id); p >= 0) return p;
   std::string known;
   for (size_t p = 0; p < study.participants.size() && p < 4; ++p)
     known += (p ? ", " : "") + study.participants[p];

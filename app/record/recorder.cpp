@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-#include <tuple>
 
 #include "app/record/input_reader.hpp"
 #include "app/record/prompt_messages.hpp"
@@ -144,7 +143,7 @@ class Session {
   void applyControl();
   void discardTrial(const std::string& id);
   void editTrial(const views::TrialEditAction& e);
-  void addSelectedTrace(RecordStatus& s);
+  void addSelectedTrace(RecordStatus& s) const;
   void publish(const std::function<void(const RecordStatus&)>& onStatus);
   void say(const std::string& text) {
     if (!o_.quiet) std::cerr << "record: " << o_.participant << ": " << text << "\n";
@@ -176,9 +175,6 @@ class Session {
   std::vector<Frame> buffer_;              // frames since the Perform prompt
   double performStartSeconds_ = -1;
   std::vector<std::string> log_;
-  // The selected trial's recorded frames (addSelectedTrace), and the trial they are of.
-  std::shared_ptr<const SignalMatrix> selectedFrames_;
-  std::tuple<std::string, const float*, int64_t> selectedKey_;
   int64_t armedAt_ = -1;         // buffer index from which a touch counts
   bool keyOpen_ = false;         // --boundaries key: the key started a trial, buffer_ is its frames
   std::string terminalPending_;  // typed, not yet a whole line
@@ -534,22 +530,16 @@ void Session::editTrial(const views::TrialEditAction& e) {
   logEvent(event);
 }
 
-void Session::addSelectedTrace(RecordStatus& s) {
+void Session::addSelectedTrace(RecordStatus& s) const {
   if (!control_) return;
   s.selectedTrial = control_->selected();
   for (const Trial& t : journal_.study.trials)
     if (t.id == s.selectedTrial && t.participant == participant_) {
-      // Recorded frames never change (a trim keeps them all), so they are copied once per trial.
-      const auto key = std::make_tuple(t.id, t.pressure.data(), recordedSamples(t));
-      if (!selectedFrames_ || selectedKey_ != key) {
-        selectedFrames_ = std::make_shared<const SignalMatrix>(recordedPressure(t));
-        selectedKey_ = key;
-      }
-      const SignalMatrix& p = *selectedFrames_;
-      s.selectedTrace.resize(size_t(p.rows()));
-      for (Eigen::Index r = 0; r < p.rows(); ++r)
-        s.selectedTrace[size_t(r)] = p.row(r).sum();
-      s.selectedFrames = selectedFrames_;
+      auto frames = std::make_shared<const SignalMatrix>(recordedPressure(t));
+      s.selectedTrace.resize(size_t(frames->rows()));
+      for (Eigen::Index r = 0; r < frames->rows(); ++r)
+        s.selectedTrace[size_t(r)] = frames->row(r).sum();
+      s.selectedFrames = std::move(frames);
     }
 }
 

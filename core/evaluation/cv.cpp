@@ -457,10 +457,15 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   return result;
 }
 
-CvResult restrictToParticipant(const CvResult& r, int participant) {
+std::vector<Eigen::Index> samplesOfParticipant(const CvResult& r, int participant) {
   std::vector<Eigen::Index> rows;
   for (size_t i = 0; i < r.participant.size(); ++i)
     if (r.participant[i] == participant) rows.push_back(Eigen::Index(i));
+  return rows;
+}
+
+CvResult restrictToParticipant(const CvResult& r, int participant) {
+  const std::vector<Eigen::Index> rows = samplesOfParticipant(r, participant);
   CvResult out;
   out.classes = r.classes;
   out.seconds = r.seconds;

@@ -71,6 +71,9 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
                        const std::vector<int>& participants, const CvOptions& options,
                        Progress* progress = nullptr);
 
+// The samples (rows of the per-sample vectors) of one participant, ascending.
+std::vector<Eigen::Index> samplesOfParticipant(const CvResult& r, int participant);
+
 // The result on one participant's samples only (in their order): the per-sample vectors and
 // probabilities of those samples, with the confusion, accuracies and per-class scores recomputed.
 // Every mode gives the participant's own row-normalised matrix (the individual mode's average

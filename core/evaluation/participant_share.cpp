@@ -30,14 +30,9 @@ FusionCache restrictFusion(const FusionCache& cache, const std::vector<Eigen::In
 
 // The samples of `participant`, from whichever recogniser the analysis has.
 std::vector<Eigen::Index> samplesOf(const Analysis& a, int participant) {
-  const CvResult* r = a.affectPooled    ? &*a.affectPooled
-                      : a.gesturePooled ? &*a.gesturePooled
-                                        : nullptr;
-  std::vector<Eigen::Index> rows;
-  if (r)
-    for (size_t i = 0; i < r->participant.size(); ++i)
-      if (r->participant[i] == participant) rows.push_back(Eigen::Index(i));
-  return rows;
+  if (a.affectPooled) return samplesOfParticipant(*a.affectPooled, participant);
+  if (a.gesturePooled) return samplesOfParticipant(*a.gesturePooled, participant);
+  return {};
 }
 
 }  // namespace
