@@ -1,6 +1,7 @@
 #pragma once
 // Errors that reach the user. Every one names where (file, line/row, column or HDF5 path) and what
 // was expected, so a researcher can fix the input without reading code.
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -23,5 +24,13 @@ class Cancelled : public std::runtime_error {
  public:
   Cancelled() : std::runtime_error("cancelled") {}
 };
+
+// A number as messages and descriptions show it: six significant digits (what `ostream << v`
+// writes), e.g. "0.3", "1e-06".
+inline std::string messageNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
 
 }  // namespace ta

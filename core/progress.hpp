@@ -2,9 +2,15 @@
 // Progress and cancellation shared between a worker and whoever watches it (CLI bar, GUI).
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 
 namespace ta {
+
+// Wall seconds since `start` on the steady clock: how long a piece of work has taken.
+inline double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 struct Progress {
   // Workers write `done` and read `cancelRequested` all the time: on cache lines of their own.

@@ -9,7 +9,6 @@
 #include "core/error.hpp"
 
 namespace ta {
-namespace {
 
 bool equalsIgnoreCase(const std::string& a, const std::string& b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
@@ -18,7 +17,7 @@ bool equalsIgnoreCase(const std::string& a, const std::string& b) {
          });
 }
 
-}  // namespace
+namespace {}  // namespace
 
 int Study::emotionIndex(const std::string& nameOrCode) const {
   for (size_t i = 0; i < emotions.size(); ++i) {

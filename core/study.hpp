@@ -12,6 +12,9 @@
 
 namespace ta {
 
+// Names of emotions, gestures and participants compare case-insensitively (ASCII).
+bool equalsIgnoreCase(const std::string& a, const std::string& b);
+
 // Samples x channels, row-major so one time step is contiguous (what the FSR map reads).
 using SignalMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 

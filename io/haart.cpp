@@ -59,7 +59,7 @@ long participantNumber(const std::string& id) {
   return std::strtol(id.c_str() + i, nullptr, 10);
 }
 
-struct ManifestRow {
+struct HaartTrialRow {
   int line = 0;
   std::string file;  // as written
   std::string path;  // resolved against the folder
@@ -218,7 +218,7 @@ SignalMatrix parseHaartFrames(std::string_view text, const std::string& source, 
 namespace {
 
 // The manifest's rows, each checked against the folder (the recording is there) and the label sets.
-std::vector<ManifestRow> readManifest(const fs::path& root, const std::string& manifestPath) {
+std::vector<HaartTrialRow> readManifest(const fs::path& root, const std::string& manifestPath) {
   std::error_code ec;
   CsvReader reader = CsvReader::open(manifestPath, kMaxInputBytes, "HAART manifest (CSV)");
   if (!reader.next()) throw InputError(manifestPath, "empty file; expected a header row");
@@ -227,9 +227,9 @@ std::vector<ManifestRow> readManifest(const fs::path& root, const std::string& m
   for (int i = 0; i < 7; ++i)
     col[i] = header.require(kColumns[i], reader);
 
-  std::vector<ManifestRow> rows;
+  std::vector<HaartTrialRow> rows;
   while (reader.next()) {
-    ManifestRow r;
+    HaartTrialRow r;
     r.line = reader.line();
     if (reader.size() != header.size())
       throw InputError(reader.where(), "expected " + std::to_string(header.size()) +
@@ -300,7 +300,7 @@ Study haartStudyFrame(const fs::path& root, const std::string& dir, const HaartO
 }
 
 // The participants of the manifest, in the order of their numbers (P2 before P10).
-std::vector<std::string> sortedParticipants(const std::vector<ManifestRow>& rows) {
+std::vector<std::string> sortedParticipants(const std::vector<HaartTrialRow>& rows) {
   std::vector<std::string> ids;
   for (const auto& r : rows)
     if (std::find(ids.begin(), ids.end(), r.participant) == ids.end()) ids.push_back(r.participant);
@@ -313,13 +313,13 @@ std::vector<std::string> sortedParticipants(const std::vector<ManifestRow>& rows
 
 // Each row's recording read (in parallel) into its trial's pressure, checked against its frame
 // count; the first row's error is the one reported.
-void readRecordings(const std::vector<ManifestRow>& rows, const std::string& manifestPath,
+void readRecordings(const std::vector<HaartTrialRow>& rows, const std::string& manifestPath,
                     const HaartOptions& options, Study& study) {
   study.trials.resize(rows.size());
   std::vector<std::exception_ptr> errors(rows.size());
   ThreadPool pool(options.threads);
   pool.parallelFor(int64_t(rows.size()), [&](int64_t i, int) {
-    const ManifestRow& r = rows[size_t(i)];
+    const HaartTrialRow& r = rows[size_t(i)];
     try {
       const std::string text = readGzipFile(r.path);
       Trial& t = study.trials[size_t(i)];
@@ -339,9 +339,9 @@ void readRecordings(const std::vector<ManifestRow>& rows, const std::string& man
 }
 
 // Each trial's id, participant, gesture and conditions from its row.
-void labelTrials(const std::vector<ManifestRow>& rows, Study& study) {
+void labelTrials(const std::vector<HaartTrialRow>& rows, Study& study) {
   for (size_t i = 0; i < rows.size(); ++i) {
-    const ManifestRow& r = rows[i];
+    const HaartTrialRow& r = rows[i];
     Trial& t = study.trials[i];
     std::string stem = fs::path(r.file).filename().string();
     for (const char* ext : {".gz", ".csv"})
@@ -367,7 +367,7 @@ Study loadHaart(const std::string& dir, const HaartOptions& options) {
   const std::string manifestPath = (root / "manifest.csv").string();
   if (!fs::is_regular_file(manifestPath, ec))
     throw InputError(manifestPath, "missing: a HAART folder has a manifest.csv");
-  const std::vector<ManifestRow> rows = readManifest(root, manifestPath);
+  const std::vector<HaartTrialRow> rows = readManifest(root, manifestPath);
   Study study = haartStudyFrame(root, dir, options);
   study.participants = sortedParticipants(rows);
   readRecordings(rows, manifestPath, options, study);

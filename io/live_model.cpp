@@ -14,7 +14,7 @@ namespace ta::io {
 
 namespace {
 
-constexpr char kMagic[8] = {'T', 'A', 'L', 'I', 'V', 'E', '1', '\n'};
+constexpr char kFileMagic[8] = {'T', 'A', 'L', 'I', 'V', 'E', '1', '\n'};
 
 void putU64(std::string& s, uint64_t v) {
   for (int i = 0; i < 8; ++i)
@@ -91,10 +91,10 @@ struct Sections {
   std::string header, emotion, gesture;
 };
 Sections readSections(const std::string& bytes, const std::string& source) {
-  if (bytes.size() < sizeof kMagic + 8 * 3 + 4 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+  if (bytes.size() < sizeof kFileMagic + 8 * 3 + 4 || std::memcmp(bytes.data(), kFileMagic, 8) != 0)
     throw InputError(source, "a TouchAffect live model (from `touchaffect train`)");
   const size_t body = bytes.size() - 4;
-  size_t at = sizeof kMagic;
+  size_t at = sizeof kFileMagic;
   auto section = [&](const char* name) {
     if (at + 8 > body)
       throw InputError(source + ": " + name + " section",
@@ -171,7 +171,7 @@ std::string serializeLiveModel(const LiveModel& m) {
   const std::string header = h.dump();
   const std::string emotion = m.emotion.serialize();
   const std::string gesture = m.gesture ? m.gesture->serialize() : std::string();
-  std::string out(kMagic, sizeof kMagic);
+  std::string out(kFileMagic, sizeof kFileMagic);
   putU64(out, header.size());
   out += header;
   putU64(out, emotion.size());

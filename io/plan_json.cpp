@@ -5,16 +5,13 @@
 
 #include "core/error.hpp"
 #include "io/report_json.hpp"
+#include "io/report_significance.hpp"
 
 namespace ta::io {
 
 using json = nlohmann::ordered_json;
 
 namespace {
-
-json intervalJson(const Interval& i) {
-  return {{"estimate", number(i.estimate)}, {"lower", number(i.lower)}, {"upper", number(i.upper)}};
-}
 
 // The options that shape one cell's result (not the sweep's lists).
 json cellShapingOptions(const PlanOptions& o) {

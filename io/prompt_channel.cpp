@@ -33,13 +33,6 @@ int udpSocket() {
   return fd;
 }
 
-uint16_t boundPort(int fd) {
-  sockaddr_in sa{};
-  socklen_t len = sizeof sa;
-  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len) != 0) return 0;
-  return ntohs(sa.sin_port);
-}
-
 }  // namespace
 
 std::unique_ptr<PromptChannel> PromptChannel::announceTo(const StreamAddress& address) {

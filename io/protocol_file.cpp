@@ -11,8 +11,6 @@
 namespace ta::io {
 namespace {
 
-using nlohmann::json;
-
 constexpr int kMaxRepetitions = 1000;
 constexpr double kMaxSeconds = 3600;
 constexpr int kMaxChannels = 100000;
@@ -26,13 +24,13 @@ struct Fields {
   [[noreturn]] void fail(const std::string& path, const std::string& expected) const {
     throw InputError(source + ": " + path, expected);
   }
-  const json* find(const json& obj, const char* key) const {
+  const nlohmann::json* find(const nlohmann::json& obj, const char* key) const {
     auto it = obj.find(key);
     return it == obj.end() ? nullptr : &*it;
   }
-  std::string text(const json& obj, const char* key, const std::string& path,
+  std::string text(const nlohmann::json& obj, const char* key, const std::string& path,
                    const std::string& fallback, bool required = false) const {
-    const json* v = find(obj, key);
+    const nlohmann::json* v = find(obj, key);
     if (!v) {
       if (required) fail(path + "." + key, "a string (required)");
       return fallback;
@@ -40,15 +38,16 @@ struct Fields {
     if (!v->is_string()) fail(path + "." + key, "a string");
     return v->get<std::string>();
   }
-  bool flag(const json& obj, const char* key, const std::string& path, bool fallback) const {
-    const json* v = find(obj, key);
+  bool flag(const nlohmann::json& obj, const char* key, const std::string& path,
+            bool fallback) const {
+    const nlohmann::json* v = find(obj, key);
     if (!v) return fallback;
     if (!v->is_boolean()) fail(path + "." + key, "true or false");
     return v->get<bool>();
   }
-  int64_t integer(const json& obj, const char* key, const std::string& path, int64_t fallback,
-                  int64_t lo, int64_t hi) const {
-    const json* v = find(obj, key);
+  int64_t integer(const nlohmann::json& obj, const char* key, const std::string& path,
+                  int64_t fallback, int64_t lo, int64_t hi) const {
+    const nlohmann::json* v = find(obj, key);
     if (!v) return fallback;
     const std::string range = "an integer " + std::to_string(lo) + ".." + std::to_string(hi);
     if (!v->is_number_integer()) fail(path + "." + key, range);
@@ -58,28 +57,30 @@ struct Fields {
     if (x < lo || x > hi) fail(path + "." + key, range + ", got " + v->dump());
     return x;
   }
-  double number(const json& obj, const char* key, const std::string& path, double fallback,
-                double lo, double hi) const {
-    const json* v = find(obj, key);
+  double number(const nlohmann::json& obj, const char* key, const std::string& path,
+                double fallback, double lo, double hi) const {
+    const nlohmann::json* v = find(obj, key);
     if (!v) return fallback;
-    const std::string range = "a number " + json(lo).dump() + ".." + json(hi).dump();
+    const std::string range =
+        "a number " + nlohmann::json(lo).dump() + ".." + nlohmann::json(hi).dump();
     if (!v->is_number()) fail(path + "." + key, range);
     const double x = v->get<double>();
     if (!(x >= lo && x <= hi)) fail(path + "." + key, range + ", got " + v->dump());
     return x;
   }
-  const json& array(const json& obj, const char* key, const std::string& path) const {
-    const json* v = find(obj, key);
+  const nlohmann::json& array(const nlohmann::json& obj, const char* key,
+                              const std::string& path) const {
+    const nlohmann::json* v = find(obj, key);
     if (!v || !v->is_array() || v->empty() || v->size() > kMaxListSize)
       fail(path + "." + key, "a non-empty list (at most " + std::to_string(kMaxListSize) + ")");
     return *v;
   }
 };
 
-std::vector<ProtocolEmotion> parseEmotions(const json& root, const Fields& f) {
+std::vector<ProtocolEmotion> parseEmotions(const nlohmann::json& root, const Fields& f) {
   std::vector<ProtocolEmotion> out;
   std::set<std::string> codes;
-  const json& list = f.array(root, "emotions", "");
+  const nlohmann::json& list = f.array(root, "emotions", "");
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string path = "emotions[" + std::to_string(i) + "]";
     if (!list[i].is_object()) f.fail(path, "an object with a name");
@@ -102,10 +103,10 @@ std::string upper(std::string s) {
   return s;
 }
 
-std::vector<ProtocolGesture> parseGestures(const json& root, const Fields& f) {
+std::vector<ProtocolGesture> parseGestures(const nlohmann::json& root, const Fields& f) {
   std::vector<ProtocolGesture> out;
   std::set<std::string> names;
-  const json& list = f.array(root, "gestures", "");
+  const nlohmann::json& list = f.array(root, "gestures", "");
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string path = "gestures[" + std::to_string(i) + "]";
     ProtocolGesture g;
@@ -126,8 +127,8 @@ std::vector<ProtocolGesture> parseGestures(const json& root, const Fields& f) {
   return out;
 }
 
-void parseSurveyAndRule(const json& root, const Fields& f, Protocol& p) {
-  if (const json* s = f.find(root, "survey")) {
+void parseSurveyAndRule(const nlohmann::json& root, const Fields& f, Protocol& p) {
+  if (const nlohmann::json* s = f.find(root, "survey")) {
     if (s->is_boolean()) {
       p.survey = s->get<bool>();
     } else if (s->is_object()) {
@@ -140,7 +141,7 @@ void parseSurveyAndRule(const json& root, const Fields& f, Protocol& p) {
       f.fail("survey", "true, false or an object {min, max, low_label, high_label}");
     }
   }
-  const json* perform = f.find(root, "perform");
+  const nlohmann::json* perform = f.find(root, "perform");
   if (!perform) return;
   if (!perform->is_object()) f.fail("perform", "an object {rule, threshold | gestures}");
   const std::string rule = f.text(*perform, "rule", "perform", "threshold");
@@ -150,7 +151,7 @@ void parseSurveyAndRule(const json& root, const Fields& f, Protocol& p) {
     if (!p.survey) f.fail("perform.rule", "a survey for the rule 'threshold'");
   } else if (rule == "list") {
     p.rule = PerformRule::List;
-    const json& names = f.array(*perform, "gestures", "perform");
+    const nlohmann::json& names = f.array(*perform, "gestures", "perform");
     for (size_t i = 0; i < names.size(); ++i) {
       const std::string path = "perform.gestures[" + std::to_string(i) + "]";
       if (!names[i].is_string()) f.fail(path, "a gesture name");
@@ -165,9 +166,9 @@ void parseSurveyAndRule(const json& root, const Fields& f, Protocol& p) {
   }
 }
 
-ProtocolSensors parseSensors(const json& root, const Fields& f) {
+ProtocolSensors parseSensors(const nlohmann::json& root, const Fields& f) {
   ProtocolSensors s;
-  const json* v = f.find(root, "sensors");
+  const nlohmann::json* v = f.find(root, "sensors");
   if (!v) return s;
   if (!v->is_object()) f.fail("sensors", "an object {layout, channels, ...}");
   s.layout = f.text(*v, "layout", "sensors", s.layout);
@@ -175,7 +176,7 @@ ProtocolSensors parseSensors(const json& root, const Fields& f) {
   s.sampleRate = f.number(*v, "sample_rate", "sensors", s.sampleRate, 1, 100000);
   s.fullScale = float(f.number(*v, "full_scale", "sensors", s.fullScale, 1e-6, 1e12));
   if (s.layout == "grid") {
-    const json* g = f.find(*v, "grid");
+    const nlohmann::json* g = f.find(*v, "grid");
     if (!g || !g->is_array() || g->size() != 2 || !(*g)[0].is_number_integer() ||
         !(*g)[1].is_number_integer() || (*g)[0].get<int64_t>() < 1 || (*g)[1].get<int64_t>() < 1 ||
         (*g)[0].get<int64_t>() * (*g)[1].get<int64_t>() > kMaxChannels)
@@ -196,10 +197,10 @@ ProtocolSensors parseSensors(const json& root, const Fields& f) {
 }  // namespace
 
 Protocol parseProtocol(const std::string& text, const std::string& source) {
-  json root;
+  nlohmann::json root;
   try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
+    root = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source, std::string("JSON (") + e.what() + ")");
   }
   if (!root.is_object()) throw InputError(source, "a JSON object (docs/recording.md)");
@@ -227,7 +228,7 @@ Protocol loadProtocol(const std::string& path) {
 
 const std::string& paperProtocolJson() {
   static const std::string text = [] {
-    json j;
+    nlohmann::json j;
     j["name"] = "Altun & MacLean 2015";
     j["instructions"] =
         "Thank you for taking part. The computer will guide you; nobody watches. For each "
@@ -235,15 +236,15 @@ const std::string& paperProtocolJson() {
         "robot with each gesture while feeling it (1 = very unlikely, 5 = very likely). Then "
         "perform each gesture you rated 4 or 5 on the robot, while imagining the emotion, until "
         "the screen says rest.";
-    json emotions = json::array();
+    nlohmann::json emotions = nlohmann::json::array();
     for (const Emotion& e : affectGridEmotions())
       emotions.push_back(
           {{"name", e.name}, {"code", e.code}, {"valence", e.valence}, {"arousal", e.arousal}});
     j["emotions"] = emotions;
-    json gestures = json::array();
+    nlohmann::json gestures = nlohmann::json::array();
     const auto& recorded = paperGestures();
     for (const std::string& g : surveyGestures()) {
-      json o = {{"name", g}};
+      nlohmann::json o = {{"name", g}};
       if (std::find(recorded.begin(), recorded.end(), g) == recorded.end()) o["performed"] = false;
       gestures.push_back(o);
     }
@@ -270,10 +271,10 @@ Protocol paperProtocol() {
 }
 
 std::string protocolToJson(const Protocol& p) {
-  json j;
+  nlohmann::json j;
   j["name"] = p.name;
   j["instructions"] = p.instructions;
-  json emotions = json::array();
+  nlohmann::json emotions = nlohmann::json::array();
   for (const ProtocolEmotion& e : p.emotions)
     emotions.push_back({{"name", e.name},
                         {"code", e.code},
@@ -281,7 +282,7 @@ std::string protocolToJson(const Protocol& p) {
                         {"valence", e.valence},
                         {"arousal", e.arousal}});
   j["emotions"] = emotions;
-  json gestures = json::array();
+  nlohmann::json gestures = nlohmann::json::array();
   for (const ProtocolGesture& g : p.gestures)
     gestures.push_back(
         {{"name", g.name}, {"description", g.description}, {"performed", g.performed}});
@@ -310,10 +311,10 @@ std::string protocolToJson(const Protocol& p) {
   j["shuffle_emotions"] = p.shuffleEmotions;
   j["shuffle_gestures"] = p.shuffleGestures;
   j["seed"] = p.seed;
-  json s = {{"layout", p.sensors.layout},
-            {"accelerometer", p.sensors.accelerometer},
-            {"sample_rate", p.sensors.sampleRate},
-            {"full_scale", p.sensors.fullScale}};
+  nlohmann::json s = {{"layout", p.sensors.layout},
+                      {"accelerometer", p.sensors.accelerometer},
+                      {"sample_rate", p.sensors.sampleRate},
+                      {"full_scale", p.sensors.fullScale}};
   if (p.sensors.layout == "grid")
     s["grid"] = {p.sensors.gridRows, p.sensors.gridCols};
   else

@@ -11,13 +11,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-std::string cell(double v) {
-  return csvNumber(v);
-}
-std::string text(const std::string& s) {
-  return csvText(s);
-}
-
 json reason(const std::string& r) {
   return r.empty() ? json(nullptr) : json(r);
 }
@@ -148,9 +141,9 @@ json perParticipantJson(const Analysis& a) {
 // The class's interval cells: empty when the report has no intervals.
 std::string classIntervalCells(const ClassIntervals* ci, size_t c) {
   if (!ci || c >= ci->precision.size()) return ",,,,,";
-  return cell(ci->precision[c].lower) + "," + cell(ci->precision[c].upper) + "," +
-         cell(ci->recall[c].lower) + "," + cell(ci->recall[c].upper) + "," + cell(ci->f1[c].lower) +
-         "," + cell(ci->f1[c].upper);
+  return csvNumber(ci->precision[c].lower) + "," + csvNumber(ci->precision[c].upper) + "," +
+         csvNumber(ci->recall[c].lower) + "," + csvNumber(ci->recall[c].upper) + "," +
+         csvNumber(ci->f1[c].lower) + "," + csvNumber(ci->f1[c].upper);
 }
 
 std::string perClassCsv(const Explanation& e, const Significance& s) {
@@ -161,9 +154,9 @@ std::string perClassCsv(const Explanation& e, const Significance& s) {
     const ClassMetrics& m = r.metrics;
     const ClassIntervals* ci = s.classIntervals(r.key);
     for (size_t c = 0; c < r.classes.size(); ++c)
-      out += r.key + "," + text(r.classes[c]) + "," + cell(m.support[c]) + "," +
-             cell(m.precision[c]) + "," + cell(m.recall[c]) + "," + cell(m.f1[c]) + "," +
-             classIntervalCells(ci, c) + "\n";
+      out += r.key + "," + csvText(r.classes[c]) + "," + csvNumber(m.support[c]) + "," +
+             csvNumber(m.precision[c]) + "," + csvNumber(m.recall[c]) + "," + csvNumber(m.f1[c]) +
+             "," + classIntervalCells(ci, c) + "\n";
   }
   return out;
 }
@@ -171,9 +164,9 @@ std::string perClassCsv(const Explanation& e, const Significance& s) {
 std::string summaryCsv(const Explanation& e) {
   std::string out = "recogniser,samples,accuracy,macro_f1,balanced_accuracy,kappa\n";
   for (const RecogniserMetrics& r : e.recognisers)
-    out += r.key + "," + cell(r.metrics.samples) + "," + cell(r.metrics.accuracy) + "," +
-           cell(r.metrics.macroF1) + "," + cell(r.metrics.balancedAccuracy) + "," +
-           cell(r.metrics.kappa) + "\n";
+    out += r.key + "," + csvNumber(r.metrics.samples) + "," + csvNumber(r.metrics.accuracy) + "," +
+           csvNumber(r.metrics.macroF1) + "," + csvNumber(r.metrics.balancedAccuracy) + "," +
+           csvNumber(r.metrics.kappa) + "\n";
   return out;
 }
 
@@ -181,17 +174,17 @@ std::string pairsCsv(const Explanation& e) {
   std::string out = "recogniser,a,b,a_as_b,b_as_a,count,share_of_errors\n";
   for (const RecogniserMetrics& r : e.recognisers)
     for (const ConfusedPair& p : r.confusedPairs)
-      out += r.key + "," + text(r.classes[size_t(p.a)]) + "," + text(r.classes[size_t(p.b)]) + "," +
-             cell(p.aAsB) + "," + cell(p.bAsA) + "," + cell(p.count) + "," + cell(p.shareOfErrors) +
-             "\n";
+      out += r.key + "," + csvText(r.classes[size_t(p.a)]) + "," + csvText(r.classes[size_t(p.b)]) +
+             "," + csvNumber(p.aAsB) + "," + csvNumber(p.bAsA) + "," + csvNumber(p.count) + "," +
+             csvNumber(p.shareOfErrors) + "\n";
   return out;
 }
 
 std::string participantsCsv(const Explanation& e) {
   std::string out = "participant,samples,pooled,individual,lopo\n";
   for (const ParticipantResult& p : e.participants)
-    out += text(p.id) + "," + std::to_string(p.samples) + "," + cell(p.pooled) + "," +
-           cell(p.individual) + "," + cell(p.lopo) + "\n";
+    out += csvText(p.id) + "," + std::to_string(p.samples) + "," + csvNumber(p.pooled) + "," +
+           csvNumber(p.individual) + "," + csvNumber(p.lopo) + "\n";
   return out;
 }
 
@@ -203,9 +196,9 @@ std::string groupsCsv(const Explanation& e) {
          {std::pair{FeatureGrouping::Group, "group"}, std::pair{FeatureGrouping::Sensor, "sensor"},
           std::pair{FeatureGrouping::Statistic, "statistic"}})
       for (const GroupImportance& g : groupImportance(e.features, *imp, by))
-        out += std::string(key) + "," + name + "," + text(g.name) + "," +
-               std::to_string(g.features) + "," + cell(g.permutation) + "," + cell(g.impurity) +
-               "\n";
+        out += std::string(key) + "," + name + "," + csvText(g.name) + "," +
+               std::to_string(g.features) + "," + csvNumber(g.permutation) + "," +
+               csvNumber(g.impurity) + "\n";
   };
   add("affect", e.affectImportance);
   add("gesture", e.gestureImportance);
@@ -215,14 +208,14 @@ std::string groupsCsv(const Explanation& e) {
 std::string participantImportanceCsv(const Explanation& e) {
   std::string out = "participant";
   for (const FeatureInfo& f : e.features)
-    out += "," + text(f.name);
+    out += "," + csvText(f.name);
   out += "\n";
   for (size_t p = 0; p < e.participantImportance.permutation.size(); ++p) {
     const auto& v = e.participantImportance.permutation[p];
     if (v.empty()) continue;
-    out += text(p < e.participants.size() ? e.participants[p].id : std::to_string(p));
+    out += csvText(p < e.participants.size() ? e.participants[p].id : std::to_string(p));
     for (double x : v)
-      out += "," + cell(x);
+      out += "," + csvNumber(x);
     out += "\n";
   }
   return out;
@@ -237,10 +230,10 @@ std::string importanceCsv(const FeatureImportance& imp, const std::vector<Featur
   for (size_t k = 0; k < imp.ranking.size(); ++k) {
     const size_t f = size_t(imp.ranking[k]);
     const FeatureInfo& i = features[f];
-    out += std::to_string(k + 1) + "," + text(i.name) + "," + text(i.column) + "," +
-           text(i.sensor) + "," + text(i.group) + "," + text(i.statistic) + "," +
-           cell(imp.permutation[f]) + "," + cell(imp.permutationSpread[f]) + "," +
-           cell(imp.impurity[f]) + "," + cell(imp.impuritySpread[f]) + "\n";
+    out += std::to_string(k + 1) + "," + csvText(i.name) + "," + csvText(i.column) + "," +
+           csvText(i.sensor) + "," + csvText(i.group) + "," + csvText(i.statistic) + "," +
+           csvNumber(imp.permutation[f]) + "," + csvNumber(imp.permutationSpread[f]) + "," +
+           csvNumber(imp.impurity[f]) + "," + csvNumber(imp.impuritySpread[f]) + "\n";
   }
   return out;
 }

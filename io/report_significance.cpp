@@ -7,11 +7,11 @@ namespace ta::io {
 
 using json = nlohmann::ordered_json;
 
-namespace {
-
 json intervalJson(const Interval& i) {
   return {{"estimate", number(i.estimate)}, {"lower", number(i.lower)}, {"upper", number(i.upper)}};
 }
+
+namespace {
 
 json permutationJson(const PermutationTest& t) {
   json null = json::array();

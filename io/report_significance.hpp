@@ -10,6 +10,8 @@
 
 namespace ta::io {
 
+// An interval as {estimate, lower, upper} (null where undefined).
+nlohmann::ordered_json intervalJson(const Interval& interval);
 nlohmann::ordered_json significanceJson(const Significance& significance);
 // One paired comparison over participants (the "comparisons" entries; ablation's "change").
 nlohmann::ordered_json comparisonJson(const PairedComparison& comparison);

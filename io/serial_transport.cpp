@@ -20,15 +20,12 @@
 #include "core/error.hpp"
 #include "core/live/values_line.hpp"
 #include "io/device_transports.hpp"
+#include "io/system_error.hpp"
 
 namespace ta::io {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::runtime_error sysError(const std::string& what) {
-  return std::runtime_error(what + ": " + std::strerror(errno));
-}
 
 speed_t termiosSpeed(int baud, const std::string& device) {
   switch (baud) {
@@ -61,7 +58,7 @@ speed_t termiosSpeed(int baud, const std::string& device) {
 // Raw 8N1 without flow control, through termios.
 void makeRaw(int fd, int baud, const std::string& device) {
   termios t{};
-  if (::tcgetattr(fd, &t) != 0) throw sysError("cannot configure " + device);
+  if (::tcgetattr(fd, &t) != 0) throw systemError("cannot configure " + device);
   ::cfmakeraw(&t);
   const speed_t speed = termiosSpeed(baud, device);
   ::cfsetispeed(&t, speed);
@@ -69,7 +66,7 @@ void makeRaw(int fd, int baud, const std::string& device) {
   t.c_cflag |= CLOCAL | CREAD;
   t.c_cc[VMIN] = 0;
   t.c_cc[VTIME] = 0;
-  if (::tcsetattr(fd, TCSANOW, &t) != 0) throw sysError("cannot configure " + device);
+  if (::tcsetattr(fd, TCSANOW, &t) != 0) throw systemError("cannot configure " + device);
 }
 
 // An open port: libserialport's handle when it took the device, else a termios descriptor.
@@ -151,7 +148,7 @@ class SerialReceiver final : public FrameReceiver {
     }
     pollfd p{port_.fd(), POLLIN, 0};
     const int r = ::poll(&p, 1, timeoutMs);
-    if (r < 0 && errno != EINTR) throw sysError("poll " + address_.device);
+    if (r < 0 && errno != EINTR) throw systemError("poll " + address_.device);
     if (r <= 0) return true;
     for (int k = 0; k < 8; ++k) {
       const ssize_t n = ::read(port_.fd(), buffer_.data(), buffer_.size());
@@ -309,7 +306,7 @@ class DeviceSender final : public FrameSender {
   bool a_pty() const { return master_ >= 0; }
   void openPty() {
     char name[256] = {0};
-    if (::openpty(&master_, &slave_, name, nullptr, nullptr) != 0) throw sysError("openpty");
+    if (::openpty(&master_, &slave_, name, nullptr, nullptr) != 0) throw systemError("openpty");
     ::fcntl(master_, F_SETFD, FD_CLOEXEC);
     ::fcntl(slave_, F_SETFD, FD_CLOEXEC);
     makeRaw(slave_, address_.baud, name);  // no echo, no line editing: bytes pass unchanged
@@ -321,7 +318,7 @@ class DeviceSender final : public FrameSender {
       ::unlink(address_.device.c_str());
     }
     if (::symlink(name, address_.device.c_str()) != 0)
-      throw sysError("cannot link " + address_.device + " to " + name);
+      throw systemError("cannot link " + address_.device + " to " + name);
     fd_ = master_;
   }
   static constexpr std::chrono::milliseconds kNobodyReads{2000};
@@ -345,7 +342,7 @@ class DeviceSender final : public FrameSender {
         continue;
       }
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && errno != EAGAIN && errno != EIO) throw sysError("write " + address_.device);
+      if (n < 0 && errno != EAGAIN && errno != EIO) throw systemError("write " + address_.device);
       if (Clock::now() > deadline) {
         abandoned_ = true;
         return;

@@ -15,14 +15,18 @@
 
 #include "core/error.hpp"
 #include "io/device_transports.hpp"
+#include "io/system_error.hpp"
 
 namespace ta::io {
 
-namespace {
-
-std::runtime_error sysError(const std::string& what) {
-  return std::runtime_error(what + ": " + std::strerror(errno));
+uint16_t boundPort(int fd) {
+  sockaddr_in sa{};
+  socklen_t len = sizeof sa;
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len) != 0) return 0;
+  return ntohs(sa.sin_port);
 }
+
+namespace {
 
 // Owns a file descriptor.
 struct Fd {
@@ -56,13 +60,6 @@ sockaddr_in toSockaddr(const StreamAddress& a) {
   return sa;
 }
 
-uint16_t boundPort(int fd) {
-  sockaddr_in sa{};
-  socklen_t len = sizeof sa;
-  if (getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len) != 0) return 0;
-  return ntohs(sa.sin_port);
-}
-
 void setNonBlocking(int fd) {
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
 }
@@ -71,7 +68,7 @@ void setNonBlocking(int fd) {
 int waitReadable(int fd, int timeoutMs) {
   pollfd p{fd, POLLIN, 0};
   const int r = ::poll(&p, 1, timeoutMs);
-  if (r < 0 && errno != EINTR) throw sysError("poll");
+  if (r < 0 && errno != EINTR) throw systemError("poll");
   return r > 0 ? p.revents : 0;
 }
 
@@ -80,12 +77,12 @@ class UdpReceiver final : public FrameReceiver {
   explicit UdpReceiver(const StreamAddress& a) : address_(a), buffer_(kMaxFrameBytes + 1) {
     sockaddr_in sa = toSockaddr(a);
     sock_ = Fd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
-    if (!sock_) throw sysError("socket");
+    if (!sock_) throw systemError("socket");
     // A large kernel buffer rides out scheduling hiccups at high frame rates.
     int size = 4 << 20;
     ::setsockopt(sock_.fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
     if (::bind(sock_.fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0)
-      throw sysError("cannot listen on " + a.toString());
+      throw systemError("cannot listen on " + a.toString());
     setNonBlocking(sock_.fd);
     port_ = boundPort(sock_.fd);
   }
@@ -101,7 +98,7 @@ class UdpReceiver final : public FrameReceiver {
       if (n < 0) {
         if (errno == EINTR) continue;
         if (errno == EAGAIN || errno == EWOULDBLOCK) break;
-        throw sysError("recv on " + address_.toString());
+        throw systemError("recv on " + address_.toString());
       }
       const auto arrival = std::chrono::steady_clock::now();
       // MSG_TRUNC reports the real size: an over-long datagram was cut, which the decoder counts.
@@ -132,12 +129,12 @@ class TcpReceiver final : public FrameReceiver {
   explicit TcpReceiver(const StreamAddress& a) : address_(a), buffer_(8192) {
     sockaddr_in sa = toSockaddr(a);
     listen_ = Fd(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
-    if (!listen_) throw sysError("socket");
+    if (!listen_) throw systemError("socket");
     int one = 1;
     ::setsockopt(listen_.fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     if (::bind(listen_.fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0)
-      throw sysError("cannot listen on " + a.toString());
-    if (::listen(listen_.fd, 4) != 0) throw sysError("listen on " + a.toString());
+      throw systemError("cannot listen on " + a.toString());
+    if (::listen(listen_.fd, 4) != 0) throw systemError("listen on " + a.toString());
     setNonBlocking(listen_.fd);
     port_ = boundPort(listen_.fd);
   }
@@ -207,7 +204,7 @@ class StdinReceiver final : public FrameReceiver {
     const ssize_t n = ::read(0, buffer_.data(), buffer_.size());
     if (n < 0) {
       if (errno == EINTR || errno == EAGAIN) return true;
-      throw sysError("read stdin");
+      throw systemError("read stdin");
     }
     std::vector<Frame> frames;
     if (n == 0) {
@@ -238,10 +235,10 @@ class SocketSender final : public FrameSender {
     const auto deadline = std::chrono::steady_clock::now() + connectTimeout;
     for (;;) {
       sock_ = Fd(::socket(AF_INET, (tcp ? SOCK_STREAM : SOCK_DGRAM) | SOCK_CLOEXEC, 0));
-      if (!sock_) throw sysError("socket");
+      if (!sock_) throw systemError("socket");
       if (::connect(sock_.fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa) == 0) break;
       if (!tcp || std::chrono::steady_clock::now() >= deadline)
-        throw sysError("cannot connect to " + a.toString());
+        throw systemError("cannot connect to " + a.toString());
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     if (tcp) {
@@ -267,7 +264,7 @@ class SocketSender final : public FrameSender {
         if (address_.kind == StreamAddress::Kind::Udp &&
             (errno == ECONNREFUSED || errno == ENOBUFS || errno == EAGAIN))
           return;
-        throw sysError("send to " + address_.toString());
+        throw systemError("send to " + address_.toString());
       }
       done += size_t(n);
       if (address_.kind == StreamAddress::Kind::Udp) return;  // a datagram goes whole or not at all
@@ -294,7 +291,7 @@ class StdoutSender final : public FrameSender {
       const ssize_t n = ::write(1, s.data() + done, s.size() - done);
       if (n < 0) {
         if (errno == EINTR) continue;
-        throw sysError("write stdout");
+        throw systemError("write stdout");
       }
       done += size_t(n);
     }

@@ -82,4 +82,7 @@ class FrameSender {
   virtual void flush() {}
 };
 
+// The local port of a bound socket (0 if it cannot be read).
+uint16_t boundPort(int fd);
+
 }  // namespace ta::io

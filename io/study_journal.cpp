@@ -17,13 +17,12 @@
 #include "core/study_edit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/study_h5.hpp"
+#include "io/system_error.hpp"
 
 namespace ta::io {
 namespace {
 
-using nlohmann::json;
-
-constexpr uint8_t kMagic[4] = {'T', 'A', 'J', '1'};
+constexpr uint8_t kRecordMagic[4] = {'T', 'A', 'J', '1'};
 constexpr size_t kRecordHeaderBytes = 12;
 constexpr uint32_t kMaxRecordBytes = 1u << 30;
 
@@ -37,7 +36,7 @@ void putU32(std::string& out, uint32_t v) {
 
 // One complete record: its JSON header and the float32 values after it.
 struct Record {
-  json header;
+  nlohmann::json header;
   std::vector<float> values;
 };
 
@@ -47,7 +46,7 @@ std::vector<Record> readRecords(const std::string& bytes, JournalScan* scan) {
   size_t at = 0;
   const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
   while (at + kRecordHeaderBytes <= bytes.size()) {
-    if (std::memcmp(data + at, kMagic, 4) != 0) break;
+    if (std::memcmp(data + at, kRecordMagic, 4) != 0) break;
     const uint32_t length = readU32(data + at + 4);
     const uint32_t crc = readU32(data + at + 8);
     if (length < 4 || length > kMaxRecordBytes || at + kRecordHeaderBytes + length > bytes.size())
@@ -58,8 +57,8 @@ std::vector<Record> readRecords(const std::string& bytes, JournalScan* scan) {
     if (jsonBytes > length - 4 || (length - 4 - jsonBytes) % 4 != 0) break;
     Record r;
     try {
-      r.header = json::parse(payload + 4, payload + 4 + jsonBytes);
-    } catch (const json::exception&) {
+      r.header = nlohmann::json::parse(payload + 4, payload + 4 + jsonBytes);
+    } catch (const nlohmann::json::exception&) {
       break;
     }
     if (!r.header.is_object()) break;
@@ -84,7 +83,7 @@ class Applier {
   Applier(Study& study, RecordingInfo& recording, std::string where)
       : s_(study), rec_(recording), where_(std::move(where)) {}
 
-  void apply(const json& h, const std::vector<float>& values) {
+  void apply(const nlohmann::json& h, const std::vector<float>& values) {
     const std::string kind = field<std::string>(h, "kind");
     if (kind == "participant")
       participant(field<std::string>(h, "id"));
@@ -105,10 +104,10 @@ class Applier {
  private:
   [[noreturn]] void fail(const std::string& what) const { throw InputError(where_, what); }
   template <class T>
-  T field(const json& h, const char* key) const {
+  T field(const nlohmann::json& h, const char* key) const {
     try {
       return h.at(key).get<T>();
-    } catch (const json::exception&) {
+    } catch (const nlohmann::json::exception&) {
       fail(std::string("a field '") + key + "'");
     }
   }
@@ -126,7 +125,7 @@ class Applier {
       sv.ratings.resize(size_t(sv.participants) * size_t(sv.emotions) * sv.gestures.size(), 0);
     }
   }
-  void survey(const json& h) {
+  void survey(const nlohmann::json& h) {
     const int p = participantIndex(field<std::string>(h, "participant"));
     const int e = s_.emotionIndex(field<std::string>(h, "emotion"));
     const auto ratings = field<std::vector<int>>(h, "ratings");
@@ -138,7 +137,7 @@ class Applier {
       sv.rating(p, e, int(g)) = uint8_t(ratings[g]);
     }
   }
-  void trial(const json& h, const std::vector<float>& values) {
+  void trial(const nlohmann::json& h, const std::vector<float>& values) {
     Trial t;
     t.id = field<std::string>(h, "id");
     t.participant = participantIndex(field<std::string>(h, "participant"));
@@ -167,7 +166,7 @@ class Applier {
       if (other.id == t.id) fail("a trial id not recorded before, got '" + t.id + "'");
     // Where the trial came from (its frames' sequence numbers), logged with it in one record.
     if (h.contains("info") && h["info"].is_object()) {
-      json event = {{"event", "trial"}, {"trial", t.id}};
+      nlohmann::json event = {{"event", "trial"}, {"trial", t.id}};
       event.update(h["info"]);
       rec_.events.push_back(event.dump());
     }
@@ -180,7 +179,7 @@ class Applier {
     s_.trials.erase(it);
   }
 
-  void edit(const json& h) {
+  void edit(const nlohmann::json& h) {
     TrialEdit e;
     if (h.contains("trim")) {
       const auto range = field<std::vector<int64_t>>(h, "trim");
@@ -207,10 +206,6 @@ std::string readJournal(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return "";
   return readFile(path, kMaxInputBytes, "recording journal");
-}
-
-std::runtime_error sysError(const std::string& what) {
-  return std::runtime_error(what + ": " + std::strerror(errno));
 }
 
 }  // namespace
@@ -240,11 +235,11 @@ bool foldJournal(Study& study, RecordingInfo& recording, const std::string& stud
   const std::string path = journalPath(studyPath);
   const std::vector<Record> records = readRecords(readJournal(path), nullptr);
   if (records.empty()) return false;
-  const auto text = [](const json& h, const char* key) {
+  const auto text = [](const nlohmann::json& h, const char* key) {
     const auto it = h.find(key);
     return it != h.end() && it->is_string() ? it->get<std::string>() : std::string();
   };
-  const json& first = records.front().header;
+  const nlohmann::json& first = records.front().header;
   if (text(first, "kind") != "journal" || text(first, "token") != recording.token)
     return false;  // a journal left by another study: not this file's
   bool applied = false;
@@ -259,7 +254,7 @@ bool foldJournal(Study& study, RecordingInfo& recording, const std::string& stud
     try {
       Applier(study, recording, where + " (seq " + std::to_string(seq) + ")")
           .apply(r.header, r.values);
-    } catch (const json::exception& e) {
+    } catch (const nlohmann::json::exception& e) {
       throw InputError(where, std::string("a well-formed record (") + e.what() + ")");
     }
     recording.journalThrough = seq;
@@ -271,7 +266,7 @@ bool foldJournal(Study& study, RecordingInfo& recording, const std::string& stud
 StudyJournal::StudyJournal(const std::string& studyPath)
     : studyPath_(studyPath), path_(journalPath(studyPath)) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw sysError("cannot open " + path_);
+  if (fd_ < 0) throw systemError("cannot open " + path_);
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
     fd_ = -1;
@@ -287,9 +282,9 @@ void StudyJournal::compact() {
   SaveOptions options;
   options.recording = &recording;
   saveStudy(study, studyPath_, options);  // atomic: the old file, or the new one with every record
-  if (::ftruncate(fd_, 0) != 0) throw sysError("cannot empty " + path_);
+  if (::ftruncate(fd_, 0) != 0) throw systemError("cannot empty " + path_);
   seq_ = recording.journalThrough;
-  append(json{{"kind", "journal"}, {"token", recording.token}, {"seq", seq_}}.dump(), {});
+  append(nlohmann::json{{"kind", "journal"}, {"token", recording.token}, {"seq", seq_}}.dump(), {});
 }
 
 void StudyJournal::close() {
@@ -309,28 +304,28 @@ void StudyJournal::append(const std::string& header, const std::vector<float>& v
   payload += header;
   payload.append(reinterpret_cast<const char*>(values.data()), values.size() * 4);
   if (payload.size() > kMaxRecordBytes) throw std::runtime_error("a journal record over 1 GiB");
-  std::string record(reinterpret_cast<const char*>(kMagic), 4);
+  std::string record(reinterpret_cast<const char*>(kRecordMagic), 4);
   putU32(record, uint32_t(payload.size()));
   putU32(record, ta::crc32({reinterpret_cast<const uint8_t*>(payload.data()), payload.size()}));
   record += payload;
   // Appended at the end (O_APPEND is not used so the lock fd can also truncate).
   off_t at = ::lseek(fd_, 0, SEEK_END);
-  if (at < 0) throw sysError("cannot seek " + path_);
+  if (at < 0) throw systemError("cannot seek " + path_);
   size_t done = 0;
   while (done < record.size()) {
     const ssize_t n = ::pwrite(fd_, record.data() + done, record.size() - done, at + off_t(done));
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw sysError("cannot write " + path_);
+      throw systemError("cannot write " + path_);
     }
     done += size_t(n);
   }
-  if (sync && ::fdatasync(fd_) != 0) throw sysError("cannot sync " + path_);
+  if (sync && ::fdatasync(fd_) != 0) throw systemError("cannot sync " + path_);
   lastAppendSeconds_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void StudyJournal::add(const json& header, const std::vector<float>& values) {
+void StudyJournal::add(const nlohmann::json& header, const std::vector<float>& values) {
   Applier(study, recording, path_).apply(header, values);  // refuses what a reader would refuse
   append(header.dump(), values);
   recording.journalThrough = ++seq_;
@@ -350,16 +345,16 @@ void StudyJournal::addSurvey(int participant, int emotion, const std::vector<uin
 }
 
 void StudyJournal::addTrial(Trial t, const std::string& infoJson) {
-  json h = {{"seq", seq_ + 1},
-            {"kind", "trial"},
-            {"id", t.id},
-            {"participant", study.participants.at(size_t(t.participant))},
-            {"emotion", t.emotion >= 0 ? study.emotions.at(size_t(t.emotion)).code : ""},
-            {"gesture", t.gesture >= 0 ? study.gestures.at(size_t(t.gesture)) : ""},
-            {"rate", t.sampleRate},
-            {"samples", t.samples()}};
+  nlohmann::json h = {{"seq", seq_ + 1},
+                      {"kind", "trial"},
+                      {"id", t.id},
+                      {"participant", study.participants.at(size_t(t.participant))},
+                      {"emotion", t.emotion >= 0 ? study.emotions.at(size_t(t.emotion)).code : ""},
+                      {"gesture", t.gesture >= 0 ? study.gestures.at(size_t(t.gesture)) : ""},
+                      {"rate", t.sampleRate},
+                      {"samples", t.samples()}};
   if (!t.conditions.empty()) h["conditions"] = t.conditions;
-  if (!infoJson.empty()) h["info"] = json::parse(infoJson);
+  if (!infoJson.empty()) h["info"] = nlohmann::json::parse(infoJson);
   std::vector<float> values(size_t(t.pressure.size() + t.accel.size()));
   std::copy(t.pressure.data(), t.pressure.data() + t.pressure.size(), values.begin());
   std::copy(t.accel.data(), t.accel.data() + t.accel.size(),
@@ -372,7 +367,7 @@ void StudyJournal::discardTrial(const std::string& trialId) {
 }
 
 void StudyJournal::editTrial(const std::string& trialId, const TrialEdit& edit) {
-  json h = {{"seq", seq_ + 1}, {"kind", "edit"}, {"id", trialId}};
+  nlohmann::json h = {{"seq", seq_ + 1}, {"kind", "edit"}, {"id", trialId}};
   if (edit.untrim) h["untrim"] = true;
   if (edit.trim) h["trim"] = {edit.first, edit.end};
   if (edit.setNote) h["note"] = edit.note;
@@ -380,10 +375,10 @@ void StudyJournal::editTrial(const std::string& trialId, const TrialEdit& edit) 
 }
 
 void StudyJournal::addEvent(const std::string& eventJson) {
-  json event;
+  nlohmann::json event;
   try {
-    event = json::parse(eventJson);
-  } catch (const json::exception&) {
+    event = nlohmann::json::parse(eventJson);
+  } catch (const nlohmann::json::exception&) {
     event = eventJson;
   }
   add({{"seq", seq_ + 1}, {"kind", "event"}, {"event", event}}, {});

@@ -10,18 +10,6 @@
 namespace ta::app {
 namespace {
 
-// A percentage or a dash, right-aligned in `width`.
-std::string pct(double v, int width) {
-  if (!std::isfinite(v)) return fmt("%*s", width, "-");
-  return fmt("%*.1f%%", width - 1, 100.0 * v);
-}
-
-std::string num(double v, int width, int decimals) {
-  if (!std::isfinite(v)) return fmt("%*s", width, "-");
-  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;
-  return fmt("%*.*f", width, decimals, v);
-}
-
 std::string summaryTable(const Explanation& e) {
   std::string out =
       "recogniser                                   accuracy  macro-F1  balanced  kappa\n";

@@ -14,17 +14,6 @@
 namespace ta::app {
 namespace {
 
-// A value or a dash when undefined, right-aligned in `width`.
-std::string num(double v, int width, int decimals = 3) {
-  if (!std::isfinite(v)) return fmt("%*s", width, "-");
-  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0.0"
-  return fmt("%*.*f", width, decimals, v);
-}
-std::string pct(double v, int width) {
-  if (!std::isfinite(v)) return fmt("%*s", width, "-");
-  return fmt("%*.1f%%", width - 1, 100.0 * v);
-}
-
 std::string label(const Emotion& e, size_t width) {
   std::string s = e.code + " " + e.name;
   if (s.size() > width) s.resize(width);

@@ -1,5 +1,6 @@
 #pragma once
-// The text report's two formatting helpers, shared by its sections.
+// The text report's formatting helpers, shared by its sections.
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
@@ -15,6 +16,19 @@ inline std::string fmt(const char* format, ...) {
   std::vsnprintf(buffer, sizeof buffer, format, args);
   va_end(args);
   return buffer;
+}
+
+// A value or a dash when undefined, right-aligned in `width`.
+inline std::string num(double v, int width, int decimals = 3) {
+  if (!std::isfinite(v)) return fmt("%*s", width, "-");
+  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0.0"
+  return fmt("%*.*f", width, decimals, v);
+}
+
+// A fraction as a percentage, or a dash, right-aligned in `width`.
+inline std::string pct(double v, int width) {
+  if (!std::isfinite(v)) return fmt("%*s", width, "-");
+  return fmt("%*.1f%%", width - 1, 100.0 * v);
 }
 
 // A section title, underlined.

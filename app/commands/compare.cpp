@@ -196,7 +196,7 @@ void run(const CompareArgs& a) {
     printComparison(c, p, a, o.cv);
 }
 
-CommandRegistration reg{
+CommandRegistration compareReg{
     {"compare",
      "Learners side by side on the same folds: accuracy, macro-F1, expected losses, paired test",
      [](CLI::App& sub) {

@@ -49,7 +49,7 @@ struct CvArgs {
   bool noTune = false;
 };
 
-struct Problem {
+struct CvProblem {
   FeatureMatrix x;
   std::vector<int> labels, participants, folds;  // folds empty = stratify
   std::vector<std::string> classes, participantIds;
@@ -67,13 +67,13 @@ std::vector<std::string> splitList(const std::string& s) {
 }
 
 // Keeps the rows with a label (trials without one cannot be scored).
-Problem selectLabelled(Problem all) {
-  Problem p = std::move(all);
+CvProblem selectLabelled(CvProblem all) {
+  CvProblem p = std::move(all);
   std::vector<int> keep;
   for (size_t i = 0; i < p.labels.size(); ++i)
     if (p.labels[i] >= 0) keep.push_back(int(i));
   if (keep.size() == p.labels.size()) return p;
-  Problem out;
+  CvProblem out;
   out.x.resize(int64_t(keep.size()), p.x.cols());
   for (size_t i = 0; i < keep.size(); ++i) {
     out.x.row(int64_t(i)) = p.x.row(keep[i]);
@@ -88,9 +88,9 @@ Problem selectLabelled(Problem all) {
   return out;
 }
 
-Problem fromFeatureCsv(const CvArgs& a) {
+CvProblem fromFeatureCsv(const CvArgs& a) {
   const io::FeatureTable t = io::readFeaturesCsv(a.featuresCsv);
-  Problem p;
+  CvProblem p;
   p.source = a.featuresCsv;
   p.x = t.x;
   p.labels = a.label == "emotion" ? t.emotion : t.gesture;
@@ -116,9 +116,9 @@ Problem fromFeatureCsv(const CvArgs& a) {
   return p;
 }
 
-Problem fromStudy(const CvArgs& a) {
+CvProblem fromStudy(const CvArgs& a) {
   const Study study = openStudyOrDefault(a.study);
-  Problem p;
+  CvProblem p;
   p.source = a.study.empty() ? study.name : a.study;
   FeatureOptions fo;
   fo.threads = a.threads;
@@ -158,7 +158,7 @@ void run(const CvArgs& a) {
   if (a.trees < 1) throw InputError("--trees", "expected at least 1 tree");
   if (a.folds < 2) throw InputError("--folds", "expected at least 2 folds");
 
-  Problem p = selectLabelled(a.featuresCsv.empty() ? fromStudy(a) : fromFeatureCsv(a));
+  CvProblem p = selectLabelled(a.featuresCsv.empty() ? fromStudy(a) : fromFeatureCsv(a));
   if (p.labels.empty()) throw InputError(p.source, "no trials with a " + a.label + " label");
   if (!a.testParticipants.empty()) {
     for (const std::string& id : splitList(a.testParticipants)) {

@@ -96,7 +96,7 @@ void runDemo(const DemoOptions& o) {
               << " touches recognised\n";
 }
 
-CommandRegistration reg{
+CommandRegistration demoReg{
     {"demo", "A demo that runs itself: the virtual robot's touches recognised live, with captions",
      [](CLI::App& sub) {
        auto o = std::make_shared<DemoOptions>();

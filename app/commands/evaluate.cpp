@@ -40,7 +40,7 @@ void runEvaluate(const EvaluateOptions& o) {
     std::cout << renderConfusionEvaluation(ev, o.confusion);
 }
 
-CommandRegistration reg{
+CommandRegistration evaluateReg{
     {"evaluate",
      "Expected-loss tables and baselines for a 9x9 confusion matrix (CSV of "
      "counts, rows true e1..e9)",

@@ -20,7 +20,7 @@ namespace {
 
 // SIGINT/SIGTERM end the loop like closing the window (statistics and settings still written).
 volatile std::sig_atomic_t signalled = 0;
-void onSignal(int) {
+void stopOnSignal(int) {
   signalled = 1;  // the loop sees it within its idle wait (app/gui/frame_pacer.hpp)
 }
 
@@ -132,8 +132,8 @@ int runGui(const GuiCommandOptions& options) {
     });
   }
   signalled = 0;
-  auto previousInt = std::signal(SIGINT, onSignal);
-  auto previousTerm = std::signal(SIGTERM, onSignal);
+  auto previousInt = std::signal(SIGINT, stopOnSignal);
+  auto previousTerm = std::signal(SIGTERM, stopOnSignal);
   app.setStopFlag(&signalled);
   app.runLoop();
   std::signal(SIGINT, previousInt);
@@ -155,7 +155,7 @@ int runGui(const GuiCommandOptions& options) {
   return 0;
 }
 
-CommandRegistration reg{
+CommandRegistration guiReg{
     {"gui", "Open the interactive app (needs a display)",
      [](CLI::App& sub) {
        auto options = std::make_shared<GuiCommandOptions>();

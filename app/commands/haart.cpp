@@ -435,7 +435,7 @@ void run(const HaartCommandOptions& a) {
   if (importance) printHaartImportance(*importance, 20, std::cout);
 }
 
-CommandRegistration reg{
+CommandRegistration haartReg{
     {"haart", "HAART gesture recognition: the Touch Challenge '15 split, LOPO and pooled CV",
      [](CLI::App& sub) {
        auto o = std::make_shared<HaartCommandOptions>();

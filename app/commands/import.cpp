@@ -30,7 +30,7 @@ std::optional<std::string> besideManifest(const std::string& manifest, const cha
   return p.string();
 }
 
-CommandRegistration reg{
+CommandRegistration importReg{
     {"import", "Import CSV recordings (manifest, trial files, survey) into a study file",
      [](CLI::App& sub) {
        auto o = std::make_shared<ImportCommandOptions>();

@@ -23,7 +23,7 @@ struct ImportHaartOptions {
   int compression = 0;
 };
 
-CommandRegistration reg{
+CommandRegistration importHaartReg{
     {"import-haart", "Import the HAART touch-gesture data set (raw 10x10 grid) into a study file",
      [](CLI::App& sub) {
        auto o = std::make_shared<ImportHaartOptions>();

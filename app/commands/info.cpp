@@ -159,7 +159,7 @@ void printInfo(const Study& study, const std::string& source) {
   table("Trials per gesture", study.gestures, s.trialsPerGesture);
 }
 
-CommandRegistration reg{
+CommandRegistration infoReg{
     {"info", "Summarize a study: participants, trials per emotion and gesture, durations, sensors",
      [](CLI::App& sub) {
        auto path = std::make_shared<std::string>();

@@ -76,7 +76,7 @@ void runCurve(const CurveArgs& a) {
     std::printf("%s", row(p).c_str());
 }
 
-CommandRegistration reg{
+CommandRegistration learningCurveReg{
     {"learning-curve",
      "Accuracy against the number of training participants and of trials per participant",
      [](CLI::App& sub) {

@@ -1,6 +1,5 @@
 // `touchaffect live`: recognise affect from a live frame stream (docs/live.md), and
 // `touchaffect stream`: the virtual robot, playing a study's trials as such a stream.
-#include <csignal>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -27,11 +26,6 @@ namespace {
 constexpr double kMaxSessionSeconds = 1e7;  // about 115 days
 constexpr double kMaxRestSeconds = 3600;
 constexpr int kMaxTrialIndex = 1000000000;
-
-std::atomic<bool> gStop{false};
-extern "C" void onSignal(int) {
-  gStop.store(true);
-}
 
 struct LiveArgs {
   std::string model;
@@ -158,34 +152,24 @@ void runLive(const LiveArgs& a) {
             << "live: listening on " << receiver->describe() << " (" << model->layout.channelCount()
             << " pressure channels" << (model->layout.hasAccelerometer ? " + accelerometer" : "")
             << ", " << model->sampleRate << " Hz)\n";
-  gStop.store(false);
-  auto oldInt = std::signal(SIGINT, onSignal);
-  auto oldTerm = std::signal(SIGTERM, onSignal);
+  std::atomic<bool> stop{false};
+  const StopOnSignals stopOnSignals(stop);  // Ctrl-C ends the loop; the summary is still printed
   LiveLoopOptions loop;
   loop.durationSeconds = a.duration;
   loop.idleExitSeconds = a.idleExit;
   loop.stopAtEndOfStream = !a.ignoreEnd;
-  LiveLoopResult r;
   LiveScore score;
-  try {
-    r = runLiveLoop(
-        *receiver, recognizer, loop,
-        [&](const LiveRecognizer& rec, bool updated, double) {
-          if (!updated) return;
-          const LiveEstimate& e = rec.estimate();
-          if (e.final || a.updates) printEstimate(*model, e, a.json);
-          if (e.final && e.valid)
-            score.add(emotionVerdict(*model, e.emotion, e.truth ? e.truth->emotion : -1),
-                      gestureVerdict(*model, e.gesture, e.truth ? e.truth->gesture : -1));
-        },
-        gStop);
-  } catch (...) {
-    std::signal(SIGINT, oldInt);
-    std::signal(SIGTERM, oldTerm);
-    throw;
-  }
-  std::signal(SIGINT, oldInt);
-  std::signal(SIGTERM, oldTerm);
+  const LiveLoopResult r = runLiveLoop(
+      *receiver, recognizer, loop,
+      [&](const LiveRecognizer& rec, bool updated, double) {
+        if (!updated) return;
+        const LiveEstimate& e = rec.estimate();
+        if (e.final || a.updates) printEstimate(*model, e, a.json);
+        if (e.final && e.valid)
+          score.add(emotionVerdict(*model, e.emotion, e.truth ? e.truth->emotion : -1),
+                    gestureVerdict(*model, e.gesture, e.truth ? e.truth->gesture : -1));
+      },
+      stop);
 
   const StreamStats& s = r.stream;
   const double p50 = r.latency.percentile(50) / 1000, p99 = r.latency.percentile(99) / 1000,

@@ -140,7 +140,7 @@ void runPlan(const PlanArgs& a) {
                  seconds);
 }
 
-CommandRegistration reg{
+CommandRegistration planReg{
     {"plan",
      "Study planner on the digital twin: accuracy with its interval and the power to detect a "
      "difference, over participants, trials per emotion and sensors",

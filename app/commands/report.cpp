@@ -265,7 +265,7 @@ void runReport(const ReportOptions& o) {
   }
 }
 
-CommandRegistration reg{
+CommandRegistration reportReg{
     {"report",
      "The paper's whole analysis: accuracies, affect-grid confusion, expected losses, "
      "near misses, gesture confusions, fusion",

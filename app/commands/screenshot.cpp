@@ -61,7 +61,7 @@ void reportComparison(const std::vector<std::string>& files, const std::string& 
                            c.summaryPath);
 }
 
-CommandRegistration reg{
+CommandRegistration screenshotReg{
     {"screenshot", "Render every view to PNG without a display (EGL)",
      [](CLI::App& sub) {
        auto gui = std::make_shared<GuiCommandOptions>();

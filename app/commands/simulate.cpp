@@ -67,7 +67,7 @@ void runSimulate(const SimulateArgs& args) {
   std::cerr << line;
 }
 
-CommandRegistration reg{
+CommandRegistration simulateReg{
     {"simulate", "Generate the simulated Haptic Creature study (a digital twin)",
      [](CLI::App& sub) {
        auto args = std::make_shared<SimulateArgs>();

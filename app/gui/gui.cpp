@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/evaluation/participant_share.hpp"
 #include "core/foreground.hpp"
+#include "core/progress.hpp"
 #include "views/canvas_imgui.hpp"
 #include "views/chart.hpp"
 #include "views/figures.hpp"
@@ -24,10 +25,6 @@ namespace ta::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 struct ViewInfo {
   const char* name;
   const char* title;

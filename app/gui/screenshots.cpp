@@ -15,6 +15,7 @@
 #include "app/gui/figure_export.hpp"
 #include "app/gui/gui.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "core/thread_pool.hpp"
 #include "io/png.hpp"
 #include "views/canvas_imgui.hpp"
@@ -26,10 +27,6 @@ namespace ta::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 }  // namespace
 
 PlatformOptions screenshotPlatformOptions(int width, int height, float scale) {

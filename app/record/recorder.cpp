@@ -14,6 +14,7 @@
 #include "app/record/input_reader.hpp"
 #include "app/record/prompt_messages.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "core/study_edit.hpp"
 #include "io/prompt_channel.hpp"
 #include "io/protocol_file.hpp"
@@ -25,10 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-double secondsSince(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 std::string randomToken() {
   std::random_device rd;

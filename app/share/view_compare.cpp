@@ -12,18 +12,17 @@ namespace ta::app {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
 
 std::string diffPath(const std::string& outDir, const std::string& view) {
   return (fs::path(outDir) / (view + ".diff.png")).string();
 }
 
 // One view's entry of the summary; adds the view to `result` when it changed.
-json compareOne(const std::string& rendered, const ViewCompareOptions& o,
-                ViewCompareResult& result) {
+nlohmann::ordered_json compareOne(const std::string& rendered, const ViewCompareOptions& o,
+                                  ViewCompareResult& result) {
   const std::string view = fs::path(rendered).stem().string();
   const fs::path expectedPath = fs::path(o.expectedDir) / (view + ".png");
-  json entry = {{"view", view}, {"expected", expectedPath.string()}};
+  nlohmann::ordered_json entry = {{"view", view}, {"expected", expectedPath.string()}};
   ++result.compared;
   if (!fs::exists(expectedPath)) {
     entry["status"] = "no_expected_image";
@@ -65,22 +64,22 @@ ViewCompareResult compareViews(const std::vector<std::string>& rendered,
   if (!fs::is_directory(o.expectedDir))
     throw InputError(o.expectedDir, "a directory of expected PNG images (--compare)");
   ViewCompareResult result;
-  json views = json::array();
+  nlohmann::ordered_json views = nlohmann::ordered_json::array();
   for (const std::string& file : rendered) {
     // A diff left by an earlier run must not outlive the change it showed.
     std::error_code ec;
     fs::remove(diffPath(o.outDir, fs::path(file).stem().string()), ec);
     views.push_back(compareOne(file, o, result));
   }
-  const json summary = {{"schema", "touchaffect.screenshot_compare"},
-                        {"schema_version", 1},
-                        {"expected_dir", o.expectedDir},
-                        {"measure", "per_pixel_max_channel_delta"},
-                        {"channel_threshold", o.channelThreshold},
-                        {"tolerance_fraction", o.tolerance},
-                        {"compared", result.compared},
-                        {"changed", result.changed},
-                        {"views", views}};
+  const nlohmann::ordered_json summary = {{"schema", "touchaffect.screenshot_compare"},
+                                          {"schema_version", 1},
+                                          {"expected_dir", o.expectedDir},
+                                          {"measure", "per_pixel_max_channel_delta"},
+                                          {"channel_threshold", o.channelThreshold},
+                                          {"tolerance_fraction", o.tolerance},
+                                          {"compared", result.compared},
+                                          {"changed", result.changed},
+                                          {"views", views}};
   result.summaryPath = (fs::path(o.outDir) / "compare.json").string();
   io::writeFileAtomically(result.summaryPath, summary.dump(2) + "\n");
   return result;

@@ -5,15 +5,12 @@
 #include <exception>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 
 namespace ta {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 void checkCancelled(const Progress* progress) {
   if (progress && progress->cancelled()) throw Cancelled();
@@ -192,7 +189,7 @@ void explainStages(Analysis& a, const Study& study, const FeatureMatrix& x, cons
       a.affectLopo = crossValidate(x, plan.selection.labels, plan.selection.classes,
                                    plan.selection.participants, cv, stage.get());
     }
-    a.timings.affectLopo = since(t);
+    a.timings.affectLopo = secondsSince(t);
     checkCancelled(progress);
   }
   const CvResult* pooled = a.affectPooled    ? &*a.affectPooled
@@ -224,7 +221,7 @@ void explainStages(Analysis& a, const Study& study, const FeatureMatrix& x, cons
                         ++stages.index, stages.count, "feature importance");
     addImportance(a.explanation, in, options.forest, options.explain, stage.get());
   }
-  a.timings.importance = since(t);
+  a.timings.importance = secondsSince(t);
   checkCancelled(progress);
 }
 
@@ -346,7 +343,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   a.featureNames = featureNames(study, options.features);
   a.trialFeatures = std::make_shared<const FeatureMatrix>(extractFeatures(study, options.features));
   const FeatureMatrix x = selectRows(*a.trialFeatures, plan.selection.trials);
-  a.timings.features = since(t);
+  a.timings.features = secondsSince(t);
   checkCancelled(progress);
 
   // Progress in stages: each cross-validation, the evaluation (losses, decisions, fusion), then,
@@ -370,7 +367,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
       a.affectPooled = crossValidate(x, plan.selection.labels, plan.selection.classes,
                                      plan.selection.participants, cv, stage.get());
     }
-    a.timings.affectPooled = since(t);
+    a.timings.affectPooled = secondsSince(t);
     checkCancelled(progress);
   }
   if (plan.individual) {
@@ -382,7 +379,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
       a.affectIndividual = crossValidate(x, plan.selection.labels, plan.selection.classes,
                                          plan.selection.participants, cv, stage.get());
     }
-    a.timings.affectIndividual = since(t);
+    a.timings.affectIndividual = secondsSince(t);
     checkCancelled(progress);
   }
   if (plan.gestures) {
@@ -397,7 +394,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
       a.gesturePooled = crossValidate(x, plan.selection.gestureLabels, study.gestures,
                                       plan.selection.participants, cv, stage.get());
     }
-    a.timings.gesturePooled = since(t);
+    a.timings.gesturePooled = secondsSince(t);
     a.topGestureConfusions = topConfusions(*a.gesturePooled, options.topGestureConfusions);
     checkCancelled(progress);
   }
@@ -436,7 +433,7 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
     }
   }
   addMetrics(a.explanation, a, study.participants);
-  a.timings.evaluation = since(t);
+  a.timings.evaluation = secondsSince(t);
 
   t = Clock::now();
   if (extraTrees > 0) {
@@ -445,8 +442,8 @@ Analysis analyzeStudy(const Study& study, const AnalysisOptions& options, Progre
   } else {
     a.significance = computeSignificance(study, a, options.significance, nullptr);
   }
-  a.timings.significance = since(t);
-  a.timings.total = since(t0);
+  a.timings.significance = secondsSince(t);
+  a.timings.total = secondsSince(t0);
   return a;
 }
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "core/evaluation/statistics.hpp"
+
 namespace ta {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void perClass(const Eigen::MatrixXd& c, ClassMetrics& m) {
   const Eigen::Index k = c.rows();

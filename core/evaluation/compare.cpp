@@ -7,16 +7,13 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "core/random.hpp"
 
 namespace ta {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // The confusion counts of each participant's tested samples.
 std::vector<Eigen::MatrixXd> perParticipantConfusion(const CvResult& r, int classes,
@@ -140,10 +137,10 @@ void timeFullFit(const FeatureMatrix& x, const std::vector<int>& labels, int cla
   const FittedLearner fitted =
       fitLearner(x, labels, classes, participants, cv.learner, cv.forest, cv.forest.seed,
                  cv.learner.isForest() ? cv.forest.threads : 1);
-  out.trainSeconds = since(t);
+  out.trainSeconds = secondsSince(t);
   t = Clock::now();
   (void)fitted.model->predictProbabilities(x);
-  out.predictSeconds = since(t);
+  out.predictSeconds = secondsSince(t);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "core/evaluation/learner_cv.hpp"
+#include "core/evaluation/losses.hpp"
 #include "core/random.hpp"
 #include "core/thread_pool.hpp"
 
@@ -67,15 +68,6 @@ struct Split {
   int fold = 0;
   int group = 0;  // the rows its training rows are drawn from (crossValidate's `groups`)
 };
-
-Eigen::MatrixXd rowNormalise(const Eigen::MatrixXd& m) {
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(m.rows(), m.cols());
-  for (int r = 0; r < m.rows(); ++r) {
-    const double s = m.row(r).sum();
-    if (s > 0) out.row(r) = m.row(r) / s;
-  }
-  return out;
-}
 
 std::string participantName(int p, const std::vector<std::string>& ids) {
   return p >= 0 && size_t(p) < ids.size() ? ids[size_t(p)] : "participant " + std::to_string(p);
@@ -393,7 +385,7 @@ void averageOverParticipants(const std::vector<Eigen::MatrixXd>& perParticipant,
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(c, c);
   Eigen::VectorXd rows = Eigen::VectorXd::Zero(c);
   for (const Eigen::MatrixXd& m : perParticipant) {
-    const Eigen::MatrixXd normalised = rowNormalise(m);
+    const Eigen::MatrixXd normalised = rowNormalise(m).p;
     for (int r = 0; r < c; ++r)
       if (m.row(r).sum() > 0) {
         sum.row(r) += normalised.row(r);
@@ -449,7 +441,7 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
   if (options.mode == CvMode::Individual) {
     averageOverParticipants(perParticipant, c, result);
   } else {
-    result.rowNormalised = rowNormalise(result.confusion);
+    result.rowNormalised = rowNormalise(result.confusion).p;
     result.accuracy = result.pooledAccuracy;
   }
   result.seconds =
@@ -482,7 +474,7 @@ CvResult restrictToParticipant(const CvResult& r, int participant) {
   const int c = int(r.classes.size());
   scorePooled(out.truth, c, out);
   scorePerParticipant(out.truth, c, out.participant, {participant}, out);
-  out.rowNormalised = rowNormalise(out.confusion);
+  out.rowNormalised = rowNormalise(out.confusion).p;
   out.accuracy = out.pooledAccuracy;
   return out;
 }

@@ -4,11 +4,10 @@
 #include <limits>
 
 #include "core/evaluation/analysis.hpp"
+#include "core/evaluation/statistics.hpp"
 
 namespace ta {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 RecogniserMetrics metricsOf(const std::string& key, const std::string& title,
                             const std::vector<std::string>& classes, const std::vector<int>& truth,

@@ -9,12 +9,6 @@
 namespace ta {
 namespace {
 
-std::string lower(std::string s) {
-  for (char& ch : s)
-    ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 // Argmax of Eq. 2 for sample k; -1 for a sample the affect recogniser never tested.
 int fusedDecision(const FusionCache& cache, Eigen::Index k, double alpha,
                   const Eigen::MatrixXf& fromGestures) {
@@ -60,10 +54,9 @@ GesturePriors surveyPriors(const Study& study, const std::vector<int>& emotions,
   out.uniform.assign(size_t(g), false);
   const double shift = scaling == PriorScaling::ShiftToZero ? 1.0 : 0.0;
   for (int sg = 0; sg < g; ++sg) {
-    const std::string name = lower(study.gestures[size_t(sg)]);
     int found = -1;
     for (size_t q = 0; q < survey.gestures.size(); ++q)
-      if (lower(survey.gestures[q]) == name) found = int(q);
+      if (equalsIgnoreCase(survey.gestures[q], study.gestures[size_t(sg)])) found = int(q);
     out.surveyGesture[size_t(sg)] = found;
     if (found >= 0) {
       for (int k = 0; k < c; ++k) {

@@ -56,13 +56,13 @@ FeatureInfo describeSignalFeature(const std::string& column, const std::string& 
   return f;
 }
 
-double mean(const std::vector<double>& v) {
+double meanOrZero(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
 }
 
 double sd(const std::vector<double>& v) {
   if (v.size() < 2) return 0.0;
-  const double m = mean(v);
+  const double m = meanOrZero(v);
   double s = 0;
   for (double x : v)
     s += (x - m) * (x - m);
@@ -79,7 +79,7 @@ void summarise(const std::vector<std::vector<double>>& perForest, std::vector<do
   for (size_t f = 0; f < p; ++f) {
     for (size_t k = 0; k < perForest.size(); ++k)
       column[k] = perForest[k][f];
-    meanOut[f] = mean(column);
+    meanOut[f] = meanOrZero(column);
     spreadOut[f] = sd(column);
   }
 }

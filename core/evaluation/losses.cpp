@@ -4,10 +4,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/evaluation/statistics.hpp"
+
 namespace ta {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Position on Russell's circumplex: the centre emotion at the origin, the others on a circle of
 // diameter 1 at their compass direction on the grid.

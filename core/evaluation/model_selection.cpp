@@ -10,14 +10,11 @@
 
 #include "core/error.hpp"
 #include "core/evaluation/cv.hpp"
+#include "core/progress.hpp"
 #include "core/thread_pool.hpp"
 
 namespace ta {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string cacheKey(const PipelineConfig& c) {
   std::ostringstream s;

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/evaluation/analysis.hpp"
+#include "core/evaluation/statistics.hpp"
 #include "core/evaluation/versus.hpp"
 #include "core/random.hpp"
 
@@ -24,8 +25,6 @@ const ClassIntervals* Significance::classIntervals(const std::string& key) const
 }
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The participants with samples, numbered 0..count-1 in increasing study index (the order the
 // cross-validation averages them in, so the estimates repeat the analysis' numbers).

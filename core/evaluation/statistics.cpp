@@ -7,9 +7,7 @@
 #include "core/random.hpp"
 
 namespace ta {
-
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kExactSignFlips = 16;  // at most 2^16 patterns: enumerated
 }  // namespace
 

@@ -10,11 +10,14 @@
 
 namespace ta {
 
+// The value of a statistic that is undefined (no samples, no participants).
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 // A point estimate and its interval (NaN where it is undefined: no participants).
 struct Interval {
-  double estimate = std::numeric_limits<double>::quiet_NaN();
-  double lower = std::numeric_limits<double>::quiet_NaN();
-  double upper = std::numeric_limits<double>::quiet_NaN();
+  double estimate = kNaN;
+  double lower = kNaN;
+  double upper = kNaN;
   double width() const { return upper - lower; }
 };
 

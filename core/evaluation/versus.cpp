@@ -6,11 +6,10 @@
 
 #include "core/error.hpp"
 #include "core/evaluation/analysis.hpp"
+#include "core/evaluation/statistics.hpp"
 
 namespace ta {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The participants with tested samples in r, numbered 0..count-1 in increasing study index.
 std::vector<int> compactParticipants(const CvResult& r, int participants) {

@@ -41,7 +41,7 @@ typedef int32_t Int4 __attribute__((vector_size(16)));
 #endif
 
 // Scratch reused across the trials of one worker (no allocation per trial once warm).
-struct Workspace {
+struct FeatureWorkspace {
   MedianScratch median;                      // the signals' medians
   std::vector<float> signals;                // the trial's chosen signals, interleaved: [t * S + j]
   std::vector<CentredSignal> centred;        // the signals minus their means (transform inputs)
@@ -114,7 +114,7 @@ void squaresKernel(const float* x, int64_t length, int64_t stride, const double*
 // sum of squared deviations from the mean. Same arithmetic, in the same order, as one signal at
 // a time.
 void timeDomainFeatures(const float* x, int64_t length, int64_t stride, int count,
-                        const FeatureOptions& options, Workspace& ws, float* const* out,
+                        const FeatureOptions& options, FeatureWorkspace& ws, float* const* out,
                         double* sums, double* squares) {
   if (length <= 0) {
     for (int j = 0; j < count; ++j) {
@@ -200,7 +200,7 @@ void spectralPeak(const double* power, const int64_t* bins, int64_t count, int64
 // is the exact sum^2): the candidate bins from it, then the peak among them (see
 // kCandidateMargin).
 void exactPeak(const CentredSignal& x, int64_t n, double sum, const double* approx, int64_t first,
-               double sampleRate, Workspace& ws, float* out) {
+               double sampleRate, FeatureWorkspace& ws, float* out) {
   const int64_t last = n / 2;
   double top = first == 0 ? sum * sum : 0;
   for (int64_t k = 1; k <= last; ++k)
@@ -241,7 +241,7 @@ void exactPeak(const CentredSignal& x, int64_t n, double sum, const double* appr
 // alone. The DC bin, when included, is |sum| itself.
 void spectralFeatures(const float* x, int64_t stride, int count, int64_t n, const double* sums,
                       const double* squares, double sampleRate, const FeatureOptions& options,
-                      Workspace& ws, float* const* out) {
+                      FeatureWorkspace& ws, float* const* out) {
   const int64_t first = options.excludeDcBin ? 1 : 0;
   const int64_t bins = n / 2 + 1;
   for (int j = 0; j < count; ++j)
@@ -417,7 +417,7 @@ bool integerChannelSums(const float* data, int64_t rows, int64_t cols, int64_t* 
 // exactly (identical channels, a channel and its time reversal). Other readings use double sums,
 // where the shift makes a constant channel exactly 0 and keeps the cancellation error tiny.
 // Fewer channels than `count`: the list is shorter. Leaves the channel means in ws.sums.
-const std::vector<int>& topChannels(const Trial& trial, int count, Workspace& ws) {
+const std::vector<int>& topChannels(const Trial& trial, int count, FeatureWorkspace& ws) {
   const int64_t rows = trial.pressure.rows();
   const int64_t cols = trial.pressure.cols();
   ws.sums.assign(size_t(cols), 0.0);
@@ -477,7 +477,7 @@ int paperFeatureCount(const Study& study, const FeatureOptions& options) {
 }
 
 void paperFeatures(const Trial& trial, const Study& study, const FeatureOptions& options,
-                   Workspace& ws, float* out) {
+                   FeatureWorkspace& ws, float* out) {
   const int64_t n = trial.pressure.rows();
   const int64_t cols = trial.pressure.cols();
   const std::vector<int>& top = topChannels(trial, options.topChannels, ws);
@@ -564,7 +564,7 @@ int totalFeatureCount(const Study& study, const FeatureOptions& options) {
 std::array<float, 8> signalFeatures(const float* signal, int64_t length, int64_t stride,
                                     double sampleRate, const FeatureOptions& options) {
   std::array<float, 8> out{};
-  Workspace ws;
+  FeatureWorkspace ws;
   float* outs[1] = {out.data()};
   double sum = 0, squares = 0;
   timeDomainFeatures(signal, length, stride, 1, options, ws, outs, &sum, &squares);
@@ -606,7 +606,7 @@ std::vector<std::string> featureNames(const Study& study, const FeatureOptions& 
 }
 
 std::vector<int> topVarianceChannels(const Trial& trial, int count) {
-  Workspace ws;
+  FeatureWorkspace ws;
   return topChannels(trial, count, ws);
 }
 
@@ -646,11 +646,11 @@ FeatureMatrix extractFeatures(const Study& study, const FeatureOptions& options)
     return study.trials[size_t(a)].samples() > study.trials[size_t(b)].samples();
   });
   ThreadPool pool(int(std::min<int64_t>(ThreadPool::resolveThreads(options.threads), n)));
-  std::vector<Workspace> workspaces(size_t(pool.threadCount()));
+  std::vector<FeatureWorkspace> workspaces(size_t(pool.threadCount()));
   // Blocks of trials keep the per-item overhead small; each row depends only on its trial.
   const int64_t block = 8;
   pool.parallelFor((n + block - 1) / block, [&](int64_t item, int worker) {
-    Workspace& ws = workspaces[size_t(worker)];
+    FeatureWorkspace& ws = workspaces[size_t(worker)];
     for (int64_t j = item * block; j < std::min(n, (item + 1) * block); ++j) {
       const int64_t i = order[size_t(j)];
       const Trial& trial = study.trials[size_t(i)];

@@ -9,9 +9,6 @@
 namespace ta {
 namespace {
 
-// A taxel counts as "in contact" above this pressure (1023 - count). An untouched HAART grid reads
-// 0..5 and the heaviest fur covers add up to ~15 at rest, so 15 separates touch from noise.
-constexpr float kContactThreshold = 15.0f;
 // Contact events are found on the baseline-removed frame sum, relative to its largest value.
 constexpr float kEventLevels[2] = {0.2f, 0.5f};
 // Band edges (Hz) for the relative spectral power of the frame sum and of the flux.

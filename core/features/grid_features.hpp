@@ -15,6 +15,10 @@
 
 namespace ta {
 
+// A taxel counts as "in contact" above this pressure (1023 - count). An untouched HAART grid reads
+// 0..5 and the heaviest fur covers add up to ~15 at rest, so 15 separates touch from noise.
+inline constexpr float kContactThreshold = 15.0f;
+
 // Number of grid-feature columns for this study (constant for a study and options).
 int gridFeatureCount(const Study& study, const FeatureOptions& options);
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <map>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/learners/boosted_trees.hpp"
 #include "core/learners/knn.hpp"
 #include "core/learners/learner_bytes.hpp"
@@ -122,12 +122,6 @@ double innerAccuracy(const FeatureMatrix& x, const std::vector<int>& labels, int
   return tested > 0 ? double(correct) / double(tested) : 0.0;
 }
 
-std::string number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 const std::vector<LearnerKind>& allLearners() {
@@ -164,12 +158,12 @@ std::string HyperParameters::describe(LearnerKind kind) const {
       return "";
     case LearnerKind::Boosting:
       return std::to_string(rounds) + " rounds, depth " + std::to_string(depth) + ", eta " +
-             number(eta) + (subsample < 1 ? ", subsample " + number(subsample) : "") +
-             (colsample < 1 ? ", colsample " + number(colsample) : "");
+             messageNumber(eta) + (subsample < 1 ? ", subsample " + messageNumber(subsample) : "") +
+             (colsample < 1 ? ", colsample " + messageNumber(colsample) : "");
     case LearnerKind::Svm:
-      return "C " + number(cost) + ", gamma " + number(gammaFactor) + " x scale";
+      return "C " + messageNumber(cost) + ", gamma " + messageNumber(gammaFactor) + " x scale";
     case LearnerKind::Logistic:
-      return "C " + number(cost);
+      return "C " + messageNumber(cost);
     case LearnerKind::Knn:
       return "k " + std::to_string(neighbours);
   }

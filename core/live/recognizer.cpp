@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -102,17 +101,11 @@ LiveModel trainLiveModel(const Study& study, const FeatureMatrix& features,
 
 namespace {
 
-std::string number(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
 // `value` must be finite and in [lo, hi].
 void requireIn(const char* option, double value, double lo, double hi, const char* unit = "") {
   if (std::isfinite(value) && value >= lo && value <= hi) return;
-  throw InputError(option, "expected a number in " + number(lo) + ".." + number(hi) + unit +
-                               ", got " + number(value));
+  throw InputError(option, "expected a number in " + messageNumber(lo) + ".." + messageNumber(hi) +
+                               unit + ", got " + messageNumber(value));
 }
 
 }  // namespace
@@ -143,7 +136,7 @@ LiveRecognizer::LiveRecognizer(std::shared_ptr<const LiveModel> model, LiveOptio
   const double rate = model_->sampleRate;
   if (!std::isfinite(rate) || rate <= 0 || rate > 1e6)
     throw InputError(model_->description,
-                     "expected a sample rate in (0, 1e6] Hz, got " + number(rate));
+                     "expected a sample rate in (0, 1e6] Hz, got " + messageNumber(rate));
   const int64_t maxTouch =
       options_.maxTouchFrames > 0 ? options_.maxTouchFrames : int64_t(std::ceil(120 * rate));
   // Room for the quiet tail the segmenter waits through before it reports the offset.

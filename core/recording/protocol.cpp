@@ -20,10 +20,7 @@ bool onAffectGrid(const std::vector<Emotion>& emotions) {
 }  // namespace
 
 bool sameGestureName(const std::string& a, const std::string& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
+  return equalsIgnoreCase(a, b);
 }
 
 std::vector<std::string> Protocol::performedGestures() const {

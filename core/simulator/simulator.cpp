@@ -19,9 +19,20 @@
 namespace ta {
 namespace {
 
-using namespace ta::sim;
-using sim::deriveSeed;
-using sim::Rng;  // the model's distributions, not the bare stream ta::Rng
+// The digital twin's model (core/simulator/model.hpp).
+using sim::Body;
+using sim::Calibration;
+using sim::GestureSpec;
+using sim::gestureSpecs;
+using sim::kParticipantStream;
+using sim::kProtocolStream;
+using sim::kRegionCount;
+using sim::kSurveyStream;
+using sim::kTrialStream;
+using sim::makeBody;
+using sim::Performance;
+using sim::Region;
+using sim::SensorModel;
 
 // docs/method.md#study: recorded instances per emotion e1..e9 over 31 participants.
 constexpr double kPaperEmotionCounts[9] = {223, 308, 337, 210, 275, 353, 237, 233, 298};
@@ -53,7 +64,7 @@ struct Participant {
 
 Participant makeParticipant(const SimulatorOptions& o, const Calibration& c, int p, int emotions,
                             int gestures) {
-  Rng rng(deriveSeed(o.seed, kParticipantStream, uint64_t(p)));
+  sim::Rng rng(sim::deriveSeed(o.seed, kParticipantStream, uint64_t(p)));
   const double v = o.participantVariability;
   Participant q;
   q.forceScale = rng.lognormalFactor(c.personForceSd * v);
@@ -211,7 +222,7 @@ void rateSurvey(const SimulatorOptions& o, const std::vector<Participant>& peopl
   const auto mu = surveyMeans(o, study.emotions);
   study.survey.resize(o.participants, E, surveyNames);
   for (int p = 0; p < o.participants; ++p) {
-    Rng rng(deriveSeed(o.seed, kSurveyStream, uint64_t(p)));
+    sim::Rng rng(sim::deriveSeed(o.seed, kSurveyStream, uint64_t(p)));
     for (int e = 0; e < E; ++e)
       for (int g = 0; g < G; ++g) {
         const double x = mu[e][specOf[g]] + people[p].raterBias + people[p].gesturePref[g] +
@@ -260,7 +271,7 @@ std::vector<PlannedTrial> planProtocol(const SimulatorOptions& o, const Study& s
   std::vector<PlannedTrial> plan;
   chosenFor.assign(size_t(o.participants) * E, {});
   for (int p = 0; p < o.participants; ++p) {
-    Rng rng(deriveSeed(o.seed, kProtocolStream, uint64_t(p)));
+    sim::Rng rng(sim::deriveSeed(o.seed, kProtocolStream, uint64_t(p)));
     std::vector<int> emotionOrder(E);
     for (int e = 0; e < E; ++e)
       emotionOrder[e] = e;
@@ -304,7 +315,7 @@ struct TrialMaker {
     const PlannedTrial& pt = plan[i];
     const Emotion& em = study.emotions[pt.emotion];
     const GestureSpec& g = specs[specOf[pt.surveyGesture]];
-    Rng rng(deriveSeed(
+    sim::Rng rng(sim::deriveSeed(
         o.seed, kTrialStream, uint64_t(pt.participant),
         (uint64_t(pt.emotion) * 64 + uint64_t(pt.surveyGesture)) * 4096 + uint64_t(pt.repetition)));
     const Performance perf = perform(pt, g, em, rng);
@@ -320,7 +331,7 @@ struct TrialMaker {
   }
 
   Performance perform(const PlannedTrial& pt, const GestureSpec& g, const Emotion& em,
-                      Rng& rng) const {
+                      sim::Rng& rng) const {
     const int E = int(study.emotions.size());
     const Participant& q = people[pt.participant];
     Performance perf;

@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/features/grid_features.hpp"  // kContactThreshold: the grid features' touch
+
 namespace ta {
 namespace {
-
-// A taxel counts as touched above this pressure (the grid features' contact threshold: an
-// untouched HAART grid reads 0..5, the heaviest fur cover ~15 at rest).
-constexpr float kContactThreshold = 15.0f;
 
 enum Channel { Sum, Area, Max, Cx, Cy, Flux, Spread, DSum, DCx, DCy, Q00, Q01, Q10, Q11, Count };
 
