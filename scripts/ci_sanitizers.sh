@@ -17,6 +17,11 @@ ctest_timeout=${CTEST_TIMEOUT:-900}
 steps=("$@")
 ((${#steps[@]})) || steps=(asan tsan fuzz)
 
+# These builds compile once and are thrown away: each library compiles as one unity translation
+# unit (docs/reliability.md#compile-time), which parses and instruments the headers they share
+# once instead of once per file.
+unity=(-DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0)
+
 summary=build-sanitizers-summary.txt
 : >"$summary"
 failed=0
@@ -43,7 +48,7 @@ run_asan() {
   local start=$SECONDS status=ok
   # GCC's ASan+UBSan (the CMake option adds -fsanitize=address,undefined and makes UBSan fatal).
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release -DTOUCHAFFECT_SANITIZE=address \
-    -DTOUCHAFFECT_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS=-g1 >/dev/null
+    -DTOUCHAFFECT_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS=-g1 "${unity[@]}" >/dev/null
   mapfile -t targets < <(test_targets)
   # touchaffect itself: tests that run the binary (exit codes, CLI) exercise it under ASan too.
   cmake --build build-asan --target touchaffect "${targets[@]}" -j "$jobs"
@@ -73,7 +78,7 @@ run_asan() {
 run_tsan() {
   local start=$SECONDS status=ok
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=Release -DTOUCHAFFECT_SANITIZE=thread \
-    -DTOUCHAFFECT_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS=-g1 >/dev/null
+    -DTOUCHAFFECT_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS=-g1 "${unity[@]}" >/dev/null
   # The concurrency patterns: our tests, the GUI's background trainer, and the live session's
   # sender/receiver threads over loopback (paced by acknowledgement, not by the clock, so TSan's
   # ~10x slowdown makes them slower, never lossy).

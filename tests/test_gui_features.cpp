@@ -2,13 +2,16 @@
 // of the two-feature scatter, hovered and clicked, opens its trial in the FSR map; and the
 // scatter's figure carries the trials behind its points.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "app/gui/gui.hpp"
+#include "command_runner.hpp"
 #include "core/evaluation/participant_share.hpp"
 #include "gui_driver.hpp"
 #include "gui_fixture.hpp"
@@ -151,6 +154,35 @@ TEST(GuiFeatures, AChosenParticipantFiltersTheConfusionLossAndFusionViews) {
   std::snprintf(title, sizeof title, "Pooled (accuracy %.1f%%)",
                 100 * analysis()->affectPooled->accuracy);
   EXPECT_TRUE(testing::contains(everyone, title)) << title;
+}
+
+// Save figures while a participant is shown: the confusion, loss and fusion figures are their share
+// (titled and named after them), saved beside everyone's figures of the other views.
+TEST(GuiFeatures, SaveFiguresWritesAChosenParticipantsShareUnderTheirName) {
+  namespace fs = std::filesystem;
+  Headless h;
+  const fs::path dir = fs::temp_directory_path() / ("ta-figures-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  h.app->setFiguresDir(dir.string());  // not there yet: Save figures makes it
+  const int p = 1;
+  const std::string& id = study()->participants[size_t(p)];
+  const Analysis share = participantShare(*analysis(), p, id);
+  h.app->commands().push(views::SetParticipantCommand{p});
+  h.app->commands().push(views::SaveFiguresCommand{});
+  h.frame(ImVec2(-1, -1), false);
+  h.frame(ImVec2(-1, -1), false);
+  for (const char* figure : {"confusion_grid", "near_miss", "fusion_curve"}) {
+    const fs::path stem = dir / (std::string(figure) + "_" + id);
+    EXPECT_EQ(testing::slurp(stem.string() + ".csv"), views::figureCsv(figure, share)) << figure;
+    EXPECT_NE(views::figureCsv(figure, share), views::figureCsv(figure, *analysis())) << figure;
+    EXPECT_NE(testing::slurp(stem.string() + ".svg").find(id + " only"), std::string::npos)
+        << figure;
+    EXPECT_FALSE(fs::exists(dir / (std::string(figure) + ".csv"))) << figure;
+  }
+  EXPECT_EQ(testing::slurp(dir / "participants.csv"),
+            views::figureCsv("participants", *analysis()));
+  EXPECT_FALSE(fs::exists(dir / ("participants_" + id + ".csv")));
+  fs::remove_all(dir);
 }
 
 // A confused pair (what a row of the Confused pairs tab pushes) shows its trials alone in the FSR

@@ -44,8 +44,12 @@ Rendered renderFigures(const std::vector<std::string>& figures, float scale) {
   for (const std::string& f : figures)
     r.views.push_back("figure:" + f);
   Rendered out;
-  r.svgs = &out.svg;
+  std::vector<app::FigureFiles> files;
+  r.figures = &files;
+  r.svgFigures = true;
   out.png = app::renderViews(r);
+  for (const app::FigureFiles& f : files)
+    out.svg.push_back(f.svg);
   return out;
 }
 

@@ -144,13 +144,19 @@ std::string figureUnavailable(const std::string& name, const Analysis& a) {
   return {};
 }
 
-void drawFigure(Canvas& canvas, ImVec2 o, const std::string& name, const Analysis& a, float scale) {
+std::string figureTitle(const std::string& name, const std::string& participant) {
+  const std::string title = findFigure(name)->title;
+  return participant.empty() ? title : title + ", " + participant + " only";
+}
+
+void drawFigure(Canvas& canvas, ImVec2 o, const std::string& name, const Analysis& a, float scale,
+                const std::string& participant) {
   const ImVec2 size = figureSize(name, scale);
   const ImVec2 end(o.x + size.x, o.y + size.y);
   canvas.rectFilled({o.x, o.y}, {end.x, end.y}, palette::panel);
   const ImVec2 pad(6 * scale, 4 * scale);
   const ImVec2 min(o.x + pad.x, o.y + pad.y), max(end.x - pad.x, end.y - pad.y);
-  const std::string title = findFigure(name)->title;
+  const std::string title = figureTitle(name, participant);
   if (name == "confusion_grid") {
     const float line = canvas.fontSize();
     const float gap = 2.2f * line, bar = 70 * scale;
@@ -181,11 +187,11 @@ void drawFigure(Canvas& canvas, ImVec2 o, const std::string& name, const Analysi
 }
 
 std::string figureSvg(const std::string& name, const Analysis& a, float scale,
-                      const SvgFontMetrics& metrics) {
+                      const SvgFontMetrics& metrics, const std::string& participant) {
   const ImVec2 size = figureSize(name, scale);
   SvgCanvas svg(size.x, size.y, kColumnWidthInches, metrics);
-  svg.title(findFigure(name)->title);
-  drawFigure(svg, ImVec2(0, 0), name, a, scale);
+  svg.title(figureTitle(name, participant));
+  drawFigure(svg, ImVec2(0, 0), name, a, scale, participant);
   return svg.document();
 }
 

@@ -32,14 +32,18 @@ ImVec2 figureSize(const std::string& name, float scale);
 // Why the analysis has no such figure ("" when it has one).
 std::string figureUnavailable(const std::string& name, const Analysis& analysis);
 
+// The figure's title; naming `participant` when the analysis is their share of the results
+// ("..., P07 only").
+std::string figureTitle(const std::string& name, const std::string& participant = {});
+
 // Draws the figure over [origin, origin + figureSize] (background included). The analysis must
-// have it (figureUnavailable empty).
+// have it (figureUnavailable empty); `participant` as for figureTitle.
 void drawFigure(Canvas& canvas, ImVec2 origin, const std::string& name, const Analysis& analysis,
-                float scale);
+                float scale, const std::string& participant = {});
 
 // The SVG document of the figure, laid out with `metrics`.
 std::string figureSvg(const std::string& name, const Analysis& analysis, float scale,
-                      const SvgFontMetrics& metrics);
+                      const SvgFontMetrics& metrics, const std::string& participant = {});
 // The numbers behind the figure.
 std::string figureCsv(const std::string& name, const Analysis& analysis);
 

@@ -1,5 +1,6 @@
 #include "app/gui/figure_export.hpp"
 
+#include <cctype>
 #include <filesystem>
 
 #include "io/atomic_file.hpp"
@@ -30,6 +31,14 @@ std::vector<std::string> figureFrames(const std::vector<std::string>& views,
       skipped->push_back(f.name + ": " + why);
   }
   return frames;
+}
+
+std::string figureStem(const std::string& figure, const std::string& participant) {
+  if (participant.empty()) return figure;
+  std::string stem = figure + "_";
+  for (const char c : participant)
+    stem += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  return stem;
 }
 
 std::vector<std::string> writeFigureFiles(const std::string& dir, const FigureFiles& files) {

@@ -21,6 +21,10 @@ std::vector<std::string> figureFrames(const std::vector<std::string>& views,
                                       const Analysis* analysis,
                                       std::vector<std::string>* skipped = nullptr);
 
+// A figure's file stem: its name, or NAME_PARTICIPANT for a participant's share (characters
+// other than letters, digits, '-' and '_' written as '_'): "confusion_grid_P07".
+std::string figureStem(const std::string& figure, const std::string& participant);
+
 // The files of one figure (FIGURE.svg and/or FIGURE.png's path, FIGURE.csv) in `dir`.
 struct FigureFiles {
   std::string name, svg, csv;  // svg: the document (empty unless asked for)

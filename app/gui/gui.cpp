@@ -299,11 +299,11 @@ void App::drawView(const views::ViewContext& ctx, const std::string& name) {
   if (name == "fsr_map")
     fsrMap_.draw(ctx);
   else if (name == "confusion")
-    confusion_.draw(participantContext(ctx));
+    confusion_.draw(viewContext(ctx, name));
   else if (name == "losses")
-    losses_.draw(participantContext(ctx));
+    losses_.draw(viewContext(ctx, name));
   else if (name == "fusion")
-    fusion_.draw(participantContext(ctx));
+    fusion_.draw(viewContext(ctx, name));
   else if (name == "features")
     features_.draw(ctx);
   else if (name == "training")
@@ -332,6 +332,13 @@ void App::showTrials(const views::ShowTrialsCommand& c) {
   ui_.playback.trial = ui_.trialSet.front();
   ui_.playback.time = 0;
   selectTab_ = "fsr_map";
+}
+
+views::ViewContext App::viewContext(const views::ViewContext& ctx, const std::string& view) {
+  // The views that draw out-of-fold decisions per sample, which a participant's share restricts;
+  // the others show every participant (the Features view lists them side by side).
+  const bool perSample = view == "confusion" || view == "losses" || view == "fusion";
+  return perSample ? participantContext(ctx) : ctx;
 }
 
 views::ViewContext App::participantContext(const views::ViewContext& ctx) {
@@ -376,21 +383,38 @@ std::string App::statusLine(const views::ViewContext& ctx) const {
   return ctx.study ? "no results yet" : "no study";
 }
 
+FigureFiles App::figureFiles(const std::string& figure, const Analysis& analysis, float scale,
+                             bool svg) {
+  views::ViewContext everyone;
+  everyone.analysis = std::shared_ptr<const Analysis>(&analysis, [](const Analysis*) {});
+  const views::ViewContext shown = viewContext(everyone, views::findFigure(figure)->view);
+  const std::string& participant = shown.participantShown;
+  return {figureStem(figure, participant),
+          svg ? views::figureSvg(figure, *shown.analysis, scale, views::screenFontMetrics(),
+                                 participant)
+              : std::string(),
+          views::figureCsv(figure, *shown.analysis)};
+}
+
 void App::saveFigures() {
   const std::shared_ptr<const Analysis> a =
       trainer_ && trainer_->latest() ? trainer_->latest() : injected_;
   if (!a) return;
   try {
+    std::filesystem::create_directories(figuresDir_);
     int written = 0;
     for (const std::string& frame : figureFrames({}, a.get())) {
-      const std::string name = figureOfFrame(frame);
-      writeFigureFiles(
-          figuresDir_,
-          {name, views::figureSvg(name, *a, ui_.figureScale, views::screenFontMetrics()),
-           views::figureCsv(name, *a)});
+      writeFigureFiles(figuresDir_, figureFiles(figureOfFrame(frame), *a, ui_.figureScale, true));
       ++written;
     }
-    notice_ = std::to_string(written) + " figures (SVG + CSV) in " + figuresDir_;
+    // A participant's share is saved beside everyone's figures (NAME_P07), never over them.
+    views::ViewContext everyone;
+    everyone.analysis = a;
+    const std::string participant = participantContext(everyone).participantShown;
+    notice_ =
+        std::to_string(written) + " figures (SVG + CSV) in " + figuresDir_ +
+        (participant.empty() ? ""
+                             : "; the confusion, loss and fusion ones of " + participant + " only");
   } catch (const std::exception& e) {
     notice_ = std::string("Saving the figures failed: ") + e.what();
   }
@@ -602,10 +626,12 @@ void App::drawFigureFrame(const views::ViewContext& ctx, const std::string& figu
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   ImGui::Begin("figure", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
   ImGui::PopStyleVar();
-  if (ctx.analysis && views::figureUnavailable(figure, *ctx.analysis).empty()) {
+  const views::ViewContext shown = viewContext(ctx, views::findFigure(figure)->view);
+  if (shown.analysis && views::figureUnavailable(figure, *shown.analysis).empty()) {
     // The foreground list: no window clips it, so the figure's edges are drawn as the SVG's are.
     views::DrawListCanvas canvas(ImGui::GetForegroundDrawList());
-    views::drawFigure(canvas, ImVec2(0, 0), figure, *ctx.analysis, ctx.scale);
+    views::drawFigure(canvas, ImVec2(0, 0), figure, *shown.analysis, shown.scale,
+                      shown.participantShown);
   }
   ImGui::End();
 }

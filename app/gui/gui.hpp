@@ -13,6 +13,7 @@
 
 #include "app/gui/ablation_runner.hpp"
 #include "app/gui/compare_panel.hpp"
+#include "app/gui/figure_export.hpp"
 #include "app/gui/frame_pacer.hpp"
 #include "app/gui/live_demo.hpp"
 #include "app/gui/live_panel.hpp"
@@ -85,6 +86,12 @@ class App {
   // name filling the frame ("" = the interactive layout; "dashboard" = every view at once).
   // Returns false when the platform asked to close or a QuitCommand arrived.
   bool frame(const std::string& only = {});
+  // A figure of `analysis` as the app shows it: for the figures of the confusion, loss and fusion
+  // views, a chosen participant's share, under their name (figureStem). The SVG only when `svg`.
+  FigureFiles figureFiles(const std::string& figure, const Analysis& analysis, float scale,
+                          bool svg);
+  // Where Save figures writes (default "figures", relative to the working directory).
+  void setFiguresDir(std::string dir) { figuresDir_ = std::move(dir); }
 
   // Windowed main loop until the window closes. Never blocks on training. Frames are paced
   // (app/gui/frame_pacer.hpp): at once on events and new results, else at the activity's rate.
@@ -140,6 +147,9 @@ class App {
   // `ctx` with the chosen participant's share of its analysis, for the views that show one
   // person's results (computed once per analysis and participant); `ctx` itself when everyone is
   // shown or the participant has no samples in the analysis.
+  // What `view` draws: the chosen participant's share of the results for the views of per-sample
+  // decisions (confusion, losses, fusion), else ctx.
+  views::ViewContext viewContext(const views::ViewContext& ctx, const std::string& view);
   views::ViewContext participantContext(const views::ViewContext& ctx);
   void showTrials(const views::ShowTrialsCommand& c);  // the FSR map's trial set
   void drawStatusBar(const views::ViewContext& ctx);
@@ -283,8 +293,10 @@ struct RenderRequest {
   int participant = -1;  // the participant shown (views::SetParticipantCommand), -1: everyone
   // When set: per requested view, the messages it showed (views::messagesShown()).
   std::vector<std::vector<std::string>>* messages = nullptr;
-  // When set: per requested view, the SVG document of a figure frame ("figure:NAME"), else "".
-  std::vector<std::string>* svgs = nullptr;
+  // When set: per requested view, the files of a figure frame ("figure:NAME", App::figureFiles;
+  // with the SVG when `svgFigures`), else empty.
+  std::vector<FigureFiles>* figures = nullptr;
+  bool svgFigures = false;
 };
 // The headless platform the screenshots use: that size and scale, a fixed 1/60 s per frame.
 PlatformOptions screenshotPlatformOptions(int width, int height, float scale);

@@ -105,10 +105,10 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
         platform.endFrame();
     }
     images[i] = platform.capture();
-    if (request.svgs && isFigureFrame(name) && request.analysis) {
-      request.svgs->resize(count);
-      (*request.svgs)[i] = views::figureSvg(figureOfFrame(name), *request.analysis, request.scale,
-                                            views::screenFontMetrics());
+    if (request.figures && isFigureFrame(name) && request.analysis) {
+      request.figures->resize(count);
+      (*request.figures)[i] = app.figureFiles(figureOfFrame(name), *request.analysis, request.scale,
+                                              request.svgFigures);
     }
     renderSeconds += secondsSince(t);
     if (request.messages) (*request.messages)[i] = views::messagesShown();
@@ -291,17 +291,15 @@ std::vector<std::string> framesToRender(const ScreenshotOptions& options,
 std::vector<std::string> writeScreenshots(const ScreenshotOptions& options,
                                           const std::vector<std::string>& frames,
                                           const std::vector<io::Image>& images,
-                                          const std::vector<std::string>& svgs,
-                                          const Analysis* analysis) {
+                                          const std::vector<FigureFiles>& figures) {
   std::vector<std::string> files, pngs;
   std::vector<const io::Image*> pngImages;
   for (size_t i = 0; i < frames.size(); ++i) {
     const std::string& frame = frames[i];
-    const std::string name = figureOfFrame(frame);
-    if (isFigureFrame(frame) && analysis) {
-      const FigureFiles figure{name, i < svgs.size() ? svgs[i] : "",
-                               views::figureCsv(name, *analysis)};
-      for (const std::string& path : writeFigureFiles(options.outDir, figure))
+    const bool figure = isFigureFrame(frame) && i < figures.size() && !figures[i].name.empty();
+    const std::string name = figure ? figures[i].name : figureOfFrame(frame);  // NAME_P07: a share
+    if (figure) {
+      for (const std::string& path : writeFigureFiles(options.outDir, figures[i]))
         files.push_back(path);
       if (options.format == "svg") continue;
     }
@@ -363,8 +361,9 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
 
   const std::vector<std::string> frames = framesToRender(options, names, trained.analysis.get());
   RenderRequest rr = screenshotRequest(options, study, trained, frames, participant);
-  std::vector<std::string> svgs;
-  if (options.format == "svg") rr.svgs = &svgs;
+  std::vector<FigureFiles> figures;
+  rr.figures = &figures;
+  rr.svgFigures = options.format == "svg";
   rr.liveLater = liveInputs.get_future().share();
   rr.compare = compareForScreenshots(study, options, trained.analysis.get(), names);
   rr.versus = versusForScreenshots(*study, options, versus, trained.analysis.get(), names);
@@ -380,7 +379,7 @@ ScreenshotReport renderScreenshots(const ScreenshotOptions& options) {
   const std::vector<io::Image> images = rendering.get();
   report.renderSeconds = renderStats.renderSeconds;
   report.rendererStartSeconds = platformSeconds;
-  report.files = writeScreenshots(options, frames, images, svgs, trained.analysis.get());
+  report.files = writeScreenshots(options, frames, images, figures);
   report.totalSeconds = secondsSince(t0);
   if (!options.quiet) {
     const double c3 = processCpuSeconds();

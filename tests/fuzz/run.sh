@@ -19,7 +19,7 @@ build_start=$SECONDS  # configure + build
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DTOUCHAFFECT_BUILD_FUZZ=ON -DTOUCHAFFECT_BUILD_APP=OFF -DTOUCHAFFECT_BUILD_TESTS=OFF \
-    -DTOUCHAFFECT_BUILD_BENCH=OFF \
+    -DTOUCHAFFECT_BUILD_BENCH=OFF -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0 \
     "-DCMAKE_CXX_FLAGS=-g1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" \
     "-DCMAKE_C_FLAGS=-g1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" \
     >/dev/null
