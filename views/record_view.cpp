@@ -235,7 +235,7 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
   const float editorHeight = haveSelection ? 190 * scale : 0;
   const float tableHeight = std::max(60 * scale, ImGui::GetContentRegionAvail().y - editorHeight);
   if (beginStretchTable("trials",
-                        {{"trial", 2.2f}, {"emotion", 1.2f}, {"gesture", 1.2f}, {"seconds", 0.6f}},
+                        {{"trial", 1.8f}, {"emotion", 1.2f}, {"gesture", 1.1f}, {"length", 1.1f}},
                         tableHeight)) {
     for (int i = 0; i < int(s.trials.size()); ++i) {
       const auto& t = s.trials[size_t(i)];
@@ -250,7 +250,7 @@ RecordActions ResearcherView::draw(const RecordSnapshot& s, float scale) {
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.gesture.c_str());
       ImGui::TableNextColumn();
-      ImGui::Text("%.1f%s%s", s.sampleRate > 0 ? double(t.frames) / s.sampleRate : 0.0,
+      ImGui::Text("%.1f s%s%s", s.sampleRate > 0 ? double(t.frames) / s.sampleRate : 0.0,
                   t.frames < t.recordedFrames ? " trimmed" : "", t.note.empty() ? "" : " *");
     }
     ImGui::EndTable();
