@@ -106,17 +106,22 @@ void FeaturesView::draw(const ViewContext& ctx) {
     ImGui::SameLine();
     ImGui::RadioButton("gesture recogniser", &which, 1);
     gestures_ = which == 1;
-    ImGui::SameLine();
   }
   static const char* const groupings[] = {"features", "by sensor", "by statistic", "every feature"};
-  ImGui::SetNextItemWidth(ImGui::CalcTextSize("by statistic").x + ImGui::GetFrameHeight() * 2);
+  const float comboWidth = ImGui::CalcTextSize("by statistic").x + ImGui::GetFrameHeight() * 2;
+  const ImGuiStyle& style = ImGui::GetStyle();
+  if (e.affectImportance && e.gestureImportance)
+    sameLineIfFits(comboWidth + style.ItemInnerSpacing.x + ImGui::CalcTextSize("bars").x);
+  ImGui::SetNextItemWidth(comboWidth);
   ImGui::Combo("bars", &bars_, groupings, 4);
-  ImGui::SameLine();
   const int feature =
       feature_ >= 0 && feature_ < int(imp->permutation.size()) ? feature_ : imp->ranking.front();
-  ImGui::TextDisabled("selected: %s (%s, %s)", e.features[size_t(feature)].name.c_str(),
-                      e.features[size_t(feature)].group.c_str(),
-                      e.features[size_t(feature)].statistic.c_str());
+  char selected[256];
+  std::snprintf(selected, sizeof selected, "selected: %s (%s, %s)",
+                e.features[size_t(feature)].name.c_str(), e.features[size_t(feature)].group.c_str(),
+                e.features[size_t(feature)].statistic.c_str());
+  sameLineIfFits(ImGui::CalcTextSize(selected).x);
+  ImGui::TextDisabled("%s", selected);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float s = ctx.scale;
   const bool wide = avail.x >= 900 * s;

@@ -27,14 +27,19 @@ void drawAlphaControls(const ViewContext& ctx, const FusionSweep& sw, double alp
   ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
   ImGui::TextWrapped("1 = direct affect recognition, 0 = affect from gestures only");
   ImGui::PopStyleColor();
-  ImGui::TextWrapped(
-      "At alpha = %.2f:  with RF gestures %.1f%%,  with the gesture oracle %.1f%%,  "
-      "direct %.1f%%",
-      alpha, 100 * recogniser, 100 * oracle, 100 * sw.directAccuracy);
+  char at[64], withRf[64], withOracle[64], direct[64];
+  std::snprintf(at, sizeof at, "At alpha = %.2f:", alpha);
+  std::snprintf(withRf, sizeof withRf, "with RF gestures %.1f%%", 100 * recogniser);
+  std::snprintf(withOracle, sizeof withOracle, "with the gesture oracle %.1f%%", 100 * oracle);
+  std::snprintf(direct, sizeof direct, "direct %.1f%%", 100 * sw.directAccuracy);
+  textPhrases({std::string(at) + "  " + withRf, withOracle, direct});
+  char bestRf[64], bestOracle[64];
+  std::snprintf(bestRf, sizeof bestRf, "Best: RF gestures %.1f%% at alpha %.1f",
+                100 * sw.bestAccuracyRecogniser, sw.bestAlphaRecogniser);
+  std::snprintf(bestOracle, sizeof bestOracle, "oracle %.1f%% at alpha %.1f",
+                100 * sw.bestAccuracyOracle, sw.bestAlphaOracle);
   ImGui::PushStyleColor(ImGuiCol_Text, toVec4(palette::muted));
-  ImGui::TextWrapped("Best: RF gestures %.1f%% at alpha %.1f;  oracle %.1f%% at alpha %.1f",
-                     100 * sw.bestAccuracyRecogniser, sw.bestAlphaRecogniser,
-                     100 * sw.bestAccuracyOracle, sw.bestAlphaOracle);
+  textPhrases({bestRf, bestOracle}, ";  ");
   ImGui::PopStyleColor();
 }
 

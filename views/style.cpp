@@ -99,6 +99,24 @@ void applyStyle(float scale) {
   ImGui::GetStyle() = style;
 }
 
+void sameLineIfFits(float width, float spacing) {
+  ImGui::SameLine(0, spacing);
+  if (ImGui::GetContentRegionAvail().x < width) ImGui::NewLine();
+}
+
+void textPhrases(std::initializer_list<std::string> phrases, const char* separator) {
+  size_t i = 0;
+  for (const std::string& phrase : phrases) {
+    const std::string text = ++i < phrases.size() ? phrase + separator : phrase;
+    const float width = ImGui::CalcTextSize(text.c_str()).x;
+    if (i > 1) sameLineIfFits(width, 0);
+    if (width > ImGui::GetContentRegionAvail().x)
+      ImGui::TextWrapped("%s", text.c_str());
+    else
+      ImGui::TextUnformatted(text.c_str());
+  }
+}
+
 bool beginStretchTable(const char* id, std::initializer_list<std::pair<const char*, float>> columns,
                        float height) {
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |

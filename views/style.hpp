@@ -4,6 +4,7 @@
 #include <imgui.h>
 
 #include <initializer_list>
+#include <string>
 #include <utility>
 
 namespace ta::views {
@@ -39,6 +40,14 @@ inline constexpr ImU32 losses[5] = {IM_COL32(31, 119, 180, 255), IM_COL32(255, 1
 inline constexpr ImU32 axes3[3] = {IM_COL32(214, 39, 40, 255), IM_COL32(44, 160, 44, 255),
                                    IM_COL32(31, 119, 180, 255)};
 }  // namespace palette
+
+// Continues the line for an item `width` wide when it fits there (`spacing` after the last item,
+// < 0: the style's), else starts a new line.
+void sameLineIfFits(float width, float spacing = -1);
+
+// Phrases left to right, `separator` between them, a line broken only between two phrases (so a
+// narrow pane never splits "35.9%"); a phrase wider than the pane wraps on its own.
+void textPhrases(std::initializer_list<std::string> phrases, const char* separator = ",  ");
 
 // A bordered table with striped rows that scrolls under its frozen header row, `height` high, its
 // columns (name, width weight) stretched to the width; the header row drawn. False when it is not
