@@ -135,7 +135,7 @@ PlanFile parsePlanFile(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range: a number overflows
     throw InputError(source, std::string("not JSON: ") + e.what());
   }
   if (!j.is_object() || j.value("schema", "") != "touchaffect.plan")
