@@ -135,7 +135,8 @@ PlanFile parsePlanFile(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range: a number overflows
+  } catch (const json::exception& e) {
+    // parse_error, or out_of_range when a number overflows a double
     throw InputError(source, std::string("not JSON: ") + e.what());
   }
   if (!j.is_object() || j.value("schema", "") != "touchaffect.plan")

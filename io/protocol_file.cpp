@@ -200,7 +200,8 @@ Protocol parseProtocol(const std::string& text, const std::string& source) {
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range: a number overflows
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, or out_of_range when a number overflows a double
     throw InputError(source, std::string("JSON (") + e.what() + ")");
   }
   if (!root.is_object()) throw InputError(source, "a JSON object (docs/recording.md)");

@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "core/live/stream_protocol.hpp"
+#include "core/progress.hpp"
 #include "core/study_edit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/study_h5.hpp"
@@ -321,8 +322,7 @@ void StudyJournal::append(const std::string& header, const std::vector<float>& v
     done += size_t(n);
   }
   if (sync && ::fdatasync(fd_) != 0) throw systemError("cannot sync " + path_);
-  lastAppendSeconds_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  lastAppendSeconds_ = secondsSince(start);
 }
 
 void StudyJournal::add(const nlohmann::json& header, const std::vector<float>& values) {

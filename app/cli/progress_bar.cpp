@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "core/progress.hpp"
+
 namespace ta::app {
 
 ProgressBar::ProgressBar(const Progress& progress, std::string label, bool enabled)
@@ -35,8 +37,7 @@ void ProgressBar::run() {
 
 void ProgressBar::draw(bool final) {
   const double fraction = progress_.fraction();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double seconds = secondsSince(start_);
   if (tty_) {
     constexpr int width = 30;
     const int filled = int(fraction * width + 0.5);

@@ -19,6 +19,7 @@
 #include "core/evaluation/permutation.hpp"
 #include "core/features/features.hpp"
 #include "core/isa.hpp"
+#include "core/progress.hpp"
 #include "io/features_csv.hpp"
 #include "io/report_json.hpp"
 
@@ -124,7 +125,7 @@ CvProblem fromStudy(const CvArgs& a) {
   fo.threads = a.threads;
   const auto t0 = std::chrono::steady_clock::now();
   p.x = extractFeatures(study, fo);
-  p.featureSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  p.featureSeconds = secondsSince(t0);
   for (const Trial& t : study.trials) {
     p.labels.push_back(a.label == "emotion" ? t.emotion : t.gesture);
     p.participants.push_back(t.participant);

@@ -11,6 +11,7 @@
 #include "app/cli/output_check.hpp"
 #include "app/cli/study_source.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "io/features_csv.hpp"
 #include "io/open_study.hpp"
 
@@ -50,8 +51,7 @@ CommandRegistration featuresReg{
          }
          const auto t0 = std::chrono::steady_clock::now();
          const FeatureMatrix x = extractFeatures(study, fo);
-         const double seconds =
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+         const double seconds = secondsSince(t0);
          const io::FeatureTable table = io::featureTable(study, x, a->folds, a->seed);
          if (a->out.empty() || a->out == "-") {
            std::cout << io::featuresCsv(table);

@@ -23,6 +23,7 @@
 #include "core/error.hpp"
 #include "core/evaluation/model_selection.hpp"
 #include "core/isa.hpp"
+#include "core/progress.hpp"
 #include "io/atomic_file.hpp"
 #include "io/open_study.hpp"
 
@@ -383,9 +384,7 @@ void run(const HaartCommandOptions& a) {
   const std::string dir = a.dir.empty() ? defaultDir() : a.dir;
   checkOutputFile(a.jsonOut, "--json-out", io::studyFiles(dir));  // before the cross-validation
   const auto start = std::chrono::steady_clock::now();
-  const auto since = [&start] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  const auto since = [&start] { return secondsSince(start); };
   const Study study = io::openStudy(dir);
   HaartRun r;
   r.loadSeconds = since();

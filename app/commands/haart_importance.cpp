@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/evaluation/cv.hpp"
+#include "core/progress.hpp"
 
 namespace ta::app {
 
@@ -34,7 +35,7 @@ HaartImportance haartImportance(const Study& study, const std::vector<int>& labe
   h.byGroup = groupImportance(h.features, h.importance, FeatureGrouping::Group);
   h.bySensor = groupImportance(h.features, h.importance, FeatureGrouping::Sensor);
   h.byStatistic = groupImportance(h.features, h.importance, FeatureGrouping::Statistic);
-  h.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  h.seconds = secondsSince(start);
   return h;
 }
 

@@ -7,6 +7,7 @@
 #include "app/cli/command.hpp"
 #include "app/cli/common_options.hpp"
 #include "app/cli/output_check.hpp"
+#include "core/progress.hpp"
 #include "io/haart.hpp"
 #include "io/open_study.hpp"
 #include "io/study_h5.hpp"
@@ -45,8 +46,7 @@ CommandRegistration importHaartReg{
          options.maxFrames = o->maxFrames;
          options.threads = o->threads;
          const Study study = io::loadHaart(o->dir, options);
-         const double loaded =
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+         const double loaded = secondsSince(start);
          io::saveStudy(study, o->output, io::SaveOptions{o->compression});
          std::fprintf(stderr,
                       "import-haart: %zu recordings, %zu participants, %d channels (%dx%d grid), "

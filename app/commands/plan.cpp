@@ -14,6 +14,7 @@
 #include "app/cli/progress_bar.hpp"
 #include "app/commands/plan_chart.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "io/atomic_file.hpp"
 #include "io/plan_json.hpp"
 #include "io/report_json.hpp"
@@ -126,8 +127,7 @@ void runPlan(const PlanArgs& a) {
     throw InputError("--merge", "merges parts; --cells computes one: give one of them");
   const auto started = std::chrono::steady_clock::now();
   const io::PlanFile plan = a.merge.empty() ? computePlan(a) : mergeParts(a);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds = secondsSince(started);
   const std::string text = io::planFileText(plan);
   if (!a.out.empty()) io::writeFileAtomically(a.out, text);
   if (!a.png.empty()) renderPlanChart(plan, a.png);

@@ -20,6 +20,7 @@
 #include "app/cli/study_source.hpp"
 #include "core/error.hpp"
 #include "core/evaluation/analysis.hpp"
+#include "core/progress.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 #include "io/loss_matrix_csv.hpp"
@@ -105,8 +106,7 @@ void watch(const Progress& progress, std::future<Analysis>& done, bool quiet) {
   while (done.wait_for(std::chrono::milliseconds(200)) != std::future_status::ready) {
     if (quiet) continue;
     const double f = progress.fraction();
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s = secondsSince(start);
     if (tty) {
       const int width = 30, n = int(f * width);
       std::fprintf(stderr, "\rtraining [%s%s] %5.1f%%  %lld/%lld trees  %.0f s",

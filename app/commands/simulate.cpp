@@ -12,6 +12,7 @@
 #include "app/cli/study_source.hpp"
 #include "app/live/stream_player.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "core/simulator/simulator.hpp"
 #include "io/study_h5.hpp"
 
@@ -37,8 +38,7 @@ void runSimulate(const SimulateArgs& args) {
     ProgressBar bar(progress, "simulating", !args.quiet);
     study = simulateStudy(args.sim, &progress);
   }
-  const double simSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double simSeconds = secondsSince(start);
   if (!args.stream.address.empty()) {
     StreamPlayOptions play = args.stream;
     play.quiet = args.quiet;

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "views/chart.hpp"
 #include "views/style.hpp"
 
@@ -99,8 +100,7 @@ void ComparePanel::run(const Study& study, std::shared_ptr<const FeatureMatrix> 
   snapshot->protocol = protocolName(o.cv);
   snapshot->samples = int(p.labels.size());
   snapshot->tuned = settings.tune;
-  snapshot->seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  snapshot->seconds = secondsSince(started);
   std::lock_guard lock(mutex_);
   result_ = std::move(snapshot);
 }

@@ -341,6 +341,11 @@ views::ViewContext App::viewContext(const views::ViewContext& ctx, const std::st
   return perSample ? participantContext(ctx) : ctx;
 }
 
+views::ViewContext App::figureContext(const views::ViewContext& ctx, const std::string& figure) {
+  const views::FigureSpec* spec = views::findFigure(figure);
+  return spec ? viewContext(ctx, spec->view) : ctx;  // an unknown figure: figureUnavailable says so
+}
+
 views::ViewContext App::participantContext(const views::ViewContext& ctx) {
   const int p = ui_.participant;
   if (!ctx.analysis || !study_ || p < 0 || p >= int(study_->participants.size())) return ctx;
@@ -383,11 +388,12 @@ std::string App::statusLine(const views::ViewContext& ctx) const {
   return ctx.study ? "no results yet" : "no study";
 }
 
-FigureFiles App::figureFiles(const std::string& figure, const Analysis& analysis, float scale,
+FigureFiles App::figureFiles(const std::string& figure,
+                             const std::shared_ptr<const Analysis>& analysis, float scale,
                              bool svg) {
   views::ViewContext everyone;
-  everyone.analysis = std::shared_ptr<const Analysis>(&analysis, [](const Analysis*) {});
-  const views::ViewContext shown = viewContext(everyone, views::findFigure(figure)->view);
+  everyone.analysis = analysis;
+  const views::ViewContext shown = figureContext(everyone, figure);
   const std::string& participant = shown.participantShown;
   return {figureStem(figure, participant),
           svg ? views::figureSvg(figure, *shown.analysis, scale, views::screenFontMetrics(),
@@ -404,7 +410,7 @@ void App::saveFigures() {
     std::filesystem::create_directories(figuresDir_);
     int written = 0;
     for (const std::string& frame : figureFrames({}, a.get())) {
-      writeFigureFiles(figuresDir_, figureFiles(figureOfFrame(frame), *a, ui_.figureScale, true));
+      writeFigureFiles(figuresDir_, figureFiles(figureOfFrame(frame), a, ui_.figureScale, true));
       ++written;
     }
     // A participant's share is saved beside everyone's figures (NAME_P07), never over them.
@@ -626,7 +632,7 @@ void App::drawFigureFrame(const views::ViewContext& ctx, const std::string& figu
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   ImGui::Begin("figure", nullptr, kFixed | ImGuiWindowFlags_NoTitleBar);
   ImGui::PopStyleVar();
-  const views::ViewContext shown = viewContext(ctx, views::findFigure(figure)->view);
+  const views::ViewContext shown = figureContext(ctx, figure);
   if (shown.analysis && views::figureUnavailable(figure, *shown.analysis).empty()) {
     // The foreground list: no window clips it, so the figure's edges are drawn as the SVG's are.
     views::DrawListCanvas canvas(ImGui::GetForegroundDrawList());

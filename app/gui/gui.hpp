@@ -88,8 +88,8 @@ class App {
   bool frame(const std::string& only = {});
   // A figure of `analysis` as the app shows it: for the figures of the confusion, loss and fusion
   // views, a chosen participant's share, under their name (figureStem). The SVG only when `svg`.
-  FigureFiles figureFiles(const std::string& figure, const Analysis& analysis, float scale,
-                          bool svg);
+  FigureFiles figureFiles(const std::string& figure,
+                          const std::shared_ptr<const Analysis>& analysis, float scale, bool svg);
   // Where Save figures writes (default "figures", relative to the working directory).
   void setFiguresDir(std::string dir) { figuresDir_ = std::move(dir); }
 
@@ -144,12 +144,14 @@ class App {
   void drawFigureFrame(const views::ViewContext& ctx, const std::string& figure);
   void saveFigures();  // SVG + CSV of every figure into figuresDir_
   void drawView(const views::ViewContext& ctx, const std::string& name);
+  // What `view` draws: participantContext for the views of per-sample decisions (confusion,
+  // losses, fusion), else `ctx`.
+  views::ViewContext viewContext(const views::ViewContext& ctx, const std::string& view);
+  // What a figure draws: viewContext of the view it belongs to (`ctx` for an unknown figure).
+  views::ViewContext figureContext(const views::ViewContext& ctx, const std::string& figure);
   // `ctx` with the chosen participant's share of its analysis, for the views that show one
   // person's results (computed once per analysis and participant); `ctx` itself when everyone is
   // shown or the participant has no samples in the analysis.
-  // What `view` draws: the chosen participant's share of the results for the views of per-sample
-  // decisions (confusion, losses, fusion), else ctx.
-  views::ViewContext viewContext(const views::ViewContext& ctx, const std::string& view);
   views::ViewContext participantContext(const views::ViewContext& ctx);
   void showTrials(const views::ShowTrialsCommand& c);  // the FSR map's trial set
   void drawStatusBar(const views::ViewContext& ctx);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "io/plan_json.hpp"
 #include "views/chart.hpp"
 #include "views/plan_view.hpp"
@@ -103,8 +104,7 @@ void PlanPanel::run(PlanOptions options) {
       cache_[key] = r;
       results_.push_back(r);
     }
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double s = secondsSince(started);
     std::lock_guard lock(mutex_);
     message_ = "done: " + std::to_string(results_.size()) + " cells in " +
                std::to_string(int(s + 0.5)) + " s";

@@ -107,8 +107,8 @@ std::vector<io::Image> renderViews(Platform& platform, const RenderRequest& requ
     images[i] = platform.capture();
     if (request.figures && isFigureFrame(name) && request.analysis) {
       request.figures->resize(count);
-      (*request.figures)[i] = app.figureFiles(figureOfFrame(name), *request.analysis, request.scale,
-                                              request.svgFigures);
+      (*request.figures)[i] =
+          app.figureFiles(figureOfFrame(name), request.analysis, request.scale, request.svgFigures);
     }
     renderSeconds += secondsSince(t);
     if (request.messages) (*request.messages)[i] = views::messagesShown();

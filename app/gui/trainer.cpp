@@ -2,6 +2,7 @@
 
 #include "app/gui/background_job.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 
 namespace ta::app {
 
@@ -54,8 +55,7 @@ views::TrainingStatus Trainer::status() const {
     s.stageCount = current_->stages.load(std::memory_order_relaxed);
     s.stageTreesDone = current_->stageDone.load(std::memory_order_relaxed);
     s.stageTreesTotal = current_->stageTotal.load(std::memory_order_relaxed);
-    s.elapsedSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    s.elapsedSeconds = secondsSince(started_);
   }
   return s;
 }
@@ -107,8 +107,7 @@ void Trainer::run() {
       failed = true;
       message = std::string("Training failed: ") + e.what();
     }
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    const double seconds = secondsSince(started_);
 
     lock.lock();
     current_.reset();

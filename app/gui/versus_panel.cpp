@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "views/chart.hpp"
 #include "views/style.hpp"
 #include "views/training_view.hpp"
@@ -81,8 +82,7 @@ std::shared_ptr<const views::VersusSnapshot> runVersus(const Study& study, const
   snapshot->participants = study.participants;
   snapshot->options = a.options;
   snapshot->resamples = options.bootstrap.resamples;
-  snapshot->seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  snapshot->seconds = secondsSince(started);
   return snapshot;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/live/virtual_robot.hpp"
+#include "core/progress.hpp"
 #include "io/stream_transport.hpp"
 
 namespace ta::app {
@@ -74,7 +75,7 @@ StreamPlayResult playStudy(const Study& study, const StreamPlayOptions& options)
   }
   if (toStdout) std::cout.flush();
   sender->flush();
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = secondsSince(start);
   if (!options.quiet)
     std::cerr << "sent " << result.frames << " frames in " << result.seconds << " s\n";
   return result;

@@ -8,6 +8,7 @@
 #include "app/cli/study_source.hpp"
 #include "app/demo/demo_loop.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 
 namespace ta::app {
 namespace {
@@ -77,7 +78,7 @@ AnimateResult renderAnimation(const ScreenshotOptions& shots, const AnimateOptio
   go.fps = options.fps;
   r.gif = io::writeGif(r.file, images, go);
   r.frames = int(images.size());
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds = secondsSince(t0);
   return r;
 }
 

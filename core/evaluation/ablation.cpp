@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/evaluation/decision.hpp"
+#include "core/progress.hpp"
 
 namespace ta {
 namespace {
@@ -139,7 +140,7 @@ AblationResult ablate(const Analysis& a, const FeatureGroupMask& group, Ablation
   r.ablatedPerParticipant = perParticipant(without, participants);
   r.change = pairedComparison("without " + group.title + " vs all features",
                               r.ablatedPerParticipant, r.fullPerParticipant, paired);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.seconds = secondsSince(start);
   return r;
 }
 

@@ -14,6 +14,7 @@
 
 #include "core/evaluation/learner_cv.hpp"
 #include "core/evaluation/losses.hpp"
+#include "core/progress.hpp"
 #include "core/random.hpp"
 #include "core/thread_pool.hpp"
 
@@ -444,8 +445,7 @@ CvResult crossValidate(const FeatureMatrix& x, const std::vector<int>& labels,
     result.rowNormalised = rowNormalise(result.confusion).p;
     result.accuracy = result.pooledAccuracy;
   }
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.seconds = secondsSince(started);
   return result;
 }
 

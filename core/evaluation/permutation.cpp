@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "core/random.hpp"
 #include "core/thread_pool.hpp"
 
@@ -71,7 +72,7 @@ PermutationTest permutationTest(const FeatureMatrix& x, const CvResult& observed
     test.pValue = double(1 + atLeast) / double(1 + permutations);
     test.nullMean = sum / permutations;
   }
-  test.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  test.seconds = secondsSince(started);
   return test;
 }
 
